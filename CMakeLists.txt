@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.18)
+project(spam VERSION 0.1 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_C_FLAGS_RELEASE "-O3 -DNDEBUG")
+add_compile_options(-Wall -Wextra)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5-openmpi)
+find_package(MPI REQUIRED COMPONENTS C)
+set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's python3, which sees petsc4py")
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+file(GLOB_RECURSE SPAM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/libspam/src/*.c)
+add_library(spam SHARED ${SPAM_SOURCES})
+target_include_directories(spam PUBLIC ${CMAKE_SOURCE_DIR}/libspam/include)
+target_link_libraries(spam PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_C m)
+set_target_properties(spam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
+
+add_executable(spam_driver drivers/spam.c)
+target_link_libraries(spam_driver PRIVATE spam)
+set_target_properties(spam_driver PROPERTIES OUTPUT_NAME spam)
+
+install(TARGETS spam spam_driver)
+install(FILES libspam/include/spam.h DESTINATION include)
+
+enable_testing()
+add_subdirectory(tests/c)
+add_subdirectory(bindings/python)

@@ -1,0 +1,1 @@
+# Python package: configured in the Python issue

@@ -1,0 +1,73 @@
+/* spam: smoothed-particle applied mechanics and molecular dynamics on PETSc.
+   The public API: an opaque simulation object with the PETSc lifecycle. */
+#ifndef SPAM_H
+#define SPAM_H
+
+#include <petscts.h>
+#include <petscdmswarm.h>
+
+#define SPAM_VERSION_MAJOR 0
+#define SPAM_VERSION_MINOR 1
+
+/* Particle types: every pair loop looks at both members' types. */
+typedef enum {
+  SPAM_TYPE_FLUID = 0, /* smoothed particle: density, pressure, internal energy */
+  SPAM_TYPE_ATOM  = 1, /* MD atom: pair potential with every neighbour */
+  SPAM_TYPE_WALL  = 2  /* boundary particle: prescribed velocity and energy */
+} SpamParticleType;
+
+typedef struct _p_SpamSim *SpamSim;
+
+/* Totals over all ranks at the current state. */
+typedef struct {
+  PetscReal kinetic;     /* sum m v^2 / 2 */
+  PetscReal internal;    /* sum m e (smoothed particles) */
+  PetscReal potential;   /* sum phi over pairs with an atom */
+  PetscReal total;       /* kinetic + internal + potential */
+  PetscReal momentum[3]; /* sum m v */
+} SpamEnergies;
+
+PETSC_EXTERN PetscClassId SPAM_SIM_CLASSID;
+
+PETSC_EXTERN PetscErrorCode SpamInitializePackage(void);
+PETSC_EXTERN PetscErrorCode SpamFinalizePackage(void);
+
+PETSC_EXTERN PetscErrorCode SpamSimCreate(MPI_Comm, SpamSim *);
+PETSC_EXTERN PetscErrorCode SpamSimSetOptionsPrefix(SpamSim, const char[]);
+PETSC_EXTERN PetscErrorCode SpamSimSetFromOptions(SpamSim);
+PETSC_EXTERN PetscErrorCode SpamSimSetUp(SpamSim);
+PETSC_EXTERN PetscErrorCode SpamSimSolve(SpamSim);
+PETSC_EXTERN PetscErrorCode SpamSimStep(SpamSim, PetscInt);
+PETSC_EXTERN PetscErrorCode SpamSimView(SpamSim, PetscViewer);
+PETSC_EXTERN PetscErrorCode SpamSimDestroy(SpamSim *);
+
+/* Access */
+PETSC_EXTERN PetscErrorCode SpamSimGetTS(SpamSim, TS *);
+PETSC_EXTERN PetscErrorCode SpamSimGetSwarm(SpamSim, DM *);
+PETSC_EXTERN PetscErrorCode SpamSimGetSolution(SpamSim, Vec *);
+PETSC_EXTERN PetscErrorCode SpamSimGetDimension(SpamSim, PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimGetLocalSize(SpamSim, PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimGetGlobalSize(SpamSim, PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimGetTime(SpamSim, PetscReal *);
+PETSC_EXTERN PetscErrorCode SpamSimGetStepNumber(SpamSim, PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimGetEnergies(SpamSim, SpamEnergies *);
+PETSC_EXTERN PetscErrorCode SpamSimGetCost(SpamSim, PetscReal *, PetscInt64 *, PetscInt64 *);
+
+/* Borrowed views of the owned particles (valid until the next step or rebuild).
+   The state of particle p is u[p*stride + ...]: positions (dim), velocities (dim), e. */
+PETSC_EXTERN PetscErrorCode SpamSimGetStateArray(SpamSim, const PetscReal **, PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimRestoreStateArray(SpamSim, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SpamSimGetDensity(SpamSim, const PetscReal **);
+PETSC_EXTERN PetscErrorCode SpamSimGetParticleIds(SpamSim, const PetscInt **);
+PETSC_EXTERN PetscErrorCode SpamSimGetParticleTypes(SpamSim, const PetscInt **);
+
+/* Figures of the run (named in snake_case); a figure not yet known is reported as not found. */
+PETSC_EXTERN PetscErrorCode SpamSimGetFigure(SpamSim, const char[], PetscReal *, PetscBool *);
+PETSC_EXTERN PetscErrorCode SpamSimSetFigure(SpamSim, const char[], PetscReal);
+PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
+PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
+
+/* Two runs in lockstep: the twin's separation from the main run is recorded each step. */
+PETSC_EXTERN PetscErrorCode SpamSimCompare(SpamSim, SpamSim, PetscReal *, PetscReal *);
+
+#endif

@@ -1,0 +1,50 @@
+/* Weight functions w(r) of finite range h, normalized in 1, 2 and 3 dimensions.
+   A kernel knows nothing of particles, DM, TS or MPI. */
+#ifndef SPAM_KERNELIMPL_H
+#define SPAM_KERNELIMPL_H
+
+#include <petscsys.h>
+#include <petscviewer.h>
+
+typedef struct _p_SpamKernel *SpamKernel;
+
+/* Shape f(q) and df/dq on 0 <= q < 1 for unit range; zero outside. */
+typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);
+
+struct _p_SpamKernel {
+  char              type[64];
+  PetscInt          dim;
+  PetscReal         h;
+  PetscReal         cnorm[4]; /* normalization c of the unit-range shape, by dimension */
+  SpamKernelShapeFn shape;
+  /* derived in SpamKernelSetUp */
+  PetscReal invh, wscale, dwscale; /* c / h^d and c / h^(d+1) */
+};
+
+PETSC_EXTERN PetscFunctionList SpamKernelList;
+PETSC_EXTERN PetscErrorCode    SpamKernelRegister(const char[], PetscErrorCode (*)(SpamKernel));
+PETSC_EXTERN PetscErrorCode    SpamKernelRegisterAll(void);
+PETSC_EXTERN PetscErrorCode    SpamKernelCreate(const char[], PetscInt, PetscReal, SpamKernel *);
+PETSC_EXTERN PetscErrorCode    SpamKernelDestroy(SpamKernel *);
+PETSC_EXTERN PetscErrorCode    SpamKernelView(SpamKernel, PetscViewer);
+
+PETSC_EXTERN PetscErrorCode SpamKernelCreate_Lucy(SpamKernel);
+PETSC_EXTERN PetscErrorCode SpamKernelCreate_Cusp(SpamKernel);
+PETSC_EXTERN PetscErrorCode SpamKernelCreate_Monaghan(SpamKernel);
+
+/* w(r) and w'(r) = dw/dr for range h in the kernel's dimension. */
+static inline void SpamKernelEvaluate(const struct _p_SpamKernel *k, PetscReal r, PetscReal *w, PetscReal *dw)
+{
+  PetscReal q = r * k->invh, f, dfdq;
+
+  if (q >= 1.0) {
+    *w  = 0.0;
+    *dw = 0.0;
+    return;
+  }
+  k->shape(q, &f, &dfdq);
+  *w  = k->wscale * f;
+  *dw = k->dwscale * dfdq;
+}
+
+#endif

@@ -1,0 +1,194 @@
+/* Private: the SpamSim object and the machinery it owns. */
+#ifndef SPAM_SIMIMPL_H
+#define SPAM_SIMIMPL_H
+
+#include <spam.h>
+#include <petsc/private/petscimpl.h>
+#include <petscdmda.h>
+#include <petscsf.h>
+#include <spam/impl/kernelimpl.h>
+#include <spam/impl/eosimpl.h>
+#include <spam/impl/potentialimpl.h>
+
+#define SPAM_MAX_DIM 3
+#define SPAM_NAME_LEN 64
+
+PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
+PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output;
+
+/* Layout of one particle's dynamical record: positions, velocities, specific internal energy.
+   The TS state holds nvar of these per particle, followed later by tangent vectors. */
+#define SPAM_X(dim) 0
+#define SPAM_V(dim) (dim)
+#define SPAM_E(dim) (2 * (dim))
+
+/* Per-particle derived quantities, computed in the passes and refreshed on ghosts. */
+enum { SPAM_AUX_RHO = 0, SPAM_AUX_PRHO2, SPAM_AUX_P, SPAM_AUX_T, SPAM_NAUX };
+
+typedef struct _SpamSceneOps *SpamSceneOps;
+struct _SpamSceneOps {
+  PetscErrorCode (*setfromoptions)(SpamSim, PetscOptionItems *);
+  PetscErrorCode (*build)(SpamSim); /* adds this rank's particles to the swarm */
+  PetscErrorCode (*view)(SpamSim, PetscViewer);
+  PetscErrorCode (*destroy)(SpamSim);
+};
+
+/* Ghost particles: copies of particles within the list range of this rank's subdomain, from
+   neighbour ranks and as periodic images, with the shift each copy carries. */
+typedef struct {
+  PetscInt      nghost;
+  PetscInt     *origin_rank, *origin_index; /* where each ghost's owner lives */
+  PetscReal    *shift;                      /* nghost x dim periodic shifts */
+  PetscSF       sf;                         /* roots: owned particles; leaves: ghosts */
+  MPI_Datatype  rec_type, aux_type;         /* contiguous records for refreshes */
+} SpamHalo;
+
+/* Verlet lists with a skin, built from the positions at the last rebuild. */
+typedef struct {
+  PetscInt   nown;                  /* owned count at build */
+  PetscInt  *sym_start, *sym_nbr;   /* owned-owned pairs, j > i: both members updated */
+  PetscInt  *one_start, *one_nbr;   /* owned-ghost pairs: only the owned member updated */
+  PetscInt   nsym, none, capsym, capone;
+  PetscReal *xref;                  /* owned state positions at build */
+} SpamNeighbors;
+
+/* The pairs within interaction range at the current stage, with their geometry. */
+typedef struct {
+  PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
+  PetscInt  *i, *j;
+  PetscReal *dx, *r, *w, *dw;   /* r_i - r_j, |r_ij|, w(r), w'(r) */
+} SpamPairTable;
+
+typedef struct {
+  PetscInt   n, cap;
+  PetscReal *t, *kinetic, *internal, *potential, *total, *pmax, *twin_sep;
+  PetscInt  *step;
+} SpamSeries;
+
+typedef struct {
+  char      name[SPAM_NAME_LEN];
+  PetscReal value;
+} SpamFigure;
+
+struct _SpamSimOps {
+  PetscErrorCode (*dummy)(SpamSim);
+};
+
+struct _p_SpamSim {
+  PETSCHEADER(struct _SpamSimOps);
+  PetscBool setupcalled, is_twin;
+
+  /* geometry */
+  PetscInt  dim;
+  PetscReal box_lo[SPAM_MAX_DIM], box_hi[SPAM_MAX_DIM], L[SPAM_MAX_DIM];
+  PetscBool periodic[SPAM_MAX_DIM];
+
+  /* physics */
+  char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
+  PetscReal     h, mass, pot_eps, pot_sigma;
+  PetscInt      default_type; /* SpamParticleType of the scene's particles (-spam_model) */
+  SpamKernel    kernel;
+  SpamEOS       eos;
+  SpamPotential potential;
+  PetscBool     has_fluid, has_atoms; /* over all ranks */
+  PetscReal     rcut;                 /* max interaction range */
+  PetscReal     skin, rlist;
+
+  /* scene */
+  PetscFunctionList scene_list;
+  struct _SpamSceneOps scene_ops;
+  void     *scene_data;
+  PetscInt  seed;
+  PetscReal e0, kinetic0, perturb;
+
+  /* particles */
+  DM        swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
+  PetscInt  nvar, nstate;  /* record length 2 dim + 1; state per particle */
+  PetscInt  nglobal;
+  Vec       X;             /* borrowed from the swarm field "u" between rebuilds */
+  TS        ts;
+  PetscInt  proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
+  PetscReal sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
+  PetscInt *cell_ranges[SPAM_MAX_DIM]; /* first cell of each process along each dimension, and the end */
+  PetscReal cell_width[SPAM_MAX_DIM];
+  PetscInt  ncell_global[SPAM_MAX_DIM];
+
+  /* work: owned particles first, then ghosts */
+  PetscInt       nown, nalloc;
+  PetscReal     *rec, *aux, *offset, *epot;
+  PetscInt      *ptype;
+  PetscReal     *density; /* owned densities handed out by SpamSimGetDensity */
+  PetscInt       density_cap;
+  SpamHalo       halo;
+  SpamNeighbors  nbr;
+  SpamPairTable  pairs;
+  PetscBool      needs_rebuild, list_overrun;
+  PetscReal      max_disp_seen;
+
+  /* observation */
+  PetscInt   monitor_every, output_every;
+  char       summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
+  SpamSeries series;
+  SpamFigure *figures;
+  PetscInt    nfigures, capfigures;
+  void       *output; /* HDF5 writer state */
+
+  /* a second run in lockstep (chaos offset or the MD isomorph) */
+  char      twin_type[SPAM_NAME_LEN];
+  PetscReal twin_offset, twin_tol;
+  SpamSim   twin;
+  PetscOptions own_options;
+
+  /* cost */
+  PetscLogDouble wall_start, wall_seconds;
+  PetscInt64     rhs_evals, pair_evals, rebuilds;
+};
+
+/* sim/ */
+PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
+PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[]);
+PETSC_INTERN PetscErrorCode SpamSimLoadRecords(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamSimComputeDensity(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamSimComputePotentialEnergy(SpamSim, const PetscReal[], PetscReal *);
+
+/* parallel/ */
+PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
+PETSC_INTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
+PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
+PETSC_INTERN PetscErrorCode SpamRebuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim);
+
+/* pairs/ */
+PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
+PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
+PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPassPotential(SpamSim, PetscReal *);
+
+/* scene/ */
+PETSC_INTERN PetscErrorCode SpamSceneRegisterAll(void);
+PETSC_EXTERN PetscFunctionList SpamSceneList;
+PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
+PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
+PETSC_INTERN PetscReal         SpamRandomUniform(PetscInt64, PetscInt64, PetscInt);
+
+/* observe/ */
+PETSC_INTERN PetscErrorCode SpamObserve(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamObserveFinish(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSeriesDestroy(SpamSeries *);
+PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
+
+/* io/ */
+PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
+PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);
+PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);
+
+#endif

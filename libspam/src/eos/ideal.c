@@ -1,0 +1,26 @@
+/* Ideal gas: P = rho e, e = kT/m (unit heat capacity per unit mass in these units). */
+#include <spam/impl/eosimpl.h>
+
+static void IdealState(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
+{
+  *P      = rho * e;
+  *P_rho2 = e / rho;
+  *T      = eos->mass * e;
+}
+
+static PetscErrorCode IdealEnergy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
+{
+  PetscFunctionBegin;
+  (void)rho;
+  *e = T / eos->mass;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamEOSCreate_Ideal(SpamEOS eos)
+{
+  PetscFunctionBegin;
+  eos->energy_dependent = PETSC_TRUE;
+  eos->state            = IdealState;
+  eos->energy           = IdealEnergy;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,31 @@
+/* Pure pair functions of the smoothed-particle equations (seed sections 3 and 6.2; DESIGN.md for the
+   tensor form). Inputs are one pair's geometry and the two members' data; outputs are the pair's
+   contributions. They know nothing of lists, DM, TS or MPI. */
+#ifndef SPAM_INTERACT_CONTINUUM_H
+#define SPAM_INTERACT_CONTINUUM_H
+
+#include <petscsys.h>
+
+/* Density: each member of a pair receives m w(r_ij). */
+static inline PetscReal SpamIactDensity(PetscReal m, PetscReal w)
+{
+  return m * w;
+}
+
+/* Inviscid motion and energy: with sigma = -P I,
+     dv_i/dt += f,  dv_j/dt -= f,  f = -m (P_i/rho_i^2 + P_j/rho_j^2) w'(r) r_ij / r
+     de_i/dt = de_j/dt += (m/2) (P_i/rho_i^2 + P_j/rho_j^2) w'(r) v_ij . r_ij / r
+   The coefficient is formed in the same order as the MD force so that the isentropic fluid and MD
+   with phi = w agree bit for bit at unit mass. */
+static inline void SpamIactEulerRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], PetscReal ai, PetscReal aj, PetscReal f[], PetscReal *de)
+{
+  PetscReal coef = -m * (ai + aj) * dw / r, vdx = 0.0;
+
+  for (PetscInt d = 0; d < dim; d++) {
+    f[d] = coef * dx[d];
+    vdx += (vi[d] - vj[d]) * dx[d];
+  }
+  *de = -0.5 * coef * vdx;
+}
+
+#endif

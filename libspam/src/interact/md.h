@@ -1,0 +1,21 @@
+/* Pure pair functions of molecular dynamics: Newtonian pair forces and the potential-energy split. */
+#ifndef SPAM_INTERACT_MD_H
+#define SPAM_INTERACT_MD_H
+
+#include <petscsys.h>
+
+/* dv_i/dt += f, dv_j/dt -= f with f = -(1/m) phi'(r) r_ij / r. */
+static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscReal dx[], PetscReal r, PetscReal dphi, PetscReal f[])
+{
+  PetscReal coef = -invm * dphi / r;
+
+  for (PetscInt d = 0; d < dim; d++) f[d] = coef * dx[d];
+}
+
+/* Each member of a pair is given half the pair energy. */
+static inline PetscReal SpamIactPotentialShare(PetscReal phi)
+{
+  return 0.5 * phi;
+}
+
+#endif

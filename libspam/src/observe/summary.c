@@ -1,0 +1,169 @@
+/* Figures and the JSON summary: the run's figures, the references given as -spam_ref_<figure>, its cost,
+   and every option in the database. Written to FILE.part and renamed, so no half-written summary remains. */
+#include <spam/impl/simimpl.h>
+#include <stdio.h>
+
+PetscErrorCode SpamSimSetFigure(SpamSim sim, const char name[], PetscReal value)
+{
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    PetscBool same;
+    PetscCall(PetscStrcmp(sim->figures[k].name, name, &same));
+    if (same) {
+      sim->figures[k].value = value;
+      PetscFunctionReturn(0);
+    }
+  }
+  if (sim->nfigures == sim->capfigures) {
+    sim->capfigures = PetscMax(2 * sim->capfigures, 32);
+    PetscCall(PetscRealloc(sizeof(SpamFigure) * sim->capfigures, &sim->figures));
+  }
+  PetscCall(PetscStrncpy(sim->figures[sim->nfigures].name, name, SPAM_NAME_LEN));
+  sim->figures[sim->nfigures].value = value;
+  sim->nfigures++;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetFigure(SpamSim sim, const char name[], PetscReal *value, PetscBool *found)
+{
+  PetscFunctionBegin;
+  *found = PETSC_FALSE;
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    PetscBool same;
+    PetscCall(PetscStrcmp(sim->figures[k].name, name, &same));
+    if (same) {
+      *value = sim->figures[k].value;
+      *found = PETSC_TRUE;
+      break;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+static void JSONString(FILE *fp, const char *s)
+{
+  fputc('"', fp);
+  for (; *s; s++) {
+    if (*s == '"' || *s == '\\') fputc('\\', fp);
+    if ((unsigned char)*s < 0x20) continue;
+    fputc(*s, fp);
+  }
+  fputc('"', fp);
+}
+
+static void JSONNumber(FILE *fp, PetscReal v)
+{
+  if (PetscIsInfOrNanReal(v)) fprintf(fp, "null");
+  else fprintf(fp, "%.17g", (double)v);
+}
+
+/* "-a 1 -b -2.5 -flag" as JSON members; a token is an option when '-' is followed by a letter. */
+static void JSONOptions(FILE *fp, const char *all)
+{
+  char      buf[4096];
+  PetscBool first = PETSC_TRUE, pending = PETSC_FALSE;
+  const char *p = all;
+
+  fprintf(fp, "{");
+  while (*p) {
+    const char *q;
+    size_t      len;
+    while (*p == ' ') p++;
+    if (!*p) break;
+    q = p;
+    while (*q && *q != ' ') q++;
+    len = (size_t)(q - p) < sizeof(buf) - 1 ? (size_t)(q - p) : sizeof(buf) - 1;
+    memcpy(buf, p, len);
+    buf[len] = 0;
+    if (buf[0] == '-' && ((buf[1] >= 'a' && buf[1] <= 'z') || (buf[1] >= 'A' && buf[1] <= 'Z') || buf[1] == '_')) {
+      if (pending) fprintf(fp, "true");
+      fprintf(fp, "%s", first ? "" : ", ");
+      JSONString(fp, buf + 1);
+      fprintf(fp, ": ");
+      first   = PETSC_FALSE;
+      pending = PETSC_TRUE;
+    } else if (pending) {
+      JSONString(fp, buf);
+      pending = PETSC_FALSE;
+    }
+    p = q;
+  }
+  if (pending) fprintf(fp, "true");
+  fprintf(fp, "}");
+}
+
+PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank, size;
+  char        part[PETSC_MAX_PATH_LEN + 8], *all;
+  PetscReal   wall;
+  PetscInt64  rhs, pairs;
+  PetscInt    nref = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
+  PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
+  if (rank == 0) {
+    FILE *fp;
+    PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
+    fp = fopen(part, "w");
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
+    fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
+    JSONString(fp, sim->scene_type);
+    fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"figures\": {", sim->nglobal, size);
+    for (PetscInt k = 0; k < sim->nfigures; k++) {
+      fprintf(fp, "%s\n    ", k ? "," : "");
+      JSONString(fp, sim->figures[k].name);
+      fprintf(fp, ": ");
+      JSONNumber(fp, sim->figures[k].value);
+    }
+    fprintf(fp, "\n  },\n  \"reference\": {");
+    for (PetscInt k = 0; k < sim->nfigures; k++) {
+      char      opt[SPAM_NAME_LEN + 16];
+      PetscReal ref;
+      PetscBool flg;
+      PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s", sim->figures[k].name));
+      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+      if (!flg) continue;
+      fprintf(fp, "%s\n    ", nref++ ? "," : "");
+      JSONString(fp, sim->figures[k].name);
+      fprintf(fp, ": ");
+      JSONNumber(fp, ref);
+    }
+    fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
+    JSONNumber(fp, wall);
+    fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds);
+    JSONOptions(fp, all);
+    fprintf(fp, "\n}\n");
+    PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
+    PetscCheck(rename(part, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Cannot move %s to -spam_summary %s", part, file);
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/* The figures beside their references, then the cost: what every driver prints at the end. */
+PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
+{
+  PetscReal  wall;
+  PetscInt64 rhs, pairs;
+
+  PetscFunctionBegin;
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22s %22s\n", "figure", "spam", "reference"));
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    char      opt[SPAM_NAME_LEN + 16];
+    PetscReal ref;
+    PetscBool flg;
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s", sim->figures[k].name));
+    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+    if (flg) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22.10g %22.10g\n", sim->figures[k].name, (double)sim->figures[k].value, (double)ref));
+    else PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22.10g %22s\n", sim->figures[k].name, (double)sim->figures[k].value, "-"));
+  }
+  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds));
+  PetscFunctionReturn(0);
+}

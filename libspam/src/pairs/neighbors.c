@@ -1,0 +1,145 @@
+/* Verlet lists with a skin from a linked-cell sort of owned and ghost particles. Owned-owned pairs are
+   kept once (j > i) and update both members; owned-ghost pairs update only the owned member (the
+   ghost's owner computes the mirror pair), so nothing has to be summed back across ranks. */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, PetscInt value)
+{
+  PetscFunctionBegin;
+  if (k >= *cap) {
+    *cap = PetscMax(2 * *cap, 1024);
+    PetscCall(PetscRealloc(sizeof(PetscInt) * (*cap), list));
+  }
+  (*list)[k] = value;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamNeighborsBuild(SpamSim sim)
+{
+  SpamNeighbors *nb  = &sim->nbr;
+  PetscInt       dim = sim->dim, nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
+  PetscReal      lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2 = sim->rlist * sim->rlist;
+  PetscInt       nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
+  const PetscReal *x = sim->rec;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
+  for (PetscInt d = 0; d < dim; d++) {
+    lo[d] = PETSC_MAX_REAL;
+    hi[d] = PETSC_MIN_REAL;
+  }
+  for (PetscInt p = 0; p < ntot; p++)
+    for (PetscInt d = 0; d < dim; d++) {
+      lo[d] = PetscMin(lo[d], x[p * nvar + d]);
+      hi[d] = PetscMax(hi[d], x[p * nvar + d]);
+    }
+  for (PetscInt d = 0; d < dim; d++) {
+    if (ntot == 0) lo[d] = hi[d] = 0.0;
+    nc[d] = (PetscInt)PetscFloorReal((hi[d] - lo[d]) / sim->rlist);
+    if (nc[d] < 1) nc[d] = 1;
+    while (nc[d] > 1 && ncell * nc[d] > 8 * (ntot + 8)) nc[d]--; /* sparse or strung-out sets: bound the cell count */
+    cw[d] = (hi[d] - lo[d]) / nc[d];
+    if (cw[d] <= 0.0) cw[d] = 1.0;
+    ncell *= nc[d];
+  }
+  PetscCall(PetscMalloc3(ntot, &cell, ncell + 1, &start, ntot, &perm));
+  PetscCall(PetscArrayzero(start, ncell + 1));
+  for (PetscInt p = 0; p < ntot; p++) {
+    PetscInt c = 0;
+    for (PetscInt d = dim - 1; d >= 0; d--) {
+      PetscInt k = (PetscInt)((x[p * nvar + d] - lo[d]) / cw[d]);
+      if (k >= nc[d]) k = nc[d] - 1;
+      if (k < 0) k = 0;
+      c = c * nc[d] + k;
+    }
+    cell[p] = c;
+    start[c + 1]++;
+  }
+  for (PetscInt c = 0; c < ncell; c++) start[c + 1] += start[c];
+  {
+    PetscInt *fill;
+    PetscCall(PetscMalloc1(ncell, &fill));
+    PetscCall(PetscArraycpy(fill, start, ncell));
+    for (PetscInt p = 0; p < ntot; p++) perm[fill[cell[p]]++] = p;
+    PetscCall(PetscFree(fill));
+  }
+
+  nb->nown = n;
+  PetscCall(PetscFree(nb->sym_start));
+  PetscCall(PetscFree(nb->one_start));
+  PetscCall(PetscMalloc1(n + 1, &nb->sym_start));
+  PetscCall(PetscMalloc1(n + 1, &nb->one_start));
+  nb->nsym = nb->none = 0;
+  for (PetscInt i = 0; i < n; i++) {
+    PetscInt ci[SPAM_MAX_DIM] = {0, 0, 0}, c = cell[i];
+    for (PetscInt d = 0; d < dim; d++) {
+      ci[d] = c % nc[d];
+      c /= nc[d];
+    }
+    nb->sym_start[i] = nb->nsym;
+    nb->one_start[i] = nb->none;
+    for (PetscInt oz = (dim > 2 ? -1 : 0); oz <= (dim > 2 ? 1 : 0); oz++) {
+      for (PetscInt oy = (dim > 1 ? -1 : 0); oy <= (dim > 1 ? 1 : 0); oy++) {
+        for (PetscInt ox = -1; ox <= 1; ox++) {
+          PetscInt cc[3] = {ci[0] + ox, ci[1] + oy, ci[2] + oz}, cn = 0;
+          PetscBool inside = PETSC_TRUE;
+          for (PetscInt d = dim - 1; d >= 0; d--) {
+            if (cc[d] < 0 || cc[d] >= nc[d]) inside = PETSC_FALSE;
+            cn = cn * nc[d] + cc[d];
+          }
+          if (!inside) continue;
+          for (PetscInt k = start[cn]; k < start[cn + 1]; k++) {
+            PetscInt  j  = perm[k];
+            PetscReal r2 = 0.0;
+            if (j < n && j <= i) continue;
+            for (PetscInt d = 0; d < dim; d++) {
+              PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
+              r2 += dd * dd;
+            }
+            if (r2 >= rl2) continue;
+            if (j < n) PetscCall(ListPush(&nb->sym_nbr, &nb->capsym, nb->nsym++, j));
+            else PetscCall(ListPush(&nb->one_nbr, &nb->capone, nb->none++, j));
+          }
+        }
+      }
+    }
+  }
+  nb->sym_start[n] = nb->nsym;
+  nb->one_start[n] = nb->none;
+  PetscCall(PetscFree3(cell, start, perm));
+
+  /* room for the per-stage pair table */
+  {
+    SpamPairTable *pt   = &sim->pairs;
+    PetscInt       need = nb->nsym + nb->none;
+    if (need > pt->cap) {
+      PetscCall(SpamPairTableDestroy(pt));
+      pt->cap = need + need / 4 + 16;
+      PetscCall(PetscMalloc2(pt->cap, &pt->i, pt->cap, &pt->j));
+      PetscCall(PetscMalloc4(pt->cap * dim, &pt->dx, pt->cap, &pt->r, pt->cap, &pt->w, pt->cap, &pt->dw));
+    }
+  }
+  PetscCall(PetscLogEventEnd(SPAM_NeighborBuild, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *nb)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(nb->sym_start));
+  PetscCall(PetscFree(nb->sym_nbr));
+  PetscCall(PetscFree(nb->one_start));
+  PetscCall(PetscFree(nb->one_nbr));
+  PetscCall(PetscFree(nb->xref));
+  nb->capsym = nb->capone = nb->nsym = nb->none = 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPairTableDestroy(SpamPairTable *pt)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree2(pt->i, pt->j));
+  PetscCall(PetscFree4(pt->dx, pt->r, pt->w, pt->dw));
+  pt->cap = pt->npairs = pt->nsym = 0;
+  PetscFunctionReturn(0);
+}

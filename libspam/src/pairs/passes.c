@@ -1,0 +1,148 @@
+/* The pass driver: the pair table of the current stage, then the passes in order
+     1. density (and, through the EOS, pressure and temperature), refreshed on ghosts
+     2. velocity and temperature gradients, stresses, heat flux (viscous or conducting scenes only)
+     3. accelerations and energy rates
+   each as reset, accumulate over pairs, finalize. Pairs with an atom use the pair potential; pairs of
+   two smoothed particles (fluid or wall) the continuum equations. */
+#include <spam/impl/simimpl.h>
+#include "../interact/continuum.h"
+#include "../interact/md.h"
+
+static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
+{
+  return (PetscBool)(type[i] == SPAM_TYPE_ATOM || type[j] == SPAM_TYPE_ATOM);
+}
+
+/* Geometry of every listed pair within the interaction range at the current positions. */
+PetscErrorCode SpamPairTableFill(SpamSim sim)
+{
+  SpamNeighbors   *nb = &sim->nbr;
+  SpamPairTable   *pt = &sim->pairs;
+  PetscInt         dim = sim->dim, nvar = sim->nvar, n = sim->nown, k = 0;
+  PetscReal        rc2 = sim->rcut * sim->rcut;
+  const PetscReal *x   = sim->rec;
+
+  PetscFunctionBegin;
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++) {
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j  = nbr[q];
+        PetscReal r2 = 0.0, *dx = &pt->dx[k * dim];
+        for (PetscInt d = 0; d < dim; d++) {
+          dx[d] = x[i * nvar + d] - x[j * nvar + d];
+          r2 += dx[d] * dx[d];
+        }
+        if (r2 >= rc2) continue;
+        pt->i[k] = i;
+        pt->j[k] = j;
+        pt->r[k] = PetscSqrtReal(r2);
+        SpamKernelEvaluate(sim->kernel, pt->r[k], &pt->w[k], &pt->dw[k]);
+        k++;
+      }
+    }
+    if (!pass) pt->nsym = k;
+  }
+  pt->npairs = k;
+  PetscFunctionReturn(0);
+}
+
+/* Pass 1: rho_i = m sum_j w_ij (self included) for every particle; then P/rho^2, P, T from the EOS. */
+PetscErrorCode SpamPassDensity(SpamSim sim)
+{
+  SpamPairTable *pt = &sim->pairs;
+  PetscInt       n = sim->nown, nvar = sim->nvar, dim = sim->dim;
+  PetscReal     *aux = sim->aux, m = sim->mass, w0, dw0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_PassDensity, 0, 0, 0, 0));
+  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
+  for (PetscInt i = 0; i < n; i++) aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(m, w0);
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscReal c = SpamIactDensity(m, pt->w[k]);
+    aux[pt->i[k] * SPAM_NAUX + SPAM_AUX_RHO] += c;
+    if (k < pt->nsym) aux[pt->j[k] * SPAM_NAUX + SPAM_AUX_RHO] += c;
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *a = &aux[i * SPAM_NAUX];
+    sim->eos->state(sim->eos, a[SPAM_AUX_RHO], sim->rec[i * nvar + SPAM_E(dim)], &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]);
+  }
+  PetscCall(PetscLogEventEnd(SPAM_PassDensity, 0, 0, 0, 0));
+  PetscCall(SpamHaloRefreshAux(sim));
+  PetscFunctionReturn(0);
+}
+
+/* Pass 3: dx/dt, dv/dt, de/dt into the state-shaped array F. */
+PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
+{
+  SpamPairTable   *pt = &sim->pairs;
+  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim;
+  const PetscReal *x = sim->rec, *aux = sim->aux;
+  const PetscInt  *type = sim->ptype;
+  PetscReal        m = sim->mass, invm = 1.0 / sim->mass;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_PassRates, 0, 0, 0, 0));
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *fi = &F[i * bs];
+    for (PetscInt d = 0; d < dim; d++) {
+      fi[SPAM_X(dim) + d] = x[i * nvar + SPAM_V(dim) + d];
+      fi[SPAM_V(dim) + d] = 0.0;
+    }
+    fi[SPAM_E(dim)] = 0.0;
+  }
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscReal f[SPAM_MAX_DIM], de = 0.0;
+    PetscBool sym = (PetscBool)(k < pt->nsym);
+
+    if (PairIsMD(type, i, j)) {
+      PetscReal phi, dphi;
+      sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
+      SpamIactPairForce(dim, invm, &pt->dx[k * dim], pt->r[k], dphi, f);
+    } else {
+      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
+    }
+    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
+    F[i * bs + SPAM_E(dim)] += de;
+    if (sym) {
+      for (PetscInt d = 0; d < dim; d++) F[j * bs + SPAM_V(dim) + d] -= f[d];
+      F[j * bs + SPAM_E(dim)] += de;
+    }
+  }
+  /* walls keep their prescribed velocity and energy; atoms carry no internal energy */
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *fi = &F[i * bs];
+    if (type[i] == SPAM_TYPE_WALL) {
+      for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
+      fi[SPAM_E(dim)] = 0.0;
+    } else if (type[i] == SPAM_TYPE_ATOM) fi[SPAM_E(dim)] = 0.0;
+  }
+  PetscCall(PetscLogEventEnd(SPAM_PassRates, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* The potential energy of the pairs with an atom, phi/2 to each member; returns this rank's sum. */
+PetscErrorCode SpamPassPotential(SpamSim sim, PetscReal *epot)
+{
+  SpamPairTable *pt  = &sim->pairs;
+  PetscReal      sum = 0.0;
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < sim->nown; i++) sim->epot[i] = 0.0;
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscReal phi, dphi, s;
+    if (!PairIsMD(sim->ptype, i, j)) continue;
+    sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
+    s = SpamIactPotentialShare(phi);
+    sim->epot[i] += s;
+    sum += s;
+    if (k < pt->nsym) {
+      sim->epot[j] += s;
+      sum += s;
+    }
+  }
+  *epot = sum;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,84 @@
+/* The box decomposition: a DMDA of interaction-range cells, used only for its ownership ranges. */
+#include <spam/impl/simimpl.h>
+
+PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
+{
+  MPI_Comm        comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt     size, rank;
+  DMBoundaryType  bt[SPAM_MAX_DIM];
+  PetscInt        M[SPAM_MAX_DIM] = {1, 1, 1}, ncells = 1;
+  const PetscInt *lr[SPAM_MAX_DIM] = {NULL, NULL, NULL};
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  for (PetscInt d = 0; d < sim->dim; d++) {
+    M[d] = (PetscInt)PetscFloorReal(sim->L[d] / sim->rlist);
+    if (M[d] < 1) M[d] = 1;
+    ncells *= M[d];
+    bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
+  }
+  PetscCheck(ncells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE,
+             "The box holds only %" PetscInt_FMT " cells of the list range %g (-spam_h plus -spam_skin) but %d ranks were started: use fewer ranks or a larger box", ncells, (double)sim->rlist, size);
+  switch (sim->dim) {
+  case 1:
+    PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp));
+    break;
+  case 2:
+    PetscCall(DMDACreate2d(comm, bt[0], bt[1], DMDA_STENCIL_BOX, M[0], M[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, &sim->decomp));
+    break;
+  default:
+    PetscCall(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, M[0], M[1], M[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, NULL, &sim->decomp));
+  }
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->decomp, ((PetscObject)sim)->options));
+  PetscCall(DMSetOptionsPrefix(sim->decomp, "spam_decomp_"));
+  PetscCall(DMSetFromOptions(sim->decomp));
+  PetscCall(DMSetUp(sim->decomp));
+  PetscCall(DMDAGetInfo(sim->decomp, NULL, NULL, NULL, NULL, &sim->proc_grid[0], &sim->proc_grid[1], &sim->proc_grid[2], NULL, NULL, NULL, NULL, NULL, NULL));
+  PetscCall(DMDAGetOwnershipRanges(sim->decomp, &lr[0], &lr[1], &lr[2]));
+  {
+    PetscInt r = rank;
+    for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
+      PetscInt np = d < sim->dim ? sim->proc_grid[d] : 1;
+      sim->proc_coord[d] = r % np;
+      r /= np;
+    }
+  }
+  for (PetscInt d = 0; d < sim->dim; d++) {
+    sim->ncell_global[d] = M[d];
+    sim->cell_width[d]   = sim->L[d] / M[d];
+    PetscCall(PetscMalloc1(sim->proc_grid[d] + 1, &sim->cell_ranges[d]));
+    sim->cell_ranges[d][0] = 0;
+    for (PetscInt k = 0; k < sim->proc_grid[d]; k++) sim->cell_ranges[d][k + 1] = sim->cell_ranges[d][k] + lr[d][k];
+    sim->sub_lo[d] = sim->box_lo[d] + sim->cell_ranges[d][sim->proc_coord[d]] * sim->cell_width[d];
+    sim->sub_hi[d] = sim->box_lo[d] + sim->cell_ranges[d][sim->proc_coord[d] + 1] * sim->cell_width[d];
+    if (sim->proc_coord[d] == sim->proc_grid[d] - 1) sim->sub_hi[d] = sim->box_hi[d];
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The rank owning a position: periodic directions wrapped, others assigned to the edge process. */
+PetscErrorCode SpamOwnerRank(SpamSim sim, const PetscReal x[], PetscMPIInt *owner)
+{
+  PetscInt r = 0, stride = 1;
+
+  PetscFunctionBegin;
+  for (PetscInt d = 0; d < sim->dim; d++) {
+    PetscReal s = (x[d] - sim->box_lo[d]) / sim->cell_width[d];
+    PetscInt  c, lo = 0, hi = sim->proc_grid[d];
+
+    if (sim->periodic[d]) s -= sim->ncell_global[d] * PetscFloorReal(s / sim->ncell_global[d]);
+    c = (PetscInt)PetscFloorReal(s);
+    if (c < 0) c = 0;
+    if (c >= sim->ncell_global[d]) c = sim->ncell_global[d] - 1;
+    while (hi - lo > 1) { /* the process whose cell range holds c */
+      PetscInt mid = (lo + hi) / 2;
+      if (sim->cell_ranges[d][mid] <= c) lo = mid;
+      else hi = mid;
+    }
+    r += lo * stride;
+    stride *= sim->proc_grid[d];
+  }
+  *owner = (PetscMPIInt)r;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,193 @@
+/* Ghost particles by a staged face exchange (x, then y, then z): each stage forwards owned particles
+   and the ghosts already received, so edge and corner images need no messages of their own. A copy
+   crossing the periodic boundary carries the box length as its shift. The SF built here refreshes
+   ghost fields between passes. Needs the list range to fit in one subdomain. */
+#include <spam/impl/simimpl.h>
+
+typedef struct {
+  PetscInt   n, cap, dim;
+  PetscInt  *orank, *oindex;
+  PetscReal *pos, *shift;
+} Candidates;
+
+static PetscErrorCode CandidatesGrow(Candidates *c, PetscInt need)
+{
+  PetscFunctionBegin;
+  if (need <= c->cap) PetscFunctionReturn(0);
+  PetscInt cap = PetscMax(2 * c->cap, need + 16);
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &c->orank));
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &c->oindex));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * c->dim, &c->pos));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * c->dim, &c->shift));
+  c->cap = cap;
+  PetscFunctionReturn(0);
+}
+
+static PetscMPIInt NeighbourRank(SpamSim sim, PetscInt d, PetscInt dir)
+{
+  PetscInt c[SPAM_MAX_DIM], r = 0, stride = 1;
+
+  for (PetscInt k = 0; k < SPAM_MAX_DIM; k++) c[k] = sim->proc_coord[k];
+  c[d] += dir;
+  if (c[d] < 0 || c[d] >= sim->proc_grid[d]) {
+    if (!sim->periodic[d]) return MPI_PROC_NULL;
+    c[d] = (c[d] + sim->proc_grid[d]) % sim->proc_grid[d];
+  }
+  for (PetscInt k = 0; k < sim->dim; k++) {
+    r += c[k] * stride;
+    stride *= sim->proc_grid[k];
+  }
+  return (PetscMPIInt)r;
+}
+
+PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree2(halo->origin_rank, halo->origin_index));
+  PetscCall(PetscFree(halo->shift));
+  PetscCall(PetscSFDestroy(&halo->sf));
+  if (halo->rec_type != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&halo->rec_type));
+  if (halo->aux_type != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&halo->aux_type));
+  halo->rec_type = halo->aux_type = MPI_DATATYPE_NULL;
+  halo->nghost                    = 0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamHaloBuild(SpamSim sim)
+{
+  MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt  rank;
+  PetscInt     dim = sim->dim, n = sim->nown;
+  Candidates   c   = {0, 0, dim, NULL, NULL, NULL, NULL};
+  PetscInt    *sendidx = NULL, capsend = 0;
+  PetscSFNode *remote;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_HaloBuild, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(SpamHaloDestroy(&sim->halo));
+  for (PetscInt d = 0; d < dim; d++) {
+    PetscCheck(sim->rlist <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE,
+               "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box", (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->rlist);
+  }
+  PetscCall(CandidatesGrow(&c, n));
+  for (PetscInt p = 0; p < n; p++) {
+    c.orank[p]  = rank;
+    c.oindex[p] = p;
+    for (PetscInt d = 0; d < dim; d++) {
+      c.pos[p * dim + d]   = sim->rec[p * sim->nvar + d];
+      c.shift[p * dim + d] = 0.0;
+    }
+  }
+  c.n = n;
+  for (PetscInt d = 0; d < dim; d++) {
+    PetscInt ncur = c.n;
+    if (!sim->periodic[d] && sim->proc_grid[d] == 1) continue;
+    for (PetscInt dir = -1; dir <= 1; dir += 2) {
+      PetscMPIInt dest = NeighbourRank(sim, d, dir), src = NeighbourRank(sim, d, -dir);
+      PetscMPIInt tag = (PetscMPIInt)(100 + 2 * d + (dir > 0));
+      PetscInt    nsend = 0, nrecv = 0;
+      PetscReal   shift = 0.0;
+      PetscInt   *ibuf, *ibufr;
+      PetscReal  *rbuf, *rbufr;
+
+      if (dir < 0 && sim->proc_coord[d] == 0) shift = sim->L[d];
+      if (dir > 0 && sim->proc_coord[d] == sim->proc_grid[d] - 1) shift = -sim->L[d];
+      if (dest != MPI_PROC_NULL) {
+        if (capsend < ncur) {
+          PetscCall(PetscFree(sendidx));
+          capsend = ncur;
+          PetscCall(PetscMalloc1(capsend, &sendidx));
+        }
+        for (PetscInt k = 0; k < ncur; k++) {
+          PetscReal xd = c.pos[k * dim + d];
+          if ((dir < 0 && xd < sim->sub_lo[d] + sim->rlist) || (dir > 0 && xd >= sim->sub_hi[d] - sim->rlist)) sendidx[nsend++] = k;
+        }
+      }
+      PetscCallMPI(MPI_Sendrecv(&nsend, 1, MPIU_INT, dest, tag, &nrecv, 1, MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
+      PetscCall(PetscMalloc4(2 * nsend, &ibuf, 2 * nrecv, &ibufr, 2 * dim * nsend, &rbuf, 2 * dim * nrecv, &rbufr));
+      for (PetscInt s = 0; s < nsend; s++) {
+        PetscInt k       = sendidx[s];
+        ibuf[2 * s]      = c.orank[k];
+        ibuf[2 * s + 1]  = c.oindex[k];
+        for (PetscInt e = 0; e < dim; e++) {
+          PetscReal sh                 = (e == d) ? shift : 0.0;
+          rbuf[2 * dim * s + e]       = c.pos[k * dim + e] + sh;
+          rbuf[2 * dim * s + dim + e] = c.shift[k * dim + e] + sh;
+        }
+      }
+      PetscCallMPI(MPI_Sendrecv(ibuf, (PetscMPIInt)(2 * nsend), MPIU_INT, dest, tag, ibufr, (PetscMPIInt)(2 * nrecv), MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
+      PetscCallMPI(MPI_Sendrecv(rbuf, (PetscMPIInt)(2 * dim * nsend), MPIU_REAL, dest, tag, rbufr, (PetscMPIInt)(2 * dim * nrecv), MPIU_REAL, src, tag, comm, MPI_STATUS_IGNORE));
+      PetscCall(CandidatesGrow(&c, c.n + nrecv));
+      for (PetscInt s = 0; s < nrecv; s++) {
+        PetscInt k  = c.n + s;
+        c.orank[k]  = ibufr[2 * s];
+        c.oindex[k] = ibufr[2 * s + 1];
+        for (PetscInt e = 0; e < dim; e++) {
+          c.pos[k * dim + e]   = rbufr[2 * dim * s + e];
+          c.shift[k * dim + e] = rbufr[2 * dim * s + dim + e];
+        }
+      }
+      c.n += nrecv;
+      PetscCall(PetscFree4(ibuf, ibufr, rbuf, rbufr));
+    }
+  }
+  PetscCall(PetscFree(sendidx));
+
+  /* keep the ghosts; owned particles are roots of the SF */
+  sim->halo.nghost = c.n - n;
+  PetscCall(PetscMalloc2(sim->halo.nghost, &sim->halo.origin_rank, sim->halo.nghost, &sim->halo.origin_index));
+  PetscCall(PetscMalloc1(sim->halo.nghost * dim, &sim->halo.shift));
+  PetscCall(PetscMalloc1(sim->halo.nghost, &remote));
+  for (PetscInt g = 0; g < sim->halo.nghost; g++) {
+    sim->halo.origin_rank[g]  = c.orank[n + g];
+    sim->halo.origin_index[g] = c.oindex[n + g];
+    remote[g].rank            = c.orank[n + g];
+    remote[g].index           = c.oindex[n + g];
+    for (PetscInt e = 0; e < dim; e++) sim->halo.shift[g * dim + e] = c.shift[(n + g) * dim + e];
+  }
+  PetscCall(PetscSFCreate(comm, &sim->halo.sf));
+  PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_OWN_POINTER, remote, PETSC_OWN_POINTER));
+  PetscCall(PetscSFSetUp(sim->halo.sf));
+  PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)sim->nvar, MPIU_REAL, &sim->halo.rec_type));
+  PetscCallMPI(MPI_Type_commit(&sim->halo.rec_type));
+  PetscCallMPI(MPI_Type_contiguous(SPAM_NAUX, MPIU_REAL, &sim->halo.aux_type));
+  PetscCallMPI(MPI_Type_commit(&sim->halo.aux_type));
+  PetscCall(PetscFree(c.orank));
+  PetscCall(PetscFree(c.oindex));
+  PetscCall(PetscFree(c.pos));
+  PetscCall(PetscFree(c.shift));
+
+  PetscCall(SpamWorkGrow(sim, n + sim->halo.nghost));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_INT, sim->ptype, sim->ptype + n, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_INT, sim->ptype, sim->ptype + n, MPI_REPLACE));
+  PetscCall(PetscLogEventEnd(SPAM_HaloBuild, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Ghost records (positions, velocities, e) from their owners, then the periodic shifts. */
+PetscErrorCode SpamHaloRefreshRecords(SpamSim sim)
+{
+  PetscInt   n = sim->nown, dim = sim->dim, nvar = sim->nvar;
+  PetscReal *ghost = sim->rec + n * nvar;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, sim->halo.rec_type, sim->rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, sim->halo.rec_type, sim->rec, ghost, MPI_REPLACE));
+  for (PetscInt g = 0; g < sim->halo.nghost; g++)
+    for (PetscInt e = 0; e < dim; e++) ghost[g * nvar + e] += sim->halo.shift[g * dim + e];
+  PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Ghost densities, pressures and temperatures, after pass 1. */
+PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, sim->halo.aux_type, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, sim->halo.aux_type, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,29 @@
+/* Migration: each particle moves to the rank owning its (wrapped) position, in one DMSwarm BASIC push.
+   DMSwarm's own PIC location loses particles in 3.18 (see the notes), so the destination is computed here. */
+#include <spam/impl/simimpl.h>
+
+PetscErrorCode SpamMigrate(SpamSim sim)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
+  PetscInt  n, nglobal, *rank, bs;
+  PetscReal *u;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_Migrate, 0, 0, 0, 0));
+  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(sim->swarm, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  for (PetscInt p = 0; p < n; p++) {
+    PetscMPIInt owner;
+    PetscCall(SpamOwnerRank(sim, &u[p * bs], &owner));
+    rank[p] = owner;
+  }
+  PetscCall(DMSwarmRestoreField(sim->swarm, DMSwarmField_rank, NULL, NULL, (void **)&rank));
+  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmMigrate(sim->swarm, PETSC_TRUE));
+  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  PetscCall(MPIU_Allreduce(&n, &nglobal, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCheck(nglobal == sim->nglobal, comm, PETSC_ERR_PLIB, "Migration changed the particle count from %" PetscInt_FMT " to %" PetscInt_FMT, sim->nglobal, nglobal);
+  PetscCall(PetscLogEventEnd(SPAM_Migrate, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,98 @@
+/* Re-neighbouring: migrate, rebuild ghosts and lists, re-borrow the TS state from the swarm.
+   The state keeps unwrapped positions (continuous in time, as multistep integrators and tangent
+   vectors need); the wrap into the box is a per-particle offset fixed between rebuilds. */
+#include <spam/impl/simimpl.h>
+#include <petsc/private/tsimpl.h>
+
+PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
+{
+  PetscFunctionBegin;
+  if (ntotal <= sim->nalloc) PetscFunctionReturn(0);
+  PetscInt cap = PetscMax(ntotal + ntotal / 4, 64);
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->rec));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * SPAM_NAUX, &sim->aux));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap, &sim->epot));
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
+  sim->nalloc = cap;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamRebuild(SpamSim sim)
+{
+  PetscInt   nold = sim->nown, n, bs, dim = sim->dim;
+  PetscReal *u;
+  PetscInt  *type;
+  PetscBool  first = sim->X ? PETSC_FALSE : PETSC_TRUE;
+
+  PetscFunctionBegin;
+  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  PetscCall(SpamMigrate(sim));
+  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  sim->nown = n;
+  PetscCall(SpamWorkGrow(sim, n));
+  PetscCall(PetscFree(sim->nbr.xref));
+  PetscCall(PetscMalloc1(n * dim + 1, &sim->nbr.xref));
+  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  for (PetscInt p = 0; p < n; p++) {
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal x = u[p * bs + d], off = 0.0;
+      if (sim->periodic[d]) off = -sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
+      sim->offset[p * dim + d] = off;
+      sim->nbr.xref[p * dim + d] = x;
+    }
+    sim->ptype[p] = type[p];
+  }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(SpamSimLoadRecords(sim, u));
+  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(SpamHaloBuild(sim));
+  PetscCall(SpamHaloRefreshRecords(sim));
+  PetscCall(SpamNeighborsBuild(sim));
+
+  PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  if (!first && n != nold) {
+    DM tsdm;
+    PetscCall(TSReset(sim->ts));
+    PetscCall(TSGetDM(sim->ts, &tsdm));
+    PetscCall(DMClearGlobalVectors(tsdm));
+  }
+  PetscCall(TSSetSolution(sim->ts, sim->X));
+  sim->ts->steprestart = PETSC_TRUE; /* particles may have been reordered: no first-same-as-last reuse */
+  sim->needs_rebuild   = PETSC_FALSE;
+  sim->rebuilds++;
+  PetscFunctionReturn(0);
+}
+
+/* After each step: rebuild before the next one if some particle, moving on at its present speed, would
+   pass half the skin during it; fail if one already has (the lists were stale). Collective. */
+PetscErrorCode SpamCheckDisplacement(SpamSim sim)
+{
+  PetscInt           n = sim->nown, dim = sim->dim, bs = sim->nstate;
+  const PetscReal   *x;
+  PetscReal          loc[2] = {0.0, 0.0}, glob[2], dt;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(sim->X, &x));
+  for (PetscInt p = 0; p < n; p++) {
+    PetscReal d2 = 0.0, v2 = 0.0;
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal dd = x[p * bs + d] - sim->nbr.xref[p * dim + d], vv = x[p * bs + dim + d];
+      d2 += dd * dd;
+      v2 += vv * vv;
+    }
+    loc[0] = PetscMax(loc[0], d2);
+    loc[1] = PetscMax(loc[1], v2);
+  }
+  PetscCall(VecRestoreArrayRead(sim->X, &x));
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
+  glob[0] = PetscSqrtReal(glob[0]);
+  glob[1] = PetscSqrtReal(glob[1]);
+  PetscCall(TSGetTimeStep(sim->ts, &dt));
+  sim->max_disp_seen = PetscMax(sim->max_disp_seen, glob[0]);
+  PetscCheck(glob[0] <= 0.5 * sim->skin, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED,
+             "A particle moved %g since the neighbour lists were built, more than half the skin -spam_skin %g: increase -spam_skin or reduce -ts_dt", (double)glob[0], (double)sim->skin);
+  if (glob[0] + glob[1] * dt > 0.5 * sim->skin) sim->needs_rebuild = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}

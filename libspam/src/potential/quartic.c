@@ -1,0 +1,24 @@
+/* phi = 100 eps (1 - (r/sigma)^2)^4, three vanishing derivatives at sigma (seed section 8). */
+#include <spam/impl/potentialimpl.h>
+
+static void QuarticPotential(const struct _p_SpamPotential *p, PetscReal r, PetscReal *phi, PetscReal *dphi)
+{
+  PetscReal s = r / p->sigma, a;
+
+  if (s >= 1.0) {
+    *phi  = 0.0;
+    *dphi = 0.0;
+    return;
+  }
+  a     = 1.0 - s * s;
+  *phi  = 100.0 * p->eps * a * a * a * a;
+  *dphi = -800.0 * p->eps * a * a * a * s / p->sigma;
+}
+
+PetscErrorCode SpamPotentialCreate_Quartic(SpamPotential p)
+{
+  PetscFunctionBegin;
+  p->range = p->sigma;
+  p->eval  = QuarticPotential;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,137 @@
+/* A periodic lattice gas: square or triangular lattice filling a periodic box, random velocity directions
+   with zero total momentum and the total kinetic energy split equally among the directions, and the same
+   specific internal energy everywhere. The periodic 36-particle test (seed section 5), the SPAM/MD
+   isomorph, the Lyapunov system of section 9 and the benchmarks are lattice scenes. */
+#include <spam/impl/simimpl.h>
+
+typedef struct {
+  PetscInt  n[SPAM_MAX_DIM];
+  PetscReal spacing;
+  PetscInt  kind; /* 0 square (cubic), 1 triangular (2D) */
+  PetscReal jitter;
+} Lattice;
+
+static const char *const LatticeKinds[] = {"square", "triangular", "LatticeKind", "LATTICE_", NULL};
+
+static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  Lattice *lat = (Lattice *)sim->scene_data;
+  PetscInt nn  = sim->dim;
+
+  PetscFunctionBegin;
+  PetscOptionsHeadBegin(PetscOptionsObject, "Lattice scene options");
+  PetscCall(PetscOptionsEnum("-spam_lattice", "Lattice", "SpamSceneCreate_Lattice", LatticeKinds, (PetscEnum)lat->kind, (PetscEnum *)&lat->kind, NULL));
+  PetscCall(PetscOptionsIntArray("-spam_lattice_n", "Lattice points in each direction", "SpamSceneCreate_Lattice", lat->n, &nn, NULL));
+  PetscCall(PetscOptionsReal("-spam_lattice_spacing", "Nearest-neighbour spacing", "SpamSceneCreate_Lattice", lat->spacing, &lat->spacing, NULL));
+  PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
+  PetscOptionsHeadEnd();
+  for (PetscInt d = 0; d < sim->dim; d++)
+    PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
+  PetscCheck(lat->spacing > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive, got %g", (double)lat->spacing);
+  PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
+  PetscCheck(lat->kind == 0 || lat->n[1] % 2 == 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "A periodic triangular lattice needs an even number of rows in -spam_lattice_n, got %" PetscInt_FMT, lat->n[1]);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LatticeView(SpamSim sim, PetscViewer viewer)
+{
+  Lattice *lat = (Lattice *)sim->scene_data;
+
+  PetscFunctionBegin;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->dim > 1 ? lat->n[1] : 1, sim->dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LatticeDestroy(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(sim->scene_data));
+  PetscFunctionReturn(0);
+}
+
+/* Each rank makes the points whose index is congruent to its rank; migration then places them. */
+static PetscErrorCode LatticeBuild(SpamSim sim)
+{
+  Lattice    *lat = (Lattice *)sim->scene_data;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank, size;
+  PetscInt    dim = sim->dim, nvar = 2 * dim + 1, ntot = 1, nloc = 0, *id, *type;
+  PetscReal  *u, a[SPAM_MAX_DIM], mom[SPAM_MAX_DIM + 1] = {0, 0, 0, 0}, gmom[SPAM_MAX_DIM + 1], ke[SPAM_MAX_DIM] = {0, 0, 0}, gke[SPAM_MAX_DIM];
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  for (PetscInt d = 0; d < dim; d++) {
+    ntot *= lat->n[d];
+    a[d] = lat->spacing;
+  }
+  if (lat->kind == 1) a[1] = lat->spacing * PetscSqrtReal(3.0) / 2.0;
+  for (PetscInt d = 0; d < dim; d++) {
+    sim->box_lo[d]   = 0.0;
+    sim->box_hi[d]   = lat->n[d] * a[d];
+    sim->periodic[d] = PETSC_TRUE;
+  }
+  PetscCall(PetscMalloc3(nvar * (ntot / size + 1), &u, ntot / size + 1, &id, ntot / size + 1, &type));
+  for (PetscInt g = rank; g < ntot; g += size) {
+    PetscInt   idx[SPAM_MAX_DIM] = {0, 0, 0}, r = g;
+    PetscReal *up = &u[nloc * nvar], norm = 0.0;
+
+    for (PetscInt d = 0; d < dim; d++) {
+      idx[d] = r % lat->n[d];
+      r /= lat->n[d];
+    }
+    for (PetscInt d = 0; d < dim; d++) {
+      up[d] = (idx[d] + 0.5) * a[d];
+      if (lat->kind == 1 && d == 0 && idx[1] % 2) up[d] += 0.5 * a[0];
+      if (lat->jitter > 0.0) up[d] += lat->jitter * lat->spacing * (SpamRandomUniform(sim->seed, g, 10 + (PetscInt)d) - 0.5);
+    }
+    /* a random direction: uniform angle in 2D, normalized Gaussian in 3D */
+    if (dim == 1) up[dim] = SpamRandomUniform(sim->seed, g, 0) < 0.5 ? -1.0 : 1.0;
+    else if (dim == 2) {
+      PetscReal th = 2.0 * PETSC_PI * SpamRandomUniform(sim->seed, g, 0);
+      up[dim]      = PetscCosReal(th);
+      up[dim + 1]  = PetscSinReal(th);
+    } else {
+      for (PetscInt d = 0; d < 3; d++) {
+        PetscReal u1 = SpamRandomUniform(sim->seed, g, 2 * d + 1), u2 = SpamRandomUniform(sim->seed, g, 2 * d + 2);
+        up[dim + d] = PetscSqrtReal(-2.0 * PetscLogReal(1.0 - u1)) * PetscCosReal(2.0 * PETSC_PI * u2);
+        norm += up[dim + d] * up[dim + d];
+      }
+      for (PetscInt d = 0; d < 3; d++) up[dim + d] /= PetscSqrtReal(norm);
+    }
+    up[2 * dim] = sim->e0;
+    for (PetscInt d = 0; d < dim; d++) mom[d] += up[dim + d];
+    id[nloc]   = g;
+    type[nloc] = sim->default_type;
+    nloc++;
+  }
+  /* zero total momentum, then each direction's kinetic energy to kinetic0 / dim */
+  PetscCall(MPIU_Allreduce(mom, gmom, dim, MPIU_REAL, MPIU_SUM, comm));
+  for (PetscInt p = 0; p < nloc; p++)
+    for (PetscInt d = 0; d < dim; d++) {
+      u[p * nvar + dim + d] -= gmom[d] / ntot;
+      ke[d] += 0.5 * sim->mass * u[p * nvar + dim + d] * u[p * nvar + dim + d];
+    }
+  PetscCall(MPIU_Allreduce(ke, gke, dim, MPIU_REAL, MPIU_SUM, comm));
+  for (PetscInt p = 0; p < nloc; p++)
+    for (PetscInt d = 0; d < dim; d++) u[p * nvar + dim + d] *= gke[d] > 0.0 ? PetscSqrtReal(sim->kinetic0 / dim / gke[d]) : 0.0;
+  PetscCall(SpamSimAddParticles(sim, nloc, u, id, type));
+  PetscCall(PetscFree3(u, id, type));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSceneCreate_Lattice(SpamSim sim)
+{
+  Lattice *lat;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&lat));
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) lat->n[d] = 6;
+  lat->spacing                  = 1.0;
+  sim->scene_data               = lat;
+  sim->scene_ops.setfromoptions = LatticeSetFromOptions;
+  sim->scene_ops.build          = LatticeBuild;
+  sim->scene_ops.view           = LatticeView;
+  sim->scene_ops.destroy        = LatticeDestroy;
+  PetscFunctionReturn(0);
+}

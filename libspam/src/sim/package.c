@@ -1,0 +1,43 @@
+/* Package registration: the SpamSim class, log events and the registries. */
+#include <spam/impl/simimpl.h>
+
+PetscClassId  SPAM_SIM_CLASSID;
+PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
+PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output;
+
+static PetscBool SpamPackageInitialized = PETSC_FALSE;
+
+PetscErrorCode SpamFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamKernelList));
+  PetscCall(PetscFunctionListDestroy(&SpamEOSList));
+  PetscCall(PetscFunctionListDestroy(&SpamPotentialList));
+  PetscCall(PetscFunctionListDestroy(&SpamSceneList));
+  SpamPackageInitialized = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamInitializePackage(void)
+{
+  PetscFunctionBegin;
+  if (SpamPackageInitialized) PetscFunctionReturn(0);
+  SpamPackageInitialized = PETSC_TRUE;
+  PetscCall(PetscClassIdRegister("SpamSim", &SPAM_SIM_CLASSID));
+  PetscCall(PetscLogEventRegister("SpamMigrate", SPAM_SIM_CLASSID, &SPAM_Migrate));
+  PetscCall(PetscLogEventRegister("SpamHaloBuild", SPAM_SIM_CLASSID, &SPAM_HaloBuild));
+  PetscCall(PetscLogEventRegister("SpamNbrBuild", SPAM_SIM_CLASSID, &SPAM_NeighborBuild));
+  PetscCall(PetscLogEventRegister("SpamGhostRefresh", SPAM_SIM_CLASSID, &SPAM_GhostRefresh));
+  PetscCall(PetscLogEventRegister("SpamRHS", SPAM_SIM_CLASSID, &SPAM_RHSEval));
+  PetscCall(PetscLogEventRegister("SpamPass1Density", SPAM_SIM_CLASSID, &SPAM_PassDensity));
+  PetscCall(PetscLogEventRegister("SpamPass2Grad", SPAM_SIM_CLASSID, &SPAM_PassGradients));
+  PetscCall(PetscLogEventRegister("SpamPass3Rates", SPAM_SIM_CLASSID, &SPAM_PassRates));
+  PetscCall(PetscLogEventRegister("SpamObserve", SPAM_SIM_CLASSID, &SPAM_Observe));
+  PetscCall(PetscLogEventRegister("SpamOutput", SPAM_SIM_CLASSID, &SPAM_Output));
+  PetscCall(SpamKernelRegisterAll());
+  PetscCall(SpamEOSRegisterAll());
+  PetscCall(SpamPotentialRegisterAll());
+  PetscCall(SpamSceneRegisterAll());
+  PetscCall(PetscRegisterFinalize(SpamFinalizePackage));
+  PetscFunctionReturn(0);
+}

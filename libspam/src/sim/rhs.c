@@ -1,0 +1,78 @@
+/* The TS right-hand side: refresh the records of owned and ghost particles, then the passes. */
+#include <spam/impl/simimpl.h>
+
+/* Owned records from a state array (stride nstate), positions moved into the box by their offsets. */
+PetscErrorCode SpamSimLoadRecords(SpamSim sim, const PetscReal u[])
+{
+  PetscInt dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
+
+  PetscFunctionBegin;
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    PetscReal       *r  = &sim->rec[p * nvar];
+    const PetscReal *up = &u[p * bs];
+    for (PetscInt d = 0; d < dim; d++) r[d] = up[d] + sim->offset[p * dim + d];
+    for (PetscInt k = dim; k < nvar; k++) r[k] = up[k];
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Prepare(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamSimLoadRecords(sim, u));
+  PetscCall(SpamHaloRefreshRecords(sim));
+  PetscCall(SpamPairTableFill(sim));
+  if (sim->has_fluid) PetscCall(SpamPassDensity(sim));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
+{
+  SpamSim          sim = (SpamSim)ctx;
+  const PetscReal *u;
+  PetscReal       *f;
+
+  PetscFunctionBegin;
+  (void)ts;
+  (void)t;
+  PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
+  sim->rhs_evals++;
+  PetscCall(VecGetArrayRead(X, &u));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(Prepare(sim, u));
+  sim->pair_evals += sim->pairs.npairs;
+  PetscCall(SpamPassRates(sim, f));
+  for (PetscInt p = 0; p < sim->nown; p++) /* tangent-vector slots, when present, belong to the Lyapunov module */
+    for (PetscInt k = sim->nvar; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(X, &u));
+  PetscCall(PetscLogEventEnd(SPAM_RHSEval, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Densities (and pressures, temperatures) at a state, for observers and output. */
+PetscErrorCode SpamSimComputeDensity(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamSimLoadRecords(sim, u));
+  PetscCall(SpamHaloRefreshRecords(sim));
+  PetscCall(SpamPairTableFill(sim));
+  PetscCall(SpamPassDensity(sim));
+  PetscFunctionReturn(0);
+}
+
+/* Global potential energy at a state. */
+PetscErrorCode SpamSimComputePotentialEnergy(SpamSim sim, const PetscReal u[], PetscReal *epot)
+{
+  PetscReal loc = 0.0;
+
+  PetscFunctionBegin;
+  if (sim->has_atoms) {
+    PetscCall(SpamSimLoadRecords(sim, u));
+    PetscCall(SpamHaloRefreshRecords(sim));
+    PetscCall(SpamPairTableFill(sim));
+    PetscCall(SpamPassPotential(sim, &loc));
+  }
+  PetscCall(MPIU_Allreduce(&loc, epot, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  PetscFunctionReturn(0);
+}

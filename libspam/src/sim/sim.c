@@ -1,0 +1,435 @@
+/* SpamSim: create, options, set-up, view, destroy. Defaults live in SpamSimCreate only. */
+#include <spam/impl/simimpl.h>
+
+static const char *const SpamModels[] = {"spam", "md", "SpamModel", "SPAM_MODEL_", NULL};
+
+PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
+{
+  SpamSim sim;
+
+  PetscFunctionBegin;
+  PetscValidPointer(simout, 2);
+  PetscCall(SpamInitializePackage());
+  PetscCall(PetscHeaderCreate(sim, SPAM_SIM_CLASSID, "SpamSim", "Smoothed-particle applied mechanics", "SpamSim", comm, SpamSimDestroy, SpamSimView));
+  sim->dim = 2;
+  PetscCall(PetscStrncpy(sim->scene_type, "lattice", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->kernel_type, "lucy", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
+  sim->h            = 1.5;
+  sim->mass         = 1.0;
+  sim->pot_eps      = 1.0;
+  sim->pot_sigma    = 1.0;
+  sim->default_type = SPAM_TYPE_FLUID;
+  sim->skin         = -1.0; /* 0.2 h unless set */
+  sim->seed         = 1;
+  sim->e0           = 1.0;
+  sim->kinetic0     = 1.0;
+  sim->perturb      = 0.0;
+  sim->twin_offset  = 1e-12;
+  sim->twin_tol     = 1e-6;
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
+  sim->halo.rec_type = sim->halo.aux_type = MPI_DATATYPE_NULL;
+  *simout                                 = sim;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
+{
+  PetscFunctionBegin;
+  PetscCall(PetscObjectSetOptionsPrefix((PetscObject)sim, prefix));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
+{
+  PetscErrorCode (*scene_create)(SpamSim) = NULL;
+  PetscInt  model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0;
+  PetscBool flg;
+  char      twin[SPAM_NAME_LEN];
+
+  PetscFunctionBegin;
+  PetscObjectOptionsBegin((PetscObject)sim);
+  PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->dim, &sim->dim, NULL));
+  PetscCheck(sim->dim >= 1 && sim->dim <= 3, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
+  PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->kernel_type, sim->kernel_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->h, &sim->h, NULL));
+  PetscCheck(sim->h > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
+  PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->eos_type, sim->eos_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[model], &model, NULL));
+  sim->default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
+  PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_potential_eps", "Energy scale of the pair potential", "SpamSimSetFromOptions", sim->pot_eps, &sim->pot_eps, NULL));
+  PetscCall(PetscOptionsReal("-spam_potential_sigma", "Range of the quartic potential", "SpamSimSetFromOptions", sim->pot_sigma, &sim->pot_sigma, NULL));
+  PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
+  PetscCheck(sim->mass > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);
+  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
+  if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
+  PetscCheck(sim->skin > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
+  PetscCall(PetscOptionsInt("-spam_seed", "Seed of the initial velocities", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
+  PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
+  PetscCheck(sim->e0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
+  PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
+  PetscCheck(sim->kinetic0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
+  PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
+  PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
+  PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
+  PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
+  PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
+  PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
+  {
+    const char *twins[] = {"none", "chaos", "isomorph"};
+    PetscInt    which   = 0;
+    for (PetscInt k = 0; k < 3; k++) {
+      PetscBool same;
+      PetscCall(PetscStrcmp(sim->twin_type, twins[k], &same));
+      if (same) which = k;
+    }
+    PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
+    PetscCall(PetscStrncpy(twin, twins[which], sizeof(twin)));
+    PetscCall(PetscStrncpy(sim->twin_type, twin, SPAM_NAME_LEN));
+  }
+  PetscCall(PetscOptionsReal("-spam_twin_offset", "Initial offset of the chaos twin", "SpamSimSetFromOptions", sim->twin_offset, &sim->twin_offset, NULL));
+  PetscCall(PetscOptionsReal("-spam_twin_tol", "Separation below which the twins count as together", "SpamSimSetFromOptions", sim->twin_tol, &sim->twin_tol, NULL));
+
+  PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
+  PetscCheck(scene_create, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
+  if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
+  PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
+  PetscCall((*scene_create)(sim));
+  PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
+  if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
+  PetscOptionsEnd();
+  PetscFunctionReturn(0);
+}
+
+/* A twin reads the options of its parent plus a few overrides, from an options database of its own. */
+static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
+{
+  PetscOptions opts;
+  char        *all;
+  PetscBool    iso;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrcmp(sim->twin_type, "isomorph", &iso));
+  if (iso) {
+    PetscBool isen;
+    PetscCall(PetscStrcmp(sim->eos_type, "isentropic", &isen));
+    PetscCheck(isen && sim->default_type == SPAM_TYPE_FLUID, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_twin isomorph compares an isentropic SPAM fluid with MD: it needs -spam_model spam -spam_eos isentropic");
+  }
+  PetscCall(PetscOptionsCreate(&opts));
+  PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
+  PetscCall(PetscOptionsInsertString(opts, all));
+  PetscCall(PetscFree(all));
+  PetscCall(PetscOptionsClearValue(opts, "-spam_summary"));
+  PetscCall(PetscOptionsClearValue(opts, "-spam_output"));
+  PetscCall(PetscOptionsClearValue(opts, "-spam_monitor"));
+  PetscCall(PetscOptionsClearValue(opts, "-log_view"));
+  PetscCall(PetscOptionsSetValue(opts, "-spam_twin", "none"));
+  if (iso) {
+    PetscCall(PetscOptionsSetValue(opts, "-spam_model", "md"));
+    PetscCall(PetscOptionsSetValue(opts, "-spam_potential", "kernel"));
+    PetscCall(PetscOptionsSetValue(opts, "-spam_potential_eps", "1"));
+  } else {
+    char off[64];
+    PetscCall(PetscSNPrintf(off, sizeof(off), "%.17g", (double)(sim->perturb + sim->twin_offset)));
+    PetscCall(PetscOptionsSetValue(opts, "-spam_perturb", off));
+  }
+  PetscCall(SpamSimCreate(PetscObjectComm((PetscObject)sim), &sim->twin));
+  sim->twin->is_twin     = PETSC_TRUE;
+  sim->twin->own_options = opts;
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->twin, opts));
+  PetscCall(SpamSimSetFromOptions(sim->twin));
+  PetscCall(SpamSimSetUp(sim->twin));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimSetUp(SpamSim sim)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscInt    nloc, flags[2], gflags[2];
+  PetscInt   *type;
+  PetscBool   notwin;
+
+  PetscFunctionBegin;
+  if (sim->setupcalled) PetscFunctionReturn(0);
+  PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
+  PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
+  PetscCall(SpamEOSCreate(sim->eos_type, sim->mass, &sim->eos));
+  PetscCall(SpamPotentialCreate(sim->potential_type, sim->pot_eps, sim->pot_sigma, sim->kernel, &sim->potential));
+  sim->nvar   = 2 * sim->dim + 1;
+  sim->nstate = sim->nvar;
+
+  PetscCall(DMCreate(comm, &sim->swarm));
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
+  PetscCall(DMSetType(sim->swarm, DMSWARM));
+  PetscCall(DMSetDimension(sim->swarm, sim->dim));
+  PetscCall(DMSwarmSetType(sim->swarm, DMSWARM_BASIC));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "u", sim->nstate, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "id", 1, PETSC_INT));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "type", 1, PETSC_INT));
+  PetscCall(DMSwarmFinalizeFieldRegister(sim->swarm));
+  PetscCall(DMSwarmSetLocalSizes(sim->swarm, 0, 16));
+
+  PetscCall((*sim->scene_ops.build)(sim));
+  PetscCall(DMSwarmGetLocalSize(sim->swarm, &nloc));
+  PetscCall(MPIU_Allreduce(&nloc, &sim->nglobal, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCheck(sim->nglobal > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The scene -spam_scene %s made no particles: check its size options", sim->scene_type);
+  for (PetscInt d = 0; d < sim->dim; d++) {
+    sim->L[d] = sim->box_hi[d] - sim->box_lo[d];
+    PetscCheck(sim->L[d] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is empty in direction %" PetscInt_FMT " (-spam_box)", d);
+    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE,
+               "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d, (double)(2.0 * sim->h));
+  }
+
+  /* what the pair loops must model */
+  flags[0] = flags[1] = 0;
+  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  for (PetscInt p = 0; p < nloc; p++) {
+    if (type[p] == SPAM_TYPE_ATOM) flags[1] = 1;
+    else flags[0] = 1;
+  }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(MPIU_Allreduce(flags, gflags, 2, MPIU_INT, MPI_MAX, comm));
+  sim->has_fluid = (PetscBool)gflags[0];
+  sim->has_atoms = (PetscBool)gflags[1];
+  sim->rcut      = sim->has_fluid ? sim->h : 0.0;
+  if (sim->has_atoms) sim->rcut = PetscMax(sim->rcut, sim->potential->range);
+  sim->rlist = sim->rcut + sim->skin;
+
+  /* the chaos experiment's offset, applied whichever rank holds particle 0 */
+  if (sim->perturb != 0.0) {
+    PetscInt  *id, bs;
+    PetscReal *u;
+    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&id));
+    PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+    for (PetscInt p = 0; p < nloc; p++)
+      if (id[p] == 0) u[p * bs] += sim->perturb;
+    PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  }
+
+  PetscCall(SpamDecompositionSetUp(sim));
+
+  PetscCall(TSCreate(comm, &sim->ts));
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->ts, ((PetscObject)sim)->options));
+  PetscCall(TSSetProblemType(sim->ts, TS_NONLINEAR));
+  PetscCall(TSSetType(sim->ts, TSRK));
+  PetscCall(TSRKSetType(sim->ts, TSRK4));
+  PetscCall(TSSetRHSFunction(sim->ts, NULL, SpamSimRHSFunction, sim));
+  PetscCall(TSSetTime(sim->ts, 0.0));
+  PetscCall(TSSetTimeStep(sim->ts, 0.05));
+  PetscCall(TSSetMaxSteps(sim->ts, 100));
+  PetscCall(TSSetMaxTime(sim->ts, PETSC_MAX_REAL));
+  PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
+  PetscCall(TSSetFromOptions(sim->ts));
+
+  PetscCall(SpamRebuild(sim));
+  PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
+  if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
+  if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
+  sim->setupcalled = PETSC_TRUE;
+  PetscCall(PetscTime(&sim->wall_start));
+  PetscCall(SpamObserve(sim, 0, 0.0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
+{
+  PetscBool isascii;
+
+  PetscFunctionBegin;
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
+  if (!isascii) PetscFunctionReturn(0);
+  PetscCall(PetscObjectPrintClassNamePrefixType((PetscObject)sim, viewer));
+  PetscCall(PetscViewerASCIIPushTab(viewer));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, mass %g\n", sim->scene_type, sim->dim, sim->nglobal, (double)sim->mass));
+  for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
+  if (sim->kernel) PetscCall(SpamKernelView(sim->kernel, viewer));
+  if (sim->has_fluid && sim->eos) PetscCall(SpamEOSView(sim->eos, viewer));
+  if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1, sim->dim > 2 ? sim->proc_grid[2] : 1));
+  if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
+  if (sim->twin) PetscCall(PetscViewerASCIIPrintf(viewer, "twin run: %s\n", sim->twin_type));
+  if (sim->ts) PetscCall(TSView(sim->ts, viewer));
+  PetscCall(PetscViewerASCIIPopTab(viewer));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimDestroy(SpamSim *simp)
+{
+  SpamSim sim;
+
+  PetscFunctionBegin;
+  if (!simp || !*simp) PetscFunctionReturn(0);
+  sim = *simp;
+  if (--((PetscObject)sim)->refct > 0) {
+    *simp = NULL;
+    PetscFunctionReturn(0);
+  }
+  if (sim->output) PetscCall(SpamOutputClose(sim, PETSC_FALSE));
+  PetscCall(SpamSimDestroy(&sim->twin));
+  if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
+  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  PetscCall(TSDestroy(&sim->ts));
+  PetscCall(DMDestroy(&sim->swarm));
+  PetscCall(DMDestroy(&sim->decomp));
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->cell_ranges[d]));
+  PetscCall(SpamKernelDestroy(&sim->kernel));
+  PetscCall(SpamEOSDestroy(&sim->eos));
+  PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(SpamHaloDestroy(&sim->halo));
+  PetscCall(SpamNeighborsDestroy(&sim->nbr));
+  PetscCall(SpamPairTableDestroy(&sim->pairs));
+  PetscCall(PetscFree(sim->rec));
+  PetscCall(PetscFree(sim->aux));
+  PetscCall(PetscFree(sim->offset));
+  PetscCall(PetscFree(sim->epot));
+  PetscCall(PetscFree(sim->density));
+  PetscCall(PetscFree(sim->ptype));
+  PetscCall(SpamSeriesDestroy(&sim->series));
+  PetscCall(PetscFree(sim->figures));
+  if (sim->own_options) {
+    PetscCall(PetscObjectSetOptions((PetscObject)sim, NULL));
+    PetscCall(PetscOptionsDestroy(&sim->own_options));
+  }
+  PetscCall(PetscHeaderDestroy(simp));
+  PetscFunctionReturn(0);
+}
+
+/* accessors */
+PetscErrorCode SpamSimGetTS(SpamSim sim, TS *ts)
+{
+  PetscFunctionBegin;
+  *ts = sim->ts;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetSwarm(SpamSim sim, DM *sw)
+{
+  PetscFunctionBegin;
+  *sw = sim->swarm;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetSolution(SpamSim sim, Vec *X)
+{
+  PetscFunctionBegin;
+  *X = sim->X;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetDimension(SpamSim sim, PetscInt *dim)
+{
+  PetscFunctionBegin;
+  *dim = sim->dim;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetLocalSize(SpamSim sim, PetscInt *n)
+{
+  PetscFunctionBegin;
+  *n = sim->nown;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
+{
+  PetscFunctionBegin;
+  *n = sim->nglobal;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
+{
+  PetscFunctionBegin;
+  PetscCall(TSGetTime(sim->ts, t));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetStepNumber(SpamSim sim, PetscInt *step)
+{
+  PetscFunctionBegin;
+  PetscCall(TSGetStepNumber(sim->ts, step));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetEnergies(SpamSim sim, SpamEnergies *en)
+{
+  const PetscReal *u;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(sim->X, &u));
+  PetscCall(SpamComputeEnergies(sim, u, en));
+  PetscCall(VecRestoreArrayRead(sim->X, &u));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetCost(SpamSim sim, PetscReal *wall, PetscInt64 *rhs, PetscInt64 *pairs)
+{
+  PetscInt64 loc[2] = {sim->rhs_evals, sim->pair_evals}, glob[2];
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Allreduce(loc, glob, 2, MPIU_INT64, MPI_SUM, PetscObjectComm((PetscObject)sim)));
+  if (wall) *wall = sim->wall_seconds;
+  if (rhs) *rhs = sim->rhs_evals;
+  if (pairs) *pairs = glob[1];
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetStateArray(SpamSim sim, const PetscReal **u, PetscInt *stride)
+{
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(sim->X, u));
+  if (stride) *stride = sim->nstate;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimRestoreStateArray(SpamSim sim, const PetscReal **u)
+{
+  PetscFunctionBegin;
+  PetscCall(VecRestoreArrayRead(sim->X, u));
+  PetscFunctionReturn(0);
+}
+
+/* Densities at the current state, in a work array valid until the next evaluation (stride 1). */
+PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
+{
+  const PetscReal *u;
+  static PetscReal dummy = 0.0;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(sim->X, &u));
+  PetscCall(SpamSimComputeDensity(sim, u));
+  PetscCall(VecRestoreArrayRead(sim->X, &u));
+  if (sim->density_cap < sim->nown) {
+    PetscCall(PetscFree(sim->density));
+    sim->density_cap = sim->nown;
+    PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
+  }
+  for (PetscInt p = 0; p < sim->nown; p++) sim->density[p] = sim->aux[p * SPAM_NAUX + SPAM_AUX_RHO];
+  *rho = sim->nown ? sim->density : &dummy;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
+{
+  PetscInt *f;
+
+  PetscFunctionBegin;
+  /* the swarm's field memory stays put between migrations; no field is held active */
+  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&f));
+  *id = f;
+  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&f));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimGetParticleTypes(SpamSim sim, const PetscInt **type)
+{
+  PetscFunctionBegin;
+  *type = sim->ptype;
+  PetscFunctionReturn(0);
+}

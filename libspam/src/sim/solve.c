@@ -1,0 +1,74 @@
+/* Time stepping: TSStep one step at a time, so that re-neighbouring (which may migrate particles and
+   resize the state) happens between steps, observers see every step, and a twin run keeps lockstep. */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode SpamSimOneStep(SpamSim sim)
+{
+  TSConvergedReason reason;
+  PetscInt          step;
+  PetscReal         t;
+
+  PetscFunctionBegin;
+  if (sim->needs_rebuild) PetscCall(SpamRebuild(sim));
+  PetscCall(TSStep(sim->ts));
+  PetscCall(TSGetConvergedReason(sim->ts, &reason));
+  PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
+  PetscCall(TSPostStep(sim->ts));
+  PetscCall(TSGetStepNumber(sim->ts, &step));
+  PetscCall(TSGetTime(sim->ts, &t));
+  PetscCall(TSMonitor(sim->ts, step, t, sim->X));
+  PetscCall(SpamCheckDisplacement(sim));
+  PetscFunctionReturn(0);
+}
+
+/* Advance nsteps steps, or until tmax; both runs of a twin pair advance together. */
+PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
+{
+  PetscLogDouble t0, t1;
+
+  PetscFunctionBegin;
+  PetscCheck(sim->setupcalled, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Call SpamSimSetUp() first");
+  PetscCall(PetscTime(&t0));
+  for (PetscInt k = 0; k < nsteps; k++) {
+    PetscReal t;
+    PetscInt  step;
+
+    PetscCall(TSGetTime(sim->ts, &t));
+    if (t >= tmax * (1.0 - 1e-14)) break;
+    PetscCall(SpamSimOneStep(sim));
+    if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
+    PetscCall(TSGetStepNumber(sim->ts, &step));
+    PetscCall(TSGetTime(sim->ts, &t));
+    PetscCall(SpamObserve(sim, step, t));
+  }
+  PetscCall(PetscTime(&t1));
+  sim->wall_seconds += t1 - t0;
+  PetscFunctionReturn(0);
+}
+
+/* Run to -ts_max_steps / -ts_max_time, then compute the run's figures and write the summary. */
+PetscErrorCode SpamSimSolve(SpamSim sim)
+{
+  PetscInt  maxsteps, step;
+  PetscReal maxtime;
+
+  PetscFunctionBegin;
+  PetscCall(SpamSimSetUp(sim));
+  PetscCall(TSGetMaxSteps(sim->ts, &maxsteps));
+  PetscCall(TSGetMaxTime(sim->ts, &maxtime));
+  PetscCall(TSGetStepNumber(sim->ts, &step));
+  PetscCall(SpamSimAdvance(sim, maxsteps - step, maxtime));
+  PetscCall(SpamObserveFinish(sim));
+  if (sim->output) PetscCall(SpamOutputClose(sim, PETSC_TRUE));
+  if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimStep(SpamSim sim, PetscInt nsteps)
+{
+  PetscFunctionBegin;
+  PetscCall(SpamSimSetUp(sim));
+  PetscCheck(nsteps >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The step count must not be negative, got %" PetscInt_FMT, nsteps);
+  PetscCall(SpamSimAdvance(sim, nsteps, PETSC_MAX_REAL));
+  PetscFunctionReturn(0);
+}
