@@ -9,6 +9,56 @@ function(spam_c_test name)
 endfunction()
 
 function(spam_add_test testname ranks exe)
-  add_test(NAME ${testname} COMMAND ${SPAM_MPIEXEC} -n ${ranks} $<TARGET_FILE:${exe}> ${ARGN})
+  # scene files name each other relative to the project root, where users run them too
+  add_test(NAME ${testname} COMMAND ${SPAM_MPIEXEC} -n ${ranks} $<TARGET_FILE:${exe}> ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${testname} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1" PROCESSORS ${ranks})
 endfunction()
+
+spam_c_test(test_kernels)
+spam_add_test(kernels 1 test_kernels)
+
+spam_c_test(test_lattice_density)
+spam_add_test(lattice_density 1 test_lattice_density)
+spam_add_test(lattice_density_mpi2 2 test_lattice_density)
+spam_add_test(lattice_density_mpi4 4 test_lattice_density)
+
+# Scenes and their figures, with the bands they must fall in.
+spam_c_test(check_figures)
+set(P36 -options_file ${SPAM_SCENES}/periodic36.opts)
+# periodic36: E conserved by the equations, so its drift measures RK4 alone; momentum conserved pair by pair;
+# the internal energy fluctuates by ~3% (the seed) without drift (a linear fit moves it < 4% over the run).
+spam_add_test(periodic36 1 check_figures ${P36}
+  -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,internal_energy_rms_rel>=0.01,internal_energy_rms_rel<=0.06,internal_energy_drift_rel<=0.04,internal_energy_drift_rel>=-0.04")
+spam_add_test(periodic36_h25 1 check_figures -options_file ${SPAM_SCENES}/periodic36_h25.opts
+  -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,internal_energy_rms_rel<=0.06,internal_energy_drift_rel<=0.04,internal_energy_drift_rel>=-0.04")
+# isomorph: the isentropic fluid and MD with phi = w follow the same trajectory (seed section 5)
+spam_add_test(isomorph 1 check_figures -options_file ${SPAM_SCENES}/isomorph.opts -ts_max_steps 400
+  -check "isomorph_max_position_diff<=1e-10,isomorph_steps_within_tol>=200")
+spam_add_test(isomorph_mass 1 check_figures -options_file ${SPAM_SCENES}/isomorph.opts -ts_max_steps 400 -spam_mass 0.7
+  -check "isomorph_max_position_diff<=1e-10,isomorph_steps_within_tol>=200")
+# chaos: a 1e-12 offset reaches order one within the run, for both internal-energy choices (DESIGN.md)
+spam_add_test(chaos36 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000
+  -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
+spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
+  -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
+
+# Bad input: an error naming the option, a non-zero exit, no output file.
+set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
+set(BADOUT -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad.h5)
+function(spam_bad name pattern)
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${BADOUT} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endfunction()
+spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
+spam_bad(eos "-spam_eos foo" -spam_eos foo)
+spam_bad(scene "-spam_scene foo" -spam_scene foo)
+spam_bad(model "-spam_model" -spam_model foo)
+spam_bad(potential "-spam_potential foo" -spam_potential foo -spam_model md)
+spam_bad(h_zero "-spam_h" -spam_h 0)
+spam_bad(h_negative "-spam_h" -spam_h -1)
+spam_bad(box_narrow "narrower than 2h" -spam_h 3.5)
+spam_bad(no_particles "-spam_lattice_n" -spam_lattice_n 0,6)
+spam_bad(mass "-spam_mass" -spam_mass 0)
+spam_bad(skin "-spam_skin" -spam_skin -0.1)
+spam_bad(dim "-spam_dim" -spam_dim 4)
+spam_bad(twin "-spam_twin" -spam_twin foo)
+spam_bad(isomorph_eos "-spam_eos isentropic" -spam_twin isomorph)

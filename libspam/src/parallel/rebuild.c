@@ -65,13 +65,13 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* After each step: rebuild before the next one if some particle, moving on at its present speed, would
-   pass half the skin during it; fail if one already has (the lists were stale). Collective. */
-PetscErrorCode SpamCheckDisplacement(SpamSim sim)
+/* After each step: whether some stage went past half the skin (the step must be redone after a rebuild),
+   and whether the next step, at the present speeds, would; collective. */
+PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
 {
-  PetscInt           n = sim->nown, dim = sim->dim, bs = sim->nstate;
-  const PetscReal   *x;
-  PetscReal          loc[2] = {0.0, 0.0}, glob[2], dt;
+  PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate;
+  const PetscReal *x;
+  PetscReal        loc[3] = {0.0, 0.0, sim->list_overrun ? 1.0 : 0.0}, glob[3], dt;
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayRead(sim->X, &x));
@@ -86,13 +86,12 @@ PetscErrorCode SpamCheckDisplacement(SpamSim sim)
     loc[1] = PetscMax(loc[1], v2);
   }
   PetscCall(VecRestoreArrayRead(sim->X, &x));
-  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
+  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
   glob[0] = PetscSqrtReal(glob[0]);
   glob[1] = PetscSqrtReal(glob[1]);
   PetscCall(TSGetTimeStep(sim->ts, &dt));
-  sim->max_disp_seen = PetscMax(sim->max_disp_seen, glob[0]);
-  PetscCheck(glob[0] <= 0.5 * sim->skin, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED,
-             "A particle moved %g since the neighbour lists were built, more than half the skin -spam_skin %g: increase -spam_skin or reduce -ts_dt", (double)glob[0], (double)sim->skin);
-  if (glob[0] + glob[1] * dt > 0.5 * sim->skin) sim->needs_rebuild = PETSC_TRUE;
+  sim->list_overrun = PETSC_FALSE;
+  *redo             = (PetscBool)(glob[2] > 0.0);
+  if (*redo || glob[0] + glob[1] * dt > 0.5 * sim->skin) sim->needs_rebuild = PETSC_TRUE;
   PetscFunctionReturn(0);
 }

@@ -7,12 +7,22 @@ PetscErrorCode SpamSimLoadRecords(SpamSim sim, const PetscReal u[])
   PetscInt dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
 
   PetscFunctionBegin;
+  PetscReal maxd2 = 0.0;
+
+  PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
-    PetscReal       *r  = &sim->rec[p * nvar];
+    PetscReal       *r  = &sim->rec[p * nvar], d2 = 0.0;
     const PetscReal *up = &u[p * bs];
-    for (PetscInt d = 0; d < dim; d++) r[d] = up[d] + sim->offset[p * dim + d];
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal dd = up[d] - sim->nbr.xref[p * dim + d];
+      r[d]         = up[d] + sim->offset[p * dim + d];
+      d2 += dd * dd;
+    }
     for (PetscInt k = dim; k < nvar; k++) r[k] = up[k];
+    maxd2 = PetscMax(maxd2, d2);
   }
+  /* a stage beyond half the skin makes the lists stale: the step is redone after a rebuild */
+  if (maxd2 > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 

@@ -289,6 +289,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(PetscFree(sim->offset));
   PetscCall(PetscFree(sim->epot));
   PetscCall(PetscFree(sim->density));
+  PetscCall(PetscFree(sim->uprev));
   PetscCall(PetscFree(sim->ptype));
   PetscCall(SpamSeriesDestroy(&sim->series));
   PetscCall(PetscFree(sim->figures));
@@ -407,6 +408,7 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   if (sim->density_cap < sim->nown) {
     PetscCall(PetscFree(sim->density));
+  PetscCall(PetscFree(sim->uprev));
     sim->density_cap = sim->nown;
     PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
   }

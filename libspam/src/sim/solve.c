@@ -2,22 +2,53 @@
    resize the state) happens between steps, observers see every step, and a twin run keeps lockstep. */
 #include <spam/impl/simimpl.h>
 
+/* One accepted step. The state before it is kept: if a stage moved some particle past half the skin,
+   the lists were stale, so the step is taken again from that state after a rebuild. */
 static PetscErrorCode SpamSimOneStep(SpamSim sim)
 {
   TSConvergedReason reason;
-  PetscInt          step;
-  PetscReal         t;
+  PetscInt          step0, step, nloc;
+  PetscReal         t0, dt0, t;
+  PetscBool         redo = PETSC_TRUE;
 
   PetscFunctionBegin;
-  if (sim->needs_rebuild) PetscCall(SpamRebuild(sim));
-  PetscCall(TSStep(sim->ts));
-  PetscCall(TSGetConvergedReason(sim->ts, &reason));
-  PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
+  PetscCall(TSGetStepNumber(sim->ts, &step0));
+  PetscCall(TSGetTime(sim->ts, &t0));
+  PetscCall(TSGetTimeStep(sim->ts, &dt0));
+  for (PetscInt attempt = 0; redo; attempt++) {
+    PetscCheck(attempt < 3, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step: increase -spam_skin or reduce -ts_dt", (double)sim->skin);
+    if (attempt) {
+      PetscReal *u;
+      PetscCall(VecGetArray(sim->X, &u));
+      PetscCall(PetscArraycpy(u, sim->uprev, sim->nown * sim->nstate));
+      PetscCall(VecRestoreArray(sim->X, &u));
+      PetscCall(TSSetTime(sim->ts, t0));
+      PetscCall(TSSetStepNumber(sim->ts, step0));
+      PetscCall(TSSetTimeStep(sim->ts, dt0));
+      sim->redos++;
+    }
+    if (sim->needs_rebuild) PetscCall(SpamRebuild(sim));
+    PetscCall(VecGetLocalSize(sim->X, &nloc));
+    if (nloc > sim->uprev_cap) {
+      PetscCall(PetscFree(sim->uprev));
+      sim->uprev_cap = nloc + nloc / 4 + 1;
+      PetscCall(PetscMalloc1(sim->uprev_cap, &sim->uprev));
+    }
+    {
+      const PetscReal *u;
+      PetscCall(VecGetArrayRead(sim->X, &u));
+      PetscCall(PetscArraycpy(sim->uprev, u, nloc));
+      PetscCall(VecRestoreArrayRead(sim->X, &u));
+    }
+    PetscCall(TSStep(sim->ts));
+    PetscCall(TSGetConvergedReason(sim->ts, &reason));
+    PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
+    PetscCall(SpamCheckDisplacement(sim, &redo));
+  }
   PetscCall(TSPostStep(sim->ts));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
   PetscCall(TSMonitor(sim->ts, step, t, sim->X));
-  PetscCall(SpamCheckDisplacement(sim));
   PetscFunctionReturn(0);
 }
 

@@ -123,7 +123,9 @@ struct _p_SpamSim {
   SpamNeighbors  nbr;
   SpamPairTable  pairs;
   PetscBool      needs_rebuild, list_overrun;
-  PetscReal      max_disp_seen;
+  PetscReal     *uprev; /* state before the current step, to redo it after a stale-list rebuild */
+  PetscInt       uprev_cap;
+  PetscInt64     redos;
 
   /* observation */
   PetscInt   monitor_every, output_every;
@@ -162,7 +164,7 @@ PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
-PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim);
+PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 
 /* pairs/ */
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
