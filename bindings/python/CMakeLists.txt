@@ -1,1 +1,35 @@
-# Python package: configured in the Python issue
+# The Python package spam (cffi, API mode), built into ${CMAKE_BINARY_DIR}/python/spam so that
+#   PYTHONPATH=${CMAKE_BINARY_DIR}/python /usr/bin/python3 -c "import spam"
+# works from the build tree. The extension carries libspam's directory as its rpath.
+set(SPAM_PY_SRC ${CMAKE_CURRENT_SOURCE_DIR}/spam)
+set(SPAM_PY_OUT ${CMAKE_BINARY_DIR}/python)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_config_var('EXT_SUFFIX'))"
+                OUTPUT_VARIABLE SPAM_PY_EXT_SUFFIX OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+set(SPAM_PY_EXT ${SPAM_PY_OUT}/spam/_spam_cffi${SPAM_PY_EXT_SUFFIX})
+
+# the runtime modules; the builder and the flat C layer are compiled into the extension
+file(GLOB SPAM_PY_MODULES CONFIGURE_DEPENDS ${SPAM_PY_SRC}/*.py)
+list(FILTER SPAM_PY_MODULES EXCLUDE REGEX "/_build\\.py$")
+
+add_custom_command(
+  OUTPUT ${SPAM_PY_EXT}
+  COMMAND ${CMAKE_COMMAND} -E env
+          SPAM_INCLUDE_DIR=${CMAKE_SOURCE_DIR}/libspam/include
+          SPAM_LIBRARY_DIR=$<TARGET_FILE_DIR:spam>
+          ${Python3_EXECUTABLE} ${SPAM_PY_SRC}/_build.py --outdir ${SPAM_PY_OUT}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${SPAM_PY_OUT}/spam
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SPAM_PY_MODULES} ${SPAM_PY_OUT}/spam/
+  # depending on the target re-runs this when libspam is relinked
+  DEPENDS spam ${SPAM_PY_SRC}/_build.py ${SPAM_PY_SRC}/_flat.h ${SPAM_PY_SRC}/_flat.c ${SPAM_PY_MODULES}
+          ${CMAKE_SOURCE_DIR}/libspam/include/spam.h
+  COMMENT "Building the Python package spam in ${SPAM_PY_OUT}"
+  VERBATIM)
+add_custom_target(spam_python ALL DEPENDS ${SPAM_PY_EXT})
+
+# pytest over tests/python, against the package in the build tree. No cache in the source tree.
+add_test(NAME pytest
+         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
+set_tests_properties(pytest PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${SPAM_PY_OUT};SPAM_SOURCE_DIR=${CMAKE_SOURCE_DIR};SPAM_MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1"
+  PROCESSORS 2
+  TIMEOUT 600)

@@ -62,3 +62,21 @@ spam_bad(skin "-spam_skin" -spam_skin -0.1)
 spam_bad(dim "-spam_dim" -spam_dim 4)
 spam_bad(twin "-spam_twin" -spam_twin foo)
 spam_bad(isomorph_eos "-spam_eos isentropic" -spam_twin isomorph)
+
+# Parallel runs agree with the serial run to rounding (each test runs both, in one mpiexec).
+spam_c_test(test_parallel)
+set(GAS10K -spam_scene lattice -spam_lattice_n 100,100 -spam_lattice_jitter 0.3 -spam_h 2 -spam_e0 1 -spam_kinetic_energy 10000)
+foreach(n 1 2 4)
+  spam_add_test(parallel_periodic36_n${n} ${n} test_parallel ${P36} -steps 100)
+  spam_add_test(parallel_gas10k_n${n} ${n} test_parallel ${GAS10K} -steps 100)
+endforeach()
+# Adaptive steps depend on an error estimate formed by cancellation (5th minus 4th order), which turns
+# rounding differences of the sums into step-size differences of order rtol: agreement to rtol, not 1e-10.
+spam_add_test(parallel_periodic36_5dp_n2 2 test_parallel ${P36} -ts_rk_type 5dp -ts_adapt_type basic -ts_rtol 1e-8 -ts_atol 1e-8 -steps 100 -tol 1e-8)
+spam_add_test(parallel_gas3d_n2 2 test_parallel -spam_dim 3 -spam_lattice_n 12,12,12 -spam_lattice_jitter 0.2 -spam_h 2 -spam_e0 1 -spam_kinetic_energy 1728 -steps 50)
+spam_add_test(parallel_md_n2 2 test_parallel ${P36} -spam_model md -spam_potential kernel -steps 100)
+
+# HDF5 particle output: frames read back through PETSc's HDF5 viewer, no temporary files left.
+spam_c_test(test_output)
+spam_add_test(output_serial 1 test_output)
+spam_add_test(output_mpi2 2 test_output)

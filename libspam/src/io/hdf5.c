@@ -17,7 +17,7 @@ typedef struct {
   char        xmf[PETSC_MAX_PATH_LEN + 8], xmfpart[PETSC_MAX_PATH_LEN + 16];
   const char *h5base; /* the final name as the sidecar refers to it, beside the sidecar */
   PetscInt    nframes, cap;
-  PetscInt   *step, *npart;
+  PetscInt   *npart; /* per frame, for the sidecar */
   PetscReal  *time;
 } SpamOutputH5;
 
@@ -140,11 +140,9 @@ PetscErrorCode SpamOutputWrite(SpamSim sim)
   /* the sidecar, written at close, needs each frame's time and size */
   if (out->nframes == out->cap) {
     out->cap = PetscMax(2 * out->cap, 64);
-    PetscCall(PetscRealloc(sizeof(PetscInt) * out->cap, &out->step));
     PetscCall(PetscRealloc(sizeof(PetscInt) * out->cap, &out->npart));
     PetscCall(PetscRealloc(sizeof(PetscReal) * out->cap, &out->time));
   }
-  out->step[out->nframes] = step;
   out->time[out->nframes] = t;
   PetscCall(MPIU_Allreduce(&n, &out->npart[out->nframes], 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   out->nframes++;
@@ -220,7 +218,6 @@ static PetscErrorCode OutputDestroy(SpamOutputH5 **out)
 {
   PetscFunctionBegin;
   PetscCall(PetscViewerDestroy(&(*out)->viewer));
-  PetscCall(PetscFree((*out)->step));
   PetscCall(PetscFree((*out)->npart));
   PetscCall(PetscFree((*out)->time));
   PetscCall(PetscFree(*out));

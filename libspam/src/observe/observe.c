@@ -109,19 +109,23 @@ PetscErrorCode SpamObserveFinish(SpamSim sim)
 {
   SpamSeries *s = &sim->series;
   PetscReal   e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0;
-  PetscInt    n = s->n;
+  PetscInt    n = s->n, k0 = 0, nav;
 
   PetscFunctionBegin;
   if (!n) PetscFunctionReturn(0);
   e0 = s->total[0];
+  while (k0 < n - 1 && s->t[k0] < sim->average_after) k0++;
+  nav = n - k0;
   for (PetscInt k = 0; k < n; k++) {
     drift = PetscMax(drift, PetscAbsReal(s->total[k] - e0));
     pmax  = PetscMax(pmax, s->pmax[k]);
-    umean += s->internal[k] / n;
-    tmean += s->t[k] / n;
   }
-  for (PetscInt k = 0; k < n; k++) {
-    uvar += PetscSqr(s->internal[k] - umean) / n;
+  for (PetscInt k = k0; k < n; k++) {
+    umean += s->internal[k] / nav;
+    tmean += s->t[k] / nav;
+  }
+  for (PetscInt k = k0; k < n; k++) {
+    uvar += PetscSqr(s->internal[k] - umean) / nav;
     stt += PetscSqr(s->t[k] - tmean);
     stu += (s->t[k] - tmean) * (s->internal[k] - umean);
   }
@@ -137,7 +141,8 @@ PetscErrorCode SpamObserveFinish(SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "internal_energy_rms_rel", PetscSqrtReal(uvar) / PetscAbsReal(umean)));
     PetscCall(SpamSimSetFigure(sim, "internal_energy_slope", slope));
     /* the drift a linear fit gives over the whole run, relative to the mean */
-    PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[0]) / PetscAbsReal(umean)));
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[k0]) / PetscAbsReal(umean)));
+    PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
   }
   if (sim->twin) {
     PetscBool iso;

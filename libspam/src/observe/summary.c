@@ -92,6 +92,27 @@ static void JSONOptions(FILE *fp, const char *all)
   fprintf(fp, "}");
 }
 
+/* The energy series, thinned to at most ~2000 points, for pictures. */
+static void JSONSeries(FILE *fp, const SpamSeries *s, PetscBool twin)
+{
+  PetscInt    every = s->n > 2000 ? (s->n + 1999) / 2000 : 1;
+  const char *names[6] = {"t", "kinetic", "internal", "potential", "total", "twin_separation"};
+  const PetscReal *cols[6] = {s->t, s->kinetic, s->internal, s->potential, s->total, s->twin_sep};
+
+  fprintf(fp, ",\n  \"series\": {\n    \"step\": [");
+  for (PetscInt k = 0; k < s->n; k += every) fprintf(fp, "%s%" PetscInt_FMT, k ? ", " : "", s->step[k]);
+  fprintf(fp, "]");
+  for (PetscInt c = 0; c < (twin ? 6 : 5); c++) {
+    fprintf(fp, ",\n    \"%s\": [", names[c]);
+    for (PetscInt k = 0; k < s->n; k += every) {
+      fprintf(fp, "%s", k ? ", " : "");
+      JSONNumber(fp, cols[c][k]);
+    }
+    fprintf(fp, "]");
+  }
+  fprintf(fp, "\n  }");
+}
+
 PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
@@ -113,6 +134,8 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
     fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
     JSONString(fp, sim->scene_type);
+    fprintf(fp, ",\n  \"name\": ");
+    JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene_type);
     fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"figures\": {", sim->nglobal, size);
     for (PetscInt k = 0; k < sim->nfigures; k++) {
       fprintf(fp, "%s\n    ", k ? "," : "");
@@ -135,8 +158,9 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     }
     fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
     JSONNumber(fp, wall);
-    fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds);
+    fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
     JSONOptions(fp, all);
+    JSONSeries(fp, &sim->series, sim->twin ? PETSC_TRUE : PETSC_FALSE);
     fprintf(fp, "\n}\n");
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
     PetscCheck(rename(part, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Cannot move %s to -spam_summary %s", part, file);
@@ -164,6 +188,6 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
     else PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22.10g %22s\n", sim->figures[k].name, (double)sim->figures[k].value, "-"));
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));
   PetscFunctionReturn(0);
 }

@@ -40,16 +40,33 @@ static PetscMPIInt NeighbourRank(SpamSim sim, PetscInt d, PetscInt dir)
   return (PetscMPIInt)r;
 }
 
+/* The SF of the bs-long records of the same ghosts: one leaf per component, plain MPIU_REAL units. */
+static PetscErrorCode BlockSF(MPI_Comm comm, PetscInt nroots, PetscInt nghost, const PetscSFNode remote[], PetscInt bs, PetscSF *sf)
+{
+  PetscSFNode *br;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1(nghost * bs, &br));
+  for (PetscInt g = 0; g < nghost; g++)
+    for (PetscInt k = 0; k < bs; k++) {
+      br[g * bs + k].rank  = remote[g].rank;
+      br[g * bs + k].index = remote[g].index * bs + k;
+    }
+  PetscCall(PetscSFCreate(comm, sf));
+  PetscCall(PetscSFSetGraph(*sf, nroots * bs, nghost * bs, NULL, PETSC_OWN_POINTER, br, PETSC_OWN_POINTER));
+  PetscCall(PetscSFSetUp(*sf));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
 {
   PetscFunctionBegin;
   PetscCall(PetscFree2(halo->origin_rank, halo->origin_index));
   PetscCall(PetscFree(halo->shift));
   PetscCall(PetscSFDestroy(&halo->sf));
-  if (halo->rec_type != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&halo->rec_type));
-  if (halo->aux_type != MPI_DATATYPE_NULL) PetscCallMPI(MPI_Type_free(&halo->aux_type));
-  halo->rec_type = halo->aux_type = MPI_DATATYPE_NULL;
-  halo->nghost                    = 0;
+  PetscCall(PetscSFDestroy(&halo->sf_rec));
+  PetscCall(PetscSFDestroy(&halo->sf_aux));
+  halo->nghost = 0;
   PetscFunctionReturn(0);
 }
 
@@ -147,12 +164,11 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
     for (PetscInt e = 0; e < dim; e++) sim->halo.shift[g * dim + e] = c.shift[(n + g) * dim + e];
   }
   PetscCall(PetscSFCreate(comm, &sim->halo.sf));
-  PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_OWN_POINTER, remote, PETSC_OWN_POINTER));
+  PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_COPY_VALUES, remote, PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(sim->halo.sf));
-  PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)sim->nvar, MPIU_REAL, &sim->halo.rec_type));
-  PetscCallMPI(MPI_Type_commit(&sim->halo.rec_type));
-  PetscCallMPI(MPI_Type_contiguous(SPAM_NAUX, MPIU_REAL, &sim->halo.aux_type));
-  PetscCallMPI(MPI_Type_commit(&sim->halo.aux_type));
+  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nvar, &sim->halo.sf_rec));
+  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, SPAM_NAUX, &sim->halo.sf_aux));
+  PetscCall(PetscFree(remote));
   PetscCall(PetscFree(c.orank));
   PetscCall(PetscFree(c.oindex));
   PetscCall(PetscFree(c.pos));
@@ -173,8 +189,8 @@ PetscErrorCode SpamHaloRefreshRecords(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, sim->halo.rec_type, sim->rec, ghost, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, sim->halo.rec_type, sim->rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_rec, MPIU_REAL, sim->rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_rec, MPIU_REAL, sim->rec, ghost, MPI_REPLACE));
   for (PetscInt g = 0; g < sim->halo.nghost; g++)
     for (PetscInt e = 0; e < dim; e++) ghost[g * nvar + e] += sim->halo.shift[g * dim + e];
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
@@ -186,8 +202,8 @@ PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, sim->halo.aux_type, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, sim->halo.aux_type, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -20,7 +20,7 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
 
 PetscErrorCode SpamRebuild(SpamSim sim)
 {
-  PetscInt   nold = sim->nown, n, bs, dim = sim->dim;
+  PetscInt   n, bs, dim = sim->dim;
   PetscReal *u;
   PetscInt  *type;
   PetscBool  first = sim->X ? PETSC_FALSE : PETSC_TRUE;
@@ -52,7 +52,10 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscCall(SpamNeighborsBuild(sim));
 
   PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
-  if (!first && n != nold) {
+  /* The TS is reset at every rebuild, resized or not: adaptive schemes then choose the same steps whatever
+     the number of ranks (a reset forgets the adaptor's history). The decision must be global anyway, since
+     PETSc objects take their message tags in creation order. */
+  if (!first) {
     DM tsdm;
     PetscCall(TSReset(sim->ts));
     PetscCall(TSGetDM(sim->ts, &tsdm));

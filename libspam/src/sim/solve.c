@@ -9,14 +9,20 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   TSConvergedReason reason;
   PetscInt          step0, step, nloc;
   PetscReal         t0, dt0, t;
-  PetscBool         redo = PETSC_TRUE;
+  PetscBool         redo = PETSC_TRUE, fixed;
+  TSAdapt           adapt;
 
   PetscFunctionBegin;
   PetscCall(TSGetStepNumber(sim->ts, &step0));
   PetscCall(TSGetTime(sim->ts, &t0));
   PetscCall(TSGetTimeStep(sim->ts, &dt0));
+  PetscCall(TSGetAdapt(sim->ts, &adapt));
+  PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
   for (PetscInt attempt = 0; redo; attempt++) {
-    PetscCheck(attempt < 3, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step: increase -spam_skin or reduce -ts_dt", (double)sim->skin);
+    /* a second overrun right after a rebuild means the step itself is longer than the skin allows:
+       an adaptive scheme retries with half the step, a fixed step is an error */
+    PetscCheck(attempt < 2 || (!fixed && attempt < 10), PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin or reduce -ts_dt", (double)sim->skin, (double)dt0);
+    if (attempt >= 2) dt0 *= 0.5;
     if (attempt) {
       PetscReal *u;
       PetscCall(VecGetArray(sim->X, &u));

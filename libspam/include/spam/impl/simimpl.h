@@ -40,7 +40,7 @@ typedef struct {
   PetscInt     *origin_rank, *origin_index; /* where each ghost's owner lives */
   PetscReal    *shift;                      /* nghost x dim periodic shifts */
   PetscSF       sf;                         /* roots: owned particles; leaves: ghosts */
-  MPI_Datatype  rec_type, aux_type;         /* contiguous records for refreshes */
+  PetscSF       sf_rec, sf_aux;             /* the same, for records of nvar and SPAM_NAUX reals */
 } SpamHalo;
 
 /* Verlet lists with a skin, built from the positions at the last rebuild. */
@@ -129,6 +129,8 @@ struct _p_SpamSim {
 
   /* observation */
   PetscInt   monitor_every, output_every;
+  PetscReal  average_after; /* time averages and fluctuations start here, past the initial transient */
+  char       run_name[SPAM_NAME_LEN];
   char       summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
   SpamSeries series;
   SpamFigure *figures;

@@ -1,0 +1,506 @@
+"""spam: smoothed-particle applied mechanics and molecular dynamics on PETSc, from Python.
+
+    import spam
+    with spam.Simulation("share/scenes/periodic36.opts", ts_max_steps=100) as sim:
+        sim.step(10)
+        print(sim.time, sim.energies()["total"], sim.positions.shape)
+        sim.solve()
+        print(sim.summary()["figures"])
+
+Configuration is PETSc options, handed over as text ("-spam_h 1.5"): Python never interprets them.
+Each Simulation reads a private copy of PETSc's global options database plus its own options file
+and options, so simulations in one process do not see each other's settings.
+
+PETSc is started on first use (or by spam.initialize(args)); if petsc4py started it already, spam
+uses that and leaves finalization to petsc4py. Calls marked collective must be made on every rank.
+PETSc is not thread-safe: use a Simulation from one thread.
+"""
+import atexit
+import os
+import re
+import shlex
+import shutil
+import sys
+import tempfile
+import weakref
+
+import numpy as np
+
+from ._spam_cffi import ffi, lib
+
+__version__ = "0.1"
+__all__ = ["Error", "Simulation", "initialize", "finalize", "comm_world", "option", "memory_usage"]
+
+
+class Error(RuntimeError):
+    """A failure inside spam or PETSc. str() is PETSc's message (it names the option to change),
+    followed by the call chain; .message is the message alone and .code the PETSc error code."""
+
+    def __init__(self, text, code=None):
+        super().__init__(text)
+        lines = text.split("\n")
+        self.message = lines[0]
+        self.frames = [ln.strip() for ln in lines[1:] if ln.strip()]
+        self.code = code
+
+
+_MSG_LEN = 4096
+
+
+def _check(rc):
+    if rc:
+        buf = ffi.new("char[]", _MSG_LEN)
+        code = lib.spam_last_error(buf, _MSG_LEN)
+        text = ffi.string(buf).decode(errors="replace") or f"PETSc error {rc}"
+        raise Error(text, code or rc)
+
+
+def _take_string(pp):
+    """Decode and free a string the flat layer allocated."""
+    try:
+        return ffi.string(pp[0]).decode() if pp[0] != ffi.NULL else ""
+    finally:
+        lib.spam_free(pp[0])
+
+
+# ------------------------------------------------------------------ PETSc lifecycle
+
+_live = weakref.WeakSet()  # open simulations, closed before PETSc is finalized at exit
+_atexit_registered = False
+
+
+def _petsc_state():
+    i, f, s = ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
+    _check(lib.spam_petsc_state(i, f, s))
+    return bool(i[0]), bool(f[0]), bool(s[0])
+
+
+def initialize(args=None):
+    """Start PETSc for spam, once per process; later calls only add options.
+
+    args: PETSc command-line options, a list (e.g. sys.argv[1:]) or a string ("-malloc_debug -log_view").
+    If PETSc is already running (petsc4py imported and initialized first), spam uses it as it is and
+    args go into its global options database; options read at PetscInitialize only (-log_view,
+    -malloc_debug) then have no effect. Returns True if spam started PETSc."""
+    global _atexit_registered
+    if isinstance(args, str):
+        args = shlex.split(args)
+    argv = ["spam"] + [str(a) for a in args] if args else []
+    cargs = [ffi.new("char[]", a.encode()) for a in argv]  # the C side copies them
+    _check(lib.spam_initialize(len(cargs), ffi.new("char *[]", cargs) if cargs else ffi.NULL))
+    if not _atexit_registered:
+        atexit.register(_at_exit)
+        _atexit_registered = True
+    return _petsc_state()[2]
+
+
+def _ensure_initialized():
+    running, finalized, _ = _petsc_state()
+    if finalized:
+        raise Error("PETSc has been finalized in this process")
+    if not running or not _atexit_registered:
+        initialize()
+
+
+def finalize():
+    """Close every open simulation, then PetscFinalize if spam started PETSc (never petsc4py's)."""
+    for sim in list(_live):
+        sim.close()
+    _check(lib.spam_finalize())
+
+
+def _at_exit():
+    try:
+        finalize()
+    except Error as exc:  # nothing to raise to at exit
+        print(f"spam: at exit: {exc}", file=sys.stderr)
+
+
+def comm_world():
+    """(rank, size) of PETSC_COMM_WORLD, the communicator of every Simulation."""
+    _ensure_initialized()
+    r, s = ffi.new("int *"), ffi.new("int *")
+    _check(lib.spam_comm_world(r, s))
+    return r[0], s[0]
+
+
+def memory_usage():
+    """Bytes PETSc has allocated now (0 unless PETSc was started with -malloc_debug)."""
+    _ensure_initialized()
+    m = ffi.new("double *")
+    _check(lib.spam_memory_usage(m))
+    return m[0]
+
+
+def _option_get(handle, name):
+    value = ffi.new("char[]", _MSG_LEN)
+    found = ffi.new("int *")
+    _check(lib.spam_option_get(handle, name.encode(), value, _MSG_LEN, found))
+    return ffi.string(value).decode() if found[0] else None
+
+
+def option(name):
+    """The value of an option in PETSc's global database ('' for a flag), None if unset."""
+    _ensure_initialized()
+    return _option_get(ffi.NULL, name)
+
+
+# ------------------------------------------------------------------ options as text
+
+# keyword arguments with these prefixes are PETSc's own (or already spam's) and are passed as they are
+_UNPREFIXED = ("ts_", "log_", "options_", "spam_")
+_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _format_value(value):
+    if value is None:
+        return ""  # a flag
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)  # shortest text that reads back as the same double
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ",".join(_format_value(v) for v in value)  # PETSc arrays: -spam_lattice_n 6,6
+    if isinstance(value, os.PathLike):
+        value = os.fspath(value)
+    if isinstance(value, str):
+        if '"' in value:
+            raise ValueError(f"option values cannot contain a double quote: {value!r}")
+        return f'"{value}"' if (not value or any(c.isspace() for c in value)) else value
+    raise TypeError(f"cannot pass a {type(value).__name__} as a PETSc option value")
+
+
+def _format_options(options, kw):
+    """'-key value' text from a dict of option names (spam_h, -ts_dt) and keyword arguments
+    (h -> -spam_h; ts_*, log_*, options_*, spam_* unchanged)."""
+    items = []
+    for key, value in (options or {}).items():
+        items.append((str(key).lstrip("-"), value))
+    for key, value in kw.items():
+        items.append((key if key.startswith(_UNPREFIXED) else "spam_" + key, value))
+    words = []
+    for key, value in items:
+        if not _KEY.match(key):
+            raise ValueError(f"not a PETSc option name: {key!r}")
+        text = _format_value(value)
+        words.append(f"-{key} {text}" if text else f"-{key}")
+    return " ".join(words)
+
+
+# ------------------------------------------------------------------ the simulation
+
+class Simulation:
+    """One spam run: SpamSimCreate, options, SpamSimSetFromOptions; set-up happens on first need.
+
+    Simulation(options_file=None, options=None, **kw)
+      options_file  a PETSc options file (a scene, e.g. share/scenes/periodic36.opts)
+      options       a dict of option names without or with the dash: {"spam_h": 1.5, "ts_max_steps": 100}
+      **kw          h=1.5 means -spam_h 1.5; ts_dt=0.05 means -ts_dt 0.05 (ts_, log_, options_ and
+                    spam_ names are passed unchanged); True/False -> true/false, None -> a bare flag,
+                    lists -> comma-separated arrays.
+    Later sources win: the global database, then options_file, then options, then keywords.
+    Bad options raise spam.Error here or at set-up, with PETSc's message naming the option.
+
+    Arrays: positions, velocities, internal_energy and state are read-only views of the swarm's
+    memory, without copying. They are valid only until the next step (a step may migrate particles
+    and move that memory) and until close(); take a fresh one after each step, .copy() to keep it.
+    density, ids and types are copies.
+    """
+
+    def __init__(self, options_file=None, options=None, **kw):
+        self._pp = None
+        self._setup = False
+        text = _format_options(options, kw)  # reject bad names before creating anything
+        _ensure_initialized()
+        pp = ffi.new("spam_sim **")
+        _check(lib.spam_sim_create(pp))
+        self._pp = pp
+        _live.add(self)
+        try:
+            if options_file is not None:
+                _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(options_file)))
+            if text:
+                _check(lib.spam_sim_insert_options(pp[0], text.encode()))
+            _check(lib.spam_sim_set_from_options(pp[0]))
+        except BaseException:
+            self.close()
+            raise
+
+    # lifecycle
+    @property
+    def closed(self):
+        return self._pp is None or self._pp[0] == ffi.NULL
+
+    @property
+    def _h(self):
+        if self.closed:
+            raise Error("the simulation is closed")
+        return self._pp[0]
+
+    def setup(self):
+        """SpamSimSetUp: build the scene, neighbours and TS (collective). Done by the first step or
+        array access otherwise. A failed set-up closes the simulation. Returns self."""
+        if not self._setup:
+            h = self._h
+            try:
+                _check(lib.spam_sim_setup(h))
+            except Error:
+                self.close()
+                raise
+            self._setup = True
+        return self
+
+    def close(self):
+        """SpamSimDestroy and free the simulation's options (collective). Idempotent."""
+        pp = self._pp
+        if pp is None or pp[0] == ffi.NULL:
+            return
+        _live.discard(self)
+        running, finalized, _ = _petsc_state()
+        if not running or finalized:  # PETSc already took everything down
+            pp[0] = ffi.NULL
+            return
+        _check(lib.spam_sim_destroy(pp))
+
+    destroy = close
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    def __repr__(self):
+        if self.closed:
+            return "<spam.Simulation (closed)>"
+        if not self._setup:
+            return "<spam.Simulation (not set up)>"
+        return f"<spam.Simulation {self.nglobal} particles, {self.dim}D, step {self.step_number}, t {self.time:g}>"
+
+    # running
+    def step(self, n=1):
+        """Advance n time steps (collective)."""
+        n = int(n)
+        if n < 0:
+            raise ValueError(f"step count must not be negative, got {n}")
+        self.setup()
+        sys.stdout.flush()  # before -spam_monitor lines from C
+        _check(lib.spam_sim_step(self._h, n))
+
+    def solve(self):
+        """Run to -ts_max_steps / -ts_max_time, compute the run's figures and write -spam_summary
+        if given (collective)."""
+        self.setup()
+        sys.stdout.flush()
+        _check(lib.spam_sim_solve(self._h))
+
+    # sizes and clock
+    def _sizes(self):
+        self.setup()
+        d, nl, ng = ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
+        _check(lib.spam_sim_get_sizes(self._h, d, nl, ng))
+        return d[0], nl[0], ng[0]
+
+    @property
+    def dim(self):
+        return self._sizes()[0]
+
+    @property
+    def nlocal(self):
+        """Particles owned by this rank."""
+        return self._sizes()[1]
+
+    @property
+    def nglobal(self):
+        return self._sizes()[2]
+
+    def _clock(self):
+        self.setup()
+        t, k = ffi.new("double *"), ffi.new("int *")
+        _check(lib.spam_sim_get_time(self._h, t, k))
+        return t[0], k[0]
+
+    @property
+    def time(self):
+        return self._clock()[0]
+
+    @property
+    def step_number(self):
+        return self._clock()[1]
+
+    # arrays
+    @property
+    def state(self):
+        """Read-only view (nlocal, 2*dim+1) of the owned particles' state: x, v, e."""
+        self.setup()
+        u, n, stride, dim = ffi.new("double **"), ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
+        _check(lib.spam_sim_get_state(self._h, u, n, stride, dim))
+        n, stride = n[0], stride[0]
+        if n == 0 or u[0] == ffi.NULL:
+            arr = np.empty((0, stride))
+        else:
+            arr = np.frombuffer(ffi.buffer(u[0], n * stride * 8), dtype=np.float64).reshape(n, stride)
+        arr.flags.writeable = False  # the library owns the state; writes would bypass its records
+        return arr
+
+    @property
+    def positions(self):
+        """View (nlocal, dim) of the positions (unwrapped: continuous in time, not folded into the box)."""
+        d = self.dim
+        return self.state[:, :d]
+
+    @property
+    def velocities(self):
+        """View (nlocal, dim) of the velocities."""
+        d = self.dim
+        return self.state[:, d:2 * d]
+
+    @property
+    def internal_energy(self):
+        """View (nlocal,) of the specific internal energy e."""
+        d = self.dim
+        return self.state[:, 2 * d]
+
+    @property
+    def density(self):
+        """Copy (nlocal,) of the densities at the current state (collective)."""
+        n = self.nlocal
+        out = np.empty(n)
+        _check(lib.spam_sim_get_density(self._h, ffi.from_buffer("double[]", out), n))
+        return out
+
+    @property
+    def ids(self):
+        """Copy (nlocal,) of the particles' global ids."""
+        n = self.nlocal
+        out = np.empty(n, dtype=np.int64)
+        _check(lib.spam_sim_get_ids(self._h, ffi.from_buffer("long long[]", out), n))
+        return out
+
+    @property
+    def types(self):
+        """Copy (nlocal,) of the particle types: 0 smoothed particle, 1 MD atom, 2 wall."""
+        n = self.nlocal
+        out = np.empty(n, dtype=np.intc)
+        _check(lib.spam_sim_get_types(self._h, ffi.from_buffer("int[]", out), n))
+        return out
+
+    # observables
+    def energies(self):
+        """Totals over all ranks: kinetic, internal, potential, total, momentum (array of 3). Collective."""
+        self.setup()
+        out = ffi.new("double[7]")
+        _check(lib.spam_sim_get_energies(self._h, out))
+        return {"kinetic": out[0], "internal": out[1], "potential": out[2], "total": out[3],
+                "momentum": np.array([out[4], out[5], out[6]])}
+
+    def cost(self):
+        """wall_seconds (stepping), rhs_evaluations, pair_evaluations (over all ranks). Collective."""
+        w, r, p = ffi.new("double *"), ffi.new("long long *"), ffi.new("long long *")
+        _check(lib.spam_sim_get_cost(self._h, w, r, p))
+        return {"wall_seconds": w[0], "rhs_evaluations": r[0], "pair_evaluations": p[0]}
+
+    def figure(self, name):
+        """A figure of the run (most are computed by solve()); KeyError if it is not known."""
+        v, found = ffi.new("double *"), ffi.new("int *")
+        _check(lib.spam_sim_get_figure(self._h, name.encode(), v, found))
+        if not found[0]:
+            raise KeyError(f"no figure {name!r} (yet): solve() computes the run's figures")
+        return v[0]
+
+    def set_figure(self, name, value):
+        """Record a figure of your own; it appears in summary() and view_figures()."""
+        _check(lib.spam_sim_set_figure(self._h, name.encode(), float(value)))
+
+    def summary(self):
+        """The JSON summary as a dict: figures, reference, cost, options, ... (collective; every rank
+        gets it). NaN figures come back as None."""
+        import json
+        scratch = tempfile.mkdtemp(prefix="spam-summary-")  # per rank; only rank 0's is written
+        try:
+            pp = ffi.new("char **")
+            _check(lib.spam_sim_summary(self._h, os.path.join(scratch, "summary.json").encode(), pp))
+            return json.loads(_take_string(pp))
+        finally:
+            shutil.rmtree(scratch, ignore_errors=True)
+
+    def figures(self):
+        """All figures known now, as a dict (collective)."""
+        return self.summary()["figures"]
+
+    # options
+    def option(self, name):
+        """The value of an option in this simulation's database ('' for a flag), None if unset.
+        name is the option's own name: "spam_h", "ts_dt" (a dash is allowed). Marks it as used."""
+        return _option_get(self._h, name)
+
+    def unused_options(self):
+        """Names of options in this simulation's database that nothing has read so far: misspellings.
+        (-spam_ref_* options are read only by summary() and view_figures().)"""
+        pp = ffi.new("char **")
+        _check(lib.spam_sim_unused_options(self._h, pp))
+        return _take_string(pp).split()
+
+    # printing (to the process's stdout, from rank 0)
+    def view(self):
+        """SpamSimView: the configuration (collective)."""
+        sys.stdout.flush()
+        _check(lib.spam_sim_view(self._h))
+
+    def view_figures(self):
+        """SpamSimViewFigures: figures beside their references, then the cost (collective)."""
+        sys.stdout.flush()
+        _check(lib.spam_sim_view_figures(self._h))
+
+    # PETSc objects
+    def _handles(self):
+        self.setup()
+        ts, sw, x = ffi.new("void **"), ffi.new("void **"), ffi.new("void **")
+        _check(lib.spam_sim_get_handles(self._h, ts, sw, x))
+        return ts[0], sw[0], x[0]
+
+    def ts_handle(self):
+        """The TS pointer as an int (borrowed; valid while the simulation is open)."""
+        return int(ffi.cast("uintptr_t", self._handles()[0]))
+
+    def swarm_handle(self):
+        """The DMSwarm pointer as an int (borrowed)."""
+        return int(ffi.cast("uintptr_t", self._handles()[1]))
+
+    def solution_handle(self):
+        """The solution Vec pointer as an int (borrowed; replaced whenever particles are re-neighboured,
+        so take it again after each step)."""
+        return int(ffi.cast("uintptr_t", self._handles()[2]))
+
+    def _petsc_object(self, pointer):
+        from petsc4py import PETSc
+        # petsc4py 3.18 cannot wrap a raw pointer; a composed object comes back typed, with a reference
+        carrier = PETSc.Vec().create(comm=PETSc.COMM_SELF)
+        try:
+            _check(lib.spam_object_compose(ffi.cast("void *", carrier.handle), b"spam_object", pointer))
+            return carrier.query("spam_object")
+        finally:
+            carrier.destroy()
+
+    def petsc_ts(self):
+        """The TS as a petsc4py object. It holds a reference: use it only while the simulation is open."""
+        return self._petsc_object(self._handles()[0])
+
+    def petsc_swarm(self):
+        """The DMSwarm as a petsc4py object (same rule as petsc_ts)."""
+        return self._petsc_object(self._handles()[1])
+
+    def petsc_solution(self):
+        """The solution Vec as a petsc4py object; stale after the next step (same rule as petsc_ts)."""
+        return self._petsc_object(self._handles()[2])

@@ -1,0 +1,120 @@
+"""cffi builder (API mode) for spam._spam_cffi, the compiled half of the Python package.
+
+The declarations cffi sees are _flat.h; the implementation _flat.c includes spam.h and the same
+_flat.h, so the C compiler checks both against the real library: the binding cannot drift.
+
+Where libspam is comes from the environment (CMake sets both; for pip, see README.md):
+  SPAM_INCLUDE_DIR   directory holding spam.h     (default: ../../../libspam/include from here)
+  SPAM_LIBRARY_DIR   directory holding libspam.so (required)
+PETSc, HDF5 and MPI flags come from pkg-config (PETSc, hdf5-openmpi) and mpicc --showme.
+
+Run directly to build into a directory:  python3 _build.py --outdir BUILD/python
+(the extension lands in BUILD/python/spam/); setup.py uses `ffibuilder` via cffi_modules.
+"""
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+
+import cffi
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def _run(cmd):
+    try:
+        out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as exc:
+        raise RuntimeError(f"spam build: `{' '.join(cmd)}` failed: {exc}") from exc
+    return shlex.split(out)
+
+
+def _flags():
+    """Split compiler and linker flags into the keyword arguments of set_source."""
+    kw = {"include_dirs": [], "library_dirs": [], "libraries": [], "define_macros": [],
+          "extra_compile_args": [], "extra_link_args": []}
+    words = _run(["pkg-config", "--cflags", "--libs", "PETSc", "hdf5-openmpi"])
+    # pkg-config's PETSc entry has no MPI flags (notes section 7): take them from the wrapper
+    if shutil.which("mpicc"):
+        words += _run(["mpicc", "--showme:compile"]) + _run(["mpicc", "--showme:link"])
+    for w in words:
+        if w.startswith("-I"):
+            kw["include_dirs"].append(w[2:])
+        elif w.startswith("-L"):
+            kw["library_dirs"].append(w[2:])
+        elif w.startswith("-l"):
+            kw["libraries"].append(w[2:])
+        elif w.startswith("-D"):
+            name, _, value = w[2:].partition("=")
+            kw["define_macros"].append((name, value or None))
+        elif w.startswith("-Wl,") or w == "-pthread":
+            kw["extra_link_args"].append(w)
+        else:
+            kw["extra_compile_args"].append(w)
+    for key in kw:  # keep the first of duplicates, in order
+        seen = []
+        for v in kw[key]:
+            if v not in seen:
+                seen.append(v)
+        kw[key] = seen
+    return kw
+
+
+def _spam_dirs():
+    inc = os.environ.get("SPAM_INCLUDE_DIR") or os.path.normpath(os.path.join(HERE, "..", "..", "..", "libspam", "include"))
+    lib = os.environ.get("SPAM_LIBRARY_DIR")
+    if not os.path.isfile(os.path.join(inc, "spam.h")):
+        raise RuntimeError(f"spam build: no spam.h in {inc}: set SPAM_INCLUDE_DIR to libspam/include")
+    if not lib or not any(f.startswith("libspam.so") for f in os.listdir(lib)):
+        raise RuntimeError("spam build: set SPAM_LIBRARY_DIR to the directory holding libspam.so "
+                           f"(a CMake build directory), got {lib!r}")
+    return os.path.abspath(inc), os.path.abspath(lib)
+
+
+def make_builder():
+    inc, lib = _spam_dirs()
+    kw = _flags()
+    kw["include_dirs"] = [HERE, inc] + kw["include_dirs"]
+    kw["library_dirs"] = [lib] + kw["library_dirs"]
+    kw["libraries"] = ["spam"] + kw["libraries"] + ["m"]
+    # the extension finds libspam by its absolute directory: no LD_LIBRARY_PATH needed
+    kw["extra_link_args"] += [f"-Wl,-rpath,{lib}"]
+    # a declaration that drifted from the library must stop the build, not warn
+    kw["extra_compile_args"] += ["-std=c99", "-Wall", "-Werror=implicit-function-declaration",
+                                 "-Werror=incompatible-pointer-types", "-Werror=int-conversion",
+                                 "-Werror=return-type"]
+    ffi = cffi.FFI()
+    with open(os.path.join(HERE, "_flat.h")) as fh:
+        ffi.cdef(fh.read())
+    # one translation unit: the implementation is compiled with cffi's wrappers, nothing else to ship
+    ffi.set_source("spam._spam_cffi", '#include "_flat.c"\n', **kw)
+    return ffi
+
+
+# cffi_modules (setup.py) executes this file and takes `ffibuilder`; run as a script, main() builds
+ffibuilder = None if __name__ == "__main__" else make_builder()
+
+
+def main(argv):
+    import argparse
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--outdir", required=True, help="directory that receives spam/_spam_cffi*.so")
+    ap.add_argument("--verbose", action="store_true")
+    args = ap.parse_args(argv)
+    ffi = make_builder()
+    outdir = os.path.abspath(args.outdir)
+    tmp = os.path.join(outdir, "_cffi_build")
+    os.makedirs(tmp, exist_ok=True)
+    so = ffi.compile(tmpdir=tmp, verbose=args.verbose)
+    dest = os.path.join(outdir, "spam")
+    os.makedirs(dest, exist_ok=True)
+    target = os.path.join(dest, os.path.basename(so))
+    # replace, not overwrite in place: a running interpreter may have the old one mapped
+    shutil.copy2(so, target + ".tmp")
+    os.replace(target + ".tmp", target)
+    print(f"spam build: {target}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

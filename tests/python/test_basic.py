@@ -1,0 +1,338 @@
+"""The spam Python package: options, stepping, zero-copy arrays, the periodic36 figures, errors,
+object lifetimes, petsc4py in both initialization orders, and a 2-rank run against the serial one.
+
+    cd BUILD && ctest -R pytest --output-on-failure
+    PYTHONPATH=BUILD/python /usr/bin/python3 -m pytest -q tests/python
+"""
+import math
+
+import numpy as np
+import pytest
+
+import spam
+from conftest import PERIODIC36, run_python
+
+DT = 0.05  # -ts_dt of periodic36
+
+
+def mass(sim):
+    # the scene file sets it; the library's default lives in SpamSimCreate, not here
+    return float(sim.option("spam_mass"))
+
+
+# (a) options given in Python reach PETSc, per simulation and nowhere else
+
+def test_options_reach_petsc(periodic36):
+    pairs = {}
+    for h in (1.5, 2.5):
+        with spam.Simulation(periodic36, h=h) as sim:
+            assert float(sim.option("spam_h")) == h
+            sim.step(1)
+            pairs[h] = sim.cost()["pair_evaluations"]
+    assert pairs[2.5] > 1.5 * pairs[1.5], pairs  # about (2.5/1.5)^2 as many neighbours
+
+    # the dict form, with or without the dash, and keywords win over the dict and the file
+    with spam.Simulation(periodic36, options={"-spam_h": 2.0, "ts_dt": 0.01}, h=2.25) as sim:
+        assert sim.option("spam_h") == "2.25"
+        assert sim.option("-ts_dt") == "0.01"
+        sim.step(2)
+        assert sim.time == pytest.approx(0.02, abs=1e-14)
+
+    # arrays become PETSc's comma lists
+    with spam.Simulation(periodic36, lattice_n=(4, 6)) as sim:
+        assert sim.nglobal == 24
+
+    # nothing went into the global database, and the next simulation sees the file's value again
+    assert spam.option("spam_h") is None
+    with spam.Simulation(periodic36) as sim:
+        assert sim.option("spam_h") == "1.5"
+
+
+def test_misspelled_option_is_reported(periodic36):
+    with spam.Simulation(periodic36, kernal="lucy") as sim:
+        sim.setup()
+        assert "spam_kernal" in sim.unused_options()
+        assert "spam_h" not in sim.unused_options()
+
+
+def test_option_formatting_rejects_bad_names(periodic36):
+    with pytest.raises(ValueError):
+        spam.Simulation(periodic36, options={"spam_h 1 -spam_dim": 3})
+    with pytest.raises(TypeError):
+        spam.Simulation(periodic36, h=object())
+
+
+# (b) a scene built and stepped
+
+def test_step_advances_time_and_positions(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        sim.setup()
+        assert sim.time == 0.0 and sim.step_number == 0
+        x0 = sim.positions.copy()
+        sim.step(10)
+        assert sim.step_number == 10
+        assert sim.time == pytest.approx(10 * DT, abs=1e-12)
+        assert np.abs(sim.positions - x0).max() > 1e-3
+
+
+# (c) arrays: shapes, conservation, energies from numpy
+
+def test_arrays_and_energies(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        sim.step(5)
+        x, v, e = sim.positions, sim.velocities, sim.internal_energy
+        assert sim.dim == 2 and sim.nlocal == sim.nglobal == 36
+        assert x.shape == (36, 2) and v.shape == (36, 2) and e.shape == (36,)
+        assert sim.state.shape == (36, 5)
+        assert not x.flags.writeable
+        with pytest.raises(ValueError):
+            x[0, 0] = 1.0
+
+        m = mass(sim)
+        en = sim.energies()
+        assert set(en) == {"kinetic", "internal", "potential", "total", "momentum"}
+        momentum = m * v.sum(axis=0)
+        assert np.abs(momentum).max() < 1e-12
+        assert np.allclose(en["momentum"][:2], momentum, rtol=0, atol=1e-13)
+        kinetic = 0.5 * m * np.sum(v * v)
+        assert abs(kinetic - en["kinetic"]) <= 1e-12 * abs(en["kinetic"])
+        internal = m * e.sum()
+        assert abs(internal - en["internal"]) <= 1e-12 * abs(en["internal"])
+        assert en["total"] == pytest.approx(en["kinetic"] + en["internal"] + en["potential"], rel=1e-14)
+
+        rho = sim.density
+        assert rho.shape == (36,) and np.all(rho > 0)
+        assert sorted(sim.ids.tolist()) == list(range(36))
+        assert np.all(sim.types == 0)
+
+
+# (d) the periodic36 figures of the paper, through Python
+
+def test_periodic36_figures(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        sim.solve()
+        assert sim.step_number == 10000
+        figures = sim.summary()["figures"]
+        assert figures["energy_drift_rel"] <= 1e-8
+        assert figures["momentum_max"] <= 1e-12
+        assert 0.01 < figures["internal_energy_rms_rel"] < 0.06  # the paper: about 3%
+        assert sim.figure("energy_drift_rel") == figures["energy_drift_rel"]
+        summary = sim.summary()
+        assert summary["particles"] == 36 and summary["ranks"] == 1
+        assert summary["options"]["spam_h"] == "1.5"
+        assert summary["cost"]["rhs_evaluations"] == sim.cost()["rhs_evaluations"]
+
+
+def test_figures_before_solve(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        with pytest.raises(KeyError):
+            sim.figure("energy_drift_rel")
+        sim.set_figure("my_figure", 0.25)
+        assert sim.figure("my_figure") == 0.25
+        assert sim.figures()["my_figure"] == 0.25
+
+
+# (e) bad options raise spam.Error naming the option, and the process carries on
+
+def test_unknown_kernel(periodic36):
+    sim = spam.Simulation(periodic36, kernel="foo")
+    with pytest.raises(spam.Error) as err:
+        sim.setup()  # the kernel is looked up at set-up
+    assert "-spam_kernel" in str(err.value)
+    assert "-spam_kernel foo" in err.value.message
+    assert err.value.code == 86  # PETSC_ERR_ARG_UNKNOWN_TYPE
+    assert err.value.frames and "SpamKernelCreate" in err.value.frames[0]
+    assert sim.closed  # a failed set-up leaves nothing usable
+    with pytest.raises(spam.Error, match="closed"):
+        sim.step(1)
+    _check_usable(periodic36)
+
+
+def test_negative_h(periodic36):
+    with pytest.raises(spam.Error) as err:
+        spam.Simulation(periodic36, h=-1)
+    assert "-spam_h" in err.value.message
+    _check_usable(periodic36)
+
+
+def test_missing_options_file(tmp_path):
+    missing = tmp_path / "nothere.opts"
+    with pytest.raises(spam.Error, match="nothere.opts"):
+        spam.Simulation(missing)
+    _check_usable(str(PERIODIC36))
+
+
+def test_step_errors(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        with pytest.raises(ValueError):
+            sim.step(-1)
+        sim.step(1)
+    with pytest.raises(spam.Error, match="closed"):
+        sim.energies()
+
+
+def _check_usable(scene):
+    with spam.Simulation(scene) as sim:
+        sim.step(2)
+        assert sim.step_number == 2
+        assert sim.energies()["total"] == pytest.approx(2.0, rel=1e-6)
+
+
+# (f) views are of the live state, not copies
+
+def test_views_follow_steps(periodic36):
+    with spam.Simulation(periodic36) as sim:
+        sim.step(1)
+        # zero copy: every access looks at the same memory
+        assert sim.positions.__array_interface__["data"][0] == sim.state.__array_interface__["data"][0]
+        assert np.shares_memory(sim.state, sim.velocities)  # separate accesses, one memory
+        x0, v0 = sim.positions.copy(), sim.velocities.copy()
+        e0 = sim.energies()
+        sim.step(1)
+        x1, v1 = sim.positions, sim.velocities
+        assert not np.array_equal(x1, x0)
+        # one RK4 step: x moves by about dt v, to O(dt^2)
+        assert np.abs(x1 - x0 - DT * v0).max() < 10 * DT * DT * (1 + np.abs(v0).max())
+        assert sim.energies()["kinetic"] != e0["kinetic"]
+        assert 0.5 * mass(sim) * np.sum(v1 * v1) == pytest.approx(sim.energies()["kinetic"], rel=1e-12)
+
+
+# (g) many simulations, no leaks
+
+def test_many_cycles(periodic36):
+    for _ in range(50):
+        with spam.Simulation(periodic36, ts_max_steps=3) as sim:
+            sim.solve()
+            assert sim.step_number == 3
+    assert not any(not s.closed for s in spam._live)
+    _check_usable(periodic36)
+
+
+def test_no_leaks_under_malloc_debug(tmp_path):
+    # PETSc counts its allocations with -malloc_debug: after a warm-up (package registration), a
+    # create / set-up / step / summary / destroy cycle must give every byte back
+    proc = run_python(tmp_path, f"""
+        import spam
+        spam.initialize(["-malloc_debug"])
+        P36 = {str(PERIODIC36)!r}
+
+        def ok():
+            with spam.Simulation(P36) as sim:
+                sim.step(3); sim.energies(); sim.density; sim.positions; sim.summary(); sim.unused_options()
+
+        def bad_kernel():
+            try:
+                spam.Simulation(P36, kernel="foo").setup()
+            except spam.Error:
+                pass
+
+        def bad_h():
+            try:
+                spam.Simulation(P36, h=-1)
+            except spam.Error:
+                pass
+
+        for f in (ok, bad_kernel, bad_h):
+            for _ in range(3):
+                f()
+            before = spam.memory_usage()
+            for _ in range(20):
+                f()
+            print(f.__name__, before, spam.memory_usage() - before)
+        """)
+    rows = [ln.split() for ln in proc.stdout.splitlines()]
+    rows = {r[0]: (float(r[1]), float(r[2])) for r in rows if len(r) == 3 and r[0] in ("ok", "bad_kernel", "bad_h")}
+    assert rows["ok"][0] > 0, proc.stdout  # -malloc_debug took effect
+    growth = {name: d for name, (_, d) in rows.items()}
+    assert growth["ok"] == 0 and growth["bad_kernel"] == 0, proc.stdout
+    # Known library leak, not the binding's: a PetscCheck failing inside SpamSimSetFromOptions's
+    # PetscOptionsBegin/End block skips PetscOptionsEnd and loses its 64-byte title string per failure.
+    assert growth["bad_h"] <= 20 * 64, proc.stdout
+
+
+# (h) petsc4py in one process with spam, in both initialization orders
+
+def test_petsc4py_first(tmp_path):
+    proc = run_python(tmp_path, f"""
+        import petsc4py
+        petsc4py.init(["prog", "-spam_perturb", "0.001"])
+        from petsc4py import PETSc
+        import spam
+        assert not spam.initialize(["-spam_twin_tol", "1e-7"])  # PETSc runs: only adds options
+        with spam.Simulation({str(PERIODIC36)!r}) as sim:
+            # the global database (petsc4py's command line, then ours) seeds each simulation's
+            assert sim.option("spam_perturb") == "0.001" and sim.option("spam_twin_tol") == "1e-7"
+            sim.step(5)
+            initialized, finalized, ours = spam._petsc_state()
+            assert initialized and not ours  # petsc4py's PETSc, petsc4py finalizes it
+            ts = sim.petsc_ts()
+            assert isinstance(ts, PETSc.TS) and ts.getStepNumber() == 5
+            assert abs(ts.getTime() - sim.time) < 1e-15
+            X = sim.petsc_solution()
+            assert X.getSize() == 36 * 5
+            assert (X.getArray(readonly=True).reshape(36, 5) == sim.state).all()
+            assert sim.ts_handle() == ts.handle
+            del ts, X
+        # errors still become exceptions under petsc4py's error handler
+        try:
+            spam.Simulation({str(PERIODIC36)!r}, h=-1)
+        except spam.Error as err:
+            assert "-spam_h" in str(err)
+        else:
+            raise AssertionError("no error")
+        v = PETSc.Vec().createSeq(3); v.set(1.0); assert v.sum() == 3.0
+        print("done")
+        """)
+    assert proc.stdout.strip().endswith("done")
+    assert "error" not in proc.stderr.lower(), proc.stderr
+
+
+def test_spam_first(tmp_path):
+    proc = run_python(tmp_path, f"""
+        import spam
+        sim = spam.Simulation({str(PERIODIC36)!r})
+        sim.step(5)
+        assert spam._petsc_state()[2]  # spam started PETSc and will finalize it
+        import petsc4py
+        petsc4py.init()  # a no-op now
+        from petsc4py import PETSc
+        assert PETSc.Sys.isInitialized()
+        ts = sim.petsc_ts()
+        assert ts.getStepNumber() == 5
+        v = PETSc.Vec().createSeq(4); v.set(2.0); assert v.sum() == 8.0
+        sim.step(1)
+        print("energy", sim.energies()["total"])
+        # sim and v are still alive at exit: spam closes sim, then finalizes PETSc
+        """)
+    assert "energy" in proc.stdout
+    assert "error" not in proc.stderr.lower(), proc.stderr
+
+
+# (i) two ranks give the serial energies
+
+def test_two_ranks_match_serial(tmp_path, periodic36):
+    with spam.Simulation(periodic36) as sim:
+        sim.step(100)
+        serial = sim.energies()
+    proc = run_python(tmp_path, f"""
+        import spam
+        rank, size = spam.comm_world()
+        assert size == 2
+        with spam.Simulation({periodic36!r}) as sim:
+            sim.step(100)
+            assert sim.nglobal == 36 and 0 < sim.nlocal < 36
+            assert sim.positions.shape == (sim.nlocal, 2)
+            en = sim.energies()
+            summary = sim.summary()  # collective: rank 0 writes, both ranks read
+            assert summary["ranks"] == 2
+        try:
+            spam.Simulation({periodic36!r}, kernel="foo").setup()
+        except spam.Error as err:
+            assert "-spam_kernel" in str(err)
+        if rank == 0:
+            print("total", repr(en["total"]), "kinetic", repr(en["kinetic"]))
+        """, nproc=2)
+    words = proc.stdout.split()
+    total, kinetic = float(words[words.index("total") + 1]), float(words[words.index("kinetic") + 1])
+    assert math.isclose(total, serial["total"], rel_tol=1e-10)
+    assert math.isclose(kinetic, serial["kinetic"], rel_tol=1e-10)
