@@ -1,7 +1,8 @@
 /* HDF5 particle output through the public API: a short periodic 36-particle run writes three frames
    (steps 0, 10, 20); frame 2 is read back with PETSc's HDF5 viewer and its positions must lie in the
-   6 x 6 box with z = 0. Only the final FILE.h5 and FILE.xmf may remain, no FILE.h5.part; and a run
-   destroyed before it finishes must leave no output at all. Runs on any number of ranks. */
+   6 x 6 box with z = 0. Only the final FILE.h5 and FILE.xmf may remain, no FILE.h5.part; a run stepped by
+   hand keeps its output when destroyed, and a run whose step fails leaves no output at all. Runs on any
+   number of ranks. */
 #define _POSIX_C_SOURCE 200809L /* mkdtemp */
 #include <spam.h>
 #include <petscviewerhdf5.h>
@@ -20,16 +21,24 @@ static PetscErrorCode CheckExists(MPI_Comm comm, const char path[], PetscBool wa
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode RunSim(MPI_Comm comm, PetscBool finish)
+/* mode 0: solve; 1: step by hand, then destroy; 2: a step that fails (a skin no step can respect) */
+static PetscErrorCode RunSim(MPI_Comm comm, PetscInt mode)
 {
-  SpamSim sim;
+  SpamSim        sim;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
   PetscCall(SpamSimCreate(comm, &sim));
   PetscCall(SpamSimSetFromOptions(sim));
   PetscCall(SpamSimSetUp(sim));
-  if (finish) PetscCall(SpamSimSolve(sim));
-  else PetscCall(SpamSimStep(sim, 5)); /* destroyed mid-run: the error path's close */
+  if (mode == 0) PetscCall(SpamSimSolve(sim));
+  else if (mode == 1) PetscCall(SpamSimStep(sim, 5));
+  else {
+    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
+    ierr = SpamSimStep(sim, 5);
+    PetscCall(PetscPopErrorHandler());
+    PetscCheck(ierr, comm, PETSC_ERR_PLIB, "The step with -spam_skin 1e-9 should have failed");
+  }
   PetscCall(SpamSimDestroy(&sim));
   PetscFunctionReturn(0);
 }
@@ -56,7 +65,7 @@ int main(int argc, char **argv)
   PetscCall(PetscSNPrintf(h5, sizeof(h5), "%s/run.h5", dir));
   PetscCall(PetscSNPrintf(opts, sizeof(opts), "-spam_scene lattice -spam_lattice_n 6,6 -spam_h 1.5 -spam_e0 0.0277777777777777776 -ts_max_steps 20 -spam_output %s -spam_output_every 10", h5));
   PetscCall(PetscOptionsInsertString(NULL, opts));
-  PetscCall(RunSim(comm, PETSC_TRUE));
+  PetscCall(RunSim(comm, 0));
 
   PetscCall(CheckExists(comm, h5, PETSC_TRUE));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s.part", h5));
@@ -92,10 +101,24 @@ int main(int argc, char **argv)
   PetscCall(MPIU_Allreduce(&bad, &gbad, 1, MPIU_INT, MPI_SUM, comm));
   PetscCheck(gbad == 0, comm, PETSC_ERR_PLIB, "%" PetscInt_FMT " positions of /frame_000002 lie outside [0,6) x [0,6) x {0}", gbad);
 
-  /* a run that never finishes leaves neither the output nor its temporary files */
+  /* a run stepped by hand keeps its output */
+  PetscCall(PetscSNPrintf(path, sizeof(path), "%s/stepped.h5", dir));
+  PetscCall(PetscOptionsSetValue(NULL, "-spam_output", path));
+  PetscCall(RunSim(comm, 1));
+  PetscCall(CheckExists(comm, path, PETSC_TRUE));
+  PetscCallMPI(MPI_Barrier(comm));
+  if (rank == 0) {
+    remove(path);
+    PetscCall(PetscSNPrintf(path, sizeof(path), "%s/stepped.xmf", dir));
+    remove(path);
+  }
+
+  /* a run that fails leaves neither the output nor its temporary files */
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/unfinished.h5", dir));
   PetscCall(PetscOptionsSetValue(NULL, "-spam_output", path));
-  PetscCall(RunSim(comm, PETSC_FALSE));
+  PetscCall(PetscOptionsSetValue(NULL, "-spam_skin", "1e-9"));
+  PetscCall(RunSim(comm, 2));
+  PetscCall(PetscOptionsClearValue(NULL, "-spam_skin"));
   PetscCall(CheckExists(comm, path, PETSC_FALSE));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/unfinished.h5.part", dir));
   PetscCall(CheckExists(comm, path, PETSC_FALSE));

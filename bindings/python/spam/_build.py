@@ -88,7 +88,9 @@ def make_builder():
     with open(os.path.join(HERE, "_flat.h")) as fh:
         ffi.cdef(fh.read())
     # one translation unit: the implementation is compiled with cffi's wrappers, nothing else to ship
-    ffi.set_source("spam._spam_cffi", '#include "_flat.c"\n', **kw)
+    # depends: the generated source only #includes _flat.c, so its changes must be named for rebuilds
+    ffi.set_source("spam._spam_cffi", '#include "_flat.c"\n',
+                   depends=[os.path.join(HERE, "_flat.c"), os.path.join(HERE, "_flat.h"), os.path.join(inc, "spam.h")], **kw)
     return ffi
 
 

@@ -100,7 +100,10 @@ PetscErrorCode SpamObserve(SpamSim sim, PetscInt step, PetscReal t)
     PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "\n"));
   }
   PetscCall(PetscLogEventEnd(SPAM_Observe, 0, 0, 0, 0));
-  if (sim->output && sim->output_every > 0 && step % sim->output_every == 0) PetscCall(SpamOutputWrite(sim));
+  if (sim->output && (step == 0 || (sim->output_every > 0 && step % sim->output_every == 0))) {
+    PetscCall(SpamOutputWrite(sim));
+    sim->output_last_step = step;
+  }
   PetscFunctionReturn(0);
 }
 

@@ -78,7 +78,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
   PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
-  PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
+  PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
   {
     const char *twins[] = {"none", "chaos", "isomorph"};
@@ -271,7 +271,8 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
     *simp = NULL;
     PetscFunctionReturn(0);
   }
-  if (sim->output) PetscCall(SpamOutputClose(sim, PETSC_FALSE));
+  /* a run stepped by hand (SpamSimStep, Python) keeps its output unless a step failed */
+  if (sim->output) PetscCall(SpamOutputClose(sim, sim->failed ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SpamSimDestroy(&sim->twin));
   if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
   if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));

@@ -59,7 +59,7 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
 }
 
 /* Advance nsteps steps, or until tmax; both runs of a twin pair advance together. */
-PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
+static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, PetscReal tmax)
 {
   PetscLogDouble t0, t1;
 
@@ -83,6 +83,21 @@ PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
   PetscFunctionReturn(0);
 }
 
+/* A run that fails midway is marked, and its output files are removed rather than left half-written. */
+PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
+{
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
+  ierr = SpamSimAdvance_Private(sim, nsteps, tmax);
+  if (ierr) {
+    sim->failed = PETSC_TRUE;
+    if (sim->output) (void)SpamOutputClose(sim, PETSC_FALSE);
+  }
+  PetscCall(ierr);
+  PetscFunctionReturn(0);
+}
+
 /* Run to -ts_max_steps / -ts_max_time, then compute the run's figures and write the summary. */
 PetscErrorCode SpamSimSolve(SpamSim sim)
 {
@@ -96,7 +111,11 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(SpamSimAdvance(sim, maxsteps - step, maxtime));
   PetscCall(SpamObserveFinish(sim));
-  if (sim->output) PetscCall(SpamOutputClose(sim, PETSC_TRUE));
+  if (sim->output) {
+    PetscCall(TSGetStepNumber(sim->ts, &step));
+    if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */
+    PetscCall(SpamOutputClose(sim, PETSC_TRUE));
+  }
   if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));
   PetscFunctionReturn(0);
 }

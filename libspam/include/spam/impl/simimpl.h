@@ -136,6 +136,8 @@ struct _p_SpamSim {
   SpamFigure *figures;
   PetscInt    nfigures, capfigures;
   void       *output; /* HDF5 writer state */
+  PetscInt    output_last_step;
+  PetscBool   failed; /* a step failed: output is discarded */
 
   /* a second run in lockstep (chaos offset or the MD isomorph) */
   char      twin_type[SPAM_NAME_LEN];
