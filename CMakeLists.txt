@@ -23,13 +23,10 @@ target_include_directories(spam PUBLIC ${CMAKE_SOURCE_DIR}/libspam/include)
 target_link_libraries(spam PUBLIC PkgConfig::PETSC PkgConfig::HDF5 MPI::MPI_C m)
 set_target_properties(spam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
-add_executable(spam_driver drivers/spam.c)
-target_link_libraries(spam_driver PRIVATE spam)
-set_target_properties(spam_driver PROPERTIES OUTPUT_NAME spam)
-
-install(TARGETS spam spam_driver)
+install(TARGETS spam)
 install(FILES libspam/include/spam.h DESTINATION include)
 
 enable_testing()
+add_subdirectory(drivers)
 add_subdirectory(tests/c)
 add_subdirectory(bindings/python)
