@@ -80,3 +80,30 @@ spam_add_test(parallel_md_n2 2 test_parallel ${P36} -spam_model md -spam_potenti
 spam_c_test(test_output)
 spam_add_test(output_serial 1 test_output)
 spam_add_test(output_mpi2 2 test_output)
+
+# Lattice shear stability (seed section 6.1): hand-checked energy changes, small-strain moduli, phonons.
+spam_c_test(test_lattice_stability)
+spam_add_test(lattice_stability 1 test_lattice_stability)
+
+# Viscosity, heat conduction and walls (seed section 6.2).
+spam_c_test(test_transport_reduction)
+spam_add_test(transport_reduction 1 test_transport_reduction ${P36})
+spam_add_test(transport_reduction_walls 1 test_transport_reduction -options_file ${SPAM_SCENES}/heatflow.opts -spam_eta 0 -spam_kappa 0 -steps 100)
+# Fourier heat flow, Lucy h = 2 (to t = 600, averages after t = 200). Statistical errors of the averages
+# are ~2e-4 (block means), far inside the bands, which span the seed's figure and the continuum limit:
+# heat flux between the seed's 0.128 less 20% and Fourier's 0.16; heat in equals heat out within 5%;
+# bulk energy balance to 1e-6 of the bulk energy (RK4 accuracy; kinetic energy is quadratic);
+# momentum balance with fixed walls to rounding.
+set(HEATFLOW -options_file ${SPAM_SCENES}/heatflow.opts)
+spam_add_test(heatflow 1 check_figures ${HEATFLOW}
+  -check "heat_flux>=0.102,heat_flux<=0.16,heat_flux_err<=0.005,heat_imbalance<=0.005,heat_imbalance>=-0.005,energy_accounting_error_rel<=1e-6,momentum_balance_error<=1e-10")
+# the cusp weight function conducts much worse (the seed: 0.06 against 0.128)
+spam_add_test(heatflow_cusp 1 check_figures -options_file ${SPAM_SCENES}/heatflow_cusp.opts
+  -check "heat_flux>=0.01,heat_flux<=0.08,energy_accounting_error_rel<=1e-6")
+# Couette flow, Lucy h = 2, 16,000 RK4 steps: momentum transfer between the seed's 1.17 less 15% and
+# Navier-Stokes' 1.6; heat extracted equals the walls' work within 2%; bulk shear stress below 1/15.
+spam_add_test(couette 1 check_figures -options_file ${SPAM_SCENES}/couette.opts
+  -check "wall_momentum_transfer>=0.995,wall_momentum_transfer<=1.6,heat_extracted_over_work>=0.98,heat_extracted_over_work<=1.02,bulk_sigma_xy>=0.03,bulk_sigma_xy<=0.0667,energy_accounting_error_rel<=1e-6,momentum_balance_error<=1e-10")
+# a walled scene in parallel gives the serial answer
+spam_add_test(parallel_heatflow_n2 2 test_parallel ${HEATFLOW} -steps 100)
+spam_add_test(parallel_couette_n4 4 test_parallel -options_file ${SPAM_SCENES}/couette.opts -steps 100)

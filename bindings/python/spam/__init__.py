@@ -57,10 +57,9 @@ def _check(rc):
 
 def _take_string(pp):
     """Decode and free a string the flat layer allocated."""
-    try:
-        return ffi.string(pp[0]).decode() if pp[0] != ffi.NULL else ""
-    finally:
-        lib.spam_free(pp[0])
+    text = ffi.string(pp[0]).decode() if pp[0] != ffi.NULL else ""
+    _check(lib.spam_free(pp[0]))
+    return text
 
 
 # ------------------------------------------------------------------ PETSc lifecycle
@@ -104,9 +103,15 @@ def _ensure_initialized():
 
 def finalize():
     """Close every open simulation, then PetscFinalize if spam started PETSc (never petsc4py's)."""
+    failure = None
     for sim in list(_live):
-        sim.close()
+        try:
+            sim.close()
+        except Error as exc:  # finalize anyway; report the first failure afterwards
+            failure = failure or exc
     _check(lib.spam_finalize())
+    if failure:
+        raise failure
 
 
 def _at_exit():

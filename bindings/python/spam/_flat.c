@@ -29,14 +29,17 @@ static void FlatAppend(const char *s)
   if (used + 1 < FLAT_MSG_LEN) strncat(flat_msg, s, FLAT_MSG_LEN - used - 1);
 }
 
-/* Record the first error of a call with PETSc's message, then the call chain as PETSc unwinds it. */
+/* Record the first error of a call with PETSc's message, then the call chain as PETSc unwinds it.
+   The first call is normally PETSC_ERROR_INITIAL; a code returned without SETERRQ starts at a
+   PETSC_ERROR_REPEAT with a blank message, and then the generic text of the code stands in. */
 static PetscErrorCode FlatErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   char where[512];
 
   (void)comm;
   (void)ctx;
-  if (p == PETSC_ERROR_INITIAL && !flat_code) {
+  (void)p;
+  if (!flat_code) {
     const char *text = NULL;
     size_t      k;
 
@@ -112,10 +115,16 @@ int spam_last_error(char *message, int len)
   return (int)flat_code;
 }
 
-void spam_free(void *p)
+static PetscErrorCode FlatFree(void *p)
 {
-  /* strings handed out here come from PetscMalloc */
-  if (p) (void)PetscFree(p);
+  PetscFunctionBegin;
+  PetscCall(PetscFree(p)); /* strings handed out here come from PetscMalloc */
+  PetscFunctionReturn(0);
+}
+
+int spam_free(void *p)
+{
+  FLAT_CALL(FlatFree(p));
 }
 
 /* ---------------------------------------------------------------- PETSc lifecycle */
@@ -263,11 +272,6 @@ static PetscErrorCode FlatOptionGet(spam_sim *s, const char *name, char *value, 
 int spam_option_get(spam_sim *sim, const char *name, char *value, int len, int *found)
 {
   FLAT_CALL(FlatOptionGet(sim, name, value, len, found));
-}
-
-int spam_options_insert_global(const char *options)
-{
-  FLAT_CALL(PetscOptionsInsertString(NULL, options));
 }
 
 /* ---------------------------------------------------------------- simulation lifecycle */

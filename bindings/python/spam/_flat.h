@@ -25,7 +25,6 @@ int spam_memory_usage(double *bytes);
 /* The value of an option ("" for a flag) in a simulation's database, or in the global one
    when sim is NULL; found is 0 when the option is not set. */
 int spam_option_get(spam_sim *sim, const char *name, char *value, int len, int *found);
-int spam_options_insert_global(const char *options);
 
 /* A simulation owns a private options database: a copy of the global one at creation, then the
    files and strings inserted here (later insertions win). Destroying it frees the database, so
@@ -44,7 +43,7 @@ int spam_sim_view_figures(spam_sim *sim);                              /* collec
 /* Space-separated names of options in the simulation's database that nothing has read; free the
    string with spam_free. */
 int spam_sim_unused_options(spam_sim *sim, char **names);
-void spam_free(void *p);
+int spam_free(void *p);
 
 int spam_sim_get_sizes(spam_sim *sim, int *dim, int *nlocal, int *nglobal);
 int spam_sim_get_time(spam_sim *sim, double *time, int *step);

@@ -94,6 +94,7 @@ PetscErrorCode SpamObserve(SpamSim sim, PetscInt step, PetscReal t)
     if (iso) sep = maxdiff; /* the isomorph is judged by its largest coordinate difference */
   }
   PetscCall(SeriesPush(&sim->series, step, t, &en, sep));
+  PetscCall(SpamWallsObserve(sim, step, t));
   if (sim->monitor_every > 0 && step % sim->monitor_every == 0) {
     PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "%6" PetscInt_FMT " t %10.4f  kinetic %.12e  internal %.12e  potential %.12e  total %.15e  |P| %.3e", step, (double)t, (double)en.kinetic, (double)en.internal, (double)en.potential, (double)en.total, (double)sim->series.pmax[sim->series.n - 1]));
     if (sim->twin) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "  twin %.3e", (double)sep));
@@ -147,6 +148,7 @@ PetscErrorCode SpamObserveFinish(SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[k0]) / PetscAbsReal(umean)));
     PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
   }
+  PetscCall(SpamWallsFinish(sim));
   if (sim->twin) {
     PetscBool iso;
     PetscCall(PetscStrcmp(sim->twin_type, "isomorph", &iso));

@@ -121,6 +121,7 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscReal   wall;
   PetscInt64  rhs, pairs;
   PetscInt    nref = 0;
+  FILE       *fp   = NULL;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -128,7 +129,6 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
   if (rank == 0) {
-    FILE *fp;
     PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
     fp = fopen(part, "w");
     PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
@@ -161,6 +161,9 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
     JSONOptions(fp, all);
     JSONSeries(fp, &sim->series, sim->twin ? PETSC_TRUE : PETSC_FALSE);
+  }
+  PetscCall(SpamWallsWriteJSON(sim, fp)); /* collective */
+  if (rank == 0) {
     fprintf(fp, "\n}\n");
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
     PetscCheck(rename(part, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Cannot move %s to -spam_summary %s", part, file);

@@ -7,6 +7,7 @@
 #include <spam/impl/simimpl.h>
 #include "../interact/continuum.h"
 #include "../interact/md.h"
+#include "../interact/transport.h"
 
 static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
 {
@@ -72,11 +73,42 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* Pass 3: dx/dt, dv/dt, de/dt into the state-shaped array F. */
+/* Pass 2 (viscous or conducting scenes): velocity and temperature gradients of every owned particle, then
+   its stress and heat flux (divided by rho^2), refreshed on ghosts. */
+PetscErrorCode SpamPassGradients(SpamSim sim)
+{
+  SpamPairTable   *pt = &sim->pairs;
+  PetscInt         n = sim->nown, nvar = sim->nvar, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
+  const PetscReal *x = sim->rec, *aux = sim->aux;
+  PetscReal       *grad = sim->grad, m = sim->mass;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_PassGradients, 0, 0, 0, 0));
+  PetscCall(PetscArrayzero(grad, n * ng));
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij;
+    if (PairIsMD(sim->ptype, i, j)) continue;
+    rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
+    SpamIactGradients(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+    for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
+    if (k < pt->nsym)
+      for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal *a = &aux[i * SPAM_NAUX];
+    SpamIactStress(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &sim->flux[i * nf], &sim->flux[i * nf + sim->nsig]);
+  }
+  PetscCall(PetscLogEventEnd(SPAM_PassGradients, 0, 0, 0, 0));
+  PetscCall(SpamHaloRefreshFlux(sim));
+  PetscFunctionReturn(0);
+}
+
+/* Pass 3: dx/dt, dv/dt, de/dt into the state-shaped array F, and the ledger rates of scenes with walls. */
 PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
 {
   SpamPairTable   *pt = &sim->pairs;
-  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim;
+  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
   const PetscReal *x = sim->rec, *aux = sim->aux;
   const PetscInt  *type = sim->ptype;
   PetscReal        m = sim->mass, invm = 1.0 / sim->mass;
@@ -96,23 +128,38 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
     PetscReal f[SPAM_MAX_DIM], de = 0.0;
     PetscBool sym = (PetscBool)(k < pt->nsym);
 
+    PetscReal heat = 0.0;
+
     if (PairIsMD(type, i, j)) {
       PetscReal phi, dphi;
       sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
       SpamIactPairForce(dim, invm, &pt->dx[k * dim], pt->r[k], dphi, f);
+    } else if (sim->transport) {
+      const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
+      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + sim->nsig, flj + sim->nsig, f, &de, &heat);
     } else {
       SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
     }
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
-    F[i * bs + SPAM_E(dim)] += de;
+    F[i * bs + SPAM_E(dim)] += de + heat;
     if (sym) {
       for (PetscInt d = 0; d < dim; d++) F[j * bs + SPAM_V(dim) + d] -= f[d];
-      F[j * bs + SPAM_E(dim)] += de;
+      F[j * bs + SPAM_E(dim)] += de - heat;
     }
   }
-  /* walls keep their prescribed velocity and energy; atoms carry no internal energy */
+  /* walls keep their prescribed velocity and energy, and book what they would have received; atoms carry
+     no internal energy; smoothed particles book sigma_xy */
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *fi = &F[i * bs];
+    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
+    if (sim->nledger) {
+      for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
+      if (type[i] == SPAM_TYPE_WALL) {
+        li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
+        for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
+      } else if (type[i] == SPAM_TYPE_FLUID && dim > 1) {
+        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
+      }
+    }
     if (type[i] == SPAM_TYPE_WALL) {
       for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
       fi[SPAM_E(dim)] = 0.0;

@@ -66,6 +66,7 @@ PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
   PetscCall(PetscSFDestroy(&halo->sf));
   PetscCall(PetscSFDestroy(&halo->sf_rec));
   PetscCall(PetscSFDestroy(&halo->sf_aux));
+  PetscCall(PetscSFDestroy(&halo->sf_flux));
   halo->nghost = 0;
   PetscFunctionReturn(0);
 }
@@ -168,6 +169,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscSFSetUp(sim->halo.sf));
   PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nvar, &sim->halo.sf_rec));
   PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, SPAM_NAUX, &sim->halo.sf_aux));
+  if (sim->transport) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nflux, &sim->halo.sf_flux));
   PetscCall(PetscFree(remote));
   PetscCall(PetscFree(c.orank));
   PetscCall(PetscFree(c.oindex));
@@ -204,6 +206,17 @@ PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
   PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* Ghost stresses and heat fluxes (over rho^2), after pass 2. */
+PetscErrorCode SpamHaloRefreshFlux(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, sim->flux, sim->flux + sim->nown * sim->nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, sim->flux, sim->flux + sim->nown * sim->nflux, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

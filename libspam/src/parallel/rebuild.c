@@ -14,6 +14,11 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap, &sim->epot));
   PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->pgroup));
+  if (sim->transport) {
+    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nflux, &sim->flux));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * (sim->dim * sim->dim + sim->dim), &sim->grad));
+  }
   sim->nalloc = cap;
   PetscFunctionReturn(0);
 }
@@ -22,7 +27,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
 {
   PetscInt   n, bs, dim = sim->dim;
   PetscReal *u;
-  PetscInt  *type;
+  PetscInt  *type, *group;
   PetscBool  first = sim->X ? PETSC_FALSE : PETSC_TRUE;
 
   PetscFunctionBegin;
@@ -35,6 +40,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscCall(PetscMalloc1(n * dim + 1, &sim->nbr.xref));
   PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&group));
   for (PetscInt p = 0; p < n; p++) {
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal x = u[p * bs + d], off = 0.0;
@@ -42,8 +48,10 @@ PetscErrorCode SpamRebuild(SpamSim sim)
       sim->offset[p * dim + d] = off;
       sim->nbr.xref[p * dim + d] = x;
     }
-    sim->ptype[p] = type[p];
+    sim->ptype[p]  = type[p];
+    sim->pgroup[p] = group[p];
   }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(SpamSimLoadRecords(sim, u));
   PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));

@@ -25,11 +25,6 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsReal("-spam_lattice_spacing", "Nearest-neighbour spacing", "SpamSceneCreate_Lattice", lat->spacing, &lat->spacing, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
   PetscOptionsHeadEnd();
-  for (PetscInt d = 0; d < sim->dim; d++)
-    PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
-  PetscCheck(lat->spacing > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive, got %g", (double)lat->spacing);
-  PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
-  PetscCheck(lat->kind == 0 || lat->n[1] % 2 == 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "A periodic triangular lattice needs an even number of rows in -spam_lattice_n, got %" PetscInt_FMT, lat->n[1]);
   PetscFunctionReturn(0);
 }
 
@@ -59,6 +54,11 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
   PetscReal  *u, a[SPAM_MAX_DIM], mom[SPAM_MAX_DIM + 1] = {0, 0, 0, 0}, gmom[SPAM_MAX_DIM + 1], ke[SPAM_MAX_DIM] = {0, 0, 0}, gke[SPAM_MAX_DIM];
 
   PetscFunctionBegin;
+  for (PetscInt d = 0; d < sim->dim; d++)
+    PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
+  PetscCheck(lat->spacing > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive, got %g", (double)lat->spacing);
+  PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
+  PetscCheck(lat->kind == 0 || lat->n[1] % 2 == 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "A periodic triangular lattice needs an even number of rows in -spam_lattice_n, got %" PetscInt_FMT, lat->n[1]);
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   for (PetscInt d = 0; d < dim; d++) {
@@ -115,7 +115,7 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
   PetscCall(MPIU_Allreduce(ke, gke, dim, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt p = 0; p < nloc; p++)
     for (PetscInt d = 0; d < dim; d++) u[p * nvar + dim + d] *= gke[d] > 0.0 ? PetscSqrtReal(sim->kinetic0 / dim / gke[d]) : 0.0;
-  PetscCall(SpamSimAddParticles(sim, nloc, u, id, type));
+  PetscCall(SpamSimAddParticles(sim, nloc, u, id, type, NULL));
   PetscCall(PetscFree3(u, id, type));
   PetscFunctionReturn(0);
 }

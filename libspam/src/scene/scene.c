@@ -17,6 +17,7 @@ PetscErrorCode SpamSceneRegisterAll(void)
   if (SpamSceneRegisterAllCalled) PetscFunctionReturn(0);
   SpamSceneRegisterAllCalled = PETSC_TRUE;
   PetscCall(SpamSceneRegister("lattice", SpamSceneCreate_Lattice));
+  PetscCall(SpamSceneRegister("channel", SpamSceneCreate_Channel));
   PetscFunctionReturn(0);
 }
 
@@ -36,9 +37,10 @@ PetscReal SpamRandomUniform(PetscInt64 seed, PetscInt64 id, PetscInt comp)
 }
 
 /* Append n particles to this rank's swarm: records u (stride nvar), ids and types. */
-PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[], const PetscInt id[], const PetscInt type[])
+/* group[] (may be NULL: all 0) tells which wall a wall particle belongs to. */
+PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[], const PetscInt id[], const PetscInt type[], const PetscInt group[])
 {
-  PetscInt   nold, bs, *fid, *ftype;
+  PetscInt   nold, bs, *fid, *ftype, *fgroup;
   PetscReal *fu;
 
   PetscFunctionBegin;
@@ -47,11 +49,14 @@ PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[],
   PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&fu));
   PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&fid));
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&ftype));
+  PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&fgroup));
   for (PetscInt p = 0; p < n; p++) {
     for (PetscInt k = 0; k < bs; k++) fu[(nold + p) * bs + k] = k < sim->nvar ? u[p * sim->nvar + k] : 0.0;
     fid[nold + p]   = id[p];
-    ftype[nold + p] = type[p];
+    ftype[nold + p]  = type[p];
+    fgroup[nold + p] = group ? group[p] : 0;
   }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&fgroup));
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&ftype));
   PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&fid));
   PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&fu));

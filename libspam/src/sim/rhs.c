@@ -33,6 +33,7 @@ static PetscErrorCode Prepare(SpamSim sim, const PetscReal u[])
   PetscCall(SpamHaloRefreshRecords(sim));
   PetscCall(SpamPairTableFill(sim));
   if (sim->has_fluid) PetscCall(SpamPassDensity(sim));
+  if (sim->transport) PetscCall(SpamPassGradients(sim));
   PetscFunctionReturn(0);
 }
 
@@ -53,7 +54,7 @@ PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
   sim->pair_evals += sim->pairs.npairs;
   PetscCall(SpamPassRates(sim, f));
   for (PetscInt p = 0; p < sim->nown; p++) /* tangent-vector slots, when present, belong to the Lyapunov module */
-    for (PetscInt k = sim->nvar; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+    for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
   PetscCall(VecRestoreArray(F, &f));
   PetscCall(VecRestoreArrayRead(X, &u));
   PetscCall(PetscLogEventEnd(SPAM_RHSEval, 0, 0, 0, 0));

@@ -29,6 +29,7 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   sim->perturb      = 0.0;
   sim->twin_offset  = 1e-12;
   sim->twin_tol     = 1e-6;
+  sim->flux_interval = 1.0;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
   PetscFunctionReturn(0);
@@ -43,66 +44,75 @@ PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
 
 PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
+  MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
   PetscErrorCode (*scene_create)(SpamSim) = NULL;
-  PetscInt  model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0;
-  PetscBool flg;
-  char      twin[SPAM_NAME_LEN];
+  PetscInt    model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
+  PetscBool   flg;
+  const char *twins[] = {"none", "chaos", "isomorph"};
+  const char *means[] = {"geometric", "arithmetic"};
 
   PetscFunctionBegin;
+  for (PetscInt k = 0; k < 3; k++) {
+    PetscBool same;
+    PetscCall(PetscStrcmp(sim->twin_type, twins[k], &same));
+    if (same) which = k;
+  }
   PetscObjectOptionsBegin((PetscObject)sim);
   PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
   PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->dim, &sim->dim, NULL));
-  PetscCheck(sim->dim >= 1 && sim->dim <= 3, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
   PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->kernel_type, sim->kernel_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->h, &sim->h, NULL));
-  PetscCheck(sim->h > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
   PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->eos_type, sim->eos_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[model], &model, NULL));
-  sim->default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
+  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamSimSetFromOptions", sim->eta, &sim->eta, NULL));
+  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamSimSetFromOptions", sim->eta_v, &sim->eta_v, NULL));
+  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamSimSetFromOptions", sim->kappa, &sim->kappa, NULL));
+  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
+  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsReal("-spam_potential_eps", "Energy scale of the pair potential", "SpamSimSetFromOptions", sim->pot_eps, &sim->pot_eps, NULL));
   PetscCall(PetscOptionsReal("-spam_potential_sigma", "Range of the quartic potential", "SpamSimSetFromOptions", sim->pot_sigma, &sim->pot_sigma, NULL));
   PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
-  PetscCheck(sim->mass > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
   if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
-  PetscCheck(sim->skin > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the initial velocities", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
   PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
-  PetscCheck(sim->e0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
-  PetscCheck(sim->kinetic0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
-  PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
   PetscCall(PetscOptionsReal("-spam_average_after", "Time after which averages and fluctuations are taken", "SpamSimSetFromOptions", sim->average_after, &sim->average_after, NULL));
+  PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
   PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
   PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
-  PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
-  {
-    const char *twins[] = {"none", "chaos", "isomorph"};
-    PetscInt    which   = 0;
-    for (PetscInt k = 0; k < 3; k++) {
-      PetscBool same;
-      PetscCall(PetscStrcmp(sim->twin_type, twins[k], &same));
-      if (same) which = k;
-    }
-    PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
-    PetscCall(PetscStrncpy(twin, twins[which], sizeof(twin)));
-    PetscCall(PetscStrncpy(sim->twin_type, twin, SPAM_NAME_LEN));
-  }
+  PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
+  PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
   PetscCall(PetscOptionsReal("-spam_twin_offset", "Initial offset of the chaos twin", "SpamSimSetFromOptions", sim->twin_offset, &sim->twin_offset, NULL));
   PetscCall(PetscOptionsReal("-spam_twin_tol", "Separation below which the twins count as together", "SpamSimSetFromOptions", sim->twin_tol, &sim->twin_tol, NULL));
-
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
-  PetscCheck(scene_create, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
-  if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-  PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
-  PetscCall((*scene_create)(sim));
-  PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
-  if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
+  if (scene_create) {
+    if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
+    sim->has_walls = PETSC_FALSE;
+    PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
+    PetscCall((*scene_create)(sim));
+    PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
+    if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
+  }
   PetscOptionsEnd();
+  sim->default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
+
+  /* checked after the options block, so that a bad value leaves nothing half-read behind */
+  PetscCheck(scene_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
+  PetscCheck(sim->dim >= 1 && sim->dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
+  PetscCheck(sim->h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
+  PetscCheck(sim->mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);
+  PetscCheck(sim->skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
+  PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
+  PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
+  PetscCheck(sim->eta >= 0.0 && sim->eta_v >= 0.0 && sim->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
+  PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
+  PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
   PetscFunctionReturn(0);
 }
 
@@ -160,8 +170,12 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
   PetscCall(SpamEOSCreate(sim->eos_type, sim->mass, &sim->eos));
   PetscCall(SpamPotentialCreate(sim->potential_type, sim->pot_eps, sim->pot_sigma, sim->kernel, &sim->potential));
-  sim->nvar   = 2 * sim->dim + 1;
-  sim->nstate = sim->nvar;
+  sim->nvar      = 2 * sim->dim + 1;
+  sim->nledger   = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
+  sim->nstate    = sim->nvar + sim->nledger;
+  sim->transport = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
+  sim->nsig      = sim->dim * (sim->dim + 1) / 2;
+  sim->nflux     = sim->nsig + sim->dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
@@ -171,6 +185,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "u", sim->nstate, PETSC_REAL));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "id", 1, PETSC_INT));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "type", 1, PETSC_INT));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "group", 1, PETSC_INT));
   PetscCall(DMSwarmFinalizeFieldRegister(sim->swarm));
   PetscCall(DMSwarmSetLocalSizes(sim->swarm, 0, 16));
 
@@ -251,6 +266,8 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
   if (sim->kernel) PetscCall(SpamKernelView(sim->kernel, viewer));
   if (sim->has_fluid && sim->eos) PetscCall(SpamEOSView(sim->eos, viewer));
+  if (sim->transport) PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
+  else PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
   if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1, sim->dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
@@ -293,6 +310,10 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(PetscFree(sim->density));
   PetscCall(PetscFree(sim->uprev));
   PetscCall(PetscFree(sim->ptype));
+  PetscCall(PetscFree(sim->pgroup));
+  PetscCall(PetscFree(sim->flux));
+  PetscCall(PetscFree(sim->grad));
+  PetscCall(SpamWallsDestroy(&sim->walls));
   PetscCall(SpamSeriesDestroy(&sim->series));
   PetscCall(PetscFree(sim->figures));
   if (sim->own_options) {

@@ -6,6 +6,7 @@
 #include <petsc/private/petscimpl.h>
 #include <petscdmda.h>
 #include <petscsf.h>
+#include <stdio.h>
 #include <spam/impl/kernelimpl.h>
 #include <spam/impl/eosimpl.h>
 #include <spam/impl/potentialimpl.h>
@@ -25,6 +26,27 @@ PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates,
 /* Per-particle derived quantities, computed in the passes and refreshed on ghosts. */
 enum { SPAM_AUX_RHO = 0, SPAM_AUX_PRHO2, SPAM_AUX_P, SPAM_AUX_T, SPAM_NAUX };
 
+/* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
+   own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
+   energy and momentum they would receive (heat, impulse); for smoothed particles: the integral of sigma_xy. */
+#define SPAM_LEDGER_HEAT(dim) 0
+#define SPAM_LEDGER_IMPULSE(dim) 1
+#define SPAM_LEDGER_SXY(dim) (1 + (dim))
+#define SPAM_NLEDGER(dim) (2 + (dim))
+#define SPAM_MAX_WALL_GROUPS 4
+
+/* Index of the symmetric tensor component (a, b) in dim(dim+1)/2 storage: diagonal first, then xy, xz, yz. */
+static inline PetscInt SpamSymIndex(PetscInt dim, PetscInt a, PetscInt b)
+{
+  if (a == b) return a;
+  if (a > b) {
+    PetscInt t = a;
+    a          = b;
+    b          = t;
+  }
+  return dim + (a == 0 ? b - 1 : (dim == 3 ? 2 : 0));
+}
+
 typedef struct _SpamSceneOps *SpamSceneOps;
 struct _SpamSceneOps {
   PetscErrorCode (*setfromoptions)(SpamSim, PetscOptionItems *);
@@ -40,7 +62,7 @@ typedef struct {
   PetscInt     *origin_rank, *origin_index; /* where each ghost's owner lives */
   PetscReal    *shift;                      /* nghost x dim periodic shifts */
   PetscSF       sf;                         /* roots: owned particles; leaves: ghosts */
-  PetscSF       sf_rec, sf_aux;             /* the same, for records of nvar and SPAM_NAUX reals */
+  PetscSF       sf_rec, sf_aux, sf_flux;    /* the same, for records of nvar, SPAM_NAUX and nflux reals */
 } SpamHalo;
 
 /* Verlet lists with a skin, built from the positions at the last rebuild. */
@@ -70,6 +92,16 @@ typedef struct {
   PetscReal value;
 } SpamFigure;
 
+/* Wall ledgers summed per wall group, and the bulk's energy and momentum, at each observation. */
+typedef struct {
+  PetscInt   ngroups, n, cap;
+  PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
+  PetscInt   nbulk;
+  /* time-averaged profiles across the channel */
+  PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
+  PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
+} SpamWallSeries;
+
 struct _SpamSimOps {
   PetscErrorCode (*dummy)(SpamSim);
 };
@@ -92,6 +124,13 @@ struct _p_SpamSim {
   SpamPotential potential;
   PetscBool     has_fluid, has_atoms; /* over all ranks */
   PetscReal     rcut;                 /* max interaction range */
+  PetscReal     eta, eta_v, kappa;    /* shear and bulk viscosity, heat conductivity */
+  PetscInt      rho_mean;             /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  PetscBool     transport;            /* run the gradient pass and the tensor rates */
+  PetscBool     transport_always;     /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
+  PetscInt      nsig, nflux;          /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool     has_walls;            /* the scene has wall particles: the state carries ledgers */
+  PetscInt      nledger;
   PetscReal     skin, rlist;
 
   /* scene */
@@ -116,7 +155,8 @@ struct _p_SpamSim {
   /* work: owned particles first, then ghosts */
   PetscInt       nown, nalloc;
   PetscReal     *rec, *aux, *offset, *epot;
-  PetscInt      *ptype;
+  PetscInt      *ptype, *pgroup;
+  PetscReal     *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
   PetscReal     *density; /* owned densities handed out by SpamSimGetDensity */
   PetscInt       density_cap;
   SpamHalo       halo;
@@ -133,6 +173,8 @@ struct _p_SpamSim {
   char       run_name[SPAM_NAME_LEN];
   char       summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
   SpamSeries series;
+  SpamWallSeries walls;
+  PetscReal  flux_interval; /* averaging interval of the wall rates, for their fluctuations */
   SpamFigure *figures;
   PetscInt    nfigures, capfigures;
   void       *output; /* HDF5 writer state */
@@ -153,7 +195,7 @@ struct _p_SpamSim {
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
-PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[]);
+PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[], const PetscInt[]);
 PETSC_INTERN PetscErrorCode SpamSimLoadRecords(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSimComputeDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSimComputePotentialEnergy(SpamSim, const PetscReal[], PetscReal *);
@@ -166,6 +208,7 @@ PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
@@ -176,6 +219,7 @@ PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
 PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
 PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPassPotential(SpamSim, PetscReal *);
 
@@ -184,6 +228,7 @@ PETSC_INTERN PetscErrorCode SpamSceneRegisterAll(void);
 PETSC_EXTERN PetscFunctionList SpamSceneList;
 PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
+PETSC_INTERN PetscErrorCode    SpamSceneCreate_Channel(SpamSim);
 PETSC_INTERN PetscReal         SpamRandomUniform(PetscInt64, PetscInt64, PetscInt);
 
 /* observe/ */
@@ -191,6 +236,10 @@ PETSC_INTERN PetscErrorCode SpamObserve(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamObserveFinish(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSeriesDestroy(SpamSeries *);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
+PETSC_INTERN PetscErrorCode SpamWallsObserve(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamWallsFinish(SpamSim);
+PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
+PETSC_INTERN PetscErrorCode SpamWallsWriteJSON(SpamSim, FILE *);
 
 /* io/ */
 PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);

@@ -1,0 +1,68 @@
+/* Pure pair functions of viscous, heat-conducting smoothed particles (seed section 6.2; DESIGN.md for the
+   tensor form). Symmetric tensors are stored as dim(dim+1)/2 components (SpamSymIndex). */
+#ifndef SPAM_INTERACT_TRANSPORT_H
+#define SPAM_INTERACT_TRANSPORT_H
+
+#include <spam/impl/simimpl.h>
+
+/* Mean density of a pair in the gradient sums: geometric (the seed's choice) or arithmetic. */
+static inline PetscReal SpamIactPairDensity(PetscInt mean, PetscReal rhoi, PetscReal rhoj)
+{
+  return mean ? 0.5 * (rhoi + rhoj) : PetscSqrtReal(rhoi * rhoj);
+}
+
+/* Gradient pass: <grad v>_ab = -m sum_j (dx_a / r) w' (v_i - v_j)_b / rho_ij and
+   <grad T>_a = -m sum_j (T_i - T_j) (dx_a / r) w' / rho_ij. The pair adds the same amounts to i and j
+   (both the separation and the differences change sign). g[] holds dim*dim velocity-gradient terms, then dim
+   temperature-gradient terms. */
+static inline void SpamIactGradients(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], PetscReal Ti, PetscReal Tj, PetscReal rhoij, PetscReal g[])
+{
+  PetscReal c = -m * dw / (r * rhoij);
+
+  for (PetscInt a = 0; a < dim; a++) {
+    for (PetscInt b = 0; b < dim; b++) g[a * dim + b] = c * dx[a] * (vi[b] - vj[b]);
+    g[dim * dim + a] = c * dx[a] * (Ti - Tj);
+  }
+}
+
+/* Constitutive closure of one particle: sigma = (-P + eta_V tr D) I + eta (2D - (2/dim) tr D I) with D the
+   symmetric part of grad v, and Q = -kappa grad T; returned divided by rho^2. */
+static inline void SpamIactStress(PetscInt dim, PetscReal eta, PetscReal eta_v, PetscReal kappa, PetscReal rho, PetscReal P, const PetscReal g[], PetscReal S[], PetscReal q[])
+{
+  PetscReal tr = 0.0, irho2 = 1.0 / (rho * rho);
+
+  for (PetscInt a = 0; a < dim; a++) tr += g[a * dim + a];
+  for (PetscInt a = 0; a < dim; a++)
+    for (PetscInt b = a; b < dim; b++) {
+      PetscReal Dab = 0.5 * (g[a * dim + b] + g[b * dim + a]), sig = 2.0 * eta * Dab;
+      if (a == b) sig += -P + eta_v * tr - 2.0 * eta * tr / dim;
+      S[SpamSymIndex(dim, a, b)] = sig * irho2;
+    }
+  for (PetscInt a = 0; a < dim; a++) q[a] = -kappa * g[dim * dim + a] * irho2;
+}
+
+/* Rates of a pair with S = sigma_i/rho_i^2 + sigma_j/rho_j^2 and q = Q_i/rho_i^2 + Q_j/rho_j^2:
+     dv_i/dt += f = m S . grad_i w,  dv_j/dt -= f
+     de_i/dt and de_j/dt += de_mech = -(m/2) S : (v_ij grad_i w)
+     de_i/dt += de_heat = -m q . grad_i w,  de_j/dt -= de_heat */
+static inline void SpamIactTransportRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], const PetscReal Si[], const PetscReal Sj[], const PetscReal qi[], const PetscReal qj[], PetscReal f[], PetscReal *de_mech, PetscReal *de_heat)
+{
+  PetscReal gw[SPAM_MAX_DIM], c = dw / r, mech = 0.0, heat = 0.0;
+
+  for (PetscInt a = 0; a < dim; a++) gw[a] = c * dx[a];
+  for (PetscInt a = 0; a < dim; a++) {
+    PetscReal fa = 0.0;
+    for (PetscInt b = 0; b < dim; b++) {
+      PetscInt  k   = SpamSymIndex(dim, a, b);
+      PetscReal Sab = Si[k] + Sj[k];
+      fa += Sab * gw[b];
+      mech += Sab * (vi[a] - vj[a]) * gw[b];
+    }
+    f[a] = m * fa;
+    heat += (qi[a] + qj[a]) * gw[a];
+  }
+  *de_mech = -0.5 * m * mech;
+  *de_heat = -m * heat;
+}
+
+#endif
