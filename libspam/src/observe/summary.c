@@ -156,6 +156,20 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
       fprintf(fp, ": ");
       JSONNumber(fp, ref);
     }
+    fprintf(fp, "\n  },\n  \"theory\": {");
+    nref = 0;
+    for (PetscInt k = 0; k < sim->nfigures; k++) {
+      char      opt[SPAM_NAME_LEN + 20];
+      PetscReal ref;
+      PetscBool flg;
+      PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_theory_%s", sim->figures[k].name));
+      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+      if (!flg) continue;
+      fprintf(fp, "%s\n    ", nref++ ? "," : "");
+      JSONString(fp, sim->figures[k].name);
+      fprintf(fp, ": ");
+      JSONNumber(fp, ref);
+    }
     fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
     JSONNumber(fp, wall);
     fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
@@ -172,7 +186,8 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscFunctionReturn(0);
 }
 
-/* The figures beside their references, then the cost: what every driver prints at the end. */
+/* The figures beside the seed's values (-spam_ref_<figure>) and the continuum's (-spam_theory_<figure>), then
+   the cost: what every driver prints at the end. */
 PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
 {
   PetscReal  wall;
@@ -180,15 +195,18 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
 
   PetscFunctionBegin;
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22s %22s\n", "figure", "spam", "reference"));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20s %14s %14s\n", "figure", "spam", "seed", "theory"));
   for (PetscInt k = 0; k < sim->nfigures; k++) {
-    char      opt[SPAM_NAME_LEN + 16];
+    char      opt[SPAM_NAME_LEN + 20], col[2][32];
     PetscReal ref;
     PetscBool flg;
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s", sim->figures[k].name));
-    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
-    if (flg) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22.10g %22.10g\n", sim->figures[k].name, (double)sim->figures[k].value, (double)ref));
-    else PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %22.10g %22s\n", sim->figures[k].name, (double)sim->figures[k].value, "-"));
+    for (PetscInt c = 0; c < 2; c++) {
+      PetscCall(PetscSNPrintf(opt, sizeof(opt), c ? "-spam_theory_%s" : "-spam_ref_%s", sim->figures[k].name));
+      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+      if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
+      else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
+    }
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", sim->figures[k].name, (double)sim->figures[k].value, col[0], col[1]));
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));
