@@ -411,8 +411,8 @@ def charts(res, outdir):
 # ----------------------------------------------------------------------------------------------- main
 
 def default_steps(N):
-    """spam RK4 steps of a timed run: a few seconds at ~4e6 particle-RHS-evaluations per second."""
-    return int(max(5, min(500, round(5e5 / N))))
+    """spam RK4 steps of a timed run: about 2 s at ~4e6 particle-RHS-evaluations per second."""
+    return int(max(5, min(2000, round(2e6 / N))))
 
 
 def summarize(records):
@@ -510,7 +510,7 @@ def main():
     ap.add_argument("--sizes", help="comma-separated N (default 1e3,1e4,1e5,1e6)")
     ap.add_argument("--ranks", default="1,2")
     ap.add_argument("--repeats", type=int, default=None, help="repeats per configuration (default 3, 2 with --quick; 1e6 runs once less)")
-    ap.add_argument("--steps", type=int, default=None, help="spam RK4 steps per timed run (default ~5e5/N, 5..500); LAMMPS does 4x as many steps (same force evaluations)")
+    ap.add_argument("--steps", type=int, default=None, help="spam RK4 steps per timed run (default ~2e6/N, 5..2000); LAMMPS does 4x as many steps (same force evaluations)")
     ap.add_argument("--lammps", action="store_true", help="run LAMMPS side by side (creates the venv and installs the wheel if needed)")
     ap.add_argument("--venv", default=os.path.join(HERE, ".venv"))
     ap.add_argument("--build", default=None, help="spam build directory (default: build-bench, then build)")

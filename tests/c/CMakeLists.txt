@@ -89,14 +89,15 @@ spam_add_test(lattice_stability 1 test_lattice_stability)
 spam_c_test(test_transport_reduction)
 spam_add_test(transport_reduction 1 test_transport_reduction ${P36})
 spam_add_test(transport_reduction_walls 1 test_transport_reduction -options_file ${SPAM_SCENES}/heatflow.opts -spam_eta 0 -spam_kappa 0 -steps 100)
-# Fourier heat flow, Lucy h = 2 (to t = 600, averages after t = 200). Statistical errors of the averages
-# are ~2e-4 (block means), far inside the bands, which span the seed's figure and the continuum limit:
-# heat flux between the seed's 0.128 less 20% and Fourier's 0.16; heat in equals heat out within 5%;
+# Fourier heat flow, Lucy h = 2 (to t = 600, averages after t = 200). The time average's statistical
+# error is ~2e-4 (block means); the spread over initial configurations is larger: seeds 1-5 gave 0.103,
+# 0.112, 0.105, 0.113, 0.110 (mean 0.109, sd 0.0045). Band: mean - 4 sd = 0.09 up to Fourier's 0.16
+# (the seed's 0.128 lies inside); heat in equals heat out within 0.005 (5% of the flux);
 # bulk energy balance to 1e-6 of the bulk energy (RK4 accuracy; kinetic energy is quadratic);
 # momentum balance with fixed walls to rounding.
 set(HEATFLOW -options_file ${SPAM_SCENES}/heatflow.opts)
 spam_add_test(heatflow 1 check_figures ${HEATFLOW}
-  -check "heat_flux>=0.102,heat_flux<=0.16,heat_flux_err<=0.005,heat_imbalance<=0.005,heat_imbalance>=-0.005,energy_accounting_error_rel<=1e-6,momentum_balance_error<=1e-10")
+  -check "heat_flux>=0.09,heat_flux<=0.16,heat_flux_err<=0.005,heat_imbalance<=0.005,heat_imbalance>=-0.005,energy_accounting_error_rel<=1e-6,momentum_balance_error<=1e-10")
 # the cusp weight function conducts much worse (the seed: 0.06 against 0.128)
 spam_add_test(heatflow_cusp 1 check_figures -options_file ${SPAM_SCENES}/heatflow_cusp.opts
   -check "heat_flux>=0.01,heat_flux<=0.08,energy_accounting_error_rel<=1e-6")

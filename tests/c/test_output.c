@@ -21,7 +21,7 @@ static PetscErrorCode CheckExists(MPI_Comm comm, const char path[], PetscBool wa
   PetscFunctionReturn(0);
 }
 
-/* mode 0: solve; 1: step by hand, then destroy; 2: a step that fails (a skin no step can respect) */
+/* mode 0: solve; 1: step by hand, then destroy; 2: a step that fails (a tolerance no step can meet) */
 static PetscErrorCode RunSim(MPI_Comm comm, PetscInt mode)
 {
   SpamSim        sim;
@@ -37,7 +37,7 @@ static PetscErrorCode RunSim(MPI_Comm comm, PetscInt mode)
     PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
     ierr = SpamSimStep(sim, 5);
     PetscCall(PetscPopErrorHandler());
-    PetscCheck(ierr, comm, PETSC_ERR_PLIB, "The step with -spam_skin 1e-9 should have failed");
+    PetscCheck(ierr, comm, PETSC_ERR_PLIB, "The step with an unreachable tolerance and no rejections allowed should have failed");
   }
   PetscCall(SpamSimDestroy(&sim));
   PetscFunctionReturn(0);
@@ -116,9 +116,9 @@ int main(int argc, char **argv)
   /* a run that fails leaves neither the output nor its temporary files */
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/unfinished.h5", dir));
   PetscCall(PetscOptionsSetValue(NULL, "-spam_output", path));
-  PetscCall(PetscOptionsSetValue(NULL, "-spam_skin", "1e-9"));
+  PetscCall(PetscOptionsInsertString(NULL, "-ts_rk_type 5dp -ts_adapt_type basic -ts_rtol 1e-14 -ts_atol 1e-14 -ts_max_reject 0 -ts_dt 1"));
   PetscCall(RunSim(comm, 2));
-  PetscCall(PetscOptionsClearValue(NULL, "-spam_skin"));
+  PetscCall(PetscOptionsInsertString(NULL, "-ts_rk_type 4 -ts_adapt_type none -ts_dt 0.05"));
   PetscCall(CheckExists(comm, path, PETSC_FALSE));
   PetscCall(PetscSNPrintf(path, sizeof(path), "%s/unfinished.h5.part", dir));
   PetscCall(CheckExists(comm, path, PETSC_FALSE));

@@ -16,11 +16,19 @@ static PetscErrorCode IdealEnergy(const struct _p_SpamEOS *eos, PetscReal rho, P
   PetscFunctionReturn(0);
 }
 
+static PetscReal IdealSound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)
+{
+  (void)eos;
+  (void)rho;
+  return 2.0 * PetscMax(e, 0.0); /* dP/drho = e, plus (P/rho^2) dP/de = e */
+}
+
 PetscErrorCode SpamEOSCreate_Ideal(SpamEOS eos)
 {
   PetscFunctionBegin;
   eos->energy_dependent = PETSC_TRUE;
   eos->state            = IdealState;
   eos->energy           = IdealEnergy;
+  eos->sound2           = IdealSound2;
   PetscFunctionReturn(0);
 }

@@ -17,6 +17,12 @@ static PetscErrorCode IsentropicEnergy(const struct _p_SpamEOS *eos, PetscReal r
   PetscFunctionReturn(0);
 }
 
+static PetscReal IsentropicSound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)
+{
+  (void)e;
+  return 2.0 * eos->param[0] * rho;
+}
+
 PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS eos)
 {
   PetscFunctionBegin;
@@ -24,5 +30,6 @@ PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS eos)
   eos->param[0]         = 1.0 / (2.0 * eos->mass * eos->mass);
   eos->state            = IsentropicState;
   eos->energy           = IsentropicEnergy;
+  eos->sound2           = IsentropicSound2;
   PetscFunctionReturn(0);
 }

@@ -16,11 +16,19 @@ static PetscErrorCode Rho2m1Energy(const struct _p_SpamEOS *eos, PetscReal rho, 
   PetscFunctionReturn(0);
 }
 
+static PetscReal Rho2m1Sound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)
+{
+  (void)eos;
+  (void)e;
+  return 2.0 * rho;
+}
+
 PetscErrorCode SpamEOSCreate_Rho2m1(SpamEOS eos)
 {
   PetscFunctionBegin;
   eos->energy_dependent = PETSC_FALSE;
   eos->state            = Rho2m1State;
   eos->energy           = Rho2m1Energy;
+  eos->sound2           = Rho2m1Sound2;
   PetscFunctionReturn(0);
 }

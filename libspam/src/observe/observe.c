@@ -78,6 +78,65 @@ PetscErrorCode SpamSimCompare(SpamSim a, SpamSim b, PetscReal *dist, PetscReal *
   PetscFunctionReturn(0);
 }
 
+/* Time-step estimates from the last pass 1 and the present speeds: sound (CFL 0.25 h / (c + |v|)) and the
+   diffusion limits of viscosity (0.125 rho h^2 / eta) and conduction (0.125 rho h^2 / (m kappa)), h the range. */
+static PetscErrorCode ObserveTimeStep(SpamSim sim, const PetscReal u[])
+{
+  PetscReal loc[3] = {sim->stage_c2max, 0.0, -sim->stage_rhomin}, glob[3], h = sim->h, c, dt;
+
+  PetscFunctionBegin;
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    PetscReal v2 = 0.0;
+    if (sim->ptype[p] == SPAM_TYPE_WALL) continue;
+    for (PetscInt d = 0; d < sim->dim; d++) v2 += PetscSqr(u[p * sim->nstate + SPAM_V(sim->dim) + d]);
+    loc[1] = PetscMax(loc[1], v2);
+  }
+  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
+  if (!sim->has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
+  c = PetscSqrtReal(glob[0]) + PetscSqrtReal(glob[1]);
+  if (c > 0.0) sim->dt_sound = PetscMin(sim->dt_sound, 0.25 * h / c);
+  if (sim->eta > 0.0) sim->dt_viscous = PetscMin(sim->dt_viscous, 0.125 * (-glob[2]) * h * h / sim->eta);
+  if (sim->kappa > 0.0) sim->dt_conductive = PetscMin(sim->dt_conductive, 0.125 * (-glob[2]) * h * h / (sim->mass * sim->kappa));
+  PetscCall(TSGetTimeStep(sim->ts, &dt));
+  if (!sim->dt_warned && dt > PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive))) {
+    sim->dt_warned = PETSC_TRUE;
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "WARNING: -ts_dt %g exceeds the time-step estimate %g (sound %g, viscous %g, conductive %g)\n", (double)dt, (double)PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive)), (double)sim->dt_sound, (double)sim->dt_viscous, (double)sim->dt_conductive));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Instability, detected by the run itself: energy growth past -spam_blowup_energy, a NaN, or a particle
+   leaving the box across a wall-bounded (non-periodic) side. The run then stops cleanly and says why. */
+static PetscErrorCode ObserveStability(SpamSim sim, PetscInt step, const SpamEnergies *en, const PetscReal u[])
+{
+  PetscInt loc = 0, glob;
+
+  PetscFunctionBegin;
+  if (sim->unstable) PetscFunctionReturn(0);
+  if (PetscIsInfOrNanReal(en->total)) loc = 2;
+  else if (sim->has_walls) { /* walls do work and take heat: judge the energy balance instead */
+    PetscReal res, scale;
+    PetscCall(SpamWallsEnergyResidual(sim, &res, &scale));
+    if (PetscIsInfOrNanReal(res)) loc = 2;
+    else if (PetscAbsReal(res) > sim->blowup_energy * scale) loc = 1;
+  } else if (sim->series.n && PetscAbsReal(en->total - sim->series.total[0]) > sim->blowup_energy * PetscAbsReal(sim->series.total[0])) loc = 1;
+  for (PetscInt p = 0; p < sim->nown && !loc; p++)
+    for (PetscInt d = 0; d < sim->dim; d++) {
+      PetscReal x = u[p * sim->nstate + d];
+      if (PetscIsInfOrNanReal(x)) loc = 2;
+      else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->rlist || x > sim->box_hi[d] + sim->rlist)) loc = 3;
+    }
+  PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
+  if (glob) {
+    const char *why[] = {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin"};
+    sim->unstable        = PETSC_TRUE;
+    sim->unstable_step   = step;
+    sim->unstable_reason = glob;
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s; the run stops here\n", step, why[glob]));
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamObserve(SpamSim sim, PetscInt step, PetscReal t)
 {
   SpamEnergies en;
@@ -93,8 +152,15 @@ PetscErrorCode SpamObserve(SpamSim sim, PetscInt step, PetscReal t)
     PetscCall(PetscStrcmp(sim->twin_type, "isomorph", &iso));
     if (iso) sep = maxdiff; /* the isomorph is judged by its largest coordinate difference */
   }
-  PetscCall(SeriesPush(&sim->series, step, t, &en, sep));
   PetscCall(SpamWallsObserve(sim, step, t));
+  {
+    const PetscReal *u;
+    PetscCall(VecGetArrayRead(sim->X, &u));
+    PetscCall(ObserveStability(sim, step, &en, u));
+    PetscCall(ObserveTimeStep(sim, u));
+    PetscCall(VecRestoreArrayRead(sim->X, &u));
+  }
+  PetscCall(SeriesPush(&sim->series, step, t, &en, sep));
   if (sim->monitor_every > 0 && step % sim->monitor_every == 0) {
     PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "%6" PetscInt_FMT " t %10.4f  kinetic %.12e  internal %.12e  potential %.12e  total %.15e  |P| %.3e", step, (double)t, (double)en.kinetic, (double)en.internal, (double)en.potential, (double)en.total, (double)sim->series.pmax[sim->series.n - 1]));
     if (sim->twin) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "  twin %.3e", (double)sep));
@@ -139,6 +205,23 @@ PetscErrorCode SpamObserveFinish(SpamSim sim)
   PetscCall(SpamSimSetFigure(sim, "energy_drift_rel", e0 != 0.0 ? drift / PetscAbsReal(e0) : drift));
   PetscCall(SpamSimSetFigure(sim, "energy_final_rel", e0 != 0.0 ? (s->total[n - 1] - e0) / PetscAbsReal(e0) : s->total[n - 1]));
   PetscCall(SpamSimSetFigure(sim, "momentum_max", pmax));
+  PetscCall(SpamSimSetFigure(sim, "unstable", sim->unstable ? 1.0 : 0.0));
+  if (sim->unstable) {
+    PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->unstable_step));
+    PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->unstable_reason));
+  }
+  {
+    PetscReal dt, est = PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive));
+    PetscCall(TSGetTimeStep(sim->ts, &dt));
+    PetscCall(SpamSimSetFigure(sim, "dt", dt));
+    if (est < PETSC_MAX_REAL) {
+      PetscCall(SpamSimSetFigure(sim, "dt_estimate", est));
+      PetscCall(SpamSimSetFigure(sim, "dt_over_estimate", dt / est));
+      if (sim->dt_sound < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_sound", sim->dt_sound));
+      if (sim->dt_viscous < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_viscous", sim->dt_viscous));
+      if (sim->dt_conductive < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_conductive", sim->dt_conductive));
+    }
+  }
   if (sim->has_fluid && umean != 0.0) {
     PetscReal slope = stt > 0.0 ? stu / stt : 0.0;
     PetscCall(SpamSimSetFigure(sim, "internal_energy_mean", umean));

@@ -263,3 +263,23 @@ PetscErrorCode SpamWallsWriteJSON(SpamSim sim, FILE *fp)
   PetscCall(PetscFree4(c, T, vx, rho));
   PetscFunctionReturn(0);
 }
+
+/* The energy balance's residual at the last observation: bulk energy change minus (wall work - heat); its
+   growth, not the bulk energy's (which driven flows change), tells an integration blowing up. */
+PetscErrorCode SpamWallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal *scale)
+{
+  SpamWallSeries *w = &sim->walls;
+  PetscInt        G = w->ngroups, n = w->n;
+  PetscReal       dW = 0.0, dH = 0.0;
+
+  PetscFunctionBegin;
+  *res   = 0.0;
+  *scale = n ? PetscAbsReal(w->ebulk[0]) : 1.0;
+  if (n < 2) PetscFunctionReturn(0);
+  for (PetscInt g = 0; g < G; g++) {
+    dW += -(w->work[(n - 1) * G + g] - w->work[g]);
+    dH += w->heat[(n - 1) * G + g] - w->heat[g];
+  }
+  *res = w->ebulk[n - 1] - w->ebulk[0] - (dW - dH);
+  PetscFunctionReturn(0);
+}

@@ -109,7 +109,7 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
       up[1] = y;
       if (ch->jitter > 0.0) { /* a disordered start: a perfect lattice freezes into rows that conduct poorly */
         up[0] += ch->jitter * ax * (SpamRandomUniform(sim->seed, k, 2) - 0.5);
-        up[1] += ch->jitter * ay * (SpamRandomUniform(sim->seed, k, 3) - 0.5);
+        up[1] += 0.5 * ch->jitter * ay * (SpamRandomUniform(sim->seed, k, 3) - 0.5); /* at most a quarter row: none starts at a wall */
       }
       up[2] = ch->start ? ch->vwall[0] + s * (ch->vwall[1] - ch->vwall[0]) : 0.0;
       up[3] = 0.0;

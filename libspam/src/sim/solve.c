@@ -20,8 +20,16 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
   for (PetscInt attempt = 0; redo; attempt++) {
     /* a second overrun right after a rebuild means the step itself is longer than the skin allows:
-       an adaptive scheme retries with half the step, a fixed step is an error */
-    PetscCheck(attempt < 2 || (!fixed && attempt < 10), PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin or reduce -ts_dt", (double)sim->skin, (double)dt0);
+       an adaptive scheme retries with half the step; with a fixed step the method has failed, and the
+       run stops as unstable */
+    PetscCheck(fixed || attempt < 10, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin", (double)sim->skin, (double)dt0);
+    if (fixed && attempt >= 2) {
+      sim->unstable        = PETSC_TRUE;
+      sim->unstable_step   = step0 + 1;
+      sim->unstable_reason = 4;
+      PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin (-spam_skin %g) in one step of %g; the run stops here\n", step0 + 1, (double)sim->skin, (double)dt0));
+      break;
+    }
     if (attempt >= 2) dt0 *= 0.5;
     if (attempt) {
       PetscReal *u;
@@ -71,7 +79,7 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     PetscInt  step;
 
     PetscCall(TSGetTime(sim->ts, &t));
-    if (t >= tmax * (1.0 - 1e-14)) break;
+    if (t >= tmax * (1.0 - 1e-14) || sim->unstable) break;
     PetscCall(SpamSimOneStep(sim));
     if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
     PetscCall(TSGetStepNumber(sim->ts, &step));

@@ -10,6 +10,8 @@ typedef struct _p_SpamEOS *SpamEOS;
 
 /* P / rho^2 (what the motion equations use), P and kT from rho and e. */
 typedef void (*SpamEOSStateFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T);
+/* Adiabatic sound speed squared, dP/drho at constant entropy (= dP/drho + (P/rho^2) dP/de): time-step estimates. */
+typedef PetscReal (*SpamEOSSoundFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e);
 /* e from rho and T: what a wall of prescribed temperature is given. */
 typedef PetscErrorCode (*SpamEOSEnergyFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal T, PetscReal *e);
 
@@ -19,6 +21,7 @@ struct _p_SpamEOS {
   PetscBool       energy_dependent; /* does P depend on e? (integrators that need position-only forces ask) */
   SpamEOSStateFn  state;
   SpamEOSEnergyFn energy;
+  SpamEOSSoundFn  sound2;
   PetscReal       param[8];
 };
 

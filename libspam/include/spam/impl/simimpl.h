@@ -175,6 +175,12 @@ struct _p_SpamSim {
   SpamSeries series;
   SpamWallSeries walls;
   PetscReal  flux_interval; /* averaging interval of the wall rates, for their fluctuations */
+  PetscReal  stage_c2max, stage_rhomin; /* this rank's largest sound speed squared and smallest density at the last pass 1 */
+  PetscReal  dt_sound, dt_viscous, dt_conductive; /* the smallest time-step estimates met in the run */
+  PetscBool  dt_warned;
+  PetscReal  blowup_energy; /* a relative energy change beyond this stops the run as unstable */
+  PetscBool  unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
+  PetscInt   unstable_step, unstable_reason;
   SpamFigure *figures;
   PetscInt    nfigures, capfigures;
   void       *output; /* HDF5 writer state */
@@ -238,6 +244,7 @@ PETSC_INTERN PetscErrorCode SpamSeriesDestroy(SpamSeries *);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 PETSC_INTERN PetscErrorCode SpamWallsObserve(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamWallsFinish(SpamSim);
+PETSC_INTERN PetscErrorCode SpamWallsEnergyResidual(SpamSim, PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
 PETSC_INTERN PetscErrorCode SpamWallsWriteJSON(SpamSim, FILE *);
 
