@@ -237,7 +237,29 @@ PetscErrorCode SpamWallsWriteJSON(SpamSim sim, FILE *fp)
   const char     *names[4] = {"T", "vx", "rho", "count"};
 
   PetscFunctionBegin;
-  if (!sim->has_walls || !w->prof_count || !w->profile_samples) PetscFunctionReturn(0);
+  if (!sim->has_walls) PetscFunctionReturn(0);
+  if (fp && w->n) { /* the ledgers' series, thinned to ~2000 points: heat into, force on and work on each wall */
+    PetscInt    every = w->n > 2000 ? (w->n + 1999) / 2000 : 1, G = w->ngroups, dim = sim->dim;
+    const char *wall[2] = {"bottom", "top"};
+    fprintf(fp, ",\n  \"wall_series\": {\n    \"t\": [");
+    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.10g", k ? ", " : "", (double)w->t[k]);
+    fprintf(fp, "]");
+    for (PetscInt g = 0; g < G && g < 2; g++) {
+      fprintf(fp, ",\n    \"heat_%s\": [", wall[g]);
+      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->heat[k * G + g]);
+      fprintf(fp, "],\n    \"impulse_x_%s\": [", wall[g]);
+      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->impulse[(k * G + g) * dim]);
+      fprintf(fp, "],\n    \"work_%s\": [", wall[g]);
+      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->work[k * G + g]);
+      fprintf(fp, "]");
+    }
+    fprintf(fp, ",\n    \"sigma_xy_bulk_integral\": [");
+    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->sxy[k]);
+    fprintf(fp, "],\n    \"bulk_energy\": [");
+    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->ebulk[k]);
+    fprintf(fp, "]\n  }");
+  }
+  if (!w->prof_count || !w->profile_samples) PetscFunctionReturn(0);
   PetscCall(PetscMalloc4(B, &c, B, &T, B, &vx, B, &rho));
   PetscCall(MPIU_Allreduce(w->prof_count, c, B, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(MPIU_Allreduce(w->prof_T, T, B, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));

@@ -38,6 +38,9 @@ PetscErrorCode SpamInitializePackage(void)
   PetscCall(SpamEOSRegisterAll());
   PetscCall(SpamPotentialRegisterAll());
   PetscCall(SpamSceneRegisterAll());
+  /* spam's TS types, before any TSSetFromOptions: -ts_type leapfrog, -ts_type stoermer4 */
+  PetscCall(TSRegister("leapfrog", SpamTSCreate_Leapfrog));
+  PetscCall(TSRegister("stoermer4", SpamTSCreate_Stoermer4));
   PetscCall(PetscRegisterFinalize(SpamFinalizePackage));
   PetscFunctionReturn(0);
 }

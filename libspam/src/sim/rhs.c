@@ -53,7 +53,7 @@ PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
   PetscCall(Prepare(sim, u));
   sim->pair_evals += sim->pairs.npairs;
   PetscCall(SpamPassRates(sim, f));
-  for (PetscInt p = 0; p < sim->nown; p++) /* tangent-vector slots, when present, belong to the Lyapunov module */
+  for (PetscInt p = 0; p < sim->nown; p++) /* slots past the ledger (integrator history, tangent vectors) are their owners' */
     for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
   PetscCall(VecRestoreArray(F, &f));
   PetscCall(VecRestoreArrayRead(X, &u));

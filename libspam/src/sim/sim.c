@@ -175,9 +175,27 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
   PetscCall(SpamEOSCreate(sim->eos_type, sim->mass, &sim->eos));
   PetscCall(SpamPotentialCreate(sim->potential_type, sim->pot_eps, sim->pot_sigma, sim->kernel, &sim->potential));
+  /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that
+     migration carries it and re-neighbouring does not restart the scheme */
+  PetscCall(TSCreate(comm, &sim->ts));
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->ts, ((PetscObject)sim)->options));
+  PetscCall(TSSetProblemType(sim->ts, TS_NONLINEAR));
+  PetscCall(TSSetType(sim->ts, TSRK));
+  PetscCall(TSRKSetType(sim->ts, TSRK4));
+  PetscCall(TSSetRHSFunction(sim->ts, NULL, SpamSimRHSFunction, sim));
+  PetscCall(TSSetTime(sim->ts, 0.0));
+  PetscCall(TSSetTimeStep(sim->ts, 0.05));
+  PetscCall(TSSetMaxSteps(sim->ts, 100));
+  PetscCall(TSSetMaxTime(sim->ts, PETSC_MAX_REAL));
+  PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
+  PetscCall(TSSetFromOptions(sim->ts));
+
   sim->nvar      = 2 * sim->dim + 1;
   sim->nledger   = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
-  sim->nstate    = sim->nvar + sim->nledger;
+  sim->nts_slots = 0;
+  PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, SpamSim, PetscInt *), (sim->ts, sim, &sim->nts_slots));
+  sim->ts_slot_offset = sim->nvar + sim->nledger;
+  sim->nstate         = sim->nvar + sim->nledger + sim->nts_slots;
   sim->transport = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
   sim->nsig      = sim->dim * (sim->dim + 1) / 2;
   sim->nflux     = sim->nsig + sim->dim;
@@ -233,19 +251,6 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   PetscCall(SpamDecompositionSetUp(sim));
-
-  PetscCall(TSCreate(comm, &sim->ts));
-  PetscCall(PetscObjectSetOptions((PetscObject)sim->ts, ((PetscObject)sim)->options));
-  PetscCall(TSSetProblemType(sim->ts, TS_NONLINEAR));
-  PetscCall(TSSetType(sim->ts, TSRK));
-  PetscCall(TSRKSetType(sim->ts, TSRK4));
-  PetscCall(TSSetRHSFunction(sim->ts, NULL, SpamSimRHSFunction, sim));
-  PetscCall(TSSetTime(sim->ts, 0.0));
-  PetscCall(TSSetTimeStep(sim->ts, 0.05));
-  PetscCall(TSSetMaxSteps(sim->ts, 100));
-  PetscCall(TSSetMaxTime(sim->ts, PETSC_MAX_REAL));
-  PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
-  PetscCall(TSSetFromOptions(sim->ts));
 
   PetscCall(SpamRebuild(sim));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));

@@ -143,6 +143,7 @@ struct _p_SpamSim {
   /* particles */
   DM        swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
   PetscInt  nvar, nstate;  /* record length 2 dim + 1; state per particle */
+  PetscInt  nts_slots, ts_slot_offset; /* per-particle state slots owned by the integrator (multistep history), from ts_slot_offset */
   PetscInt  nglobal;
   Vec       X;             /* borrowed from the swarm field "u" between rebuilds */
   TS        ts;
@@ -205,6 +206,14 @@ PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscRe
 PETSC_INTERN PetscErrorCode SpamSimLoadRecords(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSimComputeDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSimComputePotentialEnergy(SpamSim, const PetscReal[], PetscReal *);
+
+/* ts/: spam's own TS types (-ts_type leapfrog, stoermer4), for forces that depend on positions only.
+   A type that keeps per-particle history in the state composes "SpamTSGetStateSlots_C" (TS, SpamSim, PetscInt *):
+   SpamSimSetUp asks it for the slot count before it lays out the swarm's state field. */
+PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
+PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
+PETSC_INTERN PetscErrorCode SpamTSGetSim(TS, SpamSim *);
+PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, SpamSim);
 
 /* parallel/ */
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);

@@ -1,0 +1,309 @@
+/* -ts_type stoermer4: the explicit fourth-order Stoermer-type scheme of the seed (section 2),
+
+     [r(t+2dt) - r(t+dt) - r(t-dt) + r(t-2dt)] / (3 dt^2) = [5 a(t+dt) + 2 a(t) + 5 a(t-dt)] / 12,
+
+   which with t + dt = t_n reads
+
+     r_{n+1} = r_n + r_{n-2} - r_{n-3} + (dt^2/4) (5 a_n + 2 a_{n-1} + 5 a_{n-2}).
+
+   Time-reversible, one force evaluation per step for MD, stable for omega dt < sqrt(2) (leapfrog: 2).
+   Its characteristic polynomial (z - 1)^2 (z^2 + z + 1) has the spurious roots exp(+-2 pi i/3) on the unit
+   circle: weakly stable, like all symmetric multistep methods.
+
+   Velocities, which the positions do not need, are reported from positions and accelerations by
+
+     v_n = (r_n - r_{n-1})/dt + dt (7 a_n + 6 a_{n-1} - a_{n-2}) / 24,
+
+   exact for quartic trajectories: with r = r_n + v s + a s^2/2 + j s^3/6 + q s^4/24 about t_n,
+   (r_n - r_{n-1})/dt = v - a dt/2 + j dt^2/6 - q dt^3/24, and the weights (c0, c1, c2) of a_n, a_{n-1}, a_{n-2}
+   solve c0 + c1 + c2 = 1/2, c1 + 2 c2 = 1/6, c1/2 + 2 c2 = 1/24 (the a, j and q terms); the error is O(dt^4).
+   The first-order part of the state (e, the ledgers) follows the fourth-order Adams-Moulton rule
+
+     e_{n+1} = e_n + dt/24 (9 de_{n+1} + 19 de_n - 5 de_{n-1} + de_{n-2}),
+
+   with de_{n+1} evaluated at (r_{n+1}, v_{n+1}). RHS evaluations per step: 1 for pure MD, 2 with smoothed
+   particles or ledgers (a(r_{n+1}), then the rates at (r_{n+1}, v_{n+1}), which are the next step's a_n, de_n).
+
+   History: the scheme needs r_{n-1}, r_{n-2}, r_{n-3} and the rates (a, de) at n, n-1, n-2. Re-neighbouring
+   happens every few steps (periodic36 at dt = 0.05: 24 rebuilds in 200 steps); it resets the TS, may migrate
+   and reorder particles, and sets ts->steprestart. If that discarded the history, the scheme would run on
+   its RK4 starter nearly all the time. So the history lives in the state itself, in per-particle slots after
+   the ledger (sim->ts_slot_offset, asked for through "SpamTSGetStateSlots_C" before the swarm is laid out):
+   migration carries it with its particle, the stale-list redo restores it with the state, and the RHS
+   leaves it alone. Positions in the state are unwrapped, so the differences r_n - r_{n-j} are continuous.
+   What ts->steprestart still triggers is the re-evaluation of the rates at n (first same as last).
+   The scheme (re)starts with classical RK4 steps, three of them, filling the history as it goes, at the
+   first step, whenever dt changes, and when the step number leaves the range the history was taken in. */
+#include <spam/impl/simimpl.h>
+#include <petsc/private/tsimpl.h>
+
+#define NLEVEL 3 /* stored positions r_{n-1..n-3}; stored rates at n, n-1, n-2 */
+
+typedef struct {
+  Vec        Y, F, *K;               /* stage state, rates; the RK4 starter's four stage rates */
+  PetscBool  fsal;                   /* the rates at n in the history slots belong to ts->vec_sol */
+  PetscInt   start_step, last_step;  /* the history began at start_step; the last step ended at last_step */
+  PetscReal  hist_dt;                /* the step the history was taken with */
+  PetscInt64 evals, steps, rk4_steps, starts;
+} TS_Stoermer4;
+
+/* The history slots of one particle, at u + sim->ts_slot_offset: positions r_{n-j} (j = 1..3, dim each),
+   then rates at n - j (j = 0..2), each the state's rates from index dim on: a (dim), then the first-order
+   slots 2 dim .. nvar + nledger. */
+typedef struct {
+  PetscInt dim, bs, nfo, m, hoff; /* nfo first-order slots; m = dim + nfo rates per level */
+} Layout;
+
+static inline PetscInt HistR(const Layout *L, PetscInt j) { return L->hoff + (j - 1) * L->dim; }
+static inline PetscInt HistG(const Layout *L, PetscInt j) { return L->hoff + NLEVEL * L->dim + j * L->m; }
+
+static PetscErrorCode GetLayout(TS ts, SpamSim *sim, Layout *L)
+{
+  PetscFunctionBegin;
+  PetscCall(SpamTSGetSim(ts, sim));
+  L->dim  = (*sim)->dim;
+  L->bs   = (*sim)->nstate;
+  L->nfo  = (*sim)->nvar + (*sim)->nledger - 2 * L->dim;
+  L->m    = L->dim + L->nfo;
+  L->hoff = (*sim)->ts_slot_offset;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSStoermer4GetStateSlots(TS ts, SpamSim sim, PetscInt *nslots)
+{
+  PetscInt m = sim->nvar + sim->nledger - sim->dim;
+
+  PetscFunctionBegin;
+  (void)ts;
+  *nslots = NLEVEL * sim->dim + NLEVEL * m;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Stoermer4RHS(TS ts, PetscReal t, Vec Y, Vec F, PetscInt stage)
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+
+  PetscFunctionBegin;
+  PetscCall(TSPreStage(ts, t));
+  PetscCall(TSPostStage(ts, t, stage, &Y));
+  PetscCall(TSComputeRHSFunction(ts, t, Y, F));
+  st->evals++;
+  PetscFunctionReturn(0);
+}
+
+/* History shift common to both kinds of step, from the old state x into the new state y:
+   r_{n-3} <- r_{n-2} <- r_{n-1} <- r_n, and rates (n-2) <- (n-1) <- g1new, where g1new are the rates at n. */
+static void ShiftHistory(const Layout *L, const PetscReal *xp, const PetscReal *g1new, PetscReal *yp)
+{
+  for (PetscInt d = 0; d < L->dim; d++) {
+    yp[HistR(L, 3) + d] = xp[HistR(L, 2) + d];
+    yp[HistR(L, 2) + d] = xp[HistR(L, 1) + d];
+    yp[HistR(L, 1) + d] = xp[SPAM_X(L->dim) + d];
+  }
+  for (PetscInt c = 0; c < L->m; c++) {
+    yp[HistG(L, 2) + c] = xp[HistG(L, 1) + c];
+    yp[HistG(L, 1) + c] = g1new[c];
+  }
+}
+
+/* One classical RK4 step of the whole state (the history slots have zero rates), then the history shift. */
+static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
+{
+  TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
+  Vec              X  = ts->vec_sol, *K = st->K;
+  PetscReal        dt = ts->time_step, t = ts->ptime, *y;
+  PetscScalar      w[4] = {dt / 6.0, dt / 3.0, dt / 3.0, dt / 6.0};
+  const PetscReal *x, *k1;
+
+  PetscFunctionBegin;
+  PetscCall(Stoermer4RHS(ts, t, X, K[0], 0));
+  PetscCall(VecWAXPY(st->Y, 0.5 * dt, K[0], X));
+  PetscCall(Stoermer4RHS(ts, t + 0.5 * dt, st->Y, K[1], 1));
+  PetscCall(VecWAXPY(st->Y, 0.5 * dt, K[1], X));
+  PetscCall(Stoermer4RHS(ts, t + 0.5 * dt, st->Y, K[2], 2));
+  PetscCall(VecWAXPY(st->Y, dt, K[2], X));
+  PetscCall(Stoermer4RHS(ts, t + dt, st->Y, K[3], 3));
+  PetscCall(VecCopy(X, st->Y));
+  PetscCall(VecMAXPY(st->Y, 4, w, K));
+
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArrayRead(K[0], &k1));
+  PetscCall(VecGetArray(st->Y, &y));
+  for (PetscInt p = 0; p < sim->nown; p++) ShiftHistory(L, &x[p * L->bs], &k1[p * L->bs + L->dim], &y[p * L->bs]);
+  PetscCall(VecRestoreArray(st->Y, &y));
+  PetscCall(VecRestoreArrayRead(K[0], &k1));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(VecCopy(st->Y, X));
+  st->fsal = PETSC_FALSE; /* the rates at the new state are not known yet */
+  st->rk4_steps++;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L)
+{
+  TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
+  Vec              X  = ts->vec_sol;
+  PetscReal        dt = ts->time_step, t1 = ts->ptime + ts->time_step, *y, *xw;
+  const PetscReal *x, *f;
+  PetscInt         dim = L->dim, bs = L->bs, n = sim->nown;
+  PetscBool        vrates = (PetscBool)(sim->has_fluid || sim->nledger > 0);
+
+  PetscFunctionBegin;
+  if (ts->steprestart || !st->fsal) { /* the rates at n, into the history slots of the state */
+    PetscCall(Stoermer4RHS(ts, ts->ptime, X, st->F, 0));
+    PetscCall(VecGetArray(X, &xw));
+    PetscCall(VecGetArrayRead(st->F, &f));
+    for (PetscInt p = 0; p < n; p++)
+      for (PetscInt c = 0; c < L->m; c++) xw[p * bs + HistG(L, 0) + c] = f[p * bs + dim + c];
+    PetscCall(VecRestoreArrayRead(st->F, &f));
+    PetscCall(VecRestoreArray(X, &xw));
+  }
+
+  /* positions */
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArray(st->Y, &y));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal *xp = &x[p * bs], *g0 = xp + HistG(L, 0), *g1 = xp + HistG(L, 1), *g2 = xp + HistG(L, 2);
+    PetscReal       *yp = &y[p * bs];
+    for (PetscInt d = 0; d < dim; d++) yp[SPAM_X(dim) + d] = xp[SPAM_X(dim) + d] + (xp[HistR(L, 2) + d] - xp[HistR(L, 3) + d]) + 0.25 * dt * dt * (5.0 * g0[d] + 2.0 * g1[d] + 5.0 * g2[d]);
+    for (PetscInt k = dim; k < bs; k++) yp[k] = xp[k]; /* a(r_{n+1}) does not depend on them */
+  }
+  PetscCall(VecRestoreArray(st->Y, &y));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(Stoermer4RHS(ts, t1, st->Y, st->F, 0));
+
+  /* velocities from positions and accelerations */
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArrayRead(st->F, &f));
+  PetscCall(VecGetArray(st->Y, &y));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal *xp = &x[p * bs], *g0 = xp + HistG(L, 0), *g1 = xp + HistG(L, 1), *fp = &f[p * bs];
+    PetscReal       *yp = &y[p * bs];
+    for (PetscInt d = 0; d < dim; d++) yp[SPAM_V(dim) + d] = (yp[SPAM_X(dim) + d] - xp[SPAM_X(dim) + d]) / dt + dt * (7.0 * fp[SPAM_V(dim) + d] + 6.0 * g0[d] - g1[d]) / 24.0;
+  }
+  PetscCall(VecRestoreArray(st->Y, &y));
+  PetscCall(VecRestoreArrayRead(st->F, &f));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  if (vrates) PetscCall(Stoermer4RHS(ts, t1, st->Y, st->F, 1)); /* de at (r_{n+1}, v_{n+1}) */
+
+  /* Adams-Moulton for the first-order slots, then the history */
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArrayRead(st->F, &f));
+  PetscCall(VecGetArray(st->Y, &y));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal *xp = &x[p * bs], *g0 = xp + HistG(L, 0), *g1 = xp + HistG(L, 1), *g2 = xp + HistG(L, 2), *fp = &f[p * bs];
+    PetscReal       *yp = &y[p * bs];
+    for (PetscInt c = dim; c < L->m; c++) yp[dim + c] = xp[dim + c] + dt * (9.0 * fp[dim + c] + 19.0 * g0[c] - 5.0 * g1[c] + g2[c]) / 24.0;
+    ShiftHistory(L, xp, g0, yp);
+    for (PetscInt c = 0; c < L->m; c++) yp[HistG(L, 0) + c] = fp[dim + c]; /* the rates at n+1: first same as last */
+  }
+  PetscCall(VecRestoreArray(st->Y, &y));
+  PetscCall(VecRestoreArrayRead(st->F, &f));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(VecCopy(st->Y, X));
+  st->fsal = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSStep_Stoermer4(TS ts)
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+  SpamSim       sim;
+  Layout        L = {0, 0, 0, 0, 0};
+  PetscInt      levels;
+
+  PetscFunctionBegin;
+  PetscCall(GetLayout(ts, &sim, &L));
+  /* the history in the state is that of steps start_step .. ts->steps, taken with hist_dt; a step redone
+     from the saved state (a stale neighbour list) comes back with the state's own history and step number */
+  if (st->last_step < 0 || ts->steps < st->start_step || ts->steps > st->last_step || ts->time_step != st->hist_dt) {
+    if (st->last_step >= 0) PetscCall(PetscInfo(ts, "Restarting the Stoermer history with RK4 at step %" PetscInt_FMT " (dt %g, was %g)\n", ts->steps, (double)ts->time_step, (double)st->hist_dt));
+    st->start_step = ts->steps;
+    st->hist_dt    = ts->time_step;
+    st->starts++;
+  }
+  levels = ts->steps - st->start_step;
+  if (levels < NLEVEL) PetscCall(Stoermer4StepRK4(ts, sim, &L));
+  else PetscCall(Stoermer4StepMultistep(ts, sim, &L));
+  st->last_step = ts->steps + 1;
+  st->steps++;
+  ts->ptime += ts->time_step;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSSetUp_Stoermer4(TS ts)
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+  SpamSim       sim;
+  PetscInt      need;
+
+  PetscFunctionBegin;
+  PetscCall(TSCheckImplicitTerm(ts));
+  PetscCall(SpamTSGetSim(ts, &sim));
+  PetscCall(SpamTSCheckPositionForces(ts, sim));
+  PetscCall(TSStoermer4GetStateSlots(ts, sim, &need));
+  PetscCheck(sim->nts_slots == need && sim->ts_slot_offset == sim->nvar + sim->nledger && sim->nstate == sim->ts_slot_offset + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE,
+             "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need, sim->nts_slots, sim->nstate);
+  PetscCall(TSAdaptCandidatesClear(ts->adapt));
+  PetscCall(VecDuplicate(ts->vec_sol, &st->Y));
+  PetscCall(VecDuplicate(ts->vec_sol, &st->F));
+  PetscCall(VecDuplicateVecs(ts->vec_sol, 4, &st->K));
+  st->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+/* Work vectors only: the history stays in the state, and the step counters that say how much of it is valid
+   stay here (a reset comes with every re-neighbouring). */
+static PetscErrorCode TSReset_Stoermer4(TS ts)
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+
+  PetscFunctionBegin;
+  PetscCall(VecDestroy(&st->Y));
+  PetscCall(VecDestroy(&st->F));
+  if (st->K) PetscCall(VecDestroyVecs(4, &st->K));
+  st->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSDestroy_Stoermer4(TS ts)
+{
+  PetscFunctionBegin;
+  PetscCall(TSReset_Stoermer4(ts));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSGetStateSlots_C", NULL));
+  PetscCall(PetscFree(ts->data));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSView_Stoermer4(TS ts, PetscViewer viewer)
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+  PetscBool     isascii;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
+  if (!isascii) PetscFunctionReturn(0);
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  fourth-order Stoermer r_{n+1} = r_n + r_{n-2} - r_{n-3} + dt^2 (5 a_n + 2 a_{n-1} + 5 a_{n-2})/4; e by Adams-Moulton 4; fixed step\n"));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  started by %d RK4 steps; history in the state (survives re-neighbouring); RHS evaluations per step: 1 (MD), 2 with smoothed particles or ledgers\n", NLEVEL));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  so far: %lld steps (%lld RK4), %lld RHS evaluations, %lld starts\n", (long long)st->steps, (long long)st->rk4_steps, (long long)st->evals, (long long)st->starts));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTSCreate_Stoermer4(TS ts)
+{
+  TS_Stoermer4 *st;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&st));
+  st->last_step          = -1;
+  ts->data               = (void *)st;
+  ts->ops->setup         = TSSetUp_Stoermer4;
+  ts->ops->step          = TSStep_Stoermer4;
+  ts->ops->reset         = TSReset_Stoermer4;
+  ts->ops->destroy       = TSDestroy_Stoermer4;
+  ts->ops->view          = TSView_Stoermer4;
+  ts->usessnes           = PETSC_FALSE;
+  ts->default_adapt_type = TSADAPTNONE;
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSGetStateSlots_C", TSStoermer4GetStateSlots));
+  PetscFunctionReturn(0);
+}
