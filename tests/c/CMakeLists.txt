@@ -108,3 +108,10 @@ spam_add_test(couette 1 check_figures -options_file ${SPAM_SCENES}/couette.opts
 # a walled scene in parallel gives the serial answer
 spam_add_test(parallel_heatflow_n2 2 test_parallel ${HEATFLOW} -steps 100)
 spam_add_test(parallel_couette_n4 4 test_parallel -options_file ${SPAM_SCENES}/couette.opts -steps 100)
+
+# Migration across several subdomains and the periodic boundary at once.
+spam_c_test(test_migration)
+foreach(n 1 2 4)
+  spam_add_test(migration_n${n} ${n} test_migration)
+endforeach()
+spam_add_test(migration_n3 3 test_migration)

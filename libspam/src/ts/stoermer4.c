@@ -22,7 +22,8 @@
      e_{n+1} = e_n + dt/24 (9 de_{n+1} + 19 de_n - 5 de_{n-1} + de_{n-2}),
 
    with de_{n+1} evaluated at (r_{n+1}, v_{n+1}). RHS evaluations per step: 1 for pure MD, 2 with smoothed
-   particles or ledgers (a(r_{n+1}), then the rates at (r_{n+1}, v_{n+1}), which are the next step's a_n, de_n).
+   particles or ledgers (a(r_{n+1}), then the rates at (r_{n+1}, v_{n+1}), which are the next step's a_n, de_n);
+   4 in each RK4 starting step, and 1 more in the first step after them.
 
    History: the scheme needs r_{n-1}, r_{n-2}, r_{n-3} and the rates (a, de) at n, n-1, n-2. Re-neighbouring
    happens every few steps (periodic36 at dt = 0.05: 24 rebuilds in 200 steps); it resets the TS, may migrate
@@ -31,9 +32,12 @@
    the ledger (sim->ts_slot_offset, asked for through "SpamTSGetStateSlots_C" before the swarm is laid out):
    migration carries it with its particle, the stale-list redo restores it with the state, and the RHS
    leaves it alone. Positions in the state are unwrapped, so the differences r_n - r_{n-j} are continuous.
-   What ts->steprestart still triggers is the re-evaluation of the rates at n (first same as last).
-   The scheme (re)starts with classical RK4 steps, three of them, filling the history as it goes, at the
-   first step, whenever dt changes, and when the step number leaves the range the history was taken in. */
+   Even the rates at n (first same as last) are kept across re-neighbouring: the positions have not changed.
+   The scheme (re)starts with classical RK4 steps, three of them, filling the history as it goes: at the
+   first step, whenever dt changes, when the step number leaves the range the history was taken in, and at a
+   ts->steprestart that no re-neighbouring explains (TSRestartStep() after the state was changed by hand).
+   Which levels are valid follows from the step number alone, so a step redone from the saved state (stale
+   neighbour lists) finds the history that belongs to that state. */
 #include <spam/impl/simimpl.h>
 #include <petsc/private/tsimpl.h>
 
@@ -41,8 +45,8 @@
 
 typedef struct {
   Vec        Y, F, *K;               /* stage state, rates; the RK4 starter's four stage rates */
-  PetscBool  fsal;                   /* the rates at n in the history slots belong to ts->vec_sol */
   PetscInt   start_step, last_step;  /* the history began at start_step; the last step ended at last_step */
+  PetscInt64 rebuilds_seen;          /* the simulation's re-neighbouring count at the end of the last step */
   PetscReal  hist_dt;                /* the step the history was taken with */
   PetscInt64 evals, steps, rk4_steps, starts;
 } TS_Stoermer4;
@@ -133,13 +137,13 @@ static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
   PetscCall(VecRestoreArray(st->Y, &y));
   PetscCall(VecRestoreArrayRead(K[0], &k1));
   PetscCall(VecRestoreArrayRead(X, &x));
-  PetscCall(VecCopy(st->Y, X));
-  st->fsal = PETSC_FALSE; /* the rates at the new state are not known yet */
+  PetscCall(VecCopy(st->Y, X)); /* the rates at the new state are not known yet */
   st->rk4_steps++;
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L)
+/* One step of the fourth-order scheme; fresh: the state came from an RK4 step, so its rates at n are missing. */
+static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L, PetscBool fresh)
 {
   TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
   Vec              X  = ts->vec_sol;
@@ -149,7 +153,7 @@ static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L
   PetscBool        vrates = (PetscBool)(sim->has_fluid || sim->nledger > 0);
 
   PetscFunctionBegin;
-  if (ts->steprestart || !st->fsal) { /* the rates at n, into the history slots of the state */
+  if (fresh) { /* the rates at n, into the history slots of the state */
     PetscCall(Stoermer4RHS(ts, ts->ptime, X, st->F, 0));
     PetscCall(VecGetArray(X, &xw));
     PetscCall(VecGetArrayRead(st->F, &f));
@@ -201,7 +205,6 @@ static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L
   PetscCall(VecRestoreArrayRead(st->F, &f));
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCall(VecCopy(st->Y, X));
-  st->fsal = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
@@ -211,12 +214,14 @@ static PetscErrorCode TSStep_Stoermer4(TS ts)
   SpamSim       sim;
   Layout        L = {0, 0, 0, 0, 0};
   PetscInt      levels;
+  PetscBool     byhand;
 
   PetscFunctionBegin;
   PetscCall(GetLayout(ts, &sim, &L));
   /* the history in the state is that of steps start_step .. ts->steps, taken with hist_dt; a step redone
      from the saved state (a stale neighbour list) comes back with the state's own history and step number */
-  if (st->last_step < 0 || ts->steps < st->start_step || ts->steps > st->last_step || ts->time_step != st->hist_dt) {
+  byhand = (PetscBool)(ts->steprestart && sim->rebuilds == st->rebuilds_seen);
+  if (st->last_step < 0 || byhand || ts->steps < st->start_step || ts->steps > st->last_step || ts->time_step != st->hist_dt) {
     if (st->last_step >= 0) PetscCall(PetscInfo(ts, "Restarting the Stoermer history with RK4 at step %" PetscInt_FMT " (dt %g, was %g)\n", ts->steps, (double)ts->time_step, (double)st->hist_dt));
     st->start_step = ts->steps;
     st->hist_dt    = ts->time_step;
@@ -224,8 +229,9 @@ static PetscErrorCode TSStep_Stoermer4(TS ts)
   }
   levels = ts->steps - st->start_step;
   if (levels < NLEVEL) PetscCall(Stoermer4StepRK4(ts, sim, &L));
-  else PetscCall(Stoermer4StepMultistep(ts, sim, &L));
-  st->last_step = ts->steps + 1;
+  else PetscCall(Stoermer4StepMultistep(ts, sim, &L, (PetscBool)(levels == NLEVEL)));
+  st->last_step     = ts->steps + 1;
+  st->rebuilds_seen = sim->rebuilds;
   st->steps++;
   ts->ptime += ts->time_step;
   PetscFunctionReturn(0);
@@ -248,7 +254,6 @@ static PetscErrorCode TSSetUp_Stoermer4(TS ts)
   PetscCall(VecDuplicate(ts->vec_sol, &st->Y));
   PetscCall(VecDuplicate(ts->vec_sol, &st->F));
   PetscCall(VecDuplicateVecs(ts->vec_sol, 4, &st->K));
-  st->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -262,7 +267,6 @@ static PetscErrorCode TSReset_Stoermer4(TS ts)
   PetscCall(VecDestroy(&st->Y));
   PetscCall(VecDestroy(&st->F));
   if (st->K) PetscCall(VecDestroyVecs(4, &st->K));
-  st->fsal = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
@@ -284,7 +288,7 @@ static PetscErrorCode TSView_Stoermer4(TS ts, PetscViewer viewer)
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
   if (!isascii) PetscFunctionReturn(0);
   PetscCall(PetscViewerASCIIPrintf(viewer, "  fourth-order Stoermer r_{n+1} = r_n + r_{n-2} - r_{n-3} + dt^2 (5 a_n + 2 a_{n-1} + 5 a_{n-2})/4; e by Adams-Moulton 4; fixed step\n"));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "  started by %d RK4 steps; history in the state (survives re-neighbouring); RHS evaluations per step: 1 (MD), 2 with smoothed particles or ledgers\n", NLEVEL));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "  started by %d RK4 steps; history in the state (survives re-neighbouring); RHS evaluations per step: 1 (MD), 2 with smoothed particles or ledgers; RK4: 4\n", NLEVEL));
   PetscCall(PetscViewerASCIIPrintf(viewer, "  so far: %lld steps (%lld RK4), %lld RHS evaluations, %lld starts\n", (long long)st->steps, (long long)st->rk4_steps, (long long)st->evals, (long long)st->starts));
   PetscFunctionReturn(0);
 }

@@ -217,14 +217,14 @@ PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, SpamSim);
 
 /* parallel/ */
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
-PETSC_INTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
+PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
 PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
-PETSC_INTERN PetscErrorCode SpamRebuild(SpamSim);
+PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 
