@@ -24,6 +24,7 @@ PetscErrorCode SpamPairTableFill(SpamSim sim)
   const PetscReal *x   = sim->rec;
 
   PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_PairTable, 0, 0, 0, 0));
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     for (PetscInt i = 0; i < n; i++) {
@@ -45,6 +46,7 @@ PetscErrorCode SpamPairTableFill(SpamSim sim)
     if (!pass) pt->nsym = k;
   }
   pt->npairs = k;
+  PetscCall(PetscLogEventEnd(SPAM_PairTable, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 

@@ -3,7 +3,7 @@
 
 PetscClassId  SPAM_SIM_CLASSID;
 PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
-PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output;
+PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
 
 static PetscBool SpamPackageInitialized = PETSC_FALSE;
 
@@ -29,6 +29,7 @@ PetscErrorCode SpamInitializePackage(void)
   PetscCall(PetscLogEventRegister("SpamNbrBuild", SPAM_SIM_CLASSID, &SPAM_NeighborBuild));
   PetscCall(PetscLogEventRegister("SpamGhostRefresh", SPAM_SIM_CLASSID, &SPAM_GhostRefresh));
   PetscCall(PetscLogEventRegister("SpamRHS", SPAM_SIM_CLASSID, &SPAM_RHSEval));
+  PetscCall(PetscLogEventRegister("SpamPairTable", SPAM_SIM_CLASSID, &SPAM_PairTable));
   PetscCall(PetscLogEventRegister("SpamPass1Density", SPAM_SIM_CLASSID, &SPAM_PassDensity));
   PetscCall(PetscLogEventRegister("SpamPass2Grad", SPAM_SIM_CLASSID, &SPAM_PassGradients));
   PetscCall(PetscLogEventRegister("SpamPass3Rates", SPAM_SIM_CLASSID, &SPAM_PassRates));

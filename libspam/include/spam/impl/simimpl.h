@@ -15,7 +15,7 @@
 #define SPAM_NAME_LEN 64
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
-PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output;
+PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
 
 /* Layout of one particle's dynamical record: positions, velocities, specific internal energy.
    The TS state holds nvar of these per particle, followed later by tangent vectors. */
