@@ -48,7 +48,8 @@ def log(*a):
 
 
 def run(cmd, env=None, timeout=None, cwd=None):
-    """Run a command; returns (rc, stdout, stderr, wall seconds, peak RSS of the largest descendant in bytes)."""
+    """Run a command; returns (rc, stdout, stderr, wall seconds, peak RSS of the largest descendant in bytes).
+    The CPU seconds (user + system) of all its processes are left in run.last_cpu."""
     e = dict(os.environ)
     e.update(OMPI_ENV)
     if env:
@@ -56,14 +57,16 @@ def run(cmd, env=None, timeout=None, cwd=None):
     # a fresh python parent per run, so that RUSAGE_CHILDREN holds this run's processes only
     probe = ("import resource,subprocess,sys,json;"
              "p=subprocess.run(sys.argv[1:],capture_output=True,text=True);"
-             "r=resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss;"
-             "sys.stdout.write(json.dumps({'rc':p.returncode,'out':p.stdout,'err':p.stderr,'maxrss_kb':r}))")
+             "u=resource.getrusage(resource.RUSAGE_CHILDREN);"
+             "sys.stdout.write(json.dumps({'rc':p.returncode,'out':p.stdout,'err':p.stderr,'maxrss_kb':u.ru_maxrss,'cpu':u.ru_utime+u.ru_stime}))")
     t0 = time.time()
     p = subprocess.run([sys.executable, "-c", probe] + cmd, capture_output=True, text=True, env=e, timeout=timeout, cwd=cwd)
     wall = time.time() - t0
+    run.last_cpu = None
     if p.returncode != 0:
         return p.returncode, p.stdout, p.stderr, wall, 0.0
     r = json.loads(p.stdout)
+    run.last_cpu = r["cpu"]
     return r["rc"], r["out"], r["err"], wall, 1024.0 * r["maxrss_kb"]
 
 
@@ -74,11 +77,12 @@ def lattice_n(N):
 # ----------------------------------------------------------------------------------------------- spam
 
 class Spam:
-    def __init__(self, build, mpiexec, bind):
+    def __init__(self, build, mpiexec, bind, yield_idle=True):
         self.bench = os.path.join(build, "bench", "bench_gas")
         self.driver = os.path.join(build, "spam")
         self.mpiexec = mpiexec
         self.bind = bind
+        self.yield_idle = yield_idle
         for exe in (self.bench, self.driver):
             if not os.access(exe, os.X_OK):
                 sys.exit(f"{exe} not found: build first (mkdir build && cd build && cmake .. && make), or pass --build")
@@ -86,7 +90,9 @@ class Spam:
     def launcher(self, ranks):
         if ranks == 1:
             return []
-        return [self.mpiexec, "--oversubscribe", "--bind-to", self.bind, "-n", str(ranks)]
+        # Open MPI busy-polls without yielding unless told; the wheel's MPICH yields after a number of polls by default.
+        # On a shared, overloaded machine a spinning rank starves its partner, so spam's ranks yield too (--no-yield: not).
+        return [self.mpiexec, "--oversubscribe", "--bind-to", self.bind, "--mca", "mpi_yield_when_idle", "1" if self.yield_idle else "0", "-n", str(ranks)]
 
     def scene_opts(self, N):
         n = lattice_n(N)
@@ -121,13 +127,15 @@ class Spam:
         cmd = [self.driver] + self.scene_opts(N) + list(ts_args) + ["-ts_dt", repr(dt), "-ts_max_steps", str(steps), "-ts_max_time", repr(tend),
                                                                     "-spam_skin", repr(skin), "-spam_summary", summ]
         rc, out, err, wall, rss = run(cmd)
+        cpu = run.last_cpu
         if rc or not os.path.exists(summ):
             log(f"  spam {label} dt {dt} failed (rc {rc}): {err.strip().splitlines()[-3:] if err.strip() else out[-500:]}")
             return {"code": "spam", "variant": label, "dt": dt, "steps": steps, "failed": True, "error": (err or out)[-1000:]}
         s = json.load(open(summ))
         f, c = s["figures"], s["cost"]
         return {"code": "spam", "variant": label, "N": s["particles"], "dt": dt, "steps": int(f.get("steps", steps)), "t_end": f.get("time"),
-                "skin": skin, "wall_seconds": c["wall_seconds"], "rhs_evaluations": c["rhs_evaluations"], "rebuilds": c.get("rebuilds"),
+                "skin": skin, "wall_seconds": c["wall_seconds"], "process_wall_seconds": wall, "process_cpu_seconds": cpu,
+                "rhs_evaluations": c["rhs_evaluations"], "rebuilds": c.get("rebuilds"),
                 "energy_initial": f["energy_total_initial"], "energy_error_final_rel": abs(f["energy_final_rel"]),
                 "energy_error_max_rel": f["energy_drift_rel"], "command": " ".join(cmd)}
 
@@ -278,42 +286,78 @@ def callgrind_top(outfile, n=10):
     return top
 
 
-def instruction_counts(spam, lmp, N, work):
-    """Instructions per particle evaluation under callgrind (noise-free, unlike wall time on a shared machine)."""
-    out = {"N": N}
+def callgrind_totals(outfile):
+    """(all collected Ir, Ir inside MPI calls) of one callgrind output."""
+    p = subprocess.run(["callgrind_annotate", "--inclusive=yes", "--auto=no", "--threshold=100", outfile], capture_output=True, text=True)
+    total = mpi = 0
+    for line in p.stdout.splitlines():
+        m = re.match(r"\s*([\d,]+) \(\s*[\d.]+%\)\s+(.*)$", line)
+        if not m:
+            continue
+        ir = int(m.group(1).replace(",", ""))
+        if "PROGRAM TOTALS" in m.group(2):
+            total = ir
+        elif re.search(r":P?MPI_\w+ ", m.group(2) + " "):
+            mpi += ir  # MPI entry points are not nested in one another here (checked: Waitall, Allreduce, Startall)
+    return total, mpi
+
+
+def instruction_counts(spam, lmp, N, work, ranks_list):
+    """Instructions per particle evaluation under callgrind, and the instruction-based parallel efficiency
+    Ir(1 rank) / (ranks * max over ranks of Ir outside MPI calls): noise-free, unlike wall time on a shared machine."""
     if not shutil.which("valgrind"):
         return {"skipped": "valgrind not found"}
-    cg = os.path.join(work, "cg.spam")
-    steps = 5
-    cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}", "--toggle-collect=SpamSimStep", spam.bench,
-           "-bench_N", str(N), "-bench_steps", str(steps), "-bench_warmup", "1"]
-    rc, o, err, wall, _ = run(cmd)
-    m = re.search(r"Collected : (\d+)", err)
-    if rc == 0 and m:
-        rec = json.loads(o[o.index("{"):])
-        rhs = 4 * (steps + 1)
-        ir = int(m.group(1))
-        out["spam"] = {"Ir": ir, "particle_rhs_evaluations": rhs * rec["N"], "Ir_per_particle_evaluation": ir / (rhs * rec["N"]),
-                       "collected": "SpamSimStep (1 warm-up + 5 timed RK4 steps = 24 RHS evaluations)", "top": callgrind_top(cg)}
-        log(f"callgrind spam   N {rec['N']}: {ir / (rhs * rec['N']):.0f} instructions per particle-RHS-evaluation")
+    out = {"N": N, "method": "valgrind --tool=callgrind, collecting inside SpamSimStep (spam: 1 warm-up + 5 RK4 steps = 24 RHS "
+                            "evaluations) or LAMMPS_NS::Verlet::run (24 steps = 24 force evaluations); 'compute' excludes Ir inside MPI_* calls"}
+    data = None
     if lmp:
         dumpf = os.path.join(work, f"init_cg_{N}.bin")
         spam.dump(N, dumpf)
         data = os.path.join(work, f"data_cg_{N}.gas")
-        Nl = lmp.write_data(dumpf, data, E_PER)
+        lmp.write_data(dumpf, data, E_PER)
         inp = os.path.join(work, "in.cg")
         with open(inp, "w") as f:
             f.write(LMP_INPUT.format(data=data, h=H, skin=SKIN, dt="0.01", thermo=0, steps=24, warmup=""))
-        cgl = os.path.join(work, "cg.lmp")
-        cmd = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cgl}", "--toggle-collect=LAMMPS_NS::Verlet::run*", lmp.lmp,
-               "-in", inp, "-log", "none", "-screen", "none", "-nocite"]
-        rc, o, err, wall, _ = run(cmd, env=lmp.env)
-        m = re.search(r"Collected : (\d+)", err)
-        if rc == 0 and m:
-            ir = int(m.group(1))
-            out["lammps"] = {"Ir": ir, "particle_force_evaluations": 24 * Nl, "Ir_per_particle_evaluation": ir / (24 * Nl),
-                             "collected": "Verlet::run (24 steps = 24 force evaluations)", "top": callgrind_top(cgl)}
-            log(f"callgrind LAMMPS N {Nl}: {ir / (24 * Nl):.0f} instructions per particle-force-evaluation")
+    for code in ("spam", "lammps"):
+        if code == "lammps" and not lmp:
+            continue
+        res = {}
+        for ranks in ranks_list:
+            cg = os.path.join(work, f"cg.{code}.{ranks}")
+            if code == "spam":
+                rankvar = "OMPI_COMM_WORLD_RANK"
+                vg = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}.%q{{{rankvar}}}", "--toggle-collect=SpamSimStep"]
+                cmd = spam.launcher(ranks) + vg + [spam.bench, "-bench_N", str(N), "-bench_steps", "5", "-bench_warmup", "1"]
+                env = None
+            else:
+                rankvar = "PMI_RANK"
+                vg = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}.%q{{{rankvar}}}", "--toggle-collect=LAMMPS_NS::Verlet::run*"]
+                cmd = [lmp.mpirun, "-np", str(ranks)] + vg + [lmp.lmp, "-in", inp, "-log", "none", "-screen", "none", "-nocite"]
+                env = lmp.env
+            rc, o, err, wall, _ = run(cmd, env=env)
+            files = [f"{cg}.{r}" for r in range(ranks)]
+            if rc or not all(os.path.exists(f) for f in files):
+                log(f"  callgrind {code} {ranks} ranks failed (rc {rc}): {err[-800:]}")
+                continue
+            tots = [callgrind_totals(f) for f in files]
+            nev = 24 * (lattice_n(N) ** 2)
+            d = {"Ir_per_rank": [t for t, _ in tots], "Ir_mpi_per_rank": [m for _, m in tots], "Ir_compute_per_rank": [t - m for t, m in tots],
+                 "particle_evaluations": nev, "Ir_per_particle_evaluation": sum(t for t, _ in tots) / nev,
+                 "Ir_compute_per_particle_evaluation": sum(t - m for t, m in tots) / nev}
+            if ranks == 1:
+                d["top"] = callgrind_top(files[0])
+            res[str(ranks)] = d
+            log(f"callgrind {code:6s} N {lattice_n(N) ** 2} {ranks} rank(s): {d['Ir_compute_per_particle_evaluation']:.0f} instructions per particle evaluation "
+                f"(outside MPI; {d['Ir_per_particle_evaluation']:.0f} with MPI)")
+        if "1" in res:
+            for ranks in ranks_list:
+                if ranks > 1 and str(ranks) in res:
+                    c = res[str(ranks)]["Ir_compute_per_rank"]
+                    res[str(ranks)]["instruction_parallel_efficiency"] = res["1"]["Ir_compute_per_rank"][0] / (ranks * max(c))
+                    res[str(ranks)]["work_inflation"] = sum(c) / res["1"]["Ir_compute_per_rank"][0]
+                    log(f"callgrind {code:6s} {ranks} ranks: instruction-based parallel efficiency {res[str(ranks)]['instruction_parallel_efficiency']:.3f}, "
+                        f"work inflation {res[str(ranks)]['work_inflation']:.3f}")
+        out[code] = res
     return out
 
 
@@ -356,24 +400,30 @@ def charts(res, outdir):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.8))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5), sharey=True)
     style = {("spam", 1): ("C0", "o", "-"), ("spam", 2): ("C0", "s", "--"), ("lammps", 1): ("C3", "o", "-"), ("lammps", 2): ("C3", "s", "--")}
-    for (code, ranks), (col, mk, ls) in style.items():
-        pts = [(s["N"], s[f"{code}_{ranks}"]["rate"], s[f"{code}_{ranks}"]["rate_min"], s[f"{code}_{ranks}"]["rate_max"])
-               for s in res["summary"] if s.get(f"{code}_{ranks}")]
-        if not pts:
-            continue
-        x, y, lo, hi = map(np.array, zip(*pts))
-        what = "particle-RHS-evals/s" if code == "spam" else "particle-force-evals/s"
-        ax.errorbar(x, y, yerr=[y - lo, hi - y], color=col, marker=mk, ls=ls, capsize=3,
-                    label=f"{'spam RK4' if code == 'spam' else 'LAMMPS fix sph'}, {ranks} rank{'s' if ranks > 1 else ''} ({what})")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("particles N")
-    ax.set_ylabel("particle evaluations per second (best of repeats)")
-    ax.set_title("2D ideal gas, density 1, Lucy h = 2: throughput")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    for ax, key, title in ((axes[0], "rate", "per wall second (best of repeats; bars: min-max)"),
+                           (axes[1], "rate_per_cpu_second", "per CPU second of all ranks (best of repeats)")):
+        for (code, ranks), (col, mk, ls) in style.items():
+            pts = [(s["N"], s[f"{code}_{ranks}"][key], s[f"{code}_{ranks}"]["rate_min"], s[f"{code}_{ranks}"]["rate_max"])
+                   for s in res["summary"] if s.get(f"{code}_{ranks}") and s[f"{code}_{ranks}"].get(key)]
+            if not pts:
+                continue
+            x, y, lo, hi = map(np.array, zip(*pts))
+            what = "particle-RHS-evals" if code == "spam" else "particle-force-evals"
+            lab = f"{'spam RK4' if code == 'spam' else 'LAMMPS fix sph'}, {ranks} rank{'s' if ranks > 1 else ''} ({what})"
+            if key == "rate":
+                ax.errorbar(x, y, yerr=[y - lo, hi - y], color=col, marker=mk, ls=ls, capsize=3, label=lab)
+            else:
+                ax.plot(x, y, color=col, marker=mk, ls=ls, label=lab)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("particles N")
+        ax.set_title(title, fontsize=10)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("particle evaluations per second")
+    axes[0].legend(fontsize=8)
+    fig.suptitle("2D ideal gas, density 1, Lucy h = 2 (spam: N x RHS evaluations; LAMMPS: N x steps)")
     fig.tight_layout()
     fig.savefig(os.path.join(outdir, "throughput.png"), dpi=120)
     plt.close(fig)
@@ -501,6 +551,10 @@ def targets(res):
                         pts.append({"energy_error": math.exp(le), "lammps_wall": math.exp(lw), "note": "below spam's smallest error in this sweep"})
                 comps[f"spam {s} vs lammps {l}"] = pts
         t["work_precision_equal_error"] = comps
+        ratios = [p["spam_over_lammps_wall"] for pts in comps.values() for p in pts if "spam_over_lammps_wall" in p]
+        if ratios:
+            t["work_precision_spam_over_lammps_wall_at_equal_error_max"] = max(ratios)
+            t["work_precision_met"] = max(ratios) < 1.0
     return t
 
 
@@ -516,9 +570,10 @@ def main():
     ap.add_argument("--build", default=None, help="spam build directory (default: build-bench, then build)")
     ap.add_argument("--mpiexec", default="mpiexec")
     ap.add_argument("--bind", default="none", help="process binding for both codes: none (default, shared machine) or core")
+    ap.add_argument("--no-yield", action="store_true", help="let Open MPI busy-poll without yielding (its default; spam 2-rank runs)")
     ap.add_argument("--no-wp", action="store_true", help="skip the work-precision sweep")
     ap.add_argument("--callgrind", action="store_true", help="also count instructions per particle evaluation under valgrind (N = --cg-N)")
-    ap.add_argument("--cg-N", type=int, default=10000)
+    ap.add_argument("--cg-N", type=int, default=100000)
     ap.add_argument("--wp-N", type=int, default=1000)
     ap.add_argument("--wp-tend", type=float, default=100.0)
     ap.add_argument("--wp-dt-spam", default="0.1,0.05,0.025,0.0125")
@@ -538,7 +593,7 @@ def main():
     sizes = [int(float(x)) for x in args.sizes.split(",")] if args.sizes else ([1000, 10000] if args.quick else [1000, 10000, 100000, 1000000])
     ranks_list = [int(x) for x in args.ranks.split(",")]
     repeats = args.repeats or (2 if args.quick else 3)
-    spam = Spam(build, args.mpiexec, args.bind)
+    spam = Spam(build, args.mpiexec, args.bind, yield_idle=not args.no_yield)
     lmp = None
     if args.lammps:
         lmp = Lammps(args.venv, install=True)
@@ -547,7 +602,7 @@ def main():
     started = time.time()
     res = {"benchmark": "2D ideal gas, number density 1, mass 1, Lucy h = 2, e = 1, kinetic energy 1 per particle, jittered square lattice (0.3), periodic",
            "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"), "git": git_info(), "machine": machine_info(),
-           "config": {"sizes": sizes, "ranks": ranks_list, "repeats": repeats, "h": H, "skin": SKIN, "bind": args.bind, "build": build,
+           "config": {"sizes": sizes, "ranks": ranks_list, "repeats": repeats, "h": H, "skin": SKIN, "bind": args.bind, "openmpi_yield_when_idle": not args.no_yield, "build": build,
                       "lammps": bool(lmp), "lammps_wheel": lmp.wheel_version if lmp else None,
                       "lammps_steps_per_spam_step": 4, "metric": "spam: N * RHS evaluations / wall; LAMMPS: N * steps / loop time (1 force evaluation per step)"},
            "throughput": []}
@@ -626,7 +681,7 @@ def main():
                     r = spam.energy_error(Nw, ts_args, dt, args.wp_tend, skin_for(dt), work, name)
                     wp.append(r)
                     if not r.get("failed"):
-                        log(f"wp spam {name:8s} dt {dt:<8g} wall {r['wall_seconds']:.3f} s  |dE/E| final {r['energy_error_final_rel']:.3e} max {r['energy_error_max_rel']:.3e}")
+                        log(f"wp spam {name:8s} dt {dt:<8g} wall {r['wall_seconds']:.3f} s (process CPU {r['process_cpu_seconds']:.3f} s)  |dE/E| final {r['energy_error_final_rel']:.3e} max {r['energy_error_max_rel']:.3e}")
             if lmp and k < len(dts_l):
                 dt = dts_l[k]
                 steps = int(round(args.wp_tend / dt))
@@ -638,15 +693,16 @@ def main():
                     th = np.array(r["thermo"])
                     e0, e = th[0, 4], th[:, 4]
                     rec = {"code": "lammps", "variant": var, "N": r["N"], "dt": dt, "steps": r["steps"], "t_end": th[-1, 1], "skin": skin_for(dt),
-                           "wall_seconds": r["loop_seconds"], "energy_initial": e0, "energy_error_final_rel": abs(e[-1] - e0) / abs(e0),
+                           "wall_seconds": r["loop_seconds"], "cpu_seconds": r["loop_seconds"] * (r["cpu_use_percent"] or 100.0) / 100.0,
+                           "process_wall_seconds": r["process_wall_seconds"], "energy_initial": e0, "energy_error_final_rel": abs(e[-1] - e0) / abs(e0),
                            "energy_error_max_rel": float(np.max(np.abs(e - e0)) / abs(e0)), "neighbor_builds": r["neighbor_builds"],
                            "cpu_use_percent": r["cpu_use_percent"], "command": r["command"]}
                     wp.append(rec)
-                    log(f"wp LAMMPS {var:26s} dt {dt:<8g} wall {rec['wall_seconds']:.3f} s  |dE/E| final {rec['energy_error_final_rel']:.3e} max {rec['energy_error_max_rel']:.3e}")
+                    log(f"wp LAMMPS {var:26s} dt {dt:<8g} wall {rec['wall_seconds']:.3f} s (CPU {rec['cpu_seconds']:.3f} s)  |dE/E| final {rec['energy_error_final_rel']:.3e} max {rec['energy_error_max_rel']:.3e}")
         res["work_precision"] = wp
 
     if args.callgrind:
-        res["instructions"] = instruction_counts(spam, lmp, args.cg_N, work)
+        res["instructions"] = instruction_counts(spam, lmp, args.cg_N, work, ranks_list)
 
     res["targets"] = targets(res)
     res["machine"]["loadavg_end"] = os.getloadavg()

@@ -115,3 +115,17 @@ foreach(n 1 2 4)
   spam_add_test(migration_n${n} ${n} test_migration)
 endforeach()
 spam_add_test(migration_n3 3 test_migration)
+
+# Integrators (-ts_type leapfrog, stoermer4): orders 2, 4 and RK4's 4 on periodic36 as MD at t = 10, leapfrog's
+# energy oscillating without drift where RK4's drifts; on 2 ranks the history of stoermer4 migrates with its
+# particles. The smooth quartic potential shows the fourth order cleanly (Lucy's force is C^1 at r = h).
+spam_c_test(test_integrators)
+set(P36MD ${P36} -spam_model md -spam_potential kernel)
+spam_add_test(integrators 1 test_integrators ${P36MD})
+spam_add_test(integrators_mpi2 2 test_integrators ${P36MD} -energy_steps 0)
+spam_add_test(integrators_quartic 1 test_integrators ${P36} -spam_model md -spam_potential quartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -dts 0.05,0.025,0.0125,0.00625 -order_tol 0.15 -energy_steps 0)
+# ... and they refuse forces that depend on velocities or e, and adaptive steps
+spam_bad(leapfrog_ideal "-spam_eos ideal" -ts_type leapfrog)
+spam_bad(stoermer4_ideal "-spam_eos ideal" -ts_type stoermer4)
+spam_bad(leapfrog_viscous "-spam_eta" -ts_type leapfrog -spam_eos isentropic -spam_eta 0.1)
+spam_bad(stoermer4_adapt "-ts_adapt_type basic" -ts_type stoermer4 -spam_model md -ts_adapt_type basic)

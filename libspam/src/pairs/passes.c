@@ -14,58 +14,84 @@ static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
   return (PetscBool)(type[i] == SPAM_TYPE_ATOM || type[j] == SPAM_TYPE_ATOM);
 }
 
-/* Geometry of every listed pair within the interaction range at the current positions. */
-PetscErrorCode SpamPairTableFill(SpamSim sim)
+/* One list's pairs within range: geometry, weight function, and (for pass 1) the density sums. Written for
+   a constant dim, so that each call below is compiled with its dimension's loops unrolled. */
+static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt k)
 {
-  SpamNeighbors   *nb = &sim->nbr;
   SpamPairTable   *pt = &sim->pairs;
-  PetscInt         dim = sim->dim, nvar = sim->nvar, n = sim->nown, k = 0;
-  PetscReal        rc2 = sim->rcut * sim->rcut;
-  const PetscReal *x   = sim->rec;
+  const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
+  const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec;
+  PetscReal       *aux = sim->aux;
+  const SpamKernel kern = sim->kernel;
+
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal *xi   = &x[i * nvar];
+    PetscReal        rhoi = 0.0;
+    for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+      PetscInt         j  = nbr[q];
+      const PetscReal *xj = &x[j * nvar];
+      PetscReal        r2 = 0.0, dx[SPAM_MAX_DIM], w, dw, r;
+      for (PetscInt d = 0; d < dim; d++) {
+        dx[d] = xi[d] - xj[d];
+        r2 += dx[d] * dx[d];
+      }
+      if (r2 >= rc2) continue;
+      r = PetscSqrtReal(r2);
+      SpamKernelEvaluate(kern, r, &w, &dw);
+      for (PetscInt d = 0; d < dim; d++) pt->dx[k * dim + d] = dx[d];
+      pt->i[k]  = i;
+      pt->j[k]  = j;
+      pt->r[k]  = r;
+      pt->w[k]  = w;
+      pt->dw[k] = dw;
+      if (density) {
+        PetscReal c = SpamIactDensity(m, w);
+        rhoi += c;
+        if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
+      }
+      k++;
+    }
+    if (density) aux[i * SPAM_NAUX + SPAM_AUX_RHO] += rhoi;
+  }
+  return k;
+}
+
+/* The pair table of the current stage (pairs within the interaction range), and with density = true the
+   density sums of pass 1 in the same sweep: rho_i = m sum_j w_ij, self included. */
+PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
+{
+  SpamNeighbors *nb = &sim->nbr;
+  SpamPairTable *pt = &sim->pairs;
+  PetscInt       dim = sim->dim, k = 0;
 
   PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPAM_PairTable, 0, 0, 0, 0));
+  PetscCall(PetscLogEventBegin(density ? SPAM_PassDensity : SPAM_PairTable, 0, 0, 0, 0));
+  if (density) {
+    PetscReal w0, dw0;
+    SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
+    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->mass, w0);
+  }
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
-    for (PetscInt i = 0; i < n; i++) {
-      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
-        PetscInt  j  = nbr[q];
-        PetscReal r2 = 0.0, *dx = &pt->dx[k * dim];
-        for (PetscInt d = 0; d < dim; d++) {
-          dx[d] = x[i * nvar + d] - x[j * nvar + d];
-          r2 += dx[d] * dx[d];
-        }
-        if (r2 >= rc2) continue;
-        pt->i[k] = i;
-        pt->j[k] = j;
-        pt->r[k] = PetscSqrtReal(r2);
-        SpamKernelEvaluate(sim->kernel, pt->r[k], &pt->w[k], &pt->dw[k]);
-        k++;
-      }
-    }
+    PetscBool       sym   = pass ? PETSC_FALSE : PETSC_TRUE;
+    if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, k);
+    else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, k);
+    else k = FillList(sim, 1, start, nbr, sym, density, k);
     if (!pass) pt->nsym = k;
   }
   pt->npairs = k;
-  PetscCall(PetscLogEventEnd(SPAM_PairTable, 0, 0, 0, 0));
+  PetscCall(PetscLogEventEnd(density ? SPAM_PassDensity : SPAM_PairTable, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
-/* Pass 1: rho_i = m sum_j w_ij (self included) for every particle; then P/rho^2, P, T from the EOS. */
+/* Pass 1, after the density sums of SpamPairTableFill: P/rho^2, P, T from the EOS, refreshed on ghosts. */
 PetscErrorCode SpamPassDensity(SpamSim sim)
 {
-  SpamPairTable *pt = &sim->pairs;
-  PetscInt       n = sim->nown, nvar = sim->nvar, dim = sim->dim;
-  PetscReal     *aux = sim->aux, m = sim->mass, w0, dw0;
+  PetscInt   n = sim->nown, nvar = sim->nvar, dim = sim->dim;
+  PetscReal *aux = sim->aux;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassDensity, 0, 0, 0, 0));
-  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-  for (PetscInt i = 0; i < n; i++) aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(m, w0);
-  for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscReal c = SpamIactDensity(m, pt->w[k]);
-    aux[pt->i[k] * SPAM_NAUX + SPAM_AUX_RHO] += c;
-    if (k < pt->nsym) aux[pt->j[k] * SPAM_NAUX + SPAM_AUX_RHO] += c;
-  }
   sim->stage_c2max  = 0.0;
   sim->stage_rhomin = PETSC_MAX_REAL;
   for (PetscInt i = 0; i < n; i++) {
@@ -111,14 +137,45 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/* The pair sums of pass 3 for a constant dim (compiled once per dimension, loops unrolled). */
+static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
+{
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate, nf = sim->nflux, nsig = sim->nsig;
+  const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
+  const PetscInt  *type = sim->ptype;
+  const PetscBool  atoms = sim->has_atoms, transport = sim->transport;
+
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscReal f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
+
+    if (atoms && PairIsMD(type, i, j)) {
+      PetscReal phi, dphi;
+      sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
+      SpamIactPairForce(dim, invm, &pt->dx[k * dim], pt->r[k], dphi, f);
+    } else if (transport) {
+      const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
+      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
+    } else {
+      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
+    }
+    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
+    F[i * bs + SPAM_E(dim)] += de + heat;
+    if (k < pt->nsym) {
+      for (PetscInt d = 0; d < dim; d++) F[j * bs + SPAM_V(dim) + d] -= f[d];
+      F[j * bs + SPAM_E(dim)] += de - heat;
+    }
+  }
+}
+
 /* Pass 3: dx/dt, dv/dt, de/dt into the state-shaped array F, and the ledger rates of scenes with walls. */
 PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
 {
-  SpamPairTable   *pt = &sim->pairs;
   PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
   const PetscReal *x = sim->rec, *aux = sim->aux;
   const PetscInt  *type = sim->ptype;
-  PetscReal        m = sim->mass, invm = 1.0 / sim->mass;
+  PetscReal        m = sim->mass;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassRates, 0, 0, 0, 0));
@@ -130,30 +187,9 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
     }
     fi[SPAM_E(dim)] = 0.0;
   }
-  for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j = pt->j[k];
-    PetscReal f[SPAM_MAX_DIM], de = 0.0;
-    PetscBool sym = (PetscBool)(k < pt->nsym);
-
-    PetscReal heat = 0.0;
-
-    if (PairIsMD(type, i, j)) {
-      PetscReal phi, dphi;
-      sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
-      SpamIactPairForce(dim, invm, &pt->dx[k * dim], pt->r[k], dphi, f);
-    } else if (sim->transport) {
-      const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
-      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + sim->nsig, flj + sim->nsig, f, &de, &heat);
-    } else {
-      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
-    }
-    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
-    F[i * bs + SPAM_E(dim)] += de + heat;
-    if (sym) {
-      for (PetscInt d = 0; d < dim; d++) F[j * bs + SPAM_V(dim) + d] -= f[d];
-      F[j * bs + SPAM_E(dim)] += de - heat;
-    }
-  }
+  if (dim == 2) RatesPairs(sim, 2, F);
+  else if (dim == 3) RatesPairs(sim, 3, F);
+  else RatesPairs(sim, 1, F);
   /* walls keep their prescribed velocity and energy, and book what they would have received; atoms carry
      no internal energy; smoothed particles book sigma_xy */
   for (PetscInt i = 0; i < n; i++) {

@@ -31,7 +31,7 @@ static PetscErrorCode Prepare(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   PetscCall(SpamSimLoadRecords(sim, u));
   PetscCall(SpamHaloRefreshRecords(sim));
-  PetscCall(SpamPairTableFill(sim));
+  PetscCall(SpamPairTableFill(sim, sim->has_fluid));
   if (sim->has_fluid) PetscCall(SpamPassDensity(sim));
   if (sim->transport) PetscCall(SpamPassGradients(sim));
   PetscFunctionReturn(0);
@@ -67,7 +67,7 @@ PetscErrorCode SpamSimComputeDensity(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   PetscCall(SpamSimLoadRecords(sim, u));
   PetscCall(SpamHaloRefreshRecords(sim));
-  PetscCall(SpamPairTableFill(sim));
+  PetscCall(SpamPairTableFill(sim, PETSC_TRUE));
   PetscCall(SpamPassDensity(sim));
   PetscFunctionReturn(0);
 }
@@ -81,7 +81,7 @@ PetscErrorCode SpamSimComputePotentialEnergy(SpamSim sim, const PetscReal u[], P
   if (sim->has_atoms) {
     PetscCall(SpamSimLoadRecords(sim, u));
     PetscCall(SpamHaloRefreshRecords(sim));
-    PetscCall(SpamPairTableFill(sim));
+    PetscCall(SpamPairTableFill(sim, PETSC_FALSE));
     PetscCall(SpamPassPotential(sim, &loc));
   }
   PetscCall(MPIU_Allreduce(&loc, epot, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));

@@ -11,8 +11,42 @@ typedef struct _p_SpamKernel *SpamKernel;
 /* Shape f(q) and df/dq on 0 <= q < 1 for unit range; zero outside. */
 typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);
 
+/* The built-in shapes, inline so that the pair loops need no indirect call; a kernel registered from
+   outside sets SPAM_KERNEL_CUSTOM and its shape function. */
+typedef enum { SPAM_KERNEL_CUSTOM = 0, SPAM_KERNEL_LUCY, SPAM_KERNEL_CUSP, SPAM_KERNEL_MONAGHAN } SpamKernelKind;
+
+static inline void SpamShapeLucy(PetscReal q, PetscReal *f, PetscReal *dfdq)
+{
+  PetscReal a = 1.0 - q;
+
+  *f    = (1.0 + 3.0 * q) * a * a * a;
+  *dfdq = -12.0 * q * a * a;
+}
+
+static inline void SpamShapeCusp(PetscReal q, PetscReal *f, PetscReal *dfdq)
+{
+  PetscReal a = 1.0 - q;
+
+  *f    = a * a * a;
+  *dfdq = -3.0 * a * a;
+}
+
+static inline void SpamShapeMonaghan(PetscReal q, PetscReal *f, PetscReal *dfdq)
+{
+  if (q < 0.5) {
+    *f    = 1.0 - 6.0 * q * q + 6.0 * q * q * q;
+    *dfdq = -12.0 * q + 18.0 * q * q;
+  } else {
+    PetscReal a = 1.0 - q;
+
+    *f    = 2.0 * a * a * a;
+    *dfdq = -6.0 * a * a;
+  }
+}
+
 struct _p_SpamKernel {
   char              type[64];
+  SpamKernelKind    kind;
   PetscInt          dim;
   PetscReal         h;
   PetscReal         cnorm[4]; /* normalization c of the unit-range shape, by dimension */
@@ -42,7 +76,19 @@ static inline void SpamKernelEvaluate(const struct _p_SpamKernel *k, PetscReal r
     *dw = 0.0;
     return;
   }
-  k->shape(q, &f, &dfdq);
+  switch (k->kind) {
+  case SPAM_KERNEL_LUCY:
+    SpamShapeLucy(q, &f, &dfdq);
+    break;
+  case SPAM_KERNEL_CUSP:
+    SpamShapeCusp(q, &f, &dfdq);
+    break;
+  case SPAM_KERNEL_MONAGHAN:
+    SpamShapeMonaghan(q, &f, &dfdq);
+    break;
+  default:
+    k->shape(q, &f, &dfdq);
+  }
   *w  = k->wscale * f;
   *dw = k->dwscale * dfdq;
 }

@@ -231,7 +231,7 @@ PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 /* pairs/ */
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
-PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
 PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);

@@ -1,0 +1,410 @@
+"""What every experiment driver in drivers/python/ shares, so that a driver stays short: its help text,
+its options, the simulations it creates and solves, and its report.
+
+    from _common import Driver
+
+    driver = Driver("heatflow", __doc__)                    # --quick --out --build-dir --gallery ...
+    sim = driver.simulation("heatflow", {"ts_max_steps": 4000})   # share/scenes/heatflow.opts + options
+    summary = driver.run(sim, "heatflow")                   # steps with a progress bar, then solve()
+    driver.figure("heat_flux", summary, band=(0.102, 0.16)) # beside the seed's and the theory's value
+    fig, ax = driver.pyplot().subplots(); ...; driver.save(fig)  # OUT/heatflow.png (+ share/gallery/)
+    sys.exit(driver.finish())                               # table, OUT/heatflow.json, exit status
+
+A driver runs from anywhere: it changes to the project root (the scene files name each other relative
+to it) after resolving --out against the directory it was started in. It finds the spam package on
+PYTHONPATH, else in --build-dir/python, else in build/python. Under mpiexec every rank runs the driver;
+rank 0 prints and writes, and gather() collects particle arrays on rank 0 (through petsc4py).
+
+Exit status: 0 when every checked figure lies inside its band, 1 when one does not (the table marks it),
+2 for bad arguments.
+"""
+import argparse
+import json
+import math
+import os
+import shlex
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+SCENES = ROOT / "share" / "scenes"
+GALLERY = ROOT / "share" / "gallery"
+
+
+def import_spam(build_dir=None):
+    """Import the spam package: from build_dir/python if given, else from the path, else from the
+    project's build/python (or build*/python)."""
+    candidates = []
+    if build_dir:
+        b = Path(build_dir).resolve()
+        candidates = [b / "python", b]
+        sys.path[:0] = [str(c) for c in candidates if (c / "spam").is_dir()]
+    try:
+        import spam
+        return spam
+    except ImportError:
+        if build_dir:
+            raise SystemExit(f"cannot import spam from --build-dir {build_dir}: no python/spam there (build first)")
+    for cand in [ROOT / "build" / "python"] + sorted(ROOT.glob("build*/python")):
+        if (cand / "spam").is_dir():
+            sys.path.insert(0, str(cand))
+            try:
+                import spam
+                return spam
+            except ImportError:
+                sys.path.remove(str(cand))
+    raise SystemExit("cannot import spam: build the project (mkdir build && cd build && cmake .. && make) and "
+                     "pass --build-dir BUILD or set PYTHONPATH=BUILD/python; use /usr/bin/python3")
+
+
+def parse_petsc(text):
+    """'-spam_h 1.8 -ts_dt 0.02 -flag' -> {'spam_h': '1.8', 'ts_dt': '0.02', 'flag': None}."""
+    words, out, key = shlex.split(text or ""), {}, None
+    for w in words:
+        if len(w) > 1 and w[0] == "-" and (w[1].isalpha() or w[1] == "_"):
+            key = w[1:]
+            out[key] = None
+        elif key is not None and out[key] is None:
+            out[key] = w
+        else:
+            raise SystemExit(f"--petsc: {w!r} is not an option name or the value of one")
+    return out
+
+
+def _fmt(v):
+    if v is None:
+        return "-"
+    if isinstance(v, float) and not math.isfinite(v):
+        return str(v)
+    if isinstance(v, (int, float)):
+        if v == int(v) and abs(v) < 1e7:
+            return str(int(v))
+        return f"{v:.4g}"
+    return str(v)
+
+
+def band_text(band):
+    if band is None:
+        return "-"
+    lo, hi = band
+    if lo is None:
+        return f"<= {_fmt(hi)}"
+    if hi is None:
+        return f">= {_fmt(lo)}"
+    return f"{_fmt(lo)} .. {_fmt(hi)}"
+
+
+class _NoBar:
+    def __init__(self, *a, **k):
+        pass
+
+    def update(self, n=1):
+        pass
+
+    def set_postfix_str(self, s):
+        pass
+
+    def close(self):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return False
+
+
+class Driver:
+    """One experiment: its arguments, its simulations, its figures with their bands, its pictures."""
+
+    def __init__(self, name, doc, add_arguments=None):
+        self.name = name
+        self.doc = doc or ""
+        p = argparse.ArgumentParser(prog=f"{name}.py", description=self.doc,
+                                    formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.add_argument("--quick", action="store_true", help="the small run (under a minute), with its own bands")
+        p.add_argument("--out", default="out", help="directory for NAME.json, NAME*.png and the run summaries (default: out/)")
+        p.add_argument("--build-dir", help="the CMake build directory whose python/ holds the spam package")
+        p.add_argument("--gallery", action="store_true", help="also copy the main picture into share/gallery/")
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+        p.add_argument("--petsc", default="", metavar="OPTIONS",
+                       help="PETSc options for every simulation, applied last, e.g. --petsc '-ts_dt 0.02'")
+        if add_arguments:
+            add_arguments(p)
+        self.args = p.parse_args()
+        self.quick = self.args.quick
+        self.out = Path(self.args.out).resolve()
+        self.extra = parse_petsc(self.args.petsc)
+        self.spam = import_spam(self.args.build_dir)
+        os.chdir(ROOT)
+        self.rank, self.size = self.spam.comm_world()
+        if self.rank == 0:
+            self.out.mkdir(parents=True, exist_ok=True)
+        self.figures = {}
+        self.runs = {}
+        self.pictures = []
+        self.started = time.perf_counter()
+        self.log(f"{name}: {'quick' if self.quick else 'full'} run, {self.size} rank(s); output in {self.out}")
+
+    # ---------------------------------------------------------------- printing
+    def log(self, *a):
+        if self.rank == 0:
+            print(*a, flush=True)
+
+    def progress(self, total, desc, unit="step", unit_scale=False):
+        """A tqdm bar (with its ETA) on rank 0 of an interactive run; nothing otherwise."""
+        if self.args.no_progress or self.rank != 0 or not sys.stderr.isatty():
+            return _NoBar()
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            self.log("(no progress bar: apt-get install -y python3-tqdm)")
+            self.args.no_progress = True
+            return _NoBar()
+        return tqdm(total=total, desc=desc, unit=unit, unit_scale=unit_scale, dynamic_ncols=True, leave=False)
+
+    # ---------------------------------------------------------------- simulations
+    def summary_path(self, label):
+        return self.out / (f"{self.name}.summary.json" if label == self.name else f"{self.name}-{label}.summary.json")
+
+    def simulation(self, scene, options=None, label=None):
+        """A Simulation of share/scenes/SCENE.opts with options (names as in the options file, without
+        the dash), then --petsc; its summary goes to OUT/NAME-LABEL.summary.json."""
+        label = label or scene
+        opts = dict(options or {})
+        opts["spam_summary"] = str(self.summary_path(label))
+        opts.update(self.extra)
+        sim = self.spam.Simulation(options_file=str(SCENES / f"{scene}.opts"), options=opts)
+        sim._driver_label, sim._driver_scene = label, scene
+        return sim
+
+    def run(self, sim, label=None, sample=None, every=None, bar=None, weight=1):
+        """Step sim to -ts_max_steps in chunks (a progress bar with an ETA), calling sample(sim) at the
+        start and after every chunk of `every` steps, then solve() (the figures, the summary file).
+        bar/weight: advance an outer bar by weight per step instead of a bar of its own. Returns the
+        summary dict."""
+        label = label or getattr(sim, "_driver_label", "run")
+        t0 = time.perf_counter()
+        sim.setup()
+        total = int(float(sim.option("ts_max_steps")))
+        chunk = int(every) if every else max(1, total // 200)
+        own = bar is None
+        if own:
+            bar = self.progress(total, label)
+        if sample:
+            sample(sim)
+        step = sim.step_number
+        while step < total:
+            sim.step(min(chunk, total - step))
+            new = sim.step_number
+            bar.update((new - step) * weight)
+            if new == step:  # -ts_max_time reached, or the library stopped an unstable run
+                break
+            step = new
+            if sample:
+                sample(sim)
+        if own:
+            bar.close()
+        sim.solve()
+        summary = sim.summary()
+        self.runs[label] = {
+            "scene": getattr(sim, "_driver_scene", summary.get("scene")),
+            "name": summary.get("name"),
+            "particles": summary.get("particles"),
+            "ranks": summary.get("ranks"),
+            "steps": summary["figures"].get("steps"),
+            "seconds": time.perf_counter() - t0,
+            "cost": summary.get("cost"),
+            "figures": summary.get("figures"),
+            "reference": summary.get("reference"),
+            "theory": summary.get("theory"),
+            "options": summary.get("options"),
+            "summary_file": str(self.summary_path(label)),
+        }
+        c = summary.get("cost", {})
+        self.log(f"  {label}: {summary.get('particles')} particles, {_fmt(summary['figures'].get('steps'))} steps, "
+                 f"{c.get('wall_seconds', 0):.2f} s stepping, {c.get('pair_evaluations', 0):.3g} pair evaluations")
+        return summary
+
+    def gather(self, array):
+        """The rows of a per-particle array from every rank, on rank 0 (a copy; None on other ranks)."""
+        a = np.asarray(array, dtype=float)
+        if self.size == 1:
+            return a.copy()
+        from petsc4py import PETSc
+        shape = a.shape[1:]
+        flat = np.ascontiguousarray(a).ravel()
+        v = PETSc.Vec().createMPI((flat.size, PETSc.DECIDE), comm=PETSc.COMM_WORLD)
+        v.getArray()[:] = flat
+        sc, z = PETSc.Scatter.toZero(v)
+        sc.scatter(v, z, PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
+        out = z.getArray().copy() if self.rank == 0 else None
+        for o in (sc, z, v):
+            o.destroy()
+        return out.reshape((-1,) + shape) if out is not None else None
+
+    def particles(self, sim, *names):
+        """Per-particle arrays of sim (positions, velocities, internal_energy, types, density, ids) from
+        every rank, on rank 0, in the order of the particles' ids (collective; None on other ranks)."""
+        ids = self.gather(sim.ids)
+        order = np.argsort(ids) if ids is not None else None
+        out = {}
+        for n in names:
+            a = self.gather(getattr(sim, n))
+            out[n] = a[order] if a is not None else None
+        return out if self.rank == 0 else None
+
+    # ---------------------------------------------------------------- figures
+    def figure(self, name, summary=None, value=None, band=None, seed="auto", theory="auto", label=None,
+               key=None, note=""):
+        """Record a figure: value (or summary['figures'][name]) beside the seed's value and the theory's
+        (by default the run's -spam_ref_NAME and -spam_theory_NAME), checked against band = (lo, hi)
+        (None for an open end; band=None: reported, not checked). Returns the value."""
+        figs = (summary or {}).get("figures", {})
+        if value is None:
+            value = figs.get(name)
+        if seed == "auto":
+            seed = (summary or {}).get("reference", {}).get(name)
+        if theory == "auto":
+            theory = (summary or {}).get("theory", {}).get(name)
+        ok = None
+        if band is not None:
+            lo, hi = band
+            ok = (value is not None and math.isfinite(value) and (lo is None or value >= lo)
+                  and (hi is None or value <= hi))
+        key = key or (f"{label}:{name}" if label else name)
+        self.figures[key] = {"figure": name, "run": label, "value": value, "seed": seed, "theory": theory,
+                             "band": list(band) if band else None, "ok": ok, "note": note}
+        return value
+
+    def table(self):
+        rows = [("figure", "spam", "seed", "theory", "band", "ok")]
+        for key, f in self.figures.items():
+            rows.append((key, _fmt(f["value"]), _fmt(f["seed"]), _fmt(f["theory"]), band_text(f["band"] and tuple(f["band"])),
+                         "-" if f["ok"] is None else ("ok" if f["ok"] else "FAIL")))
+        widths = [max(len(r[c]) for r in rows) for c in range(6)]
+        lines = ["  ".join(r[c].ljust(widths[c]) if c == 0 else r[c].rjust(widths[c]) for c in range(6)) for r in rows]
+        lines.insert(1, "-" * len(lines[0]))
+        notes = [f"  {key}: {f['note']}" for key, f in self.figures.items() if f["note"]]
+        return "\n".join(lines + (["notes:"] + notes if notes else []))
+
+    # ---------------------------------------------------------------- pictures
+    @staticmethod
+    def pyplot():
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        return plt
+
+    def save(self, fig, suffix="", gallery=True):
+        """Write fig to OUT/NAME{suffix}.png (rank 0); with --gallery and gallery=True also to
+        share/gallery/. Returns the path."""
+        path = self.out / f"{self.name}{suffix}.png"
+        if self.rank == 0:
+            fig.savefig(path, dpi=110)
+            if self.args.gallery and gallery:
+                GALLERY.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(path, GALLERY / path.name)
+            self.pictures.append(str(path))
+        self.pyplot().close(fig)
+        return path
+
+    # ---------------------------------------------------------------- the end
+    def finish(self, extra=None):
+        """Print the figure table, write OUT/NAME.json, return the exit status (0: every checked figure
+        inside its band, 1: some figure outside)."""
+        failed = [k for k, f in self.figures.items() if f["ok"] is False]
+        checked = [k for k, f in self.figures.items() if f["ok"] is not None]
+        seconds = time.perf_counter() - self.started
+        result = {
+            "driver": self.name,
+            "description": self.doc.strip().splitlines()[0] if self.doc.strip() else "",
+            "quick": self.quick,
+            "passed": not failed,
+            "failed": failed,
+            "figures": self.figures,
+            "runs": self.runs,
+            "pictures": self.pictures,
+            "wall_seconds": seconds,
+            "ranks": self.size,
+            "command": [sys.executable] + sys.argv,
+            "petsc": self.extra,
+        }
+        if extra:
+            result.update(extra)
+        if self.rank == 0:
+            print()
+            print(self.table())
+            path = self.out / f"{self.name}.json"
+            tmp = path.with_suffix(".json.part")
+            tmp.write_text(json.dumps(_clean(result), indent=1, allow_nan=False) + "\n")
+            tmp.replace(path)
+            verdict = (f"all {len(checked)} checked figures inside their bands" if not failed
+                       else f"FAILED: {', '.join(failed)} outside their bands")
+            print(f"\n{self.name}: {verdict}; {seconds:.1f} s; {path}"
+                  + (f", {', '.join(Path(p).name for p in self.pictures)}" if self.pictures else ""), flush=True)
+        return 1 if failed else 0
+
+
+# ---------------------------------------------------------------- channel scenes (heat flow, Couette)
+
+WALL = 2  # sim.types: 0 smoothed particle, 1 MD atom, 2 wall
+
+
+def profile(summary, key):
+    """The time-averaged profile across a channel from a run's summary: (y, value, count) of the bins
+    that saw particles."""
+    p = summary.get("profiles") or {}
+    y, v, c = (np.array(p.get(k, []), dtype=float) for k in ("y", key, "count"))
+    keep = c > 0
+    return y[keep], v[keep], c[keep]
+
+
+def fit_line(y, v, w, lo, hi):
+    """Weighted least-squares line v = a + b y over lo <= y <= hi: (a, b), or (nan, nan)."""
+    m = (y >= lo) & (y <= hi)
+    if m.sum() < 3:
+        return float("nan"), float("nan")
+    b, a = np.polyfit(y[m], v[m], 1, w=np.sqrt(w[m]))
+    return float(a), float(b)
+
+
+def draw_channel(ax, parts, values, width, cmap, vmin, vmax, label, size=None):
+    """A snapshot of a channel scene like the seed's figure 3: walls and bulk particles coloured by
+    values (one per particle), x folded into the periodic width; returns the colour mapping."""
+    x = np.mod(parts["positions"][:, 0], width)
+    y = parts["positions"][:, 1]
+    wall = parts["types"] == WALL
+    n = len(x)
+    s = size or max(2.0, 60.0 * 384 / n)
+    ax.scatter(x[wall], y[wall], s=0.35 * s, c=values[wall], cmap=cmap, vmin=vmin, vmax=vmax,
+               edgecolors="k", linewidths=0.4, marker="s")
+    sc = ax.scatter(x[~wall], y[~wall], s=s, c=values[~wall], cmap=cmap, vmin=vmin, vmax=vmax,
+                    edgecolors="k", linewidths=0.3)
+    ax.set_xlim(0, width)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (periodic)")
+    ax.set_ylabel("y")
+    cb = ax.figure.colorbar(sc, ax=ax, shrink=0.8, pad=0.02)
+    cb.set_label(label)
+    return sc
+
+
+def _clean(o):
+    """JSON-ready: numpy scalars and arrays as Python numbers and lists, NaN and infinity as null."""
+    if isinstance(o, dict):
+        return {str(k): _clean(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_clean(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return _clean(o.tolist())
+    if isinstance(o, np.generic):
+        o = o.item()
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    return o
+
