@@ -14,6 +14,7 @@
 #define _XOPEN_SOURCE 700
 #include <spam.h>
 #include <stdio.h>
+#include <string.h>
 #include <sys/resource.h>
 
 static const char help[] = "spam benchmark: 2D ideal gas, Lucy h = 2, throughput and time shares (bench/README.md).\n";
@@ -102,8 +103,16 @@ static PetscErrorCode DumpState(SpamSim sim, const char file[])
   PetscFunctionReturn(0);
 }
 
-/* The log events whose time shares are reported (all registered by spam's and TS's packages). */
-static const char *const EventNames[] = {"SpamRHS", "SpamPass1Density", "SpamPass2Grad", "SpamPass3Rates", "SpamGhostRefresh", "SpamNbrBuild", "SpamMigrate", "SpamHaloBuild", "SpamObserve", "SpamOutput", "TSStep", NULL};
+/* The time shares reported: every registered event whose name starts with "Spam" (so events the library adds
+   later appear too), and TSStep. Events outside the RHS evaluation, for the "RHSOther" remainder: */
+static const char *const OutsideRHS[] = {"SpamRHS", "SpamNbrBuild", "SpamMigrate", "SpamHaloBuild", "SpamObserve", "SpamOutput", NULL};
+
+static PetscBool InList(const char *name, const char *const list[])
+{
+  for (int k = 0; list[k]; k++)
+    if (!strcmp(name, list[k])) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
 
 int main(int argc, char **argv)
 {
@@ -216,11 +225,9 @@ int main(int argc, char **argv)
   {
     PetscInt64 rhs   = rhs1 - rhs0, pairs = pairs1 - pairs0;
     double     rate  = (double)Nglob * (double)rhs / tmax;
-    double     share = 0.0, sub = 0.0, tev[16];
     FILE      *fp    = NULL;
     char       rec[8192];
     size_t     len   = 0;
-    int        nev   = 0;
 
 #define REC(...) len += (size_t)snprintf(rec + len, sizeof(rec) - len, __VA_ARGS__)
     REC("{\"code\": \"spam\", \"label\": \"%s\", \"N\": %" PetscInt_FMT ", \"ranks\": %d, \"ts_type\": \"%s\", \"dt\": %.17g, \"steps\": %" PetscInt_FMT ", \"warmup\": %" PetscInt_FMT ",\n", label, Nglob, size, tstype, (double)dt, steps, warmup);
@@ -229,27 +236,30 @@ int main(int argc, char **argv)
     REC(" \"cpu_seconds_max_rank\": %.6g, \"cpu_seconds_sum\": %.6g, \"cpu_share_of_wall\": %.4g, \"involuntary_context_switches_sum\": %.0f, \"particle_rhs_evals_per_cpu_second\": %.6g,\n", cpu_max[0], cpu_sum[0], cpu_sum[0] / (size * tmax), cpu_sum[1], (double)Nglob * (double)rhs / cpu_sum[0]);
     REC(" \"peak_rss_bytes_max_rank\": %.6g, \"peak_rss_bytes_sum\": %.6g, \"base_rss_bytes_max_rank\": %.6g, \"bytes_per_particle\": %.6g, \"bytes_per_particle_above_base\": %.6g, \"local_particles_max\": %" PetscInt_FMT ", \"local_particles_min\": %" PetscInt_FMT ",\n", rss_max[0], rss_sum[0], rss_max[1], rss_sum[0] / (double)Nglob, (rss_sum[0] - rss_sum[1]) / (double)Nglob, nmax, nmin);
     REC(" \"energy_rel_change_timed\": %.6g,\n \"events\": {", e0.total != 0.0 ? (double)((e1.total - e0.total) / e0.total) : 0.0);
-    for (int k = 0; EventNames[k]; k++) {
-      PetscLogEvent      ev;
-      PetscEventPerfInfo info;
-      double             t, tm;
-      int                cnt;
-      PetscCall(PetscLogEventGetId(EventNames[k], &ev));
-      PetscCall(PetscLogEventGetPerfInfo(stage, ev, &info));
-      t   = info.time;
-      cnt = info.count;
-      PetscCallMPI(MPI_Allreduce(&t, &tm, 1, MPI_DOUBLE, MPI_MAX, comm));
-      tev[k] = tm;
-      nev    = k + 1;
-      REC("%s\n  \"%s\": {\"count\": %d, \"seconds_max_rank\": %.6g, \"share\": %.4g}", k ? "," : "", EventNames[k], cnt, tm, tm / tmax);
-    }
-    /* what the passes, refreshes and rebuilds leave of the RHS (pair-table fill, record loads) and of the step */
-    if (nev >= 10) {
-      sub   = tev[1] + tev[2] + tev[3] + tev[4];
-      share = tev[0] - sub;
-      REC(",\n  \"RHSOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"SpamRHS minus passes and ghost refresh: pair-table fill (r, w, w'), record loads\"}", share, share / tmax);
-      share = tmax - tev[0] - tev[5] - tev[6] - tev[7] - tev[8] - tev[9];
-      REC(",\n  \"StepOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"wall minus RHS, rebuilds, observers: TS stage arithmetic, displacement checks\"}", share, share / tmax);
+    {
+      PetscStageLog sl;
+      double        t_rhs = 0.0, t_in = 0.0, t_out = 0.0, t_ts = 0.0;
+      int           first = 1;
+      PetscCall(PetscLogGetStageLog(&sl));
+      for (PetscLogEvent ev = 0; ev < sl->eventLog->numEvents; ev++) {
+        const char        *name = sl->eventLog->eventInfo[ev].name;
+        PetscEventPerfInfo info;
+        double             t, tm;
+        if (strncmp(name, "Spam", 4) && strcmp(name, "TSStep")) continue;
+        PetscCall(PetscLogEventGetPerfInfo(stage, ev, &info));
+        t = info.time;
+        PetscCallMPI(MPI_Allreduce(&t, &tm, 1, MPI_DOUBLE, MPI_MAX, comm));
+        REC("%s\n  \"%s\": {\"count\": %d, \"seconds_max_rank\": %.6g, \"share\": %.4g}", first ? "" : ",", name, info.count, tm, tm / tmax);
+        first = 0;
+        if (!strcmp(name, "SpamRHS")) t_rhs = tm;
+        else if (!strcmp(name, "TSStep")) t_ts = tm;
+        else if (InList(name, OutsideRHS)) t_out += tm;
+        else t_in += tm; /* passes, pair table, ghost refresh (the refresh in rebuilds is small) */
+      }
+      (void)t_ts;
+      /* what the named events leave of the RHS (record loads, stage bookkeeping) and of the step */
+      REC(",\n  \"RHSOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"SpamRHS minus the events inside it (passes, pair table, ghost refresh): record loads, bookkeeping\"}", t_rhs - t_in, (t_rhs - t_in) / tmax);
+      REC(",\n  \"StepOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"wall minus SpamRHS, rebuild and observer events: TS stage arithmetic, displacement checks\"}", tmax - t_rhs - t_out, (tmax - t_rhs - t_out) / tmax);
     }
     REC("\n }}\n");
 #undef REC

@@ -385,12 +385,24 @@ def machine_info():
     return info
 
 
-def git_info():
+def git_info(build=None):
+    import hashlib
+
     def g(*a):
         p = subprocess.run(["git", "-C", ROOT] + list(a), capture_output=True, text=True)
-        return p.stdout.strip() if p.returncode == 0 else None
-    st = g("status", "--porcelain", "--untracked-files=no")
-    return {"commit": g("rev-parse", "HEAD"), "dirty": bool(st), "dirty_files": st.splitlines() if st else []}
+        return p.stdout if p.returncode == 0 else None
+    st = (g("status", "--porcelain", "--untracked-files=no") or "").strip()
+    info = {"commit": (g("rev-parse", "HEAD") or "").strip() or None, "dirty": bool(st), "dirty_files": st.splitlines() if st else []}
+    diff = g("diff", "HEAD", "--", "libspam")
+    if diff:  # the uncommitted library changes the measured build was (probably) made from
+        info["libspam_diff_sha1"] = hashlib.sha1(diff.encode()).hexdigest()
+    if build:
+        for name in ("libspam.so", os.path.join("bench", "bench_gas")):
+            f = os.path.join(build, name)
+            if os.path.exists(f):
+                info[f"{os.path.basename(name)}_sha1"] = hashlib.sha1(open(f, "rb").read()).hexdigest()
+                info[f"{os.path.basename(name)}_mtime"] = datetime.datetime.fromtimestamp(os.path.getmtime(f)).isoformat(timespec="seconds")
+    return info
 
 
 # ----------------------------------------------------------------------------------------------- charts
@@ -601,7 +613,7 @@ def main():
     work = tempfile.mkdtemp(prefix="spam-bench-")
     started = time.time()
     res = {"benchmark": "2D ideal gas, number density 1, mass 1, Lucy h = 2, e = 1, kinetic energy 1 per particle, jittered square lattice (0.3), periodic",
-           "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"), "git": git_info(), "machine": machine_info(),
+           "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"), "git": git_info(build), "machine": machine_info(),
            "config": {"sizes": sizes, "ranks": ranks_list, "repeats": repeats, "h": H, "skin": SKIN, "bind": args.bind, "openmpi_yield_when_idle": not args.no_yield, "build": build,
                       "lammps": bool(lmp), "lammps_wheel": lmp.wheel_version if lmp else None,
                       "lammps_steps_per_spam_step": 4, "metric": "spam: N * RHS evaluations / wall; LAMMPS: N * steps / loop time (1 force evaluation per step)"},
@@ -627,10 +639,10 @@ def main():
                            "seconds_per_step": r["seconds_per_step"], "pair_evals_per_second": r["pair_evals_per_second"],
                            "peak_rss_bytes_max_rank": r["peak_rss_bytes_max_rank"], "bytes_per_particle": r["bytes_per_particle"], "raw": r}
                     res["throughput"].append(rec)
-                    sh = r["events"]
+                    sh = {k: v["share"] for k, v in r["events"].items() if k not in ("SpamRHS", "TSStep") and v.get("share", 0) >= 0.005}
+                    shs = " ".join(f"{k.replace('Spam', '')} {v:.0%}" for k, v in sorted(sh.items(), key=lambda kv: -kv[1]))
                     log(f"N {r['N']:>8} ranks {ranks} spam   {rec['rate']:.3e} particle-RHS/s ({rec['rate_cpu']:.3e} per CPU s, CPU {rec['cpu_share_of_wall']:.0%})  {rec['seconds_per_step']:.4g} s/step  "
-                        f"RSS {rec['peak_rss_bytes_max_rank'] / 2**20:.0f} MiB/rank  pass1 {sh['SpamPass1Density']['share']:.0%} pass3 {sh['SpamPass3Rates']['share']:.0%} "
-                        f"table {sh['RHSOther']['share']:.0%} ghost {sh['SpamGhostRefresh']['share']:.1%} nbr {sh['SpamNbrBuild']['share']:.1%}")
+                        f"RSS {rec['peak_rss_bytes_max_rank'] / 2**20:.0f} MiB/rank  {shs}")
                 if lmp:
                     lsteps = 4 * steps
                     r = lmp.run(data, ranks, lsteps, 0.01, work, f"tp_{N}_{ranks}_{rep}", warmup_steps=4, bind=args.bind)

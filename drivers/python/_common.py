@@ -347,7 +347,7 @@ class Driver:
                        else f"FAILED: {', '.join(failed)} outside their bands")
             print(f"\n{self.name}: {verdict}; {seconds:.1f} s; {path}"
                   + (f", {', '.join(Path(p).name for p in self.pictures)}" if self.pictures else ""), flush=True)
-        return 1 if failed else 0
+        return 1 if failed and self.rank == 0 else 0  # rank 0 judges (other ranks may lack gathered values)
 
 
 # ---------------------------------------------------------------- channel scenes (heat flow, Couette)
@@ -355,11 +355,18 @@ class Driver:
 WALL = 2  # sim.types: 0 smoothed particle, 1 MD atom, 2 wall
 
 
-def profile(summary, key):
+def profile(summary, key, merge=1):
     """The time-averaged profile across a channel from a run's summary: (y, value, count) of the bins
-    that saw particles."""
+    that saw particles; merge > 1 combines that many neighbouring bins (count-weighted)."""
     p = summary.get("profiles") or {}
-    y, v, c = (np.array(p.get(k, []), dtype=float) for k in ("y", key, "count"))
+    y, v, c = (np.array([np.nan if x is None else x for x in p.get(k, [])], dtype=float) for k in ("y", key, "count"))
+    v = np.where(c > 0, v, 0.0)
+    if merge > 1 and len(y) >= merge:
+        n = len(y) // merge * merge
+        cw = c[:n].reshape(-1, merge)
+        y = y[:n].reshape(-1, merge).mean(axis=1)
+        v = (v[:n].reshape(-1, merge) * cw).sum(axis=1) / np.maximum(cw.sum(axis=1), 1e-300)
+        c = cw.sum(axis=1)
     keep = c > 0
     return y[keep], v[keep], c[keep]
 
@@ -371,6 +378,14 @@ def fit_line(y, v, w, lo, hi):
         return float("nan"), float("nan")
     b, a = np.polyfit(y[m], v[m], 1, w=np.sqrt(w[m]))
     return float(a), float(b)
+
+
+def escaped(parts, gap):
+    """Bulk particles outside the walls (0 <= y <= gap), or None off rank 0."""
+    if parts is None:
+        return None
+    y = parts["positions"][:, 1]
+    return int(((parts["types"] != WALL) & ((y < 0) | (y > gap))).sum())
 
 
 def draw_channel(ax, parts, values, width, cmap, vmin, vmax, label, size=None):
@@ -386,6 +401,7 @@ def draw_channel(ax, parts, values, width, cmap, vmin, vmax, label, size=None):
     sc = ax.scatter(x[~wall], y[~wall], s=s, c=values[~wall], cmap=cmap, vmin=vmin, vmax=vmax,
                     edgecolors="k", linewidths=0.3)
     ax.set_xlim(0, width)
+    ax.set_ylim(min(y[wall].min(), 0) - 0.8, y[wall].max() + 0.8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (periodic)")
     ax.set_ylabel("y")

@@ -23,6 +23,56 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
   PetscFunctionReturn(0);
 }
 
+/* Owned particles in cell order (cells of the list range over this rank's subdomain): neighbours then sit
+   close in memory. A counting sort, then every per-particle swarm field permuted the same way. */
+static PetscErrorCode SortByCell(SpamSim sim)
+{
+  PetscInt    n, bs, dim = sim->dim, nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
+  PetscReal  *u, *ubuf;
+  const char *ifields[3] = {"id", "type", "group"};
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  if (n < 2) PetscFunctionReturn(0);
+  for (PetscInt d = 0; d < dim; d++) {
+    nc[d] = PetscMax(1, (PetscInt)((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rlist));
+    ncell *= nc[d];
+  }
+  PetscCall(PetscMalloc3(n, &cell, ncell + 1, &start, n, &perm));
+  PetscCall(PetscArrayzero(start, ncell + 1));
+  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  for (PetscInt p = 0; p < n; p++) {
+    PetscInt c = 0;
+    for (PetscInt d = dim - 1; d >= 0; d--) {
+      PetscReal x = u[p * bs + d], w = sim->sub_hi[d] - sim->sub_lo[d];
+      PetscInt  k;
+      if (sim->periodic[d]) x -= sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
+      k = (PetscInt)PetscFloorReal((x - sim->sub_lo[d]) / w * nc[d]);
+      c = c * nc[d] + PetscMin(PetscMax(k, 0), nc[d] - 1);
+    }
+    cell[p] = c;
+    start[c + 1]++;
+  }
+  for (PetscInt c = 0; c < ncell; c++) start[c + 1] += start[c];
+  for (PetscInt p = 0; p < n; p++) perm[start[cell[p]]++] = p; /* perm[new] = old */
+  PetscCall(PetscMalloc1(n * bs, &ubuf));
+  for (PetscInt q = 0; q < n; q++) PetscCall(PetscArraycpy(&ubuf[q * bs], &u[perm[q] * bs], bs));
+  PetscCall(PetscArraycpy(u, ubuf, n * bs));
+  PetscCall(PetscFree(ubuf));
+  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  for (PetscInt f = 0; f < 3; f++) {
+    PetscInt *a, *abuf;
+    PetscCall(DMSwarmGetField(sim->swarm, ifields[f], NULL, NULL, (void **)&a));
+    PetscCall(PetscMalloc1(n, &abuf));
+    for (PetscInt q = 0; q < n; q++) abuf[q] = a[perm[q]];
+    PetscCall(PetscArraycpy(a, abuf, n));
+    PetscCall(PetscFree(abuf));
+    PetscCall(DMSwarmRestoreField(sim->swarm, ifields[f], NULL, NULL, (void **)&a));
+  }
+  PetscCall(PetscFree3(cell, start, perm));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamRebuild(SpamSim sim)
 {
   PetscInt   n, bs, dim = sim->dim;
@@ -33,6 +83,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscFunctionBegin;
   if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
   PetscCall(SpamMigrate(sim));
+  PetscCall(SortByCell(sim));
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
   sim->nown = n;
   PetscCall(SpamWorkGrow(sim, n));

@@ -21,7 +21,9 @@
 
      e_{n+1} = e_n + dt/24 (9 de_{n+1} + 19 de_n - 5 de_{n-1} + de_{n-2}),
 
-   with de_{n+1} evaluated at (r_{n+1}, v_{n+1}). RHS evaluations per step: 1 for pure MD, 2 with smoothed
+   with de_{n+1} evaluated at (r_{n+1}, v_{n+1}). The wall ledgers follow it too; since the velocities are not
+   a quadrature of the accelerations here, the walls' impulse balances the bulk momentum to the truncation
+   error O(dt^4), not to rounding as with RK4 and leapfrog. RHS evaluations per step: 1 for pure MD, 2 with smoothed
    particles or ledgers (a(r_{n+1}), then the rates at (r_{n+1}, v_{n+1}), which are the next step's a_n, de_n);
    4 in each RK4 starting step, and 1 more in the first step after them.
 
