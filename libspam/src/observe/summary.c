@@ -92,6 +92,28 @@ static void JSONOptions(FILE *fp, const char *all)
   fprintf(fp, "}");
 }
 
+/* The figures that have a -spam_<kind>_<figure> option (kind: ref for the seed's values, theory for the
+   continuum's), as JSON members. */
+static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
+{
+  PetscInt n = 0;
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    char      opt[SPAM_NAME_LEN + 32];
+    PetscReal ref;
+    PetscBool flg;
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, sim->figures[k].name));
+    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+    if (!flg) continue;
+    fprintf(fp, "%s\n    ", n++ ? "," : "");
+    JSONString(fp, sim->figures[k].name);
+    fprintf(fp, ": ");
+    JSONNumber(fp, ref);
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The energy series, thinned to at most ~2000 points, for pictures. */
 static void JSONSeries(FILE *fp, const SpamSeries *s, PetscBool twin)
 {
@@ -120,7 +142,6 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   char        part[PETSC_MAX_PATH_LEN + 8], *all;
   PetscReal   wall;
   PetscInt64  rhs, pairs;
-  PetscInt    nref = 0;
   FILE       *fp   = NULL;
 
   PetscFunctionBegin;
@@ -144,32 +165,9 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
       JSONNumber(fp, sim->figures[k].value);
     }
     fprintf(fp, "\n  },\n  \"reference\": {");
-    for (PetscInt k = 0; k < sim->nfigures; k++) {
-      char      opt[SPAM_NAME_LEN + 16];
-      PetscReal ref;
-      PetscBool flg;
-      PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s", sim->figures[k].name));
-      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
-      if (!flg) continue;
-      fprintf(fp, "%s\n    ", nref++ ? "," : "");
-      JSONString(fp, sim->figures[k].name);
-      fprintf(fp, ": ");
-      JSONNumber(fp, ref);
-    }
+    PetscCall(JSONReferences(fp, sim, "ref"));
     fprintf(fp, "\n  },\n  \"theory\": {");
-    nref = 0;
-    for (PetscInt k = 0; k < sim->nfigures; k++) {
-      char      opt[SPAM_NAME_LEN + 20];
-      PetscReal ref;
-      PetscBool flg;
-      PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_theory_%s", sim->figures[k].name));
-      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
-      if (!flg) continue;
-      fprintf(fp, "%s\n    ", nref++ ? "," : "");
-      JSONString(fp, sim->figures[k].name);
-      fprintf(fp, ": ");
-      JSONNumber(fp, ref);
-    }
+    PetscCall(JSONReferences(fp, sim, "theory"));
     fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
     JSONNumber(fp, wall);
     fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
