@@ -114,9 +114,9 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     PetscInt       need = nb->nsym + nb->none;
     if (need > pt->cap) {
       PetscCall(SpamPairTableDestroy(pt));
-      pt->cap = need + need / 4 + 16;
+      pt->cap = need + 16; /* the listed pairs bound those in range until the next build */
       PetscCall(PetscMalloc2(pt->cap, &pt->i, pt->cap, &pt->j));
-      PetscCall(PetscMalloc4(pt->cap * dim, &pt->dx, pt->cap, &pt->r, pt->cap, &pt->w, pt->cap, &pt->dw));
+      PetscCall(PetscMalloc3(pt->cap * dim, &pt->dx, pt->cap, &pt->r, pt->cap, &pt->dw));
     }
   }
   PetscCall(PetscLogEventEnd(SPAM_NeighborBuild, 0, 0, 0, 0));
@@ -139,7 +139,7 @@ PetscErrorCode SpamPairTableDestroy(SpamPairTable *pt)
 {
   PetscFunctionBegin;
   PetscCall(PetscFree2(pt->i, pt->j));
-  PetscCall(PetscFree4(pt->dx, pt->r, pt->w, pt->dw));
+  PetscCall(PetscFree3(pt->dx, pt->r, pt->dw));
   pt->cap = pt->npairs = pt->nsym = 0;
   PetscFunctionReturn(0);
 }

@@ -42,7 +42,6 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       pt->i[k]  = i;
       pt->j[k]  = j;
       pt->r[k]  = r;
-      pt->w[k]  = w;
       pt->dw[k] = dw;
       if (density) {
         PetscReal c = SpamIactDensity(m, w);
