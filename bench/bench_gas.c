@@ -240,6 +240,7 @@ int main(int argc, char **argv)
       PetscStageLog sl;
       double        t_rhs = 0.0, t_in = 0.0, t_out = 0.0, t_ts = 0.0;
       int           first = 1;
+      double        loc[2], glob[2];
       PetscCall(PetscLogGetStageLog(&sl));
       for (PetscLogEvent ev = 0; ev < sl->eventLog->numEvents; ev++) {
         const char        *name = sl->eventLog->eventInfo[ev].name;
@@ -251,15 +252,18 @@ int main(int argc, char **argv)
         PetscCallMPI(MPI_Allreduce(&t, &tm, 1, MPI_DOUBLE, MPI_MAX, comm));
         REC("%s\n  \"%s\": {\"count\": %d, \"seconds_max_rank\": %.6g, \"share\": %.4g}", first ? "" : ",", name, info.count, tm, tm / tmax);
         first = 0;
-        if (!strcmp(name, "SpamRHS")) t_rhs = tm;
-        else if (!strcmp(name, "TSStep")) t_ts = tm;
-        else if (InList(name, OutsideRHS)) t_out += tm;
-        else t_in += tm; /* passes, pair table, ghost refresh (the refresh in rebuilds is small) */
+        if (!strcmp(name, "SpamRHS")) t_rhs = t; /* this rank's times: the remainders are formed per rank */
+        else if (!strcmp(name, "TSStep")) t_ts = t;
+        else if (InList(name, OutsideRHS)) t_out += t;
+        else t_in += t; /* passes, pair table, ghost refresh (the refresh in rebuilds is small) */
       }
       (void)t_ts;
-      /* what the named events leave of the RHS (record loads, stage bookkeeping) and of the step */
-      REC(",\n  \"RHSOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"SpamRHS minus the events inside it (passes, pair table, ghost refresh): record loads, bookkeeping\"}", t_rhs - t_in, (t_rhs - t_in) / tmax);
-      REC(",\n  \"StepOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"wall minus SpamRHS, rebuild and observer events: TS stage arithmetic, displacement checks\"}", tmax - t_rhs - t_out, (tmax - t_rhs - t_out) / tmax);
+      /* what the named events leave of the RHS (record loads, stage bookkeeping) and of the step, max over ranks */
+      loc[0] = t_rhs - t_in;
+      loc[1] = tw - t_rhs - t_out;
+      PetscCallMPI(MPI_Allreduce(loc, glob, 2, MPI_DOUBLE, MPI_MAX, comm));
+      REC(",\n  \"RHSOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"SpamRHS minus the events inside it (passes, pair table, ghost refresh): record loads, bookkeeping\"}", glob[0], glob[0] / tmax);
+      REC(",\n  \"StepOther\": {\"seconds_max_rank\": %.6g, \"share\": %.4g, \"what\": \"wall minus SpamRHS, rebuild and observer events: TS stage arithmetic, displacement checks\"}", glob[1], glob[1] / tmax);
     }
     REC("\n }}\n");
 #undef REC

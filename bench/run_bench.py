@@ -116,10 +116,17 @@ class Spam:
         rec["command"] = " ".join(cmd)
         return rec
 
-    def has_ts_type(self, ts_type):
+    def ts_type_usable(self, ts_type):
+        """(usable on this scene, why not): runs the benchmark's own scene (ideal gas) for 2 steps."""
         cmd = [self.driver] + self.scene_opts(36) + ["-spam_lattice_n", "6,6", "-spam_kinetic_energy", "36", "-spam_h", "1.5", "-ts_type", ts_type, "-ts_dt", "0.01", "-ts_max_steps", "2"]
         rc, out, err, _, _ = run(cmd)
-        return rc == 0
+        if rc == 0:
+            return True, ""
+        text = out + err
+        if "Unknown TS type" in text or "Unknown type" in text:
+            return False, f"spam has no '{ts_type}' TS type"
+        m = re.search(r"PETSC ERROR: (-ts_type .*?)\n", text) or re.search(r"PETSC ERROR: ([^-\n][^\n]*incompatible[^\n]*|Arguments are incompatible)", text)
+        return False, f"'{ts_type}' is registered but refuses this scene: " + (m.group(1).strip() if m else text.strip().splitlines()[-1][:300] if text.strip() else f"rc {rc}")
 
     def energy_error(self, N, ts_args, dt, tend, skin, workdir, label):
         steps = int(round(tend / dt))
@@ -326,7 +333,8 @@ def instruction_counts(spam, lmp, N, work, ranks_list):
             cg = os.path.join(work, f"cg.{code}.{ranks}")
             if code == "spam":
                 rankvar = "OMPI_COMM_WORLD_RANK"
-                vg = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={cg}.%q{{{rankvar}}}", "--toggle-collect=SpamSimStep"]
+                outf = f"{cg}.%q{{{rankvar}}}" if ranks > 1 else f"{cg}.0"  # no launcher, no rank variable
+                vg = ["valgrind", "--tool=callgrind", f"--callgrind-out-file={outf}", "--toggle-collect=SpamSimStep"]
                 cmd = spam.launcher(ranks) + vg + [spam.bench, "-bench_N", str(N), "-bench_steps", "5", "-bench_warmup", "1"]
                 env = None
             else:
@@ -473,8 +481,9 @@ def charts(res, outdir):
 # ----------------------------------------------------------------------------------------------- main
 
 def default_steps(N):
-    """spam RK4 steps of a timed run: about 2 s at ~4e6 particle-RHS-evaluations per second."""
-    return int(max(5, min(2000, round(2e6 / N))))
+    """spam RK4 steps of a timed run: about 2 s at ~4e6 particle-RHS-evaluations per second, and at least 20 steps,
+    so that the timed window holds a few Verlet-list rebuilds (one every ~10 steps at dt = 0.01)."""
+    return int(max(20, min(2000, round(2e6 / N))))
 
 
 def summarize(records):
@@ -539,6 +548,13 @@ def targets(res):
         t["memory_1e6_peak_rss_bytes_per_rank"] = mems
         t["memory_target_bytes_per_rank"] = 2 ** 30
         t["memory_met"] = all(m <= 2 ** 30 for m in mems.values())
+    ins = res.get("instructions") or {}
+    for code in ("spam", "lammps"):
+        for ranks, d in (ins.get(code) or {}).items():
+            if "instruction_parallel_efficiency" in d:
+                t[f"instruction_parallel_efficiency_{code}_{ranks}_ranks_N_{ins.get('N')}"] = d["instruction_parallel_efficiency"]
+            if ranks == "1":
+                t[f"instructions_per_particle_evaluation_{code}_N_{ins.get('N')}"] = d["Ir_compute_per_particle_evaluation"]
     wp = [r for r in res.get("work_precision", []) if not r.get("failed")]
     if wp:
         # at equal energy error: interpolate log(wall) against log(error) along each code's curve
@@ -576,7 +592,7 @@ def main():
     ap.add_argument("--sizes", help="comma-separated N (default 1e3,1e4,1e5,1e6)")
     ap.add_argument("--ranks", default="1,2")
     ap.add_argument("--repeats", type=int, default=None, help="repeats per configuration (default 3, 2 with --quick; 1e6 runs once less)")
-    ap.add_argument("--steps", type=int, default=None, help="spam RK4 steps per timed run (default ~2e6/N, 5..2000); LAMMPS does 4x as many steps (same force evaluations)")
+    ap.add_argument("--steps", type=int, default=None, help="spam RK4 steps per timed run (default ~2e6/N, 20..2000); LAMMPS does 4x as many steps (same force evaluations)")
     ap.add_argument("--lammps", action="store_true", help="run LAMMPS side by side (creates the venv and installs the wheel if needed)")
     ap.add_argument("--venv", default=os.path.join(HERE, ".venv"))
     ap.add_argument("--build", default=None, help="spam build directory (default: build-bench, then build)")
@@ -586,6 +602,7 @@ def main():
     ap.add_argument("--no-wp", action="store_true", help="skip the work-precision sweep")
     ap.add_argument("--callgrind", action="store_true", help="also count instructions per particle evaluation under valgrind (N = --cg-N)")
     ap.add_argument("--cg-N", type=int, default=100000)
+    ap.add_argument("--callgrind-only", action="store_true", help="only the instruction counts, merged into an existing results/bench.json")
     ap.add_argument("--wp-N", type=int, default=1000)
     ap.add_argument("--wp-tend", type=float, default=100.0)
     ap.add_argument("--wp-dt-spam", default="0.1,0.05,0.025,0.0125")
@@ -611,6 +628,18 @@ def main():
         lmp = Lammps(args.venv, install=True)
     os.makedirs(args.out, exist_ok=True)
     work = tempfile.mkdtemp(prefix="spam-bench-")
+    if args.callgrind_only:
+        path = os.path.join(args.out, "bench.json")
+        res = json.load(open(path)) if os.path.exists(path) else {"date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"), "git": git_info(build), "machine": machine_info(), "summary": []}
+        res["instructions"] = instruction_counts(spam, lmp, args.cg_N, work, ranks_list)
+        res["instructions"]["date"] = datetime.datetime.now().astimezone().isoformat(timespec="seconds")
+        res["instructions"]["git"] = git_info(build)
+        res["targets"] = targets(res)
+        with open(path, "w") as f:
+            json.dump(res, f, indent=1)
+        log(f"merged the instruction counts into {path}")
+        shutil.rmtree(work, ignore_errors=True)
+        return
     started = time.time()
     res = {"benchmark": "2D ideal gas, number density 1, mass 1, Lucy h = 2, e = 1, kinetic energy 1 per particle, jittered square lattice (0.3), periodic",
            "date": datetime.datetime.now().astimezone().isoformat(timespec="seconds"), "git": git_info(build), "machine": machine_info(),
@@ -671,12 +700,16 @@ def main():
         dts_l = [float(x) for x in args.wp_dt_lammps.split(",")]
         if args.quick:
             dts_s, dts_l = dts_s[:3], dts_l[:4]
-        schemes = [("rk4", ["-ts_type", "rk", "-ts_rk_type", "4"])]
-        if spam.has_ts_type("leapfrog"):
-            schemes.append(("leapfrog", ["-ts_type", "leapfrog"]))
-        else:
-            log("spam has no 'leapfrog' TS type yet: the work-precision sweep has RK4 only")
-        res["spam_leapfrog_available"] = len(schemes) > 1
+        schemes = [("rk4", ["-ts_type", "rk", "-ts_rk_type", "4"], dts_s)]
+        res["spam_other_integrators"] = {}
+        for name, order2 in (("leapfrog", True), ("stoermer4", False)):
+            ok, why = spam.ts_type_usable(name)
+            res["spam_other_integrators"][name] = {"usable": ok, "why_not": why}
+            if ok:
+                schemes.append((name, ["-ts_type", name], dts_l if order2 else dts_s))
+            else:
+                log(f"work-precision without spam {name}: {why}")
+        res["spam_leapfrog_available"] = res["spam_other_integrators"]["leapfrog"]["usable"]
         dataw = datap = None
         if lmp:
             dumpf = os.path.join(work, f"init_wp_{Nw}.bin")
@@ -687,9 +720,9 @@ def main():
             lmp.write_data(dumpf, datap, E_PER / 0.4)  # P = 0.4 rho e: esph = 2.5 gives spam's P = rho e
         skin_for = lambda dt: max(SKIN, 10.0 * dt)  # a step may move a particle by v dt with |v| up to ~5: keep it within half the skin
         for k in range(max(len(dts_s), len(dts_l))):
-            if k < len(dts_s):
-                for name, ts_args in schemes:
-                    dt = dts_s[k]
+            for name, ts_args, dts in schemes:
+                if k < len(dts):
+                    dt = dts[k]
                     r = spam.energy_error(Nw, ts_args, dt, args.wp_tend, skin_for(dt), work, name)
                     wp.append(r)
                     if not r.get("failed"):

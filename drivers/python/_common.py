@@ -6,13 +6,13 @@ its options, the simulations it creates and solves, and its report.
     driver = Driver("heatflow", __doc__)                    # --quick --out --build-dir --gallery ...
     sim = driver.simulation("heatflow", {"ts_max_steps": 4000})   # share/scenes/heatflow.opts + options
     summary = driver.run(sim, "heatflow")                   # steps with a progress bar, then solve()
-    driver.figure("heat_flux", summary, band=(0.102, 0.16)) # beside the seed's and the theory's value
+    driver.figure("heat_flux", summary, band=(0.09, 0.16))  # beside the seed's and the theory's value
     fig, ax = driver.pyplot().subplots(); ...; driver.save(fig)  # OUT/heatflow.png (+ share/gallery/)
     sys.exit(driver.finish())                               # table, OUT/heatflow.json, exit status
 
 A driver runs from anywhere: it changes to the project root (the scene files name each other relative
-to it) after resolving --out against the directory it was started in. It finds the spam package on
-PYTHONPATH, else in --build-dir/python, else in build/python. Under mpiexec every rank runs the driver;
+to it) after resolving --out against the directory it was started in. It imports the spam package from
+--build-dir/python if given, else from PYTHONPATH, else from build/python (or build*/python). Under mpiexec every rank runs the driver;
 rank 0 prints and writes, and gather() collects particle arrays on rank 0 (through petsc4py).
 
 Exit status: 0 when every checked figure lies inside its band, 1 when one does not (the table marks it),
@@ -129,7 +129,8 @@ class Driver:
         p.add_argument("--quick", action="store_true", help="the small run (under a minute), with its own bands")
         p.add_argument("--out", default="out", help="directory for NAME.json, NAME*.png and the run summaries (default: out/)")
         p.add_argument("--build-dir", help="the CMake build directory whose python/ holds the spam package")
-        p.add_argument("--gallery", action="store_true", help="also copy the main picture into share/gallery/")
+        p.add_argument("--gallery", action="store_true",
+                       help="also copy the picture into share/gallery/ (NAME.png; NAME_full.png without --quick)")
         p.add_argument("--no-progress", action="store_true", help="no progress bar")
         p.add_argument("--petsc", default="", metavar="OPTIONS",
                        help="PETSc options for every simulation, applied last, e.g. --petsc '-ts_dt 0.02'")
@@ -211,6 +212,12 @@ class Driver:
             bar.close()
         sim.solve()
         summary = sim.summary()
+        # references of figures this run does not compute are expected; the rest are likely misspelt
+        # (the binding may cut names short, hence the prefix test)
+        unused = [n for n in sim.unused_options()
+                  if not any(n.startswith(p) or p.startswith(n) for p in ("spam_ref_", "spam_theory_"))]
+        if unused:
+            self.log(f"  WARNING {label}: options nothing read (misspelt?): {' '.join(unused)}")
         self.runs[label] = {
             "scene": getattr(sim, "_driver_scene", summary.get("scene")),
             "name": summary.get("name"),
@@ -224,6 +231,7 @@ class Driver:
             "theory": summary.get("theory"),
             "options": summary.get("options"),
             "summary_file": str(self.summary_path(label)),
+            "unused_options": unused,
         }
         c = summary.get("cost", {})
         self.log(f"  {label}: {summary.get('particles')} particles, {_fmt(summary['figures'].get('steps'))} steps, "
@@ -248,7 +256,7 @@ class Driver:
         return out.reshape((-1,) + shape) if out is not None else None
 
     def particles(self, sim, *names):
-        """Per-particle arrays of sim (positions, velocities, internal_energy, types, density, ids) from
+        """Per-particle arrays of sim (positions, velocities, internal_energy, types, ids) from
         every rank, on rank 0, in the order of the particles' ids (collective; None on other ranks)."""
         ids = self.gather(sim.ids)
         order = np.argsort(ids) if ids is not None else None
@@ -302,13 +310,14 @@ class Driver:
 
     def save(self, fig, suffix="", gallery=True):
         """Write fig to OUT/NAME{suffix}.png (rank 0); with --gallery and gallery=True also to
-        share/gallery/. Returns the path."""
+        share/gallery/, as NAME{suffix}.png from a --quick run and NAME{suffix}_full.png from a full one.
+        Returns the path."""
         path = self.out / f"{self.name}{suffix}.png"
         if self.rank == 0:
             fig.savefig(path, dpi=110)
             if self.args.gallery and gallery:
                 GALLERY.mkdir(parents=True, exist_ok=True)
-                shutil.copyfile(path, GALLERY / path.name)
+                shutil.copyfile(path, GALLERY / (path.name if self.quick else f"{path.stem}_full.png"))
             self.pictures.append(str(path))
         self.pyplot().close(fig)
         return path

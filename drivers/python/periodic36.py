@@ -80,7 +80,7 @@ def picture(d, summaries, paths):
     ax.set_aspect("equal")
     t_end = summaries["periodic36_h25"]["figures"]["time"]
     ax.set_title(f"36 particles in the periodic box, Lucy h = {h}, t = {t_end:g}\npaths over the last "
-                 f"{0.5 * (len(tail) - 1):g} time units; orange: the red one's {neighbours} neighbours within h", fontsize=9)
+                 f"{10 * summaries['periodic36_h25']['figures']['dt'] * (len(tail) - 1):g} time units; orange: the red one's {neighbours} neighbours within h", fontsize=9)
 
     top = fig.add_subplot(grid[0, 1])
     s = summaries["periodic36"]

@@ -17,12 +17,16 @@ it), yet f = 8 ran 2,000 steps stably, and halving dt at f = 2 changed the heat 
 
 Physical time, the same at every size: heat flow from the linear profile to t = 200, averaged after
 t = 50; Couette from rest to t = 300, averaged after t = 100. --quick: 240 and 960 only, heat flow to
-t = 100 (averaged after 30), Couette to t = 200 (after 80): about half a minute. Full: ~30 min on one
+t = 100 (averaged after 30), Couette to t = 200 (after 80): about 15 s. Full: ~25 min on one
 core, most of it the 15,360 case (--sizes 240,960,3840 leaves it out; mpiexec -n N splits the work).
 
 Figures: for each transport and size, its value, the relative error against Fourier / Navier-Stokes and
 the cost; for each transport the exponent p of a fit error ~ N^p (the seed attributes its errors to
-surface effects of order N^(-1/2)) and the error ratio finest / coarsest.
+surface effects of order N^(-1/2)) and the error ratio finest / coarsest. The full run gave (one core):
+  N                      240     960     3840    15360
+  heat flux              0.111   0.126   0.135   0.143    (Fourier 0.16; error ~ N^-0.25)
+  momentum transfer      1.309   1.553   1.603   1.638    (Navier-Stokes 1.6; it crosses 1.6 near 3840)
+  wall time, both [s]    7       32      305     1396     (a busy machine)
 Bands: error ratio finest / coarsest <= 1 and p <= 0 (the error falls with N); unstable = 0 and
 energy_accounting_error_rel <= 1e-5 for every run.
 
@@ -74,8 +78,8 @@ def main():
         if n not in SIZES:
             raise SystemExit(f"--sizes: {n} is not one of {', '.join(map(str, SIZES))}")
     plan = []
-    for scene in TRANSPORTS:
-        for n in sizes:
+    for n in sizes:  # size by size: an interrupted run still has both transports at the smaller sizes
+        for scene in TRANSPORTS:
             f = int(round((n / 240) ** 0.5))
             o = options(scene, f, d.quick)
             work = (n + 144 * f) * o["ts_max_steps"]
@@ -117,8 +121,15 @@ def main():
         p = np.polyfit(np.log(N), np.log(err), 1)[0] if len(N) > 1 else float("nan")
         q = np.polyfit(np.log(wall), np.log(err), 1)[0] if len(N) > 1 else float("nan")
         fits[scene] = {"error_vs_N_exponent": float(p), "error_vs_wall_exponent": float(q)}
-        d.figure("error_vs_N_exponent", value=float(p), label=scene, seed=-0.5, band=(None, 0),
-                 note="the seed: surface effects of order N^(-1/2)" if scene == "heatflow" else "")
+        values = np.array([r["value"] for r in rs])
+        crossing = bool(np.any(values > theory) and np.any(values < theory))
+        note = "the seed: surface effects of order N^(-1/2)"
+        if crossing:
+            above = [int(r["bulk"]) for r in rs if r["value"] > theory]
+            note = (f"the value crosses the continuum's {theory} (above it at N = {', '.join(map(str, above))}): "
+                    "|error| is not a power law there, the fit only says it falls")
+        fits[scene]["crosses_continuum"] = crossing
+        d.figure("error_vs_N_exponent", value=float(p), label=scene, seed=-0.5, band=(None, 0), note=note)
         d.figure("error_vs_wall_exponent", value=float(q), label=scene, seed=None)
         d.figure("error_ratio_finest_coarsest", value=float(err[-1] / err[0]), label=scene, band=(None, 1))
     if d.rank == 0:
@@ -143,8 +154,15 @@ def picture(d, rows, fits):
         val.plot([240], [seed / theory], marker, mfc="none", color=colour, ms=9, label=f"the seed ({seed})")
         p, q = fits[scene]["error_vs_N_exponent"], fits[scene]["error_vs_wall_exponent"]
         name = "heat flow" if scene == "heatflow" else "Couette"
-        byn.loglog(N, err, marker + "-", color=colour, label=f"{name}: fit N^{p:.2f}")
-        byt.loglog(wall, err, marker + "-", color=colour, label=f"{name}: fit (wall time)^{q:.2f}")
+        byn.loglog(N, err, "-", color=colour, lw=0.8)
+        if len(N) > 1:
+            slope, icpt = np.polyfit(np.log(N), np.log(err), 1)
+            byn.loglog(N, np.exp(icpt) * N ** slope, "--", color=colour, lw=1.2, label=f"{name}: fit N^{p:.2f}")
+        byt.loglog(wall, err, "-", color=colour, label=f"{name}: fit (wall time)^{q:.2f}")
+        above = v > 1
+        for ax, x in ((byn, N), (byt, wall)):
+            ax.loglog(x[~above], err[~above], marker, color=colour, ms=6)
+            ax.loglog(x[above], err[above], marker, color=colour, mfc="white", ms=7)
         for x, y, n in zip(wall, err, N):
             byt.annotate(f"{int(n)}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7, color=colour)
     N = np.array(sorted({r["bulk"] for r in rows}), dtype=float)
@@ -158,7 +176,7 @@ def picture(d, rows, fits):
     val.legend(fontsize=7)
     byn.set_xlabel("bulk particles N")
     byn.set_ylabel("|value - continuum| / continuum")
-    byn.set_title("error against N", fontsize=9)
+    byn.set_title("error against N (open: above the continuum)", fontsize=9)
     byn.legend(fontsize=7)
     byt.set_xlabel("wall time of the run [s]")
     byt.set_title("error against cost (labels: N)", fontsize=9)

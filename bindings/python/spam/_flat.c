@@ -446,9 +446,13 @@ static PetscErrorCode FlatSimUnusedOptions(spam_sim *s, char **names)
     len += kl + 1;
   }
   PetscCall(PetscCalloc1(len, &buf));
-  for (PetscInt k = 0; k < n; k++) {
-    if (k) PetscCall(PetscStrlcat(buf, " ", len));
-    PetscCall(PetscStrlcat(buf, keys[k], len));
+  /* by hand: PETSc 3.18's PetscStrlcat bounds by the source's length, not the space left */
+  for (PetscInt k = 0, at = 0; k < n; k++) {
+    size_t kl;
+    PetscCall(PetscStrlen(keys[k], &kl));
+    if (k) buf[at++] = ' ';
+    PetscCall(PetscMemcpy(buf + at, keys[k], kl));
+    at += (PetscInt)kl;
   }
   PetscCall(PetscOptionsLeftRestore(s->options, &n, &keys, &values));
   *names = buf;

@@ -441,7 +441,6 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   if (sim->density_cap < sim->nown) {
     PetscCall(PetscFree(sim->density));
-  PetscCall(PetscFree(sim->uprev));
     sim->density_cap = sim->nown;
     PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
   }

@@ -1,0 +1,59 @@
+"""The experiment drivers in drivers/python/: every driver built on drivers/python/_common.py runs in
+--quick mode in a fresh interpreter from the project root, exits 0, and writes its JSON (every checked
+figure inside its band, the runs with their cost) and its pictures. A new driver is picked up by itself.
+
+    PYTHONPATH=BUILD/python /usr/bin/python3 -m pytest -q tests/python/test_drivers.py
+"""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import SOURCE_DIR, child_env
+
+DRIVERS = SOURCE_DIR / "drivers" / "python"
+
+
+def drivers():
+    """Scripts of drivers/python/ that use the shared machinery (plot_*.py and others are not drivers)."""
+    return sorted(p.stem for p in DRIVERS.glob("*.py")
+                  if not p.name.startswith("_") and "from _common import" in p.read_text())
+
+
+@pytest.mark.parametrize("name", drivers())
+def test_driver_quick(name, tmp_path):
+    cmd = [sys.executable, "-B", str(DRIVERS / f"{name}.py"), "--quick", "--no-progress", "--out", str(tmp_path)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=child_env(), cwd=SOURCE_DIR)
+    log = f"{' '.join(cmd)} -> {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
+    assert proc.returncode == 0, log
+
+    result = json.loads((tmp_path / f"{name}.json").read_text())
+    assert result["driver"] == name and result["quick"] is True, log
+    assert result["passed"] is True and result["failed"] == [], log
+    checked = {k: f for k, f in result["figures"].items() if f["band"] is not None}
+    assert checked, f"{name} checks no figure against a band"
+    for key, f in checked.items():
+        assert f["ok"] is True, f"{key} = {f['value']} outside {f['band']}\n{log}"
+    assert result["runs"], log
+    for label, run in result["runs"].items():
+        assert run["cost"]["wall_seconds"] > 0 and run["cost"]["rhs_evaluations"] > 0, label
+        assert Path(run["summary_file"]).is_file(), label
+    assert result["pictures"], f"{name} draws no picture"
+    for picture in result["pictures"]:
+        assert Path(picture).stat().st_size > 10000, picture
+    assert "figure" in proc.stdout and "seed" in proc.stdout, "the figure table is printed"
+
+
+def test_driver_fails_outside_band(tmp_path):
+    """A figure outside its band makes a driver exit 1 and say which: periodic36 with four times the
+    scene's time step drifts beyond its 1e-8 energy band."""
+    cmd = [sys.executable, "-B", str(DRIVERS / "periodic36.py"), "--quick", "--no-progress", "--out", str(tmp_path),
+           "--petsc", "-ts_dt 0.2"]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=child_env(), cwd=SOURCE_DIR)
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    result = json.loads((tmp_path / "periodic36.json").read_text())
+    assert result["passed"] is False and "periodic36:energy_drift_rel" in result["failed"]
+    assert result["petsc"] == {"ts_dt": "0.2"}
+    assert "FAIL" in proc.stdout
