@@ -15,11 +15,11 @@ static inline PetscReal SpamIactDensity(PetscReal m, PetscReal w)
 /* Inviscid motion and energy: with sigma = -P I,
      dv_i/dt += f,  dv_j/dt -= f,  f = -m (P_i/rho_i^2 + P_j/rho_j^2) w'(r) r_ij / r
      de_i/dt = de_j/dt += (m/2) (P_i/rho_i^2 + P_j/rho_j^2) w'(r) v_ij . r_ij / r
-   The coefficient is formed in the same order as the MD force so that the isentropic fluid and MD
+   with dwr = w'(r)/r. The coefficient is formed in the same order as the MD force so that the isentropic fluid and MD
    with phi = w agree bit for bit at unit mass. */
-static inline void SpamIactEulerRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], PetscReal ai, PetscReal aj, PetscReal f[], PetscReal *de)
+static inline void SpamIactEulerRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, const PetscReal vi[], const PetscReal vj[], PetscReal ai, PetscReal aj, PetscReal f[], PetscReal *de)
 {
-  PetscReal coef = -m * (ai + aj) * dw / r, vdx = 0.0;
+  PetscReal coef = -m * (ai + aj) * dwr, vdx = 0.0;
 
   for (PetscInt d = 0; d < dim; d++) {
     f[d] = coef * dx[d];

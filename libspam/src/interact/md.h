@@ -4,10 +4,10 @@
 
 #include <petscsys.h>
 
-/* dv_i/dt += f, dv_j/dt -= f with f = -(1/m) phi'(r) r_ij / r. */
-static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscReal dx[], PetscReal r, PetscReal dphi, PetscReal f[])
+/* dv_i/dt += f, dv_j/dt -= f with f = -(1/m) phi'(r) r_ij / r; dphir = phi'(r)/r. */
+static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscReal dx[], PetscReal dphir, PetscReal f[])
 {
-  PetscReal coef = -invm * dphi / r;
+  PetscReal coef = -invm * dphir;
 
   for (PetscInt d = 0; d < dim; d++) f[d] = coef * dx[d];
 }

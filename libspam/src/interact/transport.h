@@ -15,9 +15,9 @@ static inline PetscReal SpamIactPairDensity(PetscInt mean, PetscReal rhoi, Petsc
    <grad T>_a = -m sum_j (T_i - T_j) (dx_a / r) w' / rho_ij. The pair adds the same amounts to i and j
    (both the separation and the differences change sign). g[] holds dim*dim velocity-gradient terms, then dim
    temperature-gradient terms. */
-static inline void SpamIactGradients(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], PetscReal Ti, PetscReal Tj, PetscReal rhoij, PetscReal g[])
+static inline void SpamIactGradients(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, const PetscReal vi[], const PetscReal vj[], PetscReal Ti, PetscReal Tj, PetscReal rhoij, PetscReal g[])
 {
-  PetscReal c = -m * dw / (r * rhoij);
+  PetscReal c = -m * dwr / rhoij;
 
   for (PetscInt a = 0; a < dim; a++) {
     for (PetscInt b = 0; b < dim; b++) g[a * dim + b] = c * dx[a] * (vi[b] - vj[b]);
@@ -45,9 +45,9 @@ static inline void SpamIactStress(PetscInt dim, PetscReal eta, PetscReal eta_v, 
      dv_i/dt += f = m S . grad_i w,  dv_j/dt -= f
      de_i/dt and de_j/dt += de_mech = -(m/2) S : (v_ij grad_i w)
      de_i/dt += de_heat = -m q . grad_i w,  de_j/dt -= de_heat */
-static inline void SpamIactTransportRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal r, PetscReal dw, const PetscReal vi[], const PetscReal vj[], const PetscReal Si[], const PetscReal Sj[], const PetscReal qi[], const PetscReal qj[], PetscReal f[], PetscReal *de_mech, PetscReal *de_heat)
+static inline void SpamIactTransportRates(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, const PetscReal vi[], const PetscReal vj[], const PetscReal Si[], const PetscReal Sj[], const PetscReal qi[], const PetscReal qj[], PetscReal f[], PetscReal *de_mech, PetscReal *de_heat)
 {
-  PetscReal gw[SPAM_MAX_DIM], c = dw / r, mech = 0.0, heat = 0.0;
+  PetscReal gw[SPAM_MAX_DIM], c = dwr, mech = 0.0, heat = 0.0;
 
   for (PetscInt a = 0; a < dim; a++) gw[a] = c * dx[a];
   for (PetscInt a = 0; a < dim; a++) {

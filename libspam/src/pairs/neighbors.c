@@ -115,8 +115,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     if (need > pt->cap) {
       PetscCall(SpamPairTableDestroy(pt));
       pt->cap = need + 16; /* the listed pairs bound those in range until the next build */
-      PetscCall(PetscMalloc2(pt->cap, &pt->i, pt->cap, &pt->j));
-      PetscCall(PetscMalloc3(pt->cap * dim, &pt->dx, pt->cap, &pt->r, pt->cap, &pt->dw));
+      PetscCall(PetscMalloc4(pt->cap, &pt->i, pt->cap, &pt->j, pt->cap * dim, &pt->dx, pt->cap, &pt->dwr));
     }
   }
   PetscCall(PetscLogEventEnd(SPAM_NeighborBuild, 0, 0, 0, 0));
@@ -138,8 +137,7 @@ PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *nb)
 PetscErrorCode SpamPairTableDestroy(SpamPairTable *pt)
 {
   PetscFunctionBegin;
-  PetscCall(PetscFree2(pt->i, pt->j));
-  PetscCall(PetscFree3(pt->dx, pt->r, pt->dw));
+  PetscCall(PetscFree4(pt->i, pt->j, pt->dx, pt->dwr));
   pt->cap = pt->npairs = pt->nsym = 0;
   PetscFunctionReturn(0);
 }

@@ -14,6 +14,14 @@ static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
   return (PetscBool)(type[i] == SPAM_TYPE_ATOM || type[j] == SPAM_TYPE_ATOM);
 }
 
+/* |r_ij| from the table's separation, by the same operations as the fill, so the same bits. */
+static inline PetscReal PairDistance(PetscInt dim, const PetscReal dx[])
+{
+  PetscReal r2 = 0.0;
+  for (PetscInt d = 0; d < dim; d++) r2 += dx[d] * dx[d];
+  return PetscSqrtReal(r2);
+}
+
 /* One list's pairs within range: geometry, weight function, and (for pass 1) the density sums. Written for
    a constant dim, so that each call below is compiled with its dimension's loops unrolled. */
 static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt k)
@@ -35,20 +43,19 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
         dx[d] = xi[d] - xj[d];
         r2 += dx[d] * dx[d];
       }
-      if (r2 >= rc2) continue;
+      /* every candidate is evaluated and written, and counted only if in range: no unpredictable branch */
       r = PetscSqrtReal(r2);
-      SpamKernelEvaluate(kern, r, &w, &dw);
+      SpamKernelEvaluateClamped(kern, r, &w, &dw);
       for (PetscInt d = 0; d < dim; d++) pt->dx[k * dim + d] = dx[d];
-      pt->i[k]  = i;
-      pt->j[k]  = j;
-      pt->r[k]  = r;
-      pt->dw[k] = dw;
+      pt->i[k]   = i;
+      pt->j[k]   = j;
+      pt->dwr[k] = dw / r;
       if (density) {
-        PetscReal c = SpamIactDensity(m, w);
+        PetscReal c = SpamIactDensity(m, w); /* zero out of range */
         rhoi += c;
         if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
       }
-      k++;
+      k += (PetscInt)(r2 < rc2);
     }
     if (density) aux[i * SPAM_NAUX + SPAM_AUX_RHO] += rhoi;
   }
@@ -122,7 +129,7 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij;
     if (PairIsMD(sim->ptype, i, j)) continue;
     rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
-    SpamIactGradients(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+    SpamIactGradients(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
     if (k < pt->nsym)
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
@@ -150,14 +157,14 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
     PetscReal f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
     if (atoms && PairIsMD(type, i, j)) {
-      PetscReal phi, dphi;
-      sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
-      SpamIactPairForce(dim, invm, &pt->dx[k * dim], pt->r[k], dphi, f);
+      PetscReal phi, dphi, r = PairDistance(dim, &pt->dx[k * dim]);
+      sim->potential->eval(sim->potential, r, &phi, &dphi);
+      SpamIactPairForce(dim, invm, &pt->dx[k * dim], dphi / r, f);
     } else if (transport) {
       const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
-      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
+      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
     } else {
-      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->r[k], pt->dw[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
+      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
     }
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
     F[i * bs + SPAM_E(dim)] += de + heat;
@@ -223,7 +230,7 @@ PetscErrorCode SpamPassPotential(SpamSim sim, PetscReal *epot)
     PetscInt  i = pt->i[k], j = pt->j[k];
     PetscReal phi, dphi, s;
     if (!PairIsMD(sim->ptype, i, j)) continue;
-    sim->potential->eval(sim->potential, pt->r[k], &phi, &dphi);
+    sim->potential->eval(sim->potential, PairDistance(sim->dim, &pt->dx[k * sim->dim]), &phi, &dphi);
     s = SpamIactPotentialShare(phi);
     sim->epot[i] += s;
     sum += s;

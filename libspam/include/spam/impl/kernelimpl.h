@@ -93,4 +93,28 @@ static inline void SpamKernelEvaluate(const struct _p_SpamKernel *k, PetscReal r
   *dw = k->dwscale * dfdq;
 }
 
+/* The same without a branch on the range for the built-in shapes, which vanish with their slope at q = 1:
+   q is clamped there instead. Pair loops over candidates half of which lie out of range use it. */
+static inline void SpamKernelEvaluateClamped(const struct _p_SpamKernel *k, PetscReal r, PetscReal *w, PetscReal *dw)
+{
+  PetscReal q = PetscMin(r * k->invh, 1.0), f, dfdq;
+
+  switch (k->kind) {
+  case SPAM_KERNEL_LUCY:
+    SpamShapeLucy(q, &f, &dfdq);
+    break;
+  case SPAM_KERNEL_CUSP:
+    SpamShapeCusp(q, &f, &dfdq);
+    break;
+  case SPAM_KERNEL_MONAGHAN:
+    SpamShapeMonaghan(q, &f, &dfdq);
+    break;
+  default:
+    SpamKernelEvaluate(k, r, w, dw);
+    return;
+  }
+  *w  = k->wscale * f;
+  *dw = k->dwscale * dfdq;
+}
+
 #endif

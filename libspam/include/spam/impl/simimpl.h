@@ -78,7 +78,7 @@ typedef struct {
 typedef struct {
   PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
   PetscInt  *i, *j;
-  PetscReal *dx, *r, *dw;       /* r_i - r_j, |r_ij|, w'(r) (w goes straight into the density sums) */
+  PetscReal *dx, *dwr;          /* r_i - r_j and w'(r)/r (w goes straight into the density sums) */
 } SpamPairTable;
 
 typedef struct {
