@@ -31,3 +31,14 @@ add_subdirectory(drivers)
 add_subdirectory(tests/c)
 add_subdirectory(bindings/python)
 add_subdirectory(bench)
+
+# The C sources keep .clang-format's style. Only with Debian 12's clang-format 14: other versions format
+# differently, and a style check must not fail on a formatter's version.
+find_program(CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(CLANG_FORMAT)
+  execute_process(COMMAND ${CLANG_FORMAT} --version OUTPUT_VARIABLE SPAM_CLANG_FORMAT_VERSION)
+  if(SPAM_CLANG_FORMAT_VERSION MATCHES "version 14\\.")
+    file(GLOB_RECURSE SPAM_FORMATTED ${CMAKE_SOURCE_DIR}/libspam/*.[ch] ${CMAKE_SOURCE_DIR}/drivers/*.c ${CMAKE_SOURCE_DIR}/tests/c/*.c ${CMAKE_SOURCE_DIR}/bench/*.c ${CMAKE_SOURCE_DIR}/bindings/python/spam/*.[ch])
+    add_test(NAME clang_format COMMAND ${CLANG_FORMAT} --dry-run --Werror ${SPAM_FORMATTED})
+  endif()
+endif()

@@ -223,18 +223,20 @@ int main(int argc, char **argv)
   PetscCallMPI(MPI_Allreduce(&nloc, &nmin, 1, MPIU_INT, MPI_MIN, comm));
 
   {
-    PetscInt64 rhs   = rhs1 - rhs0, pairs = pairs1 - pairs0;
-    double     rate  = (double)Nglob * (double)rhs / tmax;
-    FILE      *fp    = NULL;
+    PetscInt64 rhs = rhs1 - rhs0, pairs = pairs1 - pairs0;
+    double     rate = (double)Nglob * (double)rhs / tmax;
+    FILE      *fp   = NULL;
     char       rec[8192];
-    size_t     len   = 0;
+    size_t     len = 0;
 
 #define REC(...) len += (size_t)snprintf(rec + len, sizeof(rec) - len, __VA_ARGS__)
     REC("{\"code\": \"spam\", \"label\": \"%s\", \"N\": %" PetscInt_FMT ", \"ranks\": %d, \"ts_type\": \"%s\", \"dt\": %.17g, \"steps\": %" PetscInt_FMT ", \"warmup\": %" PetscInt_FMT ",\n", label, Nglob, size, tstype, (double)dt, steps, warmup);
     REC(" \"wall_seconds\": %.6g, \"spam_cost_wall_seconds\": %.6g, \"seconds_per_step\": %.6g, \"rhs_evaluations\": %lld, \"rhs_per_step\": %.3g, \"pair_evaluations\": %lld, \"pairs_per_particle_per_rhs\": %.4g,\n", tmax, (double)wcost, tmax / steps, (long long)rhs, (double)rhs / steps, (long long)pairs, rhs ? (double)pairs / rhs / Nglob : 0.0);
     REC(" \"particle_rhs_evals_per_second\": %.6g, \"particle_rhs_evals_per_second_per_rank\": %.6g, \"pair_evals_per_second\": %.6g,\n", rate, rate / size, (double)pairs / tmax);
     REC(" \"cpu_seconds_max_rank\": %.6g, \"cpu_seconds_sum\": %.6g, \"cpu_share_of_wall\": %.4g, \"involuntary_context_switches_sum\": %.0f, \"particle_rhs_evals_per_cpu_second\": %.6g,\n", cpu_max[0], cpu_sum[0], cpu_sum[0] / (size * tmax), cpu_sum[1], (double)Nglob * (double)rhs / cpu_sum[0]);
-    REC(" \"peak_rss_bytes_max_rank\": %.6g, \"peak_rss_bytes_sum\": %.6g, \"base_rss_bytes_max_rank\": %.6g, \"bytes_per_particle\": %.6g, \"bytes_per_particle_above_base\": %.6g, \"local_particles_max\": %" PetscInt_FMT ", \"local_particles_min\": %" PetscInt_FMT ",\n", rss_max[0], rss_sum[0], rss_max[1], rss_sum[0] / (double)Nglob, (rss_sum[0] - rss_sum[1]) / (double)Nglob, nmax, nmin);
+    REC(" \"peak_rss_bytes_max_rank\": %.6g, \"peak_rss_bytes_sum\": %.6g, \"base_rss_bytes_max_rank\": %.6g, \"bytes_per_particle\": %.6g, \"bytes_per_particle_above_base\": %.6g, \"local_particles_max\": %" PetscInt_FMT
+        ", \"local_particles_min\": %" PetscInt_FMT ",\n",
+        rss_max[0], rss_sum[0], rss_max[1], rss_sum[0] / (double)Nglob, (rss_sum[0] - rss_sum[1]) / (double)Nglob, nmax, nmin);
     REC(" \"energy_rel_change_timed\": %.6g,\n \"events\": {", e0.total != 0.0 ? (double)((e1.total - e0.total) / e0.total) : 0.0);
     {
       PetscStageLog sl;

@@ -37,8 +37,8 @@ static PetscErrorCode WriteSummary(const char file[], const Row *rows, PetscInt 
                            "    {\"lattice\": \"%s\", \"kernel\": \"%s\", \"h\": %.17g, \"neighbours\": %" PetscInt_FMT ", \"e0\": %.17g, \"pressure\": %.17g, "
                            "\"theta\": [%.17g, %.17g], \"strain\": %.17g, \"de\": [%.17g, %.17g], \"modulus\": [%.17g, %.17g], \"modulus_scale\": %.17g, "
                            "\"shear\": \"%s\", \"nk\": %" PetscInt_FMT ", \"omega2_min\": %.17g, \"kmin\": [%.17g, %.17g], \"omega2_scale\": %.17g, \"dispersion\": \"%s\"}%s\n",
-                           rows[r].lattice, rows[r].kernel, (double)rows[r].h, s->neighbours, (double)s->e0, (double)s->pressure, (double)s->theta[0], (double)s->theta[1], (double)s->strain, (double)s->de[0], (double)s->de[1], (double)s->modulus[0], (double)s->modulus[1],
-                           (double)s->modulus_scale, SpamStabilityVerdicts[s->shear], s->nk, (double)s->omega2_min, (double)s->kmin[0], (double)s->kmin[1], (double)s->omega2_scale, SpamStabilityVerdicts[s->dispersion], r + 1 < nrows ? "," : ""));
+                           rows[r].lattice, rows[r].kernel, (double)rows[r].h, s->neighbours, (double)s->e0, (double)s->pressure, (double)s->theta[0], (double)s->theta[1], (double)s->strain, (double)s->de[0], (double)s->de[1], (double)s->modulus[0],
+                           (double)s->modulus[1], (double)s->modulus_scale, SpamStabilityVerdicts[s->shear], s->nk, (double)s->omega2_min, (double)s->kmin[0], (double)s->kmin[1], (double)s->omega2_scale, SpamStabilityVerdicts[s->dispersion], r + 1 < nrows ? "," : ""));
   }
   PetscCall(PetscFPrintf(PETSC_COMM_WORLD, fp, "  ]\n}\n"));
   PetscCall(PetscFClose(PETSC_COMM_WORLD, fp));

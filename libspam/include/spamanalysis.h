@@ -51,20 +51,20 @@ PETSC_EXTERN const char *const SpamStabilityVerdicts[]; /* "neutral", "stable", 
 
 /* Everything the lattice-stability sweep reports for one (lattice, kernel, h). */
 typedef struct {
-  PetscInt             neighbours;  /* lattice vectors R != 0 with |R| < h */
-  PetscReal            e0;          /* energy per particle (1/2) sum w(|R|) */
-  PetscReal            pressure;    /* virial pressure -(1/4) sum w'(r) r */
-  PetscReal            theta[2];    /* the two shear orientations: 0 and half the bond angle (radians) */
-  PetscReal            strain;      /* the finite shear gamma used for de */
-  PetscReal            de[2];       /* E(gamma) - E(0) for simple shear gamma at theta[0], theta[1] */
-  PetscReal            modulus[2];  /* G(theta) = d^2E/dgamma^2 at gamma = 0, from w' and w'' */
+  PetscInt             neighbours;    /* lattice vectors R != 0 with |R| < h */
+  PetscReal            e0;            /* energy per particle (1/2) sum w(|R|) */
+  PetscReal            pressure;      /* virial pressure -(1/4) sum w'(r) r */
+  PetscReal            theta[2];      /* the two shear orientations: 0 and half the bond angle (radians) */
+  PetscReal            strain;        /* the finite shear gamma used for de */
+  PetscReal            de[2];         /* E(gamma) - E(0) for simple shear gamma at theta[0], theta[1] */
+  PetscReal            modulus[2];    /* G(theta) = d^2E/dgamma^2 at gamma = 0, from w' and w'' */
   PetscReal            modulus_scale; /* (1/2) sum (|w''| r^2 + |w'| r) >= |G|: the tolerance's scale */
-  SpamStabilityVerdict shear;       /* stable if de > 0 for both orientations, unstable if one is < 0 */
-  PetscInt             nk;          /* the dispersion grid is nk x nk over the reciprocal cell */
-  PetscReal            omega2_min;  /* smallest eigenvalue of D(k) over the grid, k = 0 excluded */
-  PetscReal            kmin[2];     /* where, reduced to the first Brillouin zone */
-  PetscReal            omega2_scale; /* sum 2 (|w''| + |w'|/r) >= |omega^2| for every k */
-  SpamStabilityVerdict dispersion;  /* unstable if omega2_min < -1e-12 omega2_scale */
+  SpamStabilityVerdict shear;         /* stable if de > 0 for both orientations, unstable if one is < 0 */
+  PetscInt             nk;            /* the dispersion grid is nk x nk over the reciprocal cell */
+  PetscReal            omega2_min;    /* smallest eigenvalue of D(k) over the grid, k = 0 excluded */
+  PetscReal            kmin[2];       /* where, reduced to the first Brillouin zone */
+  PetscReal            omega2_scale;  /* sum 2 (|w''| + |w'|/r) >= |omega^2| for every k */
+  SpamStabilityVerdict dispersion;    /* unstable if omega2_min < -1e-12 omega2_scale */
 } SpamLatticeStability;
 
 /* Lattice geometry: a = {a1x, a1y, a2x, a2y}, b the reciprocal basis, a_i . b_j = 2 pi delta_ij. */

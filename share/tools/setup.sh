@@ -6,7 +6,7 @@ cd "$top"
 
 pkgs=(build-essential cmake pkg-config petsc-dev libhdf5-openmpi-dev openmpi-bin
       python3 python3-dev python3-venv python3-petsc4py python3-cffi python3-numpy python3-pytest
-      python3-h5py-mpi python3-matplotlib python3-tqdm hdf5-tools)
+      python3-h5py-mpi python3-matplotlib python3-tqdm hdf5-tools clang-format)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

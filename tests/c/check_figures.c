@@ -7,8 +7,8 @@ static const char help[] = "Run a scene and check its figures against stated bou
 
 int main(int argc, char **argv)
 {
-  SpamSim sim;
-  char    checks[4096] = "", *tok;
+  SpamSim  sim;
+  char     checks[4096] = "", *tok;
   PetscInt nfail = 0, nchecked = 0;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));

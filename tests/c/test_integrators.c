@@ -144,7 +144,7 @@ int main(int argc, char **argv)
 {
   const char *methods[] = {"-ts_type leapfrog", "-ts_type stoermer4", "-ts_type rk -ts_rk_type 4"};
   PetscReal   expect[]  = {2.0, 4.0, 4.0};
-  PetscReal   dts[8]    = {0.05, 0.025, 0.0125}, T = 10.0, tol = 0.3, edt = 0.1, reff = 16, *xref, err[8];
+  PetscReal   dts[8] = {0.05, 0.025, 0.0125}, T = 10.0, tol = 0.3, edt = 0.1, reff = 16, *xref, err[8];
   PetscInt    ndt = 8, esteps = 10000, len, nfail = 0;
   PetscInt64  evals;
   PetscBool   flg;
@@ -198,8 +198,7 @@ int main(int argc, char **argv)
     PetscCall(EnergyTrend(methods[2], edt, esteps, &dev[1], &trend[1]));
     ok[0] = (PetscBool)(PetscAbsReal(trend[0]) <= 0.05 * dev[0]);
     ok[1] = (PetscBool)(PetscAbsReal(trend[1]) >= 0.5 * dev[1]);
-    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "energy over %" PetscInt_FMT " steps of %g: leapfrog max |dE/E| %.3e, trend %.3e (<= 5%%: %s); RK4 max %.3e, trend %.3e (>= 50%%: %s)\n", esteps, (double)edt, (double)dev[0], (double)trend[0], ok[0] ? "ok" : "FAILED", (double)dev[1],
-                          (double)trend[1], ok[1] ? "ok" : "FAILED"));
+    PetscCall(PetscPrintf(PETSC_COMM_WORLD, "energy over %" PetscInt_FMT " steps of %g: leapfrog max |dE/E| %.3e, trend %.3e (<= 5%%: %s); RK4 max %.3e, trend %.3e (>= 50%%: %s)\n", esteps, (double)edt, (double)dev[0], (double)trend[0], ok[0] ? "ok" : "FAILED", (double)dev[1], (double)trend[1], ok[1] ? "ok" : "FAILED"));
     nfail += !ok[0] + !ok[1];
   }
   PetscCheck(!nfail, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "%" PetscInt_FMT " integrator checks failed", nfail);

@@ -24,9 +24,9 @@ static PetscReal Quad(SpamKernel k, PetscInt dim, PetscReal a, PetscReal b)
 
 int main(int argc, char **argv)
 {
-  const char *types[3]  = {"lucy", "cusp", "monaghan"};
-  PetscReal   c2[3]     = {5.0 / PETSC_PI, 10.0 / PETSC_PI, 40.0 / (7.0 * PETSC_PI)};
-  PetscReal   ranges[2] = {1.0, 2.5};
+  const char *types[3]   = {"lucy", "cusp", "monaghan"};
+  PetscReal   c2[3]      = {5.0 / PETSC_PI, 10.0 / PETSC_PI, 40.0 / (7.0 * PETSC_PI)};
+  PetscReal   ranges[2]  = {1.0, 2.5};
   PetscReal   worst_norm = 0.0, worst_deriv = 0.0;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
@@ -45,7 +45,7 @@ int main(int argc, char **argv)
           SpamKernelEvaluate(k, r, &w, &dw);
           SpamKernelEvaluate(k, r + eps, &wp, &dummy);
           SpamKernelEvaluate(k, r - eps, &wm, &dummy);
-          fd = (wp - wm) / (2.0 * eps);
+          fd          = (wp - wm) / (2.0 * eps);
           worst_deriv = PetscMax(worst_deriv, PetscAbsReal(fd - dw) / (k->dwscale));
           PetscCheck(PetscAbsReal(fd - dw) <= 1e-7 * k->dwscale, PETSC_COMM_SELF, PETSC_ERR_PLIB, "%s w'(%g) = %g but the central difference gives %g", types[t], (double)r, (double)dw, (double)fd);
         }

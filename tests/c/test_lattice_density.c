@@ -27,7 +27,7 @@ static PetscErrorCode LatticeSum(const char *kernel, PetscInt tri, PetscReal h, 
 
 int main(int argc, char **argv)
 {
-  const char *kernels[3] = {"lucy", "cusp", "monaghan"};
+  const char *kernels[3]  = {"lucy", "cusp", "monaghan"};
   const char *lattices[2] = {"square", "triangular"};
   PetscReal   hs[3] = {1.5, 2.0, 2.5}, worst = 0.0;
 

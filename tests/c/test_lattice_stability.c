@@ -172,13 +172,7 @@ static PetscErrorCode TestLongWaves(PetscReal *worst)
     const char *kernel, *lattice;
     PetscReal   h;
   } cases[] = {
-    {"lucy",     "square",     1.05},
-    {"lucy",     "square",     1.5 },
-    {"cusp",     "square",     2.5 },
-    {"monaghan", "square",     2.0 },
-    {"lucy",     "triangular", 1.5 },
-    {"cusp",     "triangular", 2.2 },
-    {"monaghan", "triangular", 2.9 },
+    {"lucy", "square", 1.05}, {"lucy", "square", 1.5}, {"cusp", "square", 2.5}, {"monaghan", "square", 2.0}, {"lucy", "triangular", 1.5}, {"cusp", "triangular", 2.2}, {"monaghan", "triangular", 2.9},
   };
   PetscInt negative = 0, positive = 0;
 
@@ -207,7 +201,8 @@ static PetscErrorCode TestLongWaves(PetscReal *worst)
       else positive++;
     }
     /* a negative shear modulus shows on the zone grid too: its smallest k is (b/32), still a long wave */
-    if (st.shear == SPAM_STABILITY_UNSTABLE) PetscCheck(st.dispersion == SPAM_STABILITY_UNSTABLE, PETSC_COMM_SELF, PETSC_ERR_PLIB, "(c) %s %s h = %g: shear unstable but no omega^2 < 0 on the grid", cases[c].kernel, cases[c].lattice, (double)cases[c].h);
+    if (st.shear == SPAM_STABILITY_UNSTABLE)
+      PetscCheck(st.dispersion == SPAM_STABILITY_UNSTABLE, PETSC_COMM_SELF, PETSC_ERR_PLIB, "(c) %s %s h = %g: shear unstable but no omega^2 < 0 on the grid", cases[c].kernel, cases[c].lattice, (double)cases[c].h);
   }
   PetscCheck(negative > 0 && positive > 0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "(c) the cases should include both signs of G: %" PetscInt_FMT " negative, %" PetscInt_FMT " positive", negative, positive);
   PetscFunctionReturn(0);
@@ -254,12 +249,7 @@ static PetscErrorCode TestIsotropy(PetscReal *worst)
 static PetscErrorCode TestPeriodicity(PetscReal *worst)
 {
   const char *lattices[2] = {"square", "triangular"};
-  PetscInt    m[4][2]     = {
-    {1, 0 },
-    {0, 1 },
-    {1, 1 },
-    {2, -3}
-  };
+  PetscInt    m[4][2]     = {{1, 0}, {0, 1}, {1, 1}, {2, -3}};
 
   PetscFunctionBeginUser;
   for (PetscInt t = 0; t < 3; t++)

@@ -56,7 +56,7 @@ int main(int argc, char **argv)
   SpamSim      par, ser = NULL;
   PetscMPIInt  rank, size;
   PetscInt     steps = 100, dim, N, nvar;
-  PetscReal    tol   = 1e-10, *xp = NULL, *xs = NULL;
+  PetscReal    tol = 1e-10, *xp = NULL, *xs = NULL;
   SpamEnergies ep, es;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));

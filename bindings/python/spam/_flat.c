@@ -43,7 +43,7 @@ static PetscErrorCode FlatErrorHandler(MPI_Comm comm, int line, const char *func
     const char *text = NULL;
     size_t      k;
 
-    flat_code = n;
+    flat_code   = n;
     flat_msg[0] = 0;
     /* SETERRQ messages are specific; PetscCallMPI and friends may only give a blank */
     if (mess && mess[strspn(mess, " \t\n")]) FlatAppend(mess);
@@ -131,7 +131,7 @@ int spam_free(void *p)
 
 static int    flat_started; /* spam_initialize called PetscInitialize */
 static int    flat_argc;
-static char **flat_argv;    /* PETSc keeps argv (PetscGetArgs): the copy lives until spam_finalize */
+static char **flat_argv; /* PETSc keeps argv (PetscGetArgs): the copy lives until spam_finalize */
 
 static const char flat_help[] = "spam: smoothed-particle applied mechanics and molecular dynamics (Python bindings)\n";
 
@@ -258,7 +258,7 @@ static PetscErrorCode FlatOptionGet(spam_sim *s, const char *name, char *value, 
   PetscCheck(value && len > 0, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "A value buffer is required");
   PetscCall(PetscSNPrintf(key, sizeof(key), "%s%s", name[0] == '-' ? "" : "-", name));
   PetscCall(PetscOptionsFindPair(s ? s->options : NULL, NULL, key, &v, &flg));
-  *found = flg ? 1 : 0;
+  *found   = flg ? 1 : 0;
   value[0] = 0;
   if (flg && v) {
     size_t vlen;

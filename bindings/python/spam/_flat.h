@@ -29,16 +29,16 @@ int spam_option_get(spam_sim *sim, const char *name, char *value, int len, int *
 /* A simulation owns a private options database: a copy of the global one at creation, then the
    files and strings inserted here (later insertions win). Destroying it frees the database, so
    nothing leaks into the next simulation. */
-int spam_sim_create(spam_sim **sim);                                   /* collective */
-int spam_sim_insert_options_file(spam_sim *sim, const char *file);     /* collective */
+int spam_sim_create(spam_sim **sim);                               /* collective */
+int spam_sim_insert_options_file(spam_sim *sim, const char *file); /* collective */
 int spam_sim_insert_options(spam_sim *sim, const char *options);
-int spam_sim_set_from_options(spam_sim *sim);                          /* collective */
-int spam_sim_setup(spam_sim *sim);                                     /* collective */
-int spam_sim_step(spam_sim *sim, int nsteps);                          /* collective */
-int spam_sim_solve(spam_sim *sim);                                     /* collective */
-int spam_sim_destroy(spam_sim **sim);                                  /* collective */
-int spam_sim_view(spam_sim *sim);                                      /* collective, stdout */
-int spam_sim_view_figures(spam_sim *sim);                              /* collective, stdout */
+int spam_sim_set_from_options(spam_sim *sim); /* collective */
+int spam_sim_setup(spam_sim *sim);            /* collective */
+int spam_sim_step(spam_sim *sim, int nsteps); /* collective */
+int spam_sim_solve(spam_sim *sim);            /* collective */
+int spam_sim_destroy(spam_sim **sim);         /* collective */
+int spam_sim_view(spam_sim *sim);             /* collective, stdout */
+int spam_sim_view_figures(spam_sim *sim);     /* collective, stdout */
 
 /* Space-separated names of options in the simulation's database that nothing has read; free the
    string with spam_free. */
@@ -54,12 +54,12 @@ int spam_sim_get_time(spam_sim *sim, double *time, int *step);
 int spam_sim_get_state(spam_sim *sim, const double **u, int *nlocal, int *stride, int *dim);
 
 /* Copies of per-particle data into caller arrays of n = nlocal entries. */
-int spam_sim_get_density(spam_sim *sim, double *rho, int n);           /* collective */
+int spam_sim_get_density(spam_sim *sim, double *rho, int n); /* collective */
 int spam_sim_get_ids(spam_sim *sim, long long *ids, int n);
 int spam_sim_get_types(spam_sim *sim, int *types, int n);
 
 /* kinetic, internal, potential, total, momentum x, y, z: totals over all ranks. */
-int spam_sim_get_energies(spam_sim *sim, double out[7]);               /* collective */
+int spam_sim_get_energies(spam_sim *sim, double out[7]);                                                             /* collective */
 int spam_sim_get_cost(spam_sim *sim, double *wall_seconds, long long *rhs_evaluations, long long *pair_evaluations); /* collective */
 
 int spam_sim_get_figure(spam_sim *sim, const char *name, double *value, int *found);

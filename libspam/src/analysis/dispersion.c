@@ -46,8 +46,8 @@ static PetscReal SmallestEigenvalue(const PetscReal D[4])
 /* The shortest k + G over reciprocal lattice vectors G: the image of k in the first Brillouin zone. */
 static void ReduceToZone(const SpamLatticeSum *s, const PetscReal k[2], PetscReal kz[2])
 {
-  PetscReal c1 = PetscFloorReal((k[0] * s->a[0] + k[1] * s->a[1]) / (2.0 * PETSC_PI) + 0.5);
-  PetscReal c2 = PetscFloorReal((k[0] * s->a[2] + k[1] * s->a[3]) / (2.0 * PETSC_PI) + 0.5);
+  PetscReal c1   = PetscFloorReal((k[0] * s->a[0] + k[1] * s->a[1]) / (2.0 * PETSC_PI) + 0.5);
+  PetscReal c2   = PetscFloorReal((k[0] * s->a[2] + k[1] * s->a[3]) / (2.0 * PETSC_PI) + 0.5);
   PetscReal best = PETSC_MAX_REAL;
 
   for (PetscInt i = -1; i <= 1; i++)

@@ -155,20 +155,11 @@ static void XMLText(FILE *fp, const char *s)
 {
   for (; *s; s++) {
     switch (*s) {
-    case '&':
-      fputs("&amp;", fp);
-      break;
-    case '<':
-      fputs("&lt;", fp);
-      break;
-    case '>':
-      fputs("&gt;", fp);
-      break;
-    case '"':
-      fputs("&quot;", fp);
-      break;
-    default:
-      fputc(*s, fp);
+    case '&': fputs("&amp;", fp); break;
+    case '<': fputs("&lt;", fp); break;
+    case '>': fputs("&gt;", fp); break;
+    case '"': fputs("&quot;", fp); break;
+    default: fputc(*s, fp);
     }
   }
 }
@@ -229,7 +220,7 @@ PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
   MPI_Comm      comm = PetscObjectComm((PetscObject)sim);
   SpamOutputH5 *out  = (SpamOutputH5 *)sim->output;
   PetscMPIInt   rank;
-  int           err = 0;
+  int           err  = 0;
   const char   *what = NULL;
 
   PetscFunctionBegin;

@@ -100,7 +100,8 @@ static PetscErrorCode ObserveTimeStep(SpamSim sim, const PetscReal u[])
   PetscCall(TSGetTimeStep(sim->ts, &dt));
   if (!sim->dt_warned && dt > PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive))) {
     sim->dt_warned = PETSC_TRUE;
-    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "WARNING: -ts_dt %g exceeds the time-step estimate %g (sound %g, viscous %g, conductive %g)\n", (double)dt, (double)PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive)), (double)sim->dt_sound, (double)sim->dt_viscous, (double)sim->dt_conductive));
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "WARNING: -ts_dt %g exceeds the time-step estimate %g (sound %g, viscous %g, conductive %g)\n", (double)dt, (double)PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive)),
+                          (double)sim->dt_sound, (double)sim->dt_viscous, (double)sim->dt_conductive));
   }
   PetscFunctionReturn(0);
 }
@@ -114,8 +115,7 @@ static PetscErrorCode ObserveStability(SpamSim sim, PetscInt step, const SpamEne
   PetscFunctionBegin;
   if (sim->unstable) PetscFunctionReturn(0);
   if (PetscIsInfOrNanReal(en->total)) loc = 2;
-  else if (sim->has_walls) { /* walls do work and take heat: judge the energy balance instead */
-    PetscReal res, scale;
+  else if (sim->has_walls) { /* walls do work and take heat: judge the energy balance instead */ PetscReal res, scale;
     PetscCall(SpamWallsEnergyResidual(sim, &res, &scale));
     if (PetscIsInfOrNanReal(res)) loc = 2;
     else if (PetscAbsReal(res) > sim->blowup_energy * scale) loc = 1;
@@ -128,7 +128,7 @@ static PetscErrorCode ObserveStability(SpamSim sim, PetscInt step, const SpamEne
     }
   PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   if (glob) {
-    const char *why[] = {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin"};
+    const char *why[]    = {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin"};
     sim->unstable        = PETSC_TRUE;
     sim->unstable_step   = step;
     sim->unstable_reason = glob;
@@ -162,7 +162,8 @@ PetscErrorCode SpamObserve(SpamSim sim, PetscInt step, PetscReal t)
   }
   PetscCall(SeriesPush(&sim->series, step, t, &en, sep));
   if (sim->monitor_every > 0 && step % sim->monitor_every == 0) {
-    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "%6" PetscInt_FMT " t %10.4f  kinetic %.12e  internal %.12e  potential %.12e  total %.15e  |P| %.3e", step, (double)t, (double)en.kinetic, (double)en.internal, (double)en.potential, (double)en.total, (double)sim->series.pmax[sim->series.n - 1]));
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "%6" PetscInt_FMT " t %10.4f  kinetic %.12e  internal %.12e  potential %.12e  total %.15e  |P| %.3e", step, (double)t, (double)en.kinetic, (double)en.internal, (double)en.potential,
+                          (double)en.total, (double)sim->series.pmax[sim->series.n - 1]));
     if (sim->twin) PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "  twin %.3e", (double)sep));
     PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "\n"));
   }
@@ -237,7 +238,7 @@ PetscErrorCode SpamObserveFinish(SpamSim sim)
     PetscCall(PetscStrcmp(sim->twin_type, "isomorph", &iso));
     if (iso) {
       PetscReal maxdiff = 0.0, maxdiff200 = 0.0;
-      PetscInt  within  = s->step[n - 1];
+      PetscInt  within = s->step[n - 1];
       for (PetscInt k = 0; k < n; k++) {
         maxdiff = PetscMax(maxdiff, s->twin_sep[k]);
         if (s->step[k] <= 200) maxdiff200 = PetscMax(maxdiff200, s->twin_sep[k]);

@@ -60,8 +60,8 @@ static void JSONNumber(FILE *fp, PetscReal v)
 /* "-a 1 -b -2.5 -flag" as JSON members; a token is an option when '-' is followed by a letter. */
 static void JSONOptions(FILE *fp, const char *all)
 {
-  char      buf[4096];
-  PetscBool first = PETSC_TRUE, pending = PETSC_FALSE;
+  char        buf[4096];
+  PetscBool   first = PETSC_TRUE, pending = PETSC_FALSE;
   const char *p = all;
 
   fprintf(fp, "{");
@@ -117,9 +117,9 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
 /* The energy series, thinned to at most ~2000 points, for pictures. */
 static void JSONSeries(FILE *fp, const SpamSeries *s, PetscBool twin)
 {
-  PetscInt    every = s->n > 2000 ? (s->n + 1999) / 2000 : 1;
-  const char *names[6] = {"t", "kinetic", "internal", "potential", "total", "twin_separation"};
-  const PetscReal *cols[6] = {s->t, s->kinetic, s->internal, s->potential, s->total, s->twin_sep};
+  PetscInt         every    = s->n > 2000 ? (s->n + 1999) / 2000 : 1;
+  const char      *names[6] = {"t", "kinetic", "internal", "potential", "total", "twin_separation"};
+  const PetscReal *cols[6]  = {s->t, s->kinetic, s->internal, s->potential, s->total, s->twin_sep};
 
   fprintf(fp, ",\n  \"series\": {\n    \"step\": [");
   for (PetscInt k = 0; k < s->n; k += every) fprintf(fp, "%s%" PetscInt_FMT, k ? ", " : "", s->step[k]);
@@ -142,7 +142,7 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   char        part[PETSC_MAX_PATH_LEN + 8], *all;
   PetscReal   wall;
   PetscInt64  rhs, pairs;
-  FILE       *fp   = NULL;
+  FILE       *fp = NULL;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));

@@ -56,9 +56,7 @@ static PetscErrorCode WallsProfile(SpamSim sim)
   PetscReal        lo = sim->box_lo[dir], hi = sim->box_hi[dir];
 
   PetscFunctionBegin;
-  if (!w->prof_count) {
-    PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho));
-  }
+  if (!w->prof_count) { PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho)); }
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamSimComputeDensity(sim, u));
   for (PetscInt p = 0; p < sim->nown; p++) {
@@ -77,7 +75,7 @@ static PetscErrorCode WallsProfile(SpamSim sim)
 
 PetscErrorCode SpamWallsObserve(SpamSim sim, PetscInt step, PetscReal t)
 {
-  SpamWallSeries  *w = &sim->walls;
+  SpamWallSeries  *w   = &sim->walls;
   PetscInt         dim = sim->dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim;
   PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], m = sim->mass;
   const PetscReal *u;
@@ -146,7 +144,7 @@ static void RateStats(const SpamWallSeries *w, const PetscReal *x, PetscInt stri
 
 PetscErrorCode SpamWallsFinish(SpamSim sim)
 {
-  SpamWallSeries *w = &sim->walls;
+  SpamWallSeries *w   = &sim->walls;
   PetscInt        dim = sim->dim, G = w->ngroups, n = w->n, k0 = 0;
   PetscReal       mean[2], err[2], fl[2], imean[2], ierr[2], ifl[2], wmean[2], werr[2], wfl[2], smean, serr, sfl;
   PetscReal      *diff, dE, dW = 0.0, dH = 0.0, pbal = 0.0;

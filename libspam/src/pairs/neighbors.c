@@ -16,10 +16,10 @@ static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, Petsc
 
 PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 {
-  SpamNeighbors *nb  = &sim->nbr;
-  PetscInt       dim = sim->dim, nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
-  PetscReal      lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2 = sim->rlist * sim->rlist;
-  PetscInt       nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
+  SpamNeighbors   *nb  = &sim->nbr;
+  PetscInt         dim = sim->dim, nvar = sim->nvar, n = sim->nown, ntot     = n + sim->halo.nghost;
+  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2 = sim->rlist * sim->rlist;
+  PetscInt         nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
   const PetscReal *x = sim->rec;
 
   PetscFunctionBegin;
@@ -81,7 +81,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     for (PetscInt oz = (dim > 2 ? -1 : 0); oz <= (dim > 2 ? 1 : 0); oz++) {
       for (PetscInt oy = (dim > 1 ? -1 : 0); oy <= (dim > 1 ? 1 : 0); oy++) {
         for (PetscInt ox = -1; ox <= 1; ox++) {
-          PetscInt cc[3] = {ci[0] + ox, ci[1] + oy, ci[2] + oz}, cn = 0;
+          PetscInt  cc[3] = {ci[0] + ox, ci[1] + oy, ci[2] + oz}, cn = 0;
           PetscBool inside = PETSC_TRUE;
           for (PetscInt d = dim - 1; d >= 0; d--) {
             if (cc[d] < 0 || cc[d] >= nc[d]) inside = PETSC_FALSE;

@@ -26,10 +26,10 @@ static inline PetscReal PairDistance(PetscInt dim, const PetscReal dx[])
    a constant dim, so that each call below is compiled with its dimension's loops unrolled. */
 static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt k)
 {
-  SpamPairTable   *pt = &sim->pairs;
+  SpamPairTable   *pt   = &sim->pairs;
   const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
   const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec;
-  PetscReal       *aux = sim->aux;
+  PetscReal       *aux  = sim->aux;
   const SpamKernel kern = sim->kernel;
 
   for (PetscInt i = 0; i < n; i++) {
@@ -66,8 +66,8 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
    density sums of pass 1 in the same sweep: rho_i = m sum_j w_ij, self included. */
 PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
 {
-  SpamNeighbors *nb = &sim->nbr;
-  SpamPairTable *pt = &sim->pairs;
+  SpamNeighbors *nb  = &sim->nbr;
+  SpamPairTable *pt  = &sim->pairs;
   PetscInt       dim = sim->dim, k = 0;
 
   PetscFunctionBegin;
@@ -79,7 +79,7 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   }
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
-    PetscBool       sym   = pass ? PETSC_FALSE : PETSC_TRUE;
+    PetscBool       sym = pass ? PETSC_FALSE : PETSC_TRUE;
     if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, k);
     else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, k);
     else k = FillList(sim, 1, start, nbr, sym, density, k);
@@ -146,14 +146,14 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
 /* The pair sums of pass 3 for a constant dim (compiled once per dimension, loops unrolled). */
 static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
 {
-  SpamPairTable   *pt = &sim->pairs;
+  SpamPairTable   *pt   = &sim->pairs;
   const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate, nf = sim->nflux, nsig = sim->nsig;
   const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
-  const PetscInt  *type = sim->ptype;
+  const PetscInt  *type  = sim->ptype;
   const PetscBool  atoms = sim->has_atoms, transport = sim->transport;
 
   for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscInt  i = pt->i[k], j     = pt->j[k];
     PetscReal f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
     if (atoms && PairIsMD(type, i, j)) {
@@ -181,7 +181,7 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
   PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
   const PetscReal *x = sim->rec, *aux = sim->aux;
   const PetscInt  *type = sim->ptype;
-  PetscReal        m = sim->mass;
+  PetscReal        m    = sim->mass;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassRates, 0, 0, 0, 0));

@@ -18,17 +18,11 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
     ncells *= M[d];
     bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
   }
-  PetscCheck(ncells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE,
-             "The box holds only %" PetscInt_FMT " cells of the list range %g (-spam_h plus -spam_skin) but %d ranks were started: use fewer ranks or a larger box", ncells, (double)sim->rlist, size);
+  PetscCheck(ncells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box holds only %" PetscInt_FMT " cells of the list range %g (-spam_h plus -spam_skin) but %d ranks were started: use fewer ranks or a larger box", ncells, (double)sim->rlist, size);
   switch (sim->dim) {
-  case 1:
-    PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp));
-    break;
-  case 2:
-    PetscCall(DMDACreate2d(comm, bt[0], bt[1], DMDA_STENCIL_BOX, M[0], M[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, &sim->decomp));
-    break;
-  default:
-    PetscCall(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, M[0], M[1], M[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, NULL, &sim->decomp));
+  case 1: PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp)); break;
+  case 2: PetscCall(DMDACreate2d(comm, bt[0], bt[1], DMDA_STENCIL_BOX, M[0], M[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, &sim->decomp)); break;
+  default: PetscCall(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, M[0], M[1], M[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, NULL, &sim->decomp));
   }
   PetscCall(PetscObjectSetOptions((PetscObject)sim->decomp, ((PetscObject)sim)->options));
   PetscCall(DMSetOptionsPrefix(sim->decomp, "spam_decomp_"));
@@ -39,7 +33,7 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   {
     PetscInt r = rank;
     for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
-      PetscInt np = d < sim->dim ? sim->proc_grid[d] : 1;
+      PetscInt np        = d < sim->dim ? sim->proc_grid[d] : 1;
       sim->proc_coord[d] = r % np;
       r /= np;
     }

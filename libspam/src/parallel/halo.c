@@ -76,7 +76,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt  rank;
   PetscInt     dim = sim->dim, n = sim->nown;
-  Candidates   c   = {0, 0, dim, NULL, NULL, NULL, NULL};
+  Candidates   c       = {0, 0, dim, NULL, NULL, NULL, NULL};
   PetscInt    *sendidx = NULL, capsend = 0;
   PetscSFNode *remote;
 
@@ -85,8 +85,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(SpamHaloDestroy(&sim->halo));
   for (PetscInt d = 0; d < dim; d++) {
-    PetscCheck(sim->rlist <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE,
-               "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box", (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->rlist);
+    PetscCheck(sim->rlist <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
+               (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->rlist);
   }
   PetscCall(CandidatesGrow(&c, n));
   for (PetscInt p = 0; p < n; p++) {
@@ -103,7 +103,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
     if (!sim->periodic[d] && sim->proc_grid[d] == 1) continue;
     for (PetscInt dir = -1; dir <= 1; dir += 2) {
       PetscMPIInt dest = NeighbourRank(sim, d, dir), src = NeighbourRank(sim, d, -dir);
-      PetscMPIInt tag = (PetscMPIInt)(100 + 2 * d + (dir > 0));
+      PetscMPIInt tag   = (PetscMPIInt)(100 + 2 * d + (dir > 0));
       PetscInt    nsend = 0, nrecv = 0;
       PetscReal   shift = 0.0;
       PetscInt   *ibuf, *ibufr;
@@ -125,11 +125,11 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
       PetscCallMPI(MPI_Sendrecv(&nsend, 1, MPIU_INT, dest, tag, &nrecv, 1, MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
       PetscCall(PetscMalloc4(2 * nsend, &ibuf, 2 * nrecv, &ibufr, 2 * dim * nsend, &rbuf, 2 * dim * nrecv, &rbufr));
       for (PetscInt s = 0; s < nsend; s++) {
-        PetscInt k       = sendidx[s];
-        ibuf[2 * s]      = c.orank[k];
-        ibuf[2 * s + 1]  = c.oindex[k];
+        PetscInt k      = sendidx[s];
+        ibuf[2 * s]     = c.orank[k];
+        ibuf[2 * s + 1] = c.oindex[k];
         for (PetscInt e = 0; e < dim; e++) {
-          PetscReal sh                 = (e == d) ? shift : 0.0;
+          PetscReal sh                = (e == d) ? shift : 0.0;
           rbuf[2 * dim * s + e]       = c.pos[k * dim + e] + sh;
           rbuf[2 * dim * s + dim + e] = c.shift[k * dim + e] + sh;
         }

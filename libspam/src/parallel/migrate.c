@@ -4,8 +4,8 @@
 
 PetscErrorCode SpamMigrate(SpamSim sim)
 {
-  MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
-  PetscInt  n, nglobal, *rank, bs;
+  MPI_Comm   comm = PetscObjectComm((PetscObject)sim);
+  PetscInt   n, nglobal, *rank, bs;
   PetscReal *u;
 
   PetscFunctionBegin;

@@ -96,7 +96,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal x = u[p * bs + d], off = 0.0;
       if (sim->periodic[d]) off = -sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
-      sim->offset[p * dim + d] = off;
+      sim->offset[p * dim + d]   = off;
       sim->nbr.xref[p * dim + d] = x;
     }
     sim->ptype[p]  = type[p];

@@ -17,7 +17,7 @@ static const char *const ChannelStarts[] = {"rest", "linear", "ChannelStart", "C
 
 static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Channel  *ch = (Channel *)sim->scene_data;
+  Channel  *ch  = (Channel *)sim->scene_data;
   PetscInt  two = 2;
   PetscBool flg;
 
@@ -92,14 +92,14 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
     PetscCall(sim->eos->energy(sim->eos, 3.0 * rho_bulk, ch->Twall[w], &e));
     for (PetscInt i = 0; i < nw; i++, k++) {
       PetscReal *up = &u[k * nvar];
-      up[0]    = (i + 0.5) * ch->width / nw;
-      up[1]    = w ? ch->gap : 0.0;
-      up[2]    = ch->vwall[w];
-      up[3]    = 0.0;
-      up[4]    = e;
-      id[k]    = k;
-      type[k]  = SPAM_TYPE_WALL;
-      group[k] = 1 + w;
+      up[0]         = (i + 0.5) * ch->width / nw;
+      up[1]         = w ? ch->gap : 0.0;
+      up[2]         = ch->vwall[w];
+      up[3]         = 0.0;
+      up[4]         = e;
+      id[k]         = k;
+      type[k]       = SPAM_TYPE_WALL;
+      group[k]      = 1 + w;
     }
   }
   for (PetscInt j = 0; j < ch->n[1]; j++)
@@ -134,11 +134,11 @@ PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&ch));
-  ch->width                     = 24.0;
-  ch->gap                       = 15.0;
-  ch->n[0]                      = 24;
-  ch->n[1]                      = 10;
-  ch->nwall                     = 72;
+  ch->width    = 24.0;
+  ch->gap      = 15.0;
+  ch->n[0]     = 24;
+  ch->n[1]     = 10;
+  ch->nwall    = 72;
   ch->Twall[0] = ch->Twall[1]   = 1.0;
   sim->scene_data               = ch;
   sim->has_walls                = PETSC_TRUE;

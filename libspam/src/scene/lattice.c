@@ -33,7 +33,8 @@ static PetscErrorCode LatticeView(SpamSim sim, PetscViewer viewer)
   Lattice *lat = (Lattice *)sim->scene_data;
 
   PetscFunctionBegin;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->dim > 1 ? lat->n[1] : 1, sim->dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->dim > 1 ? lat->n[1] : 1,
+                                   sim->dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
   PetscFunctionReturn(0);
 }
 
@@ -47,7 +48,7 @@ static PetscErrorCode LatticeDestroy(SpamSim sim)
 /* Each rank makes the points whose index is congruent to its rank; migration then places them. */
 static PetscErrorCode LatticeBuild(SpamSim sim)
 {
-  Lattice    *lat = (Lattice *)sim->scene_data;
+  Lattice    *lat  = (Lattice *)sim->scene_data;
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
   PetscInt    dim = sim->dim, nvar = 2 * dim + 1, ntot = 1, nloc = 0, *id, *type;

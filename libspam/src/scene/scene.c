@@ -52,7 +52,7 @@ PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[],
   PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&fgroup));
   for (PetscInt p = 0; p < n; p++) {
     for (PetscInt k = 0; k < bs; k++) fu[(nold + p) * bs + k] = k < sim->nvar ? u[p * sim->nvar + k] : 0.0;
-    fid[nold + p]   = id[p];
+    fid[nold + p]    = id[p];
     ftype[nold + p]  = type[p];
     fgroup[nold + p] = group ? group[p] : 0;
   }

@@ -11,7 +11,7 @@ PetscErrorCode SpamSimLoadRecords(SpamSim sim, const PetscReal u[])
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
-    PetscReal       *r  = &sim->rec[p * nvar], d2 = 0.0;
+    PetscReal       *r = &sim->rec[p * nvar], d2 = 0.0;
     const PetscReal *up = &u[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal dd = up[d] - sim->nbr.xref[p * dim + d];

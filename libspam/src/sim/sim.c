@@ -17,22 +17,22 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->h            = 1.5;
-  sim->mass         = 1.0;
-  sim->pot_eps      = 1.0;
-  sim->pot_sigma    = 1.0;
-  sim->default_type = SPAM_TYPE_FLUID;
-  sim->skin         = -1.0; /* 0.2 h unless set */
-  sim->seed         = 1;
-  sim->e0           = 1.0;
-  sim->kinetic0     = 1.0;
-  sim->perturb      = 0.0;
-  sim->twin_offset  = 1e-12;
-  sim->twin_tol     = 1e-6;
+  sim->h             = 1.5;
+  sim->mass          = 1.0;
+  sim->pot_eps       = 1.0;
+  sim->pot_sigma     = 1.0;
+  sim->default_type  = SPAM_TYPE_FLUID;
+  sim->skin          = -1.0; /* 0.2 h unless set */
+  sim->seed          = 1;
+  sim->e0            = 1.0;
+  sim->kinetic0      = 1.0;
+  sim->perturb       = 0.0;
+  sim->twin_offset   = 1e-12;
+  sim->twin_tol      = 1e-6;
   sim->flux_interval = 1.0;
   sim->blowup_energy = 0.5;
   sim->dt_sound = sim->dt_viscous = sim->dt_conductive = PETSC_MAX_REAL;
-  sim->stage_rhomin                                     = PETSC_MAX_REAL;
+  sim->stage_rhomin                                    = PETSC_MAX_REAL;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
   PetscFunctionReturn(0);
@@ -164,10 +164,10 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
 
 PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
-  PetscInt    nloc, flags[2], gflags[2];
-  PetscInt   *type;
-  PetscBool   notwin;
+  MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
+  PetscInt  nloc, flags[2], gflags[2];
+  PetscInt *type;
+  PetscBool notwin;
 
   PetscFunctionBegin;
   if (sim->setupcalled) PetscFunctionReturn(0);
@@ -196,9 +196,9 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, SpamSim, PetscInt *), (sim->ts, sim, &sim->nts_slots));
   sim->ts_slot_offset = sim->nvar + sim->nledger;
   sim->nstate         = sim->nvar + sim->nledger + sim->nts_slots;
-  sim->transport = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
-  sim->nsig      = sim->dim * (sim->dim + 1) / 2;
-  sim->nflux     = sim->nsig + sim->dim;
+  sim->transport      = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
+  sim->nsig           = sim->dim * (sim->dim + 1) / 2;
+  sim->nflux          = sim->nsig + sim->dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
@@ -219,8 +219,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   for (PetscInt d = 0; d < sim->dim; d++) {
     sim->L[d] = sim->box_hi[d] - sim->box_lo[d];
     PetscCheck(sim->L[d] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is empty in direction %" PetscInt_FMT " (-spam_box)", d);
-    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE,
-               "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d, (double)(2.0 * sim->h));
+    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d,
+               (double)(2.0 * sim->h));
   }
 
   /* what the pair loops must model */
@@ -279,7 +279,8 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   if (sim->transport) PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
   else PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
   if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1, sim->dim > 2 ? sim->proc_grid[2] : 1));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1,
+                                   sim->dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
   if (sim->twin) PetscCall(PetscViewerASCIIPrintf(viewer, "twin run: %s\n", sim->twin_type));
   if (sim->ts) PetscCall(TSView(sim->ts, viewer));

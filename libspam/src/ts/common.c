@@ -32,10 +32,10 @@ PetscErrorCode SpamTSCheckPositionForces(TS ts, SpamSim sim)
   PetscBool   none;
 
   PetscFunctionBegin;
-  PetscCheck(!sim->transport, comm, PETSC_ERR_ARG_INCOMP,
-             "-ts_type %s needs forces that depend on positions only, but viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk", type, (double)sim->eta, (double)sim->eta_v,
-             (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : "");
-  PetscCheck(!sim->has_fluid || !sim->eos->energy_dependent, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but -spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", type, sim->eos_type);
+  PetscCheck(!sim->transport, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk", type,
+             (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : "");
+  PetscCheck(!sim->has_fluid || !sim->eos->energy_dependent, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but -spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", type,
+             sim->eos_type);
   PetscCall(TSGetAdapt(ts, &adapt));
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &none));
   PetscCheck(none, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s takes a fixed step -ts_dt, but -ts_adapt_type %s was requested: use -ts_adapt_type none, or -ts_type rk -ts_rk_type 5dp for adaptive steps", type, ((PetscObject)adapt)->type_name);

@@ -63,9 +63,9 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
     const PetscReal *xp = &x[p * bs], *fp = &f0[p * bs];
     PetscReal       *yp = &y[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
-      PetscReal vh            = xp[SPAM_V(dim) + d] + 0.5 * dt * fp[SPAM_V(dim) + d];
-      yp[SPAM_X(dim) + d]     = xp[SPAM_X(dim) + d] + dt * vh;
-      yp[SPAM_V(dim) + d]     = vh;
+      PetscReal vh        = xp[SPAM_V(dim) + d] + 0.5 * dt * fp[SPAM_V(dim) + d];
+      yp[SPAM_X(dim) + d] = xp[SPAM_X(dim) + d] + dt * vh;
+      yp[SPAM_V(dim) + d] = vh;
     }
     for (PetscInt k = 2 * dim; k < bs; k++) yp[k] = xp[k]; /* a(x_1) does not depend on them */
   }

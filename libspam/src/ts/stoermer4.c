@@ -46,10 +46,10 @@
 #define NLEVEL 3 /* stored positions r_{n-1..n-3}; stored rates at n, n-1, n-2 */
 
 typedef struct {
-  Vec        Y, F, *K;               /* stage state, rates; the RK4 starter's four stage rates */
-  PetscInt   start_step, last_step;  /* the history began at start_step; the last step ended at last_step */
-  PetscInt64 rebuilds_seen;          /* the simulation's re-neighbouring count at the end of the last step */
-  PetscReal  hist_dt;                /* the step the history was taken with */
+  Vec        Y, F, *K;              /* stage state, rates; the RK4 starter's four stage rates */
+  PetscInt   start_step, last_step; /* the history began at start_step; the last step ended at last_step */
+  PetscInt64 rebuilds_seen;         /* the simulation's re-neighbouring count at the end of the last step */
+  PetscReal  hist_dt;               /* the step the history was taken with */
   PetscInt64 evals, steps, rk4_steps, starts;
 } TS_Stoermer4;
 
@@ -60,8 +60,14 @@ typedef struct {
   PetscInt dim, bs, nfo, m, hoff; /* nfo first-order slots; m = dim + nfo rates per level */
 } Layout;
 
-static inline PetscInt HistR(const Layout *L, PetscInt j) { return L->hoff + (j - 1) * L->dim; }
-static inline PetscInt HistG(const Layout *L, PetscInt j) { return L->hoff + NLEVEL * L->dim + j * L->m; }
+static inline PetscInt HistR(const Layout *L, PetscInt j)
+{
+  return L->hoff + (j - 1) * L->dim;
+}
+static inline PetscInt HistG(const Layout *L, PetscInt j)
+{
+  return L->hoff + NLEVEL * L->dim + j * L->m;
+}
 
 static PetscErrorCode GetLayout(TS ts, SpamSim *sim, Layout *L)
 {
@@ -116,7 +122,7 @@ static void ShiftHistory(const Layout *L, const PetscReal *xp, const PetscReal *
 static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
 {
   TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
-  Vec              X  = ts->vec_sol, *K = st->K;
+  Vec              X = ts->vec_sol, *K = st->K;
   PetscReal        dt = ts->time_step, t = ts->ptime, *y;
   PetscScalar      w[4] = {dt / 6.0, dt / 3.0, dt / 3.0, dt / 6.0};
   const PetscReal *x, *k1;
@@ -250,8 +256,8 @@ static PetscErrorCode TSSetUp_Stoermer4(TS ts)
   PetscCall(SpamTSGetSim(ts, &sim));
   PetscCall(SpamTSCheckPositionForces(ts, sim));
   PetscCall(TSStoermer4GetStateSlots(ts, sim, &need));
-  PetscCheck(sim->nts_slots == need && sim->ts_slot_offset == sim->nvar + sim->nledger && sim->nstate == sim->ts_slot_offset + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE,
-             "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need, sim->nts_slots, sim->nstate);
+  PetscCheck(sim->nts_slots == need && sim->ts_slot_offset == sim->nvar + sim->nledger && sim->nstate == sim->ts_slot_offset + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need,
+             sim->nts_slots, sim->nstate);
   PetscCall(TSAdaptCandidatesClear(ts->adapt));
   PetscCall(VecDuplicate(ts->vec_sol, &st->Y));
   PetscCall(VecDuplicate(ts->vec_sol, &st->F));

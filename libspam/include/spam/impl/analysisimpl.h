@@ -23,7 +23,7 @@ typedef struct {
 PETSC_EXTERN PetscErrorCode SpamLatticeSumCreate(const char kernel[], const char lattice[], PetscReal h, PetscReal rmax, SpamLatticeSum *);
 PETSC_EXTERN PetscErrorCode SpamLatticeSumDestroy(SpamLatticeSum *);
 /* w, w' and w'' at distance r. */
-PETSC_EXTERN void SpamLatticeSumKernel(const SpamLatticeSum *, PetscReal r, PetscReal *w, PetscReal *dw, PetscReal *d2w);
+PETSC_EXTERN void           SpamLatticeSumKernel(const SpamLatticeSum *, PetscReal r, PetscReal *w, PetscReal *dw, PetscReal *d2w);
 /* SpamLatticeDispersion, and the scale sum_R 2 (|w''| + |w'|/r), which bounds |omega^2| for every k. */
 PETSC_EXTERN PetscErrorCode SpamLatticeDispersionScaled(const char[], const char[], PetscReal, PetscInt, PetscReal *, PetscReal[2], PetscReal *);
 

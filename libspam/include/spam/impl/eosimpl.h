@@ -17,7 +17,7 @@ typedef PetscErrorCode (*SpamEOSEnergyFn)(const struct _p_SpamEOS *, PetscReal r
 
 struct _p_SpamEOS {
   char            type[64];
-  PetscReal       mass;            /* particle mass, for the isentropic constant 1/(2 m^2) */
+  PetscReal       mass;             /* particle mass, for the isentropic constant 1/(2 m^2) */
   PetscBool       energy_dependent; /* does P depend on e? (integrators that need position-only forces ask) */
   SpamEOSStateFn  state;
   SpamEOSEnergyFn energy;

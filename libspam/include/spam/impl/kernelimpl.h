@@ -13,7 +13,12 @@ typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);
 
 /* The built-in shapes, inline so that the pair loops need no indirect call; a kernel registered from
    outside sets SPAM_KERNEL_CUSTOM and its shape function. */
-typedef enum { SPAM_KERNEL_CUSTOM = 0, SPAM_KERNEL_LUCY, SPAM_KERNEL_CUSP, SPAM_KERNEL_MONAGHAN } SpamKernelKind;
+typedef enum {
+  SPAM_KERNEL_CUSTOM = 0,
+  SPAM_KERNEL_LUCY,
+  SPAM_KERNEL_CUSP,
+  SPAM_KERNEL_MONAGHAN
+} SpamKernelKind;
 
 static inline void SpamShapeLucy(PetscReal q, PetscReal *f, PetscReal *dfdq)
 {
@@ -52,7 +57,7 @@ struct _p_SpamKernel {
   PetscReal         cnorm[4]; /* normalization c of the unit-range shape, by dimension */
   SpamKernelShapeFn shape;
   /* derived in SpamKernelSetUp */
-  PetscReal invh, wscale, dwscale; /* c / h^d and c / h^(d+1) */
+  PetscReal         invh, wscale, dwscale; /* c / h^d and c / h^(d+1) */
 };
 
 PETSC_EXTERN PetscFunctionList SpamKernelList;
@@ -77,17 +82,10 @@ static inline void SpamKernelEvaluate(const struct _p_SpamKernel *k, PetscReal r
     return;
   }
   switch (k->kind) {
-  case SPAM_KERNEL_LUCY:
-    SpamShapeLucy(q, &f, &dfdq);
-    break;
-  case SPAM_KERNEL_CUSP:
-    SpamShapeCusp(q, &f, &dfdq);
-    break;
-  case SPAM_KERNEL_MONAGHAN:
-    SpamShapeMonaghan(q, &f, &dfdq);
-    break;
-  default:
-    k->shape(q, &f, &dfdq);
+  case SPAM_KERNEL_LUCY: SpamShapeLucy(q, &f, &dfdq); break;
+  case SPAM_KERNEL_CUSP: SpamShapeCusp(q, &f, &dfdq); break;
+  case SPAM_KERNEL_MONAGHAN: SpamShapeMonaghan(q, &f, &dfdq); break;
+  default: k->shape(q, &f, &dfdq);
   }
   *w  = k->wscale * f;
   *dw = k->dwscale * dfdq;
@@ -100,18 +98,10 @@ static inline void SpamKernelEvaluateClamped(const struct _p_SpamKernel *k, Pets
   PetscReal q = PetscMin(r * k->invh, 1.0), f, dfdq;
 
   switch (k->kind) {
-  case SPAM_KERNEL_LUCY:
-    SpamShapeLucy(q, &f, &dfdq);
-    break;
-  case SPAM_KERNEL_CUSP:
-    SpamShapeCusp(q, &f, &dfdq);
-    break;
-  case SPAM_KERNEL_MONAGHAN:
-    SpamShapeMonaghan(q, &f, &dfdq);
-    break;
-  default:
-    SpamKernelEvaluate(k, r, w, dw);
-    return;
+  case SPAM_KERNEL_LUCY: SpamShapeLucy(q, &f, &dfdq); break;
+  case SPAM_KERNEL_CUSP: SpamShapeCusp(q, &f, &dfdq); break;
+  case SPAM_KERNEL_MONAGHAN: SpamShapeMonaghan(q, &f, &dfdq); break;
+  default: SpamKernelEvaluate(k, r, w, dw); return;
   }
   *w  = k->wscale * f;
   *dw = k->dwscale * dfdq;

@@ -11,7 +11,7 @@
 #include <spam/impl/eosimpl.h>
 #include <spam/impl/potentialimpl.h>
 
-#define SPAM_MAX_DIM 3
+#define SPAM_MAX_DIM  3
 #define SPAM_NAME_LEN 64
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
@@ -24,16 +24,22 @@ PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates,
 #define SPAM_E(dim) (2 * (dim))
 
 /* Per-particle derived quantities, computed in the passes and refreshed on ghosts. */
-enum { SPAM_AUX_RHO = 0, SPAM_AUX_PRHO2, SPAM_AUX_P, SPAM_AUX_T, SPAM_NAUX };
+enum {
+  SPAM_AUX_RHO = 0,
+  SPAM_AUX_PRHO2,
+  SPAM_AUX_P,
+  SPAM_AUX_T,
+  SPAM_NAUX
+};
 
 /* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
    own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
    energy and momentum they would receive (heat, impulse); for smoothed particles: the integral of sigma_xy. */
-#define SPAM_LEDGER_HEAT(dim) 0
+#define SPAM_LEDGER_HEAT(dim)    0
 #define SPAM_LEDGER_IMPULSE(dim) 1
-#define SPAM_LEDGER_SXY(dim) (1 + (dim))
-#define SPAM_NLEDGER(dim) (2 + (dim))
-#define SPAM_MAX_WALL_GROUPS 4
+#define SPAM_LEDGER_SXY(dim)     (1 + (dim))
+#define SPAM_NLEDGER(dim)        (2 + (dim))
+#define SPAM_MAX_WALL_GROUPS     4
 
 /* Index of the symmetric tensor component (a, b) in dim(dim+1)/2 storage: diagonal first, then xy, xz, yz. */
 static inline PetscInt SpamSymIndex(PetscInt dim, PetscInt a, PetscInt b)
@@ -58,27 +64,27 @@ struct _SpamSceneOps {
 /* Ghost particles: copies of particles within the list range of this rank's subdomain, from
    neighbour ranks and as periodic images, with the shift each copy carries. */
 typedef struct {
-  PetscInt      nghost;
-  PetscInt     *origin_rank, *origin_index; /* where each ghost's owner lives */
-  PetscReal    *shift;                      /* nghost x dim periodic shifts */
-  PetscSF       sf;                         /* roots: owned particles; leaves: ghosts */
-  PetscSF       sf_rec, sf_aux, sf_flux;    /* the same, for records of nvar, SPAM_NAUX and nflux reals */
+  PetscInt   nghost;
+  PetscInt  *origin_rank, *origin_index; /* where each ghost's owner lives */
+  PetscReal *shift;                      /* nghost x dim periodic shifts */
+  PetscSF    sf;                         /* roots: owned particles; leaves: ghosts */
+  PetscSF    sf_rec, sf_aux, sf_flux;    /* the same, for records of nvar, SPAM_NAUX and nflux reals */
 } SpamHalo;
 
 /* Verlet lists with a skin, built from the positions at the last rebuild. */
 typedef struct {
-  PetscInt   nown;                  /* owned count at build */
-  PetscInt  *sym_start, *sym_nbr;   /* owned-owned pairs, j > i: both members updated */
-  PetscInt  *one_start, *one_nbr;   /* owned-ghost pairs: only the owned member updated */
+  PetscInt   nown;                /* owned count at build */
+  PetscInt  *sym_start, *sym_nbr; /* owned-owned pairs, j > i: both members updated */
+  PetscInt  *one_start, *one_nbr; /* owned-ghost pairs: only the owned member updated */
   PetscInt   nsym, none, capsym, capone;
-  PetscReal *xref;                  /* owned state positions at build */
+  PetscReal *xref; /* owned state positions at build */
 } SpamNeighbors;
 
 /* The pairs within interaction range at the current stage, with their geometry. */
 typedef struct {
   PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
   PetscInt  *i, *j;
-  PetscReal *dx, *dwr;          /* r_i - r_j and w'(r)/r (w goes straight into the density sums) */
+  PetscReal *dx, *dwr; /* r_i - r_j and w'(r)/r (w goes straight into the density sums) */
 } SpamPairTable;
 
 typedef struct {
@@ -134,18 +140,18 @@ struct _p_SpamSim {
   PetscReal     skin, rlist;
 
   /* scene */
-  PetscFunctionList scene_list;
+  PetscFunctionList    scene_list;
   struct _SpamSceneOps scene_ops;
-  void     *scene_data;
-  PetscInt  seed;
-  PetscReal e0, kinetic0, perturb;
+  void                *scene_data;
+  PetscInt             seed;
+  PetscReal            e0, kinetic0, perturb;
 
   /* particles */
-  DM        swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
-  PetscInt  nvar, nstate;  /* record length 2 dim + 1; state per particle */
+  DM        swarm, decomp;             /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
+  PetscInt  nvar, nstate;              /* record length 2 dim + 1; state per particle */
   PetscInt  nts_slots, ts_slot_offset; /* per-particle state slots owned by the integrator (multistep history), from ts_slot_offset */
   PetscInt  nglobal;
-  Vec       X;             /* borrowed from the swarm field "u" between rebuilds */
+  Vec       X; /* borrowed from the swarm field "u" between rebuilds */
   TS        ts;
   PetscInt  proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
   PetscReal sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
@@ -154,44 +160,44 @@ struct _p_SpamSim {
   PetscInt  ncell_global[SPAM_MAX_DIM];
 
   /* work: owned particles first, then ghosts */
-  PetscInt       nown, nalloc;
-  PetscReal     *rec, *aux, *offset, *epot;
-  PetscInt      *ptype, *pgroup;
-  PetscReal     *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
-  PetscReal     *density; /* owned densities handed out by SpamSimGetDensity */
-  PetscInt       density_cap;
-  SpamHalo       halo;
-  SpamNeighbors  nbr;
-  SpamPairTable  pairs;
-  PetscBool      needs_rebuild, list_overrun;
-  PetscReal     *uprev; /* state before the current step, to redo it after a stale-list rebuild */
-  PetscInt       uprev_cap;
-  PetscInt64     redos;
+  PetscInt      nown, nalloc;
+  PetscReal    *rec, *aux, *offset, *epot;
+  PetscInt     *ptype, *pgroup;
+  PetscReal    *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
+  PetscReal    *density;     /* owned densities handed out by SpamSimGetDensity */
+  PetscInt      density_cap;
+  SpamHalo      halo;
+  SpamNeighbors nbr;
+  SpamPairTable pairs;
+  PetscBool     needs_rebuild, list_overrun;
+  PetscReal    *uprev; /* state before the current step, to redo it after a stale-list rebuild */
+  PetscInt      uprev_cap;
+  PetscInt64    redos;
 
   /* observation */
-  PetscInt   monitor_every, output_every;
-  PetscReal  average_after; /* time averages and fluctuations start here, past the initial transient */
-  char       run_name[SPAM_NAME_LEN];
-  char       summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
-  SpamSeries series;
+  PetscInt       monitor_every, output_every;
+  PetscReal      average_after; /* time averages and fluctuations start here, past the initial transient */
+  char           run_name[SPAM_NAME_LEN];
+  char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
+  SpamSeries     series;
   SpamWallSeries walls;
-  PetscReal  flux_interval; /* averaging interval of the wall rates, for their fluctuations */
-  PetscReal  stage_c2max, stage_rhomin; /* this rank's largest sound speed squared and smallest density at the last pass 1 */
-  PetscReal  dt_sound, dt_viscous, dt_conductive; /* the smallest time-step estimates met in the run */
-  PetscBool  dt_warned;
-  PetscReal  blowup_energy; /* a relative energy change beyond this stops the run as unstable */
-  PetscBool  unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
-  PetscInt   unstable_step, unstable_reason;
-  SpamFigure *figures;
-  PetscInt    nfigures, capfigures;
-  void       *output; /* HDF5 writer state */
-  PetscInt    output_last_step;
-  PetscBool   failed; /* a step failed: output is discarded */
+  PetscReal      flux_interval;                       /* averaging interval of the wall rates, for their fluctuations */
+  PetscReal      stage_c2max, stage_rhomin;           /* this rank's largest sound speed squared and smallest density at the last pass 1 */
+  PetscReal      dt_sound, dt_viscous, dt_conductive; /* the smallest time-step estimates met in the run */
+  PetscBool      dt_warned;
+  PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
+  PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
+  PetscInt       unstable_step, unstable_reason;
+  SpamFigure    *figures;
+  PetscInt       nfigures, capfigures;
+  void          *output; /* HDF5 writer state */
+  PetscInt       output_last_step;
+  PetscBool      failed; /* a step failed: output is discarded */
 
   /* a second run in lockstep (chaos offset or the MD isomorph) */
-  char      twin_type[SPAM_NAME_LEN];
-  PetscReal twin_offset, twin_tol;
-  SpamSim   twin;
+  char         twin_type[SPAM_NAME_LEN];
+  PetscReal    twin_offset, twin_tol;
+  SpamSim      twin;
   PetscOptions own_options;
 
   /* cost */
@@ -239,7 +245,7 @@ PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPassPotential(SpamSim, PetscReal *);
 
 /* scene/ */
-PETSC_INTERN PetscErrorCode SpamSceneRegisterAll(void);
+PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);
 PETSC_EXTERN PetscFunctionList SpamSceneList;
 PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
