@@ -5,6 +5,8 @@ figure inside its band, the runs with their cost) and its pictures. A new driver
     PYTHONPATH=BUILD/python /usr/bin/python3 -m pytest -q tests/python/test_drivers.py
 """
 import json
+import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -57,3 +59,28 @@ def test_driver_fails_outside_band(tmp_path):
     assert result["passed"] is False and "periodic36:energy_drift_rel" in result["failed"]
     assert result["petsc"] == {"ts_dt": "0.2"}
     assert "FAIL" in proc.stdout
+
+
+def test_driver_two_ranks(tmp_path):
+    """periodic36 under mpiexec -n 2 exits 0 with the serial run's figures, to 1e-10 relative (and 1e-13
+    absolute, for the figures that are themselves rounding errors: momentum ~1e-15, energy drift).
+    The two ranks sum the forces in another order, and the chaotic gas amplifies that 1e-16 difference
+    by ~e^(0.23 t): at the --quick run's t = 100 the h = 1.5 figures differ by ~3e-6, at t = 20 by ~1e-13.
+    So both runs stop at 400 steps (t = 20)."""
+    mpiexec = os.environ.get("SPAM_MPIEXEC") or shutil.which("mpiexec")
+    if not mpiexec:
+        pytest.skip("no mpiexec")
+    script = [sys.executable, "-B", str(DRIVERS / "periodic36.py"), "--quick", "--no-progress", "--petsc", "-ts_max_steps 400"]
+    result = {}
+    for ranks, launcher in ((1, []), (2, [mpiexec, "--oversubscribe", "-n", "2"])):
+        out = tmp_path / f"np{ranks}"
+        cmd = launcher + script + ["--out", str(out)]
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=child_env(), cwd=SOURCE_DIR)
+        assert proc.returncode == 0, f"{' '.join(cmd)} -> {proc.returncode}\nstdout:\n{proc.stdout}\nstderr:\n{proc.stderr}"
+        result[ranks] = json.loads((out / "periodic36.json").read_text())
+        assert result[ranks]["ranks"] == ranks and all(r["ranks"] == ranks for r in result[ranks]["runs"].values())
+    serial, parallel = result[1]["figures"], result[2]["figures"]
+    assert serial.keys() == parallel.keys() and serial
+    for key, f in serial.items():
+        a, b = f["value"], parallel[key]["value"]
+        assert abs(a - b) <= 1e-10 * abs(a) + 1e-13, f"{key}: {a!r} on 1 rank, {b!r} on 2"
