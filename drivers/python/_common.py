@@ -186,6 +186,9 @@ class Driver:
     def run(self, sim, label=None, sample=None, every=None, bar=None, weight=1):
         """Step sim to -ts_max_steps in chunks (a progress bar with an ETA), calling sample(sim) at the
         start and after every chunk of `every` steps, then solve() (the figures, the summary file).
+        A run bounded by -ts_max_time is left to solve() whole (sim.step() does not stop at that time;
+        solve() does, on it with -ts_exact_final_time matchstep): sample(sim) only at the start. A run
+        the library stops as unstable is recorded like any other (its summary says so).
         bar/weight: advance an outer bar by weight per step instead of a bar of its own. Returns the
         summary dict."""
         label = label or getattr(sim, "_driver_label", "run")
@@ -199,11 +202,12 @@ class Driver:
         if sample:
             sample(sim)
         step = sim.step_number
-        while step < total:
+        timed = sim.option("ts_max_time") is not None
+        while step < total and not timed:
             sim.step(min(chunk, total - step))
             new = sim.step_number
             bar.update((new - step) * weight)
-            if new == step:  # -ts_max_time reached, or the library stopped an unstable run
+            if new == step:  # the library stopped an unstable run
                 break
             step = new
             if sample:
