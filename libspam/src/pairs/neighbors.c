@@ -115,7 +115,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     if (need > pt->cap) {
       PetscCall(SpamPairTableDestroy(pt));
       pt->cap = need + 16; /* the listed pairs bound those in range until the next build */
-      PetscCall(PetscMalloc4(pt->cap, &pt->i, pt->cap, &pt->j, pt->cap * dim, &pt->dx, pt->cap, &pt->dwr));
+      PetscCall(PetscMalloc3(pt->cap, &pt->i, pt->cap, &pt->j, pt->cap, &pt->dwr));
     }
   }
   PetscCall(PetscLogEventEnd(SPAM_NeighborBuild, 0, 0, 0, 0));
@@ -137,7 +137,7 @@ PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *nb)
 PetscErrorCode SpamPairTableDestroy(SpamPairTable *pt)
 {
   PetscFunctionBegin;
-  PetscCall(PetscFree4(pt->i, pt->j, pt->dx, pt->dwr));
+  PetscCall(PetscFree3(pt->i, pt->j, pt->dwr));
   pt->cap = pt->npairs = pt->nsym = 0;
   PetscFunctionReturn(0);
 }

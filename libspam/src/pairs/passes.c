@@ -14,7 +14,14 @@ static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
   return (PetscBool)(type[i] == SPAM_TYPE_ATOM || type[j] == SPAM_TYPE_ATOM);
 }
 
-/* |r_ij| from the table's separation, by the same operations as the fill, so the same bits. */
+/* r_i - r_j from the records, by the same operations as the fill, so the same bits: the table keeps no
+   separations (the records of j are read for v_j anyway, and x_j shares their cache line). */
+static inline void PairSeparation(PetscInt dim, PetscInt nvar, const PetscReal x[], PetscInt i, PetscInt j, PetscReal dx[])
+{
+  for (PetscInt d = 0; d < dim; d++) dx[d] = x[i * nvar + d] - x[j * nvar + d];
+}
+
+/* |r_ij|, by the same operations as the fill. */
 static inline PetscReal PairDistance(PetscInt dim, const PetscReal dx[])
 {
   PetscReal r2 = 0.0;
@@ -46,7 +53,6 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       /* every candidate is evaluated and written, and counted only if in range: no unpredictable branch */
       r = PetscSqrtReal(r2);
       SpamKernelEvaluateClamped(kern, r, &w, &dw);
-      for (PetscInt d = 0; d < dim; d++) pt->dx[k * dim + d] = dx[d];
       pt->i[k]   = i;
       pt->j[k]   = j;
       pt->dwr[k] = dw / r;
@@ -126,10 +132,11 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
   PetscCall(PetscArrayzero(grad, n * ng));
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
-    PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij;
+    PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
     if (PairIsMD(sim->ptype, i, j)) continue;
+    PairSeparation(dim, nvar, x, i, j, dx);
     rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
-    SpamIactGradients(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+    SpamIactGradients(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
     if (k < pt->nsym)
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
@@ -153,18 +160,19 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
   const PetscBool  atoms = sim->has_atoms, transport = sim->transport;
 
   for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j     = pt->j[k];
-    PetscReal f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
+    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
+    PairSeparation(dim, nvar, x, i, j, dx);
     if (atoms && PairIsMD(type, i, j)) {
-      PetscReal phi, dphi, r = PairDistance(dim, &pt->dx[k * dim]);
+      PetscReal phi, dphi, r = PairDistance(dim, dx);
       sim->potential->eval(sim->potential, r, &phi, &dphi);
-      SpamIactPairForce(dim, invm, &pt->dx[k * dim], dphi / r, f);
+      SpamIactPairForce(dim, invm, dx, dphi / r, f);
     } else if (transport) {
       const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
-      SpamIactTransportRates(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
+      SpamIactTransportRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
     } else {
-      SpamIactEulerRates(dim, m, &pt->dx[k * dim], pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
+      SpamIactEulerRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
     }
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
     F[i * bs + SPAM_E(dim)] += de + heat;
@@ -228,9 +236,10 @@ PetscErrorCode SpamPassPotential(SpamSim sim, PetscReal *epot)
   for (PetscInt i = 0; i < sim->nown; i++) sim->epot[i] = 0.0;
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
-    PetscReal phi, dphi, s;
+    PetscReal phi, dphi, s, dx[SPAM_MAX_DIM];
     if (!PairIsMD(sim->ptype, i, j)) continue;
-    sim->potential->eval(sim->potential, PairDistance(sim->dim, &pt->dx[k * sim->dim]), &phi, &dphi);
+    PairSeparation(sim->dim, sim->nvar, sim->rec, i, j, dx);
+    sim->potential->eval(sim->potential, PairDistance(sim->dim, dx), &phi, &dphi);
     s = SpamIactPotentialShare(phi);
     sim->epot[i] += s;
     sum += s;

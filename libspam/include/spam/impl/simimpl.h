@@ -84,7 +84,7 @@ typedef struct {
 typedef struct {
   PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
   PetscInt  *i, *j;
-  PetscReal *dx, *dwr; /* r_i - r_j and w'(r)/r (w goes straight into the density sums) */
+  PetscReal *dwr; /* w'(r)/r (w goes into the density sums; r_i - r_j is taken again from the records) */
 } SpamPairTable;
 
 typedef struct {
