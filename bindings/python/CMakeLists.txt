@@ -25,6 +25,8 @@ add_custom_command(
   COMMENT "Building the Python package spam in ${SPAM_PY_OUT}"
   VERBATIM)
 add_custom_target(spam_python ALL DEPENDS ${SPAM_PY_EXT})
+# the source tree, where spam.Simulation(scene=NAME) finds share/scenes/NAME.opts
+file(WRITE ${SPAM_PY_OUT}/spam/_paths.py "# written by CMake\nSOURCE_DIR = r\"${CMAKE_SOURCE_DIR}\"\n")
 
 # pytest over tests/python, against the package in the build tree. No cache in the source tree.
 add_test(NAME pytest

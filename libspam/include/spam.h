@@ -65,6 +65,7 @@ PETSC_EXTERN PetscErrorCode SpamSimGetParticleTypes(SpamSim, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SpamSimGetFigure(SpamSim, const char[], PetscReal *, PetscBool *);
 PETSC_EXTERN PetscErrorCode SpamSimSetFigure(SpamSim, const char[], PetscReal);
 PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
+PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
 
 /* Two runs in lockstep: the twin's separation from the main run is recorded each step. */

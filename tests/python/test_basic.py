@@ -336,3 +336,75 @@ def test_two_ranks_match_serial(tmp_path, periodic36):
     total, kinetic = float(words[words.index("total") + 1]), float(words[words.index("kinetic") + 1])
     assert math.isclose(total, serial["total"], rel_tol=1e-10)
     assert math.isclose(kinetic, serial["kinetic"], rel_tol=1e-10)
+
+
+# (h) scenes by name, run to a time, write the particles
+
+def test_scene_by_name(periodic36, tmp_path, monkeypatch):
+    assert {"periodic36", "chaos36", "couette", "heatflow"} <= set(spam.scenes())
+    monkeypatch.chdir(tmp_path)  # the name works from anywhere; chaos36 includes periodic36 by a relative path
+    with spam.Simulation(scene="chaos36", ts_max_steps=5) as a, spam.Simulation(periodic36, spam_twin="chaos", spam_twin_offset=1e-12, ts_max_steps=5) as b:
+        assert a.option("spam_twin") == "chaos" and a.option("spam_h") == "1.5"
+        a.step(5)
+        b.step(5)
+        assert np.array_equal(a.positions, b.positions)
+    with pytest.raises(ValueError, match="unknown scene 'no_such_scene'.*periodic36"):
+        spam.Simulation(scene="no_such_scene")
+    # keywords override the scene, as they override an options file
+    with spam.Simulation(scene="periodic36", h=2.5) as sim:
+        assert sim.option("spam_h") == "2.5"
+
+
+def test_run_to_time(periodic36):
+    calls = []
+    with spam.Simulation(periodic36) as sim:
+        sim.run(1.0, callback=lambda s: calls.append((s.step_number, s.time)), every=4)
+        assert sim.step_number == 20 and sim.time == pytest.approx(1.0, abs=1e-12)
+        assert [c[0] for c in calls] == [4, 8, 12, 16, 20]
+        # not a whole number of steps away: the last step passes t_end by less than one step
+        sim.run(1.12)
+        assert sim.step_number == 23 and 1.12 <= sim.time < 1.12 + DT
+        # a callback returning False stops the run there
+        sim.run(5.0, callback=lambda s: s.step_number < 30)
+        assert sim.step_number == 30
+        with pytest.raises(ValueError, match="not after"):
+            sim.run(1.0)
+    # adaptive steps reach t_end too, and agree with fixed steps
+    with spam.Simulation(periodic36, ts_rk_type="5dp", ts_adapt_type="basic", ts_rtol=1e-10, ts_atol=1e-10) as a, spam.Simulation(periodic36) as b:
+        a.run(2.0)
+        b.run(2.0)
+        assert 2.0 <= a.time < 2.0 + a._dt() and a.step_number != b.step_number
+        # both conserve the energy to their accuracy, and the adaptive one ends within a step of the time
+        assert a.energies()["total"] == pytest.approx(b.energies()["total"], rel=1e-8)
+        assert np.abs(a.positions - b.positions).max() < (a.time - b.time) * (1 + np.abs(b.velocities).max()) + 1e-6
+
+
+def test_write_particles(periodic36, tmp_path):
+    h5py = pytest.importorskip("h5py")
+    with spam.Simulation(periodic36) as sim:
+        sim.step(7)
+        path = sim.write(tmp_path / "p.h5")
+        x, v, e, ids = sim.positions.copy(), sim.velocities.copy(), sim.internal_energy.copy(), sim.ids.copy()
+        rho = sim.density.copy()
+        t = sim.time
+    assert (tmp_path / "p.xmf").is_file() and not list(tmp_path.glob("*.part"))
+    with h5py.File(path, "r") as f:
+        frame = f["frame_000000"]
+        assert float(frame.attrs["time"]) == t and int(frame.attrs["step"]) == 7
+        fid = frame["id"][:].astype(int)
+        order = np.argsort(fid)
+        assert np.array_equal(fid[order], np.sort(ids))
+        mine = np.argsort(ids)
+        # positions are wrapped into the 6 x 6 box: equal to the unwrapped ones modulo 6
+        wrapped = frame["position"][:, :2][order]
+        assert np.all((wrapped >= 0) & (wrapped < 6))
+        shift = (x[mine] - wrapped) / 6.0
+        assert np.abs(shift - np.round(shift)).max() < 1e-12
+        assert np.array_equal(frame["velocity"][:, :2][order], v[mine])
+        assert np.array_equal(frame["internal_energy"][:][order], e[mine])
+        assert np.allclose(frame["density"][:][order], rho[mine], rtol=1e-14)
+    # a file that cannot be written: an error naming the file, nothing left behind
+    with spam.Simulation(periodic36) as sim:
+        with pytest.raises(spam.Error, match="no_dir/p.h5"):
+            sim.write(tmp_path / "no_dir" / "p.h5")
+    assert not (tmp_path / "no_dir").exists()

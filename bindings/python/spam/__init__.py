@@ -29,7 +29,7 @@ import numpy as np
 from ._spam_cffi import ffi, lib
 
 __version__ = "0.1"
-__all__ = ["Error", "Simulation", "initialize", "finalize", "comm_world", "option", "memory_usage"]
+__all__ = ["Error", "Simulation", "initialize", "finalize", "comm_world", "option", "memory_usage", "scenes", "scene_file"]
 
 
 class Error(RuntimeError):
@@ -196,18 +196,75 @@ def _format_options(options, kw):
     return " ".join(words)
 
 
+# ------------------------------------------------------------------ scenes by name
+
+
+def _scene_dirs():
+    """Where scene files are looked for, in order: $SPAM_SCENES (directories, os.pathsep-separated),
+    $SPAM_SOURCE_DIR/share/scenes, the source tree this package was built from, ./share/scenes."""
+    dirs = [d for d in os.environ.get("SPAM_SCENES", "").split(os.pathsep) if d]
+    if os.environ.get("SPAM_SOURCE_DIR"):
+        dirs.append(os.path.join(os.environ["SPAM_SOURCE_DIR"], "share", "scenes"))
+    try:
+        from . import _paths  # written by CMake into the build tree
+        dirs.append(os.path.join(_paths.SOURCE_DIR, "share", "scenes"))
+    except ImportError:
+        pass
+    here = os.path.dirname(os.path.abspath(__file__))
+    dirs.append(os.path.join(here, "..", "..", "..", "share", "scenes"))  # bindings/python/spam in a checkout
+    dirs.append(os.path.join(os.getcwd(), "share", "scenes"))
+    out = []
+    for d in dirs:
+        d = os.path.abspath(d)
+        if os.path.isdir(d) and d not in out:
+            out.append(d)
+    return out
+
+
+def scenes():
+    """The scene names found (share/scenes/NAME.opts), each with its file: {name: path}."""
+    found = {}
+    for d in _scene_dirs():
+        for f in sorted(os.listdir(d)):
+            if f.endswith(".opts"):
+                found.setdefault(f[:-5], os.path.join(d, f))
+    return found
+
+
+def scene_file(name):
+    """The options file of scene NAME (the first found in the scene directories), or ValueError
+    naming the scenes there are."""
+    known = scenes()
+    if name not in known:
+        raise ValueError(f"unknown scene {name!r}: the scenes are {', '.join(sorted(known)) or '(none found)'} "
+                         f"(looked in {', '.join(_scene_dirs()) or 'no directory'}; set SPAM_SCENES to add one)")
+    return known[name]
+
+
+def _scene_root(path):
+    """A scene file names the files it includes relative to the project root (share/scenes/X.opts)."""
+    d = os.path.dirname(os.path.abspath(path))
+    parent, leaf = os.path.split(d)
+    if leaf == "scenes" and os.path.basename(parent) == "share":
+        return os.path.dirname(parent)
+    return d
+
+
 # ------------------------------------------------------------------ the simulation
 
 class Simulation:
     """One spam run: SpamSimCreate, options, SpamSimSetFromOptions; set-up happens on first need.
 
-    Simulation(options_file=None, options=None, **kw)
+    Simulation(options_file=None, options=None, scene=None, **kw)
       options_file  a PETSc options file (a scene, e.g. share/scenes/periodic36.opts)
+      scene         a scene by name, e.g. "couette": its file from spam.scenes(), read as if from the
+                    project root (scene files include each other by that path); -spam_scene, the
+                    scene *type* (lattice, channel), is spam_scene="..."
       options       a dict of option names without or with the dash: {"spam_h": 1.5, "ts_max_steps": 100}
       **kw          h=1.5 means -spam_h 1.5; ts_dt=0.05 means -ts_dt 0.05 (ts_, log_, options_ and
                     spam_ names are passed unchanged); True/False -> true/false, None -> a bare flag,
                     lists -> comma-separated arrays.
-    Later sources win: the global database, then options_file, then options, then keywords.
+    Later sources win: the global database, then scene, then options_file, then options, then keywords.
     Bad options raise spam.Error here or at set-up, with PETSc's message naming the option.
 
     Arrays: positions, velocities, internal_energy and state are read-only views of the swarm's
@@ -216,16 +273,24 @@ class Simulation:
     density, ids and types are copies.
     """
 
-    def __init__(self, options_file=None, options=None, **kw):
+    def __init__(self, options_file=None, options=None, scene=None, **kw):
         self._pp = None
         self._setup = False
         text = _format_options(options, kw)  # reject bad names before creating anything
+        scene_path = scene_file(scene) if scene is not None else None
         _ensure_initialized()
         pp = ffi.new("spam_sim **")
         _check(lib.spam_sim_create(pp))
         self._pp = pp
         _live.add(self)
         try:
+            if scene_path is not None:
+                cwd = os.getcwd()
+                os.chdir(_scene_root(scene_path))  # PETSc reads the included files now, relative to cwd
+                try:
+                    _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(scene_path)))
+                finally:
+                    os.chdir(cwd)
             if options_file is not None:
                 _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(options_file)))
             if text:
@@ -302,6 +367,48 @@ class Simulation:
         self.setup()
         sys.stdout.flush()  # before -spam_monitor lines from C
         _check(lib.spam_sim_step(self._h, n))
+
+    def run(self, t_end, callback=None, every=1):
+        """Step until the time reaches t_end (collective): whole steps of the TS's step size, the last of
+        which ends on t_end if t_end is a whole number of steps away (to 1e-9 of a step) and passes it by
+        less than a step otherwise; adaptive steps alike. callback(sim) is
+        called after every `every` steps and at the end; a callback returning False stops the run.
+        Stops early, without error, if the library stops an unstable run. Returns self."""
+        t_end, every = float(t_end), int(every)
+        if every < 1:
+            raise ValueError(f"every must be a positive step count, got {every}")
+        if not t_end > self.time:
+            raise ValueError(f"t_end {t_end:g} is not after the present time {self.time:g}")
+        taken = 0
+        while True:
+            dt = self._dt()
+            left = t_end - self.time
+            if left <= 1e-9 * dt:
+                break
+            before = self.step_number
+            self.step(1)
+            if self.step_number == before:  # the run stopped itself (unstable)
+                break
+            taken += 1
+            if callback is not None and taken % every == 0 and callback(self) is False:
+                return self
+        if callback is not None and taken % every != 0:
+            callback(self)
+        return self
+
+    def _dt(self):
+        self.setup()
+        dt = ffi.new("double *")
+        _check(lib.spam_sim_get_time_step(self._h, dt))
+        return dt[0]
+
+    def write(self, path):
+        """Write the present particles (positions wrapped into the box, velocities, internal energy,
+        density, id, type) to an HDF5 file with an XDMF sidecar for ParaView (collective). Both
+        appear only once complete. Returns the path."""
+        self.setup()
+        _check(lib.spam_sim_write(self._h, os.fsencode(os.fspath(path))))
+        return path
 
     def solve(self):
         """Run to -ts_max_steps / -ts_max_time, compute the run's figures and write -spam_summary

@@ -506,6 +506,24 @@ int spam_sim_get_time(spam_sim *sim, double *time, int *step)
   FLAT_CALL(FlatSimGetTime(sim, time, step));
 }
 
+static PetscErrorCode FlatSimGetTimeStep(spam_sim *s, double *dt)
+{
+  TS        ts;
+  PetscReal h;
+
+  PetscFunctionBegin;
+  PetscCall(FlatSimNeedSetUp(s));
+  PetscCall(SpamSimGetTS(s->sim, &ts));
+  PetscCall(TSGetTimeStep(ts, &h));
+  *dt = (double)h;
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_get_time_step(spam_sim *sim, double *dt)
+{
+  FLAT_CALL(FlatSimGetTimeStep(sim, dt));
+}
+
 static PetscErrorCode FlatSimGetState(spam_sim *s, const double **u, int *nlocal, int *stride, int *dim)
 {
   const PetscReal *x, *keep;
@@ -688,6 +706,19 @@ int spam_sim_summary(spam_sim *sim, const char *scratch_file, char **json)
 {
   *json = NULL;
   FLAT_CALL(FlatSimSummary(sim, scratch_file, json));
+}
+
+static PetscErrorCode FlatSimWrite(spam_sim *s, const char *file)
+{
+  PetscFunctionBegin;
+  PetscCall(FlatSimNeedSetUp(s));
+  PetscCall(SpamSimWrite(s->sim, file));
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_write(spam_sim *sim, const char *file)
+{
+  FLAT_CALL(FlatSimWrite(sim, file));
 }
 
 static PetscErrorCode FlatSimGetHandles(spam_sim *s, void **ts, void **swarm, void **solution)

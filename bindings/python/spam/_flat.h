@@ -47,6 +47,7 @@ int spam_free(void *p);
 
 int spam_sim_get_sizes(spam_sim *sim, int *dim, int *nlocal, int *nglobal);
 int spam_sim_get_time(spam_sim *sim, double *time, int *step);
+int spam_sim_get_time_step(spam_sim *sim, double *dt);
 
 /* The owned particles' state: particle p at u[p*stride], positions [0,dim), velocities
    [dim,2dim), specific internal energy at 2dim. Borrowed swarm memory, valid until the next
@@ -68,6 +69,9 @@ int spam_sim_set_figure(spam_sim *sim, const char *name, double value);
 /* The JSON summary (SpamSimWriteSummary), written by rank 0 to the scratch path given on rank 0,
    read back and broadcast: every rank gets the text. Free it with spam_free. */
 int spam_sim_summary(spam_sim *sim, const char *scratch_file, char **json); /* collective */
+
+/* SpamSimWrite: the present state as a one-frame HDF5 file with its XDMF sidecar. */
+int spam_sim_write(spam_sim *sim, const char *file); /* collective */
 
 /* Borrowed PETSc objects (TS, DMSwarm, solution Vec), as pointers for petsc4py. */
 int spam_sim_get_handles(spam_sim *sim, void **ts, void **swarm, void **solution);

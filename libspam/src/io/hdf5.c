@@ -15,7 +15,8 @@ typedef struct {
   PetscViewer viewer;
   char        h5[PETSC_MAX_PATH_LEN], h5part[PETSC_MAX_PATH_LEN + 8];
   char        xmf[PETSC_MAX_PATH_LEN + 8], xmfpart[PETSC_MAX_PATH_LEN + 16];
-  const char *h5base; /* the final name as the sidecar refers to it, beside the sidecar */
+  const char *h5base;     /* the final name as the sidecar refers to it, beside the sidecar */
+  char        origin[64]; /* what asked for the file, for error messages: -spam_output or SpamSimWrite() */
   PetscInt    nframes, cap;
   PetscInt   *npart; /* per frame, for the sidecar */
   PetscReal  *time;
@@ -29,7 +30,7 @@ static PetscErrorCode ShareErrno(MPI_Comm comm, int *err)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamOutputOpen(SpamSim sim)
+static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char origin[], SpamOutputH5 **outp)
 {
   MPI_Comm      comm = PetscObjectComm((PetscObject)sim);
   SpamOutputH5 *out;
@@ -41,7 +42,8 @@ PetscErrorCode SpamOutputOpen(SpamSim sim)
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscNew(&out));
-  PetscCall(PetscStrncpy(out->h5, sim->output_file, sizeof(out->h5)));
+  PetscCall(PetscStrncpy(out->origin, origin, sizeof(out->origin)));
+  PetscCall(PetscStrncpy(out->h5, file, sizeof(out->h5)));
   PetscCall(PetscSNPrintf(out->h5part, sizeof(out->h5part), "%s.part", out->h5));
   PetscCall(PetscStrlen(out->h5, &len));
   PetscCall(PetscStrncpy(out->xmf, out->h5, sizeof(out->xmf)));
@@ -66,11 +68,21 @@ PetscErrorCode SpamOutputOpen(SpamSim sim)
 
     PetscCall(PetscStrncpy(part, out->h5part, sizeof(part)));
     PetscCall(PetscFree(out));
-    SETERRQ(comm, PETSC_ERR_FILE_OPEN, "Cannot write the particle output -spam_output %s (temporary file %s): %s", sim->output_file, part, strerror(err));
+    SETERRQ(comm, PETSC_ERR_FILE_OPEN, "Cannot write the particle output %s %s (temporary file %s): %s", origin, file, part, strerror(err));
   }
 
   PetscCall(PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer));
   PetscCall(PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE));
+  *outp = out;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputOpen(SpamSim sim)
+{
+  SpamOutputH5 *out;
+
+  PetscFunctionBegin;
+  PetscCall(OutputOpen(sim, sim->output_file, "-spam_output", &out));
   sim->output = out;
   PetscFunctionReturn(0);
 }
@@ -88,9 +100,8 @@ static PetscErrorCode WriteField(SpamSim sim, PetscViewer viewer, const char nam
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamOutputWrite(SpamSim sim)
+static PetscErrorCode OutputWrite(SpamSim sim, SpamOutputH5 *out)
 {
-  SpamOutputH5    *out = (SpamOutputH5 *)sim->output;
   PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate, step;
   const PetscReal *u, *rho;
   const PetscInt  *id;
@@ -147,6 +158,13 @@ PetscErrorCode SpamOutputWrite(SpamSim sim)
   PetscCall(MPIU_Allreduce(&n, &out->npart[out->nframes], 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   out->nframes++;
   PetscCall(PetscLogEventEnd(SPAM_Output, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputWrite(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(OutputWrite(sim, (SpamOutputH5 *)sim->output));
   PetscFunctionReturn(0);
 }
 
@@ -215,17 +233,14 @@ static PetscErrorCode OutputDestroy(SpamOutputH5 **out)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
+static PetscErrorCode OutputClose(SpamSim sim, SpamOutputH5 *out, PetscBool success)
 {
-  MPI_Comm      comm = PetscObjectComm((PetscObject)sim);
-  SpamOutputH5 *out  = (SpamOutputH5 *)sim->output;
-  PetscMPIInt   rank;
-  int           err  = 0;
-  const char   *what = NULL;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank;
+  int         err  = 0;
+  const char *what = NULL;
 
   PetscFunctionBegin;
-  if (!out) PetscFunctionReturn(0);
-  sim->output = NULL; /* whatever fails below, the run's output is over */
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscViewerDestroy(&out->viewer));
   if (success) {
@@ -248,12 +263,47 @@ PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
     remove(out->xmfpart);
   }
   if (err) {
-    char msg[2 * PETSC_MAX_PATH_LEN + 64];
+    char msg[2 * PETSC_MAX_PATH_LEN + 64], origin[sizeof(out->origin)];
 
     PetscCall(PetscSNPrintf(msg, sizeof(msg), "%s%s%s", out->h5, what ? " at " : "", what ? what : ""));
+    PetscCall(PetscStrncpy(origin, out->origin, sizeof(origin)));
     PetscCall(OutputDestroy(&out));
-    SETERRQ(comm, PETSC_ERR_FILE_WRITE, "Cannot finish the particle output -spam_output %s: %s", msg, strerror(err));
+    SETERRQ(comm, PETSC_ERR_FILE_WRITE, "Cannot finish the particle output %s %s: %s", origin, msg, strerror(err));
   }
   PetscCall(OutputDestroy(&out));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
+{
+  SpamOutputH5 *out = (SpamOutputH5 *)sim->output;
+
+  PetscFunctionBegin;
+  if (!out) PetscFunctionReturn(0);
+  sim->output = NULL; /* whatever fails below, the run's output is over */
+  PetscCall(OutputClose(sim, out, success));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimWrite - Write the present state as a one-frame particle file, FILE (HDF5, the layout of -spam_output)
+  with its XDMF sidecar; both appear under their final names only once complete. Collective.
+@*/
+PetscErrorCode SpamSimWrite(SpamSim sim, const char file[])
+{
+  SpamOutputH5  *out;
+  size_t         len;
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  PetscCall(PetscStrlen(file, &len));
+  PetscCheck(len > 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "SpamSimWrite() needs a file name");
+  PetscCall(SpamSimSetUp(sim));
+  PetscCall(OutputOpen(sim, file, "SpamSimWrite()", &out));
+  ierr = OutputWrite(sim, out);
+  if (ierr) (void)OutputClose(sim, out, PETSC_FALSE); /* no half-written file stays behind */
+  PetscCall(ierr);
+  PetscCall(OutputClose(sim, out, PETSC_TRUE));
   PetscFunctionReturn(0);
 }
