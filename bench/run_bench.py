@@ -116,9 +116,9 @@ class Spam:
         rec["command"] = " ".join(cmd)
         return rec
 
-    def ts_type_usable(self, ts_type):
+    def ts_type_usable(self, ts_type, extra=()):
         """(usable on this scene, why not): runs the benchmark's own scene (ideal gas) for 2 steps."""
-        cmd = [self.driver] + self.scene_opts(36) + ["-spam_lattice_n", "6,6", "-spam_kinetic_energy", "36", "-spam_h", "1.5", "-ts_type", ts_type, "-ts_dt", "0.01", "-ts_max_steps", "2"]
+        cmd = [self.driver] + self.scene_opts(36) + ["-spam_lattice_n", "6,6", "-spam_kinetic_energy", "36", "-spam_h", "1.5", "-ts_type", ts_type, "-ts_dt", "0.01", "-ts_max_steps", "2"] + list(extra)
         rc, out, err, _, _ = run(cmd)
         if rc == 0:
             return True, ""
@@ -702,11 +702,12 @@ def main():
             dts_s, dts_l = dts_s[:3], dts_l[:4]
         schemes = [("rk4", ["-ts_type", "rk", "-ts_rk_type", "4"], dts_s)]
         res["spam_other_integrators"] = {}
-        for name, order2 in (("leapfrog", True), ("stoermer4", False)):
-            ok, why = spam.ts_type_usable(name)
-            res["spam_other_integrators"][name] = {"usable": ok, "why_not": why}
+        # the ideal gas's pressure depends on e: leapfrog takes it with its extrapolated end rates (fix sph's scheme)
+        for name, extra, order2 in (("leapfrog", ["-ts_leapfrog_extrapolate"], True), ("stoermer4", [], False)):
+            ok, why = spam.ts_type_usable(name, extra)
+            res["spam_other_integrators"][name] = {"usable": ok, "why_not": why, "options": extra}
             if ok:
-                schemes.append((name, ["-ts_type", name], dts_l if order2 else dts_s))
+                schemes.append((name, ["-ts_type", name] + extra, dts_l if order2 else dts_s))
             else:
                 log(f"work-precision without spam {name}: {why}")
         res["spam_leapfrog_available"] = res["spam_other_integrators"]["leapfrog"]["usable"]

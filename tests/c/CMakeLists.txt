@@ -124,7 +124,14 @@ set(P36MD ${P36} -spam_model md -spam_potential kernel)
 spam_add_test(integrators 1 test_integrators ${P36MD})
 spam_add_test(integrators_mpi2 2 test_integrators ${P36MD} -energy_steps 0)
 spam_add_test(integrators_quartic 1 test_integrators ${P36} -spam_model md -spam_potential quartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -dts 0.05,0.025,0.0125,0.00625 -order_tol 0.15 -energy_steps 0)
-# ... and they refuse forces that depend on velocities or e, and adaptive steps
+# The extrapolated leapfrog (-ts_leapfrog_extrapolate, fix sph's scheme) on the ideal gas, whose pressure depends
+# on e, and on a viscous, conducting gas: second order at about one RHS evaluation a step.
+spam_add_test(integrators_extrapolated 1 test_integrators ${P36} -extrapolate -energy_steps 0)
+spam_add_test(integrators_extrapolated_viscous 1 test_integrators ${P36} -spam_eta 0.2 -spam_kappa 0.2 -extrapolate -energy_steps 0)
+# Couette flow with it: the RK4 run's bands (above), at a quarter of the RHS evaluations
+spam_add_test(couette_leapfrog 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_type leapfrog -ts_leapfrog_extrapolate
+  -check "wall_momentum_transfer>=0.995,wall_momentum_transfer<=1.6,heat_extracted_over_work>=0.98,heat_extracted_over_work<=1.02,bulk_sigma_xy>=0.03,bulk_sigma_xy<=0.0667,momentum_balance_error<=1e-10")
+# ... without the option they refuse forces that depend on velocities or e, and adaptive steps
 spam_bad(leapfrog_ideal "-spam_eos ideal" -ts_type leapfrog)
 spam_bad(stoermer4_ideal "-spam_eos ideal" -ts_type stoermer4)
 spam_bad(leapfrog_viscous "-spam_eta" -ts_type leapfrog -spam_eos isentropic -spam_eta 0.1)

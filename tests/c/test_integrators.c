@@ -142,14 +142,24 @@ static PetscErrorCode EnergyTrend(const char ts[], PetscReal dt, PetscInt nsteps
 
 int main(int argc, char **argv)
 {
-  const char *methods[] = {"-ts_type leapfrog", "-ts_type stoermer4", "-ts_type rk -ts_rk_type 4"};
-  PetscReal   expect[]  = {2.0, 4.0, 4.0};
-  PetscReal   dts[8] = {0.05, 0.025, 0.0125}, T = 10.0, tol = 0.3, edt = 0.1, reff = 16, *xref, err[8];
-  PetscInt    ndt = 8, esteps = 10000, len, nfail = 0;
-  PetscInt64  evals;
-  PetscBool   flg;
+  const char        *position_methods[] = {"-ts_type leapfrog", "-ts_type stoermer4", "-ts_type rk -ts_rk_type 4"};
+  const char        *extrap_methods[]   = {"-ts_type leapfrog -ts_leapfrog_extrapolate", "-ts_type rk -ts_rk_type 4"};
+  const char *const *methods;
+  PetscReal          position_expect[] = {2.0, 4.0, 4.0}, extrap_expect[] = {2.0, 4.0}, *expect;
+  PetscReal          dts[8] = {0.05, 0.025, 0.0125}, T = 10.0, tol = 0.3, edt = 0.1, reff = 16, *xref, err[8];
+  PetscInt           ndt = 8, esteps = 10000, len, nfail = 0, nm, rk;
+  PetscInt64         evals;
+  PetscBool          flg, extrapolate = PETSC_FALSE;
 
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  /* -extrapolate: scenes whose forces depend on v or e too (an ideal gas, viscosity): the extrapolated
+     leapfrog must be second order at one RHS evaluation a step (plus one after each re-neighbouring) */
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-extrapolate", &extrapolate, NULL));
+  methods = extrapolate ? extrap_methods : position_methods;
+  expect  = extrapolate ? extrap_expect : position_expect;
+  nm      = extrapolate ? 1 : 3; /* with the extrapolated leapfrog, RK4 is the reference only: on the fluid its
+                                    order at these steps is cut by the kernel's cutoff (the MD tests show its 4) */
+  rk      = extrapolate ? 1 : 2;
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-t", &T, NULL));
   PetscCall(PetscOptionsGetRealArray(NULL, NULL, "-dts", dts, &ndt, &flg));
   if (!flg) ndt = 3;
@@ -162,10 +172,10 @@ int main(int argc, char **argv)
   {
     PetscReal dtmin = dts[0];
     for (PetscInt i = 1; i < ndt; i++) dtmin = PetscMin(dtmin, dts[i]);
-    PetscCall(FinalPositions(methods[2], dtmin / reff, T, &xref, &len, &evals));
+    PetscCall(FinalPositions(methods[rk], dtmin / reff, T, &xref, &len, &evals));
     PetscCall(PetscPrintf(PETSC_COMM_WORLD, "reference: RK4, dt %g to t = %g, %lld RHS evaluations\n", (double)(dtmin / reff), (double)T, (long long)evals));
   }
-  for (PetscInt m = 0; m < 3; m++) {
+  for (PetscInt m = 0; m < nm; m++) {
     PetscReal order;
     PetscBool ok;
     for (PetscInt i = 0; i < ndt; i++) {
@@ -175,7 +185,14 @@ int main(int argc, char **argv)
       err[i] = 0.0;
       for (PetscInt k = 0; k < len; k++) err[i] = PetscMax(err[i], PetscAbsReal(x[k] - xref[k]));
       PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  %-28s dt %-9g position error %.3e  (%lld RHS evaluations)\n", methods[m], (double)dts[i], (double)err[i], (long long)evals));
-      if (m == 1) { /* MD: 3 RK4 starting steps of 4 evaluations, 2 in the first Stoermer step, then 1 a step */
+      if (extrapolate && m == 0) {
+        PetscInt64 nsteps = (PetscInt64)(T / dts[i] + 0.5);
+        if (evals > 1.5 * nsteps) {
+          PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  FAILED: the extrapolated leapfrog took %lld RHS evaluations in %lld steps, more than 1.5 a step\n", (long long)evals, (long long)nsteps));
+          nfail++;
+        }
+      }
+      if (!extrapolate && m == 1) { /* MD: 3 RK4 starting steps of 4 evaluations, 2 in the first Stoermer step, then 1 a step */
         PetscInt64 nsteps = (PetscInt64)(T / dts[i] + 0.5);
         if (evals > nsteps + 10) {
           PetscCall(PetscPrintf(PETSC_COMM_WORLD, "  FAILED: stoermer4 took %lld RHS evaluations in %lld steps, more than steps + 10: it restarted\n", (long long)evals, (long long)nsteps));
@@ -191,7 +208,7 @@ int main(int argc, char **argv)
   }
   PetscCall(PetscFree(xref));
 
-  if (esteps > 0) {
+  if (esteps > 0 && !extrapolate) {
     PetscReal dev[2], trend[2];
     PetscBool ok[2];
     PetscCall(EnergyTrend(methods[0], edt, esteps, &dev[0], &trend[0]));

@@ -21,23 +21,34 @@ PetscErrorCode SpamTSGetSim(TS ts, SpamSim *sim)
   PetscFunctionReturn(0);
 }
 
-/* The accelerations must depend on positions alone (MD; smoothed particles with a pressure that depends on
-   density alone; no viscosity or conduction), and the step must be fixed. Collective (every rank has the
-   same configuration). */
-PetscErrorCode SpamTSCheckPositionForces(TS ts, SpamSim sim)
+/* The step must be fixed. Collective. */
+PetscErrorCode SpamTSCheckFixedStep(TS ts)
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)ts);
   const char *type = ((PetscObject)ts)->type_name;
   TSAdapt     adapt;
   PetscBool   none;
 
   PetscFunctionBegin;
-  PetscCheck(!sim->transport, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk", type,
-             (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : "");
-  PetscCheck(!sim->has_fluid || !sim->eos->energy_dependent, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but -spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", type,
-             sim->eos_type);
   PetscCall(TSGetAdapt(ts, &adapt));
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &none));
-  PetscCheck(none, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s takes a fixed step -ts_dt, but -ts_adapt_type %s was requested: use -ts_adapt_type none, or -ts_type rk -ts_rk_type 5dp for adaptive steps", type, ((PetscObject)adapt)->type_name);
+  PetscCheck(none, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_INCOMP, "-ts_type %s takes a fixed step -ts_dt, but -ts_adapt_type %s was requested: use -ts_adapt_type none, or -ts_type rk -ts_rk_type 5dp for adaptive steps", type,
+             ((PetscObject)adapt)->type_name);
+  PetscFunctionReturn(0);
+}
+
+/* The accelerations must depend on positions alone (MD; smoothed particles with a pressure that depends on
+   density alone; no viscosity or conduction). hint: what else the type offers, appended to the message.
+   Collective (every rank has the same configuration). */
+PetscErrorCode SpamTSCheckPositionForces(TS ts, SpamSim sim, const char hint[])
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)ts);
+  const char *type = ((PetscObject)ts)->type_name;
+
+  PetscFunctionBegin;
+  PetscCheck(!sim->transport, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk%s", type,
+             (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : "", hint ? hint : "");
+  PetscCheck(!sim->has_fluid || !sim->eos->energy_dependent, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but -spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk%s", type,
+             sim->eos_type, hint ? hint : "");
+  PetscCall(SpamTSCheckFixedStep(ts));
   PetscFunctionReturn(0);
 }

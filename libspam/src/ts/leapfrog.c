@@ -12,13 +12,24 @@
    step's a(x_0), first same as last); 2 with smoothed particles or ledgers, whose rates de depend on the
    velocities: a(x_1) first, then the rates at (x_1, v_1), which also serve as the next step's start. After a
    restart (ts->steprestart: every re-neighbouring, which may reorder particles) the start is evaluated again,
-   one evaluation more. Fixed step only. */
+   one evaluation more. Fixed step only.
+
+   -ts_leapfrog_extrapolate: for forces that depend on velocities or e as well (an energy-dependent pressure,
+   viscosity, conduction), the scheme of LAMMPS's fix sph. The end rates are taken once, at x_1 with the
+   velocities and first-order slots extrapolated by a full Euler step,
+
+     a_1, de_1 = rates(x_1, v_0 + dt a_0, e_0 + dt de_0),   v_1 = v_0 + dt/2 (a_0 + a_1),   e_1 = e_0 + dt/2 (de_0 + de_1),
+
+   and serve as the next step's start. The extrapolation is off by O(dt^2), so the rates by O(dt^2) and each
+   step by O(dt^3): second order, one RHS evaluation per step, but neither symplectic nor reversible (the
+   energy error is O(dt^2) and may drift). Without the option such scenes are refused. */
 #include <spam/impl/simimpl.h>
 #include <petsc/private/tsimpl.h>
 
 typedef struct {
-  Vec        Y, F0, F1; /* stage state; rates at the start and at the end of the step */
-  PetscBool  fsal;      /* F0 holds the rates at ts->vec_sol */
+  Vec        Y, F0, F1;   /* stage state; rates at the start and at the end of the step */
+  PetscBool  fsal;        /* F0 holds the rates at ts->vec_sol */
+  PetscBool  extrapolate; /* -ts_leapfrog_extrapolate: one evaluation at extrapolated v and e */
   PetscInt64 evals, steps, restarts;
 } TS_Leapfrog;
 
@@ -31,6 +42,63 @@ static PetscErrorCode LeapfrogRHS(TS ts, PetscReal t, Vec Y, Vec F, PetscInt sta
   PetscCall(TSPostStage(ts, t, stage, &Y));
   PetscCall(TSComputeRHSFunction(ts, t, Y, F));
   lf->evals++;
+  PetscFunctionReturn(0);
+}
+
+/* Y is the new state; the end's rates are the next start's. */
+static PetscErrorCode FinishStep(TS ts, TS_Leapfrog *lf)
+{
+  Vec tmp = lf->F0;
+
+  PetscFunctionBegin;
+  PetscCall(VecCopy(lf->Y, ts->vec_sol));
+  lf->F0   = lf->F1;
+  lf->F1   = tmp;
+  lf->fsal = PETSC_TRUE;
+  lf->steps++;
+  ts->ptime += ts->time_step;
+  PetscFunctionReturn(0);
+}
+
+/* The step of -ts_leapfrog_extrapolate, after the start's rates are in F0. */
+static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, SpamSim sim)
+{
+  Vec              X  = ts->vec_sol;
+  PetscReal        dt = ts->time_step, t1 = ts->ptime + ts->time_step, *y;
+  const PetscReal *x, *f0, *f1;
+  PetscInt         dim = sim->dim, bs = sim->nstate, n = sim->nown;
+
+  PetscFunctionBegin;
+  /* drift with the half-kicked velocities; velocities and first-order slots extrapolated to the end */
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArrayRead(lf->F0, &f0));
+  PetscCall(VecGetArray(lf->Y, &y));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal *xp = &x[p * bs], *fp = &f0[p * bs];
+    PetscReal       *yp = &y[p * bs];
+    for (PetscInt d = 0; d < dim; d++) {
+      yp[SPAM_X(dim) + d] = xp[SPAM_X(dim) + d] + dt * (xp[SPAM_V(dim) + d] + 0.5 * dt * fp[SPAM_V(dim) + d]);
+      yp[SPAM_V(dim) + d] = xp[SPAM_V(dim) + d] + dt * fp[SPAM_V(dim) + d];
+    }
+    for (PetscInt k = 2 * dim; k < bs; k++) yp[k] = xp[k] + dt * fp[k];
+  }
+  PetscCall(VecRestoreArray(lf->Y, &y));
+  PetscCall(VecRestoreArrayRead(lf->F0, &f0));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(LeapfrogRHS(ts, t1, lf->Y, lf->F1, 0));
+
+  /* the trapezoid for everything but the positions */
+  PetscCall(VecGetArrayRead(X, &x));
+  PetscCall(VecGetArrayRead(lf->F0, &f0));
+  PetscCall(VecGetArrayRead(lf->F1, &f1));
+  PetscCall(VecGetArray(lf->Y, &y));
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt k = SPAM_V(dim); k < bs; k++) y[p * bs + k] = x[p * bs + k] + 0.5 * dt * (f0[p * bs + k] + f1[p * bs + k]);
+  PetscCall(VecRestoreArray(lf->Y, &y));
+  PetscCall(VecRestoreArrayRead(lf->F1, &f1));
+  PetscCall(VecRestoreArrayRead(lf->F0, &f0));
+  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(FinishStep(ts, lf));
   PetscFunctionReturn(0);
 }
 
@@ -54,6 +122,10 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
     if (lf->steps) lf->restarts++;
     PetscCall(TSComputeRHSFunction(ts, t0, X, lf->F0));
     lf->evals++;
+  }
+  if (lf->extrapolate) {
+    PetscCall(StepExtrapolated(ts, lf, sim));
+    PetscFunctionReturn(0);
   }
   /* kick, drift */
   PetscCall(VecGetArrayRead(X, &x));
@@ -95,15 +167,7 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
   PetscCall(VecRestoreArrayRead(lf->F0, &f0));
   PetscCall(VecRestoreArrayRead(X, &x));
 
-  PetscCall(VecCopy(lf->Y, X));
-  {
-    Vec tmp = lf->F0; /* the end's rates are the next start's */
-    lf->F0  = lf->F1;
-    lf->F1  = tmp;
-  }
-  lf->fsal = PETSC_TRUE;
-  lf->steps++;
-  ts->ptime += dt;
+  PetscCall(FinishStep(ts, lf));
   PetscFunctionReturn(0);
 }
 
@@ -115,12 +179,24 @@ static PetscErrorCode TSSetUp_Leapfrog(TS ts)
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
   PetscCall(SpamTSGetSim(ts, &sim));
-  PetscCall(SpamTSCheckPositionForces(ts, sim));
+  if (lf->extrapolate) PetscCall(SpamTSCheckFixedStep(ts));
+  else PetscCall(SpamTSCheckPositionForces(ts, sim, ", or -ts_leapfrog_extrapolate (second order, one evaluation a step, not symplectic)"));
   PetscCall(TSAdaptCandidatesClear(ts->adapt));
   PetscCall(VecDuplicate(ts->vec_sol, &lf->Y));
   PetscCall(VecDuplicate(ts->vec_sol, &lf->F0));
   PetscCall(VecDuplicate(ts->vec_sol, &lf->F1));
   lf->fsal = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TSSetFromOptions_Leapfrog(TS ts, PetscOptionItems *PetscOptionsObject)
+{
+  TS_Leapfrog *lf = (TS_Leapfrog *)ts->data;
+
+  PetscFunctionBegin;
+  PetscOptionsHeadBegin(PetscOptionsObject, "Leapfrog options");
+  PetscCall(PetscOptionsBool("-ts_leapfrog_extrapolate", "End rates at extrapolated velocities and e (velocity- or energy-dependent forces; fix sph's scheme)", "TSLEAPFROG", lf->extrapolate, &lf->extrapolate, NULL));
+  PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }
 
@@ -152,8 +228,13 @@ static PetscErrorCode TSView_Leapfrog(TS ts, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscObjectTypeCompare((PetscObject)viewer, PETSCVIEWERASCII, &isascii));
   if (!isascii) PetscFunctionReturn(0);
-  PetscCall(PetscViewerASCIIPrintf(viewer, "  Stoermer leapfrog, kick-drift-kick; e and ledgers by the trapezoid rule; fixed step\n"));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "  RHS evaluations per step: 1 (MD), 2 with smoothed particles or ledgers, +1 after each restart\n"));
+  if (lf->extrapolate) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "  Leapfrog with extrapolated end rates (-ts_leapfrog_extrapolate): second order, not symplectic; fixed step\n"));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "  RHS evaluations per step: 1, +1 after each restart\n"));
+  } else {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "  Stoermer leapfrog, kick-drift-kick; e and ledgers by the trapezoid rule; fixed step\n"));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "  RHS evaluations per step: 1 (MD), 2 with smoothed particles or ledgers, +1 after each restart\n"));
+  }
   PetscCall(PetscViewerASCIIPrintf(viewer, "  so far: %lld steps, %lld RHS evaluations, %lld restarts\n", (long long)lf->steps, (long long)lf->evals, (long long)lf->restarts));
   PetscFunctionReturn(0);
 }
@@ -164,13 +245,14 @@ PetscErrorCode SpamTSCreate_Leapfrog(TS ts)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&lf));
-  ts->data               = (void *)lf;
-  ts->ops->setup         = TSSetUp_Leapfrog;
-  ts->ops->step          = TSStep_Leapfrog;
-  ts->ops->reset         = TSReset_Leapfrog;
-  ts->ops->destroy       = TSDestroy_Leapfrog;
-  ts->ops->view          = TSView_Leapfrog;
-  ts->usessnes           = PETSC_FALSE;
-  ts->default_adapt_type = TSADAPTNONE;
+  ts->data                = (void *)lf;
+  ts->ops->setup          = TSSetUp_Leapfrog;
+  ts->ops->step           = TSStep_Leapfrog;
+  ts->ops->reset          = TSReset_Leapfrog;
+  ts->ops->destroy        = TSDestroy_Leapfrog;
+  ts->ops->view           = TSView_Leapfrog;
+  ts->ops->setfromoptions = TSSetFromOptions_Leapfrog;
+  ts->usessnes            = PETSC_FALSE;
+  ts->default_adapt_type  = TSADAPTNONE;
   PetscFunctionReturn(0);
 }

@@ -254,7 +254,7 @@ static PetscErrorCode TSSetUp_Stoermer4(TS ts)
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
   PetscCall(SpamTSGetSim(ts, &sim));
-  PetscCall(SpamTSCheckPositionForces(ts, sim));
+  PetscCall(SpamTSCheckPositionForces(ts, sim, NULL));
   PetscCall(TSStoermer4GetStateSlots(ts, sim, &need));
   PetscCheck(sim->nts_slots == need && sim->ts_slot_offset == sim->nvar + sim->nledger && sim->nstate == sim->ts_slot_offset + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need,
              sim->nts_slots, sim->nstate);

@@ -219,7 +219,8 @@ PETSC_INTERN PetscErrorCode SpamSimComputePotentialEnergy(SpamSim, const PetscRe
 PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
 PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
 PETSC_INTERN PetscErrorCode SpamTSGetSim(TS, SpamSim *);
-PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, SpamSim);
+PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, SpamSim, const char[]);
+PETSC_INTERN PetscErrorCode SpamTSCheckFixedStep(TS);
 
 /* parallel/ */
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
