@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The "Measured figures" tables of bench/README.md, from a run's JSON (bench/results/bench.json).
 
-    /usr/bin/python3 bench/report.py [bench/results/bench.json] > /tmp/figures.md
+    /usr/bin/python3 bench/report.py [bench/results/bench.json]                   # print the tables
+    /usr/bin/python3 bench/report.py --update-readme [bench/results/bench.json]   # into bench/README.md
 
 Every number in the tables is read from the JSON; nothing here is measured or typed in.
 """
@@ -91,11 +92,13 @@ def main(path):
                 if "spam_over_lammps_wall" in p:
                     print(f"- {pair}: error {p['energy_error']:.1e}: LAMMPS {p['lammps_wall']:.2f} s, spam {p['spam_wall']:.2f} s "
                           f"(ratio {p['spam_over_lammps_wall']:.2f})")
-                else:
+                elif "spam_wall_at_most" in p:
                     print(f"- {pair}: error {p['energy_error']:.1e}: LAMMPS {p['lammps_wall']:.2f} s; spam's cheapest run "
                           f"({p['spam_wall_at_most']:.2f} s) is already more accurate")
+                else:
+                    print(f"- {pair}: error {p['energy_error']:.1e}: LAMMPS {p['lammps_wall']:.2f} s; below spam's smallest error in the sweep")
 
-    print("\nTargets:\n")
+    print("\n### Targets\n")
     eff = T["parallel_efficiency_2ranks_N_ge_1e5"]
     mem = T["memory_1e6_peak_rss_bytes_per_rank"]
     rows = [["spam per-evaluation throughput >= 2 x LAMMPS on 1 core",
@@ -105,10 +108,32 @@ def main(path):
             ["10^6 particles in <= 1 GiB per rank", ", ".join(f"{v / 2**20:.0f} MiB on {k}" for k, v in mem.items()),
              "met" if T["memory_met"] else "**not met**"],
             ["at equal energy error spam needs less wall time than LAMMPS",
-             f"at most {T['work_precision_spam_over_lammps_wall_at_equal_error_max']:.2f} x LAMMPS's wall time",
-             "met" if T["work_precision_met"] else "**not met**"]]
+             "; ".join(f"{k}: at most {v:.2f} x LAMMPS's wall time" for k, v in
+                       sorted(T.get("work_precision_spam_over_lammps_wall_at_equal_error_max_by_integrator",
+                                    {"rk4": T["work_precision_spam_over_lammps_wall_at_equal_error_max"]}).items())),
+             ("met" if T["work_precision_met"] else "**not met**") + f" (with {T.get('work_precision_best_integrator', 'rk4')})"]]
     print(table(["target", "figure reached", "status"], rows))
 
 
+BEGIN, END = "<!-- bench/report.py: begin -->", "<!-- bench/report.py: end -->"
+
+
+def update_readme(path, readme):
+    """Replace the text between the markers in README.md with the tables."""
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        main(path)
+    text = open(readme).read()
+    a, b = text.index(BEGIN) + len(BEGIN), text.index(END)
+    open(readme, "w").write(text[:a] + "\n" + buf.getvalue() + text[b:])
+
+
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "bench/results/bench.json")
+    args = [a for a in sys.argv[1:] if a != "--update-readme"]
+    path = args[0] if args else "bench/results/bench.json"
+    if "--update-readme" in sys.argv:
+        update_readme(path, __file__.replace("report.py", "README.md"))
+    else:
+        main(path)
