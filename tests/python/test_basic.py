@@ -408,3 +408,33 @@ def test_write_particles(periodic36, tmp_path):
         with pytest.raises(spam.Error, match="no_dir/p.h5"):
             sim.write(tmp_path / "no_dir" / "p.h5")
     assert not (tmp_path / "no_dir").exists()
+
+
+# (i) the package installs with pip into a venv over Debian's packages, and finds its scenes there
+
+def test_pip_install_into_venv(tmp_path):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from conftest import SOURCE_DIR, child_env
+    libdir = Path(spam.__file__).resolve().parents[2]  # BUILD/python/spam -> BUILD, where CMake puts libspam
+    if not list(libdir.glob("libspam.so*")):
+        pytest.skip("not a CMake build tree: no libspam.so beside python/")
+    venv = tmp_path / "venv"
+    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    env = child_env()
+    env.pop("PYTHONPATH")  # the installed package, not the build tree's, and its own scenes
+    env.pop("SPAM_SOURCE_DIR", None)
+    env["SPAM_LIBRARY_DIR"] = str(libdir)
+    env["SPAM_INCLUDE_DIR"] = str(SOURCE_DIR / "libspam" / "include")
+    pip = subprocess.run([str(venv / "bin" / "pip"), "install", "-q", "--no-build-isolation", "--no-index", str(SOURCE_DIR / "bindings" / "python")],
+                         capture_output=True, text=True, env=env, timeout=300)
+    assert pip.returncode == 0, pip.stdout + pip.stderr
+    code = ("import spam; print(spam.__file__, spam.scene_file('chaos36')); s = spam.Simulation(scene='chaos36', ts_max_steps=20); "
+            "s.solve(); print(s.option('spam_twin'), s.step_number)")
+    run = subprocess.run([str(venv / "bin" / "python"), "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    where, result = run.stdout.strip().splitlines()[-2:]
+    package, scene = where.split()
+    assert package.startswith(str(venv)) and scene.startswith(str(venv)) and result == "chaos 20"

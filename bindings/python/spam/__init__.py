@@ -201,7 +201,8 @@ def _format_options(options, kw):
 
 def _scene_dirs():
     """Where scene files are looked for, in order: $SPAM_SCENES (directories, os.pathsep-separated),
-    $SPAM_SOURCE_DIR/share/scenes, the source tree this package was built from, ./share/scenes."""
+    $SPAM_SOURCE_DIR/share/scenes, the source tree of a CMake build, the package's own copy (installed
+    with pip), the checkout around bindings/python/spam, ./share/scenes."""
     dirs = [d for d in os.environ.get("SPAM_SCENES", "").split(os.pathsep) if d]
     if os.environ.get("SPAM_SOURCE_DIR"):
         dirs.append(os.path.join(os.environ["SPAM_SOURCE_DIR"], "share", "scenes"))
@@ -211,6 +212,7 @@ def _scene_dirs():
     except ImportError:
         pass
     here = os.path.dirname(os.path.abspath(__file__))
+    dirs.append(os.path.join(here, "share", "scenes"))  # an installed package carries them (setup.py)
     dirs.append(os.path.join(here, "..", "..", "..", "share", "scenes"))  # bindings/python/spam in a checkout
     dirs.append(os.path.join(os.getcwd(), "share", "scenes"))
     out = []
