@@ -48,6 +48,7 @@ set(BADOUT -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad.json -spam_output ${CMA
 function(spam_bad name pattern)
   add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${BADOUT} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
+spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
 spam_bad(eos "-spam_eos foo" -spam_eos foo)
 spam_bad(scene "-spam_scene foo" -spam_scene foo)

@@ -438,3 +438,45 @@ def test_pip_install_into_venv(tmp_path):
     where, result = run.stdout.strip().splitlines()[-2:]
     package, scene = where.split()
     assert package.startswith(str(venv)) and scene.startswith(str(venv)) and result == "chaos 20"
+
+
+# (j) gravity, a uniform body force: free fall is exact, energy and the wall balances include it
+
+def test_gravity_free_fall(periodic36):
+    g = -0.2
+    with spam.Simulation(periodic36, gravity=[0.0, g], ts_max_steps=1000) as sim:
+        m, n = mass(sim), sim.nglobal
+        x0, v0 = sim.positions.copy(), sim.velocities.copy()
+        e0 = sim.energies()
+        sim.step(200)
+        t = sim.time
+        # the pair forces cancel: the momentum grows as N m g t, the centre of mass falls as g t^2 / 2
+        p = sim.energies()["momentum"]
+        assert p[0] == pytest.approx(0.0, abs=1e-12) and p[1] == pytest.approx(n * m * g * t, rel=1e-12)
+        com = sim.positions.mean(axis=0) - x0.mean(axis=0)
+        assert com[1] == pytest.approx(v0[:, 1].mean() * t + 0.5 * g * t * t, rel=1e-10)
+        # the potential energy -m g y of the unwrapped positions keeps E constant to RK4's accuracy
+        y = sim.positions[:, 1]
+        assert sim.energies()["potential"] == pytest.approx(-m * g * y.sum(), rel=1e-12)
+        sim.solve()
+        assert sim.figure("energy_drift_rel") < 1e-7
+        assert abs(sim.energies()["total"] - e0["total"]) < 1e-7 * abs(e0["total"])
+    with pytest.raises(spam.Error, match="-spam_gravity takes 2 components"):
+        with spam.Simulation(periodic36, gravity=[0.0, -1.0, 0.0]) as sim:
+            sim.setup()
+
+
+def test_gravity_with_walls():
+    # the heat-flow channel under gravity: the bulk's energy now includes -m g y and its momentum gravity's
+    # impulse, so both balances still close; and the gas settles, densest at the bottom (hydrostatics: with
+    # P = rho e and e ~ 1, rho falls by about e^(-0.05 x 15) ~ 0.5 across the channel)
+    g = -0.05
+    with spam.Simulation(scene="heatflow", gravity=[0.0, g], ts_max_steps=4000, spam_average_after=100) as sim:
+        sim.solve()
+        s = sim.summary()
+        n_bulk, t = int(np.sum(sim.types == 0)), sim.time
+    f = s["figures"]
+    assert f["energy_accounting_error_rel"] < 1e-6
+    assert f["momentum_balance_error"] < 1e-12 * n_bulk * abs(g) * t  # rounding of the summed impulses
+    rho = [r for r in s["profiles"]["rho"] if r is not None]
+    assert len(rho) >= 8 and np.mean(rho[:4]) > 1.3 * np.mean(rho[-4:])

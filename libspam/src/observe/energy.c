@@ -1,10 +1,11 @@
 /* Energies and momentum of a state: kinetic and internal from the records, potential from a pair pass. */
 #include <spam/impl/simimpl.h>
+#include "../interact/body.h"
 
 PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergies *en)
 {
   PetscInt  dim = sim->dim, bs = sim->nstate;
-  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->mass;
+  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->mass, epair;
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
@@ -15,13 +16,14 @@ PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergie
       loc[3 + d] += m * up[SPAM_V(dim) + d];
     }
     if (sim->ptype[p] == SPAM_TYPE_FLUID) loc[1] += m * up[SPAM_E(dim)];
+    if (sim->has_gravity) loc[2] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3 + SPAM_MAX_DIM, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
-  PetscCall(SpamSimComputePotentialEnergy(sim, u, &glob[2]));
+  PetscCall(SpamSimComputePotentialEnergy(sim, u, &epair));
   en->kinetic   = glob[0];
   en->internal  = glob[1];
-  en->potential = glob[2];
-  en->total     = glob[0] + glob[1] + glob[2];
+  en->potential = glob[2] + epair; /* gravity's and the pair potential's */
+  en->total     = en->kinetic + en->internal + en->potential;
   for (PetscInt d = 0; d < 3; d++) en->momentum[d] = d < dim ? glob[3 + d] : 0.0;
   PetscFunctionReturn(0);
 }

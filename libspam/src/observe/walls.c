@@ -3,6 +3,7 @@
    time-averaged profiles across the channel. Everything comes from the ledgers the TS integrates, so the
    balances hold to rounding. */
 #include <spam/impl/simimpl.h>
+#include "../interact/body.h"
 
 static PetscErrorCode WallsPush(SpamWallSeries *w, PetscInt dim, PetscReal t, const PetscReal *vals)
 {
@@ -104,6 +105,7 @@ PetscErrorCode SpamWallsObserve(SpamSim sim, PetscInt step, PetscReal t)
         loc[2 * G + G * dim + 2 + d] += m * up[SPAM_V(dim) + d];
       }
       loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (sim->ptype[p] == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
+      if (sim->has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
     }
   }
   PetscCall(VecRestoreArrayRead(sim->X, &u));
@@ -215,6 +217,7 @@ PetscErrorCode SpamWallsFinish(SpamSim sim)
   for (PetscInt d = 0; d < dim; d++) {
     PetscReal bal = w->pbulk[(n - 1) * dim + d] - w->pbulk[d];
     for (PetscInt g = 0; g < G; g++) bal += w->impulse[((n - 1) * G + g) * dim + d] - w->impulse[g * dim + d];
+    bal -= w->nbulk * sim->mass * sim->gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
     pbal = PetscMax(pbal, PetscAbsReal(bal));
   }
   PetscCall(SpamSimSetFigure(sim, "bulk_energy_change", dE));

@@ -8,6 +8,7 @@
 #include "../interact/continuum.h"
 #include "../interact/md.h"
 #include "../interact/transport.h"
+#include "../interact/body.h"
 
 static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
 {
@@ -220,7 +221,10 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
     if (type[i] == SPAM_TYPE_WALL) {
       for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
       fi[SPAM_E(dim)] = 0.0;
-    } else if (type[i] == SPAM_TYPE_ATOM) fi[SPAM_E(dim)] = 0.0;
+      continue;
+    }
+    if (type[i] == SPAM_TYPE_ATOM) fi[SPAM_E(dim)] = 0.0;
+    if (sim->has_gravity) SpamIactBodyAcceleration(dim, sim->gravity, &fi[SPAM_V(dim)]); /* after the walls booked the pair forces */
   }
   PetscCall(PetscLogEventEnd(SPAM_PassRates, 0, 0, 0, 0));
   PetscFunctionReturn(0);

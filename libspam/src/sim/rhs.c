@@ -4,9 +4,7 @@
 /* Owned records from a state array (stride nstate), positions moved into the box by their offsets. */
 PetscErrorCode SpamSimLoadRecords(SpamSim sim, const PetscReal u[])
 {
-  PetscInt dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
-
-  PetscFunctionBegin;
+  PetscInt  dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
   PetscReal maxd2 = 0.0;
 
   PetscFunctionBegin;

@@ -71,6 +71,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamSimSetFromOptions", sim->eta, &sim->eta, NULL));
   PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamSimSetFromOptions", sim->eta_v, &sim->eta_v, NULL));
   PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamSimSetFromOptions", sim->kappa, &sim->kappa, NULL));
+  sim->ngravity = SPAM_MAX_DIM;
+  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamSimSetFromOptions", sim->gravity, &sim->ngravity, &flg));
+  if (!flg) sim->ngravity = 0;
   PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
   PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
@@ -116,6 +119,13 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   PetscCheck(sim->eta >= 0.0 && sim->eta_v >= 0.0 && sim->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
+  PetscCheck(sim->ngravity == 0 || sim->ngravity == sim->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, sim->ngravity);
+  sim->has_gravity = PETSC_FALSE;
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
+    if (d >= sim->ngravity) sim->gravity[d] = 0.0;
+    PetscCheck(!PetscIsInfOrNanReal(sim->gravity[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
+    if (sim->gravity[d] != 0.0) sim->has_gravity = PETSC_TRUE;
+  }
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
   PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
   PetscFunctionReturn(0);
@@ -276,6 +286,7 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
   if (sim->kernel) PetscCall(SpamKernelView(sim->kernel, viewer));
   if (sim->has_fluid && sim->eos) PetscCall(SpamEOSView(sim->eos, viewer));
+  if (sim->has_gravity) PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->gravity[0], (double)sim->gravity[1], (double)sim->gravity[2]));
   if (sim->transport) PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
   else PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
   if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));

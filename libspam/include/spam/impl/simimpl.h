@@ -128,14 +128,17 @@ struct _p_SpamSim {
   SpamKernel    kernel;
   SpamEOS       eos;
   SpamPotential potential;
-  PetscBool     has_fluid, has_atoms; /* over all ranks */
-  PetscReal     rcut;                 /* max interaction range */
-  PetscReal     eta, eta_v, kappa;    /* shear and bulk viscosity, heat conductivity */
-  PetscInt      rho_mean;             /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
-  PetscBool     transport;            /* run the gradient pass and the tensor rates */
-  PetscBool     transport_always;     /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
-  PetscInt      nsig, nflux;          /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
-  PetscBool     has_walls;            /* the scene has wall particles: the state carries ledgers */
+  PetscBool     has_fluid, has_atoms;  /* over all ranks */
+  PetscReal     rcut;                  /* max interaction range */
+  PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
+  PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
+  PetscBool     has_gravity;
+  PetscInt      ngravity;         /* components given, checked against dim */
+  PetscInt      rho_mean;         /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  PetscBool     transport;        /* run the gradient pass and the tensor rates */
+  PetscBool     transport_always; /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
+  PetscInt      nsig, nflux;      /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool     has_walls;        /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
 
