@@ -34,13 +34,14 @@ Figures, for each model (the two agree to round-off: they are the same dynamics)
                         that trend (at t = 10: 4.0e-7, 5.6e-8, 1.7e-8, 1.6e-9 for dt = 0.05 ... 0.00625):
                         its order there is reported, not checked.
   METHOD:tol_slope      the slope of log position_error against log R for rk5dp and rk3bs    >= 0.5
-                        (the error falls with the tolerance: ideally in proportion; found 0.7 and 0.97).
+                        (the error falls with the tolerance: ideally in proportion; found 0.6-0.7 and 0.99).
                         On the ideal gas it is reported only: there the pressure forces are weak (e = 1/36)
                         and the particles nearly coast, so the smooth part of the error is tiny and the
                         error made at cutoff crossings dominates; the 5th- and 4th-order solutions make it
-                        alike, so the embedded estimate misses it. 5dp then takes steps of ~0.3 at every
-                        tolerance, and its error falls only from 1.9e-4 to 2.8e-5 between R = 1e-4 and 1e-8
-                        (slope ~0.2). That is a limit of error control on kernels with a cutoff, not a bug.
+                        alike, so the embedded estimate misses it. 5dp then takes the longest steps the skin
+                        allows (~0.36) at R = 1e-4 and 1e-6 alike, and its error falls only from 1.1e-4 to
+                        2.8e-5 by R = 1e-8 (slope ~0.15). That is a limit of error control on kernels with a
+                        cutoff, not a bug.
   METHOD:energy_drift_rel  at the smallest dt, reported
 The seed has no such figures (its column stays empty); the theory column holds the nominal orders.
 
