@@ -480,3 +480,19 @@ def test_gravity_with_walls():
     assert f["momentum_balance_error"] < 1e-12 * n_bulk * abs(g) * t  # rounding of the summed impulses
     rho = [r for r in s["profiles"]["rho"] if r is not None]
     assert len(rho) >= 8 and np.mean(rho[:4]) > 1.3 * np.mean(rho[-4:])
+
+
+# (k) adaptive steps respect the Verlet skin: no step is taken, found stale and redone
+
+def test_adaptive_steps_within_the_skin(periodic36):
+    opts = dict(ts_rk_type="5dp", ts_adapt_type="basic", ts_rtol=1e-4, ts_atol=1e-4, ts_max_time=10.0,
+                ts_max_steps=100000, ts_exact_final_time="matchstep")
+    with spam.Simulation(periodic36, **opts) as sim:
+        sim.solve()
+        cost, steps, t = sim.summary()["cost"], sim.step_number, sim.time
+        vmax = np.sqrt((sim.velocities ** 2).sum(axis=1)).max()
+        skin = float(sim.option("spam_skin") or 0.2 * 1.5)
+    assert t == pytest.approx(10.0)
+    # the error control alone proposes steps of ~1.7 here, 2.5 x the sound estimate: each was redone twice
+    assert cost["step_redos"] == 0 and cost["rhs_evaluations"] <= 7 * steps + 7
+    assert 10.0 / steps <= 0.4 * skin / vmax * 1.5  # the mean step is of the order of the skin bound
