@@ -60,12 +60,32 @@ static PetscErrorCode FinishStep(TS ts, TS_Leapfrog *lf)
   PetscFunctionReturn(0);
 }
 
+/* Y[k] = X[k] + dt/2 (F0[k] + F1[k]) for the slots k >= k0 of every particle. */
+static PetscErrorCode Trapezoid(TS ts, TS_Leapfrog *lf, PetscInt n, PetscInt bs, PetscInt k0)
+{
+  PetscReal        dt = ts->time_step, *y;
+  const PetscReal *x, *f0, *f1;
+
+  PetscFunctionBegin;
+  PetscCall(VecGetArrayRead(ts->vec_sol, &x));
+  PetscCall(VecGetArrayRead(lf->F0, &f0));
+  PetscCall(VecGetArrayRead(lf->F1, &f1));
+  PetscCall(VecGetArray(lf->Y, &y));
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt k = k0; k < bs; k++) y[p * bs + k] = x[p * bs + k] + 0.5 * dt * (f0[p * bs + k] + f1[p * bs + k]);
+  PetscCall(VecRestoreArray(lf->Y, &y));
+  PetscCall(VecRestoreArrayRead(lf->F1, &f1));
+  PetscCall(VecRestoreArrayRead(lf->F0, &f0));
+  PetscCall(VecRestoreArrayRead(ts->vec_sol, &x));
+  PetscFunctionReturn(0);
+}
+
 /* The step of -ts_leapfrog_extrapolate, after the start's rates are in F0. */
 static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, SpamSim sim)
 {
   Vec              X  = ts->vec_sol;
   PetscReal        dt = ts->time_step, t1 = ts->ptime + ts->time_step, *y;
-  const PetscReal *x, *f0, *f1;
+  const PetscReal *x, *f0;
   PetscInt         dim = sim->dim, bs = sim->nstate, n = sim->nown;
 
   PetscFunctionBegin;
@@ -87,17 +107,7 @@ static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, SpamSim sim)
   PetscCall(VecRestoreArrayRead(X, &x));
   PetscCall(LeapfrogRHS(ts, t1, lf->Y, lf->F1, 0));
 
-  /* the trapezoid for everything but the positions */
-  PetscCall(VecGetArrayRead(X, &x));
-  PetscCall(VecGetArrayRead(lf->F0, &f0));
-  PetscCall(VecGetArrayRead(lf->F1, &f1));
-  PetscCall(VecGetArray(lf->Y, &y));
-  for (PetscInt p = 0; p < n; p++)
-    for (PetscInt k = SPAM_V(dim); k < bs; k++) y[p * bs + k] = x[p * bs + k] + 0.5 * dt * (f0[p * bs + k] + f1[p * bs + k]);
-  PetscCall(VecRestoreArray(lf->Y, &y));
-  PetscCall(VecRestoreArrayRead(lf->F1, &f1));
-  PetscCall(VecRestoreArrayRead(lf->F0, &f0));
-  PetscCall(VecRestoreArrayRead(X, &x));
+  PetscCall(Trapezoid(ts, lf, n, bs, SPAM_V(dim))); /* everything but the positions */
   PetscCall(FinishStep(ts, lf));
   PetscFunctionReturn(0);
 }
@@ -155,18 +165,7 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
   PetscCall(VecRestoreArrayRead(lf->F1, &f1));
   if (vrates) PetscCall(LeapfrogRHS(ts, t1, lf->Y, lf->F1, 1)); /* de at (x_1, v_1) */
 
-  /* trapezoid for e, the ledgers and any further first-order slots */
-  PetscCall(VecGetArrayRead(X, &x));
-  PetscCall(VecGetArrayRead(lf->F0, &f0));
-  PetscCall(VecGetArrayRead(lf->F1, &f1));
-  PetscCall(VecGetArray(lf->Y, &y));
-  for (PetscInt p = 0; p < n; p++)
-    for (PetscInt k = 2 * dim; k < bs; k++) y[p * bs + k] = x[p * bs + k] + 0.5 * dt * (f0[p * bs + k] + f1[p * bs + k]);
-  PetscCall(VecRestoreArray(lf->Y, &y));
-  PetscCall(VecRestoreArrayRead(lf->F1, &f1));
-  PetscCall(VecRestoreArrayRead(lf->F0, &f0));
-  PetscCall(VecRestoreArrayRead(X, &x));
-
+  PetscCall(Trapezoid(ts, lf, n, bs, 2 * dim)); /* e, the ledgers and any further first-order slots */
   PetscCall(FinishStep(ts, lf));
   PetscFunctionReturn(0);
 }
