@@ -92,19 +92,7 @@ static PetscErrorCode ObserveTimeStep(SpamSim sim, const PetscReal u[])
     loc[1] = PetscMax(loc[1], v2);
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
-  {
-    /* adaptive steps no longer than the skin allows at the present speeds: a longer proposal would be
-       found stale and redone, at half the size, step after step */
-    TSAdapt   adapt;
-    PetscBool none;
-    PetscCall(TSGetAdapt(sim->ts, &adapt));
-    PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &none));
-    if (!none && glob[1] > 0.0) {
-      PetscReal cap = 0.4 * sim->skin / PetscSqrtReal(glob[1]), next;
-      PetscCall(TSGetTimeStep(sim->ts, &next));
-      if (next > cap) PetscCall(TSSetTimeStep(sim->ts, cap));
-    }
-  }
+  sim->vmax2 = glob[1];                                                      /* for the step control's cap on adaptive steps */
   if (!sim->has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
   c = PetscSqrtReal(glob[0]) + PetscSqrtReal(glob[1]);
   if (c > 0.0) sim->dt_sound = PetscMin(sim->dt_sound, 0.25 * h / c);

@@ -18,6 +18,12 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   PetscCall(TSGetTimeStep(sim->ts, &dt0));
   PetscCall(TSGetAdapt(sim->ts, &adapt));
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
+  if (!fixed && sim->vmax2 > 0.0) {
+    /* adaptive steps no longer than the skin allows at the present speeds: a longer proposal of the
+       controller would be found stale and redone, at half the size, step after step */
+    dt0 = PetscMin(dt0, 0.4 * sim->skin / PetscSqrtReal(sim->vmax2));
+    PetscCall(TSSetTimeStep(sim->ts, dt0));
+  }
   for (PetscInt attempt = 0; redo; attempt++) {
     /* a second overrun right after a rebuild means the step itself is longer than the skin allows:
        an adaptive scheme retries with half the step; with a fixed step the method has failed, and the

@@ -186,6 +186,7 @@ struct _p_SpamSim {
   SpamWallSeries walls;
   PetscReal      flux_interval;                       /* averaging interval of the wall rates, for their fluctuations */
   PetscReal      stage_c2max, stage_rhomin;           /* this rank's largest sound speed squared and smallest density at the last pass 1 */
+  PetscReal      vmax2;                               /* largest speed squared at the last observation (0 before any) */
   PetscReal      dt_sound, dt_viscous, dt_conductive; /* the smallest time-step estimates met in the run */
   PetscBool      dt_warned;
   PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
