@@ -412,25 +412,40 @@ def test_write_particles(periodic36, tmp_path):
 
 # (i) the package installs with pip into a venv over Debian's packages, and finds its scenes there
 
-def test_pip_install_into_venv(tmp_path):
+def test_readme_install_commands(tmp_path):
+    # bindings/python/README.md's installation commands, word for word, run by bash from a project root whose
+    # build/ is this build tree: a newcomer's venv over Debian's packages, pip without an index option, and a
+    # scene by name from the installation. The package sources are copied so pip's in-tree build leaves the
+    # checkout alone; HOME is a temporary folder, so ~/venvs/spam is too.
+    import re
+    import shutil
     import subprocess
-    import sys
     from pathlib import Path
 
     from conftest import SOURCE_DIR, child_env
     libdir = Path(spam.__file__).resolve().parents[2]  # BUILD/python/spam -> BUILD, where CMake puts libspam
     if not list(libdir.glob("libspam.so*")):
         pytest.skip("not a CMake build tree: no libspam.so beside python/")
-    venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", "--system-site-packages", str(venv)], check=True)
+    readme = (SOURCE_DIR / "bindings" / "python" / "README.md").read_text()
+    block = re.search(r"<!-- install-commands -->\n```sh\n(.*?)```\n<!-- /install-commands -->", readme, re.S)
+    assert block, "bindings/python/README.md lost its install-commands block"
+    root, home = tmp_path / "project", tmp_path / "home"
+    home.mkdir()
+    shutil.copytree(SOURCE_DIR / "bindings" / "python", root / "bindings" / "python",
+                    ignore=shutil.ignore_patterns("build", "*.egg-info", "__pycache__"))
+    shutil.copytree(SOURCE_DIR / "share" / "scenes", root / "share" / "scenes")
+    (root / "libspam").symlink_to(SOURCE_DIR / "libspam")
+    (root / "build").symlink_to(libdir)
     env = child_env()
-    env.pop("PYTHONPATH")  # the installed package, not the build tree's, and its own scenes
-    env.pop("SPAM_SOURCE_DIR", None)
-    env["SPAM_LIBRARY_DIR"] = str(libdir)
-    env["SPAM_INCLUDE_DIR"] = str(SOURCE_DIR / "libspam" / "include")
-    pip = subprocess.run([str(venv / "bin" / "pip"), "install", "-q", "--no-build-isolation", "--no-index", str(SOURCE_DIR / "bindings" / "python")],
-                         capture_output=True, text=True, env=env, timeout=300)
-    assert pip.returncode == 0, pip.stdout + pip.stderr
+    for name in ("PYTHONPATH", "SPAM_SOURCE_DIR", "SPAM_LIBRARY_DIR", "SPAM_INCLUDE_DIR", "SPAM_SCENES"):
+        env.pop(name, None)  # the installed package and its own scenes, nothing of this build tree's
+    env["HOME"] = str(home)
+    run = subprocess.run(["bash", "-euo", "pipefail", "-c", block.group(1)], capture_output=True, text=True, env=env,
+                         cwd=root, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert run.stdout.strip().splitlines()[-1] == "100"
+    # the installation carries the scene files, relative includes (chaos36 includes periodic36) resolved there
+    venv = home / "venvs" / "spam"
     code = ("import spam; print(spam.__file__, spam.scene_file('chaos36')); s = spam.Simulation(scene='chaos36', ts_max_steps=20); "
             "s.solve(); print(s.option('spam_twin'), s.step_number)")
     run = subprocess.run([str(venv / "bin" / "python"), "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=120)
