@@ -1,9 +1,20 @@
-/* The equation-of-state registry. */
+/* The equation-of-state registry and the lifecycle every type shares. */
 #include <spam/impl/eosimpl.h>
 
 PetscFunctionList SpamEOSList              = NULL;
 static PetscBool  SpamEOSRegisterAllCalled = PETSC_FALSE;
 
+/*@C
+  SpamEOSRegister - Adds an equation of state, selectable as -spam_eos name
+
+  Not collective
+
+  Input Parameters:
++ name   - the type's name
+- create - fills an EOS's state, derivatives and energy functions and its ops (one file per type)
+
+  Level: advanced
+@*/
 PetscErrorCode SpamEOSRegister(const char name[], PetscErrorCode (*create)(SpamEOS))
 {
   PetscFunctionBegin;
@@ -22,7 +33,8 @@ PetscErrorCode SpamEOSRegisterAll(void)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamEOSCreate(const char type[], PetscReal mass, SpamEOS *eos)
+/* Creates an EOS of the given type whose options are named -<prefix><name>. */
+PetscErrorCode SpamEOSCreate(const char type[], const char prefix[], PetscReal mass, SpamEOS *eos)
 {
   PetscErrorCode (*create)(SpamEOS);
   SpamEOS e;
@@ -30,19 +42,52 @@ PetscErrorCode SpamEOSCreate(const char type[], PetscReal mass, SpamEOS *eos)
   PetscFunctionBegin;
   PetscCall(SpamEOSRegisterAll());
   PetscCall(PetscFunctionListFind(SpamEOSList, type, &create));
-  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown equation of state -spam_eos %s: use ideal, isentropic or rho2m1", type);
+  if (!create) {
+    char         names[512] = "";
+    const char **list;
+    int          n;
+    PetscCall(PetscFunctionListGet(SpamEOSList, &list, &n));
+    for (int k = 0; k < n; k++) {
+      if (!list[k] || !list[k][0]) continue;
+      PetscCall(PetscStrlcat(names, names[0] ? ", " : "", sizeof(names)));
+      PetscCall(PetscStrlcat(names, list[k], sizeof(names)));
+    }
+    PetscCall(PetscFree(list));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown equation of state -spam_eos %s: use one of %s", type, names);
+  }
   PetscCheck(mass > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)mass);
   PetscCall(PetscNew(&e));
   PetscCall(PetscStrncpy(e->type, type, sizeof(e->type)));
+  PetscCall(PetscStrncpy(e->prefix, prefix ? prefix : "", sizeof(e->prefix)));
   e->mass = mass;
   PetscCall((*create)(e));
+  PetscCheck(e->state && e->derivatives && e->energy, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Equation of state %s must set its state, derivatives and energy functions", type);
   *eos = e;
+  PetscFunctionReturn(0);
+}
+
+/* -<prefix><name>, the name of one of this instance's options. */
+PetscErrorCode SpamEOSOptionName(SpamEOS eos, const char name[], char buf[], size_t len)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(buf, len, "-%s%s", eos->prefix, name));
+  PetscFunctionReturn(0);
+}
+
+/* Reads the type's parameters; called inside the simulation's PetscOptionsBegin/End block. */
+PetscErrorCode SpamEOSSetFromOptions(SpamEOS eos, PetscOptionItems *PetscOptionsObject)
+{
+  PetscFunctionBegin;
+  if (eos->ops.setfromoptions) PetscCall((*eos->ops.setfromoptions)(eos, PetscOptionsObject));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamEOSDestroy(SpamEOS *eos)
 {
   PetscFunctionBegin;
+  if (!eos || !*eos) PetscFunctionReturn(0);
+  if ((*eos)->ops.destroy) PetscCall((*(*eos)->ops.destroy)(*eos));
+  else PetscCall(PetscFree((*eos)->data));
   PetscCall(PetscFree(*eos));
   PetscFunctionReturn(0);
 }
@@ -51,5 +96,10 @@ PetscErrorCode SpamEOSView(SpamEOS eos, PetscViewer viewer)
 {
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "equation of state %s%s\n", eos->type, eos->energy_dependent ? " (pressure depends on e)" : " (pressure independent of e)"));
+  if (eos->ops.view) {
+    PetscCall(PetscViewerASCIIPushTab(viewer));
+    PetscCall((*eos->ops.view)(eos, viewer));
+    PetscCall(PetscViewerASCIIPopTab(viewer));
+  }
   PetscFunctionReturn(0);
 }

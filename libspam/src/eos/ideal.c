@@ -1,11 +1,21 @@
 /* Ideal gas: P = rho e, e = kT/m (unit heat capacity per unit mass in these units). */
 #include <spam/impl/eosimpl.h>
 
-static void IdealState(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
+static PetscBool IdealState(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
 {
   *P      = rho * e;
   *P_rho2 = e / rho;
   *T      = eos->mass * e;
+  return PETSC_TRUE;
+}
+
+static void IdealDerivatives(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde)
+{
+  /* a negative e gives no sound speed: the time-step estimate sees zero, not an imaginary speed */
+  *dPdrho = PetscMax(e, 0.0);
+  *dPde   = rho;
+  *dTdrho = 0.0;
+  *dTde   = eos->mass;
 }
 
 static PetscErrorCode IdealEnergy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
@@ -28,7 +38,8 @@ PetscErrorCode SpamEOSCreate_Ideal(SpamEOS eos)
   PetscFunctionBegin;
   eos->energy_dependent = PETSC_TRUE;
   eos->state            = IdealState;
-  eos->energy           = IdealEnergy;
+  eos->derivatives      = IdealDerivatives;
   eos->sound2           = IdealSound2;
+  eos->energy           = IdealEnergy;
   PetscFunctionReturn(0);
 }

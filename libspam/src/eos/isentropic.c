@@ -2,11 +2,29 @@
    P / rho^2 is returned as the exact constant so that the isomorphism holds bit for bit. */
 #include <spam/impl/eosimpl.h>
 
-static void IsentropicState(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
+typedef struct {
+  PetscReal c; /* 1 / (2 m^2) */
+} Isentropic;
+
+static PetscBool IsentropicState(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
 {
-  *P_rho2 = eos->param[0];
-  *P      = eos->param[0] * rho * rho;
+  const Isentropic *is = (const Isentropic *)eos->data;
+
+  *P_rho2 = is->c;
+  *P      = is->c * rho * rho;
   *T      = eos->mass * e;
+  return PETSC_TRUE;
+}
+
+static void IsentropicDerivatives(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde)
+{
+  const Isentropic *is = (const Isentropic *)eos->data;
+
+  (void)e;
+  *dPdrho = 2.0 * is->c * rho;
+  *dPde   = 0.0;
+  *dTdrho = 0.0;
+  *dTde   = eos->mass;
 }
 
 static PetscErrorCode IsentropicEnergy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
@@ -17,19 +35,17 @@ static PetscErrorCode IsentropicEnergy(const struct _p_SpamEOS *eos, PetscReal r
   PetscFunctionReturn(0);
 }
 
-static PetscReal IsentropicSound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)
-{
-  (void)e;
-  return 2.0 * eos->param[0] * rho;
-}
-
 PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS eos)
 {
+  Isentropic *is;
+
   PetscFunctionBegin;
+  PetscCall(PetscNew(&is));
+  is->c                 = 1.0 / (2.0 * eos->mass * eos->mass);
+  eos->data             = is;
   eos->energy_dependent = PETSC_FALSE;
-  eos->param[0]         = 1.0 / (2.0 * eos->mass * eos->mass);
   eos->state            = IsentropicState;
+  eos->derivatives      = IsentropicDerivatives;
   eos->energy           = IsentropicEnergy;
-  eos->sound2           = IsentropicSound2;
   PetscFunctionReturn(0);
 }

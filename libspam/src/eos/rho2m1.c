@@ -1,11 +1,21 @@
 /* The energy-independent liquid P = rho^2 - 1 of the seed's drops (section 7). */
 #include <spam/impl/eosimpl.h>
 
-static void Rho2m1State(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
+static PetscBool Rho2m1State(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T)
 {
   *P      = rho * rho - 1.0;
   *P_rho2 = *P / (rho * rho);
   *T      = eos->mass * e;
+  return PETSC_TRUE; /* tension (P < 0) is part of the model: drops hold together by it */
+}
+
+static void Rho2m1Derivatives(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde)
+{
+  (void)e;
+  *dPdrho = 2.0 * rho;
+  *dPde   = 0.0;
+  *dTdrho = 0.0;
+  *dTde   = eos->mass;
 }
 
 static PetscErrorCode Rho2m1Energy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
@@ -16,19 +26,12 @@ static PetscErrorCode Rho2m1Energy(const struct _p_SpamEOS *eos, PetscReal rho, 
   PetscFunctionReturn(0);
 }
 
-static PetscReal Rho2m1Sound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)
-{
-  (void)eos;
-  (void)e;
-  return 2.0 * rho;
-}
-
 PetscErrorCode SpamEOSCreate_Rho2m1(SpamEOS eos)
 {
   PetscFunctionBegin;
   eos->energy_dependent = PETSC_FALSE;
   eos->state            = Rho2m1State;
+  eos->derivatives      = Rho2m1Derivatives;
   eos->energy           = Rho2m1Energy;
-  eos->sound2           = Rho2m1Sound2;
   PetscFunctionReturn(0);
 }

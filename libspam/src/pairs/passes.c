@@ -109,9 +109,9 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   sim->stage_rhomin = PETSC_MAX_REAL;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
-    sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]);
+    (void)sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]);
     if (sim->ptype[i] != SPAM_TYPE_FLUID) continue;
-    sim->stage_c2max  = PetscMax(sim->stage_c2max, sim->eos->sound2(sim->eos, a[SPAM_AUX_RHO], e));
+    sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));
     sim->stage_rhomin = PetscMin(sim->stage_rhomin, a[SPAM_AUX_RHO]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassDensity, 0, 0, 0, 0));

@@ -11,11 +11,18 @@ static void KernelPotential(const struct _p_SpamPotential *p, PetscReal r, Petsc
   *dphi = p->eps * dw;
 }
 
-PetscErrorCode SpamPotentialCreate_Kernel(SpamPotential p)
+static PetscErrorCode KernelPotentialSetUp(SpamPotential p)
 {
   PetscFunctionBegin;
   PetscCheck(p->kernel, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONGSTATE, "-spam_potential kernel needs a weight function (-spam_kernel)");
   p->range = p->kernel->h;
-  p->eval  = KernelPotential;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPotentialCreate_Kernel(SpamPotential p)
+{
+  PetscFunctionBegin;
+  p->eval      = KernelPotential;
+  p->ops.setup = KernelPotentialSetUp;
   PetscFunctionReturn(0);
 }

@@ -21,7 +21,8 @@ PetscErrorCode SpamPotentialRegisterAll(void)
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamPotentialCreate(const char type[], PetscReal eps, PetscReal sigma, SpamKernel kernel, SpamPotential *pot)
+/* Creates a potential of the given type whose options are named -<prefix><name>; eps = sigma = 1 unless set. */
+PetscErrorCode SpamPotentialCreate(const char type[], const char prefix[], SpamPotential *pot)
 {
   PetscErrorCode (*create)(SpamPotential);
   SpamPotential p;
@@ -30,20 +31,48 @@ PetscErrorCode SpamPotentialCreate(const char type[], PetscReal eps, PetscReal s
   PetscCall(SpamPotentialRegisterAll());
   PetscCall(PetscFunctionListFind(SpamPotentialList, type, &create));
   PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", type);
-  PetscCheck(sigma > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The potential range -spam_potential_sigma must be positive, got %g", (double)sigma);
   PetscCall(PetscNew(&p));
   PetscCall(PetscStrncpy(p->type, type, sizeof(p->type)));
-  p->eps    = eps;
-  p->sigma  = sigma;
-  p->kernel = kernel;
+  PetscCall(PetscStrncpy(p->prefix, prefix ? prefix : "", sizeof(p->prefix)));
+  p->eps   = 1.0;
+  p->sigma = 1.0;
   PetscCall((*create)(p));
   *pot = p;
+  PetscFunctionReturn(0);
+}
+
+/* The energy and length scales every potential has, then the type's own parameters; inside the simulation's
+   options block. */
+PetscErrorCode SpamPotentialSetFromOptions(SpamPotential p, PetscOptionItems *PetscOptionsObject)
+{
+  char name[128];
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(name, sizeof(name), "-%seps", p->prefix));
+  PetscCall(PetscOptionsReal(name, "Energy scale of the pair potential", "SpamPotentialSetFromOptions", p->eps, &p->eps, NULL));
+  PetscCall(PetscSNPrintf(name, sizeof(name), "-%ssigma", p->prefix));
+  PetscCall(PetscOptionsReal(name, "Length scale (range) of the pair potential", "SpamPotentialSetFromOptions", p->sigma, &p->sigma, NULL));
+  if (p->ops.setfromoptions) PetscCall((*p->ops.setfromoptions)(p, PetscOptionsObject));
+  PetscFunctionReturn(0);
+}
+
+/* Borrows the simulation's weight function and fixes the range. */
+PetscErrorCode SpamPotentialSetUp(SpamPotential p, SpamKernel kernel)
+{
+  PetscFunctionBegin;
+  PetscCheck(p->sigma > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The potential range -%ssigma must be positive, got %g", p->prefix, (double)p->sigma);
+  PetscCheck(!PetscIsInfOrNanReal(p->eps), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The potential energy scale -%seps must be finite", p->prefix);
+  p->kernel = kernel;
+  if (p->ops.setup) PetscCall((*p->ops.setup)(p));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamPotentialDestroy(SpamPotential *pot)
 {
   PetscFunctionBegin;
+  if (!pot || !*pot) PetscFunctionReturn(0);
+  if ((*pot)->ops.destroy) PetscCall((*(*pot)->ops.destroy)(*pot));
+  else PetscCall(PetscFree((*pot)->data));
   PetscCall(PetscFree(*pot));
   PetscFunctionReturn(0);
 }

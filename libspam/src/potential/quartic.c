@@ -15,10 +15,17 @@ static void QuarticPotential(const struct _p_SpamPotential *p, PetscReal r, Pets
   *dphi = -800.0 * p->eps * a * a * a * s / p->sigma;
 }
 
-PetscErrorCode SpamPotentialCreate_Quartic(SpamPotential p)
+static PetscErrorCode QuarticSetUp(SpamPotential p)
 {
   PetscFunctionBegin;
   p->range = p->sigma;
-  p->eval  = QuarticPotential;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPotentialCreate_Quartic(SpamPotential p)
+{
+  PetscFunctionBegin;
+  p->eval      = QuarticPotential;
+  p->ops.setup = QuarticSetUp;
   PetscFunctionReturn(0);
 }

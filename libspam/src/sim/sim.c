@@ -19,8 +19,6 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
   sim->h             = 1.5;
   sim->mass          = 1.0;
-  sim->pot_eps       = 1.0;
-  sim->pot_sigma     = 1.0;
   sim->default_type  = SPAM_TYPE_FLUID;
   sim->skin          = -1.0; /* 0.2 h unless set */
   sim->seed          = 1;
@@ -48,7 +46,7 @@ PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
 PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
   MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
-  PetscErrorCode (*scene_create)(SpamSim) = NULL;
+  PetscErrorCode (*scene_create)(SpamSim) = NULL, (*eos_create)(SpamEOS) = NULL, (*pot_create)(SpamPotential) = NULL;
   PetscInt    model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
   PetscBool   flg;
   const char *twins[] = {"none", "chaos", "isomorph"};
@@ -77,9 +75,20 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
   PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsReal("-spam_potential_eps", "Energy scale of the pair potential", "SpamSimSetFromOptions", sim->pot_eps, &sim->pot_eps, NULL));
-  PetscCall(PetscOptionsReal("-spam_potential_sigma", "Range of the quartic potential", "SpamSimSetFromOptions", sim->pot_sigma, &sim->pot_sigma, NULL));
   PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
+  /* the EOS and the potential read their own parameters, each under its prefix */
+  PetscCall(SpamEOSDestroy(&sim->eos));
+  PetscCall(PetscFunctionListFind(SpamEOSList, sim->eos_type, &eos_create));
+  if (eos_create && sim->mass > 0.0) {
+    PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos));
+    PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
+  }
+  PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(PetscFunctionListFind(SpamPotentialList, sim->potential_type, &pot_create));
+  if (pot_create) {
+    PetscCall(SpamPotentialCreate(sim->potential_type, "spam_potential_", &sim->potential));
+    PetscCall(SpamPotentialSetFromOptions(sim->potential, PetscOptionsObject));
+  }
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
   if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the initial velocities", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
@@ -111,6 +120,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
   PetscCheck(scene_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
+  if (!eos_create) PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos)); /* its error names the types */
+  PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->potential_type);
   PetscCheck(sim->dim >= 1 && sim->dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
   PetscCheck(sim->h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
   PetscCheck(sim->mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);
@@ -183,8 +194,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   if (sim->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
   PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
-  PetscCall(SpamEOSCreate(sim->eos_type, sim->mass, &sim->eos));
-  PetscCall(SpamPotentialCreate(sim->potential_type, sim->pot_eps, sim->pot_sigma, sim->kernel, &sim->potential));
+  PetscCall(SpamPotentialSetUp(sim->potential, sim->kernel));
   /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that
      migration carries it and re-neighbouring does not restart the scheme */
   PetscCall(TSCreate(comm, &sim->ts));

@@ -8,18 +8,29 @@ typedef struct _p_SpamPotential *SpamPotential;
 
 typedef void (*SpamPotentialFn)(const struct _p_SpamPotential *, PetscReal r, PetscReal *phi, PetscReal *dphi);
 
+typedef struct {
+  PetscErrorCode (*setfromoptions)(SpamPotential, PetscOptionItems *); /* the type's own parameters */
+  PetscErrorCode (*setup)(SpamPotential);                              /* sets the range, once the kernel is known */
+  PetscErrorCode (*destroy)(SpamPotential);
+} SpamPotentialOps;
+
 struct _p_SpamPotential {
   char            type[64];
+  char            prefix[64]; /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
   PetscReal       eps, sigma; /* energy and length scales */
   PetscReal       range;      /* phi = 0 beyond */
   SpamKernel      kernel;     /* borrowed: phi = eps w uses the simulation's weight function */
   SpamPotentialFn eval;
+  SpamPotentialOps ops;
+  void            *data;
 };
 
 PETSC_EXTERN PetscFunctionList SpamPotentialList;
 PETSC_EXTERN PetscErrorCode    SpamPotentialRegister(const char[], PetscErrorCode (*)(SpamPotential));
 PETSC_EXTERN PetscErrorCode    SpamPotentialRegisterAll(void);
-PETSC_EXTERN PetscErrorCode    SpamPotentialCreate(const char[], PetscReal, PetscReal, SpamKernel, SpamPotential *);
+PETSC_EXTERN PetscErrorCode    SpamPotentialCreate(const char[], const char[], SpamPotential *);
+PETSC_EXTERN PetscErrorCode    SpamPotentialSetFromOptions(SpamPotential, PetscOptionItems *);
+PETSC_EXTERN PetscErrorCode    SpamPotentialSetUp(SpamPotential, SpamKernel);
 PETSC_EXTERN PetscErrorCode    SpamPotentialDestroy(SpamPotential *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialView(SpamPotential, PetscViewer);
 

@@ -123,7 +123,7 @@ struct _p_SpamSim {
 
   /* physics */
   char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
-  PetscReal     h, mass, pot_eps, pot_sigma;
+  PetscReal     h, mass;
   PetscInt      default_type; /* SpamParticleType of the scene's particles (-spam_model) */
   SpamKernel    kernel;
   SpamEOS       eos;
