@@ -60,7 +60,7 @@ int main(int argc, char **argv)
   SpamSim      sim;
   PetscMPIInt  rank, size;
   PetscInt     steps = 100, dim, N, nvar;
-  PetscReal    rtol  = 1e-13, *x = NULL;
+  PetscReal    rtol = 1e-13, *x = NULL;
   char         wfile[PETSC_MAX_PATH_LEN] = "", cfile[PETSC_MAX_PATH_LEN] = "";
   SpamEnergies en;
 
@@ -111,8 +111,7 @@ int main(int argc, char **argv)
     fclose(fp);
     for (PetscInt t = 0; t < 3; t++) worst = PetscMax(worst, scale[t] > 0 ? diff[t] / scale[t] : diff[t]);
     ediff = PetscAbsReal(en.total - rtotal) / PetscMax(PetscAbsReal(rtotal), PETSC_SMALL);
-    PetscCall(PetscPrintf(PETSC_COMM_SELF, "%d rank(s) against %s after %" PetscInt_FMT " steps, %" PetscInt_FMT " particles: positions %.2e, velocities %.2e, e %.2e (relative), total energy %.2e; %s (%" PetscInt_FMT " of %" PetscInt_FMT " numbers differ)\n", size, cfile, steps, N,
-                          (double)(scale[0] > 0 ? diff[0] / scale[0] : diff[0]), (double)(scale[1] > 0 ? diff[1] / scale[1] : diff[1]), (double)(scale[2] > 0 ? diff[2] / scale[2] : diff[2]), (double)ediff, nbits ? "not bit for bit" : "bit for bit", nbits, N * nvar));
+    PetscCall(PetscPrintf(PETSC_COMM_SELF, "%d rank(s) against %s after %" PetscInt_FMT " steps, %" PetscInt_FMT " particles: positions %.2e, velocities %.2e, e %.2e (relative), total energy %.2e; %s (%" PetscInt_FMT " of %" PetscInt_FMT " numbers differ)\n", size, cfile, steps, N, (double)(scale[0] > 0 ? diff[0] / scale[0] : diff[0]), (double)(scale[1] > 0 ? diff[1] / scale[1] : diff[1]), (double)(scale[2] > 0 ? diff[2] / scale[2] : diff[2]), (double)ediff, nbits ? "not bit for bit" : "bit for bit", nbits, N * nvar));
     PetscCheck(worst <= rtol && ediff <= PetscMax(rtol, 0.0), PETSC_COMM_SELF, PETSC_ERR_PLIB, "The state differs from the recorded one by %.3e relative (total energy %.3e), more than -rtol %.1e", (double)worst, (double)ediff, (double)rtol);
   }
   PetscCall(PetscFree(x));

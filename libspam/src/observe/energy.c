@@ -5,7 +5,7 @@
 PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergies *en)
 {
   PetscInt  dim = sim->dim, bs = sim->nstate;
-  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->mass, epair;
+  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->mass, epair, eterms;
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
@@ -16,13 +16,12 @@ PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergie
       loc[3 + d] += m * up[SPAM_V(dim) + d];
     }
     if (sim->ptype[p] == SPAM_TYPE_FLUID) loc[1] += m * up[SPAM_E(dim)];
-    if (sim->has_gravity) loc[2] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3 + SPAM_MAX_DIM, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
-  PetscCall(SpamSimComputePotentialEnergy(sim, u, &epair));
+  PetscCall(SpamPipelineObservePotential(sim, u, &epair, &eterms));
   en->kinetic   = glob[0];
   en->internal  = glob[1];
-  en->potential = glob[2] + epair; /* gravity's and the pair potential's */
+  en->potential = eterms + epair; /* the terms' (gravity) and the pair potential's */
   en->total     = en->kinetic + en->internal + en->potential;
   for (PetscInt d = 0; d < 3; d++) en->momentum[d] = d < dim ? glob[3 + d] : 0.0;
   PetscFunctionReturn(0);

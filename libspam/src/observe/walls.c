@@ -59,15 +59,15 @@ static PetscErrorCode WallsProfile(SpamSim sim)
   PetscFunctionBegin;
   if (!w->prof_count) { PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho)); }
   PetscCall(VecGetArrayRead(sim->X, &u));
-  PetscCall(SpamSimComputeDensity(sim, u));
+  PetscCall(SpamPipelineObserveDensity(sim, u));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal y = u[p * bs + dir] + sim->offset[p * dim + dir];
     PetscInt  b = (PetscInt)PetscFloorReal((y - lo) / (hi - lo) * B);
     if (sim->ptype[p] != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
     w->prof_count[b] += 1.0;
-    w->prof_T[b] += sim->aux[p * SPAM_NAUX + SPAM_AUX_T];
+    w->prof_T[b] += sim->obs.T[p];
     w->prof_vx[b] += u[p * bs + SPAM_V(dim)];
-    w->prof_rho[b] += sim->aux[p * SPAM_NAUX + SPAM_AUX_RHO];
+    w->prof_rho[b] += sim->obs.rho[p];
   }
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   w->profile_samples++;

@@ -1,18 +1,20 @@
-/* The pass driver: the pair table of the current stage, then the passes in order
-     1. density (and, through the EOS, pressure and temperature), refreshed on ghosts
+/* The pair passes, each as reset, accumulate over pairs, finalize:
+     1. density (and, through the EOS, pressure and temperature)
      2. velocity and temperature gradients, stresses, heat flux (viscous or conducting scenes only)
      3. accelerations and energy rates
-   each as reset, accumulate over pairs, finalize. Pairs with an atom use the pair potential; pairs of
-   two smoothed particles (fluid or wall) the continuum equations. */
+   The pair kind of each pair comes from the rule table (termimpl.h): where a pass gives every pair present
+   the same kind, its loop is instantiated for that kind and looks nothing up. Passes compute only: the
+   sequencer (model/pipeline.c) orders them and refreshes the ghosts between them. */
 #include <spam/impl/simimpl.h>
 #include "../interact/continuum.h"
 #include "../interact/md.h"
 #include "../interact/transport.h"
 #include "../interact/body.h"
 
-static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
+/* The pass's kind for the pair (i, j): fixed >= 0 where the pass is uniform, else the table's. */
+static inline PetscInt PairKind(const SpamRuleTable *rt, SpamPass pass, PetscInt fixed, const PetscInt *type, PetscInt i, PetscInt j)
 {
-  return (PetscBool)(type[i] == SPAM_TYPE_ATOM || type[j] == SPAM_TYPE_ATOM);
+  return fixed >= 0 ? fixed : (PetscInt)rt->kind[pass][type[i]][type[j]];
 }
 
 /* r_i - r_j from the records, by the same operations as the fill, so the same bits: the table keeps no
@@ -32,7 +34,7 @@ static inline PetscReal PairDistance(PetscInt dim, const PetscReal dx[])
 
 /* One list's pairs within range: geometry, weight function, and (for pass 1) the density sums. Written for
    a constant dim, so that each call below is compiled with its dimension's loops unrolled. */
-static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt k)
+static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt fixed, PetscInt k)
 {
   SpamPairTable   *pt   = &sim->pairs;
   const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
@@ -57,7 +59,7 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       pt->i[k]   = i;
       pt->j[k]   = j;
       pt->dwr[k] = dw / r;
-      if (density) {
+      if (density && PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) == SPAM_PAIR_DENSITY) {
         PetscReal c = SpamIactDensity(m, w); /* zero out of range */
         rhoi += c;
         if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
@@ -87,9 +89,16 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     PetscBool       sym = pass ? PETSC_FALSE : PETSC_TRUE;
-    if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, k);
-    else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, k);
-    else k = FillList(sim, 1, start, nbr, sym, density, k);
+    /* the default rule sums every pair: that loop is instantiated without the lookup */
+    if (sim->rules.uniform[SPAM_PASS_DENSITY] == SPAM_PAIR_DENSITY) {
+      if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
+      else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
+      else k = FillList(sim, 1, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
+    } else {
+      if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, -1, k);
+      else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, -1, k);
+      else k = FillList(sim, 1, start, nbr, sym, density, -1, k);
+    }
     if (!pass) pt->nsym = k;
   }
   pt->npairs = k;
@@ -97,7 +106,8 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   PetscFunctionReturn(0);
 }
 
-/* Pass 1, after the density sums of SpamPairTableFill: P/rho^2, P, T from the EOS, refreshed on ghosts. */
+/* Pass 1, after the density sums of SpamPairTableFill: P/rho^2, P, T from the EOS; the states the EOS cannot
+   hold are counted (stage_eos_invalid) and the first such particle is remembered. */
 PetscErrorCode SpamPassDensity(SpamSim sim)
 {
   PetscInt   n = sim->nown, nvar = sim->nvar, dim = sim->dim;
@@ -105,36 +115,37 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassDensity, 0, 0, 0, 0));
-  sim->stage_c2max  = 0.0;
-  sim->stage_rhomin = PETSC_MAX_REAL;
+  sim->stage_c2max       = 0.0;
+  sim->stage_rhomin      = PETSC_MAX_REAL;
+  sim->stage_eos_invalid = 0;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
-    (void)sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]);
+    if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && sim->ptype[i] == SPAM_TYPE_FLUID) {
+      if (!sim->stage_eos_invalid++) sim->stage_eos_invalid_index = i;
+    }
     if (sim->ptype[i] != SPAM_TYPE_FLUID) continue;
     sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));
     sim->stage_rhomin = PetscMin(sim->stage_rhomin, a[SPAM_AUX_RHO]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassDensity, 0, 0, 0, 0));
-  PetscCall(SpamHaloRefreshAux(sim));
   PetscFunctionReturn(0);
 }
 
 /* Pass 2 (viscous or conducting scenes): velocity and temperature gradients of every owned particle, then
-   its stress and heat flux (divided by rho^2), refreshed on ghosts. */
-PetscErrorCode SpamPassGradients(SpamSim sim)
+   its stress and heat flux (divided by rho^2). */
+static inline void GradientPairs(SpamSim sim, PetscInt fixed)
 {
   SpamPairTable   *pt = &sim->pairs;
   PetscInt         n = sim->nown, nvar = sim->nvar, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
   const PetscReal *x = sim->rec, *aux = sim->aux;
   PetscReal       *grad = sim->grad, m = sim->mass;
 
-  PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPAM_PassGradients, 0, 0, 0, 0));
-  PetscCall(PetscArrayzero(grad, n * ng));
+  (void)n;
+  (void)nf;
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
-    if (PairIsMD(sim->ptype, i, j)) continue;
+    if (PairKind(&sim->rules, SPAM_PASS_GRADIENTS, fixed, sim->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
     rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
     SpamIactGradients(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
@@ -142,30 +153,43 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
     if (k < pt->nsym)
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
   }
+}
+
+PetscErrorCode SpamPassGradients(SpamSim sim)
+{
+  PetscInt         n = sim->nown, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
+  const PetscReal *aux  = sim->aux;
+  PetscReal       *grad = sim->grad;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_PassGradients, 0, 0, 0, 0));
+  PetscCall(PetscArrayzero(grad, n * ng));
+  if (sim->rules.uniform[SPAM_PASS_GRADIENTS] == SPAM_PAIR_GRADIENT) GradientPairs(sim, SPAM_PAIR_GRADIENT);
+  else GradientPairs(sim, -1);
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *a = &aux[i * SPAM_NAUX];
     SpamIactStress(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &sim->flux[i * nf], &sim->flux[i * nf + sim->nsig]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassGradients, 0, 0, 0, 0));
-  PetscCall(SpamHaloRefreshFlux(sim));
   PetscFunctionReturn(0);
 }
 
 /* The pair sums of pass 3 for a constant dim (compiled once per dimension, loops unrolled). */
-static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
+static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fixed, PetscReal F[])
 {
   SpamPairTable   *pt   = &sim->pairs;
   const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate, nf = sim->nflux, nsig = sim->nsig;
   const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
-  const PetscInt  *type  = sim->ptype;
-  const PetscBool  atoms = sim->has_atoms, transport = sim->transport;
+  const PetscInt  *type      = sim->ptype;
+  const PetscBool  transport = sim->transport;
 
   for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j = pt->j[k];
+    PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->rules, SPAM_PASS_RATES, fixed, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
+    if (kind == SPAM_PAIR_NONE) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
-    if (atoms && PairIsMD(type, i, j)) {
+    if (kind == SPAM_PAIR_MD) {
       PetscReal phi, dphi, r = PairDistance(dim, dx);
       sim->potential->eval(sim->potential, r, &phi, &dphi);
       SpamIactPairForce(dim, invm, dx, dphi / r, f);
@@ -184,13 +208,12 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
   }
 }
 
-/* Pass 3: dx/dt, dv/dt, de/dt into the state-shaped array F, and the ledger rates of scenes with walls. */
+/* Pass 3: dx/dt = v, and the pair sums of dv/dt and de/dt into the state-shaped array F; the per-particle
+   parts of the terms (walls, body forces) follow in the sequencer. */
 PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
 {
-  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
-  const PetscReal *x = sim->rec, *aux = sim->aux;
-  const PetscInt  *type = sim->ptype;
-  PetscReal        m    = sim->mass;
+  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, uni = sim->rules.uniform[SPAM_PASS_RATES];
+  const PetscReal *x = sim->rec;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassRates, 0, 0, 0, 0));
@@ -202,55 +225,84 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
     }
     fi[SPAM_E(dim)] = 0.0;
   }
-  if (dim == 2) RatesPairs(sim, 2, F);
-  else if (dim == 3) RatesPairs(sim, 3, F);
-  else RatesPairs(sim, 1, F);
-  /* walls keep their prescribed velocity and energy, and book what they would have received; atoms carry
-     no internal energy; smoothed particles book sigma_xy */
-  for (PetscInt i = 0; i < n; i++) {
-    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
-    if (sim->nledger) {
-      for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
-      if (type[i] == SPAM_TYPE_WALL) {
-        li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
-        for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
-      } else if (type[i] == SPAM_TYPE_FLUID && dim > 1) {
-        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
-      }
-    }
-    if (type[i] == SPAM_TYPE_WALL) {
-      for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
-      fi[SPAM_E(dim)] = 0.0;
-      continue;
-    }
-    if (type[i] == SPAM_TYPE_ATOM) fi[SPAM_E(dim)] = 0.0;
-    if (sim->has_gravity) SpamIactBodyAcceleration(dim, sim->gravity, &fi[SPAM_V(dim)]); /* after the walls booked the pair forces */
+  if (uni == SPAM_PAIR_CONTINUUM) {
+    if (dim == 2) RatesPairs(sim, 2, SPAM_PAIR_CONTINUUM, F);
+    else if (dim == 3) RatesPairs(sim, 3, SPAM_PAIR_CONTINUUM, F);
+    else RatesPairs(sim, 1, SPAM_PAIR_CONTINUUM, F);
+  } else if (uni == SPAM_PAIR_MD) {
+    if (dim == 2) RatesPairs(sim, 2, SPAM_PAIR_MD, F);
+    else if (dim == 3) RatesPairs(sim, 3, SPAM_PAIR_MD, F);
+    else RatesPairs(sim, 1, SPAM_PAIR_MD, F);
+  } else if (uni != SPAM_PAIR_NONE) {
+    if (dim == 2) RatesPairs(sim, 2, -1, F);
+    else if (dim == 3) RatesPairs(sim, 3, -1, F);
+    else RatesPairs(sim, 1, -1, F);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassRates, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
-/* The potential energy of the pairs with an atom, phi/2 to each member; returns this rank's sum. */
-PetscErrorCode SpamPassPotential(SpamSim sim, PetscReal *epot)
+/* Observables at a state without the RHS's tables: the sweeps below run over the Verlet lists on records of
+   their own (owned then ghosts, stride nvar), in the order of the pair table, so their sums have its bits. */
+
+/* rho of the owned particles, self included, summed as pass 1 sums it. */
+PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal rho[])
 {
-  SpamPairTable *pt  = &sim->pairs;
-  PetscReal      sum = 0.0;
+  SpamNeighbors *nb  = &sim->nbr;
+  PetscInt       dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_DENSITY];
+  PetscReal      w0, dw0, m = sim->mass;
 
   PetscFunctionBegin;
-  for (PetscInt i = 0; i < sim->nown; i++) sim->epot[i] = 0.0;
-  for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j = pt->j[k];
-    PetscReal phi, dphi, s, dx[SPAM_MAX_DIM];
-    if (!PairIsMD(sim->ptype, i, j)) continue;
-    PairSeparation(sim->dim, sim->nvar, sim->rec, i, j, dx);
-    sim->potential->eval(sim->potential, PairDistance(sim->dim, dx), &phi, &dphi);
-    s = SpamIactPotentialShare(phi);
-    sim->epot[i] += s;
-    sum += s;
-    if (k < pt->nsym) {
-      sim->epot[j] += s;
-      sum += s;
+  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
+  for (PetscInt i = 0; i < n + sim->halo.nghost; i++) rho[i] = i < n ? SpamIactDensity(m, w0) : 0.0;
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++) {
+      PetscReal rhoi = 0.0;
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j  = nbr[q];
+        PetscReal r2 = 0.0, w, dw, c;
+        for (PetscInt d = 0; d < dim; d++) {
+          PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
+          r2 += dd * dd;
+        }
+        if (PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) != SPAM_PAIR_DENSITY) continue;
+        SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw);
+        c = SpamIactDensity(m, w);
+        rhoi += c;
+        if (!pass) rho[j] += c;
+      }
+      rho[i] += rhoi;
     }
+  }
+  PetscFunctionReturn(0);
+}
+
+/* This rank's potential energy of the md pairs, phi/2 to each member. */
+PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscReal *epot)
+{
+  SpamNeighbors  *nb  = &sim->nbr;
+  PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
+  const PetscReal rc2 = sim->rcut * sim->rcut;
+  PetscReal       sum = 0.0;
+
+  PetscFunctionBegin;
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++)
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j = nbr[q];
+        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, s;
+        for (PetscInt d = 0; d < dim; d++) {
+          dx[d] = x[i * nvar + d] - x[j * nvar + d];
+          r2 += dx[d] * dx[d];
+        }
+        if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
+        sim->potential->eval(sim->potential, PairDistance(dim, dx), &phi, &dphi);
+        s = SpamIactPotentialShare(phi);
+        sum += s;
+        if (!pass) sum += s;
+      }
   }
   *epot = sum;
   PetscFunctionReturn(0);

@@ -183,16 +183,17 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* Ghost records (positions, velocities, e) from their owners, then the periodic shifts. */
-PetscErrorCode SpamHaloRefreshRecords(SpamSim sim)
+/* Ghost records (positions, velocities, e) from their owners, then the periodic shifts; rec holds the owned
+   records then room for the ghosts' (stride nvar): the RHS's own, or an observer's. */
+PetscErrorCode SpamHaloRefreshRecords(SpamSim sim, PetscReal rec[])
 {
   PetscInt   n = sim->nown, dim = sim->dim, nvar = sim->nvar;
-  PetscReal *ghost = sim->rec + n * nvar;
+  PetscReal *ghost = rec + n * nvar;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_rec, MPIU_REAL, sim->rec, ghost, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_rec, MPIU_REAL, sim->rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
   for (PetscInt g = 0; g < sim->halo.nghost; g++)
     for (PetscInt e = 0; e < dim; e++) ghost[g * nvar + e] += sim->halo.shift[g * dim + e];
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));

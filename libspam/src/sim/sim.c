@@ -69,9 +69,6 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamSimSetFromOptions", sim->eta, &sim->eta, NULL));
   PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamSimSetFromOptions", sim->eta_v, &sim->eta_v, NULL));
   PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamSimSetFromOptions", sim->kappa, &sim->kappa, NULL));
-  sim->ngravity = SPAM_MAX_DIM;
-  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamSimSetFromOptions", sim->gravity, &sim->ngravity, &flg));
-  if (!flg) sim->ngravity = 0;
   PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
   PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
@@ -106,6 +103,29 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
   PetscCall(PetscOptionsReal("-spam_twin_offset", "Initial offset of the chaos twin", "SpamSimSetFromOptions", sim->twin_offset, &sim->twin_offset, NULL));
   PetscCall(PetscOptionsReal("-spam_twin_tol", "Separation below which the twins count as together", "SpamSimSetFromOptions", sim->twin_tol, &sim->twin_tol, NULL));
+  for (PetscInt p = 0; p < SPAM_NPASS; p++) {
+    char opt[64], help[512];
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_rule_%s", SpamPassNames[p]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (types fluid, atom, wall or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
+    PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->rule_spec[p], sim->rule_spec[p], sizeof(sim->rule_spec[p]), NULL));
+  }
+  /* every registered term, each reading its own options */
+  for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
+  sim->nall_terms = 0;
+  {
+    const char **names;
+    int          nnames;
+    PetscCall(SpamTermRegisterAll());
+    PetscCall(PetscFunctionListGet(SpamTermList, &names, &nnames));
+    for (int k = 0; k < nnames; k++) {
+      if (!names[k] || !names[k][0]) continue;
+      PetscCheck(sim->nall_terms < (PetscInt)(sizeof(sim->all_terms) / sizeof(sim->all_terms[0])), comm, PETSC_ERR_SUP, "Too many registered terms");
+      PetscCall(SpamTermCreate(names[k], &sim->all_terms[sim->nall_terms]));
+      if (sim->all_terms[sim->nall_terms]->ops.setfromoptions) PetscCall((*sim->all_terms[sim->nall_terms]->ops.setfromoptions)(sim->all_terms[sim->nall_terms], sim, PetscOptionsObject));
+      sim->nall_terms++;
+    }
+    PetscCall(PetscFree(names));
+  }
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
   if (scene_create) {
     if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
@@ -138,6 +158,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     if (sim->gravity[d] != 0.0) sim->has_gravity = PETSC_TRUE;
   }
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
+  PetscCall(SpamRuleTableSetDefaults(&sim->rules));
+  for (PetscInt p = 0; p < SPAM_NPASS; p++)
+    if (sim->rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->rules, (SpamPass)p, sim->rule_spec[p]));
   PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
   PetscFunctionReturn(0);
 }
@@ -186,7 +209,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
 PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
-  PetscInt  nloc, flags[2], gflags[2];
+  PetscInt  nloc, flags[SPAM_NTYPES], gflags[SPAM_NTYPES];
   PetscInt *type;
   PetscBool notwin;
 
@@ -210,12 +233,23 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
   PetscCall(TSSetFromOptions(sim->ts));
 
-  sim->nvar      = 2 * sim->dim + 1;
-  sim->nledger   = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
-  sim->nts_slots = 0;
-  PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, SpamSim, PetscInt *), (sim->ts, sim, &sim->nts_slots));
-  sim->ts_slot_offset = sim->nvar + sim->nledger;
+  sim->nvar            = 2 * sim->dim + 1;
+  sim->nledger         = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
+  sim->layout.dim      = sim->dim;
+  sim->layout.x        = SPAM_X(sim->dim);
+  sim->layout.v        = SPAM_V(sim->dim);
+  sim->layout.e        = SPAM_E(sim->dim);
+  sim->layout.nrec     = sim->nvar;
+  sim->layout.ledger   = sim->nvar;
+  sim->layout.nledger  = sim->nledger;
+  sim->layout.history  = sim->nvar + sim->nledger;
+  sim->layout.nhistory = 0;
+  PetscCall(SpamTSSetLayout(sim->ts, &sim->layout));
+  PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, const SpamLayout *, PetscInt *), (sim->ts, &sim->layout, &sim->layout.nhistory));
+  sim->nts_slots      = sim->layout.nhistory;
+  sim->ts_slot_offset = sim->layout.history;
   sim->nstate         = sim->nvar + sim->nledger + sim->nts_slots;
+  sim->layout.nstate  = sim->nstate;
   sim->transport      = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
   sim->nsig           = sim->dim * (sim->dim + 1) / 2;
   sim->nflux          = sim->nsig + sim->dim;
@@ -244,17 +278,36 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   /* what the pair loops must model */
-  flags[0] = flags[1] = 0;
+  for (PetscInt k = 0; k < SPAM_NTYPES; k++) flags[k] = 0;
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
   for (PetscInt p = 0; p < nloc; p++) {
-    if (type[p] == SPAM_TYPE_ATOM) flags[1] = 1;
-    else flags[0] = 1;
+    PetscCheck(type[p] >= 0 && type[p] < SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of fluid (0), atom (1), wall (2)", type[p]);
+    flags[type[p]] = 1;
   }
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(MPIU_Allreduce(flags, gflags, 2, MPIU_INT, MPI_MAX, comm));
-  sim->has_fluid = (PetscBool)gflags[0];
-  sim->has_atoms = (PetscBool)gflags[1];
-  sim->rcut      = sim->has_fluid ? sim->h : 0.0;
+  PetscCall(MPIU_Allreduce(flags, gflags, SPAM_NTYPES, MPIU_INT, MPI_MAX, comm));
+  for (PetscInt k = 0; k < SPAM_NTYPES; k++) sim->type_present[k] = (PetscBool)gflags[k];
+  sim->has_fluid          = (PetscBool)(gflags[SPAM_TYPE_FLUID] || gflags[SPAM_TYPE_WALL]);
+  sim->has_atoms          = (PetscBool)gflags[SPAM_TYPE_ATOM];
+  sim->has_wall_particles = (PetscBool)gflags[SPAM_TYPE_WALL];
+  PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
+  /* the terms that act in this run, in registration order */
+  sim->nterms = 0;
+  for (PetscInt t = 0; t < sim->nall_terms; t++) {
+    PetscBool active = PETSC_TRUE;
+    if (sim->all_terms[t]->ops.setup) PetscCall((*sim->all_terms[t]->ops.setup)(sim->all_terms[t], sim, &active));
+    sim->all_terms[t]->active = active;
+    if (active) sim->terms[sim->nterms++] = sim->all_terms[t];
+  }
+  /* what the integrators need to know of the forces */
+  sim->layout.velocity_rates         = (PetscBool)(sim->has_fluid || sim->nledger > 0);
+  sim->layout.position_forces_why[0] = 0;
+  if (sim->transport)
+    PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk",
+                            (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : ""));
+  else if (sim->has_fluid && sim->eos->energy_dependent)
+    PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->eos_type));
+  sim->rcut = sim->has_fluid ? sim->h : 0.0;
   if (sim->has_atoms) sim->rcut = PetscMax(sim->rcut, sim->potential->range);
   sim->rlist = sim->rcut + sim->skin;
 
@@ -296,10 +349,15 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
   if (sim->kernel) PetscCall(SpamKernelView(sim->kernel, viewer));
   if (sim->has_fluid && sim->eos) PetscCall(SpamEOSView(sim->eos, viewer));
-  if (sim->has_gravity) PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->gravity[0], (double)sim->gravity[1], (double)sim->gravity[2]));
-  if (sim->transport) PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
-  else PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
-  if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
+  for (PetscInt t = 0; t < sim->nterms; t++) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "term %s\n", sim->terms[t]->name));
+    if (sim->terms[t]->ops.view) {
+      PetscCall(PetscViewerASCIIPushTab(viewer));
+      PetscCall((*sim->terms[t]->ops.view)(sim->terms[t], sim, viewer));
+      PetscCall(PetscViewerASCIIPopTab(viewer));
+    }
+  }
+  if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->rules, sim->type_present, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1,
                                    sim->dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
@@ -338,7 +396,8 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(PetscFree(sim->rec));
   PetscCall(PetscFree(sim->aux));
   PetscCall(PetscFree(sim->offset));
-  PetscCall(PetscFree(sim->epot));
+  for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
+  PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
   PetscCall(PetscFree(sim->density));
   PetscCall(PetscFree(sim->uprev));
   PetscCall(PetscFree(sim->ptype));
@@ -459,14 +518,14 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayRead(sim->X, &u));
-  PetscCall(SpamSimComputeDensity(sim, u));
+  PetscCall(SpamPipelineObserveDensity(sim, u));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   if (sim->density_cap < sim->nown) {
     PetscCall(PetscFree(sim->density));
     sim->density_cap = sim->nown;
     PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
   }
-  for (PetscInt p = 0; p < sim->nown; p++) sim->density[p] = sim->aux[p * SPAM_NAUX + SPAM_AUX_RHO];
+  for (PetscInt p = 0; p < sim->nown; p++) sim->density[p] = sim->obs.rho[p];
   *rho = sim->nown ? sim->density : &dummy;
   PetscFunctionReturn(0);
 }

@@ -23,7 +23,7 @@
    and serve as the next step's start. The extrapolation is off by O(dt^2), so the rates by O(dt^2) and each
    step by O(dt^3): second order, one RHS evaluation per step, but neither symplectic nor reversible (the
    energy error is O(dt^2) and may drift). Without the option such scenes are refused. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/layoutimpl.h>
 #include <petsc/private/tsimpl.h>
 
 typedef struct {
@@ -81,12 +81,12 @@ static PetscErrorCode Trapezoid(TS ts, TS_Leapfrog *lf, PetscInt n, PetscInt bs,
 }
 
 /* The step of -ts_leapfrog_extrapolate, after the start's rates are in F0. */
-static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, SpamSim sim)
+static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, const SpamLayout *L)
 {
   Vec              X  = ts->vec_sol;
   PetscReal        dt = ts->time_step, t1 = ts->ptime + ts->time_step, *y;
   const PetscReal *x, *f0;
-  PetscInt         dim = sim->dim, bs = sim->nstate, n = sim->nown;
+  PetscInt         dim = L->dim, bs = L->nstate, n = L->nlocal;
 
   PetscFunctionBegin;
   /* drift with the half-kicked velocities; velocities and first-order slots extrapolated to the end */
@@ -115,7 +115,7 @@ static PetscErrorCode StepExtrapolated(TS ts, TS_Leapfrog *lf, SpamSim sim)
 static PetscErrorCode TSStep_Leapfrog(TS ts)
 {
   TS_Leapfrog     *lf = (TS_Leapfrog *)ts->data;
-  SpamSim          sim;
+  SpamLayout      *L;
   Vec              X  = ts->vec_sol;
   PetscReal        dt = ts->time_step, t0 = ts->ptime, t1 = ts->ptime + ts->time_step, *y;
   const PetscReal *x, *f0, *f1;
@@ -123,18 +123,18 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
   PetscBool        vrates;
 
   PetscFunctionBegin;
-  PetscCall(SpamTSGetSim(ts, &sim));
-  dim    = sim->dim;
-  bs     = sim->nstate;
-  n      = sim->nown;
-  vrates = (PetscBool)(sim->has_fluid || sim->nledger > 0); /* some first-order rate depends on the velocities */
+  PetscCall(SpamTSGetLayout(ts, &L));
+  dim    = L->dim;
+  bs     = L->nstate;
+  n      = L->nlocal;
+  vrates = L->velocity_rates; /* some first-order rate depends on the velocities */
   if (ts->steprestart || !lf->fsal) {
     if (lf->steps) lf->restarts++;
     PetscCall(TSComputeRHSFunction(ts, t0, X, lf->F0));
     lf->evals++;
   }
   if (lf->extrapolate) {
-    PetscCall(StepExtrapolated(ts, lf, sim));
+    PetscCall(StepExtrapolated(ts, lf, L));
     PetscFunctionReturn(0);
   }
   /* kick, drift */
@@ -173,13 +173,13 @@ static PetscErrorCode TSStep_Leapfrog(TS ts)
 static PetscErrorCode TSSetUp_Leapfrog(TS ts)
 {
   TS_Leapfrog *lf = (TS_Leapfrog *)ts->data;
-  SpamSim      sim;
+  SpamLayout  *L;
 
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
-  PetscCall(SpamTSGetSim(ts, &sim));
+  PetscCall(SpamTSGetLayout(ts, &L));
   if (lf->extrapolate) PetscCall(SpamTSCheckFixedStep(ts));
-  else PetscCall(SpamTSCheckPositionForces(ts, sim, ", or -ts_leapfrog_extrapolate (second order, one evaluation a step, not symplectic)"));
+  else PetscCall(SpamTSCheckPositionForces(ts, L, ", or -ts_leapfrog_extrapolate (second order, one evaluation a step, not symplectic)"));
   PetscCall(TSAdaptCandidatesClear(ts->adapt));
   PetscCall(VecDuplicate(ts->vec_sol, &lf->Y));
   PetscCall(VecDuplicate(ts->vec_sol, &lf->F0));

@@ -31,7 +31,7 @@
    happens every few steps (periodic36 at dt = 0.05: 24 rebuilds in 200 steps); it resets the TS, may migrate
    and reorder particles, and sets ts->steprestart. If that discarded the history, the scheme would run on
    its RK4 starter nearly all the time. So the history lives in the state itself, in per-particle slots after
-   the ledger (sim->ts_slot_offset, asked for through "SpamTSGetStateSlots_C" before the swarm is laid out):
+   the ledger (the layout's history offset, asked for through "SpamTSGetStateSlots_C" before the swarm is laid out):
    migration carries it with its particle, the stale-list redo restores it with the state, and the RHS
    leaves it alone. Positions in the state are unwrapped, so the differences r_n - r_{n-j} are continuous.
    Even the rates at n (first same as last) are kept across re-neighbouring: the positions have not changed.
@@ -40,7 +40,7 @@
    ts->steprestart that no re-neighbouring explains (TSRestartStep() after the state was changed by hand).
    Which levels are valid follows from the step number alone, so a step redone from the saved state (stale
    neighbour lists) finds the history that belongs to that state. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/layoutimpl.h>
 #include <petsc/private/tsimpl.h>
 
 #define NLEVEL 3 /* stored positions r_{n-1..n-3}; stored rates at n, n-1, n-2 */
@@ -48,12 +48,12 @@
 typedef struct {
   Vec        Y, F, *K;              /* stage state, rates; the RK4 starter's four stage rates */
   PetscInt   start_step, last_step; /* the history began at start_step; the last step ended at last_step */
-  PetscInt64 rebuilds_seen;         /* the simulation's re-neighbouring count at the end of the last step */
+  PetscInt64 generation_seen;       /* the layout's re-neighbouring count at the end of the last step */
   PetscReal  hist_dt;               /* the step the history was taken with */
   PetscInt64 evals, steps, rk4_steps, starts;
 } TS_Stoermer4;
 
-/* The history slots of one particle, at u + sim->ts_slot_offset: positions r_{n-j} (j = 1..3, dim each),
+/* The history slots of one particle, at u + the layout's history offset: positions r_{n-j} (j = 1..3, dim each),
    then rates at n - j (j = 0..2), each the state's rates from index dim on: a (dim), then the first-order
    slots 2 dim .. nvar + nledger. */
 typedef struct {
@@ -69,25 +69,25 @@ static inline PetscInt HistG(const Layout *L, PetscInt j)
   return L->hoff + NLEVEL * L->dim + j * L->m;
 }
 
-static PetscErrorCode GetLayout(TS ts, SpamSim *sim, Layout *L)
+static PetscErrorCode GetLayout(TS ts, SpamLayout **sl, Layout *L)
 {
   PetscFunctionBegin;
-  PetscCall(SpamTSGetSim(ts, sim));
-  L->dim  = (*sim)->dim;
-  L->bs   = (*sim)->nstate;
-  L->nfo  = (*sim)->nvar + (*sim)->nledger - 2 * L->dim;
+  PetscCall(SpamTSGetLayout(ts, sl));
+  L->dim  = (*sl)->dim;
+  L->bs   = (*sl)->nstate;
+  L->nfo  = (*sl)->nrec + (*sl)->nledger - 2 * L->dim;
   L->m    = L->dim + L->nfo;
-  L->hoff = (*sim)->ts_slot_offset;
+  L->hoff = (*sl)->history;
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode TSStoermer4GetStateSlots(TS ts, SpamSim sim, PetscInt *nslots)
+static PetscErrorCode TSStoermer4GetStateSlots(TS ts, const SpamLayout *sl, PetscInt *nslots)
 {
-  PetscInt m = sim->nvar + sim->nledger - sim->dim;
+  PetscInt m = sl->nrec + sl->nledger - sl->dim;
 
   PetscFunctionBegin;
   (void)ts;
-  *nslots = NLEVEL * sim->dim + NLEVEL * m;
+  *nslots = NLEVEL * sl->dim + NLEVEL * m;
   PetscFunctionReturn(0);
 }
 
@@ -119,7 +119,7 @@ static void ShiftHistory(const Layout *L, const PetscReal *xp, const PetscReal *
 }
 
 /* One classical RK4 step of the whole state (the history slots have zero rates), then the history shift. */
-static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
+static PetscErrorCode Stoermer4StepRK4(TS ts, const SpamLayout *sl, const Layout *L)
 {
   TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
   Vec              X = ts->vec_sol, *K = st->K;
@@ -141,7 +141,7 @@ static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
   PetscCall(VecGetArrayRead(X, &x));
   PetscCall(VecGetArrayRead(K[0], &k1));
   PetscCall(VecGetArray(st->Y, &y));
-  for (PetscInt p = 0; p < sim->nown; p++) ShiftHistory(L, &x[p * L->bs], &k1[p * L->bs + L->dim], &y[p * L->bs]);
+  for (PetscInt p = 0; p < sl->nlocal; p++) ShiftHistory(L, &x[p * L->bs], &k1[p * L->bs + L->dim], &y[p * L->bs]);
   PetscCall(VecRestoreArray(st->Y, &y));
   PetscCall(VecRestoreArrayRead(K[0], &k1));
   PetscCall(VecRestoreArrayRead(X, &x));
@@ -151,14 +151,14 @@ static PetscErrorCode Stoermer4StepRK4(TS ts, SpamSim sim, const Layout *L)
 }
 
 /* One step of the fourth-order scheme; fresh: the state came from an RK4 step, so its rates at n are missing. */
-static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L, PetscBool fresh)
+static PetscErrorCode Stoermer4StepMultistep(TS ts, const SpamLayout *sl, const Layout *L, PetscBool fresh)
 {
   TS_Stoermer4    *st = (TS_Stoermer4 *)ts->data;
   Vec              X  = ts->vec_sol;
   PetscReal        dt = ts->time_step, t1 = ts->ptime + ts->time_step, *y, *xw;
   const PetscReal *x, *f;
-  PetscInt         dim = L->dim, bs = L->bs, n = sim->nown;
-  PetscBool        vrates = (PetscBool)(sim->has_fluid || sim->nledger > 0);
+  PetscInt         dim = L->dim, bs = L->bs, n = sl->nlocal;
+  PetscBool        vrates = sl->velocity_rates;
 
   PetscFunctionBegin;
   if (fresh) { /* the rates at n, into the history slots of the state */
@@ -219,16 +219,16 @@ static PetscErrorCode Stoermer4StepMultistep(TS ts, SpamSim sim, const Layout *L
 static PetscErrorCode TSStep_Stoermer4(TS ts)
 {
   TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
-  SpamSim       sim;
+  SpamLayout   *sl;
   Layout        L = {0, 0, 0, 0, 0};
   PetscInt      levels;
   PetscBool     byhand;
 
   PetscFunctionBegin;
-  PetscCall(GetLayout(ts, &sim, &L));
+  PetscCall(GetLayout(ts, &sl, &L));
   /* the history in the state is that of steps start_step .. ts->steps, taken with hist_dt; a step redone
      from the saved state (a stale neighbour list) comes back with the state's own history and step number */
-  byhand = (PetscBool)(ts->steprestart && sim->rebuilds == st->rebuilds_seen);
+  byhand = (PetscBool)(ts->steprestart && sl->generation == st->generation_seen);
   if (st->last_step < 0 || byhand || ts->steps < st->start_step || ts->steps > st->last_step || ts->time_step != st->hist_dt) {
     if (st->last_step >= 0) PetscCall(PetscInfo(ts, "Restarting the Stoermer history with RK4 at step %" PetscInt_FMT " (dt %g, was %g)\n", ts->steps, (double)ts->time_step, (double)st->hist_dt));
     st->start_step = ts->steps;
@@ -236,10 +236,10 @@ static PetscErrorCode TSStep_Stoermer4(TS ts)
     st->starts++;
   }
   levels = ts->steps - st->start_step;
-  if (levels < NLEVEL) PetscCall(Stoermer4StepRK4(ts, sim, &L));
-  else PetscCall(Stoermer4StepMultistep(ts, sim, &L, (PetscBool)(levels == NLEVEL)));
-  st->last_step     = ts->steps + 1;
-  st->rebuilds_seen = sim->rebuilds;
+  if (levels < NLEVEL) PetscCall(Stoermer4StepRK4(ts, sl, &L));
+  else PetscCall(Stoermer4StepMultistep(ts, sl, &L, (PetscBool)(levels == NLEVEL)));
+  st->last_step       = ts->steps + 1;
+  st->generation_seen = sl->generation;
   st->steps++;
   ts->ptime += ts->time_step;
   PetscFunctionReturn(0);
@@ -248,16 +248,15 @@ static PetscErrorCode TSStep_Stoermer4(TS ts)
 static PetscErrorCode TSSetUp_Stoermer4(TS ts)
 {
   TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
-  SpamSim       sim;
+  SpamLayout   *sl;
   PetscInt      need;
 
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
-  PetscCall(SpamTSGetSim(ts, &sim));
-  PetscCall(SpamTSCheckPositionForces(ts, sim, NULL));
-  PetscCall(TSStoermer4GetStateSlots(ts, sim, &need));
-  PetscCheck(sim->nts_slots == need && sim->ts_slot_offset == sim->nvar + sim->nledger && sim->nstate == sim->ts_slot_offset + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need,
-             sim->nts_slots, sim->nstate);
+  PetscCall(SpamTSGetLayout(ts, &sl));
+  PetscCall(SpamTSCheckPositionForces(ts, sl, NULL));
+  PetscCall(TSStoermer4GetStateSlots(ts, sl, &need));
+  PetscCheck(sl->nhistory == need && sl->history == sl->nrec + sl->nledger && sl->nstate == sl->history + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need, sl->nhistory, sl->nstate);
   PetscCall(TSAdaptCandidatesClear(ts->adapt));
   PetscCall(VecDuplicate(ts->vec_sol, &st->Y));
   PetscCall(VecDuplicate(ts->vec_sol, &st->F));

@@ -15,12 +15,12 @@ typedef struct {
 } SpamPotentialOps;
 
 struct _p_SpamPotential {
-  char            type[64];
-  char            prefix[64]; /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
-  PetscReal       eps, sigma; /* energy and length scales */
-  PetscReal       range;      /* phi = 0 beyond */
-  SpamKernel      kernel;     /* borrowed: phi = eps w uses the simulation's weight function */
-  SpamPotentialFn eval;
+  char             type[64];
+  char             prefix[64]; /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
+  PetscReal        eps, sigma; /* energy and length scales */
+  PetscReal        range;      /* phi = 0 beyond */
+  SpamKernel       kernel;     /* borrowed: phi = eps w uses the simulation's weight function */
+  SpamPotentialFn  eval;
   SpamPotentialOps ops;
   void            *data;
 };

@@ -10,18 +10,14 @@
 #include <spam/impl/kernelimpl.h>
 #include <spam/impl/eosimpl.h>
 #include <spam/impl/potentialimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/layoutimpl.h>
 
 #define SPAM_MAX_DIM  3
 #define SPAM_NAME_LEN 64
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
-
-/* Layout of one particle's dynamical record: positions, velocities, specific internal energy.
-   The TS state holds nvar of these per particle, followed later by tangent vectors. */
-#define SPAM_X(dim) 0
-#define SPAM_V(dim) (dim)
-#define SPAM_E(dim) (2 * (dim))
 
 /* Per-particle derived quantities, computed in the passes and refreshed on ghosts. */
 enum {
@@ -133,8 +129,15 @@ struct _p_SpamSim {
   PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
   PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
   PetscBool     has_gravity;
-  PetscInt      ngravity;         /* components given, checked against dim */
-  PetscInt      rho_mean;         /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  PetscInt      ngravity;      /* components given, checked against dim */
+  PetscInt      rho_mean;      /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  SpamTerm      terms[16];     /* the terms that act in this run, in registration order (after SetUp) */
+  SpamTerm      all_terms[16]; /* every registered term, created in SetFromOptions */
+  PetscInt      nterms, nall_terms;
+  SpamRuleTable rules;
+  char          rule_spec[SPAM_NPASS][1024]; /* -spam_rule_<pass> as given */
+  PetscBool     type_present[SPAM_NTYPES];   /* over all ranks */
+  PetscBool     has_wall_particles;
   PetscBool     transport;        /* run the gradient pass and the tensor rates */
   PetscBool     transport_always; /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
   PetscInt      nsig, nflux;      /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
@@ -150,21 +153,22 @@ struct _p_SpamSim {
   PetscReal            e0, kinetic0, perturb;
 
   /* particles */
-  DM        swarm, decomp;             /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
-  PetscInt  nvar, nstate;              /* record length 2 dim + 1; state per particle */
-  PetscInt  nts_slots, ts_slot_offset; /* per-particle state slots owned by the integrator (multistep history), from ts_slot_offset */
-  PetscInt  nglobal;
-  Vec       X; /* borrowed from the swarm field "u" between rebuilds */
-  TS        ts;
-  PetscInt  proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
-  PetscReal sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
-  PetscInt *cell_ranges[SPAM_MAX_DIM]; /* first cell of each process along each dimension, and the end */
-  PetscReal cell_width[SPAM_MAX_DIM];
-  PetscInt  ncell_global[SPAM_MAX_DIM];
+  DM         swarm, decomp;             /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
+  PetscInt   nvar, nstate;              /* record length 2 dim + 1; state per particle */
+  SpamLayout layout;                    /* the same, for the TS types */
+  PetscInt   nts_slots, ts_slot_offset; /* per-particle state slots owned by the integrator (multistep history), from ts_slot_offset */
+  PetscInt   nglobal;
+  Vec        X; /* borrowed from the swarm field "u" between rebuilds */
+  TS         ts;
+  PetscInt   proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
+  PetscReal  sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
+  PetscInt  *cell_ranges[SPAM_MAX_DIM]; /* first cell of each process along each dimension, and the end */
+  PetscReal  cell_width[SPAM_MAX_DIM];
+  PetscInt   ncell_global[SPAM_MAX_DIM];
 
   /* work: owned particles first, then ghosts */
   PetscInt      nown, nalloc;
-  PetscReal    *rec, *aux, *offset, *epot;
+  PetscReal    *rec, *aux, *offset;
   PetscInt     *ptype, *pgroup;
   PetscReal    *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
   PetscReal    *density;     /* owned densities handed out by SpamSimGetDensity */
@@ -172,10 +176,14 @@ struct _p_SpamSim {
   SpamHalo      halo;
   SpamNeighbors nbr;
   SpamPairTable pairs;
-  PetscBool     needs_rebuild, list_overrun;
-  PetscReal    *uprev; /* state before the current step, to redo it after a stale-list rebuild */
-  PetscInt      uprev_cap;
-  PetscInt64    redos;
+  struct {
+    PetscInt   cap;
+    PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
+  } obs;
+  PetscBool  needs_rebuild, list_overrun;
+  PetscReal *uprev; /* state before the current step, to redo it after a stale-list rebuild */
+  PetscInt   uprev_cap;
+  PetscInt64 redos;
 
   /* observation */
   PetscInt       monitor_every, output_every;
@@ -184,10 +192,11 @@ struct _p_SpamSim {
   char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
   SpamSeries     series;
   SpamWallSeries walls;
-  PetscReal      flux_interval;                       /* averaging interval of the wall rates, for their fluctuations */
-  PetscReal      stage_c2max, stage_rhomin;           /* this rank's largest sound speed squared and smallest density at the last pass 1 */
-  PetscReal      vmax2;                               /* largest speed squared at the last observation (0 before any) */
-  PetscReal      dt_sound, dt_viscous, dt_conductive; /* the smallest time-step estimates met in the run */
+  PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
+  PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
+  PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
+  PetscReal      vmax2;                                      /* largest speed squared at the last observation (0 before any) */
+  PetscReal      dt_sound, dt_viscous, dt_conductive;        /* the smallest time-step estimates met in the run */
   PetscBool      dt_warned;
   PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
   PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
@@ -210,21 +219,15 @@ struct _p_SpamSim {
 };
 
 /* sim/ */
-PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[], const PetscInt[]);
-PETSC_INTERN PetscErrorCode SpamSimLoadRecords(SpamSim, const PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamSimComputeDensity(SpamSim, const PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamSimComputePotentialEnergy(SpamSim, const PetscReal[], PetscReal *);
 
-/* ts/: spam's own TS types (-ts_type leapfrog, stoermer4), for forces that depend on positions only.
-   A type that keeps per-particle history in the state composes "SpamTSGetStateSlots_C" (TS, SpamSim, PetscInt *):
-   SpamSimSetUp asks it for the slot count before it lays out the swarm's state field. */
-PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
-PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
-PETSC_INTERN PetscErrorCode SpamTSGetSim(TS, SpamSim *);
-PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, SpamSim, const char[]);
-PETSC_INTERN PetscErrorCode SpamTSCheckFixedStep(TS);
+/* model/: the sequencer of an RHS evaluation and of re-neighbouring */
+PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
+PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 
 /* parallel/ */
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
@@ -232,7 +235,7 @@ PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIIn
 PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
-PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
@@ -247,7 +250,8 @@ PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
 PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPassPotential(SpamSim, PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
 
 /* scene/ */
 PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);

@@ -2,7 +2,6 @@
    The state keeps unwrapped positions (continuous in time, as multistep integrators and tangent
    vectors need); the wrap into the box is a per-particle offset fixed between rebuilds. */
 #include <spam/impl/simimpl.h>
-#include <petsc/private/tsimpl.h>
 
 PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
 {
@@ -12,7 +11,6 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->rec));
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * SPAM_NAUX, &sim->aux));
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap, &sim->epot));
   PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
   PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->pgroup));
   if (sim->transport) {
@@ -85,7 +83,8 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscCall(SpamMigrate(sim));
   PetscCall(SortByCell(sim));
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
-  sim->nown = n;
+  sim->nown          = n;
+  sim->layout.nlocal = n;
   PetscCall(SpamWorkGrow(sim, n));
   PetscCall(PetscFree(sim->nbr.xref));
   PetscCall(PetscMalloc1(n * dim + 1, &sim->nbr.xref));
@@ -104,10 +103,10 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   }
   PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(SpamSimLoadRecords(sim, u));
+  PetscCall(SpamPipelineLoadOwned(sim, u));
   PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(SpamHaloBuild(sim));
-  PetscCall(SpamHaloRefreshRecords(sim));
+  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
   PetscCall(SpamNeighborsBuild(sim));
 
   PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
@@ -121,8 +120,9 @@ PetscErrorCode SpamRebuild(SpamSim sim)
     PetscCall(DMClearGlobalVectors(tsdm));
   }
   PetscCall(TSSetSolution(sim->ts, sim->X));
-  sim->ts->steprestart = PETSC_TRUE; /* particles may have been reordered: no first-same-as-last reuse */
-  sim->needs_rebuild   = PETSC_FALSE;
+  PetscCall(TSRestartStep(sim->ts)); /* particles may have been reordered: no first-same-as-last reuse */
+  sim->needs_rebuild = PETSC_FALSE;
+  sim->layout.generation++;
   sim->rebuilds++;
   PetscFunctionReturn(0);
 }

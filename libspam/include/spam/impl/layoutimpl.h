@@ -1,0 +1,40 @@
+/* The particle-state layout: which slots of a particle's state are positions, velocities, first-order
+   quantities, ledgers, integrator history and module slots. spam's TS types read this, never SpamSim: they
+   get it from the TS (SpamTSGetLayout), where the simulation composes it. */
+#ifndef SPAM_LAYOUTIMPL_H
+#define SPAM_LAYOUTIMPL_H
+
+#include <petscts.h>
+
+/* Layout of one particle's dynamical record: positions, velocities, specific internal energy.
+   The TS state holds nvar of these per particle, followed later by tangent vectors. */
+#define SPAM_X(dim) 0
+#define SPAM_V(dim) (dim)
+#define SPAM_E(dim) (2 * (dim))
+
+typedef struct {
+  PetscInt   dim;
+  PetscInt   nstate;                   /* slots per particle */
+  PetscInt   x, v, e;                  /* offsets: positions (dim, second order in time), velocities (dim), e */
+  PetscInt   nrec;                     /* the dynamical record x, v, e: 2 dim + 1 */
+  PetscInt   ledger, nledger;          /* integrals booked by the RHS (walls' heat and impulse, sigma_xy) */
+  PetscInt   history, nhistory;        /* the integrator's own slots (multistep history) */
+  PetscInt   nlocal;                   /* particles on this rank */
+  PetscInt64 generation;               /* counts re-neighbourings: particles may have moved between ranks or been reordered */
+  PetscBool  velocity_rates;           /* some first-order rate depends on the velocities (smoothed particles, ledgers) */
+  char       position_forces_why[512]; /* empty when the accelerations depend on positions alone; else why not */
+} SpamLayout;
+
+/* The layout of the simulation whose state the TS advances. */
+PETSC_INTERN PetscErrorCode SpamTSGetLayout(TS, SpamLayout **);
+PETSC_INTERN PetscErrorCode SpamTSSetLayout(TS, SpamLayout *);
+
+/* ts/: spam's own TS types (-ts_type leapfrog, stoermer4), for forces that depend on positions only. A type
+   that keeps per-particle history in the state composes "SpamTSGetStateSlots_C" (TS, const SpamLayout *,
+   PetscInt *): SpamSimSetUp asks it for the slot count before it lays out the swarm's state field. */
+PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
+PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
+PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, const SpamLayout *, const char[]);
+PETSC_INTERN PetscErrorCode SpamTSCheckFixedStep(TS);
+
+#endif

@@ -1,0 +1,88 @@
+/* Physics terms and the pair-rule table.
+
+   A term is a registry entry (SpamTermRegister) with an ops table: its options, the per-particle part of its
+   rates (after the pair sums), its energy, its view. The pair part of a built-in term is a loop instance of
+   pairs/passes.c (SpamPairKind): the loops are chosen once per pass, never by an indirect call per pair.
+
+   The rule table says, for each pass and each pair of particle types, which pair kind the pair gets:
+     density:   density | none       (default: density for every pair: private densities, section 10)
+     gradients: gradient | none      (default: none for pairs with an atom)
+     rates:     continuum | md | none (default: md for pairs with an atom; continuum is the Euler or the
+                                      viscous-conducting form, whichever the scene's transport coefficients ask)
+   Options -spam_rule_density, -spam_rule_gradients, -spam_rule_rates take comma lists of TYPE:TYPE=KIND
+   (types fluid, atom, wall, or * for any), applied in order over the defaults; pairs are symmetric. */
+#ifndef SPAM_TERMIMPL_H
+#define SPAM_TERMIMPL_H
+
+#include <petscsys.h>
+#include <petscviewer.h>
+
+#define SPAM_NTYPES 3 /* SpamParticleType: fluid, atom, wall */
+
+typedef enum {
+  SPAM_PASS_DENSITY = 0,
+  SPAM_PASS_GRADIENTS,
+  SPAM_PASS_RATES,
+  SPAM_NPASS
+} SpamPass;
+
+/* Built-in pair kinds: each one an inlined branch of the pass loops. */
+typedef enum {
+  SPAM_PAIR_NONE = 0,
+  SPAM_PAIR_DENSITY,   /* rho_i += m w_ij */
+  SPAM_PAIR_GRADIENT,  /* velocity and temperature gradients */
+  SPAM_PAIR_CONTINUUM, /* rates of the continuum: Euler, or viscous and conducting */
+  SPAM_PAIR_MD,        /* Newtonian pair force of the potential */
+  SPAM_NPAIRKIND
+} SpamPairKind;
+
+PETSC_EXTERN const char *const SpamPassNames[];
+PETSC_EXTERN const char *const SpamPairKindNames[];
+PETSC_EXTERN const char *const SpamParticleTypeNames[];
+
+typedef struct {
+  unsigned char kind[SPAM_NPASS][SPAM_NTYPES][SPAM_NTYPES];
+  /* over the types present in the run: the one kind every pair of a pass gets, or -1 where they differ */
+  PetscInt      uniform[SPAM_NPASS];
+} SpamRuleTable;
+
+PETSC_INTERN PetscErrorCode SpamRuleTableSetDefaults(SpamRuleTable *);
+PETSC_INTERN PetscErrorCode SpamRuleTableParse(SpamRuleTable *, SpamPass, const char[]);
+PETSC_INTERN PetscErrorCode SpamRuleTableSetUp(SpamRuleTable *, const PetscBool[]);
+PETSC_INTERN PetscErrorCode SpamRuleTableView(const SpamRuleTable *, const PetscBool[], PetscViewer);
+
+/* Terms */
+typedef struct _p_SpamTerm *SpamTerm;
+typedef struct _p_SpamSim  *SpamSimHandle; /* = SpamSim of spam.h, without including it here */
+
+typedef struct {
+  PetscErrorCode (*setfromoptions)(SpamTerm, SpamSimHandle, PetscOptionItems *);
+  PetscErrorCode (*setup)(SpamTerm, SpamSimHandle, PetscBool *);                     /* says whether the term acts in this run */
+  PetscErrorCode (*particle)(SpamTerm, SpamSimHandle, PetscReal[]);                  /* per-particle rates, after the pairs */
+  PetscErrorCode (*energy)(SpamTerm, SpamSimHandle, const PetscReal[], PetscReal *); /* this rank's share of its energy */
+  PetscErrorCode (*view)(SpamTerm, SpamSimHandle, PetscViewer);
+  PetscErrorCode (*jvp)(SpamTerm, SpamSimHandle, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
+  PetscErrorCode (*destroy)(SpamTerm);
+} SpamTermOps;
+
+struct _p_SpamTerm {
+  char         name[64];
+  PetscBool    active;
+  SpamPairKind pair; /* the term's pair kind, SPAM_PAIR_NONE for per-particle terms */
+  SpamTermOps  ops;
+  void        *data;
+};
+
+PETSC_EXTERN PetscFunctionList SpamTermList;
+PETSC_EXTERN PetscErrorCode    SpamTermRegister(const char[], PetscErrorCode (*)(SpamTerm));
+PETSC_INTERN PetscErrorCode    SpamTermRegisterAll(void);
+PETSC_INTERN PetscErrorCode    SpamTermCreate(const char[], SpamTerm *);
+PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
+
+PETSC_INTERN PetscErrorCode SpamTermCreate_Euler(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_Transport(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_MD(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_Walls(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_Gravity(SpamTerm);
+
+#endif

@@ -1,0 +1,148 @@
+/* The sequencer: the one place that orders the passes of an RHS evaluation and the ghost refreshes between
+   them. Passes compute, the halo communicates, and only this file calls both:
+
+     records <- u (owned), ghost records          SpamHaloRefreshRecords
+     pair table and density sums                   pass 1, the rule table's density kinds
+     EOS: P/rho^2, P, kT                           pass 1 finalize
+     ghost rho, P/rho^2, P, kT                     SpamHaloRefreshAux
+     gradients, stresses, heat fluxes              pass 2, when the transport term acts
+     ghost stresses and heat fluxes                SpamHaloRefreshFlux
+     pair rates                                    pass 3, the rule table's rate kinds
+     per-particle parts of the terms               walls, atoms, body forces, in registration order
+
+   Observables at a state (densities, potential energies) go through the same sequencer on records of their
+   own, so observing never touches what the RHS built. */
+#include <spam/impl/simimpl.h>
+
+/* Owned records (stride nvar) from a state array (stride nstate), positions moved into the box by their
+   offsets; returns the largest squared displacement since the lists were built. */
+static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
+{
+  PetscInt  dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
+  PetscReal maxd2 = 0.0;
+
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    PetscReal       *r = &rec[p * nvar], d2 = 0.0;
+    const PetscReal *up = &u[p * bs];
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal dd = up[d] - sim->nbr.xref[p * dim + d];
+      r[d]         = up[d] + sim->offset[p * dim + d];
+      d2 += dd * dd;
+    }
+    for (PetscInt k = dim; k < nvar; k++) r[k] = up[k];
+    maxd2 = PetscMax(maxd2, d2);
+  }
+  return maxd2;
+}
+
+/* The RHS's owned records at the state u. */
+PetscErrorCode SpamPipelineLoadOwned(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  /* a stage beyond half the skin makes the lists stale: the step is redone after a rebuild */
+  if (LoadRecords(sim, u, sim->rec) > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+/* ... and the ghosts'. */
+static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamPipelineLoadOwned(sim, u));
+  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamPipelineLoad(sim, u));
+  PetscCall(SpamPairTableFill(sim, sim->has_fluid));
+  if (sim->has_fluid) {
+    PetscCall(SpamPassDensity(sim));
+    PetscCall(SpamHaloRefreshAux(sim));
+  }
+  if (sim->transport) {
+    PetscCall(SpamPassGradients(sim));
+    PetscCall(SpamHaloRefreshFlux(sim));
+  }
+  sim->pair_evals += sim->pairs.npairs;
+  PetscCall(SpamPassRates(sim, f));
+  for (PetscInt t = 0; t < sim->nterms; t++)
+    if (sim->terms[t]->ops.particle) PetscCall((*sim->terms[t]->ops.particle)(sim->terms[t], sim, f));
+  /* slots past the ledger (integrator history, module slots) are their owners' */
+  for (PetscInt p = 0; p < sim->nown; p++)
+    for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
+{
+  SpamSim          sim = (SpamSim)ctx;
+  const PetscReal *u;
+  PetscReal       *f;
+
+  PetscFunctionBegin;
+  (void)ts;
+  (void)t;
+  PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
+  sim->rhs_evals++;
+  PetscCall(VecGetArrayRead(X, &u));
+  PetscCall(VecGetArray(F, &f));
+  PetscCall(SpamPipelineRHS(sim, u, f));
+  PetscCall(VecRestoreArray(F, &f));
+  PetscCall(VecRestoreArrayRead(X, &u));
+  PetscCall(PetscLogEventEnd(SPAM_RHSEval, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+/* The observers' own records, owned and ghosts, at the state u. */
+static PetscErrorCode ObserveLoad(SpamSim sim, const PetscReal u[])
+{
+  PetscInt ntot = sim->nown + sim->halo.nghost;
+
+  PetscFunctionBegin;
+  if (sim->obs.cap < ntot) {
+    PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
+    sim->obs.cap = ntot + ntot / 4 + 1;
+    PetscCall(PetscMalloc3(sim->obs.cap * sim->nvar, &sim->obs.rec, sim->obs.cap, &sim->obs.rho, sim->obs.cap, &sim->obs.T));
+  }
+  (void)LoadRecords(sim, u, sim->obs.rec);
+  PetscCall(SpamHaloRefreshRecords(sim, sim->obs.rec));
+  PetscFunctionReturn(0);
+}
+
+/* Densities and kT of the owned particles at the state u, into sim->obs.rho and sim->obs.T. Collective. */
+PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(ObserveLoad(sim, u));
+  PetscCall(SpamPairsSweepDensity(sim, sim->obs.rec, sim->obs.rho));
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    PetscReal Prho2, P;
+    (void)sim->eos->state(sim->eos, sim->obs.rho[p], sim->obs.rec[p * sim->nvar + SPAM_E(sim->dim)], &Prho2, &P, &sim->obs.T[p]);
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The global energy of the terms at the state u: the pair potential and each term's own (gravity). Collective. */
+PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], PetscReal *epair, PetscReal *eterms)
+{
+  PetscReal loc[2] = {0.0, 0.0}, glob[2];
+
+  PetscFunctionBegin;
+  if (sim->has_atoms) {
+    PetscCall(ObserveLoad(sim, u));
+    PetscCall(SpamPairsSweepPotential(sim, sim->obs.rec, &loc[0]));
+  }
+  for (PetscInt t = 0; t < sim->nterms; t++)
+    if (sim->terms[t]->ops.energy) {
+      PetscReal e;
+      PetscCall((*sim->terms[t]->ops.energy)(sim->terms[t], sim, u, &e));
+      loc[1] += e;
+    }
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  *epair  = glob[0];
+  *eterms = glob[1];
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,29 @@
+/* The inviscid continuum: pressure forces and the reversible work, pair by pair (SpamIactEulerRates in
+   interact/continuum.h, the continuum branch of the rates loop when no transport coefficient is set). */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode EulerSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)term;
+  *active = (PetscBool)(sim->has_fluid && !sim->transport);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EulerView(SpamTerm term, SpamSim sim, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  (void)term;
+  (void)sim;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTermCreate_Euler(SpamTerm term)
+{
+  PetscFunctionBegin;
+  term->pair      = SPAM_PAIR_CONTINUUM;
+  term->ops.setup = EulerSetUp;
+  term->ops.view  = EulerView;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,69 @@
+/* Gravity, a uniform body force per unit mass (-spam_gravity gx,gy[,gz]) on smoothed particles and atoms; its
+   potential -m g.x of the unwrapped positions enters the energies, so E stays a check on the integrator. */
+#include <spam/impl/simimpl.h>
+#include "../interact/body.h"
+
+static PetscErrorCode GravitySetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  (void)term;
+  sim->ngravity = SPAM_MAX_DIM;
+  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", sim->gravity, &sim->ngravity, &flg));
+  if (!flg) sim->ngravity = 0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode GravitySetUp(SpamTerm term, SpamSim sim, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)term;
+  *active = sim->has_gravity;
+  PetscFunctionReturn(0);
+}
+
+/* after the walls booked the pair forces: walls move as prescribed and feel no gravity */
+static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+{
+  const PetscInt dim = sim->dim, bs = sim->nstate;
+
+  PetscFunctionBegin;
+  (void)term;
+  for (PetscInt i = 0; i < sim->nown; i++)
+    if (sim->ptype[i] != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->gravity, &F[i * bs + SPAM_V(dim)]);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
+{
+  const PetscInt dim = sim->dim, bs = sim->nstate;
+  PetscReal      sum = 0.0;
+
+  PetscFunctionBegin;
+  (void)term;
+  for (PetscInt p = 0; p < sim->nown; p++)
+    if (sim->ptype[p] != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
+  *energy = sum;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode GravityView(SpamTerm term, SpamSim sim, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  (void)term;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->gravity[0], (double)sim->gravity[1], (double)sim->gravity[2]));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTermCreate_Gravity(SpamTerm term)
+{
+  PetscFunctionBegin;
+  term->pair               = SPAM_PAIR_NONE;
+  term->ops.setfromoptions = GravitySetFromOptions;
+  term->ops.setup          = GravitySetUp;
+  term->ops.particle       = GravityParticle;
+  term->ops.energy         = GravityEnergy;
+  term->ops.view           = GravityView;
+  PetscFunctionReturn(0);
+}

@@ -1,0 +1,41 @@
+/* Molecular dynamics: the pair potential's Newtonian forces (the md branch of the rates loop), phi/2 of each
+   pair's energy to each member, and no internal energy for atoms. */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode MDSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)term;
+  *active = sim->has_atoms;
+  PetscFunctionReturn(0);
+}
+
+/* atoms carry no internal energy */
+static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+{
+  const PetscInt dim = sim->dim, bs = sim->nstate;
+
+  PetscFunctionBegin;
+  (void)term;
+  for (PetscInt i = 0; i < sim->nown; i++)
+    if (sim->ptype[i] == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode MDView(SpamTerm term, SpamSim sim, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  (void)term;
+  if (sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTermCreate_MD(SpamTerm term)
+{
+  PetscFunctionBegin;
+  term->pair         = SPAM_PAIR_MD;
+  term->ops.setup    = MDSetUp;
+  term->ops.particle = MDParticle;
+  term->ops.view     = MDView;
+  PetscFunctionReturn(0);
+}

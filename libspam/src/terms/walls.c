@@ -1,0 +1,49 @@
+/* Walls: particles of prescribed velocity and energy. Their pair rates are not applied but booked in the
+   ledger slots of the state (heat and impulse they would receive), so that the integrator's own quadrature
+   accumulates them and the balances hold to rounding; smoothed particles book sigma_xy there. Runs after the
+   pair sums and before any body force, which walls do not feel. */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode WallsSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)term;
+  *active = (PetscBool)(sim->has_walls || sim->has_wall_particles);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+{
+  const PetscInt   n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
+  const PetscInt  *type = sim->ptype;
+  const PetscReal *aux = sim->aux, m = sim->mass;
+
+  PetscFunctionBegin;
+  (void)term;
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
+    if (sim->nledger) {
+      for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
+      if (type[i] == SPAM_TYPE_WALL) {
+        li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
+        for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
+      } else if (type[i] == SPAM_TYPE_FLUID && dim > 1) {
+        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
+      }
+    }
+    if (type[i] == SPAM_TYPE_WALL) {
+      for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
+      fi[SPAM_E(dim)] = 0.0;
+    }
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTermCreate_Walls(SpamTerm term)
+{
+  PetscFunctionBegin;
+  term->pair         = SPAM_PAIR_NONE;
+  term->ops.setup    = WallsSetUp;
+  term->ops.particle = WallsParticle;
+  PetscFunctionReturn(0);
+}
