@@ -155,3 +155,18 @@ foreach(line ${SPAM_REGRESSION_CASES})
     spam_add_test(regression_${name}_n${n} ${n} test_regression ${words} -steps 100 -rtol ${tol} -compare ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name}.state)
   endforeach()
 endforeach()
+
+# The layer order: pure pair functions include only petscsys.h, MPI outside parallel/ only for reductions,
+# no private header includes a layer above it, spam's TS types never read SpamSim.
+add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR}/libspam)
+# Pair rules as data: with every pair given the md kind (-spam_rule_rates *:*=md), the smoothed particles of
+# periodic36 move exactly as MD atoms (-spam_model md, the recorded md_leapfrog state), bit for bit; the leapfrog
+# accepts the ideal gas then, since no pair uses its pressure. Their energies are booked differently (the
+# particles keep their e), so the total energy is not compared.
+spam_add_test(rules_md_is_md 1 test_regression ${P36} -spam_rule_rates *:*=md -spam_potential kernel -ts_type leapfrog -steps 100 -rtol 0 -skip_energy
+  -compare ${CMAKE_CURRENT_SOURCE_DIR}/regression/md_leapfrog.state)
+spam_add_test(rules_md_is_md_n2 2 test_regression ${P36} -spam_rule_rates fluid:fluid=md -spam_potential kernel -ts_type leapfrog -steps 100 -rtol 1e-10 -skip_energy
+  -compare ${CMAKE_CURRENT_SOURCE_DIR}/regression/md_leapfrog.state)
+spam_bad(rule_type "unknown particle type 'gas'" -spam_rule_rates fluid:gas=md)
+spam_bad(rule_kind "the density pass takes the pair kinds none, density, not md" -spam_rule_density fluid:fluid=md)
+spam_bad(rule_syntax "is not TYPE:TYPE=KIND" -spam_rule_gradients fluid=none)

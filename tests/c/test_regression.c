@@ -1,4 +1,4 @@
-/* Behaviour unchanged across a refactoring: the scene given on the command line runs -steps N steps; its state
+/* Behaviour unchanged across a refactoring (and two runs that must agree: -skip_energy ignores the total energy): the scene given on the command line runs -steps N steps; its state
    (positions, velocities, e of every particle, ordered by id) and its total energy are either written to
    -write FILE (hexadecimal floats, exact) or compared with -compare FILE, to -rtol relative to each field's
    largest magnitude (-rtol 0: bit for bit). Uses the public API only, so the same program records a state on
@@ -61,6 +61,7 @@ int main(int argc, char **argv)
   PetscMPIInt  rank, size;
   PetscInt     steps = 100, dim, N, nvar;
   PetscReal    rtol = 1e-13, *x = NULL;
+  PetscBool    skip_energy               = PETSC_FALSE;
   char         wfile[PETSC_MAX_PATH_LEN] = "", cfile[PETSC_MAX_PATH_LEN] = "";
   SpamEnergies en;
 
@@ -69,6 +70,7 @@ int main(int argc, char **argv)
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-rtol", &rtol, NULL));
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-skip_energy", &skip_energy, NULL)); /* the same motion, energies booked differently */
   PetscCall(PetscOptionsGetString(NULL, NULL, "-write", wfile, sizeof(wfile), NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-compare", cfile, sizeof(cfile), NULL));
   PetscCheck(wfile[0] || cfile[0], PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "Give -write FILE or -compare FILE");
@@ -110,7 +112,7 @@ int main(int argc, char **argv)
       }
     fclose(fp);
     for (PetscInt t = 0; t < 3; t++) worst = PetscMax(worst, scale[t] > 0 ? diff[t] / scale[t] : diff[t]);
-    ediff = PetscAbsReal(en.total - rtotal) / PetscMax(PetscAbsReal(rtotal), PETSC_SMALL);
+    ediff = skip_energy ? 0.0 : PetscAbsReal(en.total - rtotal) / PetscMax(PetscAbsReal(rtotal), PETSC_SMALL);
     PetscCall(PetscPrintf(PETSC_COMM_SELF, "%d rank(s) against %s after %" PetscInt_FMT " steps, %" PetscInt_FMT " particles: positions %.2e, velocities %.2e, e %.2e (relative), total energy %.2e; %s (%" PetscInt_FMT " of %" PetscInt_FMT " numbers differ)\n", size, cfile, steps, N, (double)(scale[0] > 0 ? diff[0] / scale[0] : diff[0]), (double)(scale[1] > 0 ? diff[1] / scale[1] : diff[1]), (double)(scale[2] > 0 ? diff[2] / scale[2] : diff[2]), (double)ediff, nbits ? "not bit for bit" : "bit for bit", nbits, N * nvar));
     PetscCheck(worst <= rtol && ediff <= PetscMax(rtol, 0.0), PETSC_COMM_SELF, PETSC_ERR_PLIB, "The state differs from the recorded one by %.3e relative (total energy %.3e), more than -rtol %.1e", (double)worst, (double)ediff, (double)rtol);
   }

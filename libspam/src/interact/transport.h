@@ -3,7 +3,7 @@
 #ifndef SPAM_INTERACT_TRANSPORT_H
 #define SPAM_INTERACT_TRANSPORT_H
 
-#include <spam/impl/simimpl.h>
+#include "tensor.h"
 
 /* Mean density of a pair in the gradient sums: geometric (the seed's choice) or arithmetic. */
 static inline PetscReal SpamIactPairDensity(PetscInt mean, PetscReal rhoi, PetscReal rhoj)

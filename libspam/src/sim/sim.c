@@ -210,6 +210,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
   PetscInt  nloc, flags[SPAM_NTYPES], gflags[SPAM_NTYPES];
+  PetscBool continuum;
   PetscInt *type;
   PetscBool notwin;
 
@@ -302,7 +303,12 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   /* what the integrators need to know of the forces */
   sim->layout.velocity_rates         = (PetscBool)(sim->has_fluid || sim->nledger > 0);
   sim->layout.position_forces_why[0] = 0;
-  if (sim->transport)
+  continuum                          = PETSC_FALSE; /* does some pair present interact by the continuum equations? */
+  for (PetscInt a = 0; a < SPAM_NTYPES; a++)
+    for (PetscInt b = 0; b < SPAM_NTYPES; b++)
+      if (sim->type_present[a] && sim->type_present[b] && sim->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
+  if (!continuum) {
+  } else if (sim->transport)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk",
                             (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : ""));
   else if (sim->has_fluid && sim->eos->energy_dependent)

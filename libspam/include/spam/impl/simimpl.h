@@ -12,8 +12,8 @@
 #include <spam/impl/potentialimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/layoutimpl.h>
+#include "../../../src/interact/tensor.h"
 
-#define SPAM_MAX_DIM  3
 #define SPAM_NAME_LEN 64
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
@@ -36,18 +36,6 @@ enum {
 #define SPAM_LEDGER_SXY(dim)     (1 + (dim))
 #define SPAM_NLEDGER(dim)        (2 + (dim))
 #define SPAM_MAX_WALL_GROUPS     4
-
-/* Index of the symmetric tensor component (a, b) in dim(dim+1)/2 storage: diagonal first, then xy, xz, yz. */
-static inline PetscInt SpamSymIndex(PetscInt dim, PetscInt a, PetscInt b)
-{
-  if (a == b) return a;
-  if (a > b) {
-    PetscInt t = a;
-    a          = b;
-    b          = t;
-  }
-  return dim + (a == 0 ? b - 1 : (dim == 3 ? 2 : 0));
-}
 
 typedef struct _SpamSceneOps *SpamSceneOps;
 struct _SpamSceneOps {
