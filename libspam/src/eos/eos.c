@@ -30,6 +30,8 @@ PetscErrorCode SpamEOSRegisterAll(void)
   PetscCall(SpamEOSRegister("ideal", SpamEOSCreate_Ideal));
   PetscCall(SpamEOSRegister("isentropic", SpamEOSCreate_Isentropic));
   PetscCall(SpamEOSRegister("rho2m1", SpamEOSCreate_Rho2m1));
+  PetscCall(SpamEOSRegister("dense", SpamEOSCreate_Dense));
+  PetscCall(SpamEOSRegister("tait", SpamEOSCreate_Tait));
   PetscFunctionReturn(0);
 }
 
