@@ -155,3 +155,22 @@ foreach(line ${SPAM_REGRESSION_CASES})
     spam_add_test(regression_${name}_n${n} ${n} test_regression ${words} -steps 100 -rtol ${tol} -compare ${CMAKE_CURRENT_SOURCE_DIR}/regression/${name}.state)
   endforeach()
 endforeach()
+
+# Equations of state on their own: the seed's dense fluid (section 8; its expansion point, exact derivatives,
+# range, and the wall energy: the exact inverse by default, the seed's third fit reading back ~10.45 at T = 10)
+# and the Tait liquid.
+spam_c_test(test_eos)
+spam_add_test(eos 1 test_eos)
+# The dense fluid in a run: periodic36 at its expansion point (E/N = 1.443), viscous and conducting, RK4 dt = 0.01
+# (a fifth of the sound estimate): E conserved to RK4 accuracy, no instability.
+spam_add_test(dense_periodic36 1 check_figures ${P36} -spam_eos dense -spam_e0 1.443 -spam_kinetic_energy 3 -spam_eta 0.1 -spam_kappa 0.1 -ts_dt 0.01 -ts_max_steps 2000
+  -check "energy_drift_rel<=1e-6,energy_drift_rel>=-1e-6,unstable<=0")
+# A standing sound wave in the Tait liquid (share/scenes/tait_wave.opts): omega/k within 2% of sqrt(dP/drho).
+spam_c_test(test_sound_wave)
+spam_add_test(sound_wave_tait 1 test_sound_wave -options_file ${SPAM_SCENES}/tait_wave.opts)
+spam_add_test(sound_wave_tait_mpi2 2 test_sound_wave -options_file ${SPAM_SCENES}/tait_wave.opts)
+spam_bad(tait_c0 "-spam_eos_tait_c0" -spam_eos tait -spam_eos_tait_c0 0)
+spam_bad(tait_gamma "-spam_eos_tait_gamma" -spam_eos tait -spam_eos_tait_gamma -1)
+spam_bad(dense_p "-spam_eos_dense_p takes 5" -spam_eos dense -spam_eos_dense_p 5,8)
+spam_bad(dense_wall "-spam_eos_dense_wall_energy" -spam_eos dense -spam_eos_dense_wall_energy foo)
+spam_bad(lattice_wave_mode "-spam_lattice_wave_mode" -spam_lattice_wave 0.1 -spam_lattice_wave_mode 0)

@@ -1,7 +1,9 @@
 /* A periodic lattice gas: square or triangular lattice filling a periodic box, random velocity directions
    with zero total momentum and the total kinetic energy split equally among the directions, and the same
-   specific internal energy everywhere. The periodic 36-particle test (seed section 5), the SPAM/MD
-   isomorph, the Lyapunov system of section 9 and the benchmarks are lattice scenes. */
+   specific internal energy everywhere. The periodic 36-particle test (seed section 5), the SPAM/MD isomorph,
+   the Lyapunov system of section 9 and the benchmarks are lattice scenes. -spam_lattice_wave A with
+   -spam_lattice_wave_mode K gives instead v_x = A sin(2 pi K x / L_x) and no other component (zero total
+   momentum, no kinetic-energy scaling): sound waves (share/scenes/tait_wave.opts). */
 #include <spam/impl/simimpl.h>
 
 typedef struct {
@@ -9,6 +11,8 @@ typedef struct {
   PetscReal spacing;
   PetscInt  kind; /* 0 square (cubic), 1 triangular (2D) */
   PetscReal jitter;
+  PetscReal wave;      /* amplitude of v_x = A sin(2 pi K x / L_x); 0: random velocities */
+  PetscInt  wave_mode; /* K */
 } Lattice;
 
 static const char *const LatticeKinds[] = {"square", "triangular", "LatticeKind", "LATTICE_", NULL};
@@ -24,6 +28,8 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsIntArray("-spam_lattice_n", "Lattice points in each direction", "SpamSceneCreate_Lattice", lat->n, &nn, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_spacing", "Nearest-neighbour spacing", "SpamSceneCreate_Lattice", lat->spacing, &lat->spacing, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
+  PetscCall(PetscOptionsReal("-spam_lattice_wave", "Amplitude A of the initial velocity v_x = A sin(2 pi K x / L_x), instead of random velocities (0: off)", "SpamSceneCreate_Lattice", lat->wave, &lat->wave, NULL));
+  PetscCall(PetscOptionsInt("-spam_lattice_wave_mode", "Wave number K (whole wavelengths in the box) of -spam_lattice_wave", "SpamSceneCreate_Lattice", lat->wave_mode, &lat->wave_mode, NULL));
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }
@@ -35,6 +41,7 @@ static PetscErrorCode LatticeView(SpamSim sim, PetscViewer viewer)
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->dim > 1 ? lat->n[1] : 1,
                                    sim->dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
+  if (lat->wave != 0.0) PetscCall(PetscViewerASCIIPrintf(viewer, "initial velocity v_x = %g sin(2 pi %" PetscInt_FMT " x / L_x) instead of random velocities\n", (double)lat->wave, lat->wave_mode));
   PetscFunctionReturn(0);
 }
 
@@ -59,6 +66,8 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
     PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
   PetscCheck(lat->spacing > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive, got %g", (double)lat->spacing);
   PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
+  PetscCheck(!PetscIsInfOrNanReal(lat->wave), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave must be finite");
+  PetscCheck(lat->wave == 0.0 || lat->wave_mode >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave_mode must be a positive whole number of wavelengths in the box, got %" PetscInt_FMT, lat->wave_mode);
   PetscCheck(lat->kind == 0 || lat->n[1] % 2 == 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "A periodic triangular lattice needs an even number of rows in -spam_lattice_n, got %" PetscInt_FMT, lat->n[1]);
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -86,8 +95,11 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       if (lat->kind == 1 && d == 0 && idx[1] % 2) up[d] += 0.5 * a[0];
       if (lat->jitter > 0.0) up[d] += lat->jitter * lat->spacing * (SpamRandomUniform(sim->seed, g, 10 + (PetscInt)d) - 0.5);
     }
-    /* a random direction: uniform angle in 2D, normalized Gaussian in 3D */
-    if (dim == 1) up[dim] = SpamRandomUniform(sim->seed, g, 0) < 0.5 ? -1.0 : 1.0;
+    /* a sinusoidal v_x, or a random direction: uniform angle in 2D, normalized Gaussian in 3D */
+    if (lat->wave != 0.0) {
+      for (PetscInt d = 0; d < dim; d++) up[dim + d] = 0.0;
+      up[dim] = lat->wave * PetscSinReal(2.0 * PETSC_PI * lat->wave_mode * up[0] / sim->box_hi[0]);
+    } else if (dim == 1) up[dim] = SpamRandomUniform(sim->seed, g, 0) < 0.5 ? -1.0 : 1.0;
     else if (dim == 2) {
       PetscReal th = 2.0 * PETSC_PI * SpamRandomUniform(sim->seed, g, 0);
       up[dim]      = PetscCosReal(th);
@@ -106,7 +118,7 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
     type[nloc] = sim->default_type;
     nloc++;
   }
-  /* zero total momentum, then each direction's kinetic energy to kinetic0 / dim */
+  /* zero total momentum, then (random velocities) each direction's kinetic energy to kinetic0 / dim */
   PetscCall(MPIU_Allreduce(mom, gmom, dim, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt p = 0; p < nloc; p++)
     for (PetscInt d = 0; d < dim; d++) {
@@ -114,7 +126,7 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       ke[d] += 0.5 * sim->mass * u[p * nvar + dim + d] * u[p * nvar + dim + d];
     }
   PetscCall(MPIU_Allreduce(ke, gke, dim, MPIU_REAL, MPIU_SUM, comm));
-  for (PetscInt p = 0; p < nloc; p++)
+  for (PetscInt p = 0; p < nloc && lat->wave == 0.0; p++)
     for (PetscInt d = 0; d < dim; d++) u[p * nvar + dim + d] *= gke[d] > 0.0 ? PetscSqrtReal(sim->kinetic0 / dim / gke[d]) : 0.0;
   PetscCall(SpamSimAddParticles(sim, nloc, u, id, type, NULL));
   PetscCall(PetscFree3(u, id, type));
@@ -129,6 +141,7 @@ PetscErrorCode SpamSceneCreate_Lattice(SpamSim sim)
   PetscCall(PetscNew(&lat));
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) lat->n[d] = 6;
   lat->spacing                  = 1.0;
+  lat->wave_mode                = 1;
   sim->scene_data               = lat;
   sim->scene_ops.setfromoptions = LatticeSetFromOptions;
   sim->scene_ops.build          = LatticeBuild;
