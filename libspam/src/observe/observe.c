@@ -121,6 +121,7 @@ static PetscErrorCode ObserveStability(SpamSim sim, PetscInt step, const SpamEne
     if (PetscIsInfOrNanReal(res)) loc = 2;
     else if (PetscAbsReal(res) > sim->blowup_energy * scale) loc = 1;
   } else if (sim->series.n && PetscAbsReal(en->total - sim->series.total[0]) > sim->blowup_energy * PetscAbsReal(sim->series.total[0])) loc = 1;
+  if (!loc && sim->stage_eos_invalid) loc = 5; /* the last pass 1 met a state its EOS cannot hold */
   for (PetscInt p = 0; p < sim->nown && !loc; p++)
     for (PetscInt d = 0; d < sim->dim; d++) {
       PetscReal x = u[p * sim->nstate + d];
@@ -129,7 +130,7 @@ static PetscErrorCode ObserveStability(SpamSim sim, PetscInt step, const SpamEne
     }
   PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   if (glob) {
-    const char *why[]    = {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin"};
+    const char *why[]    = {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin", "a density and energy outside the range of the equation of state -spam_eos"};
     sim->unstable        = PETSC_TRUE;
     sim->unstable_step   = step;
     sim->unstable_reason = glob;
