@@ -30,6 +30,7 @@ PetscErrorCode SpamEOSRegisterAll(void)
   PetscCall(SpamEOSRegister("ideal", SpamEOSCreate_Ideal));
   PetscCall(SpamEOSRegister("isentropic", SpamEOSCreate_Isentropic));
   PetscCall(SpamEOSRegister("rho2m1", SpamEOSCreate_Rho2m1));
+  PetscCall(SpamEOSRegister("gamma", SpamEOSCreate_Gamma));
   PetscFunctionReturn(0);
 }
 

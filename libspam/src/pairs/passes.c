@@ -9,6 +9,7 @@
 #include "../interact/md.h"
 #include "../interact/transport.h"
 #include "../interact/body.h"
+#include "../interact/artvisc.h"
 
 static inline PetscBool PairIsMD(const PetscInt *type, PetscInt i, PetscInt j)
 {
@@ -97,7 +98,8 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   PetscFunctionReturn(0);
 }
 
-/* Pass 1, after the density sums of SpamPairTableFill: P/rho^2, P, T from the EOS, refreshed on ghosts. */
+/* Pass 1, after the density sums of SpamPairTableFill: P/rho^2, P, T and the sound speed c from the EOS,
+   refreshed on ghosts. */
 PetscErrorCode SpamPassDensity(SpamSim sim)
 {
   PetscInt   n = sim->nown, nvar = sim->nvar, dim = sim->dim;
@@ -108,10 +110,12 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   sim->stage_c2max  = 0.0;
   sim->stage_rhomin = PETSC_MAX_REAL;
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
+    PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)], c2;
     (void)sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]);
+    c2            = SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e);
+    a[SPAM_AUX_C] = PetscSqrtReal(PetscMax(c2, 0.0));
     if (sim->ptype[i] != SPAM_TYPE_FLUID) continue;
-    sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));
+    sim->stage_c2max  = PetscMax(sim->stage_c2max, c2);
     sim->stage_rhomin = PetscMin(sim->stage_rhomin, a[SPAM_AUX_RHO]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassDensity, 0, 0, 0, 0));
@@ -158,7 +162,7 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
   const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate, nf = sim->nflux, nsig = sim->nsig;
   const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
   const PetscInt  *type  = sim->ptype;
-  const PetscBool  atoms = sim->has_atoms, transport = sim->transport;
+  const PetscBool  atoms = sim->has_atoms, transport = sim->transport, artvisc = sim->artvisc;
 
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
@@ -174,6 +178,14 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, PetscReal F[])
       SpamIactTransportRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
     } else {
       SpamIactEulerRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
+      /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta): per particle it needs rho and c, on ghosts too */
+      if (artvisc) {
+        const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
+        PetscReal        fav[SPAM_MAX_DIM], deav;
+        SpamIactArtViscRates(dim, m, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], ai[SPAM_AUX_C], aj[SPAM_AUX_C], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
+        for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
+        de += deav;
+      }
     }
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
     F[i * bs + SPAM_E(dim)] += de + heat;

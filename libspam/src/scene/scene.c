@@ -18,6 +18,7 @@ PetscErrorCode SpamSceneRegisterAll(void)
   SpamSceneRegisterAllCalled = PETSC_TRUE;
   PetscCall(SpamSceneRegister("lattice", SpamSceneCreate_Lattice));
   PetscCall(SpamSceneRegister("channel", SpamSceneCreate_Channel));
+  PetscCall(SpamSceneRegister("tube", SpamSceneCreate_Tube));
   PetscFunctionReturn(0);
 }
 

@@ -73,6 +73,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamSimSetFromOptions", sim->gravity, &sim->ngravity, &flg));
   if (!flg) sim->ngravity = 0;
   PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamSimSetFromOptions", sim->artvisc_alpha, &sim->artvisc_alpha, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamSimSetFromOptions", sim->artvisc_beta, &sim->artvisc_beta, NULL));
   PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
@@ -129,6 +131,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   PetscCheck(sim->eta >= 0.0 && sim->eta_v >= 0.0 && sim->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
+  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_alpha) && sim->artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g", (double)sim->artvisc_alpha);
+  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_beta) && sim->artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->artvisc_beta);
+  sim->artvisc = (PetscBool)(sim->artvisc_alpha > 0.0 || sim->artvisc_beta > 0.0);
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
   PetscCheck(sim->ngravity == 0 || sim->ngravity == sim->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, sim->ngravity);
   sim->has_gravity = PETSC_FALSE;
@@ -218,7 +223,9 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->nstate         = sim->nvar + sim->nledger + sim->nts_slots;
   sim->transport      = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
   sim->nsig           = sim->dim * (sim->dim + 1) / 2;
-  sim->nflux          = sim->nsig + sim->dim;
+  PetscCheck(!sim->artvisc || !sim->transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
+             (double)sim->artvisc_alpha, (double)sim->artvisc_beta, sim->transport_always ? " and drop -spam_transport_always" : "");
+  sim->nflux = sim->nsig + sim->dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
@@ -299,6 +306,7 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   if (sim->has_gravity) PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->gravity[0], (double)sim->gravity[1], (double)sim->gravity[2]));
   if (sim->transport) PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
   else PetscCall(PetscViewerASCIIPrintf(viewer, "inviscid, non-conducting\n"));
+  if (sim->artvisc) PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)sim->artvisc_alpha, (double)sim->artvisc_beta, 0.01));
   if (sim->has_atoms && sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1,
                                    sim->dim > 2 ? sim->proc_grid[2] : 1));

@@ -49,6 +49,8 @@ PetscErrorCode SpamTSCheckPositionForces(TS ts, SpamSim sim, const char hint[])
              (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : "", hint ? hint : "");
   PetscCheck(!sim->has_fluid || !sim->eos->energy_dependent, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but -spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk%s", type,
              sim->eos_type, hint ? hint : "");
+  PetscCheck(!sim->artvisc, comm, PETSC_ERR_ARG_INCOMP, "-ts_type %s needs forces that depend on positions only, but the artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) makes them depend on velocities: set both to 0, or use -ts_type rk%s", type,
+             (double)sim->artvisc_alpha, (double)sim->artvisc_beta, hint ? hint : "");
   PetscCall(SpamTSCheckFixedStep(ts));
   PetscFunctionReturn(0);
 }

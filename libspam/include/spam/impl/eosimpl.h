@@ -61,5 +61,6 @@ static inline PetscReal SpamEOSSound2(const struct _p_SpamEOS *eos, PetscReal rh
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Ideal(SpamEOS);
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS);
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Rho2m1(SpamEOS);
+PETSC_EXTERN PetscErrorCode SpamEOSCreate_Gamma(SpamEOS);
 
 #endif

@@ -29,6 +29,7 @@ enum {
   SPAM_AUX_PRHO2,
   SPAM_AUX_P,
   SPAM_AUX_T,
+  SPAM_AUX_C, /* adiabatic sound speed (artificial viscosity) */
   SPAM_NAUX
 };
 
@@ -141,6 +142,8 @@ struct _p_SpamSim {
   PetscBool     has_walls;        /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
+  PetscReal     artvisc_alpha, artvisc_beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
+  PetscBool     artvisc;                     /* alpha > 0 or beta > 0 */
 
   /* scene */
   PetscFunctionList    scene_list;
@@ -255,6 +258,7 @@ PETSC_EXTERN PetscFunctionList SpamSceneList;
 PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Channel(SpamSim);
+PETSC_INTERN PetscErrorCode    SpamSceneCreate_Tube(SpamSim);
 PETSC_INTERN PetscReal         SpamRandomUniform(PetscInt64, PetscInt64, PetscInt);
 
 /* observe/ */
