@@ -63,6 +63,27 @@ spam_bad(skin "-spam_skin" -spam_skin -0.1)
 spam_bad(dim "-spam_dim" -spam_dim 4)
 spam_bad(twin "-spam_twin" -spam_twin foo)
 spam_bad(isomorph_eos "-spam_eos isentropic" -spam_twin isomorph)
+spam_bad(artvisc_alpha "-spam_artvisc_alpha must be finite and >= 0" -spam_artvisc_alpha -1)
+spam_bad(artvisc_beta "-spam_artvisc_beta must be finite and >= 0" -spam_artvisc_beta nan)
+spam_bad(artvisc_leapfrog "the artificial viscosity" -spam_eos isentropic -spam_artvisc_alpha 1 -ts_type leapfrog)
+spam_bad(artvisc_stoermer4 "the artificial viscosity" -spam_eos isentropic -spam_artvisc_beta 1 -ts_type stoermer4)
+spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_alpha 1 -spam_eta 1)
+spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
+set(TUBE -options_file ${SPAM_SCENES}/shocktube.opts)
+function(spam_bad_tube name pattern)
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${TUBE} ${BADOUT} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endfunction()
+spam_bad_tube(tube_n "-spam_tube_n 100 puts 12.5" -spam_tube_n 100)
+spam_bad_tube(tube_mass "drop -spam_mass" -spam_mass 1)
+spam_bad_tube(tube_dim "use -spam_dim 1" -spam_dim 2)
+spam_bad_tube(tube_state "-spam_tube_left and -spam_tube_right take rho,P" -spam_tube_left 1)
+spam_bad_tube(tube_eos "does not depend on e" -spam_eos isentropic)
+
+# Monaghan's artificial viscosity: pair symmetry and conservation on random pairs (SWIFT's testSymmetry);
+# the shock tube with it conserves energy (RK4 alone: ~1e-8 at 100 steps) and momentum, on 1 and 2 ranks alike.
+spam_c_test(test_artvisc)
+spam_add_test(artvisc_pairs 1 test_artvisc)
+spam_add_test(shocktube 1 check_figures ${TUBE} -check "energy_drift_rel<=1e-6,momentum_max<=1e-12,unstable<=0")
 
 # Parallel runs agree with the serial run to rounding (each test runs both, in one mpiexec).
 spam_c_test(test_parallel)
@@ -76,6 +97,7 @@ endforeach()
 spam_add_test(parallel_periodic36_5dp_n2 2 test_parallel ${P36} -ts_rk_type 5dp -ts_adapt_type basic -ts_rtol 1e-8 -ts_atol 1e-8 -steps 100 -tol 1e-8)
 spam_add_test(parallel_gas3d_n2 2 test_parallel -spam_dim 3 -spam_lattice_n 12,12,12 -spam_lattice_jitter 0.2 -spam_h 2 -spam_e0 1 -spam_kinetic_energy 1728 -steps 50)
 spam_add_test(parallel_md_n2 2 test_parallel ${P36} -spam_model md -spam_potential kernel -steps 100)
+spam_add_test(parallel_shocktube_n2 2 test_parallel ${TUBE} -steps 100)
 
 # HDF5 particle output: frames read back through PETSc's HDF5 viewer, no temporary files left.
 spam_c_test(test_output)

@@ -84,3 +84,22 @@ def test_driver_two_ranks(tmp_path):
     for key, f in serial.items():
         a, b = f["value"], parallel[key]["value"]
         assert abs(a - b) <= 1e-10 * abs(a) + 1e-13, f"{key}: {a!r} on 1 rank, {b!r} on 2"
+
+
+def test_shocktube_converges(tmp_path):
+    """shocktube --quick: Sod's tube at N = 200 and 400 particles in the dense half. The L1 density error
+    against the exact Riemann solution is what we measure (0.028 and 0.016, ~6.4 / N: first order, as shocks
+    and contacts allow) within a 1.6x margin (10 / N), and it falls with N at a fitted order of at least 0.5
+    (we see 0.84 from these two, 0.93 over N = 200 to 3200). Without viscosity the shock rings."""
+    cmd = [sys.executable, "-B", str(DRIVERS / "shocktube.py"), "--quick", "--no-progress", "--out", str(tmp_path)]
+    proc = subprocess.run(cmd, capture_output=True, text=True, timeout=120, env=child_env(), cwd=SOURCE_DIR)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    result = json.loads((tmp_path / "shocktube.json").read_text())
+    l1 = result["l1"]
+    assert l1["N200"]["rho"] <= 10.0 / 200 and l1["N400"]["rho"] <= 10.0 / 400, l1
+    assert l1["N400"]["rho"] < 0.75 * l1["N200"]["rho"], l1
+    for q in ("rho", "v", "p"):
+        assert l1["N400"][q] < l1["N200"][q], (q, l1)
+        assert result["fits"][q]["order"] >= 0.5, result["fits"]
+    assert result["exact"]["p_star"] == pytest.approx(0.30313, abs=5e-6)
+    assert result["figures"]["noav_over_av_ringing"]["value"] >= 3.0
