@@ -32,6 +32,7 @@ PetscErrorCode SpamEOSRegisterAll(void)
   PetscCall(SpamEOSRegister("rho2m1", SpamEOSCreate_Rho2m1));
   PetscCall(SpamEOSRegister("dense", SpamEOSCreate_Dense));
   PetscCall(SpamEOSRegister("tait", SpamEOSCreate_Tait));
+  PetscCall(SpamEOSRegister("gamma", SpamEOSCreate_Gamma));
   PetscFunctionReturn(0);
 }
 

@@ -149,6 +149,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   PetscCheck(sim->eta >= 0.0 && sim->eta_v >= 0.0 && sim->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
+  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_alpha) && sim->artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g", (double)sim->artvisc_alpha);
+  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_beta) && sim->artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->artvisc_beta);
+  sim->artvisc = (PetscBool)(sim->artvisc_alpha > 0.0 || sim->artvisc_beta > 0.0);
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
   PetscCheck(sim->ngravity == 0 || sim->ngravity == sim->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, sim->ngravity);
   sim->has_gravity = PETSC_FALSE;
@@ -253,7 +256,9 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->layout.nstate  = sim->nstate;
   sim->transport      = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
   sim->nsig           = sim->dim * (sim->dim + 1) / 2;
-  sim->nflux          = sim->nsig + sim->dim;
+  PetscCheck(!sim->artvisc || !sim->transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
+             (double)sim->artvisc_alpha, (double)sim->artvisc_beta, sim->transport_always ? " and drop -spam_transport_always" : "");
+  sim->nflux = sim->nsig + sim->dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
@@ -308,7 +313,10 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     for (PetscInt b = 0; b < SPAM_NTYPES; b++)
       if (sim->type_present[a] && sim->type_present[b] && sim->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
   if (!continuum) {
-  } else if (sim->transport)
+  } else if (sim->artvisc)
+    PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "the artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) makes them depend on velocities: set both to 0, or use -ts_type rk",
+                            (double)sim->artvisc_alpha, (double)sim->artvisc_beta));
+  else if (sim->transport)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk",
                             (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : ""));
   else if (sim->has_fluid && sim->eos->energy_dependent)

@@ -31,6 +31,7 @@ PetscErrorCode SpamTermRegisterAll(void)
   SpamTermRegisterAllCalled = PETSC_TRUE;
   PetscCall(SpamTermRegister("euler", SpamTermCreate_Euler));
   PetscCall(SpamTermRegister("transport", SpamTermCreate_Transport));
+  PetscCall(SpamTermRegister("artvisc", SpamTermCreate_ArtVisc));
   PetscCall(SpamTermRegister("md", SpamTermCreate_MD));
   PetscCall(SpamTermRegister("walls", SpamTermCreate_Walls));
   PetscCall(SpamTermRegister("gravity", SpamTermCreate_Gravity));

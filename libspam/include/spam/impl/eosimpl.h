@@ -63,5 +63,6 @@ PETSC_EXTERN PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS);
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Rho2m1(SpamEOS);
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Dense(SpamEOS);
 PETSC_EXTERN PetscErrorCode SpamEOSCreate_Tait(SpamEOS);
+PETSC_EXTERN PetscErrorCode SpamEOSCreate_Gamma(SpamEOS);
 
 #endif

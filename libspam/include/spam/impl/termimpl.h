@@ -81,6 +81,7 @@ PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
 
 PETSC_INTERN PetscErrorCode SpamTermCreate_Euler(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Transport(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_MD(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Walls(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Gravity(SpamTerm);

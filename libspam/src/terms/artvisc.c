@@ -1,0 +1,41 @@
+/* Monaghan's artificial viscosity (Monaghan and Gingold 1983; not in the seed): Pi_ij on approaching pairs of
+   smoothed particles, added to the inviscid rates in the continuum branch of the rates loop (SpamIactArtVisc in
+   interact/artvisc.h). It needs the sound speeds of both members, which pass 1 stores (SPAM_AUX_C) and the
+   ghost refresh after it carries. Note spam's h is the kernel's full range, twice Monaghan's smoothing length:
+   alpha = beta = 0.5 here are his alpha = 1, beta = 2. */
+#include <spam/impl/simimpl.h>
+
+static PetscErrorCode ArtViscSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  PetscFunctionBegin;
+  (void)term;
+  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", sim->artvisc_alpha, &sim->artvisc_alpha, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", sim->artvisc_beta, &sim->artvisc_beta, NULL));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
+{
+  PetscFunctionBegin;
+  (void)term;
+  *active = (PetscBool)(sim->artvisc && sim->has_fluid);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ArtViscView(SpamTerm term, SpamSim sim, PetscViewer viewer)
+{
+  PetscFunctionBegin;
+  (void)term;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)sim->artvisc_alpha, (double)sim->artvisc_beta, 0.01));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm term)
+{
+  PetscFunctionBegin;
+  term->pair               = SPAM_PAIR_CONTINUUM;
+  term->ops.setfromoptions = ArtViscSetFromOptions;
+  term->ops.setup          = ArtViscSetUp;
+  term->ops.view           = ArtViscView;
+  PetscFunctionReturn(0);
+}
