@@ -4,7 +4,8 @@
      records <- u (owned), ghost records          SpamHaloRefreshRecords
      pair table and density sums                   pass 1, the rule table's density kinds
      EOS: P/rho^2, P, kT                           pass 1 finalize
-     ghost rho, P/rho^2, P, kT                     SpamHaloRefreshAux
+     the terms' own fields of pass 1               e.g. the sound speed of the artificial viscosity
+     ghost rho, P/rho^2, P, kT and those fields    SpamHaloRefreshAux
      gradients, stresses, heat fluxes              pass 2, when the transport term acts
      ghost stresses and heat fluxes                SpamHaloRefreshFlux
      pair rates                                    pass 3, the rule table's rate kinds
@@ -60,6 +61,8 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   PetscCall(SpamPairTableFill(sim, sim->has_fluid));
   if (sim->has_fluid) {
     PetscCall(SpamPassDensity(sim));
+    for (PetscInt t = 0; t < sim->nterms; t++)
+      if (sim->terms[t]->ops.density) PetscCall((*sim->terms[t]->ops.density)(sim->terms[t], sim));
     PetscCall(SpamHaloRefreshAux(sim));
   }
   if (sim->transport) {
@@ -73,6 +76,28 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   /* slots past the ledger (integrator history, module slots) are their owners' */
   for (PetscInt p = 0; p < sim->nown; p++)
     for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+  PetscFunctionReturn(0);
+}
+
+/* A per-particle field of pass 1 that a term computes (its density op) and needs on ghosts: a slot of the aux
+   record, refreshed with it. Called from a term's setup, before the work arrays exist; registering a name twice
+   returns the same slot. */
+PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscInt *offset)
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
+  for (PetscInt k = SPAM_NAUX_BASE; k < sim->naux; k++) {
+    PetscCall(PetscStrcmp(sim->aux_names[k], name, &same));
+    if (same) {
+      *offset = k;
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCheck(sim->naux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
+  PetscCall(PetscStrncpy(sim->aux_names[sim->naux], name, sizeof(sim->aux_names[0])));
+  *offset = sim->naux++;
   PetscFunctionReturn(0);
 }
 

@@ -297,8 +297,11 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->has_atoms          = (PetscBool)gflags[SPAM_TYPE_ATOM];
   sim->has_wall_particles = (PetscBool)gflags[SPAM_TYPE_WALL];
   PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
-  /* the terms that act in this run, in registration order */
+  /* the terms that act in this run, in registration order; they register the ghost fields they need */
   sim->nterms = 0;
+  sim->naux   = SPAM_NAUX_BASE;
+  sim->aux_c  = -1;
+  for (PetscInt k = 0; k < SPAM_NAUX_BASE; k++) PetscCall(PetscStrncpy(sim->aux_names[k], (const char *[]){"rho", "P/rho^2", "P", "kT"}[k], sizeof(sim->aux_names[0])));
   for (PetscInt t = 0; t < sim->nall_terms; t++) {
     PetscBool active = PETSC_TRUE;
     if (sim->all_terms[t]->ops.setup) PetscCall((*sim->all_terms[t]->ops.setup)(sim->all_terms[t], sim, &active));

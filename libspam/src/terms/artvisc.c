@@ -19,6 +19,21 @@ static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active
   PetscFunctionBegin;
   (void)term;
   *active = (PetscBool)(sim->artvisc && sim->has_fluid);
+  if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &sim->aux_c));
+  PetscFunctionReturn(0);
+}
+
+/* c of every owned particle, after the EOS of pass 1; the ghost refresh then carries it */
+static PetscErrorCode ArtViscDensity(SpamTerm term, SpamSim sim)
+{
+  const PetscInt naux = sim->naux, ac = sim->aux_c, nvar = sim->nvar, dim = sim->dim;
+
+  PetscFunctionBegin;
+  (void)term;
+  for (PetscInt i = 0; i < sim->nown; i++) {
+    PetscReal *a = &sim->aux[i * naux], c2 = SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], sim->rec[i * nvar + SPAM_E(dim)]);
+    a[ac] = PetscSqrtReal(PetscMax(c2, 0.0));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -36,6 +51,7 @@ PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm term)
   term->pair               = SPAM_PAIR_CONTINUUM;
   term->ops.setfromoptions = ArtViscSetFromOptions;
   term->ops.setup          = ArtViscSetUp;
+  term->ops.density        = ArtViscDensity;
   term->ops.view           = ArtViscView;
   PetscFunctionReturn(0);
 }

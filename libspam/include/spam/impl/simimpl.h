@@ -19,15 +19,17 @@
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
 
-/* Per-particle derived quantities, computed in the passes and refreshed on ghosts. */
+/* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
+   and kT always; after them the fields that terms register (SpamSimRegisterGhostField), e.g. the sound speed of
+   the artificial viscosity. sim->naux of them per particle. */
 enum {
   SPAM_AUX_RHO = 0,
   SPAM_AUX_PRHO2,
   SPAM_AUX_P,
   SPAM_AUX_T,
-  SPAM_AUX_C, /* adiabatic sound speed (artificial viscosity) */
-  SPAM_NAUX
+  SPAM_NAUX_BASE
 };
+#define SPAM_MAX_AUX 16
 
 /* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
    own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
@@ -135,6 +137,9 @@ struct _p_SpamSim {
   PetscReal     skin, rlist;
   PetscReal     artvisc_alpha, artvisc_beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
   PetscBool     artvisc;                     /* alpha > 0 or beta > 0 */
+  PetscInt      aux_c;                       /* the sound speed's slot in the aux record, -1 unless a term registered it */
+  PetscInt      naux;                        /* aux record length: SPAM_NAUX_BASE plus the registered ghost fields */
+  char          aux_names[SPAM_MAX_AUX][32];
 
   /* scene */
   PetscFunctionList    scene_list;
@@ -216,6 +221,7 @@ PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscRe
 /* model/: the sequencer of an RHS evaluation and of re-neighbouring */
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
 PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);

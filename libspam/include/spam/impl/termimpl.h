@@ -58,6 +58,7 @@ typedef struct _p_SpamSim  *SpamSimHandle; /* = SpamSim of spam.h, without inclu
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamTerm, SpamSimHandle, PetscOptionItems *);
   PetscErrorCode (*setup)(SpamTerm, SpamSimHandle, PetscBool *);                     /* says whether the term acts in this run */
+  PetscErrorCode (*density)(SpamTerm, SpamSimHandle);                                /* per-particle fields after pass 1, before the ghost refresh */
   PetscErrorCode (*particle)(SpamTerm, SpamSimHandle, PetscReal[]);                  /* per-particle rates, after the pairs */
   PetscErrorCode (*energy)(SpamTerm, SpamSimHandle, const PetscReal[], PetscReal *); /* this rank's share of its energy */
   PetscErrorCode (*view)(SpamTerm, SpamSimHandle, PetscViewer);
