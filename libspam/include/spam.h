@@ -61,9 +61,12 @@ PETSC_EXTERN PetscErrorCode SpamSimGetDensity(SpamSim, const PetscReal **);
 PETSC_EXTERN PetscErrorCode SpamSimGetParticleIds(SpamSim, const PetscInt **);
 PETSC_EXTERN PetscErrorCode SpamSimGetParticleTypes(SpamSim, const PetscInt **);
 
-/* Figures of the run (named in snake_case); a figure not yet known is reported as not found. */
+/* Figures of the run (named in snake_case): numbers, lists of numbers or strings. SpamSimGetFigure finds numbers;
+   a figure not yet known, or not a number, is reported as not found. */
 PETSC_EXTERN PetscErrorCode SpamSimGetFigure(SpamSim, const char[], PetscReal *, PetscBool *);
 PETSC_EXTERN PetscErrorCode SpamSimSetFigure(SpamSim, const char[], PetscReal);
+PETSC_EXTERN PetscErrorCode SpamSimSetFigureList(SpamSim, const char[], PetscInt, const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SpamSimSetFigureString(SpamSim, const char[], const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);

@@ -38,7 +38,7 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "layoutimpl.h", "termimpl.h", "simimpl.h"]
+layers = ["tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "layoutimpl.h", "termimpl.h", "monitorimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
 for f in sorted((src / "include" / "spam" / "impl").glob("*.h")):
     for n, inc in includes(f):

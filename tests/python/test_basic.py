@@ -511,3 +511,14 @@ def test_adaptive_steps_within_the_skin(periodic36):
     # the error control alone proposes steps of ~1.7 here, 2.5 x the sound estimate: each was redone twice
     assert cost["step_redos"] == 0 and cost["rhs_evaluations"] <= 7 * steps + 7
     assert 10.0 / steps <= 0.4 * skin / vmax * 1.5  # the mean step is of the order of the skin bound
+
+
+# (k) figures may be strings: an unstable run says why, in words, beside its numeric reason
+def test_unstable_why_is_a_string(periodic36):
+    with spam.Simulation(periodic36, eos="dense", e0=0.0, ts_max_steps=100) as sim:
+        sim.solve()
+        figures = sim.summary()["figures"]
+        assert figures["unstable"] == 1 and figures["unstable_reason"] == 5
+        assert figures["unstable_why"] == "a density and energy outside the range of the equation of state -spam_eos"
+        with pytest.raises(KeyError):
+            sim.figure("unstable_why")  # figure() returns numbers only

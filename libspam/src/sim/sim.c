@@ -348,7 +348,15 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
-  PetscCall(SpamObserve(sim, 0, 0.0));
+  /* the monitors, in observation order */
+  PetscCall(SpamMonitorAddTwin(sim));
+  PetscCall(SpamMonitorAddEnergy(sim));
+  PetscCall(SpamMonitorAddWalls(sim));
+  PetscCall(SpamMonitorAddStability(sim));
+  PetscCall(SpamMonitorAddTimeStep(sim));
+  PetscCall(SpamMonitorAddPrint(sim));
+  PetscCall(SpamMonitorAddOutput(sim));
+  PetscCall(SpamSimMonitorsObserve(sim, 0, 0.0));
   PetscFunctionReturn(0);
 }
 
@@ -421,9 +429,9 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(PetscFree(sim->pgroup));
   PetscCall(PetscFree(sim->flux));
   PetscCall(PetscFree(sim->grad));
+  PetscCall(SpamSimMonitorsDestroy(sim));
   PetscCall(SpamWallsDestroy(&sim->walls));
-  PetscCall(SpamSeriesDestroy(&sim->series));
-  PetscCall(PetscFree(sim->figures));
+  PetscCall(SpamSimFiguresDestroy(sim));
   if (sim->own_options) {
     PetscCall(PetscObjectSetOptions((PetscObject)sim, NULL));
     PetscCall(PetscOptionsDestroy(&sim->own_options));

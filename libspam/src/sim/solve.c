@@ -90,7 +90,7 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
     PetscCall(TSGetStepNumber(sim->ts, &step));
     PetscCall(TSGetTime(sim->ts, &t));
-    PetscCall(SpamObserve(sim, step, t));
+    PetscCall(SpamSimMonitorsObserve(sim, step, t));
   }
   PetscCall(PetscTime(&t1));
   sim->wall_seconds += t1 - t0;
@@ -124,7 +124,7 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
   PetscCall(TSGetMaxTime(sim->ts, &maxtime));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(SpamSimAdvance(sim, maxsteps - step, maxtime));
-  PetscCall(SpamObserveFinish(sim));
+  PetscCall(SpamSimMonitorsFinish(sim));
   if (sim->output) {
     PetscCall(TSGetStepNumber(sim->ts, &step));
     if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */

@@ -12,6 +12,7 @@
 #include <spam/impl/potentialimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/layoutimpl.h>
+#include <spam/impl/monitorimpl.h>
 #include "../../../src/interact/tensor.h"
 
 #define SPAM_NAME_LEN 64
@@ -74,15 +75,20 @@ typedef struct {
   PetscReal *dwr; /* w'(r)/r (w goes into the density sums; r_i - r_j is taken again from the records) */
 } SpamPairTable;
 
-typedef struct {
-  PetscInt   n, cap;
-  PetscReal *t, *kinetic, *internal, *potential, *total, *pmax, *twin_sep;
-  PetscInt  *step;
-} SpamSeries;
+/* A figure of the run: a number, a list of numbers or a string. */
+typedef enum {
+  SPAM_FIGURE_NUMBER,
+  SPAM_FIGURE_LIST,
+  SPAM_FIGURE_STRING
+} SpamFigureKind;
 
 typedef struct {
-  char      name[SPAM_NAME_LEN];
-  PetscReal value;
+  char           name[SPAM_NAME_LEN];
+  SpamFigureKind kind;
+  PetscReal      value;
+  PetscReal     *list;
+  PetscInt       nlist;
+  char          *string;
 } SpamFigure;
 
 /* Wall ledgers summed per wall group, and the bulk's energy and momentum, at each observation. */
@@ -186,8 +192,9 @@ struct _p_SpamSim {
   PetscReal      average_after; /* time averages and fluctuations start here, past the initial transient */
   char           run_name[SPAM_NAME_LEN];
   char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
-  SpamSeries     series;
   SpamWallSeries walls;
+  SpamMonitor    monitors[16]; /* in observation order */
+  PetscInt       nmonitors, observed_steps, last_observed_step;
   PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
@@ -260,15 +267,9 @@ PETSC_INTERN PetscErrorCode    SpamSceneCreate_Tube(SpamSim);
 PETSC_INTERN PetscReal         SpamRandomUniform(PetscInt64, PetscInt64, PetscInt);
 
 /* observe/ */
-PETSC_INTERN PetscErrorCode SpamObserve(SpamSim, PetscInt, PetscReal);
-PETSC_INTERN PetscErrorCode SpamObserveFinish(SpamSim);
-PETSC_INTERN PetscErrorCode SpamSeriesDestroy(SpamSeries *);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
-PETSC_INTERN PetscErrorCode SpamWallsObserve(SpamSim, PetscInt, PetscReal);
-PETSC_INTERN PetscErrorCode SpamWallsFinish(SpamSim);
-PETSC_INTERN PetscErrorCode SpamWallsEnergyResidual(SpamSim, PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode SpamSimFiguresDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
-PETSC_INTERN PetscErrorCode SpamWallsWriteJSON(SpamSim, FILE *);
 
 /* io/ */
 PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);

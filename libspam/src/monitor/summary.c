@@ -3,14 +3,18 @@
 #include <spam/impl/simimpl.h>
 #include <stdio.h>
 
-PetscErrorCode SpamSimSetFigure(SpamSim sim, const char name[], PetscReal value)
+/* The figure named name, created if new (its value released if it had one). */
+static PetscErrorCode FigureSlot(SpamSim sim, const char name[], SpamFigure **fig)
 {
   PetscFunctionBegin;
   for (PetscInt k = 0; k < sim->nfigures; k++) {
     PetscBool same;
     PetscCall(PetscStrcmp(sim->figures[k].name, name, &same));
     if (same) {
-      sim->figures[k].value = value;
+      *fig = &sim->figures[k];
+      PetscCall(PetscFree((*fig)->list));
+      PetscCall(PetscFree((*fig)->string));
+      (*fig)->nlist = 0;
       PetscFunctionReturn(0);
     }
   }
@@ -18,12 +22,109 @@ PetscErrorCode SpamSimSetFigure(SpamSim sim, const char name[], PetscReal value)
     sim->capfigures = PetscMax(2 * sim->capfigures, 32);
     PetscCall(PetscRealloc(sizeof(SpamFigure) * sim->capfigures, &sim->figures));
   }
-  PetscCall(PetscStrncpy(sim->figures[sim->nfigures].name, name, SPAM_NAME_LEN));
-  sim->figures[sim->nfigures].value = value;
-  sim->nfigures++;
+  *fig = &sim->figures[sim->nfigures++];
+  PetscCall(PetscMemzero(*fig, sizeof(**fig)));
+  PetscCall(PetscStrncpy((*fig)->name, name, SPAM_NAME_LEN));
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimSetFigure - Sets a figure of the run to a number (it appears in the summary and in SpamSimViewFigures())
+
+  Not collective
+
+  Input Parameters:
++ sim   - the simulation
+. name  - the figure's name, snake_case
+- value - its value
+
+  Level: intermediate
+
+.seealso: SpamSimSetFigureList(), SpamSimSetFigureString(), SpamSimGetFigure()
+@*/
+PetscErrorCode SpamSimSetFigure(SpamSim sim, const char name[], PetscReal value)
+{
+  SpamFigure *fig;
+
+  PetscFunctionBegin;
+  PetscCall(FigureSlot(sim, name, &fig));
+  fig->kind  = SPAM_FIGURE_NUMBER;
+  fig->value = value;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimSetFigureList - Sets a figure of the run to a list of numbers (e.g. a spectrum)
+
+  Not collective
+
+  Input Parameters:
++ sim    - the simulation
+. name   - the figure's name, snake_case
+. n      - the list's length
+- values - the numbers (copied)
+
+  Level: intermediate
+
+.seealso: SpamSimSetFigure(), SpamSimSetFigureString()
+@*/
+PetscErrorCode SpamSimSetFigureList(SpamSim sim, const char name[], PetscInt n, const PetscReal values[])
+{
+  SpamFigure *fig;
+
+  PetscFunctionBegin;
+  PetscCheck(n >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Figure %s: a list of %" PetscInt_FMT " numbers", name, n);
+  PetscCall(FigureSlot(sim, name, &fig));
+  fig->kind  = SPAM_FIGURE_LIST;
+  fig->nlist = n;
+  fig->value = n ? values[0] : 0.0;
+  PetscCall(PetscMalloc1(n + 1, &fig->list));
+  PetscCall(PetscArraycpy(fig->list, values, n));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimSetFigureString - Sets a figure of the run to a string (e.g. why a run stopped)
+
+  Not collective
+
+  Input Parameters:
++ sim   - the simulation
+. name  - the figure's name, snake_case
+- value - the text (copied)
+
+  Level: intermediate
+
+.seealso: SpamSimSetFigure(), SpamSimSetFigureList()
+@*/
+PetscErrorCode SpamSimSetFigureString(SpamSim sim, const char name[], const char value[])
+{
+  SpamFigure *fig;
+
+  PetscFunctionBegin;
+  PetscCall(FigureSlot(sim, name, &fig));
+  fig->kind = SPAM_FIGURE_STRING;
+  PetscCall(PetscStrallocpy(value ? value : "", &fig->string));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimGetFigure - Gets a figure of the run that is a number
+
+  Not collective
+
+  Input Parameters:
++ sim  - the simulation
+- name - the figure's name
+
+  Output Parameters:
++ value - its value
+- found - whether the run has that figure as a number
+
+  Level: intermediate
+
+.seealso: SpamSimSetFigure(), SpamSimSolve()
+@*/
 PetscErrorCode SpamSimGetFigure(SpamSim sim, const char name[], PetscReal *value, PetscBool *found)
 {
   PetscFunctionBegin;
@@ -31,12 +132,25 @@ PetscErrorCode SpamSimGetFigure(SpamSim sim, const char name[], PetscReal *value
   for (PetscInt k = 0; k < sim->nfigures; k++) {
     PetscBool same;
     PetscCall(PetscStrcmp(sim->figures[k].name, name, &same));
-    if (same) {
+    if (same && sim->figures[k].kind == SPAM_FIGURE_NUMBER) {
       *value = sim->figures[k].value;
       *found = PETSC_TRUE;
       break;
     }
   }
+  PetscFunctionReturn(0);
+}
+
+/* Releases the figures' lists and strings, then the figures. */
+PetscErrorCode SpamSimFiguresDestroy(SpamSim sim)
+{
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    PetscCall(PetscFree(sim->figures[k].list));
+    PetscCall(PetscFree(sim->figures[k].string));
+  }
+  PetscCall(PetscFree(sim->figures));
+  sim->nfigures = sim->capfigures = 0;
   PetscFunctionReturn(0);
 }
 
@@ -55,6 +169,22 @@ static void JSONNumber(FILE *fp, PetscReal v)
 {
   if (PetscIsInfOrNanReal(v)) fprintf(fp, "null");
   else fprintf(fp, "%.17g", (double)v);
+}
+
+static void JSONFigure(FILE *fp, const SpamFigure *fig)
+{
+  switch (fig->kind) {
+  case SPAM_FIGURE_NUMBER: JSONNumber(fp, fig->value); break;
+  case SPAM_FIGURE_STRING: JSONString(fp, fig->string); break;
+  case SPAM_FIGURE_LIST:
+    fputc('[', fp);
+    for (PetscInt q = 0; q < fig->nlist; q++) {
+      if (q) fprintf(fp, ", ");
+      JSONNumber(fp, fig->list[q]);
+    }
+    fputc(']', fp);
+    break;
+  }
 }
 
 /* "-a 1 -b -2.5 -flag" as JSON members; a token is an option when '-' is followed by a letter. */
@@ -114,27 +244,6 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
   PetscFunctionReturn(0);
 }
 
-/* The energy series, thinned to at most ~2000 points, for pictures. */
-static void JSONSeries(FILE *fp, const SpamSeries *s, PetscBool twin)
-{
-  PetscInt         every    = s->n > 2000 ? (s->n + 1999) / 2000 : 1;
-  const char      *names[6] = {"t", "kinetic", "internal", "potential", "total", "twin_separation"};
-  const PetscReal *cols[6]  = {s->t, s->kinetic, s->internal, s->potential, s->total, s->twin_sep};
-
-  fprintf(fp, ",\n  \"series\": {\n    \"step\": [");
-  for (PetscInt k = 0; k < s->n; k += every) fprintf(fp, "%s%" PetscInt_FMT, k ? ", " : "", s->step[k]);
-  fprintf(fp, "]");
-  for (PetscInt c = 0; c < (twin ? 6 : 5); c++) {
-    fprintf(fp, ",\n    \"%s\": [", names[c]);
-    for (PetscInt k = 0; k < s->n; k += every) {
-      fprintf(fp, "%s", k ? ", " : "");
-      JSONNumber(fp, cols[c][k]);
-    }
-    fprintf(fp, "]");
-  }
-  fprintf(fp, "\n  }");
-}
-
 PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
@@ -162,7 +271,7 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
       fprintf(fp, "%s\n    ", k ? "," : "");
       JSONString(fp, sim->figures[k].name);
       fprintf(fp, ": ");
-      JSONNumber(fp, sim->figures[k].value);
+      JSONFigure(fp, &sim->figures[k]);
     }
     fprintf(fp, "\n  },\n  \"reference\": {");
     PetscCall(JSONReferences(fp, sim, "ref"));
@@ -172,9 +281,8 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     JSONNumber(fp, wall);
     fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
     JSONOptions(fp, all);
-    JSONSeries(fp, &sim->series, sim->twin ? PETSC_TRUE : PETSC_FALSE);
   }
-  PetscCall(SpamWallsWriteJSON(sim, fp)); /* collective */
+  PetscCall(SpamSimMonitorsJSON(sim, fp)); /* collective */
   if (rank == 0) {
     fprintf(fp, "\n}\n");
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
@@ -204,7 +312,15 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
       if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
       else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
     }
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", sim->figures[k].name, (double)sim->figures[k].value, col[0], col[1]));
+    if (sim->figures[k].kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", sim->figures[k].name, (double)sim->figures[k].value, col[0], col[1]));
+    else if (sim->figures[k].kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %s\n", sim->figures[k].name, sim->figures[k].string));
+    else {
+      PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s [", sim->figures[k].name));
+      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
+      for (PetscInt q = 0; q < sim->figures[k].nlist; q++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.6g", q ? ", " : "", (double)sim->figures[k].list[q]));
+      PetscCall(PetscViewerASCIIPrintf(viewer, "] %14s %14s\n", col[0], col[1]));
+      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
+    }
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));

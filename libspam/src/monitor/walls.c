@@ -49,16 +49,14 @@ PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
 }
 
 /* Temperature, x velocity and density of the bulk binned across the channel. */
-static PetscErrorCode WallsProfile(SpamSim sim)
+static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
 {
-  SpamWallSeries  *w = &sim->walls;
-  PetscInt         B = w->profile_bins, dim = sim->dim, bs = sim->nstate, dir = w->profile_dir;
-  const PetscReal *u;
-  PetscReal        lo = sim->box_lo[dir], hi = sim->box_hi[dir];
+  SpamWallSeries *w = &sim->walls;
+  PetscInt        B = w->profile_bins, dim = sim->dim, bs = sim->nstate, dir = w->profile_dir;
+  PetscReal       lo = sim->box_lo[dir], hi = sim->box_hi[dir];
 
   PetscFunctionBegin;
   if (!w->prof_count) { PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho)); }
-  PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamPipelineObserveDensity(sim, u));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal y = u[p * bs + dir] + sim->offset[p * dim + dir];
@@ -69,23 +67,23 @@ static PetscErrorCode WallsProfile(SpamSim sim)
     w->prof_vx[b] += u[p * bs + SPAM_V(dim)];
     w->prof_rho[b] += sim->obs.rho[p];
   }
-  PetscCall(VecRestoreArrayRead(sim->X, &u));
   w->profile_samples++;
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamWallsObserve(SpamSim sim, PetscInt step, PetscReal t)
+static PetscErrorCode WallsEnergyResidual(SpamSim, PetscReal *, PetscReal *);
+
+static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   SpamWallSeries  *w   = &sim->walls;
-  PetscInt         dim = sim->dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim;
-  PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], m = sim->mass;
-  const PetscReal *u;
+  PetscInt         dim = sim->dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
+  PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], m = sim->mass, t = o->t;
+  const PetscReal *u     = o->u;
   PetscInt         nbulk = 0;
 
   PetscFunctionBegin;
-  if (!sim->has_walls) PetscFunctionReturn(0);
+  (void)mon;
   PetscCall(PetscArrayzero(loc, nv));
-  PetscCall(VecGetArrayRead(sim->X, &u));
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs], *lp = &u[p * bs + sim->nvar];
     if (sim->ptype[p] == SPAM_TYPE_WALL) {
@@ -108,11 +106,13 @@ PetscErrorCode SpamWallsObserve(SpamSim sim, PetscInt step, PetscReal t)
       if (sim->has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
     }
   }
-  PetscCall(VecRestoreArrayRead(sim->X, &u));
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(MPIU_Allreduce(&nbulk, &w->nbulk, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(WallsPush(w, dim, t, glob));
-  if (w->profile_bins > 0 && t >= sim->average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim));
+  if (w->profile_bins > 0 && t >= sim->average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim, u));
+  /* for the stability monitor: the balance's residual, whose growth tells an integration blowing up */
+  o->has_balance = PETSC_TRUE;
+  PetscCall(WallsEnergyResidual(sim, &o->balance_residual, &o->balance_scale));
   PetscFunctionReturn(0);
 }
 
@@ -144,7 +144,7 @@ static void RateStats(const SpamWallSeries *w, const PetscReal *x, PetscInt stri
   *fluct = (nint > 1 && f != 0.0) ? PetscSqrtReal(PetscMax(0.0, f2 / nint - PetscSqr(f / nint))) / PetscAbsReal(f / nint) : 0.0;
 }
 
-PetscErrorCode SpamWallsFinish(SpamSim sim)
+static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
 {
   SpamWallSeries *w   = &sim->walls;
   PetscInt        dim = sim->dim, G = w->ngroups, n = w->n, k0 = 0;
@@ -152,7 +152,8 @@ PetscErrorCode SpamWallsFinish(SpamSim sim)
   PetscReal      *diff, dE, dW = 0.0, dH = 0.0, pbal = 0.0;
 
   PetscFunctionBegin;
-  if (!sim->has_walls || n < 2 || G != 2) PetscFunctionReturn(0);
+  (void)mon;
+  if (n < 2 || G != 2) PetscFunctionReturn(0);
   while (k0 < n - 2 && w->t[k0] < sim->average_after) k0++;
   for (PetscInt g = 0; g < 2; g++) {
     RateStats(w, &w->heat[g], G, k0, sim->flux_interval, &mean[g], &err[g], &fl[g]);
@@ -229,8 +230,8 @@ PetscErrorCode SpamWallsFinish(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* The time-averaged profiles, as a JSON member. */
-PetscErrorCode SpamWallsWriteJSON(SpamSim sim, FILE *fp)
+/* The ledgers' series and the time-averaged profiles, as JSON members. */
+static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
 {
   SpamWallSeries *w = &sim->walls;
   PetscInt        B = w->profile_bins;
@@ -238,7 +239,7 @@ PetscErrorCode SpamWallsWriteJSON(SpamSim sim, FILE *fp)
   const char     *names[4] = {"T", "vx", "rho", "count"};
 
   PetscFunctionBegin;
-  if (!sim->has_walls) PetscFunctionReturn(0);
+  (void)mon;
   if (fp && w->n) { /* the ledgers' series, thinned to ~2000 points: heat into, force on and work on each wall */
     PetscInt    every = w->n > 2000 ? (w->n + 1999) / 2000 : 1, G = w->ngroups, dim = sim->dim;
     const char *wall[2] = {"bottom", "top"};
@@ -289,7 +290,7 @@ PetscErrorCode SpamWallsWriteJSON(SpamSim sim, FILE *fp)
 
 /* The energy balance's residual at the last observation: bulk energy change minus (wall work - heat); its
    growth, not the bulk energy's (which driven flows change), tells an integration blowing up. */
-PetscErrorCode SpamWallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal *scale)
+static PetscErrorCode WallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal *scale)
 {
   SpamWallSeries *w = &sim->walls;
   PetscInt        G = w->ngroups, n = w->n;
@@ -304,5 +305,15 @@ PetscErrorCode SpamWallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal *s
     dH += w->heat[(n - 1) * G + g] - w->heat[g];
   }
   *res = w->ebulk[n - 1] - w->ebulk[0] - (dW - dH);
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamMonitorAddWalls(SpamSim sim)
+{
+  SpamMonitorOps ops = {WallsObserve, WallsFinish, WallsJSON, NULL};
+
+  PetscFunctionBegin;
+  if (!sim->has_walls) PetscFunctionReturn(0);
+  PetscCall(SpamSimMonitorAdd(sim, "walls", &ops, NULL));
   PetscFunctionReturn(0);
 }

@@ -1,0 +1,55 @@
+/* Monitors: what watches a run, as a list in the manner of TSMonitorSet. Each monitor reads the state after a
+   step (observe), computes its figures at the end (finish) and may add members to the JSON summary (json).
+   None of them touches what the RHS built: densities and potential energies come from the sequencer's
+   observers (model/pipeline.c). The monitors run in the order they were added; what one measures and a later
+   one needs (the energies, the walls' energy balance) travels in the observation. */
+#ifndef SPAM_MONITORIMPL_H
+#define SPAM_MONITORIMPL_H
+
+#include <stdio.h>
+#include <spam.h>
+
+/* One observation: filled as the monitors run. */
+typedef struct {
+  PetscInt         step;
+  PetscReal        t;
+  const PetscReal *u;               /* the state, stride nstate */
+  SpamEnergies     en;              /* energy monitor */
+  PetscReal        energy_initial;  /* energy monitor: the total at the first observation */
+  PetscBool        has_initial;     /* ... which exists after the first observation */
+  PetscReal        twin_separation; /* twin monitor */
+  PetscBool        has_balance;     /* walls monitor: the energy balance's residual and its scale */
+  PetscReal        balance_residual, balance_scale;
+} SpamObservation;
+
+typedef struct _p_SpamMonitor *SpamMonitor;
+
+typedef struct {
+  PetscErrorCode (*observe)(SpamMonitor, SpamSim, SpamObservation *);
+  PetscErrorCode (*finish)(SpamMonitor, SpamSim);
+  PetscErrorCode (*json)(SpamMonitor, SpamSim, FILE *); /* collective; fp is NULL except on rank 0 */
+  PetscErrorCode (*destroy)(SpamMonitor);
+} SpamMonitorOps;
+
+struct _p_SpamMonitor {
+  char           name[64];
+  SpamMonitorOps ops;
+  void          *ctx;
+};
+
+PETSC_INTERN PetscErrorCode SpamSimMonitorAdd(SpamSim, const char[], const SpamMonitorOps *, void *);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsObserve(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsFinish(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsJSON(SpamSim, FILE *);
+
+/* the built-in monitors, added by SpamSimSetUp in this order */
+PETSC_INTERN PetscErrorCode SpamMonitorAddEnergy(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddTwin(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddWalls(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddStability(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddTimeStep(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddPrint(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddOutput(SpamSim);
+
+#endif

@@ -1,0 +1,151 @@
+/* The energy monitor: energies and momentum after every step, their series, and the run's conservation and
+   internal-energy figures. */
+#include <spam/impl/simimpl.h>
+
+typedef struct {
+  PetscInt   n, cap;
+  PetscReal *t, *kinetic, *internal, *potential, *total, *pmax, *twin_sep;
+  PetscInt  *step;
+} Series;
+
+static PetscErrorCode SeriesPush(Series *s, const SpamObservation *o)
+{
+  PetscFunctionBegin;
+  if (s->n == s->cap) {
+    s->cap = PetscMax(2 * s->cap, 256);
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->t));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->kinetic));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->internal));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->potential));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->total));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->pmax));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * s->cap, &s->twin_sep));
+    PetscCall(PetscRealloc(sizeof(PetscInt) * s->cap, &s->step));
+  }
+  s->step[s->n]      = o->step;
+  s->t[s->n]         = o->t;
+  s->kinetic[s->n]   = o->en.kinetic;
+  s->internal[s->n]  = o->en.internal;
+  s->potential[s->n] = o->en.potential;
+  s->total[s->n]     = o->en.total;
+  s->pmax[s->n]      = PetscMax(PetscAbsReal(o->en.momentum[0]), PetscMax(PetscAbsReal(o->en.momentum[1]), PetscAbsReal(o->en.momentum[2])));
+  s->twin_sep[s->n]  = o->twin_separation;
+  s->n++;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EnergyDestroy(SpamMonitor mon)
+{
+  Series *s = (Series *)mon->ctx;
+
+  PetscFunctionBegin;
+  PetscCall(PetscFree(s->t));
+  PetscCall(PetscFree(s->kinetic));
+  PetscCall(PetscFree(s->internal));
+  PetscCall(PetscFree(s->potential));
+  PetscCall(PetscFree(s->total));
+  PetscCall(PetscFree(s->pmax));
+  PetscCall(PetscFree(s->twin_sep));
+  PetscCall(PetscFree(s->step));
+  PetscCall(PetscFree(mon->ctx));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
+{
+  Series *s = (Series *)mon->ctx;
+
+  PetscFunctionBegin;
+  PetscCall(SpamComputeEnergies(sim, o->u, &o->en));
+  if (s->n) {
+    o->energy_initial = s->total[0];
+    o->has_initial    = PETSC_TRUE;
+  }
+  PetscCall(SeriesPush(s, o));
+  PetscFunctionReturn(0);
+}
+
+/* Figures of the whole run from the series. */
+static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
+{
+  Series   *s = (Series *)mon->ctx;
+  PetscReal e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0;
+  PetscInt  n = s->n, k0 = 0, nav;
+
+  PetscFunctionBegin;
+  if (!n) PetscFunctionReturn(0);
+  e0 = s->total[0];
+  while (k0 < n - 1 && s->t[k0] < sim->average_after) k0++;
+  nav = n - k0;
+  for (PetscInt k = 0; k < n; k++) {
+    drift = PetscMax(drift, PetscAbsReal(s->total[k] - e0));
+    pmax  = PetscMax(pmax, s->pmax[k]);
+  }
+  for (PetscInt k = k0; k < n; k++) {
+    umean += s->internal[k] / nav;
+    tmean += s->t[k] / nav;
+  }
+  for (PetscInt k = k0; k < n; k++) {
+    uvar += PetscSqr(s->internal[k] - umean) / nav;
+    stt += PetscSqr(s->t[k] - tmean);
+    stu += (s->t[k] - tmean) * (s->internal[k] - umean);
+  }
+  PetscCall(SpamSimSetFigure(sim, "steps", (PetscReal)s->step[n - 1]));
+  PetscCall(SpamSimSetFigure(sim, "time", s->t[n - 1]));
+  PetscCall(SpamSimSetFigure(sim, "energy_total_initial", e0));
+  PetscCall(SpamSimSetFigure(sim, "energy_drift_rel", e0 != 0.0 ? drift / PetscAbsReal(e0) : drift));
+  PetscCall(SpamSimSetFigure(sim, "energy_final_rel", e0 != 0.0 ? (s->total[n - 1] - e0) / PetscAbsReal(e0) : s->total[n - 1]));
+  PetscCall(SpamSimSetFigure(sim, "momentum_max", pmax));
+  if (sim->has_fluid && umean != 0.0) {
+    PetscReal slope = stt > 0.0 ? stu / stt : 0.0;
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_mean", umean));
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_rms_rel", PetscSqrtReal(uvar) / PetscAbsReal(umean)));
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_slope", slope));
+    /* the drift a linear fit gives over the whole run, relative to the mean */
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[k0]) / PetscAbsReal(umean)));
+    PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
+  }
+  PetscFunctionReturn(0);
+}
+
+static void JSONNumber(FILE *fp, PetscReal v)
+{
+  if (PetscIsInfOrNanReal(v)) fprintf(fp, "null");
+  else fprintf(fp, "%.17g", (double)v);
+}
+
+/* The energy series, thinned to at most ~2000 points, for pictures. */
+static PetscErrorCode EnergyJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
+{
+  Series          *s        = (Series *)mon->ctx;
+  PetscInt         every    = s->n > 2000 ? (s->n + 1999) / 2000 : 1;
+  const char      *names[6] = {"t", "kinetic", "internal", "potential", "total", "twin_separation"};
+  const PetscReal *cols[6]  = {s->t, s->kinetic, s->internal, s->potential, s->total, s->twin_sep};
+
+  PetscFunctionBegin;
+  if (!fp) PetscFunctionReturn(0);
+  fprintf(fp, ",\n  \"series\": {\n    \"step\": [");
+  for (PetscInt k = 0; k < s->n; k += every) fprintf(fp, "%s%" PetscInt_FMT, k ? ", " : "", s->step[k]);
+  fprintf(fp, "]");
+  for (PetscInt c = 0; c < (sim->twin ? 6 : 5); c++) {
+    fprintf(fp, ",\n    \"%s\": [", names[c]);
+    for (PetscInt k = 0; k < s->n; k += every) {
+      fprintf(fp, "%s", k ? ", " : "");
+      JSONNumber(fp, cols[c][k]);
+    }
+    fprintf(fp, "]");
+  }
+  fprintf(fp, "\n  }");
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamMonitorAddEnergy(SpamSim sim)
+{
+  Series        *s;
+  SpamMonitorOps ops = {EnergyObserve, EnergyFinish, EnergyJSON, EnergyDestroy};
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&s));
+  PetscCall(SpamSimMonitorAdd(sim, "energy", &ops, s));
+  PetscFunctionReturn(0);
+}

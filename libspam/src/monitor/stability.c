@@ -1,0 +1,59 @@
+/* The stability monitor: instability detected by the run itself (energy growth past -spam_blowup_energy, or,
+   with walls, growth of the energy balance's residual; a NaN; a particle leaving the box across a wall-bounded
+   side; a state outside the EOS's range). The run then stops cleanly and says why. */
+#include <spam/impl/simimpl.h>
+
+static const char *const SpamUnstableWhy[] =
+  {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin", "a density and energy outside the range of the equation of state -spam_eos"};
+
+static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
+{
+  const SpamEnergies *en  = &o->en;
+  PetscInt            loc = 0, glob;
+
+  PetscFunctionBegin;
+  (void)mon;
+  if (sim->unstable) PetscFunctionReturn(0);
+  if (PetscIsInfOrNanReal(en->total)) loc = 2;
+  else if (o->has_balance) { /* walls do work and take heat: judge the energy balance instead */
+    if (PetscIsInfOrNanReal(o->balance_residual)) loc = 2;
+    else if (PetscAbsReal(o->balance_residual) > sim->blowup_energy * o->balance_scale) loc = 1;
+  } else if (o->has_initial && PetscAbsReal(en->total - o->energy_initial) > sim->blowup_energy * PetscAbsReal(o->energy_initial)) loc = 1;
+  if (!loc && sim->stage_eos_invalid) loc = 5; /* the last pass 1 met a state its EOS cannot hold */
+  for (PetscInt p = 0; p < sim->nown && !loc; p++)
+    for (PetscInt d = 0; d < sim->dim; d++) {
+      PetscReal x = o->u[p * sim->nstate + d];
+      if (PetscIsInfOrNanReal(x)) loc = 2;
+      else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->rlist || x > sim->box_hi[d] + sim->rlist)) loc = 3;
+    }
+  PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
+  if (glob) {
+    sim->unstable        = PETSC_TRUE;
+    sim->unstable_step   = o->step;
+    sim->unstable_reason = glob;
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s; the run stops here\n", o->step, SpamUnstableWhy[glob]));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
+{
+  PetscFunctionBegin;
+  (void)mon;
+  PetscCall(SpamSimSetFigure(sim, "unstable", sim->unstable ? 1.0 : 0.0));
+  if (sim->unstable) {
+    PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->unstable_step));
+    PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->unstable_reason));
+    PetscCall(SpamSimSetFigureString(sim, "unstable_why", SpamUnstableWhy[sim->unstable_reason]));
+  }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamMonitorAddStability(SpamSim sim)
+{
+  SpamMonitorOps ops = {StabilityObserve, StabilityFinish, NULL, NULL};
+
+  PetscFunctionBegin;
+  PetscCall(SpamSimMonitorAdd(sim, "stability", &ops, NULL));
+  PetscFunctionReturn(0);
+}
