@@ -5,6 +5,7 @@
 
 #include <petscts.h>
 #include <petscdmswarm.h>
+#include <spam/types.h>
 
 #define SPAM_VERSION_MAJOR 0
 #define SPAM_VERSION_MINOR 1
@@ -15,8 +16,6 @@ typedef enum {
   SPAM_TYPE_ATOM  = 1, /* MD atom: pair potential with every neighbour */
   SPAM_TYPE_WALL  = 2  /* boundary particle: prescribed velocity and energy */
 } SpamParticleType;
-
-typedef struct _p_SpamSim *SpamSim;
 
 /* Totals over all ranks at the current state. */
 typedef struct {
@@ -70,6 +69,25 @@ PETSC_EXTERN PetscErrorCode SpamSimSetFigureString(SpamSim, const char[], const 
 PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
+
+/* Registries: a new weight function, equation of state, pair potential or scene is a create function and one
+   registration call, before the first SpamSimSetFromOptions() that names it. The create function of a kernel,
+   EOS or potential fills the new object through the setters below. */
+PETSC_EXTERN PetscErrorCode SpamKernelRegister(const char[], PetscErrorCode (*)(SpamKernel));
+PETSC_EXTERN PetscErrorCode SpamEOSRegister(const char[], PetscErrorCode (*)(SpamEOS));
+PETSC_EXTERN PetscErrorCode SpamPotentialRegister(const char[], PetscErrorCode (*)(SpamPotential));
+PETSC_EXTERN PetscErrorCode SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
+PETSC_EXTERN PetscErrorCode SpamTermRegister(const char[], PetscErrorCode (*)(SpamTerm));
+
+PETSC_EXTERN PetscErrorCode SpamKernelSetShape(SpamKernel, SpamKernelShapeFn, const PetscReal[]);
+PETSC_EXTERN PetscErrorCode SpamEOSSetFunctions(SpamEOS, SpamEOSStateFn, SpamEOSDerivativesFn, SpamEOSEnergyFn, PetscBool);
+PETSC_EXTERN PetscErrorCode SpamEOSSetSound(SpamEOS, SpamEOSSoundFn);
+PETSC_EXTERN PetscErrorCode SpamEOSSetData(SpamEOS, void *);
+PETSC_EXTERN PetscReal      SpamEOSGetMass(const struct _p_SpamEOS *);
+PETSC_EXTERN void          *SpamEOSGetData(const struct _p_SpamEOS *);
+PETSC_EXTERN PetscErrorCode SpamPotentialSetFunction(SpamPotential, SpamPotentialFn, PetscReal);
+PETSC_EXTERN PetscReal      SpamPotentialGetEps(const struct _p_SpamPotential *);
+PETSC_EXTERN PetscReal      SpamPotentialGetSigma(const struct _p_SpamPotential *);
 
 /* Two runs in lockstep: the twin's separation from the main run is recorded each step. */
 PETSC_EXTERN PetscErrorCode SpamSimCompare(SpamSim, SpamSim, PetscReal *, PetscReal *);

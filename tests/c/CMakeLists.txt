@@ -213,3 +213,13 @@ spam_bad(dense_wall "-spam_eos_dense_wall_energy" -spam_eos dense -spam_eos_dens
 spam_bad(lattice_wave_mode "-spam_lattice_wave_mode" -spam_lattice_wave 0.1 -spam_lattice_wave_mode 0)
 # A state the EOS cannot hold (the dense fluid at e = 0: kT < 0) stops the run as unstable, reason 5, not used
 spam_add_test(dense_out_of_range 1 check_figures ${P36} -spam_eos dense -spam_e0 0 -ts_max_steps 100 -check "unstable>=1,unstable_reason>=5,unstable_reason<=5,unstable_step<=1")
+
+# Types written outside the library with the public header only (a kernel, an EOS, a potential), each a copy of a
+# built-in one: bit for bit the recorded built-in state; after SpamFinalizePackage() the built-ins come back and
+# the user's types must be registered again.
+spam_c_test(test_register)
+set(REGDIR ${CMAKE_CURRENT_SOURCE_DIR}/regression)
+spam_add_test(register_eos 1 test_register ${P36} -spam_eos userideal -compare ${REGDIR}/periodic36.state)
+spam_add_test(register_kernel 1 test_register ${P36} -spam_kernel userlucy -compare ${REGDIR}/periodic36.state)
+spam_add_test(register_potential 1 test_register ${P36} -spam_model md -spam_potential userquartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -ts_type stoermer4 -compare ${REGDIR}/md_stoermer4.state)
+spam_add_test(register_after_finalize 1 test_register ${P36} -finalize_first -compare ${REGDIR}/periodic36.state)

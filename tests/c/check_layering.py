@@ -38,9 +38,9 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "layoutimpl.h", "termimpl.h", "monitorimpl.h", "simimpl.h"]
+layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "layoutimpl.h", "termimpl.h", "monitorimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
-for f in sorted((src / "include" / "spam" / "impl").glob("*.h")):
+for f in sorted(list((src / "include" / "spam").glob("*.h")) + list((src / "include" / "spam" / "impl").glob("*.h"))):
     for n, inc in includes(f):
         base = Path(inc).name
         if base in rank and f.name in rank and rank[base] > rank[f.name]:

@@ -106,3 +106,74 @@ PetscErrorCode SpamEOSView(SpamEOS eos, PetscViewer viewer)
   }
   PetscFunctionReturn(0);
 }
+
+/*@C
+  SpamEOSSetFunctions - Gives an equation of state registered from outside the library its functions
+
+  Not collective
+
+  Input Parameters:
++ eos              - the EOS being created (the argument of the create function given to SpamEOSRegister())
+. state            - P/rho^2, P and kT from rho and e; returns false outside the type's range
+. derivatives      - dP/drho, dP/de, dkT/drho, dkT/de
+. energy           - e from rho and kT, for walls of prescribed temperature
+- energy_dependent - whether P depends on e (the position-force integrators refuse such an EOS)
+
+  Level: advanced
+
+.seealso: SpamEOSRegister(), SpamEOSSetSound(), SpamEOSSetData()
+@*/
+PetscErrorCode SpamEOSSetFunctions(SpamEOS eos, SpamEOSStateFn state, SpamEOSDerivativesFn derivatives, SpamEOSEnergyFn energy, PetscBool energy_dependent)
+{
+  PetscFunctionBegin;
+  eos->state            = state;
+  eos->derivatives      = derivatives;
+  eos->energy           = energy;
+  eos->energy_dependent = energy_dependent;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamEOSSetSound - A closed form of the adiabatic sound speed squared (otherwise it comes from the derivatives)
+
+  Level: advanced
+@*/
+PetscErrorCode SpamEOSSetSound(SpamEOS eos, SpamEOSSoundFn sound2)
+{
+  PetscFunctionBegin;
+  eos->sound2 = sound2;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamEOSSetData - The type's parameters, which its functions read with SpamEOSGetData(); freed with PetscFree()
+
+  Level: advanced
+@*/
+PetscErrorCode SpamEOSSetData(SpamEOS eos, void *data)
+{
+  PetscFunctionBegin;
+  eos->data = data;
+  PetscFunctionReturn(0);
+}
+
+/* The particle mass (kT = m e for the built-in types), from inside an EOS's functions. */
+PetscReal SpamEOSGetMass(const struct _p_SpamEOS *eos)
+{
+  return eos->mass;
+}
+
+/* The type's parameters, from inside an EOS's functions. */
+void *SpamEOSGetData(const struct _p_SpamEOS *eos)
+{
+  return eos->data;
+}
+
+/* Forget the registered EOS types (SpamFinalizePackage): the next SpamEOSRegisterAll() registers them anew. */
+PetscErrorCode SpamEOSFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamEOSList));
+  SpamEOSRegisterAllCalled = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}

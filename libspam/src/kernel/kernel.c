@@ -58,3 +58,41 @@ PetscErrorCode SpamKernelView(SpamKernel k, PetscViewer viewer)
   PetscCall(PetscViewerASCIIPrintf(viewer, "weight function %s, range h = %g, %" PetscInt_FMT "D normalization c = %.15g\n", k->type, (double)k->h, k->dim, (double)k->cnorm[k->dim]));
   PetscFunctionReturn(0);
 }
+
+/*@C
+  SpamKernelSetShape - Gives a weight function registered from outside the library its shape
+
+  Not collective
+
+  Input Parameters:
++ k     - the kernel being created (the argument of the create function given to SpamKernelRegister())
+. shape - f(q) and df/dq for unit range on 0 <= q < 1; f must vanish at q = 1
+- cnorm - normalisation constants c for 1, 2 and 3 dimensions, at cnorm[1], cnorm[2], cnorm[3] (w_1 = c f)
+
+  Level: advanced
+
+  Note: built-in shapes are inlined into the pair loops; a shape set here is called through its pointer.
+
+.seealso: SpamKernelRegister()
+@*/
+PetscErrorCode SpamKernelSetShape(SpamKernel k, SpamKernelShapeFn shape, const PetscReal cnorm[])
+{
+  PetscFunctionBegin;
+  PetscCheck(shape, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "Kernel %s: a shape function is required", k->type);
+  k->kind  = SPAM_KERNEL_CUSTOM;
+  k->shape = shape;
+  for (PetscInt d = 1; d <= 3; d++) {
+    PetscCheck(cnorm[d] > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Kernel %s: the %" PetscInt_FMT "D normalisation must be positive", k->type, d);
+    k->cnorm[d] = cnorm[d];
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Forget the registered kernels (SpamFinalizePackage): the next SpamKernelRegisterAll() registers them anew. */
+PetscErrorCode SpamKernelFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamKernelList));
+  SpamKernelRegisterAllCalled = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}

@@ -64,6 +64,8 @@ PetscErrorCode SpamPotentialSetUp(SpamPotential p, SpamKernel kernel)
   PetscCheck(!PetscIsInfOrNanReal(p->eps), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The potential energy scale -%seps must be finite", p->prefix);
   p->kernel = kernel;
   if (p->ops.setup) PetscCall((*p->ops.setup)(p));
+  else p->range = p->range_sigma * p->sigma;
+  PetscCheck(p->eval && p->range > 0.0, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Pair potential %s has no function or no range: its create function must call SpamPotentialSetFunction()", p->type);
   PetscFunctionReturn(0);
 }
 
@@ -81,5 +83,48 @@ PetscErrorCode SpamPotentialView(SpamPotential p, PetscViewer viewer)
 {
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "pair potential %s, eps = %g, range = %g\n", p->type, (double)p->eps, (double)p->range));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamPotentialSetFunction - Gives a pair potential registered from outside the library its function
+
+  Not collective
+
+  Input Parameters:
++ p     - the potential being created (the argument of the create function given to SpamPotentialRegister())
+. eval  - phi(r) and dphi/dr
+- range - where phi vanishes, in units of sigma (-spam_potential_sigma)
+
+  Level: advanced
+
+.seealso: SpamPotentialRegister(), SpamPotentialGetEps(), SpamPotentialGetSigma()
+@*/
+PetscErrorCode SpamPotentialSetFunction(SpamPotential p, SpamPotentialFn eval, PetscReal range)
+{
+  PetscFunctionBegin;
+  PetscCheck(eval && range > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Potential %s: a function and a positive range are required", p->type);
+  p->eval        = eval;
+  p->range_sigma = range;
+  PetscFunctionReturn(0);
+}
+
+/* The energy and length scales, from inside a potential's function. */
+PetscReal SpamPotentialGetEps(const struct _p_SpamPotential *p)
+{
+  return p->eps;
+}
+
+PetscReal SpamPotentialGetSigma(const struct _p_SpamPotential *p)
+{
+  return p->sigma;
+}
+
+/* Forget the registered potentials (SpamFinalizePackage): the next SpamPotentialRegisterAll() registers them anew. */
+PetscErrorCode SpamPotentialFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamPotentialList));
+  SpamPotentialRegisterAllCalled = PETSC_FALSE;
   PetscFunctionReturn(0);
 }

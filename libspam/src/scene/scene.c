@@ -63,3 +63,12 @@ PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[],
   PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&fu));
   PetscFunctionReturn(0);
 }
+
+/* Forget the registered scenes (SpamFinalizePackage): the next SpamSceneRegisterAll() registers them anew. */
+PetscErrorCode SpamSceneFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamSceneList));
+  SpamSceneRegisterAllCalled = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}

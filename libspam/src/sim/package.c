@@ -7,17 +7,39 @@ PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval
 
 static PetscBool SpamPackageInitialized = PETSC_FALSE;
 
+/*@C
+  SpamFinalizePackage - Empties spam's registries (kernels, EOS, potentials, scenes, terms); called by PetscFinalize()
+
+  Not collective
+
+  Level: developer
+
+  Note: types registered by the user must be registered again after a later SpamInitializePackage().
+
+.seealso: SpamInitializePackage()
+@*/
 PetscErrorCode SpamFinalizePackage(void)
 {
   PetscFunctionBegin;
-  PetscCall(PetscFunctionListDestroy(&SpamKernelList));
-  PetscCall(PetscFunctionListDestroy(&SpamEOSList));
-  PetscCall(PetscFunctionListDestroy(&SpamPotentialList));
-  PetscCall(PetscFunctionListDestroy(&SpamSceneList));
+  /* the registries, emptied and marked unregistered, so that SpamInitializePackage() fills them again */
+  PetscCall(SpamKernelFinalizePackage());
+  PetscCall(SpamEOSFinalizePackage());
+  PetscCall(SpamPotentialFinalizePackage());
+  PetscCall(SpamSceneFinalizePackage());
+  PetscCall(SpamTermFinalizePackage());
   SpamPackageInitialized = PETSC_FALSE;
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamInitializePackage - Registers the SpamSim class, its log events, the built-in types and spam's TS types
+
+  Not collective
+
+  Level: developer
+
+.seealso: SpamFinalizePackage()
+@*/
 PetscErrorCode SpamInitializePackage(void)
 {
   PetscFunctionBegin;
@@ -39,6 +61,7 @@ PetscErrorCode SpamInitializePackage(void)
   PetscCall(SpamEOSRegisterAll());
   PetscCall(SpamPotentialRegisterAll());
   PetscCall(SpamSceneRegisterAll());
+  PetscCall(SpamTermRegisterAll());
   /* spam's TS types, before any TSSetFromOptions: -ts_type leapfrog, -ts_type stoermer4 */
   PetscCall(TSRegister("leapfrog", SpamTSCreate_Leapfrog));
   PetscCall(TSRegister("stoermer4", SpamTSCreate_Stoermer4));

@@ -63,3 +63,12 @@ PetscErrorCode SpamTermDestroy(SpamTerm *term)
   PetscCall(PetscFree(*term));
   PetscFunctionReturn(0);
 }
+
+/* Forget the registered terms (SpamFinalizePackage): the next SpamTermRegisterAll() registers them anew. */
+PetscErrorCode SpamTermFinalizePackage(void)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListDestroy(&SpamTermList));
+  SpamTermRegisterAllCalled = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}

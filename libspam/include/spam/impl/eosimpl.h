@@ -6,18 +6,7 @@
 
 #include <petscsys.h>
 #include <petscviewer.h>
-
-typedef struct _p_SpamEOS *SpamEOS;
-
-/* P / rho^2 (what the motion equations use), P and kT from rho and e. Returns false where the state lies
-   outside the type's range (e.g. P <= 0 or kT <= 0 of an expansion): the caller reports it and does not use it. */
-typedef PetscBool (*SpamEOSStateFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T);
-/* dP/drho at constant e, dP/de at constant rho, and the same of kT: sound speeds and linearisations. */
-typedef void (*SpamEOSDerivativesFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde);
-/* Adiabatic sound speed squared, where a type has a closed form (otherwise from the derivatives). */
-typedef PetscReal (*SpamEOSSoundFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e);
-/* e from rho and T: what a wall of prescribed temperature is given. */
-typedef PetscErrorCode (*SpamEOSEnergyFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal T, PetscReal *e);
+#include <spam/types.h>
 
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamEOS, PetscOptionItems *); /* inside the simulation's options block */
@@ -46,6 +35,7 @@ PETSC_EXTERN PetscErrorCode    SpamEOSSetFromOptions(SpamEOS, PetscOptionItems *
 PETSC_EXTERN PetscErrorCode    SpamEOSOptionName(SpamEOS, const char[], char[], size_t);
 PETSC_EXTERN PetscErrorCode    SpamEOSDestroy(SpamEOS *);
 PETSC_EXTERN PetscErrorCode    SpamEOSView(SpamEOS, PetscViewer);
+PETSC_INTERN PetscErrorCode    SpamEOSFinalizePackage(void);
 
 /* Adiabatic sound speed squared, dP/drho at constant entropy = dP/drho|e + (P/rho^2) dP/de|rho. */
 static inline PetscReal SpamEOSSound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)

@@ -5,11 +5,7 @@
 
 #include <petscsys.h>
 #include <petscviewer.h>
-
-typedef struct _p_SpamKernel *SpamKernel;
-
-/* Shape f(q) and df/dq on 0 <= q < 1 for unit range; zero outside. */
-typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);
+#include <spam/types.h>
 
 /* The built-in shapes, inline so that the pair loops need no indirect call; a kernel registered from
    outside sets SPAM_KERNEL_CUSTOM and its shape function. */
@@ -66,6 +62,7 @@ PETSC_EXTERN PetscErrorCode    SpamKernelRegisterAll(void);
 PETSC_EXTERN PetscErrorCode    SpamKernelCreate(const char[], PetscInt, PetscReal, SpamKernel *);
 PETSC_EXTERN PetscErrorCode    SpamKernelDestroy(SpamKernel *);
 PETSC_EXTERN PetscErrorCode    SpamKernelView(SpamKernel, PetscViewer);
+PETSC_INTERN PetscErrorCode    SpamKernelFinalizePackage(void);
 
 PETSC_EXTERN PetscErrorCode SpamKernelCreate_Lucy(SpamKernel);
 PETSC_EXTERN PetscErrorCode SpamKernelCreate_Cusp(SpamKernel);

@@ -4,10 +4,6 @@
 
 #include <spam/impl/kernelimpl.h>
 
-typedef struct _p_SpamPotential *SpamPotential;
-
-typedef void (*SpamPotentialFn)(const struct _p_SpamPotential *, PetscReal r, PetscReal *phi, PetscReal *dphi);
-
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamPotential, PetscOptionItems *); /* the type's own parameters */
   PetscErrorCode (*setup)(SpamPotential);                              /* sets the range, once the kernel is known */
@@ -16,10 +12,11 @@ typedef struct {
 
 struct _p_SpamPotential {
   char             type[64];
-  char             prefix[64]; /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
-  PetscReal        eps, sigma; /* energy and length scales */
-  PetscReal        range;      /* phi = 0 beyond */
-  SpamKernel       kernel;     /* borrowed: phi = eps w uses the simulation's weight function */
+  char             prefix[64];  /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
+  PetscReal        eps, sigma;  /* energy and length scales */
+  PetscReal        range;       /* phi = 0 beyond */
+  PetscReal        range_sigma; /* ... in units of sigma, for types without a setup op */
+  SpamKernel       kernel;      /* borrowed: phi = eps w uses the simulation's weight function */
   SpamPotentialFn  eval;
   SpamPotentialOps ops;
   void            *data;
@@ -31,6 +28,7 @@ PETSC_EXTERN PetscErrorCode    SpamPotentialRegisterAll(void);
 PETSC_EXTERN PetscErrorCode    SpamPotentialCreate(const char[], const char[], SpamPotential *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialSetFromOptions(SpamPotential, PetscOptionItems *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialSetUp(SpamPotential, SpamKernel);
+PETSC_INTERN PetscErrorCode    SpamPotentialFinalizePackage(void);
 PETSC_EXTERN PetscErrorCode    SpamPotentialDestroy(SpamPotential *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialView(SpamPotential, PetscViewer);
 

@@ -261,6 +261,7 @@ PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], 
 PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);
 PETSC_EXTERN PetscFunctionList SpamSceneList;
 PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
+PETSC_INTERN PetscErrorCode    SpamSceneFinalizePackage(void);
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Channel(SpamSim);
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Tube(SpamSim);

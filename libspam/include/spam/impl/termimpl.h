@@ -16,6 +16,7 @@
 
 #include <petscsys.h>
 #include <petscviewer.h>
+#include <spam/types.h>
 
 #define SPAM_NTYPES 3 /* SpamParticleType: fluid, atom, wall */
 
@@ -52,17 +53,15 @@ PETSC_INTERN PetscErrorCode SpamRuleTableSetUp(SpamRuleTable *, const PetscBool[
 PETSC_INTERN PetscErrorCode SpamRuleTableView(const SpamRuleTable *, const PetscBool[], PetscViewer);
 
 /* Terms */
-typedef struct _p_SpamTerm *SpamTerm;
-typedef struct _p_SpamSim  *SpamSimHandle; /* = SpamSim of spam.h, without including it here */
 
 typedef struct {
-  PetscErrorCode (*setfromoptions)(SpamTerm, SpamSimHandle, PetscOptionItems *);
-  PetscErrorCode (*setup)(SpamTerm, SpamSimHandle, PetscBool *);                     /* says whether the term acts in this run */
-  PetscErrorCode (*density)(SpamTerm, SpamSimHandle);                                /* per-particle fields after pass 1, before the ghost refresh */
-  PetscErrorCode (*particle)(SpamTerm, SpamSimHandle, PetscReal[]);                  /* per-particle rates, after the pairs */
-  PetscErrorCode (*energy)(SpamTerm, SpamSimHandle, const PetscReal[], PetscReal *); /* this rank's share of its energy */
-  PetscErrorCode (*view)(SpamTerm, SpamSimHandle, PetscViewer);
-  PetscErrorCode (*jvp)(SpamTerm, SpamSimHandle, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
+  PetscErrorCode (*setfromoptions)(SpamTerm, SpamSim, PetscOptionItems *);
+  PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                     /* says whether the term acts in this run */
+  PetscErrorCode (*density)(SpamTerm, SpamSim);                                /* per-particle fields after pass 1, before the ghost refresh */
+  PetscErrorCode (*particle)(SpamTerm, SpamSim, PetscReal[]);                  /* per-particle rates, after the pairs */
+  PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's share of its energy */
+  PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
+  PetscErrorCode (*jvp)(SpamTerm, SpamSim, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
   PetscErrorCode (*destroy)(SpamTerm);
 } SpamTermOps;
 
@@ -79,6 +78,7 @@ PETSC_EXTERN PetscErrorCode    SpamTermRegister(const char[], PetscErrorCode (*)
 PETSC_INTERN PetscErrorCode    SpamTermRegisterAll(void);
 PETSC_INTERN PetscErrorCode    SpamTermCreate(const char[], SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
+PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
 
 PETSC_INTERN PetscErrorCode SpamTermCreate_Euler(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Transport(SpamTerm);

@@ -1,0 +1,28 @@
+/* spam's handle types and the function types a new kernel, equation of state or pair potential provides:
+   what the registries of spam.h (SpamKernelRegister, SpamEOSRegister, SpamPotentialRegister) need. */
+#ifndef SPAM_TYPES_H
+#define SPAM_TYPES_H
+
+#include <petscsys.h>
+
+typedef struct _p_SpamSim       *SpamSim;
+typedef struct _p_SpamKernel    *SpamKernel;
+typedef struct _p_SpamEOS       *SpamEOS;
+typedef struct _p_SpamPotential *SpamPotential;
+typedef struct _p_SpamTerm      *SpamTerm;
+
+/* A weight function's shape f(q) and df/dq on 0 <= q < 1 for unit range, zero beyond. */
+typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);
+
+/* An EOS: P / rho^2 (what the motion equations use), P and kT from rho and e, false where the state lies
+   outside the type's range; dP/drho at constant e, dP/de at constant rho, and the same of kT; e from rho and
+   T (what a wall of prescribed temperature is given); optionally a closed form of the adiabatic c^2. */
+typedef PetscBool (*SpamEOSStateFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *P_rho2, PetscReal *P, PetscReal *T);
+typedef void (*SpamEOSDerivativesFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde);
+typedef PetscReal (*SpamEOSSoundFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e);
+typedef PetscErrorCode (*SpamEOSEnergyFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal T, PetscReal *e);
+
+/* A pair potential: phi(r) and dphi/dr. */
+typedef void (*SpamPotentialFn)(const struct _p_SpamPotential *, PetscReal r, PetscReal *phi, PetscReal *dphi);
+
+#endif
