@@ -223,3 +223,11 @@ spam_add_test(register_eos 1 test_register ${P36} -spam_eos userideal -compare $
 spam_add_test(register_kernel 1 test_register ${P36} -spam_kernel userlucy -compare ${REGDIR}/periodic36.state)
 spam_add_test(register_potential 1 test_register ${P36} -spam_model md -spam_potential userquartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -ts_type stoermer4 -compare ${REGDIR}/md_stoermer4.state)
 spam_add_test(register_after_finalize 1 test_register ${P36} -finalize_first -compare ${REGDIR}/periodic36.state)
+
+# Global state slots: 7 of them (two records) integrated by RK4 beside periodic36's particles, which do not notice;
+# on 1, 2 and 4 ranks; the position-force integrators refuse them by name.
+spam_c_test(test_global)
+foreach(n 1 2 4)
+  spam_add_test(global_slots_n${n} ${n} test_global ${P36} -ts_max_steps 100 -compare ${REGDIR}/periodic36.state)
+endforeach()
+add_test(NAME bad_global_slots_leapfrog COMMAND ${BAD} "integrates particles' slots only" -- $<TARGET_FILE:test_global> ${P36} -spam_eos isentropic -ts_type leapfrog -ts_max_steps 10 -compare ${REGDIR}/periodic36.state WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

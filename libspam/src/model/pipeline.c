@@ -57,6 +57,7 @@ static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
 PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
 {
   PetscFunctionBegin;
+  PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
   PetscCall(SpamPipelineLoad(sim, u));
   PetscCall(SpamPairTableFill(sim, sim->has_fluid));
   if (sim->has_fluid) {
@@ -76,6 +77,12 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   /* slots past the ledger (integrator history, module slots) are their owners' */
   for (PetscInt p = 0; p < sim->nown; p++)
     for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+  if (sim->nglobal_slots) { /* the terms' global slots, in the records after rank 0's particles */
+    for (PetscInt k = 0; k < sim->nglobal_slots; k++) sim->gdot[k] = 0.0;
+    for (PetscInt t = 0; t < sim->nterms; t++)
+      if (sim->terms[t]->ops.global) PetscCall((*sim->terms[t]->ops.global)(sim->terms[t], sim, sim->gdot));
+    for (PetscInt k = 0; k < sim->ncarrier_local * sim->nstate; k++) f[sim->nown * sim->nstate + k] = k < sim->nglobal_slots ? sim->gdot[k] : 0.0;
+  }
   PetscFunctionReturn(0);
 }
 
@@ -98,6 +105,27 @@ PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscIn
   PetscCheck(sim->naux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
   PetscCall(PetscStrncpy(sim->aux_names[sim->naux], name, sizeof(sim->aux_names[0])));
   *offset = sim->naux++;
+  PetscFunctionReturn(0);
+}
+
+/* A state slot of no particle (a thermostat's friction), integrated by the TS with the rest: called from a
+   term's setup; its value at a stage is sim->gslot[index] on every rank, its rate the term's global op. */
+PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscInt *index)
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Global slot %s registered after the state was laid out: register it in the term's setup", name);
+  for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
+    PetscCall(PetscStrcmp(sim->global_names[k], name, &same));
+    if (same) {
+      *index = k;
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCheck(sim->nglobal_slots < SPAM_MAX_GLOBAL, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d global slots", SPAM_MAX_GLOBAL);
+  PetscCall(PetscStrncpy(sim->global_names[sim->nglobal_slots], name, sizeof(sim->global_names[0])));
+  *index = sim->nglobal_slots++;
   PetscFunctionReturn(0);
 }
 

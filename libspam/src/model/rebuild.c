@@ -25,7 +25,7 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
    close in memory. A counting sort, then every per-particle swarm field permuted the same way. */
 static PetscErrorCode SortByCell(SpamSim sim)
 {
-  PetscInt    n, bs, dim = sim->dim, nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
+  PetscInt    n, bs, dim = sim->dim, nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm, *ptype, *pid;
   PetscReal  *u, *ubuf;
   const char *ifields[3] = {"id", "type", "group"};
 
@@ -36,11 +36,18 @@ static PetscErrorCode SortByCell(SpamSim sim)
     nc[d] = PetscMax(1, (PetscInt)((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rlist));
     ncell *= nc[d];
   }
-  PetscCall(PetscMalloc3(n, &cell, ncell + 1, &start, n, &perm));
-  PetscCall(PetscArrayzero(start, ncell + 1));
+  PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->ncarrier, &start, n, &perm));
+  PetscCall(PetscArrayzero(start, ncell + 1 + sim->ncarrier));
   PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
+  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
   for (PetscInt p = 0; p < n; p++) {
     PetscInt c = 0;
+    if (ptype[p] == SPAM_TYPE_CARRIER) { /* the records of the global slots stay after the particles, in id order (-1, -2, ...): migration may have reordered them */
+      cell[p] = ncell + (-1 - pid[p]);
+      start[cell[p] + 1]++;
+      continue;
+    }
     for (PetscInt d = dim - 1; d >= 0; d--) {
       PetscReal x = u[p * bs + d], w = sim->sub_hi[d] - sim->sub_lo[d];
       PetscInt  k;
@@ -51,7 +58,9 @@ static PetscErrorCode SortByCell(SpamSim sim)
     cell[p] = c;
     start[c + 1]++;
   }
-  for (PetscInt c = 0; c < ncell; c++) start[c + 1] += start[c];
+  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
+  for (PetscInt c = 0; c < ncell + sim->ncarrier; c++) start[c + 1] += start[c];
   for (PetscInt p = 0; p < n; p++) perm[start[cell[p]]++] = p; /* perm[new] = old */
   PetscCall(PetscMalloc1(n * bs, &ubuf));
   for (PetscInt q = 0; q < n; q++) PetscCall(PetscArraycpy(&ubuf[q * bs], &u[perm[q] * bs], bs));
@@ -83,6 +92,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscCall(SpamMigrate(sim));
   PetscCall(SortByCell(sim));
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  n -= sim->ncarrier_local; /* the records of the global slots: last on rank 0, after the particles */
   sim->nown          = n;
   sim->layout.nlocal = n;
   PetscCall(SpamWorkGrow(sim, n));

@@ -96,6 +96,18 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
   PetscCall(SpamSimSetFigure(sim, "energy_drift_rel", e0 != 0.0 ? drift / PetscAbsReal(e0) : drift));
   PetscCall(SpamSimSetFigure(sim, "energy_final_rel", e0 != 0.0 ? (s->total[n - 1] - e0) / PetscAbsReal(e0) : s->total[n - 1]));
   PetscCall(SpamSimSetFigure(sim, "momentum_max", pmax));
+  if (sim->nglobal_slots) { /* the global slots' final values */
+    PetscReal        g[SPAM_MAX_GLOBAL];
+    const PetscReal *u;
+    char             name[SPAM_NAME_LEN];
+    PetscCall(VecGetArrayRead(sim->X, &u));
+    PetscCall(SpamGlobalSlotsShare(sim, u, g));
+    PetscCall(VecRestoreArrayRead(sim->X, &u));
+    for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
+      PetscCall(PetscSNPrintf(name, sizeof(name), "global_%s", sim->global_names[k]));
+      PetscCall(SpamSimSetFigure(sim, name, g[k]));
+    }
+  }
   if (sim->has_fluid && umean != 0.0) {
     PetscReal slope = stt > 0.0 ? stu / stt : 0.0;
     PetscCall(SpamSimSetFigure(sim, "internal_energy_mean", umean));

@@ -298,9 +298,10 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->has_wall_particles = (PetscBool)gflags[SPAM_TYPE_WALL];
   PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
   /* the terms that act in this run, in registration order; they register the ghost fields they need */
-  sim->nterms = 0;
-  sim->naux   = SPAM_NAUX_BASE;
-  sim->aux_c  = -1;
+  sim->nterms        = 0;
+  sim->naux          = SPAM_NAUX_BASE;
+  sim->aux_c         = -1;
+  sim->nglobal_slots = 0;
   for (PetscInt k = 0; k < SPAM_NAUX_BASE; k++) PetscCall(PetscStrncpy(sim->aux_names[k], (const char *[]){"rho", "P/rho^2", "P", "kT"}[k], sizeof(sim->aux_names[0])));
   for (PetscInt t = 0; t < sim->nall_terms; t++) {
     PetscBool active = PETSC_TRUE;
@@ -308,6 +309,27 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     sim->all_terms[t]->active = active;
     if (active) sim->terms[sim->nterms++] = sim->all_terms[t];
   }
+  /* the records of the global slots the terms registered, on rank 0 after the particles */
+  sim->ncarrier       = sim->nglobal_slots ? (sim->nglobal_slots + sim->nstate - 1) / sim->nstate : 0;
+  sim->ncarrier_local = 0;
+  if (sim->ncarrier) {
+    PetscMPIInt rank;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!rank) {
+      PetscReal *uc;
+      PetscInt  *idc, *tc;
+      PetscCall(PetscCalloc3(sim->ncarrier * sim->nvar, &uc, sim->ncarrier, &idc, sim->ncarrier, &tc));
+      for (PetscInt k = 0; k < sim->ncarrier; k++) {
+        idc[k] = -1 - k;
+        tc[k]  = SPAM_TYPE_CARRIER;
+      }
+      PetscCall(SpamSimAddParticles(sim, sim->ncarrier, uc, idc, tc, NULL));
+      PetscCall(PetscFree3(uc, idc, tc));
+      sim->ncarrier_local = sim->ncarrier;
+    }
+  }
+  sim->layout.nglobal_slots          = sim->nglobal_slots;
+  sim->layout.ncarrier_local         = sim->ncarrier_local;
   /* what the integrators need to know of the forces */
   sim->layout.velocity_rates         = (PetscBool)(sim->has_fluid || sim->nledger > 0);
   sim->layout.position_forces_why[0] = 0;

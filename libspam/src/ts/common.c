@@ -18,7 +18,8 @@ PetscErrorCode SpamTSGetLayout(TS ts, SpamLayout **layout)
     PetscCall(TSGetSolution(ts, &X));
     if (X) {
       PetscCall(VecGetLocalSize(X, &nloc));
-      PetscCheck(nloc == (*layout)->nlocal * (*layout)->nstate, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The TS state has %" PetscInt_FMT " local entries, not %" PetscInt_FMT " particles x %" PetscInt_FMT, nloc, (*layout)->nlocal, (*layout)->nstate);
+      PetscCheck(nloc == ((*layout)->nlocal + (*layout)->ncarrier_local) * (*layout)->nstate, PETSC_COMM_SELF, PETSC_ERR_PLIB, "The TS state has %" PetscInt_FMT " local entries, not %" PetscInt_FMT " records x %" PetscInt_FMT, nloc,
+                 (*layout)->nlocal + (*layout)->ncarrier_local, (*layout)->nstate);
     }
   }
   PetscFunctionReturn(0);
@@ -33,6 +34,16 @@ PetscErrorCode SpamTSSetLayout(TS ts, SpamLayout *layout)
   PetscCall(PetscContainerSetPointer(c, layout));
   PetscCall(PetscObjectCompose((PetscObject)ts, "SpamLayout", (PetscObject)c));
   PetscCall(PetscContainerDestroy(&c));
+  PetscFunctionReturn(0);
+}
+
+/* The state must hold particles only: the global slots' records after rank 0's particles are integrated by
+   PETSc's own (RK) types, which treat every entry alike. Collective. */
+PetscErrorCode SpamTSCheckParticleSlots(TS ts, const SpamLayout *layout)
+{
+  PetscFunctionBegin;
+  PetscCheck(!layout->nglobal_slots, PetscObjectComm((PetscObject)ts), PETSC_ERR_SUP, "-ts_type %s integrates particles' slots only, but the run has %" PetscInt_FMT " global state slots (a term's quantity of no particle): use -ts_type rk",
+             ((PetscObject)ts)->type_name, layout->nglobal_slots);
   PetscFunctionReturn(0);
 }
 

@@ -178,6 +178,7 @@ static PetscErrorCode TSSetUp_Leapfrog(TS ts)
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
   PetscCall(SpamTSGetLayout(ts, &L));
+  PetscCall(SpamTSCheckParticleSlots(ts, L));
   if (lf->extrapolate) PetscCall(SpamTSCheckFixedStep(ts));
   else PetscCall(SpamTSCheckPositionForces(ts, L, ", or -ts_leapfrog_extrapolate (second order, one evaluation a step, not symplectic)"));
   PetscCall(TSAdaptCandidatesClear(ts->adapt));

@@ -254,6 +254,7 @@ static PetscErrorCode TSSetUp_Stoermer4(TS ts)
   PetscFunctionBegin;
   PetscCall(TSCheckImplicitTerm(ts));
   PetscCall(SpamTSGetLayout(ts, &sl));
+  PetscCall(SpamTSCheckParticleSlots(ts, sl));
   PetscCall(SpamTSCheckPositionForces(ts, sl, NULL));
   PetscCall(TSStoermer4GetStateSlots(ts, sl, &need));
   PetscCheck(sl->nhistory == need && sl->history == sl->nrec + sl->nledger && sl->nstate == sl->history + need, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_WRONGSTATE, "-ts_type stoermer4 keeps %" PetscInt_FMT " history slots per particle in the state, which has %" PetscInt_FMT " (of %" PetscInt_FMT "): choose -ts_type stoermer4 before SpamSimSetUp()", need, sl->nhistory, sl->nstate);

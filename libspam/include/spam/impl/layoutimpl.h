@@ -20,6 +20,8 @@ typedef struct {
   PetscInt   ledger, nledger;          /* integrals booked by the RHS (walls' heat and impulse, sigma_xy) */
   PetscInt   history, nhistory;        /* the integrator's own slots (multistep history) */
   PetscInt   nlocal;                   /* particles on this rank */
+  PetscInt   nglobal_slots;            /* slots of no particle, in records after rank 0's particles (integrated by RK only) */
+  PetscInt   ncarrier_local;           /* ... the number of those records on this rank */
   PetscInt64 generation;               /* counts re-neighbourings: particles may have moved between ranks or been reordered */
   PetscBool  velocity_rates;           /* some first-order rate depends on the velocities (smoothed particles, ledgers) */
   char       position_forces_why[512]; /* empty when the accelerations depend on positions alone; else why not */
@@ -36,5 +38,6 @@ PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
 PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
 PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, const SpamLayout *, const char[]);
 PETSC_INTERN PetscErrorCode SpamTSCheckFixedStep(TS);
+PETSC_INTERN PetscErrorCode SpamTSCheckParticleSlots(TS, const SpamLayout *);
 
 #endif

@@ -20,6 +20,11 @@
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
 
+/* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
+   rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
+#define SPAM_TYPE_CARRIER 3
+#define SPAM_MAX_GLOBAL   32
+
 /* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
    and kT always; after them the fields that terms register (SpamSimRegisterGhostField), e.g. the sound speed of
    the artificial viscosity. sim->naux of them per particle. */
@@ -141,10 +146,13 @@ struct _p_SpamSim {
   PetscBool     has_walls;        /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
-  PetscReal     artvisc_alpha, artvisc_beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
-  PetscBool     artvisc;                     /* alpha > 0 or beta > 0 */
-  PetscInt      aux_c;                       /* the sound speed's slot in the aux record, -1 unless a term registered it */
-  PetscInt      naux;                        /* aux record length: SPAM_NAUX_BASE plus the registered ghost fields */
+  PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
+  PetscBool     artvisc;                                 /* alpha > 0 or beta > 0 */
+  PetscInt      aux_c;                                   /* the sound speed's slot in the aux record, -1 unless a term registered it */
+  PetscInt      naux;                                    /* aux record length: SPAM_NAUX_BASE plus the registered ghost fields */
+  PetscInt      nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
+  char          global_names[SPAM_MAX_GLOBAL][32];
+  PetscReal     gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
   char          aux_names[SPAM_MAX_AUX][32];
 
   /* scene */
@@ -228,7 +236,9 @@ PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscRe
 /* model/: the sequencer of an RHS evaluation and of re-neighbouring */
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim, const char[], PetscInt *);
+PETSC_INTERN PetscErrorCode SpamGlobalSlotsShare(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);

@@ -59,6 +59,7 @@ typedef struct {
   PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                     /* says whether the term acts in this run */
   PetscErrorCode (*density)(SpamTerm, SpamSim);                                /* per-particle fields after pass 1, before the ghost refresh */
   PetscErrorCode (*particle)(SpamTerm, SpamSim, PetscReal[]);                  /* per-particle rates, after the pairs */
+  PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                    /* rates of its global slots from sim->gslot, on every rank; collective */
   PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's share of its energy */
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
   PetscErrorCode (*jvp)(SpamTerm, SpamSim, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
