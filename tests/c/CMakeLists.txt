@@ -44,9 +44,9 @@ spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.op
 
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
-set(BADOUT -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad.h5)
 function(spam_bad name pattern)
-  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${BADOUT} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # output paths of its own: tests run in parallel, and each checks that its files are not left behind
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
@@ -71,7 +71,7 @@ spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_a
 spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
 set(TUBE -options_file ${SPAM_SCENES}/shocktube.opts)
 function(spam_bad_tube name pattern)
-  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${TUBE} ${BADOUT} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${TUBE} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad_tube(tube_n "-spam_tube_n 100 puts 12.5" -spam_tube_n 100)
 spam_bad_tube(tube_mass "drop -spam_mass" -spam_mass 1)

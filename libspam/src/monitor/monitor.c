@@ -21,6 +21,7 @@ PetscErrorCode SpamSimMonitorsDestroy(SpamSim sim)
   PetscFunctionBegin;
   for (PetscInt k = 0; k < sim->nmonitors; k++) {
     if (sim->monitors[k]->ops.destroy) PetscCall((*sim->monitors[k]->ops.destroy)(sim->monitors[k]));
+    else PetscCall(PetscFree(sim->monitors[k]->ctx));
     PetscCall(PetscFree(sim->monitors[k]));
   }
   sim->nmonitors = 0;

@@ -1,15 +1,53 @@
-/* The time-step monitor: estimates from the last pass 1 and the present speeds, sound (CFL 0.25 h / (c + |v|))
-   and the diffusion limits of viscosity (0.125 rho h^2 / eta) and conduction (0.125 rho h^2 / (m kappa)), h the
-   range; the smallest met in the run, and a warning when -ts_dt exceeds them. It also records the largest
-   speed, with which the step control caps adaptive steps. */
+/* The time-step monitor: after every step, the terms' estimates of the largest stable step (SpamTermOps.timestep:
+   sound for the continuum, the diffusion limits of viscosity and conduction, ...) from the run's largest sound
+   speed and speed and smallest density; the smallest of each met in the run, and a warning when -ts_dt exceeds
+   one. It also records the largest speed, with which the step control caps adaptive steps. */
 #include <spam/impl/simimpl.h>
+
+#define MAX_NAMES 8
+
+typedef struct {
+  PetscInt  n;
+  char      name[MAX_NAMES][32];
+  PetscReal dt[MAX_NAMES];
+  PetscBool warned;
+} Estimates;
+
+static PetscErrorCode Fold(Estimates *est, const char name[], PetscReal dt)
+{
+  PetscBool same = PETSC_FALSE;
+  PetscInt  k;
+
+  PetscFunctionBegin;
+  for (k = 0; k < est->n; k++) {
+    PetscCall(PetscStrcmp(est->name[k], name, &same));
+    if (same) break;
+  }
+  if (!same) {
+    if (dt >= PETSC_MAX_REAL || est->n == MAX_NAMES) PetscFunctionReturn(0);
+    PetscCall(PetscStrncpy(est->name[est->n], name, sizeof(est->name[0])));
+    est->dt[est->n++] = dt;
+    PetscFunctionReturn(0);
+  }
+  est->dt[k] = PetscMin(est->dt[k], dt);
+  PetscFunctionReturn(0);
+}
+
+static PetscReal Smallest(const Estimates *est)
+{
+  PetscReal m = PETSC_MAX_REAL;
+
+  for (PetscInt k = 0; k < est->n; k++) m = PetscMin(m, est->dt[k]);
+  return m;
+}
 
 static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  PetscReal loc[3] = {sim->stage_c2max, 0.0, -sim->stage_rhomin}, glob[3], h = sim->h, c, dt;
+  Estimates     *est    = (Estimates *)mon->ctx;
+  PetscReal      loc[3] = {sim->stage_c2max, 0.0, -sim->stage_rhomin}, glob[3], dt;
+  SpamStepScales s;
 
   PetscFunctionBegin;
-  (void)mon;
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal v2 = 0.0;
     if (sim->ptype[p] == SPAM_TYPE_WALL) continue;
@@ -19,42 +57,57 @@ static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservat
   PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
   sim->vmax2 = glob[1];                                                      /* for the step control's cap on adaptive steps */
   if (!sim->has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
-  c = PetscSqrtReal(glob[0]) + PetscSqrtReal(glob[1]);
-  if (c > 0.0) sim->dt_sound = PetscMin(sim->dt_sound, 0.25 * h / c);
-  if (sim->eta > 0.0) sim->dt_viscous = PetscMin(sim->dt_viscous, 0.125 * (-glob[2]) * h * h / sim->eta);
-  if (sim->kappa > 0.0) sim->dt_conductive = PetscMin(sim->dt_conductive, 0.125 * (-glob[2]) * h * h / (sim->mass * sim->kappa));
+  s.c2max  = glob[0];
+  s.v2max  = glob[1];
+  s.rhomin = -glob[2];
+  s.h      = sim->h;
+  s.mass   = sim->mass;
+  for (PetscInt t = 0; t < sim->nterms; t++) {
+    const char *names[SPAM_MAX_STEP_ESTIMATES];
+    PetscReal   dts[SPAM_MAX_STEP_ESTIMATES];
+    PetscInt    n = 0;
+    if (!sim->terms[t]->ops.timestep) continue;
+    PetscCall((*sim->terms[t]->ops.timestep)(sim->terms[t], sim, &s, &n, names, dts));
+    for (PetscInt k = 0; k < n; k++) PetscCall(Fold(est, names[k], dts[k]));
+  }
   PetscCall(TSGetTimeStep(sim->ts, &dt));
-  if (!sim->dt_warned && dt > PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive))) {
-    sim->dt_warned = PETSC_TRUE;
-    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "WARNING: -ts_dt %g exceeds the time-step estimate %g (sound %g, viscous %g, conductive %g)\n", (double)dt, (double)PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive)),
-                          (double)sim->dt_sound, (double)sim->dt_viscous, (double)sim->dt_conductive));
+  if (!est->warned && dt > Smallest(est)) {
+    MPI_Comm comm = PetscObjectComm((PetscObject)sim);
+    est->warned   = PETSC_TRUE;
+    PetscCall(PetscPrintf(comm, "WARNING: -ts_dt %g exceeds the time-step estimate %g (", (double)dt, (double)Smallest(est)));
+    for (PetscInt k = 0; k < est->n; k++) PetscCall(PetscPrintf(comm, "%s%s %g", k ? ", " : "", est->name[k], (double)est->dt[k]));
+    PetscCall(PetscPrintf(comm, ")\n"));
   }
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode TimeStepFinish(SpamMonitor mon, SpamSim sim)
 {
-  PetscReal dt, est = PetscMin(sim->dt_sound, PetscMin(sim->dt_viscous, sim->dt_conductive));
+  Estimates *est = (Estimates *)mon->ctx;
+  PetscReal  dt, smallest = Smallest(est);
 
   PetscFunctionBegin;
-  (void)mon;
   PetscCall(TSGetTimeStep(sim->ts, &dt));
   PetscCall(SpamSimSetFigure(sim, "dt", dt));
-  if (est < PETSC_MAX_REAL) {
-    PetscCall(SpamSimSetFigure(sim, "dt_estimate", est));
-    PetscCall(SpamSimSetFigure(sim, "dt_over_estimate", dt / est));
-    if (sim->dt_sound < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_sound", sim->dt_sound));
-    if (sim->dt_viscous < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_viscous", sim->dt_viscous));
-    if (sim->dt_conductive < PETSC_MAX_REAL) PetscCall(SpamSimSetFigure(sim, "dt_estimate_conductive", sim->dt_conductive));
+  if (smallest < PETSC_MAX_REAL) {
+    PetscCall(SpamSimSetFigure(sim, "dt_estimate", smallest));
+    PetscCall(SpamSimSetFigure(sim, "dt_over_estimate", dt / smallest));
+    for (PetscInt k = 0; k < est->n; k++) {
+      char name[SPAM_NAME_LEN];
+      PetscCall(PetscSNPrintf(name, sizeof(name), "dt_estimate_%s", est->name[k]));
+      PetscCall(SpamSimSetFigure(sim, name, est->dt[k]));
+    }
   }
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamMonitorAddTimeStep(SpamSim sim)
 {
+  Estimates     *est;
   SpamMonitorOps ops = {TimeStepObserve, TimeStepFinish, NULL, NULL};
 
   PetscFunctionBegin;
-  PetscCall(SpamSimMonitorAdd(sim, "timestep", &ops, NULL));
+  PetscCall(PetscNew(&est));
+  PetscCall(SpamSimMonitorAdd(sim, "timestep", &ops, est));
   PetscFunctionReturn(0);
 }

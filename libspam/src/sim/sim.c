@@ -29,8 +29,7 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   sim->twin_tol      = 1e-6;
   sim->flux_interval = 1.0;
   sim->blowup_energy = 0.5;
-  sim->dt_sound = sim->dt_viscous = sim->dt_conductive = PETSC_MAX_REAL;
-  sim->stage_rhomin                                    = PETSC_MAX_REAL;
+  sim->stage_rhomin  = PETSC_MAX_REAL;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
   PetscFunctionReturn(0);
@@ -50,7 +49,6 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscInt    model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
   PetscBool   flg;
   const char *twins[] = {"none", "chaos", "isomorph"};
-  const char *means[] = {"geometric", "arithmetic"};
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < 3; k++) {
@@ -66,11 +64,6 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->h, &sim->h, NULL));
   PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->eos_type, sim->eos_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[model], &model, NULL));
-  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamSimSetFromOptions", sim->eta, &sim->eta, NULL));
-  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamSimSetFromOptions", sim->eta_v, &sim->eta_v, NULL));
-  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamSimSetFromOptions", sim->kappa, &sim->kappa, NULL));
-  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamSimSetFromOptions", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
-  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamSimSetFromOptions", sim->transport_always, &sim->transport_always, NULL));
   PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
   /* the EOS and the potential read their own parameters, each under its prefix */

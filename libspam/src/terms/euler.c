@@ -19,11 +19,23 @@ static PetscErrorCode EulerView(SpamTerm term, SpamSim sim, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode EulerTimeStep(SpamTerm term, SpamSim sim, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
+{
+  PetscFunctionBegin;
+  (void)term;
+  (void)sim;
+  names[0] = "sound";
+  dt[0]    = SpamSoundStep(s);
+  *n       = 1;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamTermCreate_Euler(SpamTerm term)
 {
   PetscFunctionBegin;
-  term->pair      = SPAM_PAIR_CONTINUUM;
-  term->ops.setup = EulerSetUp;
-  term->ops.view  = EulerView;
+  term->ops.timestep = EulerTimeStep;
+  term->pair         = SPAM_PAIR_CONTINUUM;
+  term->ops.setup    = EulerSetUp;
+  term->ops.view     = EulerView;
   PetscFunctionReturn(0);
 }

@@ -3,6 +3,20 @@
    eta_V or kappa is set (or -spam_transport_always, which tests the reduction to the Euler form). */
 #include <spam/impl/simimpl.h>
 
+static PetscErrorCode TransportSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  const char *means[] = {"geometric", "arithmetic"};
+
+  PetscFunctionBegin;
+  (void)term;
+  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", sim->eta, &sim->eta, NULL));
+  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", sim->eta_v, &sim->eta_v, NULL));
+  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", sim->kappa, &sim->kappa, NULL));
+  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamTermCreate_Transport", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
+  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamTermCreate_Transport", sim->transport_always, &sim->transport_always, NULL));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode TransportSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
@@ -19,11 +33,28 @@ static PetscErrorCode TransportView(SpamTerm term, SpamSim sim, PetscViewer view
   PetscFunctionReturn(0);
 }
 
+/* sound, and the diffusion limits of viscosity (0.125 rho h^2 / eta) and conduction (0.125 rho h^2 / (m kappa)) */
+static PetscErrorCode TransportTimeStep(SpamTerm term, SpamSim sim, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
+{
+  PetscFunctionBegin;
+  (void)term;
+  names[0] = "sound";
+  dt[0]    = SpamSoundStep(s);
+  names[1] = "viscous";
+  dt[1]    = sim->eta > 0.0 ? 0.125 * s->rhomin * s->h * s->h / sim->eta : PETSC_MAX_REAL;
+  names[2] = "conductive";
+  dt[2]    = sim->kappa > 0.0 ? 0.125 * s->rhomin * s->h * s->h / (s->mass * sim->kappa) : PETSC_MAX_REAL;
+  *n       = 3;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamTermCreate_Transport(SpamTerm term)
 {
   PetscFunctionBegin;
-  term->pair      = SPAM_PAIR_CONTINUUM;
-  term->ops.setup = TransportSetUp;
-  term->ops.view  = TransportView;
+  term->ops.timestep       = TransportTimeStep;
+  term->pair               = SPAM_PAIR_CONTINUUM;
+  term->ops.setfromoptions = TransportSetFromOptions;
+  term->ops.setup          = TransportSetUp;
+  term->ops.view           = TransportView;
   PetscFunctionReturn(0);
 }

@@ -54,6 +54,14 @@ PETSC_INTERN PetscErrorCode SpamRuleTableView(const SpamRuleTable *, const Petsc
 
 /* Terms */
 
+/* What the terms' time-step estimates share, over all ranks: the largest adiabatic c^2 at the last pass 1, the
+   largest speed squared (walls excluded), the smallest density of a smoothed particle; h and m. */
+typedef struct {
+  PetscReal c2max, v2max, rhomin, h, mass;
+} SpamStepScales;
+
+#define SPAM_MAX_STEP_ESTIMATES 4
+
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamTerm, SpamSim, PetscOptionItems *);
   PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                     /* says whether the term acts in this run */
@@ -62,6 +70,9 @@ typedef struct {
   PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                    /* rates of its global slots from sim->gslot, on every rank; collective */
   PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's share of its energy */
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
+  /* up to SPAM_MAX_STEP_ESTIMATES named limits of the step (sound, viscous, ...; PETSC_MAX_REAL: none) */
+  PetscErrorCode (*timestep)(SpamTerm, SpamSim, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
+  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);                 /* pair virial sum r.f (MD pressure): the hybrid issue fills it */
   PetscErrorCode (*jvp)(SpamTerm, SpamSim, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
   PetscErrorCode (*destroy)(SpamTerm);
 } SpamTermOps;
@@ -73,6 +84,14 @@ struct _p_SpamTerm {
   SpamTermOps  ops;
   void        *data;
 };
+
+/* The CFL limit of sound, 0.25 h / (c + |v|): what every continuum term reports. */
+static inline PetscReal SpamSoundStep(const SpamStepScales *s)
+{
+  PetscReal c = PetscSqrtReal(s->c2max) + PetscSqrtReal(s->v2max);
+
+  return c > 0.0 ? 0.25 * s->h / c : PETSC_MAX_REAL;
+}
 
 PETSC_EXTERN PetscFunctionList SpamTermList;
 PETSC_EXTERN PetscErrorCode    SpamTermRegister(const char[], PetscErrorCode (*)(SpamTerm));
