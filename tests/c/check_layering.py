@@ -4,7 +4,9 @@
     messages, gathers, scatters or star forests;
   - no private header includes one of a layer above it, and ts/ (spam's TS types) reads the state layout, never
     SpamSim (no simimpl.h);
-  - kernels, equations of state and potentials know nothing of DM, TS or MPI.
+  - kernels, equations of state and potentials know nothing of DM, TS or MPI;
+  - no module calls a function defined in a module above it, in the order
+    interact < kernel < eos < potential < analysis < ts < parallel < pairs < terms < model < io < monitor < scene < sim.
 Exits non-zero, naming file and line, at the first breach of each rule."""
 import re
 import sys
@@ -38,7 +40,7 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "layoutimpl.h", "termimpl.h", "monitorimpl.h", "simimpl.h"]
+layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "sceneimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
 for f in sorted(list((src / "include" / "spam").glob("*.h")) + list((src / "include" / "spam" / "impl").glob("*.h"))):
     for n, inc in includes(f):
@@ -54,6 +56,27 @@ for sub, banned in (("ts", ("simimpl.h",)), ("kernel", ("simimpl.h", "petscdm", 
         text = f.read_text()
         if sub != "ts" and re.search(r"\b(MPI_|DMSwarm|TSStep|PetscSF)", text):
             errors.append(f"{f}: {sub}/ uses DM, TS or MPI")
+
+# the call graph between modules, with comments and strings removed
+order = ["interact", "kernel", "eos", "potential", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "scene", "sim"]
+level = {m: k for k, m in enumerate(order)}
+strip = re.compile(r'/\*.*?\*/|//[^\n]*|"(?:\\.|[^"\\])*"', re.S)
+definition = re.compile(r"^(?:PetscErrorCode|PetscReal|PetscBool|PetscInt|void \*|void)\s+(Spam\w+)\s*\(", re.M)
+defined, sources = {}, {}
+for f in sorted((src / "src").rglob("*.c")):
+    text = strip.sub(" ", f.read_text())
+    sources[f] = text
+    for name in definition.findall(text):
+        defined[name] = f.parent.name
+for f, text in sources.items():
+    mod = f.parent.name
+    if mod not in level:
+        errors.append(f"{f}: module {mod} has no place in the layer order of check_layering.py")
+        continue
+    for name in sorted(set(re.findall(r"\b(Spam\w+)\s*\(", text))):
+        callee = defined.get(name)
+        if callee and callee != mod and level[callee] > level[mod]:
+            errors.append(f"{f}: {mod}/ calls {name} of {callee}/, a module above it")
 
 for e in errors:
     print(e)

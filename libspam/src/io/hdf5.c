@@ -112,11 +112,12 @@ static PetscErrorCode OutputWrite(SpamSim sim, SpamOutputH5 *out)
   PetscCall(PetscLogEventBegin(SPAM_Output, 0, 0, 0, 0));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
-  PetscCall(SpamSimGetDensity(sim, &rho)); /* collective, and reads the state itself: before our read */
+  PetscCall(VecGetArrayRead(sim->X, &u));
+  PetscCall(SpamPipelineObserveDensity(sim, u)); /* collective */
+  rho = sim->obs.rho;
   PetscCall(SpamSimGetParticleIds(sim, &id));
   /* one extra entry so that no array is NULL on a rank without particles */
   PetscCall(PetscCalloc5(3 * n + 1, &x, 3 * n + 1, &v, n + 1, &e, n + 1, &fid, n + 1, &ftype));
-  PetscCall(VecGetArrayRead(sim->X, &u));
   for (PetscInt p = 0; p < n; p++) {
     const PetscReal *up = &u[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
@@ -285,21 +286,14 @@ PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
   PetscFunctionReturn(0);
 }
 
-/*@C
-  SpamSimWrite - Write the present state as a one-frame particle file, FILE (HDF5, the layout of -spam_output)
-  with its XDMF sidecar; both appear under their final names only once complete. Collective.
-@*/
-PetscErrorCode SpamSimWrite(SpamSim sim, const char file[])
+/* Writes the present state as a one-frame particle file FILE (HDF5, the layout of -spam_output) with its XDMF
+   sidecar; both appear under their final names only once complete. Collective. */
+PetscErrorCode SpamOutputWriteFile(SpamSim sim, const char file[])
 {
   SpamOutputH5  *out;
-  size_t         len;
   PetscErrorCode ierr;
 
   PetscFunctionBegin;
-  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
-  PetscCall(PetscStrlen(file, &len));
-  PetscCheck(len > 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "SpamSimWrite() needs a file name");
-  PetscCall(SpamSimSetUp(sim));
   PetscCall(OutputOpen(sim, file, "SpamSimWrite()", &out));
   ierr = OutputWrite(sim, out);
   if (ierr) (void)OutputClose(sim, out, PETSC_FALSE); /* no half-written file stays behind */

@@ -3,24 +3,6 @@
    vectors need); the wrap into the box is a per-particle offset fixed between rebuilds. */
 #include <spam/impl/simimpl.h>
 
-PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
-{
-  PetscFunctionBegin;
-  if (ntotal <= sim->nalloc) PetscFunctionReturn(0);
-  PetscInt cap = PetscMax(ntotal + ntotal / 4, 64);
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->rec));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->naux, &sim->aux));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
-  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
-  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->pgroup));
-  if (sim->transport) {
-    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nflux, &sim->flux));
-    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * (sim->dim * sim->dim + sim->dim), &sim->grad));
-  }
-  sim->nalloc = cap;
-  PetscFunctionReturn(0);
-}
-
 /* Owned particles in cell order (cells of the list range over this rank's subdomain): neighbours then sit
    close in memory. A counting sort, then every per-particle swarm field permuted the same way. */
 static PetscErrorCode SortByCell(SpamSim sim)

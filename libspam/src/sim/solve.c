@@ -134,6 +134,33 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimWrite - Writes the present state as a one-frame particle file (HDF5, the layout of -spam_output) with its
+  XDMF sidecar; both appear under their final names only once complete
+
+  Collective
+
+  Input Parameters:
++ sim  - the simulation (set up first if it is not)
+- file - the HDF5 file's name; the sidecar replaces .h5 by .xmf
+
+  Level: beginner
+
+.seealso: SpamSimSolve(), SpamSimStep()
+@*/
+PetscErrorCode SpamSimWrite(SpamSim sim, const char file[])
+{
+  size_t len;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  PetscCall(PetscStrlen(file, &len));
+  PetscCheck(len > 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "SpamSimWrite() needs a file name");
+  PetscCall(SpamSimSetUp(sim));
+  PetscCall(SpamOutputWriteFile(sim, file));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamSimStep(SpamSim sim, PetscInt nsteps)
 {
   PetscFunctionBegin;

@@ -1,7 +1,7 @@
 /* The term registry: each physics term is one file whose create function fills its ops (termimpl.h). The
    simulation instantiates every registered term, in registration order, and keeps those whose setup says
    they act in the run; that order is the order of their per-particle parts. */
-#include <spam/impl/termimpl.h>
+#include <spam/impl/simimpl.h>
 
 PetscFunctionList SpamTermList              = NULL;
 static PetscBool  SpamTermRegisterAllCalled = PETSC_FALSE;
@@ -70,5 +70,48 @@ PetscErrorCode SpamTermFinalizePackage(void)
   PetscFunctionBegin;
   PetscCall(PetscFunctionListDestroy(&SpamTermList));
   SpamTermRegisterAllCalled = PETSC_FALSE;
+  PetscFunctionReturn(0);
+}
+
+/* A per-particle field of pass 1 that a term computes (its density op) and needs on ghosts: a slot of the aux
+   record, refreshed with it. Called from a term's setup, before the work arrays exist; registering a name twice
+   returns the same slot. */
+PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscInt *offset)
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
+  for (PetscInt k = SPAM_NAUX_BASE; k < sim->naux; k++) {
+    PetscCall(PetscStrcmp(sim->aux_names[k], name, &same));
+    if (same) {
+      *offset = k;
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCheck(sim->naux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
+  PetscCall(PetscStrncpy(sim->aux_names[sim->naux], name, sizeof(sim->aux_names[0])));
+  *offset = sim->naux++;
+  PetscFunctionReturn(0);
+}
+
+/* A state slot of no particle (a thermostat's friction), integrated by the TS with the rest: called from a
+   term's setup; its value at a stage is sim->gslot[index] on every rank, its rate the term's global op. */
+PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscInt *index)
+{
+  PetscBool same;
+
+  PetscFunctionBegin;
+  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Global slot %s registered after the state was laid out: register it in the term's setup", name);
+  for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
+    PetscCall(PetscStrcmp(sim->global_names[k], name, &same));
+    if (same) {
+      *index = k;
+      PetscFunctionReturn(0);
+    }
+  }
+  PetscCheck(sim->nglobal_slots < SPAM_MAX_GLOBAL, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d global slots", SPAM_MAX_GLOBAL);
+  PetscCall(PetscStrncpy(sim->global_names[sim->nglobal_slots], name, sizeof(sim->global_names[0])));
+  *index = sim->nglobal_slots++;
   PetscFunctionReturn(0);
 }

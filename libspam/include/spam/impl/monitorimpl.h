@@ -9,6 +9,35 @@
 #include <stdio.h>
 #include <spam.h>
 
+#define SPAM_NAME_LEN        64
+#define SPAM_MAX_WALL_GROUPS 4
+
+/* A figure of the run: a number, a list of numbers or a string. */
+typedef enum {
+  SPAM_FIGURE_NUMBER,
+  SPAM_FIGURE_LIST,
+  SPAM_FIGURE_STRING
+} SpamFigureKind;
+
+typedef struct {
+  char           name[SPAM_NAME_LEN];
+  SpamFigureKind kind;
+  PetscReal      value;
+  PetscReal     *list;
+  PetscInt       nlist;
+  char          *string;
+} SpamFigure;
+
+/* Wall ledgers summed per wall group, and the bulk's energy and momentum, at each observation. */
+typedef struct {
+  PetscInt   ngroups, n, cap;
+  PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
+  PetscInt   nbulk;
+  /* time-averaged profiles across the channel */
+  PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
+  PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
+} SpamWallSeries;
+
 /* One observation: filled as the monitors run. */
 typedef struct {
   PetscInt         step;
@@ -51,5 +80,8 @@ PETSC_INTERN PetscErrorCode SpamMonitorAddStability(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddTimeStep(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddPrint(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddOutput(SpamSim);
+
+PETSC_INTERN PetscErrorCode SpamSimFiguresDestroy(SpamSim);
+PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
 
 #endif

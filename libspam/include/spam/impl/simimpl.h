@@ -1,4 +1,6 @@
-/* Private: the SpamSim object and the machinery it owns. */
+/* Private: the SpamSim object, which holds the state of every module; each module declares its functions in a
+   header of its own (parallelimpl.h, pairsimpl.h, termimpl.h, modelimpl.h, ioimpl.h, monitorimpl.h,
+   sceneimpl.h), and tests/c/check_layering.py checks that no module calls one above it. */
 #ifndef SPAM_SIMIMPL_H
 #define SPAM_SIMIMPL_H
 
@@ -12,10 +14,13 @@
 #include <spam/impl/potentialimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/layoutimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/pairsimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
 #include <spam/impl/monitorimpl.h>
+#include <spam/impl/sceneimpl.h>
 #include "../../../src/interact/tensor.h"
-
-#define SPAM_NAME_LEN 64
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
@@ -44,67 +49,6 @@ enum {
 #define SPAM_LEDGER_IMPULSE(dim) 1
 #define SPAM_LEDGER_SXY(dim)     (1 + (dim))
 #define SPAM_NLEDGER(dim)        (2 + (dim))
-#define SPAM_MAX_WALL_GROUPS     4
-
-typedef struct _SpamSceneOps *SpamSceneOps;
-struct _SpamSceneOps {
-  PetscErrorCode (*setfromoptions)(SpamSim, PetscOptionItems *);
-  PetscErrorCode (*build)(SpamSim); /* adds this rank's particles to the swarm */
-  PetscErrorCode (*view)(SpamSim, PetscViewer);
-  PetscErrorCode (*destroy)(SpamSim);
-};
-
-/* Ghost particles: copies of particles within the list range of this rank's subdomain, from
-   neighbour ranks and as periodic images, with the shift each copy carries. */
-typedef struct {
-  PetscInt   nghost;
-  PetscInt  *origin_rank, *origin_index; /* where each ghost's owner lives */
-  PetscReal *shift;                      /* nghost x dim periodic shifts */
-  PetscSF    sf;                         /* roots: owned particles; leaves: ghosts */
-  PetscSF    sf_rec, sf_aux, sf_flux;    /* the same, for records of nvar, SPAM_NAUX and nflux reals */
-} SpamHalo;
-
-/* Verlet lists with a skin, built from the positions at the last rebuild. */
-typedef struct {
-  PetscInt   nown;                /* owned count at build */
-  PetscInt  *sym_start, *sym_nbr; /* owned-owned pairs, j > i: both members updated */
-  PetscInt  *one_start, *one_nbr; /* owned-ghost pairs: only the owned member updated */
-  PetscInt   nsym, none, capsym, capone;
-  PetscReal *xref; /* owned state positions at build */
-} SpamNeighbors;
-
-/* The pairs within interaction range at the current stage, with their geometry. */
-typedef struct {
-  PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
-  PetscInt  *i, *j;
-  PetscReal *dwr; /* w'(r)/r (w goes into the density sums; r_i - r_j is taken again from the records) */
-} SpamPairTable;
-
-/* A figure of the run: a number, a list of numbers or a string. */
-typedef enum {
-  SPAM_FIGURE_NUMBER,
-  SPAM_FIGURE_LIST,
-  SPAM_FIGURE_STRING
-} SpamFigureKind;
-
-typedef struct {
-  char           name[SPAM_NAME_LEN];
-  SpamFigureKind kind;
-  PetscReal      value;
-  PetscReal     *list;
-  PetscInt       nlist;
-  char          *string;
-} SpamFigure;
-
-/* Wall ledgers summed per wall group, and the bulk's energy and momentum, at each observation. */
-typedef struct {
-  PetscInt   ngroups, n, cap;
-  PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
-  PetscInt   nbulk;
-  /* time-averaged profiles across the channel */
-  PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
-  PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
-} SpamWallSeries;
 
 struct _SpamSimOps {
   PetscErrorCode (*dummy)(SpamSim);
@@ -229,60 +173,5 @@ struct _p_SpamSim {
 
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
-PETSC_INTERN PetscErrorCode SpamSimAddParticles(SpamSim, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[], const PetscInt[]);
-
-/* model/: the sequencer of an RHS evaluation and of re-neighbouring */
-PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
-PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
-PETSC_EXTERN PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim, const char[], PetscInt *);
-PETSC_INTERN PetscErrorCode SpamGlobalSlotsShare(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
-
-/* parallel/ */
-PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
-PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
-PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
-PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
-PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
-PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
-PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
-PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
-PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
-PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
-
-/* pairs/ */
-PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
-PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
-PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
-PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
-PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
-PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
-PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
-
-/* scene/ */
-PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);
-PETSC_EXTERN PetscFunctionList SpamSceneList;
-PETSC_EXTERN PetscErrorCode    SpamSceneRegister(const char[], PetscErrorCode (*)(SpamSim));
-PETSC_INTERN PetscErrorCode    SpamSceneFinalizePackage(void);
-PETSC_INTERN PetscErrorCode    SpamSceneCreate_Lattice(SpamSim);
-PETSC_INTERN PetscErrorCode    SpamSceneCreate_Channel(SpamSim);
-PETSC_INTERN PetscErrorCode    SpamSceneCreate_Tube(SpamSim);
-PETSC_INTERN PetscReal         SpamRandomUniform(PetscInt64, PetscInt64, PetscInt);
-
-/* observe/ */
-PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
-PETSC_INTERN PetscErrorCode SpamSimFiguresDestroy(SpamSim);
-PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
-
-/* io/ */
-PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
-PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);
-PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);
 
 #endif

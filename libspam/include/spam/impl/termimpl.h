@@ -100,6 +100,10 @@ PETSC_INTERN PetscErrorCode    SpamTermCreate(const char[], SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
 
+/* what a term's setup may ask for: a field of pass 1 on ghosts, a global state slot */
+PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
+PETSC_EXTERN PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim, const char[], PetscInt *);
+
 PETSC_INTERN PetscErrorCode SpamTermCreate_Euler(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Transport(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm);

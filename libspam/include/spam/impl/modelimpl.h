@@ -1,0 +1,17 @@
+/* model/: the sequencer of an RHS evaluation (pipeline.c) and of re-neighbouring (rebuild.c), the observables
+   at a state, the public accessors. */
+#ifndef SPAM_MODELIMPL_H
+#define SPAM_MODELIMPL_H
+
+#include <spam.h>
+
+PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
+PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
+
+#endif

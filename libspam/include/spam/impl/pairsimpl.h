@@ -1,0 +1,34 @@
+/* pairs/: Verlet lists from linked cells, the pair table of a stage, the pair loops of the passes (which compute
+   and never communicate) and the observers' sweeps. */
+#ifndef SPAM_PAIRSIMPL_H
+#define SPAM_PAIRSIMPL_H
+
+#include <spam/types.h>
+
+/* Verlet lists with a skin, built from the positions at the last rebuild. */
+typedef struct {
+  PetscInt   nown;                /* owned count at build */
+  PetscInt  *sym_start, *sym_nbr; /* owned-owned pairs, j > i: both members updated */
+  PetscInt  *one_start, *one_nbr; /* owned-ghost pairs: only the owned member updated */
+  PetscInt   nsym, none, capsym, capone;
+  PetscReal *xref; /* owned state positions at build */
+} SpamNeighbors;
+
+/* The pairs within interaction range at the current stage, with their geometry. */
+typedef struct {
+  PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */
+  PetscInt  *i, *j;
+  PetscReal *dwr; /* w'(r)/r (w goes into the density sums; r_i - r_j is taken again from the records) */
+} SpamPairTable;
+
+PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
+PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
+PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
+PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
+PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
+
+#endif
