@@ -6,7 +6,8 @@
     SpamSim (no simimpl.h);
   - kernels, equations of state and potentials know nothing of DM, TS or MPI;
   - no module calls a function defined in a module above it, in the order
-    interact < kernel < eos < potential < analysis < ts < parallel < pairs < terms < model < io < monitor < scene < sim.
+    interact < kernel < eos < potential < analysis < ts < parallel < pairs < terms < model < io < monitor < scene < sim;
+  - every function of spam.h has a manual page.
 Exits non-zero, naming file and line, at the first breach of each rule."""
 import re
 import sys
@@ -77,6 +78,20 @@ for f, text in sources.items():
         callee = defined.get(name)
         if callee and callee != mod and level[callee] > level[mod]:
             errors.append(f"{f}: {mod}/ calls {name} of {callee}/, a module above it")
+
+# every function of the public header has a PETSc-style manual page (/*@ ... @*/) at its definition
+public = re.findall(r"PETSC_EXTERN\s+[\w\s\*]+?\b(Spam\w+)\s*\(", (src / "include" / "spam.h").read_text())
+for name in public:
+    for f in sorted((src / "src").rglob("*.c")):
+        text = f.read_text()
+        m = re.search(r"^(?:PetscErrorCode|PetscReal|void \*)\s+" + name + r"\(", text, re.M)
+        if m:
+            before = text[: m.start()]
+            if before.rfind("@*/") < max(before.rfind("}"), 0) or before.rfind("@*/") < 0:
+                errors.append(f"{f}: the public function {name} has no manual page (/*@ ... @*/)")
+            break
+    else:
+        errors.append(f"{name}: declared in spam.h, defined nowhere in libspam/src")
 
 for e in errors:
     print(e)

@@ -157,6 +157,18 @@ PetscErrorCode SpamEOSSetData(SpamEOS eos, void *data)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamEOSGetMass - The particle mass, from inside an equation of state's functions
+
+  Not collective
+
+  Input Parameter:
+. eos - the EOS
+
+  Level: advanced
+
+.seealso: SpamEOSSetFunctions()
+@*/
 /* The particle mass (kT = m e for the built-in types), from inside an EOS's functions. */
 PetscReal SpamEOSGetMass(const struct _p_SpamEOS *eos)
 {

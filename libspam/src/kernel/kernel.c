@@ -4,6 +4,19 @@
 PetscFunctionList SpamKernelList              = NULL;
 static PetscBool  SpamKernelRegisterAllCalled = PETSC_FALSE;
 
+/*@C
+  SpamKernelRegister - Adds a weight function, selectable as -spam_kernel name
+
+  Not collective
+
+  Input Parameters:
++ name - the kernel's name
+- create - fills the kernel, for a type from outside the library with SpamKernelSetShape()
+
+  Level: advanced
+
+.seealso: SpamKernelSetShape()
+@*/
 PetscErrorCode SpamKernelRegister(const char name[], PetscErrorCode (*create)(SpamKernel))
 {
   PetscFunctionBegin;

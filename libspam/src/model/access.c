@@ -2,6 +2,21 @@
    owned particles. */
 #include <spam/impl/simimpl.h>
 
+/*@C
+  SpamSimGetTS - Gets the TS that advances the simulation
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. ts - the TS (owned by the simulation; PETSc's TS options act on it)
+
+  Level: intermediate
+
+.seealso: SpamSimGetSolution()
+@*/
 PetscErrorCode SpamSimGetTS(SpamSim sim, TS *ts)
 {
   PetscFunctionBegin;
@@ -9,6 +24,21 @@ PetscErrorCode SpamSimGetTS(SpamSim sim, TS *ts)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetSwarm - Gets the DMSwarm that holds the particles
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. sw - the swarm (its field "u" holds the state, borrowed by the TS between re-neighbourings)
+
+  Level: intermediate
+
+.seealso: SpamSimGetSolution()
+@*/
 PetscErrorCode SpamSimGetSwarm(SpamSim sim, DM *sw)
 {
   PetscFunctionBegin;
@@ -16,6 +46,21 @@ PetscErrorCode SpamSimGetSwarm(SpamSim sim, DM *sw)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetSolution - Gets the TS state vector: the swarm's field "u", nstate reals a particle
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. X - the vector, replaced at every re-neighbouring: take it again after each step
+
+  Level: intermediate
+
+.seealso: SpamSimGetStateArray()
+@*/
 PetscErrorCode SpamSimGetSolution(SpamSim sim, Vec *X)
 {
   PetscFunctionBegin;
@@ -23,6 +68,21 @@ PetscErrorCode SpamSimGetSolution(SpamSim sim, Vec *X)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetDimension - Gets the space dimension
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. dim - 1, 2 or 3
+
+  Level: beginner
+
+.seealso: SpamSimGetLocalSize()
+@*/
 PetscErrorCode SpamSimGetDimension(SpamSim sim, PetscInt *dim)
 {
   PetscFunctionBegin;
@@ -30,6 +90,21 @@ PetscErrorCode SpamSimGetDimension(SpamSim sim, PetscInt *dim)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetLocalSize - Gets the number of particles this rank owns
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. n - the owned count (the global state slots' records are not counted)
+
+  Level: beginner
+
+.seealso: SpamSimGetGlobalSize()
+@*/
 PetscErrorCode SpamSimGetLocalSize(SpamSim sim, PetscInt *n)
 {
   PetscFunctionBegin;
@@ -37,6 +112,21 @@ PetscErrorCode SpamSimGetLocalSize(SpamSim sim, PetscInt *n)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetGlobalSize - Gets the number of particles on all ranks
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. n - the global count
+
+  Level: beginner
+
+.seealso: SpamSimGetLocalSize()
+@*/
 PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
 {
   PetscFunctionBegin;
@@ -44,6 +134,21 @@ PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetTime - Gets the simulated time
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. t - the time
+
+  Level: beginner
+
+.seealso: SpamSimGetStepNumber()
+@*/
 PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
 {
   PetscFunctionBegin;
@@ -51,6 +156,21 @@ PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetStepNumber - Gets the number of steps taken
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. step - the step count
+
+  Level: beginner
+
+.seealso: SpamSimGetTime()
+@*/
 PetscErrorCode SpamSimGetStepNumber(SpamSim sim, PetscInt *step)
 {
   PetscFunctionBegin;
@@ -58,6 +178,21 @@ PetscErrorCode SpamSimGetStepNumber(SpamSim sim, PetscInt *step)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetEnergies - Computes the energies and momentum of the present state
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. en - kinetic, internal, potential and total energy and the momentum, over all ranks
+
+  Level: beginner
+
+.seealso: SpamSimGetFigure()
+@*/
 PetscErrorCode SpamSimGetEnergies(SpamSim sim, SpamEnergies *en)
 {
   const PetscReal *u;
@@ -69,6 +204,23 @@ PetscErrorCode SpamSimGetEnergies(SpamSim sim, SpamEnergies *en)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetCost - Gets what the run has cost so far
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameters:
++ wall - wall seconds spent stepping
+. rhs - RHS evaluations
+- pairs - pair evaluations over all ranks
+
+  Level: beginner
+
+.seealso: SpamSimViewFigures()
+@*/
 PetscErrorCode SpamSimGetCost(SpamSim sim, PetscReal *wall, PetscInt64 *rhs, PetscInt64 *pairs)
 {
   PetscInt64 loc[2] = {sim->rhs_evals, sim->pair_evals}, glob[2];
@@ -81,6 +233,22 @@ PetscErrorCode SpamSimGetCost(SpamSim sim, PetscReal *wall, PetscInt64 *rhs, Pet
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetStateArray - Borrows the owned particles' state, stride nstate: positions (dim), velocities (dim), e, then ledgers and slots
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameters:
++ u - the array, valid until SpamSimRestoreStateArray() and the next step
+- stride - the reals per particle
+
+  Level: intermediate
+
+.seealso: SpamSimRestoreStateArray()
+@*/
 PetscErrorCode SpamSimGetStateArray(SpamSim sim, const PetscReal **u, PetscInt *stride)
 {
   PetscFunctionBegin;
@@ -89,6 +257,19 @@ PetscErrorCode SpamSimGetStateArray(SpamSim sim, const PetscReal **u, PetscInt *
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimRestoreStateArray - Returns the array of SpamSimGetStateArray()
+
+  Not collective
+
+  Input Parameters:
++ sim - the simulation
+- u - the array
+
+  Level: intermediate
+
+.seealso: SpamSimGetStateArray()
+@*/
 PetscErrorCode SpamSimRestoreStateArray(SpamSim sim, const PetscReal **u)
 {
   PetscFunctionBegin;
@@ -96,6 +277,21 @@ PetscErrorCode SpamSimRestoreStateArray(SpamSim sim, const PetscReal **u)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetDensity - Computes the densities of the owned particles at the present state
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. rho - the densities, valid until the next call
+
+  Level: beginner
+
+.seealso: SpamSimGetStateArray()
+@*/
 /* Densities at the current state, in a work array valid until the next evaluation (stride 1). */
 PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
 {
@@ -116,6 +312,21 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetParticleIds - Gets the ids of the owned particles, in state order
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. id - the ids (0 to N-1), valid until the next re-neighbouring
+
+  Level: beginner
+
+.seealso: SpamSimGetParticleTypes()
+@*/
 PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
 {
   PetscInt *f;
@@ -128,6 +339,21 @@ PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetParticleTypes - Gets the types of the owned particles (SpamParticleType), in state order
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. type - the types, valid until the next re-neighbouring
+
+  Level: beginner
+
+.seealso: SpamSimGetParticleIds()
+@*/
 PetscErrorCode SpamSimGetParticleTypes(SpamSim sim, const PetscInt **type)
 {
   PetscFunctionBegin;

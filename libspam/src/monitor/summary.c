@@ -244,6 +244,19 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimWriteSummary - Writes the JSON summary: figures, references, cost, every option, the monitors' series; under FILE.part, then renamed
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- file - the summary's name
+
+  Level: beginner
+
+.seealso: SpamSimSolve(), SpamSimViewFigures()
+@*/
 PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
@@ -292,8 +305,19 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscFunctionReturn(0);
 }
 
-/* The figures beside the seed's values (-spam_ref_<figure>) and the continuum's (-spam_theory_<figure>), then
-   the cost: what every driver prints at the end. */
+/*@C
+  SpamSimViewFigures - Prints the run's figures beside the seed's (-spam_ref_<figure>) and the continuum's (-spam_theory_<figure>), and the cost
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- viewer - an ASCII viewer, or NULL for stdout
+
+  Level: beginner
+
+.seealso: SpamSimWriteSummary()
+@*/
 PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
 {
   PetscReal  wall;

@@ -9,8 +9,24 @@ typedef struct {
   PetscBool  isomorph;
 } Twin;
 
-/* Separation of two runs of the same particles: Euclidean distance in configuration space and the largest
-   coordinate difference, matched by particle id (positions are unwrapped, so no minimum image). */
+/*@C
+  SpamSimCompare - Measures the separation of two runs of the same particles, matched by id (positions are
+  unwrapped, so no minimum image)
+
+  Collective
+
+  Input Parameters:
++ a - one simulation
+- b - the other
+
+  Output Parameters:
++ dist - the Euclidean distance in configuration space
+- maxdiff - the largest coordinate difference
+
+  Level: intermediate
+
+.seealso: SpamSimSolve()
+@*/
 PetscErrorCode SpamSimCompare(SpamSim a, SpamSim b, PetscReal *dist, PetscReal *maxdiff)
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)a);

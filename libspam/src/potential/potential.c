@@ -4,6 +4,19 @@
 PetscFunctionList SpamPotentialList              = NULL;
 static PetscBool  SpamPotentialRegisterAllCalled = PETSC_FALSE;
 
+/*@C
+  SpamPotentialRegister - Adds a pair potential, selectable as -spam_potential name
+
+  Not collective
+
+  Input Parameters:
++ name - the potential's name
+- create - fills the potential, for a type from outside the library with SpamPotentialSetFunction()
+
+  Level: advanced
+
+.seealso: SpamPotentialSetFunction()
+@*/
 PetscErrorCode SpamPotentialRegister(const char name[], PetscErrorCode (*create)(SpamPotential))
 {
   PetscFunctionBegin;
@@ -109,12 +122,36 @@ PetscErrorCode SpamPotentialSetFunction(SpamPotential p, SpamPotentialFn eval, P
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamPotentialGetEps - The energy scale -spam_potential_eps, from inside a potential's function
+
+  Not collective
+
+  Input Parameter:
+. p - the potential
+
+  Level: advanced
+
+.seealso: SpamPotentialSetFunction()
+@*/
 /* The energy and length scales, from inside a potential's function. */
 PetscReal SpamPotentialGetEps(const struct _p_SpamPotential *p)
 {
   return p->eps;
 }
 
+/*@C
+  SpamPotentialGetSigma - The length scale -spam_potential_sigma, from inside a potential's function
+
+  Not collective
+
+  Input Parameter:
+. p - the potential
+
+  Level: advanced
+
+.seealso: SpamPotentialSetFunction()
+@*/
 PetscReal SpamPotentialGetSigma(const struct _p_SpamPotential *p)
 {
   return p->sigma;

@@ -4,6 +4,19 @@
 PetscFunctionList SpamSceneList              = NULL;
 static PetscBool  SpamSceneRegisterAllCalled = PETSC_FALSE;
 
+/*@C
+  SpamSceneRegister - Adds a scene builder, selectable as -spam_scene name
+
+  Not collective
+
+  Input Parameters:
++ name - the scene's name
+- create - sets the simulation's scene ops (options, build, view, destroy)
+
+  Level: advanced
+
+.seealso: SpamSimSetFromOptions()
+@*/
 PetscErrorCode SpamSceneRegister(const char name[], PetscErrorCode (*create)(SpamSim))
 {
   PetscFunctionBegin;

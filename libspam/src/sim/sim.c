@@ -3,6 +3,21 @@
 
 static const char *const SpamModels[] = {"spam", "md", "SpamModel", "SPAM_MODEL_", NULL};
 
+/*@C
+  SpamSimCreate - Creates a simulation: a scene of particles, its physics, a TS, its monitors
+
+  Collective
+
+  Input Parameter:
+. comm - the communicator of the ranks that share the particles
+
+  Output Parameter:
+. sim - the new simulation
+
+  Level: beginner
+
+.seealso: SpamSimSetFromOptions(), SpamSimSetUp(), SpamSimSolve(), SpamSimDestroy()
+@*/
 PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
 {
   SpamSim sim;
@@ -35,6 +50,19 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimSetOptionsPrefix - Sets the prefix of the simulation's options
+
+  Logically collective
+
+  Input Parameters:
++ sim - the simulation
+- prefix - the prefix, without the leading dash
+
+  Level: intermediate
+
+.seealso: SpamSimSetFromOptions()
+@*/
 PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
 {
   PetscFunctionBegin;
@@ -42,6 +70,18 @@ PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimSetFromOptions - Reads the simulation's options: scene, kernel, EOS, potential, terms and their parameters, pair rules, monitors
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Level: beginner
+
+.seealso: SpamSimCreate(), SpamSimSetUp()
+@*/
 PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
   MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
@@ -202,6 +242,18 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimSetUp - Builds the scene, lays out the state, decomposes the box, makes ghosts and lists and observes step 0
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Level: beginner
+
+.seealso: SpamSimSetFromOptions(), SpamSimSolve()
+@*/
 PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
@@ -375,6 +427,19 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimView - Prints the configuration: scene, kernel, EOS, the terms that act, the pair rules, the TS
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- viewer - an ASCII viewer, or NULL for stdout
+
+  Level: beginner
+
+.seealso: SpamSimViewFigures()
+@*/
 PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
 {
   PetscBool isascii;
@@ -407,6 +472,18 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimDestroy - Destroys a simulation; its output is kept unless a step failed
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation (set to NULL)
+
+  Level: beginner
+
+.seealso: SpamSimCreate()
+@*/
 PetscErrorCode SpamSimDestroy(SpamSim *simp)
 {
   SpamSim sim;

@@ -112,6 +112,18 @@ PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimSolve - Runs to -ts_max_steps or -ts_max_time, computes the run's figures and writes the summary and output
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Level: beginner
+
+.seealso: SpamSimStep(), SpamSimGetFigure(), SpamSimWriteSummary()
+@*/
 /* Run to -ts_max_steps / -ts_max_time, then compute the run's figures and write the summary. */
 PetscErrorCode SpamSimSolve(SpamSim sim)
 {
@@ -161,6 +173,19 @@ PetscErrorCode SpamSimWrite(SpamSim sim, const char file[])
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimStep - Takes n steps (setting the simulation up first if needed)
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- n - the step count, >= 0
+
+  Level: beginner
+
+.seealso: SpamSimSolve()
+@*/
 PetscErrorCode SpamSimStep(SpamSim sim, PetscInt nsteps)
 {
   PetscFunctionBegin;
