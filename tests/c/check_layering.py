@@ -62,7 +62,7 @@ for sub, banned in (("ts", ("simimpl.h",)), ("kernel", ("simimpl.h", "petscdm", 
 order = ["interact", "kernel", "eos", "potential", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "scene", "sim"]
 level = {m: k for k, m in enumerate(order)}
 strip = re.compile(r'/\*.*?\*/|//[^\n]*|"(?:\\.|[^"\\])*"', re.S)
-definition = re.compile(r"^(?:PetscErrorCode|PetscReal|PetscBool|PetscInt|void \*|void)\s+(Spam\w+)\s*\(", re.M)
+definition = re.compile(r"^(?:PetscErrorCode|PetscReal|PetscBool|PetscInt|void\s*\*|void\s)\s*(Spam\w+)\s*\(", re.M)
 defined, sources = {}, {}
 for f in sorted((src / "src").rglob("*.c")):
     text = strip.sub(" ", f.read_text())
@@ -84,7 +84,7 @@ public = re.findall(r"PETSC_EXTERN\s+[\w\s\*]+?\b(Spam\w+)\s*\(", (src / "includ
 for name in public:
     for f in sorted((src / "src").rglob("*.c")):
         text = f.read_text()
-        m = re.search(r"^(?:PetscErrorCode|PetscReal|void \*)\s+" + name + r"\(", text, re.M)
+        m = re.search(r"^(?:PetscErrorCode|PetscReal|void\s*\*)\s*" + name + r"\(", text, re.M)
         if m:
             before = text[: m.start()]
             if before.rfind("@*/") < max(before.rfind("}"), 0) or before.rfind("@*/") < 0:

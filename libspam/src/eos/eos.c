@@ -175,7 +175,18 @@ PetscReal SpamEOSGetMass(const struct _p_SpamEOS *eos)
   return eos->mass;
 }
 
-/* The type's parameters, from inside an EOS's functions. */
+/*@C
+  SpamEOSGetData - The type's parameters (SpamEOSSetData()), from inside an equation of state's functions
+
+  Not collective
+
+  Input Parameter:
+. eos - the EOS
+
+  Level: advanced
+
+.seealso: SpamEOSSetData(), SpamEOSSetFunctions()
+@*/
 void *SpamEOSGetData(const struct _p_SpamEOS *eos)
 {
   return eos->data;
