@@ -41,7 +41,6 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
   const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
   const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec;
   PetscReal       *aux  = sim->aux;
-  const PetscInt   naux = sim->naux;
   const SpamKernel kern = sim->kernel;
 
   for (PetscInt i = 0; i < n; i++) {
@@ -64,11 +63,11 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       if (density && PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) == SPAM_PAIR_DENSITY) {
         PetscReal c = SpamIactDensity(m, w); /* zero out of range */
         rhoi += c;
-        if (sym) aux[j * naux + SPAM_AUX_RHO] += c;
+        if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
       }
       k += (PetscInt)(r2 < rc2);
     }
-    if (density) aux[i * naux + SPAM_AUX_RHO] += rhoi;
+    if (density) aux[i * SPAM_NAUX + SPAM_AUX_RHO] += rhoi;
   }
   return k;
 }
@@ -86,7 +85,7 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   if (density) {
     PetscReal w0, dw0;
     SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * sim->naux + SPAM_AUX_RHO] = SpamIactDensity(sim->mass, w0);
+    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->mass, w0);
   }
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
@@ -121,7 +120,7 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   sim->stage_rhomin      = PETSC_MAX_REAL;
   sim->stage_eos_invalid = 0;
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *a = &aux[i * sim->naux], e = sim->rec[i * nvar + SPAM_E(dim)];
+    PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
     if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && sim->ptype[i] == SPAM_TYPE_FLUID) {
       if (!sim->stage_eos_invalid++) sim->stage_eos_invalid_index = i;
     }
@@ -149,8 +148,8 @@ static inline void GradientPairs(SpamSim sim, PetscInt fixed)
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
     if (PairKind(&sim->rules, SPAM_PASS_GRADIENTS, fixed, sim->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
-    rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * sim->naux + SPAM_AUX_RHO], aux[j * sim->naux + SPAM_AUX_RHO]);
-    SpamIactGradients(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * sim->naux + SPAM_AUX_T], aux[j * sim->naux + SPAM_AUX_T], rhoij, g);
+    rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
+    SpamIactGradients(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
     if (k < pt->nsym)
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
@@ -169,7 +168,7 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
   if (sim->rules.uniform[SPAM_PASS_GRADIENTS] == SPAM_PAIR_GRADIENT) GradientPairs(sim, SPAM_PAIR_GRADIENT);
   else GradientPairs(sim, -1);
   for (PetscInt i = 0; i < n; i++) {
-    const PetscReal *a = &aux[i * sim->naux];
+    const PetscReal *a = &aux[i * SPAM_NAUX];
     SpamIactStress(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &sim->flux[i * nf], &sim->flux[i * nf + sim->nsig]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassGradients, 0, 0, 0, 0));
@@ -184,7 +183,8 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fi
   const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
   const PetscInt  *type      = sim->ptype;
   const PetscBool  transport = sim->transport, artvisc = (PetscBool)(sim->aux_c >= 0);
-  const PetscInt   naux = sim->naux, ac = sim->aux_c;
+  const PetscInt   nx = sim->nxaux, ac = sim->aux_c;
+  const PetscReal *xaux = sim->xaux;
 
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->rules, SPAM_PASS_RATES, fixed, type, i, j);
@@ -200,12 +200,12 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fi
       const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
       SpamIactTransportRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
     } else {
-      SpamIactEulerRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * naux + SPAM_AUX_PRHO2], aux[j * naux + SPAM_AUX_PRHO2], f, &de);
+      SpamIactEulerRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
       /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta): per particle it needs rho and c, on ghosts too */
       if (artvisc) {
-        const PetscReal *ai = &aux[i * naux], *aj = &aux[j * naux];
+        const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
         PetscReal        fav[SPAM_MAX_DIM], deav;
-        SpamIactArtViscRates(dim, m, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], ai[ac], aj[ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
+        SpamIactArtViscRates(dim, m, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
         for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
         de += deav;
       }

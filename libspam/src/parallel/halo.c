@@ -66,6 +66,7 @@ PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
   PetscCall(PetscSFDestroy(&halo->sf));
   PetscCall(PetscSFDestroy(&halo->sf_rec));
   PetscCall(PetscSFDestroy(&halo->sf_aux));
+  PetscCall(PetscSFDestroy(&halo->sf_xaux));
   PetscCall(PetscSFDestroy(&halo->sf_flux));
   halo->nghost = 0;
   PetscFunctionReturn(0);
@@ -168,7 +169,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_COPY_VALUES, remote, PETSC_COPY_VALUES));
   PetscCall(PetscSFSetUp(sim->halo.sf));
   PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nvar, &sim->halo.sf_rec));
-  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->naux, &sim->halo.sf_aux));
+  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, SPAM_NAUX, &sim->halo.sf_aux));
+  if (sim->nxaux) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nxaux, &sim->halo.sf_xaux));
   if (sim->transport) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nflux, &sim->halo.sf_flux));
   PetscCall(PetscFree(remote));
   PetscCall(PetscFree(c.orank));
@@ -205,8 +207,12 @@ PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * sim->naux, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * sim->naux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  if (sim->nxaux) { /* the fields the terms registered */
+    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, sim->xaux, sim->xaux + sim->nown * sim->nxaux, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, sim->xaux, sim->xaux + sim->nown * sim->nxaux, MPI_REPLACE));
+  }
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

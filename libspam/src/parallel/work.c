@@ -8,7 +8,8 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
   if (ntotal <= sim->nalloc) PetscFunctionReturn(0);
   PetscInt cap = PetscMax(ntotal + ntotal / 4, 64);
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->rec));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->naux, &sim->aux));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * SPAM_NAUX, &sim->aux));
+  if (sim->nxaux) PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nxaux, &sim->xaux));
   PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
   PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
   PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->pgroup));

@@ -344,10 +344,9 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
   /* the terms that act in this run, in registration order; they register the ghost fields they need */
   sim->nterms        = 0;
-  sim->naux          = SPAM_NAUX_BASE;
+  sim->nxaux         = 0;
   sim->aux_c         = -1;
   sim->nglobal_slots = 0;
-  for (PetscInt k = 0; k < SPAM_NAUX_BASE; k++) PetscCall(PetscStrncpy(sim->aux_names[k], (const char *[]){"rho", "P/rho^2", "P", "kT"}[k], sizeof(sim->aux_names[0])));
   for (PetscInt t = 0; t < sim->nall_terms; t++) {
     PetscBool active = PETSC_TRUE;
     if (sim->all_terms[t]->ops.setup) PetscCall((*sim->all_terms[t]->ops.setup)(sim->all_terms[t], sim, &active));
@@ -512,6 +511,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamPairTableDestroy(&sim->pairs));
   PetscCall(PetscFree(sim->rec));
   PetscCall(PetscFree(sim->aux));
+  PetscCall(PetscFree(sim->xaux));
   PetscCall(PetscFree(sim->offset));
   for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
   PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));

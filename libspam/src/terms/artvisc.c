@@ -26,13 +26,13 @@ static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active
 /* c of every owned particle, after the EOS of pass 1; the ghost refresh then carries it */
 static PetscErrorCode ArtViscDensity(SpamTerm term, SpamSim sim)
 {
-  const PetscInt naux = sim->naux, ac = sim->aux_c, nvar = sim->nvar, dim = sim->dim;
+  const PetscInt nx = sim->nxaux, ac = sim->aux_c, nvar = sim->nvar, dim = sim->dim;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++) {
-    PetscReal *a = &sim->aux[i * naux], c2 = SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], sim->rec[i * nvar + SPAM_E(dim)]);
-    a[ac] = PetscSqrtReal(PetscMax(c2, 0.0));
+    PetscReal c2           = SpamEOSSound2(sim->eos, sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], sim->rec[i * nvar + SPAM_E(dim)]);
+    sim->xaux[i * nx + ac] = PetscSqrtReal(PetscMax(c2, 0.0));
   }
   PetscFunctionReturn(0);
 }

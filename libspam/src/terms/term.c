@@ -82,16 +82,16 @@ PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscIn
 
   PetscFunctionBegin;
   PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
-  for (PetscInt k = SPAM_NAUX_BASE; k < sim->naux; k++) {
-    PetscCall(PetscStrcmp(sim->aux_names[k], name, &same));
+  for (PetscInt k = 0; k < sim->nxaux; k++) {
+    PetscCall(PetscStrcmp(sim->xaux_names[k], name, &same));
     if (same) {
       *offset = k;
       PetscFunctionReturn(0);
     }
   }
-  PetscCheck(sim->naux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
-  PetscCall(PetscStrncpy(sim->aux_names[sim->naux], name, sizeof(sim->aux_names[0])));
-  *offset = sim->naux++;
+  PetscCheck(sim->nxaux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
+  PetscCall(PetscStrncpy(sim->xaux_names[sim->nxaux], name, sizeof(sim->xaux_names[0])));
+  *offset = sim->nxaux++;
   PetscFunctionReturn(0);
 }
 

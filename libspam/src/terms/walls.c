@@ -28,7 +28,7 @@ static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
         li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
         for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
       } else if (type[i] == SPAM_TYPE_FLUID && dim > 1) {
-        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * sim->naux + SPAM_AUX_RHO]) : 0.0;
+        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
       }
     }
     if (type[i] == SPAM_TYPE_WALL) {

@@ -10,10 +10,10 @@
    neighbour ranks and as periodic images, with the shift each copy carries. */
 typedef struct {
   PetscInt   nghost;
-  PetscInt  *origin_rank, *origin_index; /* where each ghost's owner lives */
-  PetscReal *shift;                      /* nghost x dim periodic shifts */
-  PetscSF    sf;                         /* roots: owned particles; leaves: ghosts */
-  PetscSF    sf_rec, sf_aux, sf_flux;    /* the same, for records of nvar, SPAM_NAUX and nflux reals */
+  PetscInt  *origin_rank, *origin_index;       /* where each ghost's owner lives */
+  PetscReal *shift;                            /* nghost x dim periodic shifts */
+  PetscSF    sf;                               /* roots: owned particles; leaves: ghosts */
+  PetscSF    sf_rec, sf_aux, sf_xaux, sf_flux; /* the same, for records of nvar, SPAM_NAUX, nxaux and nflux reals */
 } SpamHalo;
 
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);

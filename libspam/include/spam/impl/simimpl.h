@@ -31,14 +31,14 @@ PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates,
 #define SPAM_MAX_GLOBAL   32
 
 /* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
-   and kT always; after them the fields that terms register (SpamSimRegisterGhostField), e.g. the sound speed of
-   the artificial viscosity. sim->naux of them per particle. */
+   and kT, SPAM_NAUX a particle (a constant stride, for the pair loops); the fields that terms register
+   (SpamSimRegisterGhostField, e.g. the sound speed of the artificial viscosity) in xaux, nxaux a particle. */
 enum {
   SPAM_AUX_RHO = 0,
   SPAM_AUX_PRHO2,
   SPAM_AUX_P,
   SPAM_AUX_T,
-  SPAM_NAUX_BASE
+  SPAM_NAUX
 };
 #define SPAM_MAX_AUX 16
 
@@ -92,12 +92,12 @@ struct _p_SpamSim {
   PetscReal     skin, rlist;
   PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
   PetscBool     artvisc;                                 /* alpha > 0 or beta > 0 */
-  PetscInt      aux_c;                                   /* the sound speed's slot in the aux record, -1 unless a term registered it */
-  PetscInt      naux;                                    /* aux record length: SPAM_NAUX_BASE plus the registered ghost fields */
+  PetscInt      aux_c;                                   /* the sound speed's slot in xaux, -1 unless a term registered it */
+  PetscInt      nxaux;                                   /* the registered ghost fields per particle */
   PetscInt      nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
   char          global_names[SPAM_MAX_GLOBAL][32];
   PetscReal     gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
-  char          aux_names[SPAM_MAX_AUX][32];
+  char          xaux_names[SPAM_MAX_AUX][32];
 
   /* scene */
   PetscFunctionList    scene_list;
@@ -122,7 +122,7 @@ struct _p_SpamSim {
 
   /* work: owned particles first, then ghosts */
   PetscInt      nown, nalloc;
-  PetscReal    *rec, *aux, *offset;
+  PetscReal    *rec, *aux, *xaux, *offset;
   PetscInt     *ptype, *pgroup;
   PetscReal    *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
   PetscReal    *density;     /* owned densities handed out by SpamSimGetDensity */
