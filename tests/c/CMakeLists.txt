@@ -231,3 +231,8 @@ foreach(n 1 2 4)
   spam_add_test(global_slots_n${n} ${n} test_global ${P36} -ts_max_steps 100 -compare ${REGDIR}/periodic36.state)
 endforeach()
 add_test(NAME bad_global_slots_leapfrog COMMAND ${BAD} "integrates particles' slots only" -- $<TARGET_FILE:test_global> ${P36} -spam_eos isentropic -ts_type leapfrog -ts_max_steps 10 -compare ${REGDIR}/periodic36.state WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# Time-series statistics on synthetic series (AR(1), white noise, a start-up transient, 10^7 samples, ratios):
+# tau within 20%, one-sigma coverage in [55%, 80%] over 200 runs, MSER's start after the transient, bounded bytes.
+spam_c_test(test_stats)
+spam_add_test(stats 1 test_stats)

@@ -40,7 +40,7 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "sceneimpl.h", "simimpl.h"]
+layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "statsimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "sceneimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
 for f in sorted(list((src / "include" / "spam").glob("*.h")) + list((src / "include" / "spam" / "impl").glob("*.h"))):
     for n, inc in includes(f):
@@ -58,7 +58,7 @@ for sub, banned in (("ts", ("simimpl.h",)), ("kernel", ("simimpl.h", "petscdm", 
             errors.append(f"{f}: {sub}/ uses DM, TS or MPI")
 
 # the call graph between modules, with comments and strings removed
-order = ["interact", "kernel", "eos", "potential", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "scene", "sim"]
+order = ["interact", "kernel", "eos", "potential", "stats", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "scene", "sim"]
 level = {m: k for k, m in enumerate(order)}
 strip = re.compile(r'/\*.*?\*/|//[^\n]*|"(?:\\.|[^"\\])*"', re.S)
 definition = re.compile(r"^(?:PetscErrorCode|PetscReal|PetscBool|PetscInt|void \*|void)\s+(Spam\w+)\s*\(", re.M)
