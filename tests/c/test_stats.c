@@ -66,7 +66,7 @@ static PetscErrorCode RunAR1(uint64_t seed, PetscReal phi, PetscInt64 n, PetscRe
 }
 
 /* 200 runs: the mean tau within 20% of the truth and the coverage of the true mean in [55%, 80%]. */
-static PetscErrorCode TestCoverage(PetscReal phi)
+static PetscErrorCode TestCoverage(PetscReal phi, PetscInt64 n)
 {
   const PetscInt runs  = 200;
   PetscReal      exact = 0.5 * (1.0 + phi) / (1.0 - phi), tsum = 0.0, tmin = PETSC_MAX_REAL, tmax = 0.0, cover, start = 0.0;
@@ -76,7 +76,7 @@ static PetscErrorCode TestCoverage(PetscReal phi)
   for (PetscInt k = 0; k < runs; k++) {
     SpamStatsResult r;
 
-    PetscCall(RunAR1(1000 + 7919 * k, phi, 65536, 0.0, 0.0, 1.0, NULL, &r, NULL));
+    PetscCall(RunAR1(1000 + 7919 * k, phi, n, 0.0, 0.0, 1.0, NULL, &r, NULL));
     tsum += r.tau;
     tmin = PetscMin(tmin, r.tau);
     tmax = PetscMax(tmax, r.tau);
@@ -85,10 +85,70 @@ static PetscErrorCode TestCoverage(PetscReal phi)
     if (r.too_short) shorts++;
   }
   cover = (PetscReal)hits / runs;
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "AR(1) phi = %g, 200 runs of 65536: tau mean %.4f (exact %.4f, range %.3f-%.3f), coverage %.3f, mean start %.0f, too short %" PetscInt_FMT "\n", (double)phi, (double)(tsum / runs), (double)exact, (double)tmin, (double)tmax, (double)cover, (double)(start / runs), shorts));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "AR(1) phi = %g, 200 runs of %" PetscInt64_FMT ": tau mean %.4f (exact %.4f, range %.3f-%.3f), coverage %.3f, mean start %.0f, too short %" PetscInt_FMT "\n", (double)phi, n, (double)(tsum / runs), (double)exact, (double)tmin, (double)tmax, (double)cover, (double)(start / runs), shorts));
   PetscCheck(PetscAbsReal(tsum / runs - exact) <= 0.2 * exact, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "AR(1) phi = %g: mean tau %g, exact %g (tolerance 20%%)", (double)phi, (double)(tsum / runs), (double)exact);
   PetscCheck(cover >= 0.55 && cover <= 0.80, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "AR(1) phi = %g: one-sigma coverage %g outside [0.55, 0.80]", (double)phi, (double)cover);
-  PetscCheck(shorts == 0, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "AR(1) phi = %g: %" PetscInt_FMT " runs of 65536 samples flagged too short", (double)phi, shorts);
+  PetscCheck(shorts == 0, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "AR(1) phi = %g: %" PetscInt_FMT " runs of %" PetscInt64_FMT " samples flagged too short", (double)phi, shorts, n);
+  PetscFunctionReturn(0);
+}
+
+/* The bounded storage loses nothing: with a capacity of 16 points (res ~ 10 after 12,345 samples), every level
+   of the blocking curve equals the one formed from the raw series, and so does the variance behind tau. */
+static PetscErrorCode TestExact(void)
+{
+  const PetscInt64 n = 12345;
+  SpamStatsOptions opt;
+  SpamStatsResult  r;
+  SpamStats        s;
+  Rng              g = {99, PETSC_FALSE, 0.0};
+  PetscReal       *raw, err[64], unc[64], worst = 0.0;
+  PetscInt64       nb[64];
+  PetscInt         nl;
+
+  PetscFunctionBeginUser;
+  PetscCall(SpamStatsOptionsDefault(&opt));
+  opt.points = 16;
+  opt.start  = SPAM_STATS_START_FIXED;
+  PetscCall(SpamStatsCreate(1.0, &opt, &s));
+  PetscCall(PetscMalloc1(n, &raw));
+  for (PetscInt64 i = 0; i < n; i++) {
+    raw[i] = 5.0 + (i ? 0.7 * raw[i - 1] - 3.5 : 0.0) + Normal(&g); /* AR(1), phi = 0.7, about 5: far from the shift */
+    PetscCall(SpamStatsPush(s, raw[i]));
+  }
+  PetscCall(SpamStatsCompute(s, &r));
+  PetscCall(SpamStatsGetBlocking(s, 64, &nl, nb, err, unc));
+  for (PetscInt k = 0; k < nl; k++) {
+    PetscInt64 B = (PetscInt64)1 << k, N = n / B;
+    PetscReal  S1 = 0.0, S2 = 0.0, e;
+
+    for (PetscInt64 b = 0; b < N; b++) {
+      PetscReal m = 0.0;
+
+      for (PetscInt64 i = b * B; i < (b + 1) * B; i++) m += raw[i];
+      m /= B;
+      S1 += m;
+      S2 += m * m;
+    }
+    e = PetscSqrtReal((S2 - S1 * S1 / N) / (N - 1) / N);
+    PetscCheck(nb[k] == N, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "level %" PetscInt_FMT ": %" PetscInt64_FMT " blocks, the raw series has %" PetscInt64_FMT, k, nb[k], N);
+    worst = PetscMax(worst, PetscAbsReal(err[k] / e - 1.0));
+  }
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "exactness: %" PetscInt_FMT " levels from 16 points of 2^%d samples, worst relative difference from the raw series %.1e\n", nl, (int)PetscLog2Real(r.spacing), (double)worst));
+  PetscCheck(nl >= 12 && worst <= 1e-10, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "blocking curve from bounded storage differs from the raw series' by %g (%" PetscInt_FMT " levels)", (double)worst, nl);
+  PetscCall(PetscFree(raw));
+  PetscCall(SpamStatsDestroy(&s));
+  PetscFunctionReturn(0);
+}
+
+/* A run far too short for its correlations (tau = 99.5 samples, 1000 samples) is flagged; a long one is not. */
+static PetscErrorCode TestShort(void)
+{
+  SpamStatsResult r;
+
+  PetscFunctionBeginUser;
+  PetscCall(RunAR1(3, 0.99, 1000, 0.0, 0.0, 1.0, NULL, &r, NULL));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "short run (tau 99.5, 1000 samples): too short %d, tau %.2f, err %.3f, n_effective %.1f\n", (int)r.too_short, (double)r.tau, (double)r.err, (double)r.n_effective));
+  PetscCheck(r.too_short, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "1000 samples with tau = 99.5 not flagged too short (n_effective %g)", (double)r.n_effective);
   PetscFunctionReturn(0);
 }
 
@@ -215,8 +275,11 @@ static PetscErrorCode TestRatio(PetscBool correlated)
 int main(int argc, char **argv)
 {
   PetscCall(PetscInitialize(&argc, &argv, NULL, help));
-  PetscCall(TestCoverage(0.9));
-  PetscCall(TestCoverage(0.0));
+  PetscCall(TestCoverage(0.9, 65536));
+  PetscCall(TestCoverage(0.0, 65536));
+  PetscCall(TestCoverage(0.9, 4000)); /* below the decimated capacity: Wolff's window on the samples themselves */
+  PetscCall(TestExact());
+  PetscCall(TestShort());
   PetscCall(TestLong());
   PetscCall(TestTransient());
   PetscCall(TestMemory());
