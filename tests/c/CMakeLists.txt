@@ -236,3 +236,8 @@ add_test(NAME bad_global_slots_leapfrog COMMAND ${BAD} "integrates particles' sl
 # tau within 20%, one-sigma coverage in [55%, 80%] over 200 runs, MSER's start after the transient, bounded bytes.
 spam_c_test(test_stats)
 spam_add_test(stats 1 test_stats)
+# The wall figures through the statistics module: the averaging start chosen by MSER after the jittered start's
+# transient (later than -spam_average_after 200), errors from the measured autocorrelation times, heat/work with
+# the error of a ratio of correlated means
+spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_type leapfrog -ts_leapfrog_extrapolate
+  -check "average_from_time>=200,wall_momentum_transfer_tau>0,wall_momentum_transfer_err>0,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>0,heat_extracted_over_work_err<=0.02")

@@ -44,6 +44,8 @@ PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
   PetscCall(PetscFree(w->ebulk));
   PetscCall(PetscFree(w->pbulk));
   PetscCall(PetscFree4(w->prof_count, w->prof_T, w->prof_vx, w->prof_rho));
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) PetscCall(SpamStatsDestroy(&w->rate[r]));
+  w->rate_started = PETSC_FALSE;
   w->n = w->cap = 0;
   PetscFunctionReturn(0);
 }
@@ -72,6 +74,59 @@ static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
 }
 
 static PetscErrorCode WallsEnergyResidual(SpamSim, PetscReal *, PetscReal *);
+
+/* The two-wall channel's figures as running integrals at the last observation: the mean of the heat the top wall
+   takes and the bottom wall gives (heat flux), the mean of the x impulses (momentum transfer), the heat extracted,
+   the walls' work, each wall's heat and x force, and the bulk's sigma_xy per particle. Their rates over successive
+   intervals go to the statistics module. */
+static const char *const WallRateNames[SPAM_WALL_NRATES] = {"heat_flux", "wall_momentum_transfer", "heat_extracted", "wall_work", "heat_into_bottom_wall", "heat_into_top_wall", "force_x_on_bottom_wall", "force_x_on_top_wall", "bulk_sigma_xy"};
+
+static void WallIntegrals(const SpamWallSeries *w, PetscInt dim, PetscInt k, PetscReal c[])
+{
+  const PetscInt G = w->ngroups;
+
+  c[0] = 0.5 * (w->heat[k * G + 1] - w->heat[k * G + 0]);
+  c[1] = 0.5 * (w->impulse[(k * G + 0) * dim] - w->impulse[(k * G + 1) * dim]);
+  c[2] = w->heat[k * G + 0] + w->heat[k * G + 1];
+  c[3] = -(w->work[k * G + 0] + w->work[k * G + 1]);
+  c[4] = w->heat[k * G + 0];
+  c[5] = w->heat[k * G + 1];
+  c[6] = w->impulse[(k * G + 0) * dim];
+  c[7] = w->impulse[(k * G + 1) * dim];
+  c[8] = w->nbulk > 0 ? w->sxy[k] / w->nbulk : 0.0;
+}
+
+/* One sample of every rate per -spam_flux_interval (every observation if it is 0). */
+static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
+{
+  SpamWallSeries *w = &sim->walls;
+  PetscReal       c[SPAM_WALL_NRATES];
+
+  PetscFunctionBegin;
+  WallIntegrals(w, sim->dim, w->n - 1, c);
+  if (!w->rate_started) {
+    SpamStatsOptions opt;
+    PetscReal        dt;
+    PetscCall(TSGetTimeStep(sim->ts, &dt));
+    PetscCall(SpamStatsOptionsDefault(&opt));
+    opt.t0    = t;
+    opt.t_min = sim->average_after;
+    for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
+      PetscCall(SpamStatsCreate(sim->flux_interval > 0.0 ? sim->flux_interval : dt, &opt, &w->rate[r]));
+      w->rate_last[r] = c[r];
+    }
+    w->rate_last_t  = t;
+    w->rate_started = PETSC_TRUE;
+    PetscFunctionReturn(0);
+  }
+  if (t - w->rate_last_t < sim->flux_interval * (1.0 - 1e-9) || t <= w->rate_last_t) PetscFunctionReturn(0);
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
+    PetscCall(SpamStatsPush(w->rate[r], (c[r] - w->rate_last[r]) / (t - w->rate_last_t)));
+    w->rate_last[r] = c[r];
+  }
+  w->rate_last_t = t;
+  PetscFunctionReturn(0);
+}
 
 static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
@@ -110,103 +165,60 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   PetscCall(MPIU_Allreduce(&nbulk, &w->nbulk, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(WallsPush(w, dim, t, glob));
   if (w->profile_bins > 0 && t >= sim->average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim, u));
+  if (G == 2) PetscCall(WallsPushRates(sim, t));
   /* for the stability monitor: the balance's residual, whose growth tells an integration blowing up */
   o->has_balance = PETSC_TRUE;
   PetscCall(WallsEnergyResidual(sim, &o->balance_residual, &o->balance_scale));
   PetscFunctionReturn(0);
 }
 
-/* Mean rate of a ledger over [k0, n-1], the standard error from nblock block means, and the relative rms
-   fluctuation of its averages over intervals of length tau. */
-static void RateStats(const SpamWallSeries *w, const PetscReal *x, PetscInt stride, PetscInt k0, PetscReal tau, PetscReal *mean, PetscReal *err, PetscReal *fluct)
-{
-  PetscInt  n = w->n, nblock = 10, nint = 0;
-  PetscReal T = w->t[n - 1] - w->t[k0], s = 0.0, s2 = 0.0, f = 0.0, f2 = 0.0;
-
-  *mean = T > 0.0 ? (x[(n - 1) * stride] - x[k0 * stride]) / T : 0.0;
-  for (PetscInt b = 0; b < nblock; b++) {
-    PetscInt a = k0 + (n - 1 - k0) * b / nblock, e = k0 + (n - 1 - k0) * (b + 1) / nblock;
-    if (e <= a) continue;
-    PetscReal r = (x[e * stride] - x[a * stride]) / (w->t[e] - w->t[a]);
-    s += r;
-    s2 += r * r;
-  }
-  *err = nblock > 1 ? PetscSqrtReal(PetscMax(0.0, (s2 / nblock - PetscSqr(s / nblock)) / (nblock - 1))) : 0.0;
-  for (PetscInt a = k0, e = k0; e < n; e++) {
-    if (w->t[e] - w->t[a] >= tau * (1.0 - 1e-9) && tau > 0.0) {
-      PetscReal r = (x[e * stride] - x[a * stride]) / (w->t[e] - w->t[a]);
-      f += r;
-      f2 += r * r;
-      nint++;
-      a = e;
-    }
-  }
-  *fluct = (nint > 1 && f != 0.0) ? PetscSqrtReal(PetscMax(0.0, f2 / nint - PetscSqr(f / nint))) / PetscAbsReal(f / nint) : 0.0;
-}
-
+/* The rates' time averages: the start chosen by MSER on the heat flux and on the momentum transfer (the later of
+   the two, at or after -spam_average_after), every rate averaged from there, its error from its integrated
+   autocorrelation time (<figure>_err, <figure>_tau), its relative fluctuation over -spam_flux_interval, and the
+   ratio of heat to work with the error of a ratio of correlated means. */
 static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
 {
   SpamWallSeries *w   = &sim->walls;
-  PetscInt        dim = sim->dim, G = w->ngroups, n = w->n, k0 = 0;
-  PetscReal       mean[2], err[2], fl[2], imean[2], ierr[2], ifl[2], wmean[2], werr[2], wfl[2], smean, serr, sfl;
-  PetscReal      *diff, dE, dW = 0.0, dH = 0.0, pbal = 0.0;
+  PetscInt        dim = sim->dim, G = w->ngroups, n = w->n;
+  PetscReal       dE, dW = 0.0, dH = 0.0, pbal = 0.0, start = sim->average_after;
+  SpamStatsResult res[SPAM_WALL_NRATES];
+  PetscBool       short_run = PETSC_FALSE;
+  PetscInt64      count;
 
   PetscFunctionBegin;
   (void)mon;
-  if (n < 2 || G != 2) PetscFunctionReturn(0);
-  while (k0 < n - 2 && w->t[k0] < sim->average_after) k0++;
-  for (PetscInt g = 0; g < 2; g++) {
-    RateStats(w, &w->heat[g], G, k0, sim->flux_interval, &mean[g], &err[g], &fl[g]);
-    RateStats(w, &w->impulse[g * dim], G * dim, k0, sim->flux_interval, &imean[g], &ierr[g], &ifl[g]);
-    RateStats(w, &w->work[g], G, k0, sim->flux_interval, &wmean[g], &werr[g], &wfl[g]);
+  if (n < 2 || G != 2 || !w->rate_started) PetscFunctionReturn(0);
+  PetscCall(SpamStatsGetCount(w->rate[0], &count));
+  if (count < 2) PetscFunctionReturn(0);
+  for (PetscInt r = 0; r < 2; r++) {
+    PetscCall(SpamStatsCompute(w->rate[r], &res[r]));
+    start = PetscMax(start, res[r].average_from_time);
   }
-  /* heat flux: the mean of what the top wall takes in and the bottom wall gives out */
-  PetscCall(PetscMalloc1(n, &diff));
-  for (PetscInt k = 0; k < n; k++) diff[k] = 0.5 * (w->heat[k * G + 1] - w->heat[k * G + 0]);
-  {
-    PetscReal m_, e_, f_;
-    RateStats(w, diff, 1, k0, sim->flux_interval, &m_, &e_, &f_);
-    PetscCall(SpamSimSetFigure(sim, "heat_flux", m_));
-    PetscCall(SpamSimSetFigure(sim, "heat_flux_err", e_));
-    PetscCall(SpamSimSetFigure(sim, "heat_flux_fluct_rel", f_));
-    for (PetscInt k = 0; k < n; k++) diff[k] = 0.5 * (w->impulse[(k * G + 0) * dim] - w->impulse[(k * G + 1) * dim]);
-    RateStats(w, diff, 1, k0, sim->flux_interval, &m_, &e_, &f_);
-    PetscCall(SpamSimSetFigure(sim, "wall_momentum_transfer", m_));
-    PetscCall(SpamSimSetFigure(sim, "wall_momentum_transfer_err", e_));
-    PetscCall(SpamSimSetFigure(sim, "wall_momentum_transfer_fluct_rel", f_));
-    for (PetscInt k = 0; k < n; k++) diff[k] = w->heat[k * G + 0] + w->heat[k * G + 1];
-    RateStats(w, diff, 1, k0, sim->flux_interval, &m_, &e_, &f_);
-    PetscCall(SpamSimSetFigure(sim, "heat_extracted", m_));
-    PetscCall(SpamSimSetFigure(sim, "heat_extracted_err", e_));
-    for (PetscInt k = 0; k < n; k++) diff[k] = -(w->work[k * G + 0] + w->work[k * G + 1]);
-    RateStats(w, diff, 1, k0, sim->flux_interval, &m_, &e_, &f_);
-    PetscCall(SpamSimSetFigure(sim, "wall_work", m_));
-    PetscCall(SpamSimSetFigure(sim, "wall_work_err", e_));
-    if (m_ != 0.0) {
-      PetscReal heat, found;
-      PetscBool has;
-      PetscCall(SpamSimGetFigure(sim, "heat_extracted", &heat, &has));
-      found = heat / m_;
-      PetscCall(SpamSimSetFigure(sim, "heat_extracted_over_work", found));
-    }
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
+    char name[SPAM_NAME_LEN];
+    PetscCall(SpamStatsSetStart(w->rate[r], SPAM_STATS_START_FIXED, start));
+    PetscCall(SpamStatsCompute(w->rate[r], &res[r]));
+    if (res[r].too_short) short_run = PETSC_TRUE;
+    if (r == 8 && w->nbulk <= 0) continue;
+    PetscCall(SpamSimSetFigure(sim, WallRateNames[r], res[r].mean));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_err", WallRateNames[r]));
+    PetscCall(SpamSimSetFigure(sim, name, res[r].err));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_tau", WallRateNames[r]));
+    PetscCall(SpamSimSetFigure(sim, name, res[r].tau));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_fluct_rel", WallRateNames[r]));
+    PetscCall(SpamSimSetFigure(sim, name, res[r].mean != 0.0 ? PetscSqrtReal(res[r].var) / PetscAbsReal(res[r].mean) : 0.0));
   }
-  PetscCall(PetscFree(diff));
-  PetscCall(SpamSimSetFigure(sim, "heat_into_bottom_wall", mean[0]));
-  PetscCall(SpamSimSetFigure(sim, "heat_into_top_wall", mean[1]));
-  PetscCall(SpamSimSetFigure(sim, "force_x_on_bottom_wall", imean[0]));
-  PetscCall(SpamSimSetFigure(sim, "force_x_on_top_wall", imean[1]));
-  PetscCall(SpamSimSetFigure(sim, "force_x_on_bottom_wall_fluct_rel", ifl[0]));
-  PetscCall(SpamSimSetFigure(sim, "heat_into_top_wall_fluct_rel", fl[1]));
-  PetscCall(SpamSimSetFigure(sim, "heat_into_top_wall_err", err[1]));
-  PetscCall(SpamSimSetFigure(sim, "heat_into_bottom_wall_err", err[0]));
-  PetscCall(SpamSimSetFigure(sim, "heat_imbalance", mean[0] + mean[1])); /* zero in a steady state without work */
-  if (w->nbulk > 0) {
-    RateStats(w, w->sxy, 1, k0, sim->flux_interval, &smean, &serr, &sfl);
-    PetscCall(SpamSimSetFigure(sim, "bulk_sigma_xy", smean / w->nbulk));
-    PetscCall(SpamSimSetFigure(sim, "bulk_sigma_xy_err", serr / w->nbulk));
-    PetscCall(SpamSimSetFigure(sim, "bulk_sigma_xy_fluct_rel", sfl));
+  if (res[3].mean != 0.0) {
+    PetscReal cov, q, qerr;
+    PetscCall(SpamStatsCovariance(w->rate[2], w->rate[3], &cov));
+    PetscCall(SpamStatsRatio(&res[2], &res[3], cov, &q, &qerr));
+    PetscCall(SpamSimSetFigure(sim, "heat_extracted_over_work", q));
+    PetscCall(SpamSimSetFigure(sim, "heat_extracted_over_work_err", qerr));
   }
-  PetscCall(SpamSimSetFigure(sim, "average_from_time", w->t[k0]));
+  PetscCall(SpamSimSetFigure(sim, "heat_imbalance", res[4].mean + res[5].mean)); /* zero in a steady state without work */
+  PetscCall(SpamSimSetFigure(sim, "average_from_time", res[0].average_from_time));
+  PetscCall(SpamSimSetFigureString(sim, "average_rule", start > sim->average_after ? "mser" : "fixed (-spam_average_after)"));
+  PetscCall(SpamSimSetFigure(sim, "average_err_lower_bound", short_run ? 1.0 : 0.0));
 
   /* balances over the whole run: the bulk's energy changes by the walls' work minus the heat they take,
      and its momentum by minus their impulse */

@@ -163,3 +163,13 @@ PetscErrorCode SpamStatsDestroy(SpamStats *stats)
   PetscCall(PetscFree(*stats));
   PetscFunctionReturn(0);
 }
+
+/* Changes how the next SpamStatsCompute() chooses its start: rule, at or after t_min (several series averaged
+   from one start, chosen by MSER on one of them). */
+PetscErrorCode SpamStatsSetStart(SpamStats s, SpamStatsStartRule rule, PetscReal t_min)
+{
+  PetscFunctionBegin;
+  s->opt.start = rule;
+  s->opt.t_min = t_min;
+  PetscFunctionReturn(0);
+}

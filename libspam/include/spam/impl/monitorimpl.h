@@ -8,9 +8,11 @@
 
 #include <stdio.h>
 #include <spam.h>
+#include <spam/impl/statsimpl.h>
 
 #define SPAM_NAME_LEN        64
 #define SPAM_MAX_WALL_GROUPS 4
+#define SPAM_WALL_NRATES     9 /* the two-wall channel's rates: see monitor/walls.c */
 
 /* A figure of the run: a number, a list of numbers or a string. */
 typedef enum {
@@ -36,6 +38,10 @@ typedef struct {
   /* time-averaged profiles across the channel */
   PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
   PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
+  /* the wall rates over successive intervals of -spam_flux_interval, through the statistics module */
+  SpamStats  rate[SPAM_WALL_NRATES];
+  PetscReal  rate_last[SPAM_WALL_NRATES], rate_last_t;
+  PetscBool  rate_started;
 } SpamWallSeries;
 
 /* One observation: filled as the monitors run. */

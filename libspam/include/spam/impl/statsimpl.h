@@ -68,6 +68,7 @@ PETSC_EXTERN PetscErrorCode SpamStatsGetBytes(SpamStats, size_t *);
 PETSC_EXTERN PetscErrorCode SpamStatsGetCount(SpamStats, PetscInt64 *);
 PETSC_EXTERN PetscErrorCode SpamStatsCovariance(SpamStats, SpamStats, PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamStatsRatio(const SpamStatsResult *, const SpamStatsResult *, PetscReal, PetscReal *, PetscReal *);
+PETSC_EXTERN PetscErrorCode SpamStatsSetStart(SpamStats, SpamStatsStartRule, PetscReal);
 PETSC_EXTERN PetscErrorCode SpamStatsView(SpamStats, PetscViewer);
 PETSC_EXTERN PetscErrorCode SpamStatsDestroy(SpamStats *);
 
