@@ -240,4 +240,4 @@ spam_add_test(stats 1 test_stats)
 # transient (later than -spam_average_after 200), errors from the measured autocorrelation times, heat/work with
 # the error of a ratio of correlated means
 spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_type leapfrog -ts_leapfrog_extrapolate
-  -check "average_from_time>=200,wall_momentum_transfer_tau>0,wall_momentum_transfer_err>0,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>0,heat_extracted_over_work_err<=0.02")
+  -check "average_from_time>=200,wall_momentum_transfer_tau>=0.01,wall_momentum_transfer_err>=1e-5,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>=1e-5,heat_extracted_over_work_err<=0.02")
