@@ -26,9 +26,10 @@ spam_add_test(lattice_density_mpi4 4 test_lattice_density)
 spam_c_test(check_figures)
 set(P36 -options_file ${SPAM_SCENES}/periodic36.opts)
 # periodic36: E conserved by the equations, so its drift measures RK4 alone; momentum conserved pair by pair;
-# the internal energy fluctuates by ~3% (the seed) without drift (a linear fit moves it < 4% over the run).
+# the internal energy fluctuates by ~3% (the seed) without drift (a linear fit moves it < 4% over the run); its
+# mean's error comes from the measured autocorrelation time (the statistics module).
 spam_add_test(periodic36 1 check_figures ${P36}
-  -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,internal_energy_rms_rel>=0.01,internal_energy_rms_rel<=0.06,internal_energy_drift_rel<=0.04,internal_energy_drift_rel>=-0.04")
+  -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,internal_energy_rms_rel>=0.01,internal_energy_rms_rel<=0.06,internal_energy_drift_rel<=0.04,internal_energy_drift_rel>=-0.04,internal_energy_mean_err>=1e-4,internal_energy_mean_err<=0.01,internal_energy_tau>=0.05,internal_energy_tau<=20")
 spam_add_test(periodic36_h25 1 check_figures -options_file ${SPAM_SCENES}/periodic36_h25.opts
   -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,internal_energy_rms_rel<=0.06,internal_energy_drift_rel<=0.04,internal_energy_drift_rel>=-0.04")
 # isomorph: the isentropic fluid and MD with phi = w follow the same trajectory (seed section 5)

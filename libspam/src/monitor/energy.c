@@ -6,6 +6,7 @@ typedef struct {
   PetscInt   n, cap;
   PetscReal *t, *kinetic, *internal, *potential, *total, *pmax, *twin_sep;
   PetscInt  *step;
+  SpamStats  ustats; /* the internal energy at every step of a fixed-step run, for its mean's error */
 } Series;
 
 static PetscErrorCode SeriesPush(Series *s, const SpamObservation *o)
@@ -47,6 +48,7 @@ static PetscErrorCode EnergyDestroy(SpamMonitor mon)
   PetscCall(PetscFree(s->pmax));
   PetscCall(PetscFree(s->twin_sep));
   PetscCall(PetscFree(s->step));
+  PetscCall(SpamStatsDestroy(&s->ustats));
   PetscCall(PetscFree(mon->ctx));
   PetscFunctionReturn(0);
 }
@@ -62,6 +64,25 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
     o->has_initial    = PETSC_TRUE;
   }
   PetscCall(SeriesPush(s, o));
+  if (sim->has_fluid) {
+    if (!s->ustats && o->step == 0) {
+      TSAdapt   adapt;
+      PetscBool fixed;
+      PetscCall(TSGetAdapt(sim->ts, &adapt));
+      PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
+      if (fixed) { /* equal intervals: what the statistics module assumes */
+        SpamStatsOptions opt;
+        PetscReal        dt;
+        PetscCall(TSGetTimeStep(sim->ts, &dt));
+        PetscCall(SpamStatsOptionsDefault(&opt));
+        opt.t0    = o->t;
+        opt.t_min = sim->average_after;
+        opt.start = SPAM_STATS_START_FIXED; /* the same window as the mean and its fluctuation */
+        PetscCall(SpamStatsCreate(dt, &opt, &s->ustats));
+      }
+    }
+    if (s->ustats) PetscCall(SpamStatsPush(s->ustats, o->en.internal));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -116,6 +137,16 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
     /* the drift a linear fit gives over the whole run, relative to the mean */
     PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[k0]) / PetscAbsReal(umean)));
     PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
+    if (s->ustats) { /* the mean's error from its measured autocorrelation time */
+      SpamStatsResult r;
+      PetscInt64      count;
+      PetscCall(SpamStatsGetCount(s->ustats, &count));
+      if (count > 2 && s->t[n - 1] > sim->average_after) {
+        PetscCall(SpamStatsCompute(s->ustats, &r));
+        PetscCall(SpamSimSetFigure(sim, "internal_energy_mean_err", r.err));
+        PetscCall(SpamSimSetFigure(sim, "internal_energy_tau", r.tau));
+      }
+    }
   }
   PetscFunctionReturn(0);
 }
