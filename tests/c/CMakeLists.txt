@@ -242,3 +242,5 @@ spam_add_test(stats 1 test_stats)
 # the error of a ratio of correlated means
 spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_type leapfrog -ts_leapfrog_extrapolate
   -check "average_from_time>=200,wall_momentum_transfer_tau>=0.01,wall_momentum_transfer_err>=1e-5,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>=1e-5,heat_extracted_over_work_err<=0.02")
+# A wall scene stopped before -spam_average_after still gives its figures (every interval averaged, the rule says so)
+spam_add_test(couette_short 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 400 -check "wall_momentum_transfer>=0.5,average_err_lower_bound>=1")

@@ -522,3 +522,13 @@ def test_unstable_why_is_a_string(periodic36):
         assert figures["unstable_why"] == "a density and energy outside the range of the equation of state -spam_eos"
         with pytest.raises(KeyError):
             sim.figure("unstable_why")  # figure() returns numbers only
+
+
+# (l) each scene names its headline figures; the summary lists them, the printed table leads with them
+def test_headline_figures():
+    with spam.Simulation(scene="couette", ts_max_steps=300) as sim:
+        sim.solve()
+        s = sim.summary()
+        assert s["headline"][:2] == ["wall_momentum_transfer", "wall_momentum_transfer_err"]
+        assert all(name in s["figures"] for name in s["headline"])
+        assert s["figures"]["average_rule"].startswith("all")  # 300 steps end before -spam_average_after

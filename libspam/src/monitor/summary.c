@@ -279,7 +279,12 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     JSONString(fp, sim->scene_type);
     fprintf(fp, ",\n  \"name\": ");
     JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene_type);
-    fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"figures\": {", sim->nglobal, size);
+    fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"headline\": [", sim->nglobal, size);
+    for (PetscInt k = 0; k < sim->nheadline; k++) {
+      if (k) fprintf(fp, ", ");
+      JSONString(fp, sim->headline[k]);
+    }
+    fprintf(fp, "],\n  \"figures\": {");
     for (PetscInt k = 0; k < sim->nfigures; k++) {
       fprintf(fp, "%s\n    ", k ? "," : "");
       JSONString(fp, sim->figures[k].name);
@@ -305,6 +310,31 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode ViewFigure(SpamSim sim, PetscViewer viewer, const SpamFigure *fig)
+{
+  char      opt[SPAM_NAME_LEN + 20], col[2][32];
+  PetscReal ref;
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  for (PetscInt c = 0; c < 2; c++) {
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), c ? "-spam_theory_%s" : "-spam_ref_%s", fig->name));
+    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+    if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
+    else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
+  }
+  if (fig->kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", fig->name, (double)fig->value, col[0], col[1]));
+  else if (fig->kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %s\n", fig->name, fig->string));
+  else {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s [", fig->name));
+    PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
+    for (PetscInt q = 0; q < fig->nlist; q++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.6g", q ? ", " : "", (double)fig->list[q]));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "] %14s %14s\n", col[0], col[1]));
+    PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
+  }
+  PetscFunctionReturn(0);
+}
+
 /*@C
   SpamSimViewFigures - Prints the run's figures beside the seed's (-spam_ref_<figure>) and the continuum's (-spam_theory_<figure>), and the cost
 
@@ -326,25 +356,18 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
   PetscFunctionBegin;
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20s %14s %14s\n", "figure", "spam", "seed", "theory"));
+  /* the scene's headline figures first, in the order of -spam_headline, then the others in the order they were set */
+  for (PetscInt q = 0; q < sim->nheadline; q++)
+    for (PetscInt k = 0; k < sim->nfigures; k++) {
+      PetscBool same;
+      PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &same));
+      if (same) PetscCall(ViewFigure(sim, viewer, &sim->figures[k]));
+    }
+  if (sim->nheadline) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s\n", "--"));
   for (PetscInt k = 0; k < sim->nfigures; k++) {
-    char      opt[SPAM_NAME_LEN + 20], col[2][32];
-    PetscReal ref;
-    PetscBool flg;
-    for (PetscInt c = 0; c < 2; c++) {
-      PetscCall(PetscSNPrintf(opt, sizeof(opt), c ? "-spam_theory_%s" : "-spam_ref_%s", sim->figures[k].name));
-      PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
-      if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
-      else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
-    }
-    if (sim->figures[k].kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", sim->figures[k].name, (double)sim->figures[k].value, col[0], col[1]));
-    else if (sim->figures[k].kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %s\n", sim->figures[k].name, sim->figures[k].string));
-    else {
-      PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s [", sim->figures[k].name));
-      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
-      for (PetscInt q = 0; q < sim->figures[k].nlist; q++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.6g", q ? ", " : "", (double)sim->figures[k].list[q]));
-      PetscCall(PetscViewerASCIIPrintf(viewer, "] %14s %14s\n", col[0], col[1]));
-      PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
-    }
+    PetscBool head = PETSC_FALSE;
+    for (PetscInt q = 0; q < sim->nheadline && !head; q++) PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &head));
+    if (!head) PetscCall(ViewFigure(sim, viewer, &sim->figures[k]));
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));

@@ -190,9 +190,15 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   if (n < 2 || G != 2 || !w->rate_started) PetscFunctionReturn(0);
   PetscCall(SpamStatsGetCount(w->rate[0], &count));
   if (count < 2) PetscFunctionReturn(0);
-  for (PetscInt r = 0; r < 2; r++) {
-    PetscCall(SpamStatsCompute(w->rate[r], &res[r]));
-    start = PetscMax(start, res[r].average_from_time);
+  if (w->rate_last_t - sim->flux_interval <= sim->average_after) {
+    /* the run ended before -spam_average_after: every interval is averaged, and the errors are only lower bounds */
+    start     = PETSC_MIN_REAL;
+    short_run = PETSC_TRUE;
+  } else {
+    for (PetscInt r = 0; r < 2; r++) {
+      PetscCall(SpamStatsCompute(w->rate[r], &res[r]));
+      start = PetscMax(start, res[r].average_from_time);
+    }
   }
   for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
     char name[SPAM_NAME_LEN];
@@ -217,7 +223,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   }
   PetscCall(SpamSimSetFigure(sim, "heat_imbalance", res[4].mean + res[5].mean)); /* zero in a steady state without work */
   PetscCall(SpamSimSetFigure(sim, "average_from_time", res[0].average_from_time));
-  PetscCall(SpamSimSetFigureString(sim, "average_rule", start > sim->average_after ? "mser" : "fixed (-spam_average_after)"));
+  PetscCall(SpamSimSetFigureString(sim, "average_rule", start == PETSC_MIN_REAL ? "all (the run ended before -spam_average_after)" : (start > sim->average_after ? "mser" : "fixed (-spam_average_after)")));
   PetscCall(SpamSimSetFigure(sim, "average_err_lower_bound", short_run ? 1.0 : 0.0));
 
   /* balances over the whole run: the bulk's energy changes by the walls' work minus the heat they take,

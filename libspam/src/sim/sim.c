@@ -130,6 +130,10 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
+  for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));
+  sim->nheadline = (PetscInt)(sizeof(sim->headline) / sizeof(sim->headline[0]));
+  PetscCall(PetscOptionsStringArray("-spam_headline", "The figures the scene leads with, in the summary and the printed table (names, comma-separated)", "SpamSimViewFigures", sim->headline, &sim->nheadline, &flg));
+  if (!flg) sim->nheadline = 0;
   PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
   PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
   PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
@@ -524,6 +528,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamSimMonitorsDestroy(sim));
   PetscCall(SpamWallsDestroy(&sim->walls));
   PetscCall(SpamSimFiguresDestroy(sim));
+  for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));
   if (sim->own_options) {
     PetscCall(PetscObjectSetOptions((PetscObject)sim, NULL));
     PetscCall(PetscOptionsDestroy(&sim->own_options));

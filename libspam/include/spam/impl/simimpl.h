@@ -156,6 +156,8 @@ struct _p_SpamSim {
   PetscInt       unstable_step, unstable_reason;
   SpamFigure    *figures;
   PetscInt       nfigures, capfigures;
+  char          *headline[16]; /* -spam_headline: the figures a scene leads with */
+  PetscInt       nheadline;
   void          *output; /* HDF5 writer state */
   PetscInt       output_last_step;
   PetscBool      failed; /* a step failed: output is discarded */
