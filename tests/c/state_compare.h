@@ -7,7 +7,7 @@
 #include <stdio.h>
 
 /* x, v, e of all particles, ordered by id, on rank 0 (NULL elsewhere). */
-static PetscErrorCode GatherById(SpamSim sim, PetscInt nvar, PetscReal **all)
+PETSC_UNUSED static PetscErrorCode GatherById(SpamSim sim, PetscInt nvar, PetscReal **all)
 {
   MPI_Comm         comm;
   PetscMPIInt      size, rank, nloc;
@@ -53,6 +53,18 @@ static PetscErrorCode GatherById(SpamSim sim, PetscInt nvar, PetscReal **all)
   PetscFunctionReturn(0);
 }
 
+/* The energies, sizes and the records x, v, e (on rank 0) of the present state. Collective. */
+PETSC_UNUSED static PetscErrorCode GatherState(SpamSim sim, SpamEnergies *en, PetscInt *dim, PetscInt *N, PetscInt *nvar, PetscReal **x)
+{
+  PetscFunctionBeginUser;
+  PetscCall(SpamSimGetEnergies(sim, en));
+  PetscCall(SpamSimGetDimension(sim, dim));
+  PetscCall(SpamSimGetGlobalSize(sim, N));
+  *nvar = 2 * *dim + 1;
+  PetscCall(GatherById(sim, *nvar, x));
+  PetscFunctionReturn(0);
+}
+
 /* Writes the state after `steps` steps to file (rank 0). Collective. */
 PETSC_UNUSED static PetscErrorCode StateWrite(SpamSim sim, PetscInt steps, const char file[])
 {
@@ -63,11 +75,7 @@ PETSC_UNUSED static PetscErrorCode StateWrite(SpamSim sim, PetscInt steps, const
 
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)sim), &rank));
-  PetscCall(SpamSimGetEnergies(sim, &en));
-  PetscCall(SpamSimGetDimension(sim, &dim));
-  PetscCall(SpamSimGetGlobalSize(sim, &N));
-  nvar = 2 * dim + 1;
-  PetscCall(GatherById(sim, nvar, &x));
+  PetscCall(GatherState(sim, &en, &dim, &N, &nvar, &x));
   if (rank == 0) {
     FILE *fp = fopen(file, "w");
     PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write %s", file);
@@ -94,11 +102,7 @@ PETSC_UNUSED static PetscErrorCode StateCompare(SpamSim sim, PetscInt steps, con
   PetscFunctionBeginUser;
   PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)sim), &rank));
   PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)sim), &size));
-  PetscCall(SpamSimGetEnergies(sim, &en));
-  PetscCall(SpamSimGetDimension(sim, &dim));
-  PetscCall(SpamSimGetGlobalSize(sim, &N));
-  nvar = 2 * dim + 1;
-  PetscCall(GatherById(sim, nvar, &x));
+  PetscCall(GatherState(sim, &en, &dim, &N, &nvar, &x));
   if (rank == 0) {
     FILE     *fp = fopen(cfile, "r");
     int       rN, rnvar, rsteps;

@@ -1,55 +1,9 @@
 /* A parallel run gives the serial answer: the scene given on the command line runs on all ranks and, on
    rank 0 alone, serially; after -steps N steps their states, matched by particle id, must agree to
    -tol (relative to each field's largest magnitude), and the global particle count must not change. */
-#include <spam.h>
+#include "state_compare.h"
 
 static const char help[] = "Parallel-versus-serial agreement test.\n";
-
-/* The state records of all particles, ordered by id, on rank 0. */
-static PetscErrorCode GatherById(SpamSim sim, PetscInt nvar, PetscReal **all)
-{
-  MPI_Comm         comm;
-  PetscMPIInt      size, rank, nloc;
-  PetscInt         n, N, stride;
-  const PetscReal *u;
-  const PetscInt  *id;
-  PetscReal       *send, *recv = NULL;
-  PetscMPIInt     *counts = NULL, *displs = NULL;
-
-  PetscFunctionBeginUser;
-  PetscCall(PetscObjectGetComm((PetscObject)sim, &comm));
-  PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(SpamSimGetLocalSize(sim, &n));
-  PetscCall(SpamSimGetGlobalSize(sim, &N));
-  PetscCall(SpamSimGetParticleIds(sim, &id));
-  PetscCall(SpamSimGetStateArray(sim, &u, &stride));
-  PetscCall(PetscMalloc1(n * (nvar + 1) + 1, &send));
-  for (PetscInt p = 0; p < n; p++) {
-    send[p * (nvar + 1)] = (PetscReal)id[p];
-    for (PetscInt k = 0; k < nvar; k++) send[p * (nvar + 1) + 1 + k] = u[p * stride + k];
-  }
-  PetscCall(SpamSimRestoreStateArray(sim, &u));
-  nloc = (PetscMPIInt)(n * (nvar + 1));
-  if (rank == 0) PetscCall(PetscMalloc3(size, &counts, size, &displs, N * (nvar + 1), &recv));
-  PetscCallMPI(MPI_Gather(&nloc, 1, MPI_INT, counts, 1, MPI_INT, 0, comm));
-  if (rank == 0) {
-    displs[0] = 0;
-    for (PetscMPIInt r = 1; r < size; r++) displs[r] = displs[r - 1] + counts[r - 1];
-    PetscCheck(displs[size - 1] + counts[size - 1] == N * (nvar + 1), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Particles were lost or duplicated");
-  }
-  PetscCallMPI(MPI_Gatherv(send, nloc, MPIU_REAL, recv, counts, displs, MPIU_REAL, 0, comm));
-  if (rank == 0) {
-    PetscCall(PetscCalloc1(N * nvar, all));
-    for (PetscInt q = 0; q < N; q++) {
-      PetscInt i = (PetscInt)recv[q * (nvar + 1)];
-      for (PetscInt k = 0; k < nvar; k++) (*all)[i * nvar + k] = recv[q * (nvar + 1) + 1 + k];
-    }
-    PetscCall(PetscFree3(counts, displs, recv));
-  }
-  PetscCall(PetscFree(send));
-  PetscFunctionReturn(0);
-}
 
 int main(int argc, char **argv)
 {

@@ -299,12 +299,10 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->layout.nhistory = 0;
   PetscCall(SpamTSSetLayout(sim->ts, &sim->layout));
   PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, const SpamLayout *, PetscInt *), (sim->ts, &sim->layout, &sim->layout.nhistory));
-  sim->nts_slots      = sim->layout.nhistory;
-  sim->ts_slot_offset = sim->layout.history;
-  sim->nstate         = sim->nvar + sim->nledger + sim->nts_slots;
-  sim->layout.nstate  = sim->nstate;
-  sim->transport      = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
-  sim->nsig           = sim->dim * (sim->dim + 1) / 2;
+  sim->nstate        = sim->nvar + sim->nledger + sim->layout.nhistory;
+  sim->layout.nstate = sim->nstate;
+  sim->transport     = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
+  sim->nsig          = sim->dim * (sim->dim + 1) / 2;
   PetscCheck(!sim->artvisc || !sim->transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
              (double)sim->artvisc_alpha, (double)sim->artvisc_beta, sim->transport_always ? " and drop -spam_transport_always" : "");
   sim->nflux = sim->nsig + sim->dim;
@@ -342,9 +340,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(MPIU_Allreduce(flags, gflags, SPAM_NTYPES, MPIU_INT, MPI_MAX, comm));
   for (PetscInt k = 0; k < SPAM_NTYPES; k++) sim->type_present[k] = (PetscBool)gflags[k];
-  sim->has_fluid          = (PetscBool)(gflags[SPAM_TYPE_FLUID] || gflags[SPAM_TYPE_WALL]);
-  sim->has_atoms          = (PetscBool)gflags[SPAM_TYPE_ATOM];
-  sim->has_wall_particles = (PetscBool)gflags[SPAM_TYPE_WALL];
+  sim->has_fluid = (PetscBool)(gflags[SPAM_TYPE_FLUID] || gflags[SPAM_TYPE_WALL]);
+  sim->has_atoms = (PetscBool)gflags[SPAM_TYPE_ATOM];
   PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
   /* the terms that act in this run, in registration order; they register the ghost fields they need */
   sim->nterms        = 0;

@@ -8,7 +8,7 @@ static PetscErrorCode WallsSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->has_walls || sim->has_wall_particles);
+  *active = (PetscBool)(sim->has_walls || sim->type_present[SPAM_TYPE_WALL]);
   PetscFunctionReturn(0);
 }
 

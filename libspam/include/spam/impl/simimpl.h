@@ -83,11 +83,10 @@ struct _p_SpamSim {
   SpamRuleTable rules;
   char          rule_spec[SPAM_NPASS][1024]; /* -spam_rule_<pass> as given */
   PetscBool     type_present[SPAM_NTYPES];   /* over all ranks */
-  PetscBool     has_wall_particles;
-  PetscBool     transport;        /* run the gradient pass and the tensor rates */
-  PetscBool     transport_always; /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
-  PetscInt      nsig, nflux;      /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
-  PetscBool     has_walls;        /* the scene has wall particles: the state carries ledgers */
+  PetscBool     transport;                   /* run the gradient pass and the tensor rates */
+  PetscBool     transport_always;            /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
+  PetscInt      nsig, nflux;                 /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool     has_walls;                   /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
   PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
@@ -107,10 +106,9 @@ struct _p_SpamSim {
   PetscReal            e0, kinetic0, perturb;
 
   /* particles */
-  DM         swarm, decomp;             /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
-  PetscInt   nvar, nstate;              /* record length 2 dim + 1; state per particle */
-  SpamLayout layout;                    /* the same, for the TS types */
-  PetscInt   nts_slots, ts_slot_offset; /* per-particle state slots owned by the integrator (multistep history), from ts_slot_offset */
+  DM         swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
+  PetscInt   nvar, nstate;  /* record length 2 dim + 1; state per particle */
+  SpamLayout layout;        /* the same, for the TS types */
   PetscInt   nglobal;
   Vec        X; /* borrowed from the swarm field "u" between rebuilds */
   TS         ts;
