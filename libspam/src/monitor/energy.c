@@ -77,7 +77,7 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
         PetscCall(SpamStatsOptionsDefault(&opt));
         opt.t0    = o->t;
         opt.t_min = sim->average_after;
-        opt.start = SPAM_STATS_START_FIXED; /* the same window as the mean and its fluctuation */
+        opt.start = SPAM_STATS_START_MSER; /* from the data, at or after -spam_average_after */
         PetscCall(SpamStatsCreate(dt, &opt, &s->ustats));
       }
     }
@@ -89,14 +89,33 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
 /* Figures of the whole run from the series. */
 static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
 {
-  Series   *s = (Series *)mon->ctx;
-  PetscReal e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0;
-  PetscInt  n = s->n, k0 = 0, nav;
+  Series         *s = (Series *)mon->ctx;
+  PetscReal       e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0, start = sim->average_after;
+  PetscInt        n = s->n, k0 = 0, nav;
+  SpamStatsResult r;
+  PetscBool       have_stats = PETSC_FALSE, too_short_for_mser = PETSC_FALSE;
 
   PetscFunctionBegin;
   if (!n) PetscFunctionReturn(0);
   e0 = s->total[0];
-  while (k0 < n - 1 && s->t[k0] < sim->average_after) k0++;
+  if (s->ustats && s->t[n - 1] > sim->average_after) { /* the start the data choose, and the mean's error */
+    PetscInt64 count;
+    PetscCall(SpamStatsGetCount(s->ustats, &count));
+    if (count > 2) {
+      PetscCall(SpamStatsCompute(s->ustats, &r));
+      /* too few independent samples for MSER to tell a transient from a slow fluctuation: it would cut the
+         fluctuation; then the -spam_average_after window, its error a lower bound */
+      if (r.too_short && r.average_from_time > sim->average_after) {
+        PetscCall(SpamStatsSetStart(s->ustats, SPAM_STATS_START_FIXED, sim->average_after));
+        PetscCall(SpamStatsCompute(s->ustats, &r));
+        too_short_for_mser = PETSC_TRUE;
+      }
+      start      = r.average_from_time;
+      have_stats = PETSC_TRUE;
+    }
+  }
+  /* the stats' start lies on a sample; allow for rounding in its time */
+  while (k0 < n - 1 && s->t[k0] < start - 1e-9 * PetscMax(1.0, PetscAbsReal(start))) k0++;
   nav = n - k0;
   for (PetscInt k = 0; k < n; k++) {
     drift = PetscMax(drift, PetscAbsReal(s->total[k] - e0));
@@ -137,15 +156,12 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
     /* the drift a linear fit gives over the whole run, relative to the mean */
     PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (s->t[n - 1] - s->t[k0]) / PetscAbsReal(umean)));
     PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
-    if (s->ustats) { /* the mean's error from its measured autocorrelation time */
-      SpamStatsResult r;
-      PetscInt64      count;
-      PetscCall(SpamStatsGetCount(s->ustats, &count));
-      if (count > 2 && s->t[n - 1] > sim->average_after) {
-        PetscCall(SpamStatsCompute(s->ustats, &r));
-        PetscCall(SpamSimSetFigure(sim, "internal_energy_mean_err", r.err));
-        PetscCall(SpamSimSetFigure(sim, "internal_energy_tau", r.tau));
-      }
+    PetscCall(SpamSimSetFigure(sim, "internal_energy_average_from_time", s->t[k0]));
+    PetscCall(SpamSimSetFigureString(sim, "internal_energy_average_rule", have_stats ? (start > sim->average_after ? "mser" : (too_short_for_mser ? "fixed (-spam_average_after: too short a run for MSER)" : "fixed (-spam_average_after)")) : (s->ustats ? "last sample (the run ended before -spam_average_after)" : "fixed (-spam_average_after; adaptive steps: no error bar)")));
+    if (have_stats) { /* the mean's error from its measured autocorrelation time */
+      PetscCall(SpamSimSetFigure(sim, "internal_energy_mean_err", r.err));
+      PetscCall(SpamSimSetFigure(sim, "internal_energy_tau", r.tau));
+      PetscCall(SpamSimSetFigure(sim, "internal_energy_err_lower_bound", r.too_short ? 1.0 : 0.0));
     }
   }
   PetscFunctionReturn(0);

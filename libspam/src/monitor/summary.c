@@ -222,6 +222,24 @@ static void JSONOptions(FILE *fp, const char *all)
   fprintf(fp, "}");
 }
 
+/* -spam_<kind>_<figure>: the seed's (kind ref) or the continuum's (kind theory) value of a figure; an ensemble's
+   mean, <figure>_ensemble_mean, has its figure's. */
+static PetscErrorCode FigureReference(SpamSim sim, const char kind[], const char name[], PetscReal *ref, PetscBool *flg)
+{
+  char   opt[SPAM_NAME_LEN + 32];
+  size_t n, m = sizeof("_ensemble_mean") - 1;
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, name));
+  PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
+  PetscCall(PetscStrlen(name, &n));
+  if (!*flg && n > m && !strcmp(name + n - m, "_ensemble_mean")) {
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%.*s", kind, (int)(n - m), name));
+    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The figures that have a -spam_<kind>_<figure> option (kind: ref for the seed's values, theory for the
    continuum's), as JSON members. */
 static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
@@ -230,11 +248,9 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < sim->nfigures; k++) {
-    char      opt[SPAM_NAME_LEN + 32];
     PetscReal ref;
     PetscBool flg;
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, sim->figures[k].name));
-    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+    PetscCall(FigureReference(sim, kind, sim->figures[k].name, &ref, &flg));
     if (!flg) continue;
     fprintf(fp, "%s\n    ", n++ ? "," : "");
     JSONString(fp, sim->figures[k].name);
@@ -312,21 +328,20 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
 
 static PetscErrorCode ViewFigure(SpamSim sim, PetscViewer viewer, const SpamFigure *fig)
 {
-  char      opt[SPAM_NAME_LEN + 20], col[2][32];
+  char      col[2][32];
   PetscReal ref;
   PetscBool flg;
 
   PetscFunctionBegin;
   for (PetscInt c = 0; c < 2; c++) {
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), c ? "-spam_theory_%s" : "-spam_ref_%s", fig->name));
-    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, NULL, opt, &ref, &flg));
+    PetscCall(FigureReference(sim, c ? "theory" : "ref", fig->name, &ref, &flg));
     if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
     else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
   }
-  if (fig->kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20.10g %14s %14s\n", fig->name, (double)fig->value, col[0], col[1]));
-  else if (fig->kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %s\n", fig->name, fig->string));
+  if (fig->kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s %20.10g %14s %14s\n", fig->name, (double)fig->value, col[0], col[1]));
+  else if (fig->kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s %s\n", fig->name, fig->string));
   else {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s [", fig->name));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s [", fig->name));
     PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
     for (PetscInt q = 0; q < fig->nlist; q++) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%.6g", q ? ", " : "", (double)fig->list[q]));
     PetscCall(PetscViewerASCIIPrintf(viewer, "] %14s %14s\n", col[0], col[1]));
@@ -355,7 +370,7 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
 
   PetscFunctionBegin;
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s %20s %14s %14s\n", "figure", "spam", "seed", "theory"));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s %20s %14s %14s\n", "figure", "spam", "seed", "theory"));
   /* the scene's headline figures first, in the order of -spam_headline, then the others in the order they were set */
   for (PetscInt q = 0; q < sim->nheadline; q++)
     for (PetscInt k = 0; k < sim->nfigures; k++) {
@@ -363,7 +378,7 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
       PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &same));
       if (same) PetscCall(ViewFigure(sim, viewer, &sim->figures[k]));
     }
-  if (sim->nheadline) PetscCall(PetscViewerASCIIPrintf(viewer, "%-34s\n", "--"));
+  if (sim->nheadline) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s\n", "--"));
   for (PetscInt k = 0; k < sim->nfigures; k++) {
     PetscBool head = PETSC_FALSE;
     for (PetscInt q = 0; q < sim->nheadline && !head; q++) PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &head));

@@ -184,6 +184,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   SpamStatsResult res[SPAM_WALL_NRATES];
   PetscBool       short_run = PETSC_FALSE;
   PetscInt64      count;
+  const char     *rule;
 
   PetscFunctionBegin;
   (void)mon;
@@ -200,6 +201,8 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
       start = PetscMax(start, res[r].average_from_time);
     }
   }
+  /* one start for every rate, so that ratios and balances compare the same interval */
+  rule = start == PETSC_MIN_REAL ? "all (the run ended before -spam_average_after)" : (start > sim->average_after ? "mser (the later of the heat flux's and the momentum transfer's MSER-5 starts)" : "fixed (-spam_average_after)");
   for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
     char name[SPAM_NAME_LEN];
     PetscCall(SpamStatsSetStart(w->rate[r], SPAM_STATS_START_FIXED, start));
@@ -213,6 +216,10 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, name, res[r].tau));
     PetscCall(PetscSNPrintf(name, sizeof(name), "%s_fluct_rel", WallRateNames[r]));
     PetscCall(SpamSimSetFigure(sim, name, res[r].mean != 0.0 ? PetscSqrtReal(res[r].var) / PetscAbsReal(res[r].mean) : 0.0));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_average_from_time", WallRateNames[r]));
+    PetscCall(SpamSimSetFigure(sim, name, res[r].average_from_time));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_average_rule", WallRateNames[r]));
+    PetscCall(SpamSimSetFigureString(sim, name, rule));
   }
   if (res[3].mean != 0.0) {
     PetscReal cov, q, qerr;
@@ -223,7 +230,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   }
   PetscCall(SpamSimSetFigure(sim, "heat_imbalance", res[4].mean + res[5].mean)); /* zero in a steady state without work */
   PetscCall(SpamSimSetFigure(sim, "average_from_time", res[0].average_from_time));
-  PetscCall(SpamSimSetFigureString(sim, "average_rule", start == PETSC_MIN_REAL ? "all (the run ended before -spam_average_after)" : (start > sim->average_after ? "mser" : "fixed (-spam_average_after)")));
+  PetscCall(SpamSimSetFigureString(sim, "average_rule", rule));
   PetscCall(SpamSimSetFigure(sim, "average_err_lower_bound", short_run ? 1.0 : 0.0));
 
   /* balances over the whole run: the bulk's energy changes by the walls' work minus the heat they take,

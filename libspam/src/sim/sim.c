@@ -121,7 +121,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   }
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
   if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
-  PetscCall(PetscOptionsInt("-spam_seed", "Seed of the initial velocities", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
+  PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
   PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
   PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
@@ -130,6 +130,12 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
+  if (!sim->ensemble_member) {
+    PetscCall(PetscOptionsInt("-spam_ensemble", "Run K independent starts (seeds -spam_seed, +1, ...) and report the between-start statistics of the headline figures (0: one run)", "SpamSimSolve", sim->ensemble, &sim->ensemble, NULL));
+    sim->ensemble_groups = 0;
+    PetscCall(PetscOptionsInt("-spam_ensemble_groups", "Groups of ranks that run members at once (default: as many as members and ranks allow)", "SpamSimSolve", sim->ensemble_groups, &sim->ensemble_groups, NULL));
+    PetscCall(PetscOptionsBool("-spam_ensemble_member_files", "Each member writes its summary and output, named FILE-mK.EXT", "SpamSimSolve", sim->ensemble_files, &sim->ensemble_files, NULL));
+  }
   for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));
   sim->nheadline = (PetscInt)(sizeof(sim->headline) / sizeof(sim->headline[0]));
   PetscCall(PetscOptionsStringArray("-spam_headline", "The figures the scene leads with, in the summary and the printed table (names, comma-separated)", "SpamSimViewFigures", sim->headline, &sim->nheadline, &flg));
@@ -202,6 +208,14 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
     if (sim->rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->rules, (SpamPass)p, sim->rule_spec[p]));
   PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
+  PetscCheck(sim->ensemble == 0 || sim->ensemble >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts), got %" PetscInt_FMT, sim->ensemble);
+  if (sim->ensemble) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    PetscCheck(sim->ensemble_groups >= 0 && sim->ensemble_groups <= PetscMin(sim->ensemble, (PetscInt)size), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble_groups takes 0 (automatic) or 1 to %" PetscInt_FMT " (at most one per member and per rank), got %" PetscInt_FMT,
+               PetscMin(sim->ensemble, (PetscInt)size), sim->ensemble_groups);
+    if (!sim->ensemble_groups) sim->ensemble_groups = PetscMin(sim->ensemble, (PetscInt)size);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -269,6 +283,10 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscFunctionBegin;
   if (sim->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
+  if (sim->ensemble) { /* the members set themselves up, one by one, in SpamSimSolve() */
+    sim->setupcalled = PETSC_TRUE;
+    PetscFunctionReturn(0);
+  }
   PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
   PetscCall(SpamPotentialSetUp(sim->potential, sim->kernel));
   /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that

@@ -120,11 +120,18 @@ PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
   Input Parameter:
 . sim - the simulation
 
+  Options Database Keys:
++ -spam_ensemble K - instead, run K independent starts (seeds -spam_seed, +1, ..., +K-1) and set the between-start
+                     statistics of the headline figures: <f>_ensemble_mean, <f>_ensemble_err (from the scatter
+                     between starts), <f>_within_err (what the members' own errors predict), <f>_ensemble_chi2,
+                     <f>_members
+. -spam_ensemble_groups G - groups of ranks that run members at once (default: as many as members and ranks allow)
+- -spam_ensemble_member_files - each member writes its summary and output too, as FILE-mK.EXT
+
   Level: beginner
 
 .seealso: SpamSimStep(), SpamSimGetFigure(), SpamSimWriteSummary()
 @*/
-/* Run to -ts_max_steps / -ts_max_time, then compute the run's figures and write the summary. */
 PetscErrorCode SpamSimSolve(SpamSim sim)
 {
   PetscInt  maxsteps, step;
@@ -132,6 +139,11 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(SpamSimSetUp(sim));
+  if (sim->ensemble) {
+    PetscCall(SpamSimSolveEnsemble(sim));
+    if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));
+    PetscFunctionReturn(0);
+  }
   PetscCall(TSGetMaxSteps(sim->ts, &maxsteps));
   PetscCall(TSGetMaxTime(sim->ts, &maxtime));
   PetscCall(TSGetStepNumber(sim->ts, &step));
@@ -169,6 +181,7 @@ PetscErrorCode SpamSimWrite(SpamSim sim, const char file[])
   PetscCall(PetscStrlen(file, &len));
   PetscCheck(len > 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "SpamSimWrite() needs a file name");
   PetscCall(SpamSimSetUp(sim));
+  PetscCheck(!sim->ensemble, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONGSTATE, "An ensemble (-spam_ensemble %" PetscInt_FMT ") holds no particles of its own to write: use -spam_ensemble_member_files", sim->ensemble);
   PetscCall(SpamOutputWriteFile(sim, file));
   PetscFunctionReturn(0);
 }
@@ -190,6 +203,7 @@ PetscErrorCode SpamSimStep(SpamSim sim, PetscInt nsteps)
 {
   PetscFunctionBegin;
   PetscCall(SpamSimSetUp(sim));
+  PetscCheck(!sim->ensemble, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONGSTATE, "An ensemble (-spam_ensemble %" PetscInt_FMT ") is not stepped by hand: SpamSimSolve() runs its members", sim->ensemble);
   PetscCheck(nsteps >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The step count must not be negative, got %" PetscInt_FMT, nsteps);
   PetscCall(SpamSimAdvance(sim, nsteps, PETSC_MAX_REAL));
   PetscFunctionReturn(0);

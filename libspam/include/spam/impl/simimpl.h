@@ -166,6 +166,12 @@ struct _p_SpamSim {
   SpamSim      twin;
   PetscOptions own_options;
 
+  /* an ensemble of independent starts (sim/ensemble.c): this simulation then holds no particles */
+  PetscInt  ensemble;        /* -spam_ensemble K members (0: a single run) */
+  PetscInt  ensemble_groups; /* -spam_ensemble_groups: rank groups running members at once */
+  PetscBool ensemble_files;  /* -spam_ensemble_member_files: each member writes its own summary and output */
+  PetscBool ensemble_member; /* this simulation is a member: it ignores -spam_ensemble */
+
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
   PetscInt64     rhs_evals, pair_evals, rebuilds;
@@ -173,5 +179,6 @@ struct _p_SpamSim {
 
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamSimSolveEnsemble(SpamSim);
 
 #endif
