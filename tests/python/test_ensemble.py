@@ -77,3 +77,17 @@ def test_ensemble_ranks_do_not_change_the_answer(tmp_path):
         assert groups["figures"][name] == value, name  # the same serial runs, in another order
         # two ranks round differently, and this chaotic flow amplifies rounding over 1500 steps
         np.testing.assert_allclose(shared["figures"][name], value, rtol=1e-6, atol=1e-14, err_msg=name)
+
+
+def test_ensemble_from_python(tmp_path):
+    import spam
+    sim = spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=600, spam_ensemble=2,
+                          spam_summary=str(tmp_path / "e.json"))
+    sim.solve()
+    f = sim.figures()
+    assert f["ensemble_members"] == 2 and len(f["internal_energy_mean_members"]) == 2
+    assert sim.step_number == 600 and sim.nglobal == 36
+    with pytest.raises(spam.Error, match="holds no particle state of its own"):
+        sim.positions
+    with pytest.raises(spam.Error, match="not stepped by hand"):
+        sim.step(1)

@@ -2,6 +2,15 @@
    owned particles. */
 #include <spam/impl/simimpl.h>
 
+/* An ensemble (-spam_ensemble) runs its members and keeps only their figures. */
+static PetscErrorCode CheckParticles(SpamSim sim, const char what[])
+{
+  PetscFunctionBegin;
+  PetscCheck(!sim->ensemble, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONGSTATE, "An ensemble (-spam_ensemble %" PetscInt_FMT ") holds no %s of its own: read its figures, or have the members write theirs with -spam_ensemble_member_files",
+             sim->ensemble, what);
+  PetscFunctionReturn(0);
+}
+
 /*@C
   SpamSimGetTS - Gets the TS that advances the simulation
 
@@ -152,6 +161,12 @@ PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
 PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
 {
   PetscFunctionBegin;
+  if (sim->ensemble) { /* its members' final time, once they ran */
+    PetscBool found;
+    PetscCall(SpamSimGetFigure(sim, "time", t, &found));
+    if (!found) *t = 0.0;
+    PetscFunctionReturn(0);
+  }
   PetscCall(TSGetTime(sim->ts, t));
   PetscFunctionReturn(0);
 }
@@ -174,6 +189,13 @@ PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
 PetscErrorCode SpamSimGetStepNumber(SpamSim sim, PetscInt *step)
 {
   PetscFunctionBegin;
+  if (sim->ensemble) { /* its members' step count, once they ran */
+    PetscReal steps;
+    PetscBool found;
+    PetscCall(SpamSimGetFigure(sim, "steps", &steps, &found));
+    *step = found ? (PetscInt)steps : 0;
+    PetscFunctionReturn(0);
+  }
   PetscCall(TSGetStepNumber(sim->ts, step));
   PetscFunctionReturn(0);
 }
@@ -198,6 +220,7 @@ PetscErrorCode SpamSimGetEnergies(SpamSim sim, SpamEnergies *en)
   const PetscReal *u;
 
   PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "energies"));
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamComputeEnergies(sim, u, en));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
@@ -252,6 +275,7 @@ PetscErrorCode SpamSimGetCost(SpamSim sim, PetscReal *wall, PetscInt64 *rhs, Pet
 PetscErrorCode SpamSimGetStateArray(SpamSim sim, const PetscReal **u, PetscInt *stride)
 {
   PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "particle state"));
   PetscCall(VecGetArrayRead(sim->X, u));
   if (stride) *stride = sim->nstate;
   PetscFunctionReturn(0);
@@ -299,6 +323,7 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   static PetscReal dummy = 0.0;
 
   PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "densities"));
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamPipelineObserveDensity(sim, u));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
@@ -332,6 +357,7 @@ PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
   PetscInt *f;
 
   PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "particles"));
   /* the swarm's field memory stays put between migrations; no field is held active */
   PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&f));
   *id = f;
@@ -357,6 +383,7 @@ PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
 PetscErrorCode SpamSimGetParticleTypes(SpamSim sim, const PetscInt **type)
 {
   PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "particles"));
   *type = sim->ptype;
   PetscFunctionReturn(0);
 }
