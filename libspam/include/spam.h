@@ -37,6 +37,8 @@ PETSC_EXTERN PetscErrorCode SpamSimSetFromOptions(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimSetUp(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimSolve(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimStep(SpamSim, PetscInt);
+PETSC_EXTERN PetscErrorCode SpamSimSetParticles(SpamSim, PetscInt, PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], const PetscInt[], const PetscInt[], const PetscInt[]);
+PETSC_EXTERN PetscErrorCode SpamSimSetState(SpamSim, PetscInt, const PetscInt[], const PetscReal[], const PetscReal[], const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamSimView(SpamSim, PetscViewer);
 PETSC_EXTERN PetscErrorCode SpamSimDestroy(SpamSim *);
 

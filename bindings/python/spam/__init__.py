@@ -196,6 +196,64 @@ def _format_options(options, kw):
     return " ".join(words)
 
 
+_TYPES = {"fluid": 0, "atom": 1, "wall": 2}
+
+
+def _particle_arrays(particles):
+    """Contiguous copies of Simulation(particles=dict(x=..., v=..., e=..., id=..., type=..., group=...)):
+    x is n x dim (required); v n x dim; e, id, type (0/1/2 or "fluid"/"atom"/"wall") and group n each."""
+    if not isinstance(particles, dict):
+        raise TypeError("particles must be a dict of arrays: x (n x dim), and optionally v, e, id, type, group")
+    unknown = set(particles) - {"x", "v", "e", "id", "type", "group"}
+    if unknown:
+        raise ValueError(f"particles: unknown arrays {sorted(unknown)}; the arrays are x, v, e, id, type, group")
+    if particles.get("x") is None:
+        raise ValueError("particles needs x, the positions (n x dim)")
+    x = np.ascontiguousarray(particles["x"], dtype=np.float64)
+    if x.ndim == 1:
+        x = x.reshape(-1, 1)
+    if x.ndim != 2 or not 1 <= x.shape[1] <= 3:
+        raise ValueError(f"particles: x must be n x dim with dim 1, 2 or 3, got shape {x.shape}")
+    n, dim = x.shape
+    out = {"n": n, "dim": dim, "x": x}
+    shapes = {"v": (n, dim), "e": (n,), "id": (n,), "type": (n,), "group": (n,)}
+    dtypes = {"v": np.float64, "e": np.float64, "id": np.int64, "type": np.intc, "group": np.intc}
+    for key, shape in shapes.items():
+        a = particles.get(key)
+        if a is None:
+            continue
+        if key == "type" and np.asarray(a).dtype.kind in "US":
+            try:
+                a = [_TYPES[t] for t in np.asarray(a).tolist()]
+            except KeyError as err:
+                raise ValueError(f"particles: type {err.args[0]!r} is not one of fluid, atom, wall") from None
+        a = np.asarray(a)
+        if a.size == n * (dim if key == "v" else 1):
+            a = a.reshape(shape)
+        if a.shape != shape:
+            raise ValueError(f"particles: {key} must have shape {shape}, got {a.shape}")
+        if key in ("id", "type", "group") and a.dtype.kind == "f" and not np.all(a == np.round(a)):
+            raise ValueError(f"particles: {key} must hold whole numbers")
+        out[key] = np.ascontiguousarray(a, dtype=dtypes[key])
+    return out
+
+
+def _box_options(box):
+    """box=(lo, hi) or dict(lo=..., hi=..., periodic=...) -> spam_box_lo, spam_box_hi, spam_periodic."""
+    if isinstance(box, dict):
+        unknown = set(box) - {"lo", "hi", "periodic"}
+        if unknown or "lo" not in box or "hi" not in box:
+            raise ValueError("box must be (lo, hi) or dict(lo=..., hi=..., periodic=...)")
+        lo, hi, periodic = box["lo"], box["hi"], box.get("periodic")
+    else:
+        lo, hi = box
+        periodic = None
+    out = {"spam_box_lo": [float(v) for v in np.atleast_1d(lo)], "spam_box_hi": [float(v) for v in np.atleast_1d(hi)]}
+    if periodic is not None:
+        out["spam_periodic"] = [bool(p) for p in np.atleast_1d(periodic)]
+    return out
+
+
 # ------------------------------------------------------------------ scenes by name
 
 
@@ -275,9 +333,18 @@ class Simulation:
     density, ids and types are copies.
     """
 
-    def __init__(self, options_file=None, options=None, scene=None, **kw):
+    def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, **kw):
         self._pp = None
         self._setup = False
+        given = None
+        if particles is not None:
+            given = _particle_arrays(particles)
+            kw = dict(kw)
+            kw.setdefault("spam_scene", "particles")
+            kw.setdefault("spam_dim", given["dim"])
+        if box is not None:
+            kw = dict(kw)
+            kw.update(_box_options(box))
         text = _format_options(options, kw)  # reject bad names before creating anything
         scene_path = scene_file(scene) if scene is not None else None
         _ensure_initialized()
@@ -297,10 +364,48 @@ class Simulation:
                 _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(options_file)))
             if text:
                 _check(lib.spam_sim_insert_options(pp[0], text.encode()))
+            if given is not None:
+                self._set_particles(given)
             _check(lib.spam_sim_set_from_options(pp[0]))
         except BaseException:
             self.close()
             raise
+
+    def _set_particles(self, g):
+        rank, _ = comm_world()
+        n = g["n"] if rank == 0 else 0  # rank 0 gives them all; migration places them
+        keep = []
+
+        def ptr(ctype, key):
+            a = g.get(key)
+            if a is None or n == 0:
+                return ffi.NULL
+            keep.append(a)
+            return ffi.cast(ctype, ffi.from_buffer(a))
+        _check(lib.spam_sim_set_particles(self._pp[0], g["dim"], n, ptr("double *", "x"), ptr("double *", "v"),
+                                          ptr("double *", "e"), ptr("long long *", "id"), ptr("int *", "type"),
+                                          ptr("int *", "group")))
+
+    def set_state(self, x=None, v=None, e=None, id=None):
+        """SpamSimSetState: new positions x (n x dim), velocities v (n x dim) and specific internal energies e
+        (n) of every particle, in the order of id (default: ids 0 .. n-1); None keeps a quantity. Only rank 0's
+        arrays are read (collective). The lists, the integrator and the observation restart from the new state:
+        energy drifts and averages refer to it."""
+        self.setup()
+        n = self.nglobal
+        keep = []
+
+        def arr(a, dtype, shape, name):
+            if a is None:
+                return ffi.NULL
+            a = np.ascontiguousarray(a, dtype=dtype)
+            if a.size != int(np.prod(shape)):
+                raise ValueError(f"set_state: {name} must have shape {shape}, got {a.shape}")
+            keep.append(a)
+            return ffi.cast("long long *" if dtype is np.int64 else "double *", ffi.from_buffer(a))
+        d = self.dim
+        _check(lib.spam_sim_set_state(self._h, n, arr(id, np.int64, (n,), "id"), arr(x, np.float64, (n, d), "x"),
+                                      arr(v, np.float64, (n, d), "v"), arr(e, np.float64, (n,), "e")))
 
     # lifecycle
     @property

@@ -337,6 +337,47 @@ int spam_sim_insert_options(spam_sim *sim, const char *options)
   FLAT_CALL(PetscOptionsInsertString(sim->options, options));
 }
 
+static PetscErrorCode FlatSimSetParticles(spam_sim *s, int dim, int n, const double *x, const double *v, const double *e, const long long *id, const int *type, const int *group)
+{
+  PetscInt *pid = NULL, *ptype = NULL, *pgroup = NULL;
+
+  PetscFunctionBegin;
+  PetscCheck(!s->setup && !s->setup_failed, PetscObjectComm((PetscObject)s->sim), PETSC_ERR_ORDER, "Particles are given before set-up");
+  PetscCall(PetscMalloc3(id ? n + 1 : 0, &pid, type ? n + 1 : 0, &ptype, group ? n + 1 : 0, &pgroup));
+  for (int p = 0; p < n; p++) {
+    if (id) pid[p] = (PetscInt)id[p];
+    if (type) ptype[p] = (PetscInt)type[p];
+    if (group) pgroup[p] = (PetscInt)group[p];
+  }
+  PetscCall(SpamSimSetParticles(s->sim, dim, n, x, v, e, id ? pid : NULL, type ? ptype : NULL, group ? pgroup : NULL));
+  PetscCall(PetscFree3(pid, ptype, pgroup));
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_set_particles(spam_sim *sim, int dim, int n, const double *x, const double *v, const double *e, const long long *id, const int *type, const int *group)
+{
+  FLAT_CALL(FlatSimSetParticles(sim, dim, n, x, v, e, id, type, group));
+}
+
+static PetscErrorCode FlatSimSetState(spam_sim *s, int n, const long long *id, const double *x, const double *v, const double *e)
+{
+  PetscInt *pid = NULL;
+
+  PetscFunctionBegin;
+  if (id) {
+    PetscCall(PetscMalloc1(n + 1, &pid));
+    for (int p = 0; p < n; p++) pid[p] = (PetscInt)id[p];
+  }
+  PetscCall(SpamSimSetState(s->sim, n, pid, x, v, e));
+  PetscCall(PetscFree(pid));
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_set_state(spam_sim *sim, int n, const long long *id, const double *x, const double *v, const double *e)
+{
+  FLAT_CALL(FlatSimSetState(sim, n, id, x, v, e));
+}
+
 static PetscErrorCode FlatSimSetFromOptions(spam_sim *s)
 {
   PetscFunctionBegin;

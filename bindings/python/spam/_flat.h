@@ -32,13 +32,19 @@ int spam_option_get(spam_sim *sim, const char *name, char *value, int len, int *
 int spam_sim_create(spam_sim **sim);                               /* collective */
 int spam_sim_insert_options_file(spam_sim *sim, const char *file); /* collective */
 int spam_sim_insert_options(spam_sim *sim, const char *options);
-int spam_sim_set_from_options(spam_sim *sim); /* collective */
-int spam_sim_setup(spam_sim *sim);            /* collective */
-int spam_sim_step(spam_sim *sim, int nsteps); /* collective */
-int spam_sim_solve(spam_sim *sim);            /* collective */
-int spam_sim_destroy(spam_sim **sim);         /* collective */
-int spam_sim_view(spam_sim *sim);             /* collective, stdout */
-int spam_sim_view_figures(spam_sim *sim);     /* collective, stdout */
+/* SpamSimSetParticles: this rank's particles for -spam_scene particles (x, n x dim; v, e, id, type, group may be
+   NULL for their defaults), before set-up. */
+int spam_sim_set_particles(spam_sim *sim, int dim, int n, const double *x, const double *v, const double *e, const long long *id, const int *type, const int *group); /* collective */
+int spam_sim_set_from_options(spam_sim *sim);                                                                                                                         /* collective */
+/* SpamSimSetState: new positions, velocities, internal energies (each may be NULL: kept) of every particle, by
+   id (NULL: 0 .. n-1), read on rank 0; after set-up. */
+int spam_sim_set_state(spam_sim *sim, int n, const long long *id, const double *x, const double *v, const double *e); /* collective */
+int spam_sim_setup(spam_sim *sim);                                                                                    /* collective */
+int spam_sim_step(spam_sim *sim, int nsteps);                                                                         /* collective */
+int spam_sim_solve(spam_sim *sim);                                                                                    /* collective */
+int spam_sim_destroy(spam_sim **sim);                                                                                 /* collective */
+int spam_sim_view(spam_sim *sim);                                                                                     /* collective, stdout */
+int spam_sim_view_figures(spam_sim *sim);                                                                             /* collective, stdout */
 
 /* Space-separated names of options in the simulation's database that nothing has read; free the
    string with spam_free. */

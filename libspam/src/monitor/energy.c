@@ -65,7 +65,7 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   }
   PetscCall(SeriesPush(s, o));
   if (sim->has_fluid) {
-    if (!s->ustats && o->step == 0) {
+    if (!s->ustats && s->n == 1) { /* the first observation: at set-up, or after a new state */
       TSAdapt   adapt;
       PetscBool fixed;
       PetscCall(TSGetAdapt(sim->ts, &adapt));

@@ -32,6 +32,7 @@ PetscErrorCode SpamSceneRegisterAll(void)
   PetscCall(SpamSceneRegister("lattice", SpamSceneCreate_Lattice));
   PetscCall(SpamSceneRegister("channel", SpamSceneCreate_Channel));
   PetscCall(SpamSceneRegister("tube", SpamSceneCreate_Tube));
+  PetscCall(SpamSceneRegister("particles", SpamSceneCreate_Particles));
   PetscFunctionReturn(0);
 }
 

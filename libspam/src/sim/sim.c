@@ -433,15 +433,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
-  /* the monitors, in observation order */
-  PetscCall(SpamMonitorAddTwin(sim));
-  PetscCall(SpamMonitorAddEnergy(sim));
-  PetscCall(SpamMonitorAddWalls(sim));
-  PetscCall(SpamMonitorAddStability(sim));
-  PetscCall(SpamMonitorAddTimeStep(sim));
-  PetscCall(SpamMonitorAddPrint(sim));
-  PetscCall(SpamMonitorAddOutput(sim));
-  PetscCall(SpamSimMonitorsObserve(sim, 0, 0.0));
+  PetscCall(SpamSimMonitorsStart(sim));
   PetscFunctionReturn(0);
 }
 
@@ -517,6 +509,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   if (sim->output) PetscCall(SpamOutputClose(sim, sim->failed ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SpamSimDestroy(&sim->twin));
   if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
+  PetscCall(SpamGivenParticlesDestroy(&sim->given));
   if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
   PetscCall(TSDestroy(&sim->ts));
   PetscCall(DMDestroy(&sim->swarm));

@@ -102,6 +102,7 @@ struct _p_SpamSim {
   PetscFunctionList    scene_list;
   struct _SpamSceneOps scene_ops;
   void                *scene_data;
+  SpamGivenParticles  *given; /* SpamSimSetParticles(): for the particles scene */
   PetscInt             seed;
   PetscReal            e0, kinetic0, perturb;
 
@@ -180,5 +181,6 @@ struct _p_SpamSim {
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimSolveEnsemble(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsStart(SpamSim);
 
 #endif

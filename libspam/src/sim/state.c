@@ -1,0 +1,116 @@
+/* A new state for a running simulation: positions, velocities and internal energies by particle id. The lists,
+   the decomposition and the integrator restart from it as after a rebuild, and the observation starts anew, so
+   that energy drifts, averages and balances refer to the new state, not to the scene's first one. */
+#include <spam/impl/simimpl.h>
+#include <petsc/private/hashmapi.h>
+
+/* The monitors, in observation order, and their first observation: at set-up and after a new state. */
+PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
+{
+  PetscInt  step;
+  PetscReal t;
+
+  PetscFunctionBegin;
+  PetscCall(SpamSimMonitorsDestroy(sim));
+  PetscCall(SpamWallsDestroy(&sim->walls));
+  sim->walls.profile_samples = 0;
+  PetscCall(SpamMonitorAddTwin(sim));
+  PetscCall(SpamMonitorAddEnergy(sim));
+  PetscCall(SpamMonitorAddWalls(sim));
+  PetscCall(SpamMonitorAddStability(sim));
+  PetscCall(SpamMonitorAddTimeStep(sim));
+  PetscCall(SpamMonitorAddPrint(sim));
+  PetscCall(SpamMonitorAddOutput(sim));
+  PetscCall(TSGetStepNumber(sim->ts, &step));
+  PetscCall(TSGetTime(sim->ts, &t));
+  sim->observed_steps = 0; /* a new first observation, even at a step observed before */
+  PetscCall(SpamSimMonitorsObserve(sim, step, t));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimSetState - Replaces the particles' positions, velocities and specific internal energies, by id
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation, set up
+. n - the number of particles given, on rank 0 (every particle of the run; ignored on the other ranks)
+. id - their ids, n, or NULL for the ids 0, ..., n - 1 in order
+. x - positions, n x dim, or NULL to keep them
+. v - velocities, n x dim, or NULL to keep them
+- e - specific internal energies, n, or NULL to keep them
+
+  Notes:
+  Only rank 0's arrays are read. The neighbour lists, the decomposition and the integrator restart from the new
+  state, and so does the observation: energy drifts, averages and wall balances are taken from here on.
+
+  Level: intermediate
+
+.seealso: SpamSimSetParticles(), SpamSimGetStateArray()
+@*/
+PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], const PetscReal x[], const PetscReal v[], const PetscReal e[])
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank;
+  PetscInt    dim = sim->dim, nloc, bs, *pid, *lid, flags[3], missing = 0;
+  PetscReal  *buf, *u;
+  PetscHMapI  where;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  PetscCheck(sim->setupcalled && !sim->ensemble, comm, PETSC_ERR_ORDER, "SpamSimSetState() needs a simulation that is set up (and not an ensemble): before set-up, give the particles with SpamSimSetParticles()");
+  PetscCheck(!sim->twin, comm, PETSC_ERR_SUP, "SpamSimSetState() would leave the twin (-spam_twin %s) behind: not supported", sim->twin_type);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    flags[0] = x != NULL;
+    flags[1] = v != NULL;
+    flags[2] = e != NULL;
+    PetscCheck(n == sim->nglobal, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "SpamSimSetState() takes every particle of the run, %" PetscInt_FMT ", got %" PetscInt_FMT, sim->nglobal, n);
+  }
+  PetscCallMPI(MPI_Bcast(flags, 3, MPIU_INT, 0, comm));
+  n = sim->nglobal;
+  /* rank 0's arrays, everywhere: ids, then x, v, e */
+  PetscCall(PetscMalloc2(n, &pid, n * (2 * dim + 1), &buf));
+  if (!rank)
+    for (PetscInt p = 0; p < n; p++) {
+      pid[p] = id ? id[p] : p;
+      for (PetscInt d = 0; d < dim; d++) {
+        buf[p * (2 * dim + 1) + d]       = x ? x[p * dim + d] : 0.0;
+        buf[p * (2 * dim + 1) + dim + d] = v ? v[p * dim + d] : 0.0;
+      }
+      buf[p * (2 * dim + 1) + 2 * dim] = e ? e[p] : 0.0;
+    }
+  PetscCallMPI(MPI_Bcast(pid, (PetscMPIInt)n, MPIU_INT, 0, comm));
+  PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)(n * (2 * dim + 1)), MPIU_REAL, 0, comm));
+  PetscCall(PetscHMapICreate(&where));
+  for (PetscInt p = 0; p < n; p++) PetscCall(PetscHMapISet(where, pid[p], p));
+  /* this rank's own particles (not the ghosts, not the carrier records) */
+  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+  PetscCall(VecGetArray(sim->X, &u));
+  bs   = sim->nstate;
+  nloc = sim->nown;
+  for (PetscInt p = 0; p < nloc; p++) {
+    PetscInt k;
+    PetscCall(PetscHMapIGet(where, lid[p], &k)); /* -1: not given */
+    if (k < 0) {
+      missing++;
+      continue;
+    }
+    for (PetscInt d = 0; d < dim; d++) {
+      if (flags[0]) u[p * bs + SPAM_X(dim) + d] = buf[k * (2 * dim + 1) + d];
+      if (flags[1]) u[p * bs + SPAM_V(dim) + d] = buf[k * (2 * dim + 1) + dim + d];
+    }
+    if (flags[2]) u[p * bs + SPAM_E(dim)] = buf[k * (2 * dim + 1) + 2 * dim];
+  }
+  PetscCall(VecRestoreArray(sim->X, &u));
+  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+  PetscCall(PetscHMapIDestroy(&where));
+  PetscCall(PetscFree2(pid, buf));
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &missing, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCheck(!missing, comm, PETSC_ERR_ARG_WRONG, "SpamSimSetState(): %" PetscInt_FMT " particles of the run have no entry among the ids given", missing);
+  sim->needs_rebuild = PETSC_TRUE;
+  PetscCall(SpamRebuild(sim));
+  PetscCall(SpamSimMonitorsStart(sim));
+  PetscFunctionReturn(0);
+}

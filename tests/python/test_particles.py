@@ -1,0 +1,108 @@
+"""A scientist's own particles: the particles scene from arrays (Simulation(particles=..., box=...)) and a new
+state for a running simulation (set_state). A scene rebuilt from its own arrays must run bit for bit as the
+scene; a run continued from a state taken mid-run must follow the uninterrupted run."""
+import json
+
+import numpy as np
+import pytest
+
+import spam
+from conftest import PERIODIC36, SCENES
+
+
+def initial(sim):
+    sim.setup()
+    o = np.argsort(sim.ids)
+    return dict(x=sim.positions[o].copy(), v=sim.velocities[o].copy(), e=sim.internal_energy[o].copy(),
+                type=sim.types[o].copy(), id=sim.ids[o].copy())
+
+
+def test_periodic36_from_arrays_bit_for_bit():
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=2000) as ref:
+        p = initial(ref)
+        ref.solve()
+        want = ref.figures()
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=2000, box=([0, 0], [6, 6]),
+                         particles=dict(x=p["x"], v=p["v"], e=p["e"])) as sim:
+        assert sim.option("spam_scene") == "particles"
+        sim.solve()
+        got = sim.figures()
+    assert set(got) == set(want)
+    for name, value in want.items():
+        assert got[name] == value, name
+
+
+def test_couette_with_walls_from_arrays_bit_for_bit():
+    opts = dict(options_file=str(SCENES / "couette.opts"), ts_max_steps=300, spam_average_after=0)
+    with spam.Simulation(**opts) as ref:
+        p = initial(ref)
+        ref.solve()
+        want = ref.figures()
+    group = np.where(p["type"] == 2, np.where(p["x"][:, 1] < 1, 1, 2), 0)  # bottom wall 1, top wall 2
+    types = np.array(["fluid", "atom", "wall"])[p["type"]]  # types by name
+    with spam.Simulation(**opts, box=dict(lo=[0, -2], hi=[24, 17], periodic=[True, False]),
+                         particles=dict(x=p["x"], v=p["v"], e=p["e"], type=types, group=group)) as sim:
+        sim.solve()
+        got = sim.figures()
+    assert got["wall_momentum_transfer"] == want["wall_momentum_transfer"]
+    for name, value in want.items():
+        assert got[name] == value, name
+
+
+def test_set_state_continues_the_run():
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=400) as a:
+        a.setup()
+        a.step(200)
+        p = initial(a)
+        e_mid = a.energies()["total"]
+        a.step(100)
+        want = a.positions[np.argsort(a.ids)].copy()
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=400, spam_seed=99) as b:  # another start
+        b.setup()
+        b.set_state(x=p["x"][::-1], v=p["v"][::-1], e=p["e"][::-1], id=p["id"][::-1])  # any order, by id
+        assert b.energies()["total"] == pytest.approx(e_mid, rel=1e-13)
+        b.step(100)
+        got = b.positions[np.argsort(b.ids)]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-10)
+        b.solve()
+        f = b.figures()
+        # the energy reference is the new state, not the seed-99 start
+        assert f["energy_total_initial"] == pytest.approx(e_mid, rel=1e-13) and f["energy_drift_rel"] < 1e-8
+
+
+def test_bad_particles_are_errors():
+    x = np.array([[1.0, 1.0], [3.0, 3.0], [5.0, 30.0]])
+    with pytest.raises(spam.Error, match="outside the box"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=dict(x=x),
+                        box=dict(lo=[0, 0], hi=[6, 6], periodic=[True, False])).setup()
+    with pytest.raises(spam.Error, match="needs the box"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=dict(x=x)).setup()
+    with pytest.raises(ValueError, match="not one of fluid, atom, wall"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=dict(x=x, type=["fluid", "gas", "wall"]), box=([0, 0], [6, 6]))
+    with pytest.raises(ValueError, match="v must have shape"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=dict(x=x, v=np.zeros(5)), box=([0, 0], [6, 6]))
+    with spam.Simulation(options_file=str(PERIODIC36)) as sim:
+        with pytest.raises(ValueError, match=r"x must have shape \(36, 2\)"):
+            sim.set_state(x=np.zeros((3, 2)))
+
+
+def test_particles_on_two_ranks(tmp_path):
+    """Rank 0 gives every particle, migration places them: two ranks give the serial run's figures."""
+    from conftest import run_python
+    code = f"""
+        import json, numpy as np, spam
+        rng = np.random.default_rng(5)
+        x = np.array([[(i % 6) + 0.5, (i // 6) + 0.5] for i in range(36)]) + rng.uniform(-0.2, 0.2, (36, 2))
+        v = rng.normal(0, 0.2, (36, 2)); v -= v.mean(axis=0)
+        sim = spam.Simulation(options_file={str(PERIODIC36)!r}, ts_max_steps=300, box=([0, 0], [6, 6]),
+                              particles=dict(x=x, v=v, e=np.full(36, 1 / 36)))
+        sim.solve()
+        f = sim.figures()
+        if spam.comm_world()[0] == 0:
+            print(json.dumps([f["energy_drift_rel"], f["internal_energy_mean"], f["energy_total_initial"]]))
+    """
+    serial = json.loads(run_python(tmp_path, code).stdout.strip().splitlines()[-1])
+    parallel = json.loads(run_python(tmp_path, code, nproc=2).stdout.strip().splitlines()[-1])
+    assert serial[2] == pytest.approx(1 + 0.5 * 36 * 2 * 0.04, rel=0.5)  # the given start, not a lattice's
+    np.testing.assert_allclose(parallel[1:], serial[1:], rtol=1e-10)
+    assert parallel[0] < 1e-8
