@@ -214,6 +214,13 @@ class Driver:
                 sample(sim)
         if own:
             bar.close()
+        return self.solve(sim, label, t0)
+
+    def solve(self, sim, label=None, t0=None):
+        """sim.solve() whole (an ensemble, -spam_ensemble K, runs its members here), then record the run as
+        run() does. Returns the summary dict."""
+        label = label or getattr(sim, "_driver_label", "run")
+        t0 = time.perf_counter() if t0 is None else t0
         sim.solve()
         summary = sim.summary()
         # references of figures this run does not compute are expected; the rest are likely misspelt

@@ -161,10 +161,8 @@ PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
 PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
 {
   PetscFunctionBegin;
-  if (sim->ensemble) { /* its members' final time, once they ran */
-    PetscBool found;
-    PetscCall(SpamSimGetFigure(sim, "time", t, &found));
-    if (!found) *t = 0.0;
+  if (sim->ensemble) { /* its members' final time (0 before they ran) */
+    *t = sim->ensemble_time;
     PetscFunctionReturn(0);
   }
   PetscCall(TSGetTime(sim->ts, t));
@@ -189,11 +187,8 @@ PetscErrorCode SpamSimGetTime(SpamSim sim, PetscReal *t)
 PetscErrorCode SpamSimGetStepNumber(SpamSim sim, PetscInt *step)
 {
   PetscFunctionBegin;
-  if (sim->ensemble) { /* its members' step count, once they ran */
-    PetscReal steps;
-    PetscBool found;
-    PetscCall(SpamSimGetFigure(sim, "steps", &steps, &found));
-    *step = found ? (PetscInt)steps : 0;
+  if (sim->ensemble) { /* its members' step count (0 before they ran) */
+    *step = sim->ensemble_steps;
     PetscFunctionReturn(0);
   }
   PetscCall(TSGetStepNumber(sim->ts, step));

@@ -213,6 +213,8 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "ensemble_unstable_members", unstable));
     PetscCall(SpamSimSetFigure(sim, "steps", member[1]));
     PetscCall(SpamSimSetFigure(sim, "time", member[2]));
+    sim->ensemble_steps = (PetscInt)member[1];
+    sim->ensemble_time  = member[2];
     PetscCall(SpamSimSetFigure(sim, "member_wall_seconds_sum", wall_sum));
     PetscCall(PetscFree2(x, e));
     /* the ensemble leads with the statistics of the scene's headline figures */

@@ -172,6 +172,8 @@ struct _p_SpamSim {
   PetscInt  ensemble_groups; /* -spam_ensemble_groups: rank groups running members at once */
   PetscBool ensemble_files;  /* -spam_ensemble_member_files: each member writes its own summary and output */
   PetscBool ensemble_member; /* this simulation is a member: it ignores -spam_ensemble */
+  PetscReal ensemble_time;   /* the members' final time and step count, once they ran */
+  PetscInt  ensemble_steps;
 
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
