@@ -59,6 +59,11 @@ def arguments(p):
     p.add_argument("--members", type=int, default=None, help="starts per scene (default: 8; --quick 3)")
 
 
+def _g(v):
+    """A figure that may be missing (None: JSON null, e.g. a chi2 with a zero member error) as text."""
+    return "-" if v is None else f"{v:.3g}"
+
+
 def bases(summary):
     """The headline figures an ensemble has statistics of, in the scene's order."""
     return [h[: -len("_ensemble_mean")] for h in summary["headline"] if h.endswith("_ensemble_mean")]
@@ -82,7 +87,7 @@ def main():
             mean, err = f[f"{b}_ensemble_mean"], f[f"{b}_ensemble_err"]
             within, chi2 = f.get(f"{b}_within_err"), f.get(f"{b}_ensemble_chi2")
             d.figure(f"{b}_ensemble_mean", s, label=scene, band=band,
-                     note=f"+- {err:.2g} between starts" + (f", +- {within:.2g} within runs, chi2 {chi2:.3g}" if within is not None else ""))
+                     note=f"+- {err:.2g} between starts" + (f", +- {within:.2g} within runs, chi2 {_g(chi2)}" if within is not None else ""))
             d.figure(f"{b}_ensemble_err", s, label=scene)
             if within is not None:
                 d.figure(f"{b}_within_err", s, label=scene)
@@ -91,7 +96,7 @@ def main():
     d.log("\nscene          figure                        mean +- between starts   within runs   chi2    seed")
     for scene, b, mean, err, within, chi2, seed in rows:
         w = f"{within:11.3g}" if within is not None else "          -"
-        c = f"{chi2:7.3g}" if chi2 is not None else "      -"
+        c = f"{_g(chi2):>7s}"
         d.log(f"{scene:14s} {b:28s} {mean:12.6g} +- {err:<9.3g} {w}   {c}   {seed if seed is not None else '-'}")
     if d.rank == 0:
         picture(d, results)
@@ -113,7 +118,7 @@ def picture(d, results):
         seed = results[scene].get("reference", {}).get(f"{b}_ensemble_mean")
         if seed is not None:
             ax.axhline(seed, color="tab:red", ls="--", lw=1, label="seed paper")
-        ax.set_title(f"{scene}\n{b}\nchi2 {f.get(f'{b}_ensemble_chi2', float('nan')):.3g}", fontsize=8)
+        ax.set_title(f"{scene}\n{b}\nchi2 {_g(f.get(f'{b}_ensemble_chi2'))}", fontsize=8)
         ax.set_xticks(list(m) + [len(x) + 1], [str(int(s)) for s in f["ensemble_seeds"]] + ["mean"], fontsize=6)
         ax.set_xlabel("seed", fontsize=7)
         ax.tick_params(labelsize=7)

@@ -6,6 +6,7 @@
    The simulation that reads -spam_ensemble holds no particles: its members are simulations of their own, each on
    its group's communicator and reading the same options database; it carries their figures, summary and cost. */
 #include <spam/impl/simimpl.h>
+#include <math.h>
 
 #define SPAM_ENSEMBLE_MAX_FIGURES 8
 
@@ -68,13 +69,13 @@ static void EnsembleMoments(PetscInt n, const PetscReal x[], const PetscReal e[]
     ss += PetscSqr(x[i] - *mean);
     if (have_err) {
       se += PetscSqr(e[i]);
-      c += e[i] > 0.0 ? PetscSqr((x[i] - *mean) / e[i]) : PETSC_INFINITY;
+      c += e[i] > 0.0 ? PetscSqr((x[i] - *mean) / e[i]) : (PetscReal)NAN;
     }
   }
-  *spread = n > 1 ? PetscSqrtReal(ss / (n - 1)) : PETSC_INFINITY;
+  *spread = n > 1 ? PetscSqrtReal(ss / (n - 1)) : (PetscReal)NAN;
   *err    = *spread / PetscSqrtReal((PetscReal)n);
-  *within = have_err ? PetscSqrtReal(se) / n : PETSC_INFINITY;
-  *chi2   = have_err && n > 1 ? c / (n - 1) : PETSC_INFINITY;
+  *within = have_err ? PetscSqrtReal(se) / n : (PetscReal)NAN;
+  *chi2   = have_err && n > 1 ? c / (n - 1) : (PetscReal)NAN;
 }
 
 /* Runs the members and sets the ensemble's figures on sim. */

@@ -151,8 +151,14 @@ PetscErrorCode SpamStatsCompute(SpamStats s, SpamStatsResult *r)
       break;
     }
   }
-  W         = PetscMin(W, Wmax);
-  CF        = PetscMax(sumG * (1.0 + (2.0 * W + 1.0) / N), 0.0); /* Wolff's correction for the mean's bias of Gamma */
+  W  = PetscMin(W, Wmax);
+  CF = sumG * (1.0 + (2.0 * W + 1.0) / N); /* Wolff's correction for the mean's bias of Gamma */
+  if (CF <= 0.0) {
+    /* the windowed sum came out non-positive (a short, anticorrelated series): no estimate, but no zero error
+       either; the decimated points' own variance stands in, and the result is marked too short */
+    CF    = G0;
+    found = PETSC_FALSE;
+  }
   err2      = CF / N;
   s->window = W;
   r->window = W;
