@@ -106,3 +106,26 @@ def test_particles_on_two_ranks(tmp_path):
     assert serial[2] == pytest.approx(1 + 0.5 * 36 * 2 * 0.04, rel=0.5)  # the given start, not a lattice's
     np.testing.assert_allclose(parallel[1:], serial[1:], rtol=1e-10)
     assert parallel[0] < 1e-8
+
+
+def test_periodic36_from_an_extended_xyz_file(tmp_path):
+    """An extended-XYZ file with 17 significant digits is the state itself: the run is the scene's, bit for bit."""
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=1000) as ref:
+        p = initial(ref)
+        ref.solve()
+        want = ref.figures()
+    path = tmp_path / "p36.xyz"
+    with open(path, "w") as f:
+        f.write('36\nLattice="6 0 0 0 6 0 0 0 1" Origin="0 0 0" pbc="T T F" '
+                "Properties=species:S:1:pos:R:3:velo:R:3:id:I:1:internal_energy:R:1\n")
+        for k in range(36):
+            f.write(f"fluid {p['x'][k, 0]!r} {p['x'][k, 1]!r} 0 {p['v'][k, 0]!r} {p['v'][k, 1]!r} 0 {p['id'][k]} {p['e'][k]!r}\n")
+    with spam.Simulation(options_file=str(PERIODIC36), ts_max_steps=1000, particles=path) as sim:
+        sim.solve()
+        got = sim.figures()
+    for name, value in want.items():
+        assert got[name] == value, name
+    with pytest.raises(spam.Error, match="frames 0 to 0"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=path, spam_particles_frame=3)
+    with pytest.raises(spam.Error, match="the formats are"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=tmp_path / "p36.txt")

@@ -337,7 +337,11 @@ class Simulation:
         self._pp = None
         self._setup = False
         given = None
-        if particles is not None:
+        if isinstance(particles, (str, os.PathLike)):  # a file: spam's HDF5 frames or extended XYZ
+            kw = dict(kw)
+            kw.setdefault("spam_scene", "particles")
+            kw["spam_particles_file"] = os.path.abspath(os.fspath(particles))
+        elif particles is not None:
             given = _particle_arrays(particles)
             kw = dict(kw)
             kw.setdefault("spam_scene", "particles")

@@ -1,21 +1,25 @@
-/* Particles the user gives: arrays through SpamSimSetParticles() (Python: Simulation(particles=...)), in a box
-   from -spam_box_lo, -spam_box_hi and -spam_periodic. Each rank adds the particles it was given; migration then
+/* Particles the user gives: arrays through SpamSimSetParticles() (Python: Simulation(particles=...)), or one
+   frame of a file (-spam_particles_file: spam's HDF5 output, so that any frame can start a new run, or extended
+   XYZ), in a box from the file or from -spam_box_lo, -spam_box_hi and -spam_periodic (which win). Each rank adds the particles it was given; migration then
    places them. Positions, velocities, specific internal energies, ids, types and wall groups are taken as given:
    nothing is rescaled, so a scene rebuilt from its own arrays runs bit for bit as the original. */
 #include <spam/impl/simimpl.h>
 
 typedef struct {
-  PetscReal lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM];
-  PetscBool periodic[SPAM_MAX_DIM];
-  PetscInt  nlo, nhi, nper;
-  PetscBool has_lo, has_hi, has_per;
+  PetscReal       lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM];
+  PetscBool       periodic[SPAM_MAX_DIM];
+  PetscInt        nlo, nhi, nper;
+  PetscBool       has_lo, has_hi, has_per;
+  char            file[PETSC_MAX_PATH_LEN]; /* -spam_particles_file */
+  PetscInt        frame;                    /* -spam_particles_frame */
+  SpamParticleBox filebox;                  /* the file's box, if it has one */
 } Particles;
 
 /* What the walls monitor needs from the types and groups: whether there are walls, and how many groups. */
 static PetscErrorCode ParticlesWalls(SpamSim sim)
 {
-  SpamGivenParticles *g      = sim->given;
-  PetscInt            loc[2] = {0, 0}, glob[2];
+  SpamParticleData *g      = sim->given;
+  PetscInt          loc[2] = {0, 0}, glob[2];
 
   PetscFunctionBegin;
   for (PetscInt p = 0; g && g->type_given && p < g->n; p++)
@@ -31,15 +35,22 @@ static PetscErrorCode ParticlesWalls(SpamSim sim)
 
 static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Particles *pa = (Particles *)sim->scene_data;
+  Particles *pa       = (Particles *)sim->scene_data;
+  PetscBool  has_file = PETSC_FALSE;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Particles scene options (particles from SpamSimSetParticles())");
   pa->nlo = pa->nhi = pa->nper = SPAM_MAX_DIM;
   PetscCall(PetscOptionsRealArray("-spam_box_lo", "Lower corner of the box, one value per dimension", "SpamSceneCreate_Particles", pa->lo, &pa->nlo, &pa->has_lo));
   PetscCall(PetscOptionsRealArray("-spam_box_hi", "Upper corner of the box, one value per dimension", "SpamSceneCreate_Particles", pa->hi, &pa->nhi, &pa->has_hi));
-  PetscCall(PetscOptionsBoolArray("-spam_periodic", "Periodic in each dimension (default: all)", "SpamSceneCreate_Particles", pa->periodic, &pa->nper, &pa->has_per));
+  PetscCall(PetscOptionsBoolArray("-spam_periodic", "Periodic in each dimension (default: the file's, else all)", "SpamSceneCreate_Particles", pa->periodic, &pa->nper, &pa->has_per));
+  PetscCall(PetscOptionsString("-spam_particles_file", "The particles: a frame of spam's HDF5 output (.h5) or an extended-XYZ file (.xyz, .extxyz)", "SpamSceneCreate_Particles", pa->file, pa->file, sizeof(pa->file), &has_file));
+  PetscCall(PetscOptionsInt("-spam_particles_frame", "The frame of -spam_particles_file (0, 1, ...; -1 the last, -2 the one before, ...)", "SpamSceneCreate_Particles", pa->frame, &pa->frame, NULL));
   PetscOptionsHeadEnd();
+  if (has_file && pa->file[0]) { /* read now: the walls decide the state's layout at set-up */
+    PetscCheck(!sim->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
+    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->dim, &sim->given, &pa->filebox));
+  }
   PetscCall(ParticlesWalls(sim));
   PetscFunctionReturn(0);
 }
@@ -64,17 +75,28 @@ static PetscErrorCode ParticlesDestroy(SpamSim sim)
 
 static PetscErrorCode ParticlesBuild(SpamSim sim)
 {
-  Particles          *pa   = (Particles *)sim->scene_data;
-  SpamGivenParticles *g    = sim->given;
-  MPI_Comm            comm = PetscObjectComm((PetscObject)sim);
-  PetscInt            dim = sim->dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
-  PetscReal          *u;
+  Particles        *pa   = (Particles *)sim->scene_data;
+  SpamParticleData *g    = sim->given;
+  MPI_Comm          comm = PetscObjectComm((PetscObject)sim);
+  PetscInt          dim = sim->dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
+  PetscReal        *u;
 
   PetscFunctionBegin;
   PetscCall(MPIU_Allreduce(&n, &ntot, 1, MPIU_INT, MPI_SUM, comm));
-  PetscCheck(ntot > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "The particles scene (-spam_scene particles) has no particles: give them with SpamSimSetParticles() (Python: Simulation(particles=...))");
+  PetscCheck(ntot > 0, comm, PETSC_ERR_ARG_WRONGSTATE, "The particles scene (-spam_scene particles) has no particles: give them with -spam_particles_file FILE or SpamSimSetParticles() (Python: Simulation(particles=...))");
+  if (pa->filebox.has) { /* the file's box, unless the options say otherwise */
+    for (PetscInt d = 0; d < dim; d++) {
+      if (!pa->has_lo) pa->lo[d] = pa->filebox.lo[d];
+      if (!pa->has_hi) pa->hi[d] = pa->filebox.hi[d];
+      if (!pa->has_per) pa->periodic[d] = pa->filebox.periodic[d];
+    }
+    if (!pa->has_lo) pa->nlo = dim;
+    if (!pa->has_hi) pa->nhi = dim;
+    if (!pa->has_per) pa->nper = dim;
+    pa->has_lo = pa->has_hi = pa->has_per = PETSC_TRUE;
+  }
   PetscCheck(!g || g->dim == dim, comm, PETSC_ERR_ARG_SIZ, "The particles were given in %" PetscInt_FMT " dimensions, the run has -spam_dim %" PetscInt_FMT, g->dim, dim);
-  PetscCheck(pa->has_lo && pa->has_hi && pa->nlo == dim && pa->nhi == dim, comm, PETSC_ERR_ARG_SIZ, "The particles scene needs the box: -spam_box_lo and -spam_box_hi with %" PetscInt_FMT " values each (-spam_dim), got %" PetscInt_FMT " and %" PetscInt_FMT, dim, pa->nlo, pa->nhi);
+  PetscCheck(pa->has_lo && pa->has_hi && pa->nlo == dim && pa->nhi == dim, comm, PETSC_ERR_ARG_SIZ, "The particles scene needs the box (from its file or the options): -spam_box_lo and -spam_box_hi with %" PetscInt_FMT " values each (-spam_dim), got %" PetscInt_FMT " and %" PetscInt_FMT, dim, pa->nlo, pa->nhi);
   PetscCheck(!pa->has_per || pa->nper == dim, comm, PETSC_ERR_ARG_SIZ, "-spam_periodic takes %" PetscInt_FMT " values (-spam_dim), got %" PetscInt_FMT, dim, pa->nper);
   for (PetscInt d = 0; d < dim; d++) {
     PetscCheck(pa->hi[d] > pa->lo[d], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_box_hi must exceed -spam_box_lo in every direction; direction %" PetscInt_FMT ": [%g, %g]", d, (double)pa->lo[d], (double)pa->hi[d]);
@@ -106,6 +128,7 @@ PetscErrorCode SpamSceneCreate_Particles(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&pa));
+  pa->frame                     = -1;
   sim->scene_data               = pa;
   sim->walls.profile_bins       = 0;
   sim->walls.profile_every      = 10;
@@ -141,10 +164,10 @@ PetscErrorCode SpamSceneCreate_Particles(SpamSim sim)
 @*/
 PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const PetscReal x[], const PetscReal v[], const PetscReal e[], const PetscInt id[], const PetscInt type[], const PetscInt group[])
 {
-  MPI_Comm            comm = PetscObjectComm((PetscObject)sim);
-  SpamGivenParticles *g;
-  PetscMPIInt         rank, size;
-  PetscInt           *counts, offset = 0;
+  MPI_Comm          comm = PetscObjectComm((PetscObject)sim);
+  SpamParticleData *g;
+  PetscMPIInt       rank, size;
+  PetscInt         *counts, offset = 0;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
@@ -158,13 +181,10 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, counts, size, MPIU_INT, MPI_SUM, comm));
   for (PetscMPIInt r = 0; r < rank; r++) offset += counts[r];
   PetscCall(PetscFree(counts));
-  PetscCall(SpamGivenParticlesDestroy(&sim->given));
-  PetscCall(PetscNew(&g));
-  g->n          = n;
-  g->dim        = dim;
+  PetscCall(SpamParticleDataDestroy(&sim->given));
+  PetscCall(SpamParticleDataCreate(dim, n, &g));
   g->e_given    = (PetscBool)(e != NULL);
   g->type_given = (PetscBool)(type != NULL);
-  PetscCall(PetscMalloc6(n * dim + 1, &g->x, n * dim + 1, &g->v, n + 1, &g->e, n + 1, &g->id, n + 1, &g->type, n + 1, &g->group));
   for (PetscInt p = 0; p < n; p++) {
     for (PetscInt d = 0; d < dim; d++) {
       g->x[p * dim + d] = x[p * dim + d];
@@ -180,14 +200,5 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
   }
   sim->given = g;
   if (sim->scene_ops.build == ParticlesBuild) PetscCall(ParticlesWalls(sim)); /* the options were read already */
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode SpamGivenParticlesDestroy(SpamGivenParticles **g)
-{
-  PetscFunctionBegin;
-  if (!*g) PetscFunctionReturn(0);
-  PetscCall(PetscFree6((*g)->x, (*g)->v, (*g)->e, (*g)->id, (*g)->type, (*g)->group));
-  PetscCall(PetscFree(*g));
   PetscFunctionReturn(0);
 }

@@ -156,6 +156,13 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
       PetscCall(PetscSNPrintf(key, sizeof(key), "-%s%s", prefix ? prefix : "", keep[k]));
       PetscCall(PetscOptionsSetValue(options, key, NULL));
     } else PetscCall(EnsembleSetOption(options, prefix, keep[k], saved[k]));
+    if (was_set[k]) { /* setting a value marks it unused: the ensemble did read it */
+      const char *v;
+      PetscBool   flg;
+      char        key[PETSC_MAX_PATH_LEN];
+      PetscCall(PetscSNPrintf(key, sizeof(key), "-%s", keep[k]));
+      PetscCall(PetscOptionsFindPair(options, prefix, key, &v, &flg));
+    }
     PetscCall(PetscFree(saved[k]));
   }
   PetscCall(PetscSubcommDestroy(&groups));

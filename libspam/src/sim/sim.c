@@ -509,7 +509,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   if (sim->output) PetscCall(SpamOutputClose(sim, sim->failed ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SpamSimDestroy(&sim->twin));
   if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-  PetscCall(SpamGivenParticlesDestroy(&sim->given));
+  PetscCall(SpamParticleDataDestroy(&sim->given));
   if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
   PetscCall(TSDestroy(&sim->ts));
   PetscCall(DMDestroy(&sim->swarm));

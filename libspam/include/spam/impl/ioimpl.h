@@ -4,6 +4,24 @@
 
 #include <spam/types.h>
 
+/* Particles as arrays (given through SpamSimSetParticles() or read from a file), one rank's share. */
+typedef struct {
+  PetscInt   n, dim;
+  PetscReal *x, *v, *e;           /* n x dim, n x dim, n */
+  PetscInt  *id, *type, *group;   /* n each */
+  PetscBool  e_given, type_given; /* else -spam_e0 and the model's default type, known once the options are read */
+} SpamParticleData;
+
+typedef struct {
+  PetscBool has; /* the file gave a box */
+  PetscReal lo[3], hi[3];
+  PetscBool periodic[3];
+} SpamParticleBox;
+
+PETSC_INTERN PetscErrorCode SpamParticleDataCreate(PetscInt, PetscInt, SpamParticleData **);
+PETSC_INTERN PetscErrorCode SpamParticleDataDestroy(SpamParticleData **);
+PETSC_INTERN PetscErrorCode SpamParticleFileRead(MPI_Comm, const char[], PetscInt, PetscInt, SpamParticleData **, SpamParticleBox *);
+
 PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);

@@ -14,15 +14,6 @@ struct _SpamSceneOps {
   PetscErrorCode (*destroy)(SpamSim);
 };
 
-/* Particles given through SpamSimSetParticles(), this rank's share, for the particles scene. */
-typedef struct {
-  PetscInt   n, dim;
-  PetscReal *x, *v, *e;           /* n x dim, n x dim, n */
-  PetscInt  *id, *type, *group;   /* n each */
-  PetscBool  e_given, type_given; /* else -spam_e0 and the model's default type, known only once the options are read */
-} SpamGivenParticles;
-
-PETSC_INTERN PetscErrorCode    SpamGivenParticlesDestroy(SpamGivenParticles **);
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Particles(SpamSim);
 PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);
 PETSC_EXTERN PetscFunctionList SpamSceneList;

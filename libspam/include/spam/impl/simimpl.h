@@ -102,7 +102,7 @@ struct _p_SpamSim {
   PetscFunctionList    scene_list;
   struct _SpamSceneOps scene_ops;
   void                *scene_data;
-  SpamGivenParticles  *given; /* SpamSimSetParticles(): for the particles scene */
+  SpamParticleData    *given; /* SpamSimSetParticles(): for the particles scene */
   PetscInt             seed;
   PetscReal            e0, kinetic0, perturb;
 
