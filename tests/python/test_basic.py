@@ -532,3 +532,14 @@ def test_headline_figures():
         assert s["headline"][:2] == ["wall_momentum_transfer", "wall_momentum_transfer_err"]
         assert all(name in s["figures"] for name in s["headline"])
         assert s["figures"]["average_rule"].startswith("all")  # 300 steps end before -spam_average_after
+
+
+# (k) the README's scene table is made from the recorded figures, not typed
+
+def test_readme_scene_table_is_the_recorded_figures():
+    import subprocess
+    from conftest import SOURCE_DIR
+    import sys
+    run = subprocess.run([sys.executable, str(SOURCE_DIR / "share" / "tools" / "scene_table.py"), "--check"],
+                         capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
