@@ -84,9 +84,22 @@ def test_arrays_and_energies(periodic36):
         assert sim.dim == 2 and sim.nlocal == sim.nglobal == 36
         assert x.shape == (36, 2) and v.shape == (36, 2) and e.shape == (36,)
         assert sim.state.shape == (36, 5)
-        assert not x.flags.writeable
-        with pytest.raises(ValueError):
-            x[0, 0] = 1.0
+        # copies: writing to one changes nothing in the run
+        x[0, 0] = 1e6
+        assert sim.positions[0, 0] != 1e6
+        # views: zero-copy and read-only (numpy refuses to make them writeable); no stepping while one is open
+        with sim.view() as view:
+            xv = view.positions
+            assert np.array_equal(xv, sim.positions) and not xv.flags.writeable and not xv.flags.owndata
+            with pytest.raises(ValueError):
+                xv.flags.writeable = True
+            with pytest.raises(spam.Error, match="a view of the state is open"):
+                sim.step(1)
+            with pytest.raises(spam.Error, match="a view of the state is open"):
+                sim.close()
+        with pytest.raises(spam.Error, match="with-block has ended"):
+            view.positions
+        x = sim.positions
 
         m = mass(sim)
         en = sim.energies()
@@ -178,15 +191,17 @@ def _check_usable(scene):
         assert sim.energies()["total"] == pytest.approx(2.0, rel=1e-6)
 
 
-# (f) views are of the live state, not copies
+# (f) views are of the live state, copies are not
 
 def test_views_follow_steps(periodic36):
     with spam.Simulation(periodic36) as sim:
         sim.step(1)
-        # zero copy: every access looks at the same memory
-        assert sim.positions.__array_interface__["data"][0] == sim.state.__array_interface__["data"][0]
-        assert np.shares_memory(sim.state, sim.velocities)  # separate accesses, one memory
-        x0, v0 = sim.positions.copy(), sim.velocities.copy()
+        # zero copy inside a view: every access looks at the same memory; the copies own theirs
+        with sim.view() as v:
+            assert v.positions.__array_interface__["data"][0] == v.state.__array_interface__["data"][0]
+            assert np.shares_memory(v.state, v.velocities)
+        assert not np.shares_memory(sim.state, sim.velocities)
+        x0, v0 = sim.positions, sim.velocities
         e0 = sim.energies()
         sim.step(1)
         x1, v1 = sim.positions, sim.velocities
@@ -543,3 +558,17 @@ def test_readme_scene_table_is_the_recorded_figures():
     run = subprocess.run([sys.executable, str(SOURCE_DIR / "share" / "tools" / "scene_table.py"), "--check"],
                          capture_output=True, text=True, timeout=60)
     assert run.returncode == 0, run.stderr
+
+
+# (l) a callback that stops the run on one rank stops it on every rank (no rank waits forever)
+
+def test_callback_stop_on_one_rank(tmp_path, periodic36):
+    code = f"""
+        import spam
+        rank, size = spam.comm_world()
+        sim = spam.Simulation({periodic36!r})
+        sim.run(10.0, callback=lambda s: not (rank == 1 and s.step_number >= 20), every=10)
+        print(f"rank {rank} stopped at {sim.step_number}", flush=True)
+    """
+    out = run_python(tmp_path, code, nproc=2, timeout=60).stdout
+    assert "rank 0 stopped at 20" in out and "rank 1 stopped at 20" in out, out

@@ -312,6 +312,52 @@ def _scene_root(path):
 
 # ------------------------------------------------------------------ the simulation
 
+def _any_rank(flag):
+    """True on every rank when flag is true on some rank (collective)."""
+    out = ffi.new("int *")
+    _check(lib.spam_comm_any(1 if flag else 0, out))
+    return bool(out[0])
+
+
+class _StateView:
+    """sim.view(): zero-copy read-only arrays of a simulation's state, valid inside its with-block."""
+
+    def __init__(self, sim):
+        self._sim = sim
+
+    def __enter__(self):
+        self._sim._views = getattr(self._sim, "_views", 0) + 1
+        self._u = self._sim._state_view()
+        self._d = self._sim.dim
+        return self
+
+    def __exit__(self, *exc):
+        self._sim._views -= 1
+        self._u = None
+        return False
+
+    def _arr(self):
+        if self._u is None:
+            raise Error("the view's with-block has ended: its arrays are no longer valid")
+        return self._u
+
+    @property
+    def state(self):
+        return self._arr()[:, :2 * self._d + 1]
+
+    @property
+    def positions(self):
+        return self._arr()[:, :self._d]
+
+    @property
+    def velocities(self):
+        return self._arr()[:, self._d:2 * self._d]
+
+    @property
+    def internal_energy(self):
+        return self._arr()[:, 2 * self._d]
+
+
 class Simulation:
     """One spam run: SpamSimCreate, options, SpamSimSetFromOptions; set-up happens on first need.
 
@@ -327,10 +373,12 @@ class Simulation:
     Later sources win: the global database, then scene, then options_file, then options, then keywords.
     Bad options raise spam.Error here or at set-up, with PETSc's message naming the option.
 
-    Arrays: positions, velocities, internal_energy and state are read-only views of the swarm's
-    memory, without copying. They are valid only until the next step (a step may migrate particles
-    and move that memory) and until close(); take a fresh one after each step, .copy() to keep it.
-    density, ids and types are copies.
+    Arrays: positions, velocities, internal_energy, state, density, ids and types are copies of this
+    rank's particles, in the swarm's order (sort by ids to compare runs). Zero-copy read-only views of
+    the state exist inside `with sim.view() as v:` only, while stepping is refused.
+
+    Collective calls (step, run, solve, energies, density, write, set_state, summary, ...) must be made
+    on every rank, in the same order: a call made on one rank only waits for the others forever.
     """
 
     def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, **kw):
@@ -395,6 +443,7 @@ class Simulation:
         (n) of every particle, in the order of id (default: ids 0 .. n-1); None keeps a quantity. Only rank 0's
         arrays are read (collective). The lists, the integrator and the observation restart from the new state:
         energy drifts and averages refer to it."""
+        self._no_view("set_state()")
         self.setup()
         n = self.nglobal
         keep = []
@@ -437,6 +486,7 @@ class Simulation:
 
     def close(self):
         """SpamSimDestroy and free the simulation's options (collective). Idempotent."""
+        self._no_view("close()")
         pp = self._pp
         if pp is None or pp[0] == ffi.NULL:
             return
@@ -472,6 +522,7 @@ class Simulation:
     # running
     def step(self, n=1):
         """Advance n time steps (collective)."""
+        self._no_view("step()")
         n = int(n)
         if n < 0:
             raise ValueError(f"step count must not be negative, got {n}")
@@ -483,7 +534,8 @@ class Simulation:
         """Step until the time reaches t_end (collective): whole steps of the TS's step size, the last of
         which ends on t_end if t_end is a whole number of steps away (to 1e-9 of a step) and passes it by
         less than a step otherwise; adaptive steps alike. callback(sim) is
-        called after every `every` steps and at the end; a callback returning False stops the run.
+        called after every `every` steps and at the end, on every rank; a callback returning False on any
+        rank stops the run on all of them (the ranks agree, so none waits for the others forever).
         Stops early, without error, if the library stops an unstable run. Returns self."""
         t_end, every = float(t_end), int(every)
         if every < 1:
@@ -501,7 +553,7 @@ class Simulation:
             if self.step_number == before:  # the run stopped itself (unstable)
                 break
             taken += 1
-            if callback is not None and taken % every == 0 and callback(self) is False:
+            if callback is not None and taken % every == 0 and _any_rank(callback(self) is False):
                 return self
         if callback is not None and taken % every != 0:
             callback(self)
@@ -517,6 +569,7 @@ class Simulation:
         """Write the present particles (positions wrapped into the box, velocities, internal energy,
         density, id, type) to an HDF5 file with an XDMF sidecar for ParaView (collective). Both
         appear only once complete. Returns the path."""
+        self._no_view("write()")
         self.setup()
         _check(lib.spam_sim_write(self._h, os.fsencode(os.fspath(path))))
         return path
@@ -524,6 +577,7 @@ class Simulation:
     def solve(self):
         """Run to -ts_max_steps / -ts_max_time, compute the run's figures and write -spam_summary
         if given (collective)."""
+        self._no_view("solve()")
         self.setup()
         sys.stdout.flush()
         _check(lib.spam_sim_solve(self._h))
@@ -563,37 +617,59 @@ class Simulation:
         return self._clock()[1]
 
     # arrays
-    @property
-    def state(self):
-        """Read-only view (nlocal, 2*dim+1) of the owned particles' state: x, v, e."""
+    def _state_view(self):
+        """A read-only zero-copy array (nlocal, stride) over the swarm's memory: positions, velocities, e,
+        then the wall ledgers and integrator slots. Valid only while that memory stays put."""
         self.setup()
         u, n, stride, dim = ffi.new("double **"), ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
         _check(lib.spam_sim_get_state(self._h, u, n, stride, dim))
         n, stride = n[0], stride[0]
         if n == 0 or u[0] == ffi.NULL:
             arr = np.empty((0, stride))
-        else:
-            arr = np.frombuffer(ffi.buffer(u[0], n * stride * 8), dtype=np.float64).reshape(n, stride)
-        arr.flags.writeable = False  # the library owns the state; writes would bypass its records
-        return arr
+            arr.flags.writeable = False
+            return arr
+        # a read-only buffer: numpy then refuses flags.writeable = True (writes would bypass the records)
+        return np.frombuffer(memoryview(ffi.buffer(u[0], n * stride * 8)).toreadonly(), dtype=np.float64).reshape(n, stride)
+
+    @property
+    def state(self):
+        """Copy (nlocal, 2*dim+1) of the owned particles' state: positions, velocities, e, in the swarm's
+        order (see ids). For arrays without copying, `with sim.view() as v:`."""
+        d = self.dim
+        return self._state_view()[:, :2 * d + 1].copy()
 
     @property
     def positions(self):
-        """View (nlocal, dim) of the positions (unwrapped: continuous in time, not folded into the box)."""
+        """Copy (nlocal, dim) of the positions (unwrapped: continuous in time, not folded into the box)."""
         d = self.dim
-        return self.state[:, :d]
+        return self._state_view()[:, :d].copy()
 
     @property
     def velocities(self):
-        """View (nlocal, dim) of the velocities."""
+        """Copy (nlocal, dim) of the velocities."""
         d = self.dim
-        return self.state[:, d:2 * d]
+        return self._state_view()[:, d:2 * d].copy()
 
     @property
     def internal_energy(self):
-        """View (nlocal,) of the specific internal energy e."""
+        """Copy (nlocal,) of the specific internal energy e."""
         d = self.dim
-        return self.state[:, 2 * d]
+        return self._state_view()[:, 2 * d].copy()
+
+    def view(self):
+        """Zero-copy read-only arrays of the state, for a with-block:
+
+            with sim.view() as v:
+                x, vel, e = v.positions, v.velocities, v.internal_energy   # no copies
+
+        While the block is open the simulation refuses to step, solve, set a new state, write or close
+        (each would move or free that memory); after it ends the arrays must not be used."""
+        return _StateView(self)
+
+    def _no_view(self, what):
+        if getattr(self, "_views", 0):
+            raise Error(f"{what}: a view of the state is open (with sim.view()): leave the with-block first, "
+                        "or take copies (sim.positions)")
 
     @property
     def density(self):
@@ -676,8 +752,8 @@ class Simulation:
         return _take_string(pp).split()
 
     # printing (to the process's stdout, from rank 0)
-    def view(self):
-        """SpamSimView: the configuration (collective)."""
+    def view_config(self):
+        """SpamSimView: the configuration (collective). (sim.view() gives zero-copy arrays.)"""
         sys.stdout.flush()
         _check(lib.spam_sim_view(self._h))
 

@@ -225,6 +225,18 @@ static PetscErrorCode FlatCommWorld(int *rank, int *size)
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode FlatCommAny(int flag, int *any)
+{
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Allreduce(&flag, any, 1, MPI_INT, MPI_LOR, PETSC_COMM_WORLD));
+  PetscFunctionReturn(0);
+}
+
+int spam_comm_any(int flag, int *any)
+{
+  FLAT_CALL(FlatCommAny(flag, any));
+}
+
 int spam_comm_world(int *rank, int *size)
 {
   FLAT_CALL(FlatCommWorld(rank, size));

@@ -15,6 +15,8 @@ int spam_initialize(int argc, char **argv);
 int spam_finalize(void);
 int spam_petsc_state(int *initialized, int *finalized, int *started_by_spam);
 int spam_comm_world(int *rank, int *size);
+/* any = 1 on every rank when flag is nonzero on some rank (collective, PETSC_COMM_WORLD). */
+int spam_comm_any(int flag, int *any);
 
 /* The message of the last failed call (empty after a success); returns that call's error code. */
 int spam_last_error(char *message, int len);
