@@ -568,7 +568,7 @@ def test_callback_stop_on_one_rank(tmp_path, periodic36):
         rank, size = spam.comm_world()
         sim = spam.Simulation({periodic36!r})
         sim.run(10.0, callback=lambda s: not (rank == 1 and s.step_number >= 20), every=10)
-        print(f"rank {rank} stopped at {sim.step_number}", flush=True)
+        print("rank", rank, "stopped at", sim.step_number, flush=True)
     """
     out = run_python(tmp_path, code, nproc=2, timeout=60).stdout
     assert "rank 0 stopped at 20" in out and "rank 1 stopped at 20" in out, out
