@@ -572,3 +572,17 @@ def test_callback_stop_on_one_rank(tmp_path, periodic36):
     """
     out = run_python(tmp_path, code, nproc=2, timeout=60).stdout
     assert "rank 0 stopped at 20" in out and "rank 1 stopped at 20" in out, out
+
+
+# (m) what the library prints goes through sys.stdout: redirect_stdout (and a notebook) sees it
+
+def test_library_printing_goes_through_sys_stdout(periodic36):
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        with spam.Simulation(periodic36, ts_max_steps=100, spam_monitor=50) as sim:
+            sim.solve()
+            sim.view_figures()
+    text = buf.getvalue()
+    assert "    50 t     2.5000  kinetic" in text and "energy_drift_rel" in text and "cost:" in text

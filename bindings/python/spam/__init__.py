@@ -28,6 +28,16 @@ import numpy as np
 
 from ._spam_cffi import ffi, lib
 
+
+@ffi.def_extern()
+def spam_py_write(text, n):
+    """PETSc's printing to stdout, into sys.stdout as it is now (redirect_stdout, notebooks, pytest's capture)."""
+    try:
+        sys.stdout.write(ffi.string(text, n).decode("utf-8", "replace"))
+    except Exception:  # printing must never fail a computation
+        pass
+    return 0
+
 __version__ = "0.1"
 __all__ = ["Error", "Simulation", "initialize", "finalize", "comm_world", "option", "memory_usage", "scenes", "scene_file"]
 
@@ -87,6 +97,8 @@ def initialize(args=None):
     argv = ["spam"] + [str(a) for a in args] if args else []
     cargs = [ffi.new("char[]", a.encode()) for a in argv]  # the C side copies them
     _check(lib.spam_initialize(len(cargs), ffi.new("char *[]", cargs) if cargs else ffi.NULL))
+    # what C prints to stdout goes through sys.stdout; SPAM_C_STDOUT=1 keeps the C stream
+    lib.spam_print_through_python(0 if os.environ.get("SPAM_C_STDOUT") == "1" else 1)
     if not _atexit_registered:
         atexit.register(_at_exit)
         _atexit_registered = True

@@ -87,9 +87,10 @@ def make_builder():
     ffi = cffi.FFI()
     with open(os.path.join(HERE, "_flat.h")) as fh:
         ffi.cdef(fh.read())
+    ffi.cdef('extern "Python" int spam_py_write(const char *, int);')  # PETSc's stdout, into sys.stdout
     # one translation unit: the implementation is compiled with cffi's wrappers, nothing else to ship
     # depends: the generated source only #includes _flat.c, so its changes must be named for rebuilds
-    ffi.set_source("spam._spam_cffi", '#include "_flat.c"\n',
+    ffi.set_source("spam._spam_cffi", 'static int spam_py_write(const char *, int);\n#include "_flat.c"\n',
                    depends=[os.path.join(HERE, "_flat.c"), os.path.join(HERE, "_flat.h"), os.path.join(inc, "spam.h")], **kw)
     return ffi
 

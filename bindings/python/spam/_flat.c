@@ -5,6 +5,7 @@
    first message (PETSc prints nothing then, and petsc4py's handler, if any, stays untouched
    underneath), runs a PETSc-style implementation function, pops the handler and returns the code. */
 #include <spam.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -176,6 +177,46 @@ int spam_initialize(int argc, char **argv)
   }
   if (ierr) return FlatFail(ierr, "PetscInitialize() failed");
   flat_started = 1;
+  return 0;
+}
+
+/* ---------------------------------------------------------------- printing through Python
+
+   PETSc prints through its function pointer PetscVFPrintf; text for stdout goes to spam_py_write, a Python
+   function (cffi extern "Python", declared before this file), which writes to sys.stdout as it is at the
+   time: redirect_stdout and notebooks see it. Other streams (stderr) keep PETSc's own printing. */
+static PetscErrorCode (*flat_vfprintf_petsc)(FILE *, const char[], va_list);
+static char  *flat_print_buf;
+static size_t flat_print_cap;
+
+static PetscErrorCode FlatVFPrintf(FILE *fd, const char format[], va_list ap)
+{
+  va_list again;
+  int     len;
+
+  if (fd != stdout && fd != PETSC_STDOUT) return flat_vfprintf_petsc(fd, format, ap);
+  va_copy(again, ap);
+  len = vsnprintf(flat_print_buf, flat_print_cap, format, ap);
+  if (len >= 0 && (size_t)len >= flat_print_cap) {
+    size_t cap = (size_t)len + 1024;
+    char  *buf = (char *)realloc(flat_print_buf, cap);
+    if (!buf) {
+      va_end(again);
+      return PETSC_ERR_MEM;
+    }
+    flat_print_buf = buf;
+    flat_print_cap = cap;
+    len            = vsnprintf(flat_print_buf, flat_print_cap, format, again);
+  }
+  va_end(again);
+  if (len > 0) (void)spam_py_write(flat_print_buf, len);
+  return 0;
+}
+
+int spam_print_through_python(int on)
+{
+  if (!flat_vfprintf_petsc) flat_vfprintf_petsc = PetscVFPrintf;
+  PetscVFPrintf = on ? FlatVFPrintf : flat_vfprintf_petsc;
   return 0;
 }
 

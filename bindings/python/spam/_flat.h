@@ -13,6 +13,9 @@ typedef struct spam_sim spam_sim;
    calls PetscFinalize only if spam_initialize started PETSc. */
 int spam_initialize(int argc, char **argv);
 int spam_finalize(void);
+/* PETSc's printing to stdout goes through Python's sys.stdout (on = 1, the package's default) or straight to the
+   C stdout (on = 0). */
+int spam_print_through_python(int on);
 int spam_petsc_state(int *initialized, int *finalized, int *started_by_spam);
 int spam_comm_world(int *rank, int *size);
 /* any = 1 on every rank when flag is nonzero on some rank (collective, PETSC_COMM_WORLD). */
