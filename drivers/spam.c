@@ -2,21 +2,180 @@ static const char help[] = "spam: smoothed-particle applied mechanics and molecu
                            "Run a scene: spam -options_file share/scenes/periodic36.opts [-spam_summary out.json] [-help]\n";
 
 #include <spam.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
 
-int main(int argc, char **argv)
+/* -help: PETSc's text, kept here and printed once the simulation has read its options, spam's first */
+static char  *help_text;
+static size_t help_len, help_cap;
+
+static PetscErrorCode DriverHelpPrintf(MPI_Comm comm, const char format[], ...)
 {
-  SpamSim   sim;
-  PetscBool view = PETSC_FALSE;
+  va_list     ap;
+  int         n;
+  PetscMPIInt rank = 0;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  if (comm != MPI_COMM_NULL) (void)MPI_Comm_rank(comm, &rank);
+  if (rank) return 0;
+  va_start(ap, format);
+  n = vsnprintf(NULL, 0, format, ap);
+  va_end(ap);
+  if (n <= 0) return 0;
+  if (help_len + (size_t)n + 1 > help_cap) {
+    char *more;
+    help_cap = 2 * (help_len + (size_t)n + 1);
+    more     = (char *)realloc(help_text, help_cap);
+    if (!more) return PETSC_ERR_MEM;
+    help_text = more;
+  }
+  va_start(ap, format);
+  (void)vsnprintf(help_text + help_len, help_cap - help_len, format, ap);
+  va_end(ap);
+  help_len += (size_t)n;
+  return 0;
+}
+
+/* PETSc's help comes in blocks, each after a line of dashes: spam's blocks (those naming -spam_ options) first */
+static PetscErrorCode DriverPrintHelp(void)
+{
+  static const char rule[] = "----------------------------------------\n";
+  const char        own[]  = "spam driver options:\n"
+                             "  -options_file <file>: an options file (a scene); its -options_file lines name files relative to it; the command line overrides it\n"
+                             "  -spam_view: print the configuration before the run\n"
+                             "  -spam_unused <error : error> warn ignore: what an option given on the command line that nothing read is (options files: a warning)\n"
+                             "  -spam_debug: PETSc's full error traceback instead of one line\n"
+                             "  -spam_ref_<figure> <real or none>: the seed's value of a figure, shown beside it (none: no value, over an included scene's)\n"
+                             "  -spam_theory_<figure> <real or none>: the continuum's value of a figure, shown beside it\n";
+  char             *text, *block, *next;
+
+  PetscFunctionBegin;
+  if (!help_text) PetscFunctionReturn(0);
+  for (int pass = 0; pass < 3; pass++) {
+    /* pass 0: the usage text before the first rule; 1: spam's blocks; 2: PETSc's */
+    PetscCall(PetscStrallocpy(help_text, &text));
+    for (block = text; block; block = next) {
+      PetscBool spam;
+      next = strstr(block, rule);
+      if (next) {
+        *next = 0;
+        next += sizeof(rule) - 1;
+      }
+      if (block == text) {
+        if (pass == 0) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s", block));
+        continue;
+      }
+      spam = (PetscBool)(strstr(block, "\n  -spam_") != NULL || !strncmp(block, "  -spam_", 8));
+      if ((pass == 1 && spam) || (pass == 2 && !spam)) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s%s", rule, block));
+    }
+    PetscCall(PetscFree(text));
+    if (pass == 1) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s%s", rule, own));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* One line naming the option instead of PETSc's traceback: the first call of an error has its message */
+static PetscErrorCode DriverErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  char        out[4096];
+  const char *text = NULL;
+  PetscMPIInt rank = 0;
+
+  (void)line;
+  (void)func;
+  (void)file;
+  (void)ctx;
+  if (p != PETSC_ERROR_INITIAL) return n;
+  if (comm != MPI_COMM_NULL) (void)MPI_Comm_rank(comm, &rank);
+  if (rank) return n; /* a collective error: rank 0 of its communicator says it */
+  if (!mess || !mess[strspn(mess, " \t\n")]) {
+    if (PetscErrorMessage(n, &text, NULL) || !text) text = "PETSc error";
+    mess = text;
+  }
+  if (SpamOptionsErrorMessage(NULL, mess, out, sizeof(out))) snprintf(out, sizeof(out), "%s", mess);
+  for (char *c = out; *c; c++)
+    if (*c == '\n') *c = ' ';
+  fprintf(stderr, "spam: %s\n", out);
+  (void)fflush(stderr);
+  return n;
+}
+
+static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping)
+{
+  SpamSim      sim;
+  PetscBool    view = PETSC_FALSE, debug = PETSC_FALSE;
+  const char **names;
+  PetscInt     nnames = 0;
+
+  PetscFunctionBegin;
+  /* errors as one line, unless a traceback is asked for (PETSc's -on_error_* set their own handlers) */
+  PetscCall(PetscOptionsGetBool(NULL, NULL, "-spam_debug", &debug, NULL));
+  for (int k = 1; k < argc; k++)
+    if (!strncmp(argv[k], "-on_error_", 10)) debug = PETSC_TRUE;
+  if (!debug) PetscCall(PetscPushErrorHandler(DriverErrorHandler, NULL));
+  /* the files first, then the command line again on top: it overrides them wherever it stands */
+  for (int k = 0; k < nfiles; k++) PetscCall(SpamOptionsInsertFile(NULL, files[k]));
+  if (nfiles && argc > 1) PetscCall(PetscOptionsInsertArgs(NULL, argc - 1, argv + 1));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-spam_view", &view, NULL));
   PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));
   PetscCall(SpamSimSetFromOptions(sim));
   PetscCall(SpamSimSetUp(sim));
+  if (helping) {
+    PetscCall(DriverPrintHelp());
+    PetscCall(SpamSimDestroy(&sim));
+    PetscFunctionReturn(0);
+  }
+  /* every object has read its options now: one given on the command line and not read is a mistake */
+  PetscCall(PetscMalloc1(argc, &names));
+  for (int k = 1; k < argc; k++) {
+    PetscBool key;
+    PetscCall(PetscOptionsValidKey(argv[k], &key));
+    if (key) names[nnames++] = argv[k];
+  }
+  PetscCall(SpamOptionsCheckUnused(PETSC_COMM_WORLD, NULL, nnames, names, PETSC_TRUE));
+  PetscCall(PetscFree(names));
   if (view) PetscCall(SpamSimView(sim, PETSC_VIEWER_STDOUT_WORLD));
   PetscCall(SpamSimSolve(sim));
   PetscCall(SpamSimViewFigures(sim, PETSC_VIEWER_STDOUT_WORLD));
   PetscCall(SpamSimDestroy(&sim));
-  PetscCall(PetscFinalize());
-  return 0;
+  PetscFunctionReturn(0);
+}
+
+int main(int argc, char **argv)
+{
+  PetscErrorCode ierr;
+  PetscMPIInt    size    = 1;
+  PetscBool      helping = PETSC_FALSE;
+  char         **files;
+  int            nfiles = 0, kept = 1;
+
+  /* -options_file FILE is spam's to read (SpamOptionsInsertFile): PETSc must not see it */
+  files = (char **)malloc(sizeof(char *) * (size_t)argc);
+  if (!files) return 1;
+  for (int k = 1; k < argc; k++) {
+    if (!strcmp(argv[k], "-options_file") && k + 1 < argc) {
+      files[nfiles++] = argv[++k];
+      continue;
+    }
+    if (!strcmp(argv[k], "-help") && !(k + 1 < argc && !strcmp(argv[k + 1], "intro"))) helping = PETSC_TRUE;
+    argv[kept++] = argv[k];
+  }
+  for (int k = kept; k < argc; k++) argv[k] = NULL;
+  argc = kept;
+  if (helping) PetscHelpPrintf = DriverHelpPrintf;
+
+  ierr = PetscInitialize(&argc, &argv, NULL, help);
+  if (ierr) return 1;
+  ierr = DriverRun(argc, argv, nfiles, files, helping);
+  free(files);
+  free(help_text);
+  if (ierr) {
+    /* several ranks may not all have stopped: leave MPI to the launcher then, which ends them */
+    (void)MPI_Comm_size(PETSC_COMM_WORLD, &size);
+    if (size == 1) (void)PetscFinalize();
+    return 1;
+  }
+  ierr = PetscFinalize();
+  return ierr ? 1 : 0;
 }

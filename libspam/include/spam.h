@@ -31,6 +31,12 @@ PETSC_EXTERN PetscClassId SPAM_SIM_CLASSID;
 PETSC_EXTERN PetscErrorCode SpamInitializePackage(void);
 PETSC_EXTERN PetscErrorCode SpamFinalizePackage(void);
 
+/* Options files (includes relative to the including file, duplicates and cycles as errors) and options nothing read */
+PETSC_EXTERN PetscErrorCode SpamInitialize(int *, char ***, const char[], const char[]);
+PETSC_EXTERN PetscErrorCode SpamOptionsInsertFile(PetscOptions, const char[]);
+PETSC_EXTERN PetscErrorCode SpamOptionsCheckUnused(MPI_Comm, PetscOptions, PetscInt, const char *const[], PetscBool);
+PETSC_EXTERN PetscErrorCode SpamOptionsErrorMessage(PetscOptions, const char[], char[], size_t);
+
 PETSC_EXTERN PetscErrorCode SpamSimCreate(MPI_Comm, SpamSim *);
 PETSC_EXTERN PetscErrorCode SpamSimSetOptionsPrefix(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimSetFromOptions(SpamSim);

@@ -11,7 +11,7 @@ int main(int argc, char **argv)
   char     checks[4096] = "", *tok;
   PetscInt nfail = 0, nchecked = 0;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetString(NULL, NULL, "-check", checks, sizeof(checks), NULL));
   PetscCheck(checks[0], PETSC_COMM_WORLD, PETSC_ERR_USER, "Give the bounds to check with -check \"name<=value,...\"");
   PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));

@@ -56,7 +56,7 @@ int main(int argc, char **argv)
   PetscReal t, worst = 0.0;
   char      cfile[PETSC_MAX_PATH_LEN] = "";
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));
   PetscCall(PetscOptionsGetString(NULL, NULL, "-compare", cfile, sizeof(cfile), NULL));
   PetscCall(SpamTermRegister("testclock", CreateClock));

@@ -151,7 +151,7 @@ int main(int argc, char **argv)
   PetscInt64         evals;
   PetscBool          flg, extrapolate = PETSC_FALSE;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   /* -extrapolate: scenes whose forces depend on v or e too (an ideal gas, viscosity): the extrapolated
      leapfrog must be second order at one RHS evaluation a step (plus one after each re-neighbouring) */
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-extrapolate", &extrapolate, NULL));

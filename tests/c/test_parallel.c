@@ -13,7 +13,7 @@ int main(int argc, char **argv)
   PetscReal    tol = 1e-10, *xp = NULL, *xs = NULL;
   SpamEnergies ep, es;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCallMPI(MPI_Comm_rank(PETSC_COMM_WORLD, &rank));
   PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));

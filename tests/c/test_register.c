@@ -97,7 +97,7 @@ int main(int argc, char **argv)
   PetscBool finalize_first            = PETSC_FALSE;
   char      cfile[PETSC_MAX_PATH_LEN] = "";
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-rtol", &rtol, NULL));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-finalize_first", &finalize_first, NULL));

@@ -15,7 +15,7 @@ int main(int argc, char **argv)
   PetscBool skip_energy               = PETSC_FALSE;
   char      wfile[PETSC_MAX_PATH_LEN] = "", cfile[PETSC_MAX_PATH_LEN] = "";
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-rtol", &rtol, NULL));
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-skip_energy", &skip_energy, NULL)); /* the same motion, energies booked differently */

@@ -49,7 +49,7 @@ int main(int argc, char **argv)
   SpamKernel kern;
   PetscInt   nlat = 0, K = 1, ncross = 0, nmax = 1, dim;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-periods", &periods, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-tol", &tol, NULL));
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-disp_tol", &disp_tol, NULL));

@@ -36,7 +36,7 @@ int main(int argc, char **argv)
   PetscReal *a, *b, tol = 1e-12, diff = 0.0, scale = 0.0;
   PetscInt   na, nb, steps = 100;
 
-  PetscCall(PetscInitialize(&argc, &argv, NULL, help));
+  PetscCall(SpamInitialize(&argc, &argv, NULL, help)); /* -options_file as spam reads it */
   PetscCall(PetscOptionsGetReal(NULL, NULL, "-tol", &tol, NULL));
   PetscCall(PetscOptionsGetInt(NULL, NULL, "-steps", &steps, NULL));
   PetscCall(Run(PETSC_FALSE, steps, &a, &na));
