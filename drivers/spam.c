@@ -7,21 +7,20 @@ static const char help[] = "spam: smoothed-particle applied mechanics and molecu
 #include <stdlib.h>
 #include <string.h>
 
-/* -help: PETSc's text, kept here and printed once the simulation has read its options, spam's first */
+/* -help: what PETSc prints (its help, the type lists of the options read, the usage), kept here and printed once the
+   simulation has read its options, spam's first */
 static char  *help_text;
 static size_t help_len, help_cap;
+static PetscErrorCode (*vfprintf_petsc)(FILE *, const char[], va_list); /* PETSc's, for the rest */
 
-static PetscErrorCode DriverHelpPrintf(MPI_Comm comm, const char format[], ...)
+static PetscErrorCode DriverHelpAppend(const char format[], va_list ap)
 {
-  va_list     ap;
-  int         n;
-  PetscMPIInt rank = 0;
+  va_list aq;
+  int     n;
 
-  if (comm != MPI_COMM_NULL) (void)MPI_Comm_rank(comm, &rank);
-  if (rank) return 0;
-  va_start(ap, format);
-  n = vsnprintf(NULL, 0, format, ap);
-  va_end(ap);
+  va_copy(aq, ap);
+  n = vsnprintf(NULL, 0, format, aq);
+  va_end(aq);
   if (n <= 0) return 0;
   if (help_len + (size_t)n + 1 > help_cap) {
     char *more;
@@ -30,14 +29,34 @@ static PetscErrorCode DriverHelpPrintf(MPI_Comm comm, const char format[], ...)
     if (!more) return PETSC_ERR_MEM;
     help_text = more;
   }
-  va_start(ap, format);
   (void)vsnprintf(help_text + help_len, help_cap - help_len, format, ap);
-  va_end(ap);
   help_len += (size_t)n;
   return 0;
 }
 
-/* PETSc's help comes in blocks, each after a line of dashes: spam's blocks (those naming -spam_ options) first */
+static PetscErrorCode DriverHelpPrintf(MPI_Comm comm, const char format[], ...)
+{
+  va_list        ap;
+  PetscErrorCode ierr;
+  PetscMPIInt    rank = 0;
+
+  if (comm != MPI_COMM_NULL) (void)MPI_Comm_rank(comm, &rank);
+  if (rank) return 0;
+  va_start(ap, format);
+  ierr = DriverHelpAppend(format, ap);
+  va_end(ap);
+  return ierr;
+}
+
+static PetscErrorCode DriverHelpVFPrintf(FILE *fd, const char format[], va_list ap)
+{
+  if (fd != stdout) return (*vfprintf_petsc)(fd, format, ap);
+  return DriverHelpAppend(format, ap);
+}
+
+/* Blocks after a line of dashes, most with a title line "... options:"; spam's blocks (titled SpamSim) and the
+   -spam_ lines of the lists of types come first, then PETSc's. The text before the first rule is the usage, the
+   lists of types (lines "  -...") and PETSc's banner. */
 static PetscErrorCode DriverPrintHelp(void)
 {
   static const char rule[] = "----------------------------------------\n";
@@ -51,23 +70,32 @@ static PetscErrorCode DriverPrintHelp(void)
   char             *text, *block, *next;
 
   PetscFunctionBegin;
+  if (vfprintf_petsc) PetscVFPrintf = vfprintf_petsc;
   if (!help_text) PetscFunctionReturn(0);
   for (int pass = 0; pass < 3; pass++) {
-    /* pass 0: the usage text before the first rule; 1: spam's blocks; 2: PETSc's */
+    /* pass 0: the usage; 1: spam's options; 2: PETSc's */
     PetscCall(PetscStrallocpy(help_text, &text));
     for (block = text; block; block = next) {
-      PetscBool spam;
-      next = strstr(block, rule);
+      const char *eol = strchr(block, '\n');
+      next            = strstr(block, rule);
       if (next) {
         *next = 0;
         next += sizeof(rule) - 1;
       }
       if (block == text) {
-        if (pass == 0) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s", block));
+        PetscBool banner = PETSC_FALSE;
+        for (char *ln = block, *end; ln && *ln; ln = end) {
+          int to;
+          end = strchr(ln, '\n');
+          if (end) *end++ = 0;
+          if (!strncmp(ln, "Petsc Release", 13)) banner = PETSC_TRUE;
+          to = !strncmp(ln, "  -spam_", 8) ? 1 : (!strncmp(ln, "  -", 3) || banner ? 2 : 0);
+          if (to == pass) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s\n", ln));
+        }
         continue;
       }
-      spam = (PetscBool)(strstr(block, "\n  -spam_") != NULL || !strncmp(block, "  -spam_", 8));
-      if ((pass == 1 && spam) || (pass == 2 && !spam)) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s%s", rule, block));
+      if (pass == 0) continue;
+      if ((pass == 1) == (eol && strstr(block, "(Spam") && strstr(block, "(Spam") < eol)) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s%s", rule, block));
     }
     PetscCall(PetscFree(text));
     if (pass == 1) PetscCall(PetscPrintf(PETSC_COMM_WORLD, "%s%s", rule, own));
@@ -163,7 +191,11 @@ int main(int argc, char **argv)
   }
   for (int k = kept; k < argc; k++) argv[k] = NULL;
   argc = kept;
-  if (helping) PetscHelpPrintf = DriverHelpPrintf;
+  if (helping) {
+    PetscHelpPrintf = DriverHelpPrintf;
+    vfprintf_petsc  = PetscVFPrintf;
+    PetscVFPrintf   = DriverHelpVFPrintf;
+  }
 
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
