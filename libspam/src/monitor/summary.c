@@ -222,6 +222,20 @@ static void JSONOptions(FILE *fp, const char *all)
   fprintf(fp, "}");
 }
 
+/* -OPT REAL, or -OPT none: no value (over one an included scene file gave) */
+static PetscErrorCode FigureReferenceOption(SpamSim sim, const char opt[], PetscReal *ref, PetscBool *flg)
+{
+  char      value[64];
+  PetscBool none = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetString(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, value, sizeof(value), flg));
+  if (*flg) PetscCall(PetscStrcasecmp(value, "none", &none));
+  if (none) *flg = PETSC_FALSE;
+  else if (*flg) PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
+  PetscFunctionReturn(0);
+}
+
 /* -spam_<kind>_<figure>: the seed's (kind ref) or the continuum's (kind theory) value of a figure; an ensemble's
    mean, <figure>_ensemble_mean, has its figure's. */
 static PetscErrorCode FigureReference(SpamSim sim, const char kind[], const char name[], PetscReal *ref, PetscBool *flg)
@@ -231,11 +245,11 @@ static PetscErrorCode FigureReference(SpamSim sim, const char kind[], const char
 
   PetscFunctionBegin;
   PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, name));
-  PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
+  PetscCall(FigureReferenceOption(sim, opt, ref, flg));
   PetscCall(PetscStrlen(name, &n));
   if (!*flg && n > m && !strcmp(name + n - m, "_ensemble_mean")) {
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%.*s", kind, (int)(n - m), name));
-    PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
+    PetscCall(FigureReferenceOption(sim, opt, ref, flg));
   }
   PetscFunctionReturn(0);
 }
