@@ -180,20 +180,25 @@ def _format_value(value):
 
 
 def _format_options(options, kw):
-    """'-key value' text from a dict of option names (spam_h, -ts_dt) and keyword arguments
-    (h -> -spam_h; ts_*, log_*, options_*, spam_* unchanged)."""
+    """('-key value' text, [names]) from a dict of option names (spam_h, -ts_dt; None: a bare flag) and
+    keyword arguments (h -> -spam_h; ts_*, log_*, options_*, spam_* unchanged; None is an error: it would
+    otherwise leave the option at its default without a word)."""
     items = []
     for key, value in (options or {}).items():
         items.append((str(key).lstrip("-"), value))
     for key, value in kw.items():
-        items.append((key if key.startswith(_UNPREFIXED) else "spam_" + key, value))
+        name = key if key.startswith(_UNPREFIXED) else "spam_" + key
+        if value is None:
+            raise ValueError(f"keyword {key}=None: give a value (None does not mean the default: leave the keyword out for that; "
+                             f"a bare flag is options={{{name!r}: None}})")
+        items.append((name, value))
     words = []
     for key, value in items:
         if not _KEY.match(key):
             raise ValueError(f"not a PETSc option name: {key!r}")
         text = _format_value(value)
         words.append(f"-{key} {text}" if text else f"-{key}")
-    return " ".join(words)
+    return " ".join(words), [key for key, _ in items]
 
 
 # ------------------------------------------------------------------ scenes by name
@@ -243,15 +248,6 @@ def scene_file(name):
     return known[name]
 
 
-def _scene_root(path):
-    """A scene file names the files it includes relative to the project root (share/scenes/X.opts)."""
-    d = os.path.dirname(os.path.abspath(path))
-    parent, leaf = os.path.split(d)
-    if leaf == "scenes" and os.path.basename(parent) == "share":
-        return os.path.dirname(parent)
-    return d
-
-
 # ------------------------------------------------------------------ the simulation
 
 class Simulation:
@@ -259,15 +255,19 @@ class Simulation:
 
     Simulation(options_file=None, options=None, scene=None, **kw)
       options_file  a PETSc options file (a scene, e.g. share/scenes/periodic36.opts)
-      scene         a scene by name, e.g. "couette": its file from spam.scenes(), read as if from the
-                    project root (scene files include each other by that path); -spam_scene, the
-                    scene *type* (lattice, channel), is spam_scene="..."
+      scene         a scene by name, e.g. "couette": its file from spam.scenes() (scene files include
+                    each other by paths relative to themselves); -spam_scene, the scene *type*
+                    (lattice, channel), is spam_scene="..."
       options       a dict of option names without or with the dash: {"spam_h": 1.5, "ts_max_steps": 100}
       **kw          h=1.5 means -spam_h 1.5; ts_dt=0.05 means -ts_dt 0.05 (ts_, log_, options_ and
-                    spam_ names are passed unchanged); True/False -> true/false, None -> a bare flag,
-                    lists -> comma-separated arrays.
+                    spam_ names are passed unchanged); True/False -> true/false, lists -> comma-separated
+                    arrays; None is an error (in options, None is a bare flag: {"log_view": None}).
     Later sources win: the global database, then scene, then options_file, then options, then keywords.
-    Bad options raise spam.Error here or at set-up, with PETSc's message naming the option.
+    Options files are read by spam (includes relative to the including file; an option given twice
+    in one file, or an include cycle, is an error).
+    Bad options raise spam.Error here or at set-up, with a message naming the option. An option given
+    in options or as a keyword that nothing has read at set-up (a misspelling) is a spam.Error too,
+    unless spam_unused="warn" or "ignore"; unused options of the files are left to unused_options().
 
     Arrays: positions, velocities, internal_energy and state are read-only views of the swarm's
     memory, without copying. They are valid only until the next step (a step may migrate particles
@@ -278,7 +278,7 @@ class Simulation:
     def __init__(self, options_file=None, options=None, scene=None, **kw):
         self._pp = None
         self._setup = False
-        text = _format_options(options, kw)  # reject bad names before creating anything
+        text, self._given = _format_options(options, kw)  # reject bad names before creating anything
         scene_path = scene_file(scene) if scene is not None else None
         _ensure_initialized()
         pp = ffi.new("spam_sim **")
@@ -287,12 +287,7 @@ class Simulation:
         _live.add(self)
         try:
             if scene_path is not None:
-                cwd = os.getcwd()
-                os.chdir(_scene_root(scene_path))  # PETSc reads the included files now, relative to cwd
-                try:
-                    _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(scene_path)))
-                finally:
-                    os.chdir(cwd)
+                _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(scene_path)))
             if options_file is not None:
                 _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(options_file)))
             if text:
@@ -320,6 +315,8 @@ class Simulation:
             h = self._h
             try:
                 _check(lib.spam_sim_setup(h))
+                # every object has read its options: a name given here that nothing read is misspelt
+                _check(lib.spam_sim_check_unused(h, " ".join(self._given).encode()))
             except Error:
                 self.close()
                 raise

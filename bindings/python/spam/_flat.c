@@ -22,6 +22,7 @@ struct spam_sim {
 #define FLAT_MSG_LEN 4096
 static char           flat_msg[FLAT_MSG_LEN]; /* message, then one "  in f() at file:line" line per level */
 static PetscErrorCode flat_code;              /* code of the first error since the call began */
+static PetscOptions   flat_options;           /* the database the call reads: a bad value's message names its option */
 
 static void FlatAppend(const char *s)
 {
@@ -46,8 +47,11 @@ static PetscErrorCode FlatErrorHandler(MPI_Comm comm, int line, const char *func
     flat_code   = n;
     flat_msg[0] = 0;
     /* SETERRQ messages are specific; PetscCallMPI and friends may only give a blank */
-    if (mess && mess[strspn(mess, " \t\n")]) FlatAppend(mess);
-    else if (!PetscErrorMessage(n, &text, NULL) && text) FlatAppend(text);
+    if (mess && mess[strspn(mess, " \t\n")]) {
+      char named[1024];
+      if (flat_options && !SpamOptionsErrorMessage(flat_options, mess, named, sizeof(named))) FlatAppend(named);
+      else FlatAppend(mess);
+    } else if (!PetscErrorMessage(n, &text, NULL) && text) FlatAppend(text);
     else FlatAppend("PETSc error");
     for (k = 0; flat_msg[k]; k++)
       if (flat_msg[k] == '\n') flat_msg[k] = ' '; /* the first line is the whole message */
@@ -74,9 +78,10 @@ static PetscErrorCode FlatEnter(void)
   PetscBool      running = PETSC_FALSE, done = PETSC_FALSE;
   PetscErrorCode ierr;
 
-  flat_code   = 0;
-  flat_msg[0] = 0;
-  ierr        = PetscInitialized(&running);
+  flat_code    = 0;
+  flat_msg[0]  = 0;
+  flat_options = NULL;
+  ierr         = PetscInitialized(&running);
   if (!ierr) ierr = PetscFinalized(&done);
   if (ierr) return FlatFail(ierr, "Cannot query the state of PETSc");
   if (!running || done) return FlatFail(PETSC_ERR_ORDER, done ? "PETSc has been finalized in this process" : "PETSc is not initialized: call spam_initialize() first");
@@ -172,7 +177,7 @@ int spam_initialize(int argc, char **argv)
       }
       strcpy(flat_argv[flat_argc], argv[flat_argc]);
     }
-    ierr = PetscInitialize(&flat_argc, &flat_argv, NULL, flat_help);
+    ierr = SpamInitialize(&flat_argc, &flat_argv, NULL, flat_help); /* -options_file as spam reads it */
   }
   if (ierr) return FlatFail(ierr, "PetscInitialize() failed");
   flat_started = 1;
@@ -329,7 +334,7 @@ int spam_sim_destroy(spam_sim **sim)
 
 int spam_sim_insert_options_file(spam_sim *sim, const char *file)
 {
-  FLAT_CALL(PetscOptionsInsertFile(PETSC_COMM_WORLD, sim->options, file, PETSC_TRUE));
+  FLAT_CALL(SpamOptionsInsertFile(sim->options, file));
 }
 
 int spam_sim_insert_options(spam_sim *sim, const char *options)
@@ -341,6 +346,7 @@ static PetscErrorCode FlatSimSetFromOptions(spam_sim *s)
 {
   PetscFunctionBegin;
   PetscCheck(!s->setup && !s->setup_failed, PetscObjectComm((PetscObject)s->sim), PETSC_ERR_ORDER, "Options are read before set-up: create a new simulation to change them");
+  flat_options = s->options;
   PetscCall(SpamSimSetFromOptions(s->sim));
   PetscFunctionReturn(0);
 }
@@ -358,7 +364,8 @@ static PetscErrorCode FlatSimEnsureSetUp(spam_sim *s)
   PetscFunctionBegin;
   if (s->setup) PetscFunctionReturn(0);
   PetscCheck(!s->setup_failed, PetscObjectComm((PetscObject)s->sim), PETSC_ERR_ORDER, "The set-up of this simulation failed earlier: destroy it and create a new one");
-  ierr = SpamSimSetUp(s->sim);
+  flat_options = s->options;
+  ierr         = SpamSimSetUp(s->sim);
   if (ierr) s->setup_failed = PETSC_TRUE;
   PetscCall(ierr);
   s->setup = PETSC_TRUE;
@@ -457,6 +464,27 @@ static PetscErrorCode FlatSimUnusedOptions(spam_sim *s, char **names)
   PetscCall(PetscOptionsLeftRestore(s->options, &n, &keys, &values));
   *names = buf;
   PetscFunctionReturn(0);
+}
+
+/* NAMES: space-separated, the options given directly (keywords): one of them unused is an error */
+static PetscErrorCode FlatSimCheckUnused(spam_sim *s, const char *names)
+{
+  char       *copy, *w;
+  const char *list[256];
+  PetscInt    n = 0;
+
+  PetscFunctionBegin;
+  PetscCall(FlatSimNeedSetUp(s));
+  PetscCall(PetscStrallocpy(names ? names : "", &copy));
+  for (w = strtok(copy, " "); w && n < 256; w = strtok(NULL, " ")) list[n++] = w;
+  PetscCall(SpamOptionsCheckUnused(PetscObjectComm((PetscObject)s->sim), s->options, n, list, PETSC_FALSE));
+  PetscCall(PetscFree(copy));
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_check_unused(spam_sim *sim, const char *names)
+{
+  FLAT_CALL(FlatSimCheckUnused(sim, names));
 }
 
 int spam_sim_unused_options(spam_sim *sim, char **names)
