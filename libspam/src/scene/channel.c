@@ -71,6 +71,9 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   PetscFunctionBegin;
   PetscCheck(sim->dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
   PetscCheck(ch->width > 0.0 && ch->gap > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_width and -spam_channel_gap must be positive");
+  /* narrower, the two walls see each other through the bulk and its profiles have no middle */
+  PetscCheck(ch->gap >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap, (double)(2.0 * sim->h),
+             (double)sim->h);
   PetscCheck(ch->n[0] >= 1 && ch->n[1] >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_n needs two positive counts, got %" PetscInt_FMT ",%" PetscInt_FMT, ch->n[0], ch->n[1]);
   PetscCheck(sim->walls.profile_bins >= 0 && sim->walls.profile_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
   PetscCheck(nw >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_n must be positive, got %" PetscInt_FMT, nw);

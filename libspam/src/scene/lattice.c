@@ -19,13 +19,16 @@ static const char *const LatticeKinds[] = {"square", "triangular", "LatticeKind"
 
 static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Lattice *lat = (Lattice *)sim->scene_data;
-  PetscInt nn  = sim->dim;
+  Lattice  *lat = (Lattice *)sim->scene_data;
+  PetscInt  nn  = SPAM_MAX_DIM;
+  PetscBool set;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Lattice scene options");
   PetscCall(PetscOptionsEnum("-spam_lattice", "Lattice", "SpamSceneCreate_Lattice", LatticeKinds, (PetscEnum)lat->kind, (PetscEnum *)&lat->kind, NULL));
-  PetscCall(PetscOptionsIntArray("-spam_lattice_n", "Lattice points in each direction", "SpamSceneCreate_Lattice", lat->n, &nn, NULL));
+  PetscCall(PetscOptionsIntArray("-spam_lattice_n", "Lattice points in each direction", "SpamSceneCreate_Lattice", lat->n, &nn, &set));
+  /* one count per dimension: 10 in 2D would otherwise keep the other count from before, silently */
+  PetscCheck(!set || nn == sim->dim, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_SIZ, "-spam_lattice_n takes %" PetscInt_FMT " counts, one per dimension (-spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, nn);
   PetscCall(PetscOptionsReal("-spam_lattice_spacing", "Nearest-neighbour spacing", "SpamSceneCreate_Lattice", lat->spacing, &lat->spacing, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_wave", "Amplitude A of the initial velocity v_x = A sin(2 pi K x / L_x), instead of random velocities (0: off)", "SpamSceneCreate_Lattice", lat->wave, &lat->wave, NULL));
