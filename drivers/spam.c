@@ -148,21 +148,21 @@ static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files,
   PetscCall(PetscOptionsGetBool(NULL, NULL, "-spam_view", &view, NULL));
   PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));
   PetscCall(SpamSimSetFromOptions(sim));
-  PetscCall(SpamSimSetUp(sim));
-  if (helping) {
-    PetscCall(DriverPrintHelp());
-    PetscCall(SpamSimDestroy(&sim));
-    PetscFunctionReturn(0);
-  }
-  /* every object has read its options now: one given on the command line and not read is a mistake */
+  /* one given on the command line and not read by the end of set-up is a mistake (-help reads everything) */
   PetscCall(PetscMalloc1(argc, &names));
   for (int k = 1; k < argc; k++) {
     PetscBool key;
     PetscCall(PetscOptionsValidKey(argv[k], &key));
     if (key) names[nnames++] = argv[k];
   }
-  PetscCall(SpamOptionsCheckUnused(PETSC_COMM_WORLD, NULL, nnames, names, PETSC_TRUE));
+  if (!helping) PetscCall(SpamSimSetCheckUnused(sim, nnames, names, PETSC_TRUE));
   PetscCall(PetscFree(names));
+  PetscCall(SpamSimSetUp(sim));
+  if (helping) {
+    PetscCall(DriverPrintHelp());
+    PetscCall(SpamSimDestroy(&sim));
+    PetscFunctionReturn(0);
+  }
   if (view) PetscCall(SpamSimView(sim, PETSC_VIEWER_STDOUT_WORLD));
   PetscCall(SpamSimSolve(sim));
   PetscCall(SpamSimViewFigures(sim, PETSC_VIEWER_STDOUT_WORLD));

@@ -40,6 +40,7 @@ PETSC_EXTERN PetscErrorCode SpamOptionsErrorMessage(PetscOptions, const char[], 
 PETSC_EXTERN PetscErrorCode SpamSimCreate(MPI_Comm, SpamSim *);
 PETSC_EXTERN PetscErrorCode SpamSimSetOptionsPrefix(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimSetFromOptions(SpamSim);
+PETSC_EXTERN PetscErrorCode SpamSimSetCheckUnused(SpamSim, PetscInt, const char *const[], PetscBool);
 PETSC_EXTERN PetscErrorCode SpamSimSetUp(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimSolve(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimStep(SpamSim, PetscInt);

@@ -72,6 +72,29 @@ spam_bad(artvisc_leapfrog "the artificial viscosity" -spam_eos isentropic -spam_
 spam_bad(artvisc_stoermer4 "the artificial viscosity" -spam_eos isentropic -spam_artvisc_beta 1 -ts_type stoermer4)
 spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_alpha 1 -spam_eta 1)
 spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
+# Options that catch mistakes: spam's reader of options files (includes relative to the including file, cycles,
+# a value given twice in one file), options nothing read, one line naming the option, -help without a run.
+set(OPTS ${CMAKE_CURRENT_SOURCE_DIR}/options)
+spam_bad(options_cycle "include each other in a cycle" -options_file ${OPTS}/cycle_a.opts)
+spam_bad(options_self "self.opts -> " -options_file ${OPTS}/self.opts)
+spam_bad(options_duplicate "-spam_h is given twice in ${OPTS}/duplicate.opts, on lines 2 and 4" -options_file ${OPTS}/duplicate.opts)
+spam_bad(options_missing_include "included by -options_file on line 2 of" -options_file ${OPTS}/missing_include.opts)
+spam_bad(misspelled "-spam_hh is given but nothing read it" -spam_hh 2)
+spam_bad(h_not_real "spam: -spam_h: 'abc' is not a real number" -spam_h abc)
+set_tests_properties(bad_misspelled bad_h_not_real PROPERTIES ENVIRONMENT "EXPECT_LINES=1")
+spam_bad(lattice_n_count "-spam_lattice_n takes 2 counts, one per dimension" -spam_lattice_n 10)
+add_test(NAME bad_channel_narrow COMMAND ${BAD} "is narrower than 2h" -- $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -spam_h 8
+  -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_channel_narrow.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# an option a scene file sets and this variant does not read is a warning, not an error
+add_test(NAME unused_from_file_warns COMMAND $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/periodic36.opts -ts_type leapfrog -spam_eos isentropic -ts_max_steps 5 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(unused_from_file_warns PROPERTIES PASS_REGULAR_EXPRESSION "spam: warning: -ts_rk_type 4 is set by an options file but nothing read it")
+# ... and a misspelled command-line option runs with -spam_unused warn
+add_test(NAME unused_warn COMMAND $<TARGET_FILE:spam_driver> ${P36} -spam_hh 2 -spam_unused warn -ts_max_steps 5 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(unused_warn PROPERTIES PASS_REGULAR_EXPRESSION "spam: warning: -spam_hh 2 is set but nothing read it")
+# scenes that include others, by absolute path from another directory: the figures of a run from the root
+add_test(NAME scene_from_elsewhere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_figures_elsewhere.sh $<TARGET_FILE:spam_driver> ${CMAKE_SOURCE_DIR} ${SPAM_SCENES}/chaos36.opts -ts_max_steps 300)
+add_test(NAME scene_nested_from_elsewhere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_figures_elsewhere.sh $<TARGET_FILE:spam_driver> ${CMAKE_SOURCE_DIR} ${OPTS}/nested/chaos_nested.opts -ts_max_steps 300)
+add_test(NAME help COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_help.sh $<TARGET_FILE:spam_driver> ${CMAKE_CURRENT_BINARY_DIR}/help.json ${P36} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set(TUBE -options_file ${SPAM_SCENES}/shocktube.opts)
 function(spam_bad_tube name pattern)
   add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${TUBE} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

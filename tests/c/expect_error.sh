@@ -10,6 +10,8 @@ rc=$?
 fail=0
 if [ $rc -eq 0 ]; then echo "exit status 0, expected an error"; fail=1; fi
 if ! grep -qF -- "$pattern" <<<"$out"; then echo "the error does not mention: $pattern"; fail=1; fi
+# EXPECT_LINES=N: the whole output is N lines (a command-line mistake is one line, not a traceback)
+if [ -n "${EXPECT_LINES:-}" ] && [ "$(grep -c '' <<<"$out")" -ne "$EXPECT_LINES" ]; then echo "$(grep -c '' <<<"$out") lines of output, expected $EXPECT_LINES"; fail=1; fi
 prev=""
 for a in "$@"; do
   if [ "$prev" = "-spam_summary" ] || [ "$prev" = "-spam_output" ]; then

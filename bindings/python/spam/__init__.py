@@ -293,6 +293,8 @@ class Simulation:
             if text:
                 _check(lib.spam_sim_insert_options(pp[0], text.encode()))
             _check(lib.spam_sim_set_from_options(pp[0]))
+            # set-up stops with an error naming those of these that nothing read by then: misspellings
+            _check(lib.spam_sim_check_unused(pp[0], " ".join(self._given).encode()))
         except BaseException:
             self.close()
             raise
@@ -315,8 +317,6 @@ class Simulation:
             h = self._h
             try:
                 _check(lib.spam_sim_setup(h))
-                # every object has read its options: a name given here that nothing read is misspelt
-                _check(lib.spam_sim_check_unused(h, " ".join(self._given).encode()))
             except Error:
                 self.close()
                 raise

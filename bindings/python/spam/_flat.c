@@ -466,7 +466,7 @@ static PetscErrorCode FlatSimUnusedOptions(spam_sim *s, char **names)
   PetscFunctionReturn(0);
 }
 
-/* NAMES: space-separated, the options given directly (keywords): one of them unused is an error */
+/* NAMES: space-separated, the options given directly (keywords): one of them unread at set-up is an error */
 static PetscErrorCode FlatSimCheckUnused(spam_sim *s, const char *names)
 {
   char       *copy, *w;
@@ -474,10 +474,13 @@ static PetscErrorCode FlatSimCheckUnused(spam_sim *s, const char *names)
   PetscInt    n = 0;
 
   PetscFunctionBegin;
-  PetscCall(FlatSimNeedSetUp(s));
+  PetscCheck(!s->setup && !s->setup_failed, PetscObjectComm((PetscObject)s->sim), PETSC_ERR_ORDER, "The check of unused options is asked for before set-up");
   PetscCall(PetscStrallocpy(names ? names : "", &copy));
-  for (w = strtok(copy, " "); w && n < 256; w = strtok(NULL, " ")) list[n++] = w;
-  PetscCall(SpamOptionsCheckUnused(PetscObjectComm((PetscObject)s->sim), s->options, n, list, PETSC_FALSE));
+  for (w = strtok(copy, " "); w; w = strtok(NULL, " ")) {
+    PetscCheck(n < 256, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "More than 256 options given directly");
+    list[n++] = w;
+  }
+  PetscCall(SpamSimSetCheckUnused(s->sim, n, list, PETSC_FALSE));
   PetscCall(PetscFree(copy));
   PetscFunctionReturn(0);
 }

@@ -43,8 +43,8 @@ int spam_sim_view_figures(spam_sim *sim);     /* collective, stdout */
 /* Space-separated names of options in the simulation's database that nothing has read; free the
    string with spam_free. */
 int spam_sim_unused_options(spam_sim *sim, char **names);
-/* After set-up: an error naming those of NAMES (space-separated, the options given directly) that nothing read,
-   as -spam_unused says (error, warn, ignore). Collective. */
+/* Before set-up: set-up then stops with an error naming those of NAMES (space-separated, the options given
+   directly) that nothing read, as -spam_unused says (error, warn, ignore). */
 int spam_sim_check_unused(spam_sim *sim, const char *names);
 int spam_free(void *p);
 

@@ -261,6 +261,38 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
 }
 
 /*@C
+  SpamSimSetCheckUnused - Makes SpamSimSetUp() stop with an error naming the options given directly that nothing read (misspellings), once every object has read its options and before any output is opened
+
+  Logically collective
+
+  Input Parameters:
++ sim - the simulation
+. n - the number of names
+. names - the options given directly (command line, keywords), with or without the dash
+- print - print a warning for each unused option that is not an error (those of options files)
+
+  Options Database Key:
+. -spam_unused <error,warn,ignore> - an unused option of names is an error (the default), a warning, or nothing
+
+  Level: intermediate
+
+.seealso: SpamOptionsCheckUnused(), SpamSimSetUp()
+@*/
+PetscErrorCode SpamSimSetCheckUnused(SpamSim sim, PetscInt n, const char *const names[], PetscBool print)
+{
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  for (PetscInt k = 0; k < sim->nstrict; k++) PetscCall(PetscFree(sim->strict[k]));
+  PetscCall(PetscFree(sim->strict));
+  sim->nstrict = 0;
+  if (n > 0) PetscCall(PetscMalloc1(n, &sim->strict));
+  for (PetscInt k = 0; k < n; k++) PetscCall(PetscStrallocpy(names[k], &sim->strict[sim->nstrict++]));
+  sim->check_unused       = PETSC_TRUE;
+  sim->check_unused_print = print;
+  PetscFunctionReturn(0);
+}
+
+/*@C
   SpamSimSetUp - Builds the scene, lays out the state, decomposes the box, makes ghosts and lists and observes step 0
 
   Collective
@@ -430,6 +462,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamRebuild(sim));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
+  /* every object has read its options now, and nothing is written yet: a mistake leaves no output behind */
+  if (sim->check_unused) PetscCall(SpamOptionsCheckUnused(comm, ((PetscObject)sim)->options, sim->nstrict, (const char *const *)sim->strict, sim->check_unused_print));
   if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
@@ -516,6 +550,8 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   /* a run stepped by hand (SpamSimStep, Python) keeps its output unless a step failed */
   if (sim->output) PetscCall(SpamOutputClose(sim, sim->failed ? PETSC_FALSE : PETSC_TRUE));
   PetscCall(SpamSimDestroy(&sim->twin));
+  PetscCall(SpamSimSetCheckUnused(sim, 0, NULL, PETSC_FALSE));
+  sim->check_unused = PETSC_FALSE;
   if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
   if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
   PetscCall(TSDestroy(&sim->ts));

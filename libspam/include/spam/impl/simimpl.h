@@ -172,6 +172,11 @@ struct _p_SpamSim {
   PetscBool ensemble_files;  /* -spam_ensemble_member_files: each member writes its own summary and output */
   PetscBool ensemble_member; /* this simulation is a member: it ignores -spam_ensemble */
 
+  /* SpamSimSetCheckUnused: options given directly (command line, keywords) that nothing may leave unread */
+  PetscBool check_unused, check_unused_print;
+  char    **strict;
+  PetscInt  nstrict;
+
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
   PetscInt64     rhs_evals, pair_evals, rebuilds;
