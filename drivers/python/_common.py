@@ -176,7 +176,9 @@ class Driver:
         """A Simulation of share/scenes/SCENE.opts with options (names as in the options file, without
         the dash), then --petsc; its summary goes to OUT/NAME-LABEL.summary.json."""
         label = label or scene
-        opts = dict(options or {})
+        # the driver's options may suit some of its scenes only: what nothing read is logged after the run
+        # (below) rather than an error at set-up; --petsc "-spam_unused error" makes it one
+        opts = {"spam_unused": "warn", **(options or {})}
         opts["spam_summary"] = str(self.summary_path(label))
         opts.update(self.extra)
         sim = self.spam.Simulation(options_file=str(SCENES / f"{scene}.opts"), options=opts)

@@ -49,10 +49,70 @@ def test_options_reach_petsc(periodic36):
 
 
 def test_misspelled_option_is_reported(periodic36):
-    with spam.Simulation(periodic36, kernal="lucy") as sim:
+    # a keyword nothing reads is an error at set-up naming it; spam_unused="warn" lets the run go on
+    sim = spam.Simulation(periodic36, kernal="lucy")
+    with pytest.raises(spam.Error) as err:
+        sim.setup()
+    assert "-spam_kernal" in err.value.message and "nothing read" in err.value.message
+    assert sim.closed
+    with pytest.raises(spam.Error, match="-spam_hh"):
+        spam.Simulation(periodic36, options={"spam_hh": 2}).setup()
+    with spam.Simulation(periodic36, kernal="lucy", spam_unused="warn") as sim:
         sim.setup()
         assert "spam_kernal" in sim.unused_options()
         assert "spam_h" not in sim.unused_options()
+
+
+def test_unused_option_of_the_file_is_not_an_error(periodic36):
+    # periodic36.opts sets -ts_rk_type, which the leapfrog does not read: the file's, so no error
+    with spam.Simulation(periodic36, ts_type="leapfrog", spam_eos="isentropic", ts_max_steps=2) as sim:
+        sim.setup()
+        assert "ts_rk_type" in sim.unused_options()
+
+
+def test_keyword_none_is_an_error(periodic36):
+    with pytest.raises(ValueError, match="h=None"):
+        spam.Simulation(periodic36, h=None)
+
+
+def test_bad_value_names_the_option(periodic36):
+    with pytest.raises(spam.Error) as err:
+        spam.Simulation(periodic36, h="abc").setup()
+    assert err.value.message == "-spam_h: 'abc' is not a real number"
+
+
+def test_ref_none_unsets_an_inherited_reference(tmp_path, periodic36):
+    # a scene including another (by a path relative to itself) drops one of its references with none
+    scene = tmp_path / "variant.opts"
+    scene.write_text(f"-options_file {periodic36}\n-spam_ref_internal_energy_rms_rel none\n-ts_max_steps 20\n")
+    with spam.Simulation(periodic36, ts_max_steps=20) as base:
+        base.solve()
+        assert "internal_energy_rms_rel" in base.summary()["reference"]
+    with spam.Simulation(str(scene)) as sim:
+        sim.solve()
+        ref = sim.summary()["reference"]
+        assert "internal_energy_rms_rel" not in ref
+        assert "energy_drift_rel" in ref  # the others are still inherited
+
+
+def test_options_file_errors(tmp_path):
+    a, b = tmp_path / "a.opts", tmp_path / "b.opts"
+    a.write_text("-options_file b.opts\n")
+    b.write_text("-options_file a.opts\n")
+    with pytest.raises(spam.Error, match="cycle"):
+        spam.Simulation(str(a))
+    dup = tmp_path / "dup.opts"
+    dup.write_text("-spam_h 1.5\n# a comment\n-spam_h 2\n")
+    with pytest.raises(spam.Error, match="-spam_h is given twice .* on lines 1 and 3"):
+        spam.Simulation(str(dup))
+
+
+def test_options_file_quotes_and_comments(tmp_path, periodic36):
+    scene = tmp_path / "q.opts"
+    scene.write_text(f'-options_file "{periodic36}"  # the base\n-spam_name "two words" # named\n')
+    with spam.Simulation(str(scene)) as sim:
+        assert sim.option("spam_name") == "two words"
+        assert sim.option("spam_h") == "1.5"
 
 
 def test_option_formatting_rejects_bad_names(periodic36):
