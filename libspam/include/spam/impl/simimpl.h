@@ -175,6 +175,11 @@ struct _p_SpamSim {
   PetscReal ensemble_time;   /* the members' final time and step count, once they ran */
   PetscInt  ensemble_steps;
 
+  /* SpamSimSetCheckUnused: options given directly (command line, keywords) that nothing may leave unread */
+  PetscBool check_unused, check_unused_print;
+  char    **strict;
+  PetscInt  nstrict;
+
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
   PetscInt64     rhs_evals, pair_evals, rebuilds;
