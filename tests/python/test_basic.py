@@ -646,3 +646,27 @@ def test_library_printing_goes_through_sys_stdout(periodic36):
             sim.view_figures()
     text = buf.getvalue()
     assert "    50 t     2.5000  kinetic" in text and "energy_drift_rel" in text and "cost:" in text
+
+
+# (n) chosen monitor columns, to a log file, with speed and time left
+
+def test_monitor_columns_and_log(tmp_path):
+    from conftest import SCENES
+    log = tmp_path / "run.log"
+    with spam.Simulation(str(SCENES / "couette.opts"), ts_max_steps=400, spam_monitor=100, spam_log=str(log),
+                         spam_monitor_columns="step,total,energy_error,temperature,wall_heat,wall_work") as sim:
+        sim.solve()
+        f = sim.figures()
+    lines = log.read_text().splitlines()
+    assert lines[0].split() == ["step", "total", "energy_error", "temperature", "wall_heat", "wall_work"]
+    rows = [ln.split() for ln in lines[1:]]
+    assert [int(r[0]) for r in rows] == [0, 100, 200, 300, 400]
+    total = np.array([float(r[1]) for r in rows])
+    np.testing.assert_allclose([float(r[2]) for r in rows], (total - total[0]) / abs(total[0]), rtol=1e-12, atol=1e-15)
+    assert float(rows[0][3]) == pytest.approx(1.0, rel=1e-12)  # the bulk starts at T = 1
+    assert "steps/s" in lines[2] and "ETA" in lines[2] and "ETA" not in lines[-1]
+    # the walls' work turns into heat, and the bulk's energy rises by work less heat
+    # (to the energy accounting of RK4, ~1e-6 of the bulk energy)
+    assert float(rows[-1][5]) > 0 and float(rows[-1][5]) - float(rows[-1][4]) == pytest.approx(total[-1] - total[0], abs=1e-6 * total[0])
+    with pytest.raises(spam.Error, match="unknown column foo; the columns are step, t"):
+        spam.Simulation(str(SCENES / "couette.opts"), spam_monitor=10, spam_monitor_columns="step,foo").setup()

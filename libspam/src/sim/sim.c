@@ -129,6 +129,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
+  PetscCall(PetscOptionsString("-spam_monitor_columns", "The -spam_monitor line's columns, comma-separated: step, t, kinetic, internal, potential, total, energy_error, momentum, temperature, pressure, density, wall_heat, wall_work, twin", "SpamSimSetFromOptions",
+                               sim->monitor_columns, sim->monitor_columns, sizeof(sim->monitor_columns), NULL));
+  PetscCall(PetscOptionsString("-spam_log", "Write the -spam_monitor lines to this file instead of stdout", "SpamSimSetFromOptions", sim->log_file, sim->log_file, sizeof(sim->log_file), NULL));
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
   if (!sim->ensemble_member) {
     PetscCall(PetscOptionsInt("-spam_ensemble", "Run K independent starts (seeds -spam_seed, +1, ...) and report the between-start statistics of the headline figures (0: one run)", "SpamSimSolve", sim->ensemble, &sim->ensemble, NULL));

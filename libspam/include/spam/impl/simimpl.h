@@ -140,7 +140,8 @@ struct _p_SpamSim {
 
   /* observation */
   PetscInt       monitor_every, output_every;
-  PetscReal      average_after; /* time averages and fluctuations start here, past the initial transient */
+  char           monitor_columns[256], log_file[PETSC_MAX_PATH_LEN]; /* -spam_monitor_columns, -spam_log */
+  PetscReal      average_after;                                      /* time averages and fluctuations start here, past the initial transient */
   char           run_name[SPAM_NAME_LEN];
   char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
   SpamWallSeries walls;
