@@ -1,17 +1,39 @@
-/* HDF5 particle output with an XDMF sidecar, for ParaView and h5py.
-   FILE.h5 holds one group per frame, /frame_000000, /frame_000001, ..., with attributes time and step and the
-   datasets position (N x 3), velocity (N x 3), internal_energy, density, id and type (N each; reals).
-   Positions are wrapped into the periodic box and padded to 3 components, as ParaView's XYZ geometry wants.
-   The frames go through PETSc's HDF5 viewer (collective MPI-IO), in rank-contiguous order. Both files are
-   written under FILE.part names and renamed only when the run finishes, so no half-written output remains
-   under the final names. */
-#include <spam/impl/simimpl.h>
-#include <petscviewerhdf5.h>
+/* HDF5 particle output with an XDMF sidecar, for ParaView, OVITO, meshio, h5py and restarts.
+   Layout of FILE.h5 (format "spam-particles", format_version 2; N particles, D = dim, rows in rank-contiguous
+   order, the same row in every dataset of a frame is the same particle):
+     /  (root attributes: the run)
+       spam_version "MAJOR.MINOR", format "spam-particles", format_version 2 (int32)
+       dim (int32); box_lo, box_hi, box_length (float64 [D], box_length = box_hi - box_lo);
+       periodic (int32 [D], 1 for a periodic dimension)
+       h, mass (float64); kernel, eos, model ("spam" or "md"), potential, scene, name (-spam_name) (strings)
+       options (string): the whole options database of the run, PetscOptionsGetAll()'s text
+     /frame_000000, /frame_000001, ...  (one group per output frame)
+       attributes time (float64), step (int32), energy_kinetic, energy_internal, energy_potential,
+         energy_total (float64, over all particles, as SpamSimGetEnergies() gives them)
+       position            float64 [N][3]  wrapped into [box_lo, box_hi) along each periodic dimension, the
+                                           components beyond D zero (ParaView's XYZ geometry wants 3)
+       image               int32   [N][D]  periodic images: position_unwrapped = position + image * box_length,
+                                           exactly up to the rounding of that sum; 0 along a dimension that is
+                                           not periodic (there position = position_unwrapped)
+       position_unwrapped  float64 [N][D]  the state's positions, bit for bit (continuous in time): restart
+                                           from these
+       velocity            float64 [N][3]  components beyond D zero
+       internal_energy     float64 [N]     specific internal energy e
+       density             float64 [N]     the density sum at this state
+       id                  int64   [N]     the particle's id, unique and fixed for the run
+       type                int32   [N]     0 smoothed particle, 1 MD atom, 2 wall particle (SpamParticleType)
+       wall_group          int32   [N]     a wall particle's wall (1, 2, ...), 0 for the others
+   FILE.xmf (FILE without .h5, + .xmf) is an XDMF 2 temporal collection of Polyvertex grids over these
+   datasets: geometry position, attributes velocity, internal_energy, density (Float) and id, type, wall_group
+   (Int). Everything is written collectively through PETSc's HDF5 viewer (MPI-IO); FILE.h5.part and
+   FILE.xmf.part are renamed to their final names only when the run finishes. */
+#include <petsc/private/viewerhdf5impl.h> /* PetscCallHDF5; before any other HDF5 header */
+#include "output.h"
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 
-typedef struct {
+struct _SpamOutputH5 {
   PetscViewer viewer;
   char        h5[PETSC_MAX_PATH_LEN], h5part[PETSC_MAX_PATH_LEN + 8];
   char        xmf[PETSC_MAX_PATH_LEN + 8], xmfpart[PETSC_MAX_PATH_LEN + 16];
@@ -20,27 +42,67 @@ typedef struct {
   PetscInt    nframes, cap;
   PetscInt   *npart; /* per frame, for the sidecar */
   PetscReal  *time;
-} SpamOutputH5;
+};
 
-/* Rank 0's errno (0: none), known to all ranks so that an I/O failure on rank 0 fails collectively. */
-static PetscErrorCode ShareErrno(MPI_Comm comm, int *err)
+/* A root attribute of n entries. */
+static PetscErrorCode WriteArrayAttribute(PetscViewer viewer, const char name[], hid_t filetype, hid_t memtype, PetscInt n, const void *a)
 {
+  hid_t   file, space, attr;
+  hsize_t dims;
+
   PetscFunctionBegin;
-  PetscCallMPI(MPI_Bcast(err, 1, MPI_INT, 0, comm));
+  PetscCall(PetscHDF5IntCast(n, &dims));
+  PetscCall(PetscViewerHDF5GetFileId(viewer, &file));
+  PetscCallHDF5Return(space, H5Screate_simple, (1, &dims, NULL));
+  PetscCallHDF5Return(attr, H5Acreate2, (file, name, filetype, space, H5P_DEFAULT, H5P_DEFAULT));
+  PetscCallHDF5(H5Awrite, (attr, memtype, a));
+  PetscCallHDF5(H5Aclose, (attr));
+  PetscCallHDF5(H5Sclose, (space));
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char origin[], SpamOutputH5 **outp)
+/* The run's description, on the root group. */
+static PetscErrorCode WriteMetadata(SpamSim sim, PetscViewer viewer)
 {
-  MPI_Comm      comm = PetscObjectComm((PetscObject)sim);
-  SpamOutputH5 *out;
-  PetscMPIInt   rank;
-  size_t        len;
-  int           err = 0;
-  char         *slash;
+  PetscInt    dim = sim->dim, version = 2;
+  int         periodic[SPAM_MAX_DIM];
+  char        str[64], *all;
+  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam";
 
   PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "spam_version", PETSC_STRING, str));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "format", PETSC_STRING, "spam-particles"));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "format_version", PETSC_INT, &version));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "dim", PETSC_INT, &dim));
+  for (PetscInt d = 0; d < dim; d++) periodic[d] = sim->periodic[d] ? 1 : 0;
+  PetscCall(WriteArrayAttribute(viewer, "box_lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_lo));
+  PetscCall(WriteArrayAttribute(viewer, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_hi));
+  PetscCall(WriteArrayAttribute(viewer, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->L));
+  PetscCall(WriteArrayAttribute(viewer, "periodic", H5T_STD_I32LE, H5T_NATIVE_INT, dim, periodic));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "h", PETSC_REAL, &sim->h));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "mass", PETSC_REAL, &sim->mass));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "kernel", PETSC_STRING, sim->kernel_type));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "eos", PETSC_STRING, sim->eos_type));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "model", PETSC_STRING, model));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "potential", PETSC_STRING, sim->potential_type));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "scene", PETSC_STRING, sim->scene_type));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "name", PETSC_STRING, sim->run_name));
+  PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
+  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "options", PETSC_STRING, all));
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputH5Open(SpamSim sim, const char file[], const char origin[], SpamOutputH5 *outp)
+{
+  MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
+  SpamOutputH5   out;
+  size_t         len;
+  char          *slash;
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
   PetscCall(PetscNew(&out));
   PetscCall(PetscStrncpy(out->origin, origin, sizeof(out->origin)));
   PetscCall(PetscStrncpy(out->h5, file, sizeof(out->h5)));
@@ -54,100 +116,84 @@ static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char orig
   out->h5base = slash ? slash + 1 : out->h5;
 
   /* HDF5's own failure report is a stack of library internals: probe the path first to name the option */
-  if (rank == 0) {
-    FILE *fp = fopen(out->h5part, "w");
-    if (!fp) err = errno;
-    else {
-      fclose(fp);
-      remove(out->h5part);
-    }
-  }
-  PetscCall(ShareErrno(comm, &err));
-  if (err) {
-    char part[sizeof(out->h5part)];
-
-    PetscCall(PetscStrncpy(part, out->h5part, sizeof(part)));
-    PetscCall(PetscFree(out));
-    SETERRQ(comm, PETSC_ERR_FILE_OPEN, "Cannot write the particle output %s %s (temporary file %s): %s", origin, file, part, strerror(err));
-  }
-
+  ierr = SpamOutputProbe(comm, origin, file, out->h5part);
+  if (ierr) PetscCall(PetscFree(out));
+  PetscCall(ierr);
   PetscCall(PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer));
   PetscCall(PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE));
+  PetscCall(WriteMetadata(sim, out->viewer));
   *outp = out;
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamOutputOpen(SpamSim sim)
+/* One dataset of group loc from every rank's n rows of bs entries, rows rstart.. of N; a table [N][bs] when
+   table, else [N]. Collective. */
+static PetscErrorCode WriteDataset(hid_t loc, const char name[], hid_t filetype, hid_t memtype, PetscInt N, PetscInt rstart, PetscInt n, PetscInt bs, PetscBool table, const void *a)
 {
-  SpamOutputH5 *out;
+  hsize_t dims[2], start[2], count[2];
+  hid_t   filespace, memspace, dset, dxpl;
+  int     rank = table ? 2 : 1;
 
   PetscFunctionBegin;
-  PetscCall(OutputOpen(sim, sim->output_file, "-spam_output", &out));
-  sim->output = out;
-  PetscFunctionReturn(0);
-}
-
-/* One dataset of the current group from this rank's values: n entries of bs components. */
-static PetscErrorCode WriteField(SpamSim sim, PetscViewer viewer, const char name[], PetscInt bs, PetscInt n, const PetscReal a[])
-{
-  Vec v;
-
-  PetscFunctionBegin;
-  PetscCall(VecCreateMPIWithArray(PetscObjectComm((PetscObject)sim), bs, n * bs, PETSC_DECIDE, a, &v));
-  PetscCall(PetscObjectSetName((PetscObject)v, name));
-  PetscCall(VecView(v, viewer));
-  PetscCall(VecDestroy(&v));
-  PetscFunctionReturn(0);
-}
-
-static PetscErrorCode OutputWrite(SpamSim sim, SpamOutputH5 *out)
-{
-  PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate, step;
-  const PetscReal *u, *rho;
-  const PetscInt  *id;
-  PetscReal       *x, *v, *e, *fid, *ftype, t;
-  char             group[32];
-
-  PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPAM_Output, 0, 0, 0, 0));
-  PetscCall(TSGetStepNumber(sim->ts, &step));
-  PetscCall(TSGetTime(sim->ts, &t));
-  PetscCall(VecGetArrayRead(sim->X, &u));
-  PetscCall(SpamPipelineObserveDensity(sim, u)); /* collective */
-  rho = sim->obs.rho;
-  PetscCall(SpamSimGetParticleIds(sim, &id));
-  /* one extra entry so that no array is NULL on a rank without particles */
-  PetscCall(PetscCalloc5(3 * n + 1, &x, 3 * n + 1, &v, n + 1, &e, n + 1, &fid, n + 1, &ftype));
-  for (PetscInt p = 0; p < n; p++) {
-    const PetscReal *up = &u[p * bs];
-    for (PetscInt d = 0; d < dim; d++) {
-      PetscReal xd = up[SPAM_X(dim) + d] + sim->offset[p * dim + d];
-      /* the offset is fixed at the last rebuild; particles may have crossed the boundary since */
-      if (sim->periodic[d]) {
-        xd -= sim->L[d] * PetscFloorReal((xd - sim->box_lo[d]) / sim->L[d]);
-        if (xd >= sim->box_hi[d]) xd = sim->box_lo[d]; /* x just below lo rounds up to hi: the same point */
-      }
-      x[3 * p + d] = xd;
-      v[3 * p + d] = up[SPAM_V(dim) + d];
-    }
-    e[p]     = up[SPAM_E(dim)];
-    fid[p]   = (PetscReal)id[p];
-    ftype[p] = (PetscReal)sim->ptype[p];
+  PetscCall(PetscHDF5IntCast(N, &dims[0]));
+  PetscCall(PetscHDF5IntCast(bs, &dims[1]));
+  PetscCall(PetscHDF5IntCast(rstart, &start[0]));
+  PetscCall(PetscHDF5IntCast(n, &count[0]));
+  start[1] = 0;
+  count[1] = dims[1];
+  PetscCallHDF5Return(filespace, H5Screate_simple, (rank, dims, NULL));
+  PetscCallHDF5Return(memspace, H5Screate_simple, (rank, count, NULL));
+  PetscCallHDF5Return(dset, H5Dcreate2, (loc, name, filetype, filespace, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  if (n > 0) PetscCallHDF5(H5Sselect_hyperslab, (filespace, H5S_SELECT_SET, start, NULL, count, NULL));
+  else { /* a rank without particles still takes part in the collective write */ PetscCallHDF5(H5Sselect_none, (filespace));
+    PetscCallHDF5(H5Sselect_none, (memspace));
   }
-  PetscCall(VecRestoreArrayRead(sim->X, &u));
+  PetscCallHDF5Return(dxpl, H5Pcreate, (H5P_DATASET_XFER));
+#if defined(H5_HAVE_PARALLEL)
+  PetscCallHDF5(H5Pset_dxpl_mpio, (dxpl, H5FD_MPIO_COLLECTIVE));
+#endif
+  PetscCallHDF5(H5Dwrite, (dset, memtype, memspace, filespace, dxpl, a));
+  PetscCallHDF5(H5Pclose, (dxpl));
+  PetscCallHDF5(H5Dclose, (dset));
+  PetscCallHDF5(H5Sclose, (memspace));
+  PetscCallHDF5(H5Sclose, (filespace));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputH5WriteFrame(SpamSim sim, SpamOutputH5 out, const SpamOutputFrame *f)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscLayout map;
+  PetscInt    N, r0, n = f->n, dim = f->dim;
+  hid_t       file, grp;
+  char        group[32];
+
+  PetscFunctionBegin;
+  /* rank-contiguous rows: this rank's particles from r0 */
+  PetscCall(PetscLayoutCreateFromSizes(comm, n, PETSC_DECIDE, 1, &map));
+  PetscCall(PetscLayoutGetRange(map, &r0, NULL));
+  PetscCall(PetscLayoutGetSize(map, &N));
+  PetscCall(PetscLayoutDestroy(&map));
 
   PetscCall(PetscSNPrintf(group, sizeof(group), "/frame_%06" PetscInt_FMT, out->nframes));
-  PetscCall(PetscViewerHDF5PushGroup(out->viewer, group));
-  PetscCall(WriteField(sim, out->viewer, "position", 3, n, x));
-  PetscCall(WriteField(sim, out->viewer, "velocity", 3, n, v));
-  PetscCall(WriteField(sim, out->viewer, "internal_energy", 1, n, e));
-  PetscCall(WriteField(sim, out->viewer, "density", 1, n, rho));
-  PetscCall(WriteField(sim, out->viewer, "id", 1, n, fid));
-  PetscCall(WriteField(sim, out->viewer, "type", 1, n, ftype));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "time", PETSC_REAL, &t));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "step", PETSC_INT, &step));
-  PetscCall(PetscViewerHDF5PopGroup(out->viewer));
-  PetscCall(PetscFree5(x, v, e, fid, ftype));
+  PetscCall(PetscViewerHDF5GetFileId(out->viewer, &file));
+  PetscCallHDF5Return(grp, H5Gcreate2, (file, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+  PetscCall(WriteDataset(grp, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->x));
+  PetscCall(WriteDataset(grp, "image", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, dim, PETSC_TRUE, f->image));
+  PetscCall(WriteDataset(grp, "position_unwrapped", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, dim, PETSC_TRUE, f->xu));
+  PetscCall(WriteDataset(grp, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->v));
+  PetscCall(WriteDataset(grp, "internal_energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->e));
+  PetscCall(WriteDataset(grp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->rho));
+  PetscCall(WriteDataset(grp, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_FALSE, f->id));
+  PetscCall(WriteDataset(grp, "type", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->type));
+  PetscCall(WriteDataset(grp, "wall_group", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->group));
+  PetscCallHDF5(H5Gclose, (grp));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "time", PETSC_REAL, &f->time));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "step", PETSC_INT, &f->step));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_kinetic", PETSC_REAL, &f->en.kinetic));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_internal", PETSC_REAL, &f->en.internal));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_potential", PETSC_REAL, &f->en.potential));
+  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_total", PETSC_REAL, &f->en.total));
 
   /* the sidecar, written at close, needs each frame's time and size */
   if (out->nframes == out->cap) {
@@ -155,17 +201,9 @@ static PetscErrorCode OutputWrite(SpamSim sim, SpamOutputH5 *out)
     PetscCall(PetscRealloc(sizeof(PetscInt) * out->cap, &out->npart));
     PetscCall(PetscRealloc(sizeof(PetscReal) * out->cap, &out->time));
   }
-  out->time[out->nframes] = t;
-  PetscCall(MPIU_Allreduce(&n, &out->npart[out->nframes], 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
+  out->time[out->nframes]  = f->time;
+  out->npart[out->nframes] = N;
   out->nframes++;
-  PetscCall(PetscLogEventEnd(SPAM_Output, 0, 0, 0, 0));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode SpamOutputWrite(SpamSim sim)
-{
-  PetscFunctionBegin;
-  PetscCall(OutputWrite(sim, (SpamOutputH5 *)sim->output));
   PetscFunctionReturn(0);
 }
 
@@ -183,20 +221,24 @@ static void XMLText(FILE *fp, const char *s)
   }
 }
 
-static void XMLDataItem(FILE *fp, const SpamOutputH5 *out, PetscInt frame, const char name[], PetscInt bs)
+static void XMLDataItem(FILE *fp, const struct _SpamOutputH5 *out, PetscInt frame, const char name[], PetscInt bs, const char numbertype[], int precision)
 {
-  if (bs > 1) fprintf(fp, "          <DataItem Dimensions=\"%" PetscInt_FMT " %" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">", out->npart[frame], bs);
-  else fprintf(fp, "          <DataItem Dimensions=\"%" PetscInt_FMT "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">", out->npart[frame]);
+  fprintf(fp, "          <DataItem Dimensions=\"%" PetscInt_FMT, out->npart[frame]);
+  if (bs > 1) fprintf(fp, " %" PetscInt_FMT, bs);
+  fprintf(fp, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", numbertype, precision);
   XMLText(fp, out->h5base);
   fprintf(fp, ":/frame_%06" PetscInt_FMT "/%s</DataItem>\n", frame, name);
 }
 
 /* The XDMF sidecar on rank 0: a temporal collection of point clouds, one per frame. Returns errno or 0. */
-static int WriteXDMF(const SpamOutputH5 *out)
+static int WriteXDMF(const struct _SpamOutputH5 *out)
 {
-  static const char *scalars[] = {"internal_energy", "density", "id", "type"};
-  FILE              *fp        = fopen(out->xmfpart, "w");
-  int                err;
+  static const struct {
+    const char *name, *numbertype;
+    int         precision;
+  } scalars[] = {{"internal_energy", "Float", 8}, {"density", "Float", 8}, {"id", "Int", 8}, {"type", "Int", 4}, {"wall_group", "Int", 4}};
+  FILE *fp    = fopen(out->xmfpart, "w");
+  int   err;
 
   if (!fp) return errno ? errno : EIO;
   fprintf(fp, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n  <Domain>\n");
@@ -206,14 +248,14 @@ static int WriteXDMF(const SpamOutputH5 *out)
     fprintf(fp, "        <Time Value=\"%.17g\"/>\n", (double)out->time[f]);
     fprintf(fp, "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%" PetscInt_FMT "\" NodesPerElement=\"1\"/>\n", out->npart[f]);
     fprintf(fp, "        <Geometry GeometryType=\"XYZ\">\n");
-    XMLDataItem(fp, out, f, "position", 3);
+    XMLDataItem(fp, out, f, "position", 3, "Float", 8);
     fprintf(fp, "        </Geometry>\n");
     fprintf(fp, "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n");
-    XMLDataItem(fp, out, f, "velocity", 3);
+    XMLDataItem(fp, out, f, "velocity", 3, "Float", 8);
     fprintf(fp, "        </Attribute>\n");
     for (size_t k = 0; k < sizeof(scalars) / sizeof(scalars[0]); k++) {
-      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", scalars[k]);
-      XMLDataItem(fp, out, f, scalars[k], 1);
+      fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", scalars[k].name);
+      XMLDataItem(fp, out, f, scalars[k].name, 1, scalars[k].numbertype, scalars[k].precision);
       fprintf(fp, "        </Attribute>\n");
     }
     fprintf(fp, "      </Grid>\n");
@@ -224,7 +266,7 @@ static int WriteXDMF(const SpamOutputH5 *out)
   return err;
 }
 
-static PetscErrorCode OutputDestroy(SpamOutputH5 **out)
+static PetscErrorCode OutputDestroy(SpamOutputH5 *out)
 {
   PetscFunctionBegin;
   PetscCall(PetscViewerDestroy(&(*out)->viewer));
@@ -234,14 +276,16 @@ static PetscErrorCode OutputDestroy(SpamOutputH5 **out)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode OutputClose(SpamSim sim, SpamOutputH5 *out, PetscBool success)
+PetscErrorCode SpamOutputH5Close(SpamSim sim, SpamOutputH5 *outp, PetscBool success)
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt rank;
-  int         err  = 0;
-  const char *what = NULL;
+  MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
+  SpamOutputH5 out  = *outp;
+  PetscMPIInt  rank;
+  int          err  = 0;
+  const char  *what = NULL;
 
   PetscFunctionBegin;
+  *outp = NULL;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscViewerDestroy(&out->viewer));
   if (success) {
@@ -257,7 +301,7 @@ static PetscErrorCode OutputClose(SpamSim sim, SpamOutputH5 *out, PetscBool succ
         what = out->xmf;
       }
     }
-    PetscCall(ShareErrno(comm, &err));
+    PetscCall(SpamOutputShareErrno(comm, &err));
   }
   if ((!success || err) && rank == 0) {
     remove(out->h5part);
@@ -272,32 +316,5 @@ static PetscErrorCode OutputClose(SpamSim sim, SpamOutputH5 *out, PetscBool succ
     SETERRQ(comm, PETSC_ERR_FILE_WRITE, "Cannot finish the particle output %s %s: %s", origin, msg, strerror(err));
   }
   PetscCall(OutputDestroy(&out));
-  PetscFunctionReturn(0);
-}
-
-PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
-{
-  SpamOutputH5 *out = (SpamOutputH5 *)sim->output;
-
-  PetscFunctionBegin;
-  if (!out) PetscFunctionReturn(0);
-  sim->output = NULL; /* whatever fails below, the run's output is over */
-  PetscCall(OutputClose(sim, out, success));
-  PetscFunctionReturn(0);
-}
-
-/* Writes the present state as a one-frame particle file FILE (HDF5, the layout of -spam_output) with its XDMF
-   sidecar; both appear under their final names only once complete. Collective. */
-PetscErrorCode SpamOutputWriteFile(SpamSim sim, const char file[])
-{
-  SpamOutputH5  *out;
-  PetscErrorCode ierr;
-
-  PetscFunctionBegin;
-  PetscCall(OutputOpen(sim, file, "SpamSimWrite()", &out));
-  ierr = OutputWrite(sim, out);
-  if (ierr) (void)OutputClose(sim, out, PETSC_FALSE); /* no half-written file stays behind */
-  PetscCall(ierr);
-  PetscCall(OutputClose(sim, out, PETSC_TRUE));
   PetscFunctionReturn(0);
 }

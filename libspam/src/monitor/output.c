@@ -1,4 +1,4 @@
-/* The output monitor: an HDF5 frame at step 0 and every -spam_output_every steps (io/hdf5.c writes it). */
+/* The output monitor: a frame at step 0 and every -spam_output_every steps (io/ writes it: HDF5 and/or extended XYZ). */
 #include <spam/impl/simimpl.h>
 
 static PetscErrorCode OutputObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)

@@ -86,9 +86,9 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
   PetscSubcomm   groups;
   PetscMPIInt    subrank;
   PetscInt       K = sim->ensemble, G = sim->ensemble_groups, nbase = 0, *seeds;
-  char          *base[SPAM_ENSEMBLE_MAX_FIGURES], *saved[3], name[SPAM_NAME_LEN + 32];
-  const char    *keep[3] = {"spam_seed", "spam_summary", "spam_output"};
-  PetscBool      was_set[3];
+  char          *base[SPAM_ENSEMBLE_MAX_FIGURES], *saved[4], name[SPAM_NAME_LEN + 32];
+  const char    *keep[4] = {"spam_seed", "spam_summary", "spam_output", "spam_output_xyz"};
+  PetscBool      was_set[4];
   PetscReal     *val, *err, *have, *member;
   PetscLogDouble wall0, wall1;
 
@@ -103,7 +103,7 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
   /* per member and base figure: value, error, present (1/0); per member: particles, steps, time, wall, RHS, pairs, unstable */
   PetscCall(PetscCalloc5(K * nbase, &val, K * nbase, &err, K * nbase, &have, 7 * K, &member, K, &seeds));
 
-  for (PetscInt k = 0; k < 3; k++) PetscCall(EnsembleSaveOption(options, prefix, keep[k], &was_set[k], &saved[k]));
+  for (PetscInt k = 0; k < 4; k++) PetscCall(EnsembleSaveOption(options, prefix, keep[k], &was_set[k], &saved[k]));
   PetscCall(PetscSubcommCreate(comm, &groups));
   PetscCall(PetscSubcommSetNumber(groups, G));
   PetscCall(PetscSubcommSetType(groups, PETSC_SUBCOMM_CONTIGUOUS));
@@ -117,7 +117,7 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
     PetscBool  found;
     PetscCall(PetscSNPrintf(value, sizeof(value), "%" PetscInt_FMT, seeds[m]));
     PetscCall(EnsembleSetOption(options, prefix, "spam_seed", value));
-    for (PetscInt k = 1; k < 3; k++) { /* a member's files, or none: members must not overwrite each other */
+    for (PetscInt k = 1; k < 4; k++) { /* a member's files, or none: members must not overwrite each other */
       if (sim->ensemble_files && saved[k]) PetscCall(EnsembleMemberFile(saved[k], m, value, sizeof(value)));
       PetscCall(EnsembleSetOption(options, prefix, keep[k], sim->ensemble_files && saved[k] ? value : NULL));
     }
@@ -149,7 +149,7 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
     }
     PetscCall(SpamSimDestroy(&mem));
   }
-  for (PetscInt k = 0; k < 3; k++) { /* the database as it was */
+  for (PetscInt k = 0; k < 4; k++) { /* the database as it was */
     if (was_set[k] && !saved[k]) {
       char key[PETSC_MAX_PATH_LEN];
       PetscCall(PetscSNPrintf(key, sizeof(key), "-%s%s", prefix ? prefix : "", keep[k]));

@@ -141,6 +141,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsStringArray("-spam_headline", "The figures the scene leads with, in the summary and the printed table (names, comma-separated)", "SpamSimViewFigures", sim->headline, &sim->nheadline, &flg));
   if (!flg) sim->nheadline = 0;
   PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
+  PetscCall(PetscOptionsString("-spam_output_xyz", "Extended-XYZ particle output file (.xyz or .extxyz), at the frames of -spam_output", "SpamSimSetFromOptions", sim->output_xyz_file, sim->output_xyz_file, sizeof(sim->output_xyz_file), NULL));
   PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
   PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
   PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
@@ -195,6 +196,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_alpha) && sim->artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g", (double)sim->artvisc_alpha);
   PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_beta) && sim->artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->artvisc_beta);
   sim->artvisc = (PetscBool)(sim->artvisc_alpha > 0.0 || sim->artvisc_beta > 0.0);
+  if (sim->output_xyz_file[0]) PetscCall(SpamOutputXYZCheckName(comm, "-spam_output_xyz", sim->output_xyz_file));
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
   PetscCheck(sim->ngravity == 0 || sim->ngravity == sim->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, sim->ngravity);
   sim->has_gravity = PETSC_FALSE;
@@ -239,6 +241,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
   PetscCall(PetscFree(all));
   PetscCall(PetscOptionsClearValue(opts, "-spam_summary"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_output"));
+  PetscCall(PetscOptionsClearValue(opts, "-spam_output_xyz"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_monitor"));
   PetscCall(PetscOptionsClearValue(opts, "-log_view"));
   PetscCall(PetscOptionsSetValue(opts, "-spam_twin", "none"));
@@ -430,7 +433,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamRebuild(sim));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
-  if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
+  if (!sim->is_twin && (sim->output_file[0] || sim->output_xyz_file[0])) PetscCall(SpamOutputOpen(sim));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
   /* the monitors, in observation order */

@@ -159,14 +159,15 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
 }
 
 /*@C
-  SpamSimWrite - Writes the present state as a one-frame particle file (HDF5, the layout of -spam_output) with its
-  XDMF sidecar; both appear under their final names only once complete
+  SpamSimWrite - Writes the present state as a one-frame particle file: extended XYZ (the layout of -spam_output_xyz)
+  when the name ends in .xyz or .extxyz, otherwise HDF5 (the layout of -spam_output) with its XDMF sidecar; the
+  files appear under their final names only once complete
 
   Collective
 
   Input Parameters:
 + sim  - the simulation (set up first if it is not)
-- file - the HDF5 file's name; the sidecar replaces .h5 by .xmf
+- file - the file's name; an HDF5 file's sidecar replaces .h5 by .xmf
 
   Level: beginner
 

@@ -26,5 +26,6 @@ PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamGlobalSlotsShare(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamGatherToZero(SpamSim, PetscInt, PetscInt, const PetscReal[], PetscInt *, PetscReal **);
 
 #endif

@@ -141,7 +141,7 @@ struct _p_SpamSim {
   PetscInt       monitor_every, output_every;
   PetscReal      average_after; /* time averages and fluctuations start here, past the initial transient */
   char           run_name[SPAM_NAME_LEN];
-  char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN];
+  char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN], output_xyz_file[PETSC_MAX_PATH_LEN];
   SpamWallSeries walls;
   SpamMonitor    monitors[16]; /* in observation order */
   PetscInt       nmonitors, observed_steps, last_observed_step;
@@ -156,7 +156,7 @@ struct _p_SpamSim {
   PetscInt       nfigures, capfigures;
   char          *headline[16]; /* -spam_headline: the figures a scene leads with */
   PetscInt       nheadline;
-  void          *output; /* HDF5 writer state */
+  void          *output; /* the writers of -spam_output and -spam_output_xyz (io/output.h) */
   PetscInt       output_last_step;
   PetscBool      failed; /* a step failed: output is discarded */
 

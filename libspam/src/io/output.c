@@ -1,0 +1,184 @@
+/* Particle output: -spam_output FILE.h5 (HDF5 frames with an XDMF sidecar, hdf5.c) and -spam_output_xyz FILE.xyz
+   (extended XYZ, xyz.c), written at the same frames; SpamSimWrite() writes one frame of either. Each frame's
+   particle data is computed once here (wrapped positions, images, energies) for both writers. Every file is
+   written under FILE.part and renamed when complete, so no half-written output remains under a final name. */
+#include "output.h"
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Rank 0's errno (0: none), known to all ranks so that an I/O failure on rank 0 fails collectively. */
+PetscErrorCode SpamOutputShareErrno(MPI_Comm comm, int *err)
+{
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Bcast(err, 1, MPI_INT, 0, comm));
+  PetscFunctionReturn(0);
+}
+
+/* Whether rank 0 can create part (the temporary name of file); fails collectively naming what asked for it,
+   since a library's own failure report would not. */
+PetscErrorCode SpamOutputProbe(MPI_Comm comm, const char origin[], const char file[], const char part[])
+{
+  PetscMPIInt rank;
+  int         err = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    FILE *fp = fopen(part, "w");
+    if (!fp) err = errno ? errno : EIO;
+    else {
+      fclose(fp);
+      remove(part);
+    }
+  }
+  PetscCall(SpamOutputShareErrno(comm, &err));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "Cannot write the particle output %s %s (temporary file %s): %s", origin, file, part, strerror(err));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
+{
+  PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate;
+  const PetscReal *u;
+  const PetscInt  *id;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(f, sizeof(*f)));
+  f->n   = n;
+  f->dim = dim;
+  PetscCall(TSGetStepNumber(sim->ts, &f->step));
+  PetscCall(TSGetTime(sim->ts, &f->time));
+  PetscCall(SpamSimGetEnergies(sim, &f->en)); /* collective */
+  PetscCall(VecGetArrayRead(sim->X, &u));
+  PetscCall(SpamPipelineObserveDensity(sim, u)); /* collective */
+  PetscCall(SpamSimGetParticleIds(sim, &id));
+  /* one extra entry so that no array is NULL on a rank without particles */
+  PetscCall(PetscCalloc5(3 * n + 1, &f->x, dim * n + 1, &f->xu, 3 * n + 1, &f->v, n + 1, &f->e, n + 1, &f->rho));
+  PetscCall(PetscCalloc4(n + 1, &f->id, n + 1, &f->type, n + 1, &f->group, dim * n + 1, &f->image));
+  for (PetscInt p = 0; p < n; p++) {
+    const PetscReal *up = &u[p * bs];
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal xu = up[SPAM_X(dim) + d], x = xu, k = 0.0;
+      /* from the state itself, not the rebuild's offset: particles may have crossed the boundary since */
+      if (sim->periodic[d]) {
+        k = PetscFloorReal((xu - sim->box_lo[d]) / sim->L[d]);
+        x = xu - k * sim->L[d];
+        /* x just below lo may round up to hi: the same point as lo, one image further */
+        if (x >= sim->box_hi[d]) {
+          x = sim->box_lo[d];
+          k += 1.0;
+        } else if (x < sim->box_lo[d]) x = sim->box_lo[d];
+      }
+      f->x[3 * p + d]       = x;
+      f->xu[dim * p + d]    = xu;
+      f->image[dim * p + d] = (int)k;
+      f->v[3 * p + d]       = up[SPAM_V(dim) + d];
+    }
+    f->e[p]     = up[SPAM_E(dim)];
+    f->rho[p]   = sim->obs.rho[p];
+    f->id[p]    = (PetscInt64)id[p];
+    f->type[p]  = (int)sim->ptype[p];
+    f->group[p] = (int)sim->pgroup[p];
+  }
+  PetscCall(VecRestoreArrayRead(sim->X, &u));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FrameDestroy(SpamOutputFrame *f)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree5(f->x, f->xu, f->v, f->e, f->rho));
+  PetscCall(PetscFree4(f->id, f->type, f->group, f->image));
+  PetscFunctionReturn(0);
+}
+
+/* Closes what is open; the first error is returned after both files were dealt with (a failed one is removed). */
+static PetscErrorCode OutputClose(SpamSim sim, SpamOutput *out, PetscBool success)
+{
+  PetscErrorCode ierr = 0, ierr2 = 0;
+
+  PetscFunctionBegin;
+  if (out->h5) ierr = SpamOutputH5Close(sim, &out->h5, success);
+  if (out->xyz) ierr2 = SpamOutputXYZClose(sim, &out->xyz, (PetscBool)(success && !ierr));
+  PetscCall(ierr);
+  PetscCall(ierr2);
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode OutputWrite(SpamSim sim, SpamOutput *out)
+{
+  SpamOutputFrame f;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_Output, 0, 0, 0, 0));
+  PetscCall(FrameCreate(sim, &f));
+  if (out->h5) PetscCall(SpamOutputH5WriteFrame(sim, out->h5, &f));
+  if (out->xyz) PetscCall(SpamOutputXYZWriteFrame(sim, out->xyz, &f));
+  PetscCall(FrameDestroy(&f));
+  PetscCall(PetscLogEventEnd(SPAM_Output, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputOpen(SpamSim sim)
+{
+  SpamOutput    *out;
+  PetscErrorCode ierr = 0;
+
+  PetscFunctionBegin;
+  PetscCall(PetscNew(&out));
+  if (sim->output_file[0]) {
+    ierr = SpamOutputH5Open(sim, sim->output_file, "-spam_output", &out->h5);
+    if (ierr) PetscCall(PetscFree(out));
+    PetscCall(ierr);
+  }
+  if (sim->output_xyz_file[0]) {
+    ierr = SpamOutputXYZOpen(sim, sim->output_xyz_file, "-spam_output_xyz", &out->xyz);
+    if (ierr) {
+      (void)OutputClose(sim, out, PETSC_FALSE);
+      PetscCall(PetscFree(out));
+    }
+    PetscCall(ierr);
+  }
+  sim->output = out;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputWrite(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(OutputWrite(sim, (SpamOutput *)sim->output));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamOutputClose(SpamSim sim, PetscBool success)
+{
+  SpamOutput    *out = (SpamOutput *)sim->output;
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
+  if (!out) PetscFunctionReturn(0);
+  sim->output = NULL; /* whatever fails below, the run's output is over */
+  ierr        = OutputClose(sim, out, success);
+  PetscCall(PetscFree(out));
+  PetscCall(ierr);
+  PetscFunctionReturn(0);
+}
+
+/* Writes the present state as a one-frame particle file: extended XYZ when FILE ends in .xyz or .extxyz,
+   otherwise HDF5 (the layout of -spam_output) with its XDMF sidecar; each appears under its final name only
+   once complete. Collective. */
+PetscErrorCode SpamOutputWriteFile(SpamSim sim, const char file[])
+{
+  SpamOutput     out = {NULL, NULL};
+  PetscErrorCode ierr;
+
+  PetscFunctionBegin;
+  if (SpamOutputIsXYZName(file)) PetscCall(SpamOutputXYZOpen(sim, file, "SpamSimWrite()", &out.xyz));
+  else PetscCall(SpamOutputH5Open(sim, file, "SpamSimWrite()", &out.h5));
+  ierr = OutputWrite(sim, &out);
+  if (ierr) (void)OutputClose(sim, &out, PETSC_FALSE); /* no half-written file stays behind */
+  PetscCall(ierr);
+  PetscCall(OutputClose(sim, &out, PETSC_TRUE));
+  PetscFunctionReturn(0);
+}
