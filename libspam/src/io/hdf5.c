@@ -23,7 +23,9 @@
        id                  int64   [N]     the particle's id, unique and fixed for the run
        type                int32   [N]     0 smoothed particle, 1 MD atom, 2 wall particle (SpamParticleType)
        wall_group          int32   [N]     a wall particle's wall (1, 2, ...), 0 for the others
-   FILE.xmf (FILE without .h5, + .xmf) is an XDMF 2 temporal collection of Polyvertex grids over these
+     /vertices  int64 [N][1], 0 .. N-1: the XDMF sidecar's Polyvertex connectivity (readers such as meshio need
+       one), written with the first frame; a later frame with another N carries its own /frame_K/vertices
+   FILE.xmf (FILE without .h5, + .xmf) is an XDMF 3 temporal collection of Polyvertex grids over these
    datasets: geometry position, attributes velocity, internal_energy, density (Float) and id, type, wall_group
    (Int). Everything is written collectively through PETSc's HDF5 viewer (MPI-IO); FILE.h5.part and
    FILE.xmf.part are renamed to their final names only when the run finishes. */
@@ -42,6 +44,8 @@ struct _SpamOutputH5 {
   PetscInt    nframes, cap;
   PetscInt   *npart; /* per frame, for the sidecar */
   PetscReal  *time;
+  PetscBool  *ownvertices; /* per frame: the frame has its own vertices (its N is not that of /vertices) */
+  PetscInt    nvertices;   /* the rows of /vertices, -1 before the first frame */
 };
 
 /* A root attribute of n entries. */
@@ -122,7 +126,8 @@ PetscErrorCode SpamOutputH5Open(SpamSim sim, const char file[], const char origi
   PetscCall(PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer));
   PetscCall(PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE));
   PetscCall(WriteMetadata(sim, out->viewer));
-  *outp = out;
+  out->nvertices = -1;
+  *outp          = out;
   PetscFunctionReturn(0);
 }
 
@@ -187,6 +192,14 @@ PetscErrorCode SpamOutputH5WriteFrame(SpamSim sim, SpamOutputH5 out, const SpamO
   PetscCall(WriteDataset(grp, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_FALSE, f->id));
   PetscCall(WriteDataset(grp, "type", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->type));
   PetscCall(WriteDataset(grp, "wall_group", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->group));
+  if (N != out->nvertices) { /* the sidecar's connectivity: the rows in order */
+    PetscInt64 *vert;
+
+    PetscCall(PetscMalloc1(n + 1, &vert));
+    for (PetscInt p = 0; p < n; p++) vert[p] = r0 + p;
+    PetscCall(WriteDataset(out->nvertices < 0 ? file : grp, "vertices", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_TRUE, vert));
+    PetscCall(PetscFree(vert));
+  }
   PetscCallHDF5(H5Gclose, (grp));
   PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "time", PETSC_REAL, &f->time));
   PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "step", PETSC_INT, &f->step));
@@ -200,9 +213,12 @@ PetscErrorCode SpamOutputH5WriteFrame(SpamSim sim, SpamOutputH5 out, const SpamO
     out->cap = PetscMax(2 * out->cap, 64);
     PetscCall(PetscRealloc(sizeof(PetscInt) * out->cap, &out->npart));
     PetscCall(PetscRealloc(sizeof(PetscReal) * out->cap, &out->time));
+    PetscCall(PetscRealloc(sizeof(PetscBool) * out->cap, &out->ownvertices));
   }
-  out->time[out->nframes]  = f->time;
-  out->npart[out->nframes] = N;
+  if (out->nvertices < 0) out->nvertices = N;
+  out->ownvertices[out->nframes] = (PetscBool)(N != out->nvertices);
+  out->time[out->nframes]        = f->time;
+  out->npart[out->nframes]       = N;
   out->nframes++;
   PetscFunctionReturn(0);
 }
@@ -221,13 +237,15 @@ static void XMLText(FILE *fp, const char *s)
   }
 }
 
-static void XMLDataItem(FILE *fp, const struct _SpamOutputH5 *out, PetscInt frame, const char name[], PetscInt bs, const char numbertype[], int precision)
+/* A dataset of the frame (frame >= 0) or of the root group (frame < 0); bs > 0 for a table [N][bs]. */
+static void XMLDataItem(FILE *fp, const struct _SpamOutputH5 *out, PetscInt frame, const char name[], PetscInt N, PetscInt bs, const char numbertype[], int precision)
 {
-  fprintf(fp, "          <DataItem Dimensions=\"%" PetscInt_FMT, out->npart[frame]);
-  if (bs > 1) fprintf(fp, " %" PetscInt_FMT, bs);
+  fprintf(fp, "          <DataItem Dimensions=\"%" PetscInt_FMT, N);
+  if (bs > 0) fprintf(fp, " %" PetscInt_FMT, bs);
   fprintf(fp, "\" NumberType=\"%s\" Precision=\"%d\" Format=\"HDF\">", numbertype, precision);
   XMLText(fp, out->h5base);
-  fprintf(fp, ":/frame_%06" PetscInt_FMT "/%s</DataItem>\n", frame, name);
+  if (frame >= 0) fprintf(fp, ":/frame_%06" PetscInt_FMT "/%s</DataItem>\n", frame, name);
+  else fprintf(fp, ":/%s</DataItem>\n", name);
 }
 
 /* The XDMF sidecar on rank 0: a temporal collection of point clouds, one per frame. Returns errno or 0. */
@@ -241,21 +259,23 @@ static int WriteXDMF(const struct _SpamOutputH5 *out)
   int   err;
 
   if (!fp) return errno ? errno : EIO;
-  fprintf(fp, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"2.0\">\n  <Domain>\n");
+  fprintf(fp, "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf Version=\"3.0\">\n  <Domain>\n");
   fprintf(fp, "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
   for (PetscInt f = 0; f < out->nframes; f++) {
     fprintf(fp, "      <Grid Name=\"frame_%06" PetscInt_FMT "\" GridType=\"Uniform\">\n", f);
     fprintf(fp, "        <Time Value=\"%.17g\"/>\n", (double)out->time[f]);
-    fprintf(fp, "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%" PetscInt_FMT "\" NodesPerElement=\"1\"/>\n", out->npart[f]);
+    fprintf(fp, "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%" PetscInt_FMT "\" NodesPerElement=\"1\">\n", out->npart[f]);
+    XMLDataItem(fp, out, out->ownvertices[f] ? f : -1, "vertices", out->npart[f], 1, "Int", 8);
+    fprintf(fp, "        </Topology>\n");
     fprintf(fp, "        <Geometry GeometryType=\"XYZ\">\n");
-    XMLDataItem(fp, out, f, "position", 3, "Float", 8);
+    XMLDataItem(fp, out, f, "position", out->npart[f], 3, "Float", 8);
     fprintf(fp, "        </Geometry>\n");
     fprintf(fp, "        <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n");
-    XMLDataItem(fp, out, f, "velocity", 3, "Float", 8);
+    XMLDataItem(fp, out, f, "velocity", out->npart[f], 3, "Float", 8);
     fprintf(fp, "        </Attribute>\n");
     for (size_t k = 0; k < sizeof(scalars) / sizeof(scalars[0]); k++) {
       fprintf(fp, "        <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n", scalars[k].name);
-      XMLDataItem(fp, out, f, scalars[k].name, 1, scalars[k].numbertype, scalars[k].precision);
+      XMLDataItem(fp, out, f, scalars[k].name, out->npart[f], 0, scalars[k].numbertype, scalars[k].precision);
       fprintf(fp, "        </Attribute>\n");
     }
     fprintf(fp, "      </Grid>\n");
@@ -272,6 +292,7 @@ static PetscErrorCode OutputDestroy(SpamOutputH5 *out)
   PetscCall(PetscViewerDestroy(&(*out)->viewer));
   PetscCall(PetscFree((*out)->npart));
   PetscCall(PetscFree((*out)->time));
+  PetscCall(PetscFree((*out)->ownvertices));
   PetscCall(PetscFree(*out));
   PetscFunctionReturn(0);
 }
