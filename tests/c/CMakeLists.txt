@@ -47,7 +47,7 @@ spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.op
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)
   # output paths of its own: tests run in parallel, and each checks that its files are not left behind
-  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 -spam_output_xyz ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.xyz ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
@@ -72,6 +72,7 @@ spam_bad(artvisc_leapfrog "the artificial viscosity" -spam_eos isentropic -spam_
 spam_bad(artvisc_stoermer4 "the artificial viscosity" -spam_eos isentropic -spam_artvisc_beta 1 -ts_type stoermer4)
 spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_alpha 1 -spam_eta 1)
 spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
+spam_bad(output_xyz_name "-spam_output_xyz ${CMAKE_CURRENT_BINARY_DIR}/bad_output_xyz_name.txt: the extended-XYZ file's name must end in .xyz or .extxyz" -spam_output_xyz ${CMAKE_CURRENT_BINARY_DIR}/bad_output_xyz_name.txt)
 set(TUBE -options_file ${SPAM_SCENES}/shocktube.opts)
 function(spam_bad_tube name pattern)
   add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${TUBE} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -389,20 +389,24 @@ def test_write_particles(periodic36, tmp_path):
         t = sim.time
     assert (tmp_path / "p.xmf").is_file() and not list(tmp_path.glob("*.part"))
     with h5py.File(path, "r") as f:
+        assert int(f.attrs["dim"]) == 2 and list(f.attrs["periodic"]) == [1, 1]
+        assert list(f.attrs["box_lo"]) == [0, 0] and list(f.attrs["box_length"]) == [6, 6]
         frame = f["frame_000000"]
         assert float(frame.attrs["time"]) == t and int(frame.attrs["step"]) == 7
-        fid = frame["id"][:].astype(int)
+        assert frame["id"].dtype == np.int64 and frame["type"].dtype == np.int32 and frame["image"].dtype == np.int32
+        fid = frame["id"][:]
         order = np.argsort(fid)
         assert np.array_equal(fid[order], np.sort(ids))
         mine = np.argsort(ids)
-        # positions are wrapped into the 6 x 6 box: equal to the unwrapped ones modulo 6
+        # positions are wrapped into the 6 x 6 box; the unwrapped ones are the state's, and differ by whole images
         wrapped = frame["position"][:, :2][order]
-        assert np.all((wrapped >= 0) & (wrapped < 6))
-        shift = (x[mine] - wrapped) / 6.0
-        assert np.abs(shift - np.round(shift)).max() < 1e-12
+        assert np.all((wrapped >= 0) & (wrapped < 6)) and np.all(frame["position"][:, 2] == 0)
+        assert np.array_equal(frame["position_unwrapped"][:][order], x[mine])
+        assert np.abs(wrapped + 6.0 * frame["image"][:][order] - x[mine]).max() < 1e-13
         assert np.array_equal(frame["velocity"][:, :2][order], v[mine])
         assert np.array_equal(frame["internal_energy"][:][order], e[mine])
         assert np.allclose(frame["density"][:][order], rho[mine], rtol=1e-14)
+        assert np.all(frame["type"][:] == 0) and np.all(frame["wall_group"][:] == 0)
     # a file that cannot be written: an error naming the file, nothing left behind
     with spam.Simulation(periodic36) as sim:
         with pytest.raises(spam.Error, match="no_dir/p.h5"):
