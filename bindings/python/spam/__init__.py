@@ -405,8 +405,10 @@ class Simulation:
         return dt[0]
 
     def write(self, path):
-        """Write the present particles (positions wrapped into the box, velocities, internal energy,
-        density, id, type) to an HDF5 file with an XDMF sidecar for ParaView (collective). Both
+        """Write the present particles (wrapped and unwrapped positions with image counts, velocities,
+        internal energy, density, id, type, wall group; the run's box and options) to an HDF5 file with
+        an XDMF sidecar for ParaView, or to extended XYZ for OVITO when the name ends in .xyz or .extxyz
+        (the layouts of -spam_output and -spam_output_xyz, README "Particle files"; collective). Files
         appear only once complete. Returns the path."""
         self.setup()
         _check(lib.spam_sim_write(self._h, os.fsencode(os.fspath(path))))
