@@ -129,3 +129,23 @@ def test_periodic36_from_an_extended_xyz_file(tmp_path):
         spam.Simulation(options_file=str(PERIODIC36), particles=path, spam_particles_frame=3)
     with pytest.raises(spam.Error, match="the formats are"):
         spam.Simulation(options_file=str(PERIODIC36), particles=tmp_path / "p36.txt")
+
+
+@pytest.mark.parametrize("scene", ["periodic36", "couette"])
+def test_continue_from_own_hdf5_frame(tmp_path, scene):
+    """Any frame of spam's own output starts a new run: positions unwrapped to full precision, the box, the
+    periodicity, types and wall groups from the file. 100 steps on, it agrees with the uninterrupted run."""
+    opts = dict(options_file=str(SCENES / f"{scene}.opts"))
+    out = tmp_path / "run.h5"
+    with spam.Simulation(**opts, ts_max_steps=300, spam_output=str(out), spam_output_every=200) as a:
+        a.setup()
+        a.step(300)
+        want = a.positions[np.argsort(a.ids)]
+        a.solve()
+    with spam.Simulation(**opts, ts_max_steps=100, particles=out, spam_particles_frame=1) as b:  # step 200
+        b.setup()
+        b.step(100)
+        got = b.positions[np.argsort(b.ids)]
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-10)
+        if scene == "couette":
+            assert sorted(set(b.types.tolist())) == [0, 2]
