@@ -23,7 +23,8 @@ typedef enum {
 } Column;
 
 static const char *const ColumnNames[COL_N] = {"step", "t", "kinetic", "internal", "potential", "total", "energy_error", "momentum", "temperature", "pressure", "density", "wall_heat", "wall_work", "twin"};
-static const char *const ColumnHelp = "step, t, kinetic, internal, potential, total, energy_error (relative), momentum (|P|), temperature, pressure, density (means over smoothed particles), wall_heat (the heat the walls took so far), wall_work (the work they did on the bulk so far), twin";
+static const char *const ColumnHelp = "step, t, kinetic, internal, potential, total, energy_error (relative), momentum (|P|), temperature, pressure, density (means over smoothed particles), wall_heat (the heat the walls took so far), wall_work (the "
+                                      "work they did on the bulk so far), twin";
 
 typedef struct {
   Column         col[COL_N];
