@@ -423,6 +423,155 @@ def draw_channel(ax, parts, values, width, cmap, vmin, vmax, label, size=None):
     return sc
 
 
+# ---------------------------------------------------------------- channel structure and windows
+
+def channel_windows(summary, window, t_from=0.0):
+    """The channel's rates in consecutive windows of `window` time units from t_from, from the summary's
+    cumulative wall series (the change over the window / its length): dict of arrays t_lo, t_hi,
+    heat_flux ((heat into top - heat into bottom) / 2), wall_momentum_transfer ((impulse on bottom -
+    impulse on top) / 2), wall_work, heat_extracted and heat_extracted_over_work (their ratio)."""
+    w = {k: np.asarray(v, dtype=float) for k, v in (summary.get("wall_series") or {}).items()}
+    if "t" not in w or len(w["t"]) < 2:
+        return {}
+    t = w["t"]
+    edges = np.arange(t_from, t[-1] + 1e-9 * window, window)
+    if len(edges) < 2:
+        return {}
+    idx = np.searchsorted(t, edges - 1e-9)
+    idx = np.minimum(idx, len(t) - 1)
+    a, b = idx[:-1], idx[1:]
+    span = t[b] - t[a]
+
+    def rate(x):
+        return (x[b] - x[a]) / span
+
+    work = -rate(w["work_bottom"] + w["work_top"])
+    heat = rate(w["heat_bottom"] + w["heat_top"])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(np.abs(work) > 1e-12, heat / work, np.nan)
+    return {"t_lo": t[a], "t_hi": t[b],
+            "heat_flux": 0.5 * (rate(w["heat_top"]) - rate(w["heat_bottom"])),
+            "wall_momentum_transfer": 0.5 * (rate(w["impulse_x_bottom"]) - rate(w["impulse_x_top"])),
+            "wall_work": work, "heat_extracted": heat, "heat_extracted_over_work": ratio}
+
+
+def layer_peaks(y, gap, bin_width=0.25):
+    """Layers of a channel's bulk from the y positions y (one or many samples together): the peaks of
+    their histogram over 0 <= y <= gap in bins of bin_width. A peak is a bin that is the largest within
+    +-2 bins (+-0.5 for bins of 0.25), holds at least 1.5 x the mean count per bin, and is separated from
+    the previous peak by a dip below 0.7 x the smaller of the two. Returns (number, peak y positions)."""
+    nb = max(4, int(round(gap / bin_width)))
+    h, e = np.histogram(np.asarray(y, dtype=float), bins=nb, range=(0.0, gap))
+    h = h.astype(float)
+    mean = h.mean() if h.sum() > 0 else 0.0
+    if mean <= 0:
+        return 0, []
+    c = 0.5 * (e[1:] + e[:-1])
+    cand = [i for i in range(nb) if h[i] >= 1.5 * mean and h[i] == h[max(0, i - 2):i + 3].max()]
+    peaks = []
+    for i in cand:
+        if peaks and i - peaks[-1] <= 2:
+            continue
+        if peaks and h[peaks[-1] + 1:i].min() >= 0.7 * min(h[i], h[peaks[-1]]):
+            if h[i] > h[peaks[-1]]:
+                peaks[-1] = i  # no dip between them: one layer, at the higher bin
+            continue
+        peaks.append(i)
+    return len(peaks), [float(c[i]) for i in peaks]
+
+
+def channel_k_vectors(width, gap, n):
+    """The k vectors at which a channel's bulk order is measured, from its initial n = (nx, ny) staggered
+    lattice (rows ay = gap/ny apart, x spacing ax = width/nx, every other row shifted by ax/2): the
+    in-plane shell G+- = (2 pi/ax, +-pi/ay) and the rows' k, (0, 2 pi/ay). (For 24 x 10 in 24 x 15 the
+    rows' k, 4.19, is the shortest reciprocal vector, G+- at 6.62 the next.) Returns {name: (kx, ky)}."""
+    ax, ay = width / n[0], gap / n[1]
+    return {"G+": (2 * np.pi / ax, np.pi / ay), "G-": (2 * np.pi / ax, -np.pi / ay), "rows": (0.0, 2 * np.pi / ay)}
+
+
+def structure_factor(xy, ks):
+    """S(k) = |sum_j exp(i k.r_j)|^2 / N of the positions xy (N x 2) at each k of ks (M x 2): ~N for a
+    crystal with k in its reciprocal lattice, O(1) for a fluid."""
+    xy = np.asarray(xy, dtype=float)
+    ks = np.atleast_2d(np.asarray(ks, dtype=float))
+    a = np.exp(1j * (xy @ ks.T)).sum(axis=0)
+    return (np.abs(a) ** 2) / max(1, len(xy))
+
+
+def k_grid(width, gap, kmin=3.0, kmax=8.0):
+    """k vectors with kx a multiple of 2 pi/width (the periodic direction) and ky of pi/gap, kx >= 0,
+    kmin <= |k| <= kmax: the grid over which the largest S(k) finds any crystal, not only the initial one."""
+    kx = 2 * np.pi / width * np.arange(0, int(kmax * width / (2 * np.pi)) + 1)
+    ky = np.pi / gap * np.arange(-int(kmax * gap / np.pi), int(kmax * gap / np.pi) + 1)
+    K = np.array([(a, b) for a in kx for b in ky if kmin <= np.hypot(a, b) <= kmax and (a > 0 or b > 0)])
+    return K
+
+
+class ChannelStructure:
+    """Samples a channel run's bulk structure: pass .sample to Driver.run(sim, sample=..., every=k). Each
+    sample records t, S(k) at the initial lattice's k vectors (channel_k_vectors), over k_grid the largest
+    S(k) with kx = 0 (layering: rows parallel to the walls) and with kx > 0 (order within and across the
+    rows: a crystal) with their k, and the bulk y positions (for layer_peaks). .snapshot holds the last
+    sample's particles (positions, velocities, internal_energy, types)."""
+
+    def __init__(self, driver, width, gap, n, bin_width=0.25):
+        self.d, self.width, self.gap, self.bin_width = driver, width, gap, bin_width
+        self.kv = channel_k_vectors(width, gap, n)
+        self.K = k_grid(width, gap)
+        self.inplane = self.K[:, 0] > 1e-9
+        self.t, self.S, self.rows, self.cryst, self.k_cryst, self.y = [], [], [], [], [], []
+        self.snapshot = None
+
+    def sample(self, sim):
+        parts = self.d.particles(sim, "positions", "velocities", "internal_energy", "types")
+        if parts is None:
+            return
+        xy = parts["positions"][parts["types"] != WALL]
+        self.t.append(float(sim.time))
+        self.S.append(structure_factor(xy, list(self.kv.values())))
+        Sg = structure_factor(xy, self.K)
+        self.rows.append(float(Sg[~self.inplane].max()))
+        i = int(np.argmax(np.where(self.inplane, Sg, -1.0)))
+        self.cryst.append(float(Sg[i]))
+        self.k_cryst.append([float(v) for v in self.K[i]])
+        self.y.append(xy[:, 1].copy())
+        self.snapshot = parts
+
+    def window(self, lo, hi):
+        """The structure over the samples with lo <= t <= hi (None if none): the layer count and the
+        layers' y (layer_peaks of the pooled histogram), the mean S at the initial lattice's k vectors and
+        its largest in-plane value (G+-), the means of the largest layering S (kx = 0) and of the largest
+        in-plane S (kx > 0), the k of the latter in the last sample, and n = the bulk particle count."""
+        t = np.array(self.t)
+        sel = np.flatnonzero((t >= lo - 1e-9) & (t <= hi + 1e-9))
+        if not len(sel):
+            return None
+        n, peaks = layer_peaks(np.concatenate([self.y[i] for i in sel]), self.gap, self.bin_width)
+        S = np.mean([self.S[i] for i in sel], axis=0)
+        lattice = dict(zip(self.kv, map(float, S)))
+        return {"t_lo": float(lo), "t_hi": float(hi), "samples": len(sel), "n": len(self.y[sel[-1]]),
+                "layers": n, "layer_y": peaks,
+                "layer_spacing": (peaks[-1] - peaks[0]) / (n - 1) if n >= 2 else None,
+                "S_lattice": lattice, "S_lattice_max": max(v for k, v in lattice.items() if k != "rows"),
+                "S_layering": float(np.mean([self.rows[i] for i in sel])),
+                "S_crystal": float(np.mean([self.cryst[i] for i in sel])),
+                "k_crystal": self.k_cryst[sel[-1]]}
+
+
+def channel_state(w, ordered=0.3):
+    """A label for a window of ChannelStructure: 'crystal' when the largest in-plane S(k) >= ordered x N
+    (particles of different rows in register), else 'layered' when the largest layering S(k) is, else
+    'fluid'; with the layer count."""
+    if w is None:
+        return "-"
+    N = max(1, w["n"])
+    if w["S_crystal"] >= ordered * N:
+        return f"crystal, {w['layers']} rows"
+    if w["S_layering"] >= ordered * N:
+        return f"layered fluid, {w['layers']} layers"
+    return f"fluid ({w['layers']} layer peaks)" if w["layers"] else "fluid"
+
+
 def _clean(o):
     """JSON-ready: numpy scalars and arrays as Python numbers and lists, NaN and infinity as null."""
     if isinstance(o, dict):
