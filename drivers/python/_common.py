@@ -434,11 +434,10 @@ def channel_windows(summary, window, t_from=0.0):
     if "t" not in w or len(w["t"]) < 2:
         return {}
     t = w["t"]
-    edges = np.arange(t_from, t[-1] + 1e-9 * window, window)
-    if len(edges) < 2:
+    nw = int(round((t[-1] - t_from) / window))  # the series is thinned: its last time may fall short of the end
+    if nw < 1:
         return {}
-    idx = np.searchsorted(t, edges - 1e-9)
-    idx = np.minimum(idx, len(t) - 1)
+    idx = np.minimum(np.searchsorted(t, t_from + window * np.arange(nw + 1) - 1e-9), len(t) - 1)
     a, b = idx[:-1], idx[1:]
     span = t[b] - t[a]
 
@@ -519,15 +518,17 @@ class ChannelStructure:
         self.kv = channel_k_vectors(width, gap, n)
         self.K = k_grid(width, gap)
         self.inplane = self.K[:, 0] > 1e-9
-        self.t, self.S, self.rows, self.cryst, self.k_cryst, self.y = [], [], [], [], [], []
+        self.t, self.S, self.rows, self.cryst, self.k_cryst, self.y, self.vy = [], [], [], [], [], [], []
         self.snapshot = None
 
     def sample(self, sim):
         parts = self.d.particles(sim, "positions", "velocities", "internal_energy", "types")
         if parts is None:
             return
-        xy = parts["positions"][parts["types"] != WALL]
+        bulk = parts["types"] != WALL
+        xy = parts["positions"][bulk]
         self.t.append(float(sim.time))
+        self.vy.append(float(np.sqrt(np.mean(parts["velocities"][bulk, 1] ** 2))))
         self.S.append(structure_factor(xy, list(self.kv.values())))
         Sg = structure_factor(xy, self.K)
         self.rows.append(float(Sg[~self.inplane].max()))
@@ -541,7 +542,8 @@ class ChannelStructure:
         """The structure over the samples with lo <= t <= hi (None if none): the layer count and the
         layers' y (layer_peaks of the pooled histogram), the mean S at the initial lattice's k vectors and
         its largest in-plane value (G+-), the means of the largest layering S (kx = 0) and of the largest
-        in-plane S (kx > 0), the k of the latter in the last sample, and n = the bulk particle count."""
+        in-plane S (kx > 0), the k of the latter in the last sample, the mean rms v_y of the bulk (its
+        thermal motion across the channel: ~0 when the bulk has come to rest), and n = the bulk count."""
         t = np.array(self.t)
         sel = np.flatnonzero((t >= lo - 1e-9) & (t <= hi + 1e-9))
         if not len(sel):
@@ -549,27 +551,42 @@ class ChannelStructure:
         n, peaks = layer_peaks(np.concatenate([self.y[i] for i in sel]), self.gap, self.bin_width)
         S = np.mean([self.S[i] for i in sel], axis=0)
         lattice = dict(zip(self.kv, map(float, S)))
+        last = self.y[sel[-1]]
+        occupancy = (np.bincount(np.argmin(np.abs(last[:, None] - np.array(peaks)[None, :]), axis=1),
+                                 minlength=n).tolist() if n else [])
         return {"t_lo": float(lo), "t_hi": float(hi), "samples": len(sel), "n": len(self.y[sel[-1]]),
-                "layers": n, "layer_y": peaks,
+                "layers": n, "layer_y": peaks, "occupancy": occupancy,
                 "layer_spacing": (peaks[-1] - peaks[0]) / (n - 1) if n >= 2 else None,
                 "S_lattice": lattice, "S_lattice_max": max(v for k, v in lattice.items() if k != "rows"),
                 "S_layering": float(np.mean([self.rows[i] for i in sel])),
                 "S_crystal": float(np.mean([self.cryst[i] for i in sel])),
-                "k_crystal": self.k_cryst[sel[-1]]}
+                "k_crystal": self.k_cryst[sel[-1]],
+                "vy_rms": float(np.mean([self.vy[i] for i in sel]))}
 
 
-def channel_state(w, ordered=0.3):
-    """A label for a window of ChannelStructure: 'crystal' when the largest in-plane S(k) >= ordered x N
-    (particles of different rows in register), else 'layered' when the largest layering S(k) is, else
-    'fluid'; with the layer count."""
+def channel_state(w, crystal=0.6, partial=0.25, layered=0.2, still=1e-3):
+    """A label for a window of ChannelStructure, from S_cryst / N (the largest in-plane S(k): rows in
+    register with each other), S_layer / N (the largest S(k) with kx = 0: rows parallel to the walls) and
+    the bulk's rms v_y:
+      'crystal'                     S_cryst >= 0.6 N   (the perfect register gives 0.97 N)
+      'layered, partly in register' S_cryst >= 0.25 N
+      'layered'                     S_layer >= 0.2 N   (rows, each ordered along x, not in register)
+      'disordered'                  otherwise
+    prefixed 'static' when rms v_y < 1e-3 (the bulk has come to rest: no thermal motion), with the
+    layer count. (N = 240: a fluid's S is O(1).)"""
     if w is None:
         return "-"
     N = max(1, w["n"])
-    if w["S_crystal"] >= ordered * N:
-        return f"crystal, {w['layers']} rows"
-    if w["S_layering"] >= ordered * N:
-        return f"layered fluid, {w['layers']} layers"
-    return f"fluid ({w['layers']} layer peaks)" if w["layers"] else "fluid"
+    if w["S_crystal"] >= crystal * N:
+        kind = "crystal"
+    elif w["S_crystal"] >= partial * N:
+        kind = "layered, partly in register"
+    elif w["S_layering"] >= layered * N:
+        kind = "layered"
+    else:
+        kind = "disordered"
+    moving = w.get("vy_rms")
+    return f"{'static ' if moving is not None and moving < still else ''}{kind}, {w['layers']} layers"
 
 
 def _clean(o):
