@@ -7,7 +7,7 @@ the spread between jitters of the same start) of RK4 (-ts_type rk -ts_rk_type 4)
 leapfrog -ts_leapfrog_extrapolate: second order, one force evaluation a step, its velocities and e
 extrapolated by an Euler step for the velocity-dependent viscous forces) at dt = 0.05 and 0.025.
 Full: t = 2400 each (48,000 and 96,000 steps), -spam_average_after 200 (the library picks the averaging
-start by MSER at or after it); about 3 min on one core. --quick: t = 200 (averaged after 50), ~10 s.
+start by MSER at or after it); 8 runs, about 2 min on one core. --quick: t = 200 (averaged after 50), ~10 s.
 
 Figures and bands (A, B two runs; z = |A - B| / sqrt(err_A^2 + err_B^2), err the library's error of the
 run's mean from its integrated autocorrelation time):
@@ -16,6 +16,9 @@ run's mean from its integrated autocorrelation time):
   dt0.05:rk4_vs_leapfrog_z           the integrators at dt 0.05                    <= 3 (full)
   dt0.025:rk4_vs_leapfrog_z          the integrators at dt 0.025                   <= 3 (full)
   rk4:dt_z, leapfrog:dt_z            each integrator, dt 0.05 against 0.025        <= 3 (full)
+  dt0.05:sK:rk4_minus_leapfrog       seeds 1-3 under both integrators (full; reported)
+  RK:dt0.05:seed_scatter             the spread over seeds 1-3 (full; reported)
+  dt0.05:rk4_vs_leapfrog_seedmean_z  the seed means (full; reported: the comparison at the real uncertainty)
   --quick: the same z reported, and the relative differences checked within 0.1 (t = 200 is inside the
   transient; the runs only have to be the same flow).
 The within-run error of a chaotic run's mean measures that run's fluctuation, not the spread between
@@ -23,6 +26,21 @@ runs that settle into different long-lived layered states of the 240-particle bu
 so beside each run's figure its final structure (layer count, S_layer, S_cryst of _common.ChannelStructure)
 and the figure in windows of 200 time units are recorded; runs in different structures are not expected to
 agree, and a FAIL with different structures says that, not that an integrator is wrong.
+
+What the full run shows (t = 2400, 125 s): the checks FAIL, and the failure is not an integrator's. At dt
+0.05 RK4 and the leapfrog agree (1.2118 +- 0.0009 and 1.2139 +- 0.0005, z = 2.1), but RK4 at dt 0.025 gives
+1.2215 +- 0.0021 (z = 4.7 against the leapfrog's 1.2110, 4.2 against its own dt 0.05), and the leapfrog's
+two steps differ by z = 3.5 (0.003). Seeds 2 and 3 show why: the same start under both integrators lands
+within 0.001-0.005 (1.2126/1.2116, 1.1801/1.1846), while the seeds differ by 0.03 (scatter 0.016-0.019,
+20x the within-run errors), and the seed means agree (z = 0.13). Every run ends in the same coarse
+structure (10 sliding layers, S_layer ~190-207), but the 240-particle bulk settles into one of several
+long-lived layered states (different layer occupancies, start_dependence.py) that live longer than the
+run; a change of dt is a change of trajectory, so it can pick another. The within-run error measures a
+run's noise about its own state, not this spread: compare integrators at the seeds' scatter (~0.01 of a
+3-seed mean), where they agree. The old 1.236 (RK4) against 1.218 (leapfrog) from the jittered start is
+the same effect: that start's seed-1 RK4 run sits in the highest state seen (1.236, start_dependence.py),
+after a ~600 time-unit transient.
+(The scene's -ts_rk_type is unread by the leapfrog runs; the library warns of it.)
 
 Picture (OUT/integrator_agreement.png): the windowed wall_momentum_transfer against time for each run,
 with each run's mean +- 3 err over its averaging range.
@@ -107,6 +125,10 @@ def main():
                         "wall_momentum_transfer_err": float(max(v.std(ddof=1), np.sqrt((e ** 2).sum())) / np.sqrt(len(v)))}
             d.figure("seed_scatter", value=float(v.std(ddof=1)), key=f"{m}:dt{DTS[0]:g}:seed_scatter", seed=None,
                      note=f"seeds 1-3: {', '.join(f'{x:.4f}' for x in v)}; within-run errors {', '.join(f'{x:.4f}' for x in e)}")
+        for k in (1, 2, 3):  # the same start (seed) under both integrators
+            ra, rb = (res[(m, DTS[0])] if k == 1 else extra[(m, DTS[0], k)] for m in METHODS)
+            d.figure("rk4_minus_leapfrog", key=f"dt{DTS[0]:g}:s{k}:rk4_minus_leapfrog", seed=None,
+                     value=ra["wall_momentum_transfer"] - rb["wall_momentum_transfer"], note=f"z = {z(ra, rb):.2f}")
         a, b = means["rk4"], means["leapfrog"]
         d.figure("z", value=float(z(a, b)), key=f"dt{DTS[0]:g}:rk4_vs_leapfrog_seedmean_z", seed=None,
                  note=f"seed means {a['wall_momentum_transfer']:.4f} +- {a['wall_momentum_transfer_err']:.4f} vs "

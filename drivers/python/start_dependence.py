@@ -10,7 +10,7 @@ between wall rows 15 apart, periodic width 24), each from five starts:
 Full: seeds 1, 2, 3 of every jittered start, seeds 1 and 2 of rest0 (the seed enters only through the
 jitter: the two must give the same figure to the last bit); t = 1600 (32,000 RK4 steps of 0.05) per run,
 couette_h15 t = 4800 (96,000 steps) to see whether it becomes steady; -spam_average_after 200 (the
-library then picks the averaging start by MSER at or after it). About 20 min on one core.
+library then picks the averaging start by MSER at or after it). About 18 min on one core (56 runs).
 --quick: heatflow (rest0 seeds 1 and 2, j0.05, j1) and couette (j1, linear), seed 1, t = 200 (4,000 steps),
 averaged after t = 50, windows of 25; about 15 s.
 
@@ -43,8 +43,13 @@ not the figure's uncertainty: the spread over seeds (~0.005 for jitter 1) is. Th
 lattice (jitter 0, and 0.05 for 2 of 3 seeds) freezes into one crystal (S_cryst 233 of 240, the rows in
 register: the staggered halves decoupled), flux 0.0557, forever; larger jitters and the linear start end in
 static layered states, 0.098-0.112. The Couette bulk keeps moving and ends in 10 strongly layered rows from
-every start; a lattice start keeps its crystal until the shear melts its register at t ~ 200-400, the
-transient of the jittered start.
+every start (heat out / work 1.000 from t ~ 400); the figure spreads over 1.18-1.24 between seeds (10x the
+within-run error): the lattice starts keep 24 particles in every layer (1.211-1.221), the jittered and linear
+starts end with uneven layers (22-26) and spread wider. couette_h15 (Lucy h = 1.5) does become steady (heat
+out / work 1.000 and a windowed figure flat to 1e-3 by t ~ 1000-2500; 16,000 steps, t = 800, is too short),
+but not as a flow: its bulk freezes into a static crystal of 10-13 rows (S_cryst 170-205, rms v_y 1e-4)
+that moves as a rigid plug (its time-averaged v_x is uniform across the channel), the walls sliding over it;
+its figure, 0.86-1.24 by start and seed, is the friction of that crystal on the walls.
 
 Figures and bands (exit 1 outside):
   SCENE:rest0_seed_difference     |figure(seed 1) - figure(seed 2)| at jitter 0, and the    0 (exactly)
