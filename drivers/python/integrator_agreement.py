@@ -35,7 +35,9 @@ within 0.001-0.005 (1.2126/1.2116, 1.1801/1.1846), while the seeds differ by 0.0
 20x the within-run errors), and the seed means agree (z = 0.13). Every run ends in the same coarse
 structure (10 sliding layers, S_layer ~190-207), but the 240-particle bulk settles into one of several
 long-lived layered states (different layer occupancies, start_dependence.py) that live longer than the
-run; a change of dt is a change of trajectory, so it can pick another. The within-run error measures a
+run; a change of dt is a change of trajectory, so it can pick another. (RK4 at dt 0.025 spends t ~ 200-900
+in a state transferring up to 1.34 per window, MSER starts its average at 900, and its windows after that,
+1.213-1.230, still relax.) The within-run error measures a
 run's noise about its own state, not this spread: compare integrators at the seeds' scatter (~0.01 of a
 3-seed mean), where they agree. The old 1.236 (RK4) against 1.218 (leapfrog) from the jittered start is
 the same effect: that start's seed-1 RK4 run sits in the highest state seen (1.236, start_dependence.py),
