@@ -8,8 +8,8 @@ Navier-Stokes: each wall passes 24 x eta / 15 = 1.6 units of x momentum per unit
 1.17 (and 1.28 with h = 1.5, couette_h15.opts), and the heat the walls extract, 2 x 0.58 = 1.17, equal to
 the work they do.
 
-Full: the scenes as they are, 16,000 steps from rest, averaged after t = 200; h = 2 and h = 1.5.
---quick: h = 2 only, 6,000 steps from rest, averaged after t = 100 (a few seconds).
+Full: the scenes as they are: h = 2, 16,000 steps from the linear profiles (jittered), averages from the MSER
+start after t = 200; h = 1.5, 48,000 steps, after t = 1500. --quick: h = 2 only, 6,000 steps, after t = 100.
 
 Figures and bands (h = 2):
   wall_momentum_transfer   x momentum per unit time through each wall            0.995 .. 1.6
@@ -24,7 +24,9 @@ Figures and bands (h = 2):
   energy_accounting_error_rel, momentum_balance_error   the ledgers balance      <= 1e-5, <= 1e-9
   bulk_escaped             bulk particles outside the walls at the end           0
 h = 1.5 (full only): wall_momentum_transfer beside the seed's 1.28               0.8 .. 1.6
-                    heat_extracted_over_work (reported: ~0.76, not yet steady after 16,000 steps)
+                    heat_extracted_over_work (reported; ~1 once steady, after t ~ 1000-2500). At h = 1.5
+                    the bulk freezes into a crystal the walls slide over (start_dependence.py): the figure
+                    is friction on a crystal and depends on the start (0.86 to 1.24 over starts and seeds)
 
 Picture (OUT/couette.png): the particles at the end coloured by v_x, walls as squares (the seed's figure
 3); the time-averaged v_x(y) against the linear Navier-Stokes profile; T(y) against the Navier-Stokes
