@@ -166,6 +166,8 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
     PetscCall(PetscFree(saved[k]));
   }
   PetscCall(PetscSubcommDestroy(&groups));
+  /* the members have read what they read: a misspelled option is as much an error here as in one run */
+  if (sim->check_unused) PetscCall(SpamOptionsCheckUnused(comm, options, sim->nstrict, (const char *const *)sim->strict, sim->check_unused_print));
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, val, (PetscMPIInt)(K * nbase), MPIU_REAL, MPIU_SUM, comm));
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, err, (PetscMPIInt)(K * nbase), MPIU_REAL, MPIU_SUM, comm));
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, have, (PetscMPIInt)(K * nbase), MPIU_REAL, MPIU_SUM, comm));
