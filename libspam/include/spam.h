@@ -76,6 +76,7 @@ PETSC_EXTERN PetscErrorCode SpamSimSetFigure(SpamSim, const char[], PetscReal);
 PETSC_EXTERN PetscErrorCode SpamSimSetFigureList(SpamSim, const char[], PetscInt, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamSimSetFigureString(SpamSim, const char[], const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
+PETSC_EXTERN PetscErrorCode SpamSimGetSummary(SpamSim, char **);
 PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
 

@@ -737,13 +737,9 @@ class Simulation:
         """The JSON summary as a dict: figures, reference, cost, options, ... (collective; every rank
         gets it). NaN figures come back as None."""
         import json
-        scratch = tempfile.mkdtemp(prefix="spam-summary-")  # per rank; only rank 0's is written
-        try:
-            pp = ffi.new("char **")
-            _check(lib.spam_sim_summary(self._h, os.path.join(scratch, "summary.json").encode(), pp))
-            return json.loads(_take_string(pp))
-        finally:
-            shutil.rmtree(scratch, ignore_errors=True)
+        pp = ffi.new("char **")
+        _check(lib.spam_sim_summary(self._h, pp))
+        return json.loads(_take_string(pp))
 
     def figures(self):
         """All figures known now, as a dict (collective)."""

@@ -795,42 +795,10 @@ int spam_sim_set_figure(spam_sim *sim, const char *name, double value)
 
 /* Rank 0 writes and reads the file; every rank learns the length first, so a failed read on rank 0
    becomes an error on all ranks instead of a hang in the broadcast. */
-static PetscErrorCode FlatSimSummary(spam_sim *s, const char *scratch, char **json)
-{
-  MPI_Comm    comm = PetscObjectComm((PetscObject)s->sim);
-  PetscMPIInt rank;
-  long        len = -1;
-  char       *buf = NULL;
-
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(SpamSimWriteSummary(s->sim, scratch));
-  if (rank == 0) {
-    FILE *fp = fopen(scratch, "rb");
-    if (fp) {
-      if (fseek(fp, 0, SEEK_END) == 0) len = ftell(fp);
-      if (len >= 0 && fseek(fp, 0, SEEK_SET) != 0) len = -1;
-      /* no early return on rank 0 before the broadcast: a failed allocation is a failed read */
-      if (len >= 0 && PetscMalloc1((size_t)len + 1, &buf)) len = -1;
-      if (len >= 0 && fread(buf, 1, (size_t)len, fp) != (size_t)len) len = -1;
-      (void)fclose(fp);
-    }
-  }
-  PetscCallMPI(MPI_Bcast(&len, 1, MPI_LONG, 0, comm));
-  if (len < 0) PetscCall(PetscFree(buf));
-  PetscCheck(len >= 0, comm, PETSC_ERR_FILE_READ, "Cannot read back the summary written to %s", scratch);
-  PetscCheck(len < PETSC_MPI_INT_MAX, comm, PETSC_ERR_ARG_SIZ, "The summary is too long to broadcast");
-  if (rank != 0) PetscCall(PetscMalloc1((size_t)len + 1, &buf));
-  PetscCallMPI(MPI_Bcast(buf, (PetscMPIInt)len, MPI_CHAR, 0, comm));
-  buf[len] = 0;
-  *json    = buf;
-  PetscFunctionReturn(0);
-}
-
-int spam_sim_summary(spam_sim *sim, const char *scratch_file, char **json)
+int spam_sim_summary(spam_sim *sim, char **json)
 {
   *json = NULL;
-  FLAT_CALL(FlatSimSummary(sim, scratch_file, json));
+  FLAT_CALL(SpamSimGetSummary(sim->sim, json));
 }
 
 static PetscErrorCode FlatSimWrite(spam_sim *s, const char *file)

@@ -80,9 +80,9 @@ int spam_sim_get_cost(spam_sim *sim, double *wall_seconds, long long *rhs_evalua
 int spam_sim_get_figure(spam_sim *sim, const char *name, double *value, int *found);
 int spam_sim_set_figure(spam_sim *sim, const char *name, double value);
 
-/* The JSON summary (SpamSimWriteSummary), written by rank 0 to the scratch path given on rank 0,
-   read back and broadcast: every rank gets the text. Free it with spam_free. */
-int spam_sim_summary(spam_sim *sim, const char *scratch_file, char **json); /* collective */
+/* The JSON summary (SpamSimGetSummary: made in memory on rank 0 and broadcast): every rank gets the text. Free it
+   with spam_free. */
+int spam_sim_summary(spam_sim *sim, char **json); /* collective */
 
 /* SpamSimWrite: the present state as a one-frame HDF5 file with its XDMF sidecar. */
 int spam_sim_write(spam_sim *sim, const char *file); /* collective */

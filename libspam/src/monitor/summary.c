@@ -1,7 +1,9 @@
 /* Figures and the JSON summary: the run's figures, the references given as -spam_ref_<figure>, its cost,
    and every option in the database. Written to FILE.part and renamed, so no half-written summary remains. */
+#define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <spam/impl/simimpl.h>
 #include <stdio.h>
+#include <stdlib.h>
 
 /* The figure named name, created if new (its value released if it had one). */
 static PetscErrorCode FigureSlot(SpamSim sim, const char name[], SpamFigure **fig)
@@ -274,27 +276,14 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
   PetscFunctionReturn(0);
 }
 
-/*@C
-  SpamSimWriteSummary - Writes the JSON summary: figures, references, cost, every option, the monitors' series; under FILE.part, then renamed
-
-  Collective
-
-  Input Parameters:
-+ sim - the simulation
-- file - the summary's name
-
-  Level: beginner
-
-.seealso: SpamSimSolve(), SpamSimViewFigures()
-@*/
-PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
+/* The summary's JSON onto fp (rank 0's; NULL on the others). Collective. */
+static PetscErrorCode SummaryStream(SpamSim sim, FILE *fp)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
-  char        part[PETSC_MAX_PATH_LEN + 8], *all;
+  char       *all;
   PetscReal   wall;
   PetscInt64  rhs, pairs;
-  FILE       *fp = NULL;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -302,9 +291,6 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
   if (rank == 0) {
-    PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
-    fp = fopen(part, "w");
-    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
     fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
     JSONString(fp, sim->scene_type);
     fprintf(fp, ",\n  \"name\": ");
@@ -331,12 +317,87 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
     JSONOptions(fp, all);
   }
   PetscCall(SpamSimMonitorsJSON(sim, fp)); /* collective */
+  if (rank == 0) fprintf(fp, "\n}\n");
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimWriteSummary - Writes the JSON summary: figures, references, cost, every option, the monitors' series; under FILE.part, then renamed
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- file - the summary's name
+
+  Level: beginner
+
+.seealso: SpamSimSolve(), SpamSimViewFigures(), SpamSimGetSummary()
+@*/
+PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank;
+  char        part[PETSC_MAX_PATH_LEN + 8];
+  FILE       *fp = NULL;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
-    fprintf(fp, "\n}\n");
+    PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
+    fp = fopen(part, "w");
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
+  }
+  PetscCall(SummaryStream(sim, fp));
+  if (rank == 0) {
     PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
     PetscCheck(rename(part, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Cannot move %s to -spam_summary %s", part, file);
   }
-  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimGetSummary - The JSON summary (as SpamSimWriteSummary() writes it) as a string, on every rank
+
+  Collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameter:
+. json - the text; free it with PetscFree()
+
+  Level: intermediate
+
+.seealso: SpamSimWriteSummary()
+@*/
+PetscErrorCode SpamSimGetSummary(SpamSim sim, char **json)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank;
+  char       *mem  = NULL;
+  size_t      size = 0;
+  FILE       *fp   = NULL;
+  long        len  = -1;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (rank == 0) {
+    fp = open_memstream(&mem, &size);
+    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_MEM, "Cannot open a memory stream for the summary");
+  }
+  PetscCall(SummaryStream(sim, fp));
+  if (rank == 0) {
+    if (fclose(fp) == 0) len = (long)size;
+  }
+  PetscCallMPI(MPI_Bcast(&len, 1, MPI_LONG, 0, comm));
+  PetscCheck(len >= 0 && len < PETSC_MPI_INT_MAX, comm, PETSC_ERR_MEM, "The summary could not be made in memory");
+  PetscCall(PetscMalloc1((size_t)len + 1, json));
+  if (rank == 0) PetscCall(PetscArraycpy(*json, mem, (size_t)len));
+  free(mem);
+  PetscCallMPI(MPI_Bcast(*json, (PetscMPIInt)len, MPI_CHAR, 0, comm));
+  (*json)[len] = 0;
   PetscFunctionReturn(0);
 }
 
