@@ -67,24 +67,24 @@ def rows(E, F):
          '"several hundred steps"',
          f"the same chaos, counted to a separation of 1: growth rate ln(1/{g(chaos['chaos_initial_offset'])}) / t = "
          f"{g(math.log(1 / chaos['chaos_initial_offset']) / (chaos['chaos_steps_to_unity'] * 0.05), 2)} per time unit"),
-        ("heatflow", "Fourier heat flow, 240 + 144 wall particles, Lucy h = 2, 12,000 RK4 steps (6.2)",
+        ("heatflow", "Fourier heat flow, 240 + 144 wall particles, Lucy h = 2, 12,000 RK4 steps from the linear profile (6.2)",
          f"{ens(E, 'heatflow', 'heat_flux', 'heat flux')}; {K} starts from {g(lo('heatflow', 'heat_flux'))} to {g(hi('heatflow', 'heat_flux'))}",
          "0.128; Fourier 0.16",
-         "each start freezes into its own static layered bulk, whose conductance the flux reflects: quote the between-start error"),
+         "below Fourier: the bulk comes to rest in static layers (start_dependence.py), each start in its own, whose conductance the flux reflects: the error is the between-start one"),
         ("heatflow_cusp", "the same with the cusp weight function (6.2)", ens(E, "heatflow_cusp", "heat_flux", "heat flux"), "0.06",
          f"the cusp conducts {g(E['scenes']['heatflow']['figures']['heat_flux_ensemble_mean'] / E['scenes']['heatflow_cusp']['figures']['heat_flux_ensemble_mean'], 2)} "
          "times worse than Lucy's weight function (the seed: 2.1 times); its bulk locks into 12 static layers"),
-        ("couette", "plane Couette flow, walls at ±0.5, 16,000 RK4 steps (6.2)",
+        ("couette", "plane Couette flow, walls at ±0.5, 16,000 RK4 steps from the linear profile (6.2)",
          f"{ens(E, 'couette', 'wall_momentum_transfer', 'wall momentum transfer')}; "
          f"{ens(E, 'couette', 'heat_extracted_over_work', 'heat out / work')}; "
          f"{ens(E, 'couette', 'bulk_sigma_xy', 'bulk sigma_xy', 3)}",
          "±1.17; Navier-Stokes 1.6 (sigma_xy 1/15); heat = work",
-         "short of Navier-Stokes by slip at the walls (the bulk is Newtonian, sigma_xy / (eta x shear rate) ~ 1); the starts' structures spread it"),
-        ("couette_h15", "the same with h = 1.5 (6.2)",
+         "short of Navier-Stokes by slip at the walls (the bulk is Newtonian: sigma_xy / (eta x shear rate) ~ 1); each start's layering spreads it"),
+        ("couette_h15", "the same with h = 1.5, 48,000 steps, averaged after t = 1500 (6.2)",
          f"{ens(E, 'couette_h15', 'wall_momentum_transfer', 'wall momentum transfer')}; "
          f"{ens(E, 'couette_h15', 'heat_extracted_over_work', 'heat out / work')}",
          "1.28",
-         "heat out / work below 1: the bulk still heats after 16,000 steps (start_dependence.py follows it longer)"),
+         "steady (heat out = work) but no shear flow: the bulk is a crystal the walls slide over, and the figure is their friction, which depends on the start"),
         ("tait_wave", "standing sound wave in a Tait liquid (c0 = 10), 1D lattice of 128, Lucy h = 2.5, RK4",
          f"{run(F, 'tait_wave', 'energy_drift_rel', 'energy drift')}; omega/k against SPH's discrete dispersion: `ctest -R sound_wave`",
          "sqrt(dP/drho) = 10", ""),

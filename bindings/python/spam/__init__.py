@@ -19,9 +19,7 @@ import atexit
 import os
 import re
 import shlex
-import shutil
 import sys
-import tempfile
 import weakref
 
 import numpy as np
