@@ -169,6 +169,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     }
     PetscCall(PetscFree(names));
   }
+  PetscCall(SpamLyapunovSetFromOptions(sim, PetscOptionsObject));
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
   if (scene_create) {
     if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
@@ -242,6 +243,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
   PetscCall(PetscOptionsClearValue(opts, "-spam_monitor"));
   PetscCall(PetscOptionsClearValue(opts, "-log_view"));
   PetscCall(PetscOptionsSetValue(opts, "-spam_twin", "none"));
+  PetscCall(PetscOptionsClearValue(opts, "-spam_lyapunov")); /* the twin runs without tangent vectors */
   if (iso) {
     PetscCall(PetscOptionsSetValue(opts, "-spam_model", "md"));
     PetscCall(PetscOptionsSetValue(opts, "-spam_potential", "kernel"));
@@ -349,7 +351,11 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->layout.nhistory = 0;
   PetscCall(SpamTSSetLayout(sim->ts, &sim->layout));
   PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, const SpamLayout *, PetscInt *), (sim->ts, &sim->layout, &sim->layout.nhistory));
-  sim->nstate        = sim->nvar + sim->nledger + sim->layout.nhistory;
+  {
+    PetscInt ntangent;
+    PetscCall(SpamLyapunovGetStateSlots(sim, &ntangent));
+    sim->nstate = sim->nvar + sim->nledger + sim->layout.nhistory + ntangent;
+  }
   sim->layout.nstate = sim->nstate;
   sim->transport     = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
   sim->nsig          = sim->dim * (sim->dim + 1) / 2;
@@ -457,6 +463,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
   }
 
+  PetscCall(SpamLyapunovSetUp(sim));
   PetscCall(SpamDecompositionSetUp(sim));
 
   PetscCall(SpamRebuild(sim));
@@ -572,6 +579,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamSimMonitorsDestroy(sim));
   PetscCall(SpamWallsDestroy(&sim->walls));
   PetscCall(SpamSimFiguresDestroy(sim));
+  PetscCall(SpamLyapunovDestroy(&sim->lyap));
   for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));
   if (sim->own_options) {
     PetscCall(PetscObjectSetOptions((PetscObject)sim, NULL));

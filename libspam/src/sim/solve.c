@@ -60,6 +60,7 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
       PetscCall(PetscArraycpy(sim->uprev, u, nloc));
       PetscCall(VecRestoreArrayRead(sim->X, &u));
     }
+    PetscCall(SpamLyapunovPreStep(sim));
     PetscCall(TSStep(sim->ts));
     PetscCall(TSGetConvergedReason(sim->ts, &reason));
     PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
@@ -88,6 +89,7 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     if (t >= tmax * (1.0 - 1e-14) || sim->unstable) break;
     PetscCall(SpamSimOneStep(sim));
     if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
+    if (!sim->unstable) PetscCall(SpamLyapunovPostStep(sim)); /* re-orthonormalise the tangent vectors, sum their growth */
     PetscCall(TSGetStepNumber(sim->ts, &step));
     PetscCall(TSGetTime(sim->ts, &t));
     PetscCall(SpamSimMonitorsObserve(sim, step, t));

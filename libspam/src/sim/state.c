@@ -21,6 +21,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscCall(SpamMonitorAddTimeStep(sim));
   PetscCall(SpamMonitorAddPrint(sim));
   PetscCall(SpamMonitorAddOutput(sim));
+  PetscCall(SpamLyapunovStart(sim)); /* new tangent vectors at this state, and the module's monitor */
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
   sim->observed_steps = 0; /* a new first observation, even at a step observed before */

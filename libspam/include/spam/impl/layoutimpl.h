@@ -7,7 +7,7 @@
 #include <petscts.h>
 
 /* Layout of one particle's dynamical record: positions, velocities, specific internal energy.
-   The TS state holds nvar of these per particle, followed later by tangent vectors. */
+   The TS state holds one of these per particle, then ledgers, history and the tangent vectors. */
 #define SPAM_X(dim) 0
 #define SPAM_V(dim) (dim)
 #define SPAM_E(dim) (2 * (dim))
@@ -19,6 +19,7 @@ typedef struct {
   PetscInt   nrec;                     /* the dynamical record x, v, e: 2 dim + 1 */
   PetscInt   ledger, nledger;          /* integrals booked by the RHS (walls' heat and impulse, sigma_xy) */
   PetscInt   history, nhistory;        /* the integrator's own slots (multistep history) */
+  PetscInt   tangent, ntangent;        /* the Lyapunov module's tangent vectors: ntangent records of nrec reals, last */
   PetscInt   nlocal;                   /* particles on this rank */
   PetscInt   nglobal_slots;            /* slots of no particle, in records after rank 0's particles (integrated by RK only) */
   PetscInt   ncarrier_local;           /* ... the number of those records on this rank */

@@ -19,6 +19,7 @@
 #include <spam/impl/modelimpl.h>
 #include <spam/impl/ioimpl.h>
 #include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
 #include <spam/impl/sceneimpl.h>
 #include "../../../src/interact/tensor.h"
 
@@ -166,6 +167,9 @@ struct _p_SpamSim {
   PetscReal    twin_offset, twin_tol;
   SpamSim      twin;
   PetscOptions own_options;
+
+  /* Lyapunov exponents: tangent vectors in the state (lyapunov/) */
+  SpamLyapunov lyap;
 
   /* an ensemble of independent starts (sim/ensemble.c): this simulation then holds no particles */
   PetscInt  ensemble;        /* -spam_ensemble K members (0: a single run) */
