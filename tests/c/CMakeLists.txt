@@ -40,6 +40,12 @@ spam_add_test(isomorph_mass 1 check_figures -options_file ${SPAM_SCENES}/isomorp
 # chaos: a 1e-12 offset reaches order one within the run, for both internal-energy choices (DESIGN.md)
 spam_add_test(chaos36 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
+# lyapunov16: the seed's 16-particle ideal gas with all 80 tangent vectors, a short run (t = 30, sums from t = 10);
+# tests/python/test_lyapunov.py checks pairing, the sum against tr J, the twin and 2 ranks
+spam_add_test(lyapunov16 1 check_figures -options_file ${SPAM_SCENES}/lyapunov16.opts -ts_max_steps 600
+  -check "lyapunov_vectors>=80,lyapunov_vectors<=80,lyapunov_max>=0.2,lyapunov_max<=0.45,kaplan_yorke_dimension>=79,ks_entropy>=2,ks_entropy<=8,energy_drift_rel<=1e-7")
+spam_add_test(lyapunov16_mpi2 2 check_figures -options_file ${SPAM_SCENES}/lyapunov16.opts -ts_max_steps 600
+  -check "lyapunov_max>=0.2,lyapunov_max<=0.45,kaplan_yorke_dimension>=79")
 spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
 
@@ -51,6 +57,9 @@ function(spam_bad name pattern)
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
+spam_bad(lyapunov_leapfrog "-spam_lyapunov integrates the tangent vectors with the state, which -ts_type leapfrog" -spam_lyapunov 2 -ts_type leapfrog)
+spam_bad(lyapunov_range "-spam_lyapunov 181 exceeds the phase-space dimension 180" -spam_lyapunov 181)
+spam_bad(lyapunov_jvp "-spam_lyapunov_jvp exact (the linearised pair passes) is not implemented yet" -spam_lyapunov 1 -spam_lyapunov_jvp exact)
 spam_bad(ensemble_one "-spam_ensemble takes 0 (one run) or a member count >= 2" -spam_ensemble 1)
 spam_bad(ensemble_groups "-spam_ensemble_groups takes 0 (automatic) or 1 to 1" -spam_ensemble 2 -spam_ensemble_groups 2)
 spam_bad(eos "-spam_eos foo" -spam_eos foo)
