@@ -1,0 +1,106 @@
+#!/usr/bin/env python3
+"""lyapunov: the Lyapunov spectrum of the seed's section 9 (figure 7) -- 16 smoothed particles of an ideal gas.
+
+share/scenes/lyapunov16.opts: unit masses, Lucy h = 1.5, a perfect triangular lattice of spacing 1 in the
+periodic area 4 x 12^(1/2), inviscid, RK4 dt = 0.05, all I = 80 tangent vectors (x, y, v_x, v_y, e of each
+particle) integrated with the state and re-orthonormalised every step (CholeskyQR2), sums from t = 10. The
+seed's figure gives two initial ratios of internal to kinetic energy, which its text does not state; this driver
+runs ratio 1 (total kinetic energy 1, e = 1/16 each: flow as fast as sound) and ratio 10 (e = 0.625: sound three
+times faster, nearer the seed's "two-dimensional solid").
+
+Full: 8,000 steps per ratio (T = 390 of sums), cost runs of 400 steps. --quick: 1,000 steps (T = 40), 200-step
+cost runs (about 15 s in all).
+
+Figures, for each ratio, and their bands:
+  lyapunov_max            the largest exponent                               0.05 .. 2 (chaos; reported)
+  pairing_max             max_i |lambda_i + lambda_{81-i}| / lambda_max      <= 0.1, --quick 0.15 (the seed: 40
+                          Smale pairs; finite-time pairing errors shrink like 1/T)
+  sum_minus_compression   |sum of exponents - <tr J>| (Liouville; tr J from the densities alone)
+                          <= 1% of the sum's statistical error (RK4's det of the tangent map against the
+                          trapezoidal time integral of tr J: measured 2.5e-7 and 8.5e-6 with --quick)
+  lyapunov_sum            the sum itself, against its statistical error      |sum| <= 3 err (no net contraction)
+  near_zero_5pct          exponents with |lambda| < 0.05 lambda_max          reported (the seed: 8 pairs, 16;
+                          exactly 6 vanish in the limit: translations, momenta, time and energy)
+  kaplan_yorke_dimension, ks_entropy                                         reported
+Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors, and the ratio to K = 0
+(the directional difference costs 2K + 1 RHS evaluations per evaluation: reported, the 2K + 1 line drawn).
+
+Picture (OUT/lyapunov.png): left, lambda_i against i for both ratios with -lambda_{81-i} mirrored over it (the
+pairing); right, the cost against K.
+
+    /usr/bin/python3 drivers/python/lyapunov.py [--quick] [--out DIR] [--gallery]
+"""
+import sys
+
+import numpy as np
+
+from _common import Driver
+
+RATIOS = {"ratio1": 1.0 / 16.0, "ratio10": 0.625}  # e0 per particle; kinetic energy 1, 16 particles
+LABEL = {"ratio1": "internal/kinetic = 1", "ratio10": "internal/kinetic = 10"}
+COST_K = (0, 1, 8, 80)
+
+
+def main():
+    d = Driver("lyapunov", __doc__)
+    steps = 1000 if d.quick else 8000
+    cost_steps = 200 if d.quick else 400
+    spectra = {}
+    for label, e0 in RATIOS.items():
+        with d.simulation("lyapunov16", {"ts_max_steps": steps, "spam_e0": e0}, label=label) as sim:
+            s = d.run(sim)
+        f = s["figures"]
+        lam = np.array(f["exponents"])
+        spectra[label] = lam
+        lmax = d.figure("lyapunov_max", s, label=label, band=(0.05, 2.0))
+        d.figure("pairing_max", value=float(np.max(np.abs(lam + lam[::-1])) / lmax), label=label,
+                 band=(None, 0.15 if d.quick else 0.1),
+                 note="the seed: 40 Smale pairs")
+        err = f["lyapunov_sum_err"]
+        d.figure("sum_minus_compression", value=abs(f["lyapunov_sum"] - f["compression_rate"]), label=label,
+                 band=(None, 0.01 * err), note="Liouville: tr J = (1/2) d/dt sum ln rho")
+        d.figure("lyapunov_sum", s, label=label, band=(-3 * err, 3 * err), note=f"+- 3 x {err:.2g}")
+        d.figure("near_zero_5pct", value=int(np.sum(np.abs(lam) < 0.05 * lmax)), label=label, seed=16,
+                 note="the seed: 8 vanishing pairs; 6 vanish exactly")
+        d.figure("kaplan_yorke_dimension", s, label=label)
+        d.figure("ks_entropy", s, label=label)
+    cost = {}
+    for K in COST_K:
+        with d.simulation("lyapunov16", {"ts_max_steps": cost_steps, "spam_lyapunov": K, "spam_lyapunov_transient": 0},
+                          label=f"cost_K{K}") as sim:
+            s = d.run(sim)
+        cost[K] = s["cost"]["wall_seconds"] / s["figures"]["time"]
+    for K in COST_K:
+        d.figure("seconds_per_time", value=cost[K], label=f"K{K}")
+        if K:
+            d.figure("cost_ratio", value=cost[K] / cost[0], label=f"K{K}", note=f"2K + 1 = {2 * K + 1}")
+    if d.rank == 0:
+        picture(d, spectra, cost)
+    return d.finish()
+
+
+def picture(d, spectra, cost):
+    plt = d.pyplot()
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": [1.6, 1]})
+    for (label, lam), colour in zip(spectra.items(), ("tab:blue", "tab:red")):
+        i = np.arange(1, lam.size + 1)
+        ax.plot(i, lam, "o", ms=3.5, color=colour, label=LABEL[label])
+        ax.plot(i, -lam[::-1], "-", lw=0.7, color=colour, alpha=0.6, label=f"   -lambda(81 - i): Smale pairs")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("index i")
+    ax.set_ylabel("Lyapunov exponent lambda_i")
+    ax.set_title("16 smoothed particles, ideal gas, Lucy h = 1.5, periodic 4 x 12^(1/2): 80 exponents", fontsize=9)
+    ax.legend(fontsize=8)
+    K = np.array(COST_K[1:], dtype=float)
+    bx.loglog(K, [cost[k] / cost[0] for k in COST_K[1:]], "o-", label="measured wall time / (K = 0)")
+    bx.loglog(K, 2 * K + 1, "k:", label="2K + 1 RHS evaluations")
+    bx.set_xlabel("tangent vectors K")
+    bx.set_ylabel("cost relative to no vectors")
+    bx.set_title("cost of the directional-difference JVP", fontsize=9)
+    bx.legend(fontsize=8)
+    fig.tight_layout()
+    d.save(fig)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
