@@ -51,6 +51,8 @@ def rows(E, F):
     hi = lambda s, f: max(E["scenes"][s]["figures"][f"{f}_members"])  # noqa: E731
     iso = F["isomorph"]["figures"]
     chaos = F["chaos36"]["figures"]
+    lyap = F["lyapunov16"]["figures"]
+    pairing = max(abs(lyap["exponents"][i] + lyap["exponents"][-1 - i]) for i in range(len(lyap["exponents"]) // 2))
     return [
         ("periodic36", "36-particle periodic ideal gas, Lucy h = 1.5, RK4 dt = 0.05, 10^4 steps (5)",
          f"{ens(E, 'periodic36', 'internal_energy_rms_rel', 'internal-energy fluctuation', 3)}; "
@@ -85,6 +87,14 @@ def rows(E, F):
          f"{ens(E, 'couette_h15', 'heat_extracted_over_work', 'heat out / work')}",
          "1.28",
          "steady (heat out = work) but no shear flow: the bulk is a crystal the walls slide over, and the figure is their friction, which depends on the start"),
+        ("lyapunov16", "16 smoothed particles, triangular lattice in a periodic 4 x 12^(1/2) box, ideal gas, Lucy h = 1.5, "
+         "internal = kinetic energy, all 80 Lyapunov exponents (9)",
+         f"largest exponent {g(lyap['lyapunov_max'])} ± {g(lyap['lyapunov_max_err'], 2)}; sum {g(lyap['lyapunov_sum'], 2)} "
+         f"against the compression rate {g(lyap['compression_rate'], 2)}; largest pair sum |l_i + l_81-i| {g(pairing, 2)}; "
+         f"{lyap['lyapunov_near_zero']} exponents near zero",
+         "Smale pairs; 8 vanishing pairs (16 exponents)",
+         f"the pairs and the sum hold; over t = {g(lyap['lyapunov_time'], 3)} the small exponents still converge like 1/t, "
+         "so fewer than the seed's 16 are resolved as zero (drivers/python/lyapunov.py runs longer)"),
         ("tait_wave", "standing sound wave in a Tait liquid (c0 = 10), 1D lattice of 128, Lucy h = 2.5, RK4",
          f"{run(F, 'tait_wave', 'energy_drift_rel', 'energy drift')}; omega/k against SPH's discrete dispersion: `ctest -R sound_wave`",
          "sqrt(dP/drho) = 10", ""),
