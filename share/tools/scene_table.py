@@ -90,7 +90,7 @@ def rows(E, F):
         ("lyapunov16", "16 smoothed particles, triangular lattice in a periodic 4 x 12^(1/2) box, ideal gas, Lucy h = 1.5, "
          "internal = kinetic energy, all 80 Lyapunov exponents (9)",
          f"largest exponent {g(lyap['lyapunov_max'])} ± {g(lyap['lyapunov_max_err'], 2)}; sum {g(lyap['lyapunov_sum'], 2)} "
-         f"against the compression rate {g(lyap['compression_rate'], 2)}; largest pair sum |l_i + l_81-i| {g(pairing, 2)}; "
+         f"against the compression rate {g(lyap['compression_rate'], 2)}; largest pair sum l_i + l_(81-i) {g(pairing, 2)} in size; "
          f"{lyap['lyapunov_near_zero']} exponents near zero",
          "Smale pairs; 8 vanishing pairs (16 exponents)",
          f"the pairs and the sum hold; over t = {g(lyap['lyapunov_time'], 3)} the small exponents still converge like 1/t, "
