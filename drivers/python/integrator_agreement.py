@@ -24,6 +24,12 @@ layered state its bulk settles into (start_dependence.py), not the spread betwee
 times larger; a change of dt is a change of trajectory and can pick another state. The integrators are compared
 where that spread is the error: ensemble means of independent starts.
 
+What the full run shows (t = 2400, 2 ranks, 520 s): the ensembles agree. At dt 0.05 RK4 1.2051 +- 0.0084
+against the leapfrog's 1.2064 +- 0.0073 (z = 0.12); at dt 0.025 1.2106 +- 0.0060 against 1.2083 +- 0.0076
+(z = 0.24); each converged in dt (z = 0.54 and 0.19). The single runs, compared by their within-run errors,
+disagree by up to z = 3 (a leapfrog run at dt 0.025 sat in a state transferring 1.284): each run's error is
+0.0005-0.0008, the starts' scatter ~0.015.
+
 Picture (OUT/integrator_agreement.png): the windowed wall_momentum_transfer against time for each run,
 with each run's mean +- 3 err over its averaging range.
 
