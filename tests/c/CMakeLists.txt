@@ -43,6 +43,12 @@ spam_add_test(chaos36 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts 
 spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
 
+# A hot periodic36 gas (e0 1, kinetic energy 36) jumps past half the default skin within one step right after a
+# rebuild (the old code stopped after 82-603 steps): the skin grows and the run goes on, E drifting as RK4's does
+foreach(seed 0 1 2)
+  add_test(NAME periodic36_hot_seed${seed} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_skin.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES}/periodic36.opts ${seed} ${CMAKE_CURRENT_BINARY_DIR}/hot_seed${seed}.json)
+endforeach()
+
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)

@@ -60,6 +60,9 @@ static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char orig
     else {
       fclose(fp);
       remove(out->h5part);
+      /* an earlier run's output of the same name goes now: a run that fails or is killed leaves none that looks like its own */
+      remove(out->h5);
+      remove(out->xmf);
     }
   }
   PetscCall(ShareErrno(comm, &err));
@@ -71,8 +74,16 @@ static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char orig
     SETERRQ(comm, PETSC_ERR_FILE_OPEN, "Cannot write the particle output %s %s (temporary file %s): %s", origin, file, part, strerror(err));
   }
 
-  PetscCall(PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer));
-  PetscCall(PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE));
+  {
+    PetscErrorCode ierr = PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer);
+    if (!ierr) ierr = PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE);
+    if (ierr) { /* nothing half-made stays behind */
+      (void)PetscViewerDestroy(&out->viewer);
+      if (rank == 0) remove(out->h5part);
+      (void)PetscFree(out);
+    }
+    PetscCall(ierr);
+  }
   *outp = out;
   PetscFunctionReturn(0);
 }

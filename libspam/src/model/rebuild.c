@@ -120,32 +120,106 @@ PetscErrorCode SpamRebuild(SpamSim sim)
 }
 
 /* After each step: whether some stage went past half the skin (the step must be redone after a rebuild),
-   and whether the next step, at the present speeds, would; collective. */
+   and whether the next step, at the present speeds, would; also the step's largest jump, for the skin's
+   shrinking; collective. */
 PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
 {
   PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate;
   const PetscReal *x;
-  PetscReal        loc[3] = {0.0, 0.0, sim->list_overrun ? 1.0 : 0.0}, glob[3], dt;
+  PetscReal        loc[4] = {0.0, 0.0, sim->list_overrun ? 1.0 : 0.0, 0.0}, glob[4], dt;
 
   PetscFunctionBegin;
   PetscCall(VecGetArrayRead(sim->X, &x));
   for (PetscInt p = 0; p < n; p++) {
-    PetscReal d2 = 0.0, v2 = 0.0;
+    PetscReal d2 = 0.0, v2 = 0.0, j2 = 0.0;
     for (PetscInt d = 0; d < dim; d++) {
-      PetscReal dd = x[p * bs + d] - sim->nbr.xref[p * dim + d], vv = x[p * bs + dim + d];
+      PetscReal dd = x[p * bs + d] - sim->nbr.xref[p * dim + d], vv = x[p * bs + dim + d], jj = x[p * bs + d] - sim->uprev[p * bs + d];
       d2 += dd * dd;
       v2 += vv * vv;
+      j2 += jj * jj;
     }
     loc[0] = PetscMax(loc[0], d2);
     loc[1] = PetscMax(loc[1], v2);
+    loc[3] = PetscMax(loc[3], j2);
   }
   PetscCall(VecRestoreArrayRead(sim->X, &x));
-  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
+  PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
   glob[0] = PetscSqrtReal(glob[0]);
   glob[1] = PetscSqrtReal(glob[1]);
   PetscCall(TSGetTimeStep(sim->ts, &dt));
   sim->list_overrun = PETSC_FALSE;
+  sim->skin_jump    = PetscMax(sim->skin_jump, PetscSqrtReal(glob[3]));
   *redo             = (PetscBool)(glob[2] > 0.0);
   if (*redo || glob[0] + glob[1] * dt > 0.5 * sim->skin) sim->needs_rebuild = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
+{
+  PetscInt k;
+
+  PetscFunctionBegin;
+  sim->skin          = skin;
+  sim->rlist         = sim->rcut + skin;
+  sim->skin_max      = PetscMax(sim->skin_max, skin);
+  sim->needs_rebuild = PETSC_TRUE;
+  sim->skin_quiet    = 0;
+  sim->skin_jump     = 0.0;
+  sim->skin_changes++;
+  /* the history keeps the first changes and the last one */
+  k                      = PetscMin(sim->skin_nhist, (PetscInt)(sizeof(sim->skin_hist) / sizeof(sim->skin_hist[0])) - 1);
+  sim->skin_hist_step[k] = step;
+  sim->skin_hist[k]      = skin;
+  sim->skin_nhist        = k + 1;
+  PetscFunctionReturn(0);
+}
+
+/* The largest skin the halo allows: the list range must not exceed a subdomain's width in the directions that
+   exchange ghosts (periodic, or split between ranks); collective. */
+PetscErrorCode SpamSkinSetUp(SpamSim sim)
+{
+  PetscReal w = PETSC_MAX_REAL, gw, Lmax = 0.0;
+
+  PetscFunctionBegin;
+  for (PetscInt d = 0; d < sim->dim; d++) {
+    if (sim->periodic[d] || sim->proc_grid[d] > 1) w = PetscMin(w, sim->sub_hi[d] - sim->sub_lo[d]);
+    Lmax = PetscMax(Lmax, sim->L[d]);
+  }
+  PetscCall(MPIU_Allreduce(&w, &gw, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sim)));
+  if (gw == PETSC_MAX_REAL) gw = sim->rcut + Lmax; /* walls all round on one rank: a list past the box gains nothing */
+  sim->skin_start        = sim->skin;
+  sim->skin_max          = sim->skin;
+  sim->skin_bound        = PetscMax(gw - sim->rcut, sim->skin);
+  sim->skin_changes      = 0;
+  sim->skin_quiet        = 0;
+  sim->skin_jump         = 0.0;
+  sim->skin_nhist        = 1;
+  sim->skin_hist[0]      = sim->skin;
+  sim->skin_hist_step[0] = 0;
+  PetscFunctionReturn(0);
+}
+
+/* A fixed step that jumped past half the skin right after a rebuild: double the skin (at most to skin_bound) so
+   that the step can be redone; grown is false when the skin is already as large as the halo allows. */
+PetscErrorCode SpamSkinGrow(SpamSim sim, PetscInt step, PetscBool *grown)
+{
+  PetscReal skin = PetscMin(2.0 * sim->skin, sim->skin_bound);
+
+  PetscFunctionBegin;
+  *grown = (PetscBool)(skin > sim->skin * (1.0 + 1e-12));
+  if (*grown) PetscCall(SkinSet(sim, skin, step));
+  PetscFunctionReturn(0);
+}
+
+/* After an accepted step: a grown skin is halved again (not below -spam_skin) once 200 steps have gone by whose
+   largest jump is below an eighth of it, a quarter of the halved skin's half: the longer lists then only cost. */
+PetscErrorCode SpamSkinAfterStep(SpamSim sim, PetscInt step)
+{
+  PetscFunctionBegin;
+  if (sim->skin <= sim->skin_start) PetscFunctionReturn(0);
+  if (++sim->skin_quiet < 200) PetscFunctionReturn(0);
+  if (sim->skin_jump < 0.125 * sim->skin) PetscCall(SkinSet(sim, PetscMax(0.5 * sim->skin, sim->skin_start), step));
+  sim->skin_quiet = 0;
+  sim->skin_jump  = 0.0;
   PetscFunctionReturn(0);
 }

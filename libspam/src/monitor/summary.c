@@ -1,7 +1,9 @@
 /* Figures and the JSON summary: the run's figures, the references given as -spam_ref_<figure>, its cost,
    and every option in the database. Written to FILE.part and renamed, so no half-written summary remains. */
 #include <spam/impl/simimpl.h>
+#include <errno.h>
 #include <stdio.h>
+#include <string.h>
 
 /* The figure named name, created if new (its value released if it had one). */
 static PetscErrorCode FigureSlot(SpamSim sim, const char name[], SpamFigure **fig)
@@ -274,6 +276,83 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
   PetscFunctionReturn(0);
 }
 
+/* The summary's header up to its monitors' sections; rank 0 only. */
+static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscMPIInt size)
+{
+  PetscReal  wall;
+  PetscInt64 rhs, pairs;
+
+  PetscFunctionBegin;
+  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
+  fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
+  JSONString(fp, sim->scene_type);
+  fprintf(fp, ",\n  \"name\": ");
+  JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene_type);
+  fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"headline\": [", sim->nglobal, size);
+  for (PetscInt k = 0; k < sim->nheadline; k++) {
+    if (k) fprintf(fp, ", ");
+    JSONString(fp, sim->headline[k]);
+  }
+  fprintf(fp, "],\n  \"figures\": {");
+  for (PetscInt k = 0; k < sim->nfigures; k++) {
+    fprintf(fp, "%s\n    ", k ? "," : "");
+    JSONString(fp, sim->figures[k].name);
+    fprintf(fp, ": ");
+    JSONFigure(fp, &sim->figures[k]);
+  }
+  fprintf(fp, "\n  },\n  \"reference\": {");
+  PetscCall(JSONReferences(fp, sim, "ref"));
+  fprintf(fp, "\n  },\n  \"theory\": {");
+  PetscCall(JSONReferences(fp, sim, "theory"));
+  fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
+  JSONNumber(fp, wall);
+  fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
+  /* the Verlet skin adapts where a fixed step would have stopped (solve.c): where it went */
+  fprintf(fp, ",\n    \"skin_start\": ");
+  JSONNumber(fp, sim->skin_start);
+  fprintf(fp, ",\n    \"skin_final\": ");
+  JSONNumber(fp, sim->skin);
+  fprintf(fp, ",\n    \"skin_max\": ");
+  JSONNumber(fp, sim->skin_max);
+  fprintf(fp, ",\n    \"skin_changes\": %lld,\n    \"skin_history\": [", (long long)sim->skin_changes);
+  for (PetscInt k = 0; k < sim->skin_nhist; k++) {
+    fprintf(fp, "%s[%" PetscInt_FMT ", ", k ? ", " : "", sim->skin_hist_step[k]);
+    JSONNumber(fp, sim->skin_hist[k]);
+    fprintf(fp, "]");
+  }
+  fprintf(fp, "]\n  },\n  \"options\": ");
+  JSONOptions(fp, all);
+  PetscFunctionReturn(0);
+}
+
+/* Before the first step: the summary's directory must take a file (probed with FILE.part, removed again), so that a
+   bad path stops the run before it costs anything; and (clear) a summary of an earlier run under the same name is removed,
+   so that a run that fails or is killed leaves none that looks like its own. Collective. */
+PetscErrorCode SpamSummaryPrepare(SpamSim sim, const char file[], PetscBool clear)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt rank;
+  int         err = 0;
+  char        part[PETSC_MAX_PATH_LEN + 8];
+
+  PetscFunctionBegin;
+  if (!file || !file[0]) PetscFunctionReturn(0);
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
+  if (rank == 0) {
+    FILE *fp = fopen(part, "w");
+    if (!fp) err = errno ? errno : EIO;
+    else {
+      (void)fclose(fp);
+      (void)remove(part);
+      if (clear) (void)remove(file);
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s: %s", file, strerror(err));
+  PetscFunctionReturn(0);
+}
+
 /*@C
   SpamSimWriteSummary - Writes the JSON summary: figures, references, cost, every option, the monitors' series; under FILE.part, then renamed
 
@@ -289,54 +368,39 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
 @*/
 PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
 {
-  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt rank, size;
-  char        part[PETSC_MAX_PATH_LEN + 8], *all;
-  PetscReal   wall;
-  PetscInt64  rhs, pairs;
-  FILE       *fp = NULL;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt    rank, size;
+  char           part[PETSC_MAX_PATH_LEN + 8], *all;
+  FILE          *fp   = NULL;
+  int            err  = 0;
+  PetscErrorCode ierr = 0, jerr;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
+  PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
   if (rank == 0) {
-    PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
     fp = fopen(part, "w");
-    PetscCheck(fp, PETSC_COMM_SELF, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s", file);
-    fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
-    JSONString(fp, sim->scene_type);
-    fprintf(fp, ",\n  \"name\": ");
-    JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene_type);
-    fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"headline\": [", sim->nglobal, size);
-    for (PetscInt k = 0; k < sim->nheadline; k++) {
-      if (k) fprintf(fp, ", ");
-      JSONString(fp, sim->headline[k]);
-    }
-    fprintf(fp, "],\n  \"figures\": {");
-    for (PetscInt k = 0; k < sim->nfigures; k++) {
-      fprintf(fp, "%s\n    ", k ? "," : "");
-      JSONString(fp, sim->figures[k].name);
-      fprintf(fp, ": ");
-      JSONFigure(fp, &sim->figures[k]);
-    }
-    fprintf(fp, "\n  },\n  \"reference\": {");
-    PetscCall(JSONReferences(fp, sim, "ref"));
-    fprintf(fp, "\n  },\n  \"theory\": {");
-    PetscCall(JSONReferences(fp, sim, "theory"));
-    fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
-    JSONNumber(fp, wall);
-    fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld\n  },\n  \"options\": ", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
-    JSONOptions(fp, all);
+    if (!fp) err = errno ? errno : EIO;
   }
-  PetscCall(SpamSimMonitorsJSON(sim, fp)); /* collective */
+  PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm)); /* every rank stops, not rank 0 alone before a collective */
+  if (err) PetscCall(PetscFree(all));
+  PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s: %s", file, strerror(err));
+  if (rank == 0) ierr = SummaryHead(sim, fp, all, size);
+  jerr = SpamSimMonitorsJSON(sim, fp); /* collective */
+  if (!ierr) ierr = jerr;
   if (rank == 0) {
-    fprintf(fp, "\n}\n");
-    PetscCheck(fclose(fp) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed", file);
-    PetscCheck(rename(part, file) == 0, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Cannot move %s to -spam_summary %s", part, file);
+    /* on every failure the .part goes: no half-written summary stays behind */
+    if (!ierr) fprintf(fp, "\n}\n");
+    if (ferror(fp)) err = errno ? errno : EIO;
+    if (fclose(fp) && !err) err = errno ? errno : EIO;
+    if (!ierr && !err && rename(part, file)) err = errno ? errno : EIO;
+    if (ierr || err) (void)remove(part);
   }
   PetscCall(PetscFree(all));
+  PetscCall(ierr);
+  PetscCheck(!err, PETSC_COMM_SELF, PETSC_ERR_FILE_WRITE, "Writing the summary -spam_summary %s failed: %s", file, strerror(err));
   PetscFunctionReturn(0);
 }
 
@@ -400,5 +464,7 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));
+  if (sim->skin_changes)
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Verlet skin: -spam_skin %g, grown to at most %g where a step jumped past half of it, %g at the end (%" PetscInt_FMT " changes)\n", (double)sim->skin_start, (double)sim->skin_max, (double)sim->skin, sim->skin_changes));
   PetscFunctionReturn(0);
 }

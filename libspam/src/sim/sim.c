@@ -316,6 +316,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   if (sim->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
   if (sim->ensemble) { /* the members set themselves up, one by one, in SpamSimSolve() */
+    PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_TRUE));
     sim->setupcalled = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
@@ -458,13 +459,17 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   PetscCall(SpamDecompositionSetUp(sim));
+  PetscCall(SpamSkinSetUp(sim));
 
   PetscCall(SpamRebuild(sim));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
   /* every object has read its options now, and nothing is written yet: a mistake leaves no output behind */
   if (sim->check_unused) PetscCall(SpamOptionsCheckUnused(comm, ((PetscObject)sim)->options, sim->nstrict, (const char *const *)sim->strict, sim->check_unused_print));
+  if (!sim->is_twin) PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_FALSE));
   if (!sim->is_twin && sim->output_file[0]) PetscCall(SpamOutputOpen(sim));
+  /* the run starts: an earlier summary of the same name goes, so that none can pass for this run's */
+  if (!sim->is_twin) PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_TRUE));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
   PetscCall(SpamSimMonitorsStart(sim));

@@ -26,17 +26,22 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   }
   for (PetscInt attempt = 0; redo; attempt++) {
     /* a second overrun right after a rebuild means the step itself is longer than the skin allows:
-       an adaptive scheme retries with half the step; with a fixed step the method has failed, and the
-       run stops as unstable */
+       an adaptive scheme retries with half the step; with a fixed step the skin grows (the step is the
+       user's), and only once it is as large as the subdomains allow does the run stop as unstable */
     PetscCheck(fixed || attempt < 10, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin", (double)sim->skin, (double)dt0);
     if (fixed && attempt >= 2) {
-      sim->unstable        = PETSC_TRUE;
-      sim->unstable_step   = step0 + 1;
-      sim->unstable_reason = 4;
-      PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin (-spam_skin %g) in one step of %g; the run stops here\n", step0 + 1, (double)sim->skin, (double)dt0));
-      break;
+      PetscBool grown;
+      PetscCall(SpamSkinGrow(sim, step0 + 1, &grown));
+      if (!grown) {
+        sim->unstable        = PETSC_TRUE;
+        sim->unstable_step   = step0 + 1;
+        sim->unstable_reason = 4;
+        PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin %g (-spam_skin %g, grown to the most the subdomains allow) in one step of %g; the run stops here\n", step0 + 1,
+                              (double)sim->skin, (double)sim->skin_start, (double)dt0));
+        break;
+      }
     }
-    if (attempt >= 2) dt0 *= 0.5;
+    if (!fixed && attempt >= 2) dt0 *= 0.5;
     if (attempt) {
       PetscReal *u;
       PetscCall(VecGetArray(sim->X, &u));
@@ -65,6 +70,7 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
     PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
     PetscCall(SpamCheckDisplacement(sim, &redo));
   }
+  if (fixed && !sim->unstable) PetscCall(SpamSkinAfterStep(sim, step0 + 1));
   PetscCall(TSPostStep(sim->ts));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
@@ -112,6 +118,22 @@ PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
   PetscFunctionReturn(0);
 }
 
+/* The figures, the last frame and the summary of a finished run. */
+static PetscErrorCode SpamSimFinish_Private(SpamSim sim)
+{
+  PetscInt step;
+
+  PetscFunctionBegin;
+  PetscCall(SpamSimMonitorsFinish(sim));
+  if (sim->output) {
+    PetscCall(TSGetStepNumber(sim->ts, &step));
+    if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */
+    PetscCall(SpamOutputClose(sim, PETSC_TRUE));
+  }
+  if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));
+  PetscFunctionReturn(0);
+}
+
 /*@C
   SpamSimSolve - Runs to -ts_max_steps or -ts_max_time, computes the run's figures and writes the summary and output
 
@@ -134,8 +156,9 @@ PetscErrorCode SpamSimAdvance(SpamSim sim, PetscInt nsteps, PetscReal tmax)
 @*/
 PetscErrorCode SpamSimSolve(SpamSim sim)
 {
-  PetscInt  maxsteps, step;
-  PetscReal maxtime;
+  PetscInt       maxsteps, step;
+  PetscReal      maxtime;
+  PetscErrorCode ierr;
 
   PetscFunctionBegin;
   PetscCall(SpamSimSetUp(sim));
@@ -148,13 +171,12 @@ PetscErrorCode SpamSimSolve(SpamSim sim)
   PetscCall(TSGetMaxTime(sim->ts, &maxtime));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(SpamSimAdvance(sim, maxsteps - step, maxtime));
-  PetscCall(SpamSimMonitorsFinish(sim));
-  if (sim->output) {
-    PetscCall(TSGetStepNumber(sim->ts, &step));
-    if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */
-    PetscCall(SpamOutputClose(sim, PETSC_TRUE));
+  ierr = SpamSimFinish_Private(sim);
+  if (ierr) { /* the output is not the run's: its .part files go */
+    sim->failed = PETSC_TRUE;
+    if (sim->output) (void)SpamOutputClose(sim, PETSC_FALSE);
   }
-  if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));
+  PetscCall(ierr);
   PetscFunctionReturn(0);
 }
 

@@ -12,6 +12,9 @@ PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSkinGrow(SpamSim, PetscInt, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 
 #endif

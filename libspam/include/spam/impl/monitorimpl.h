@@ -77,6 +77,7 @@ PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsObserve(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsFinish(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsJSON(SpamSim, FILE *);
+PETSC_INTERN PetscErrorCode SpamSummaryPrepare(SpamSim, const char[], PetscBool);
 
 /* the built-in monitors, added by SpamSimSetUp in this order */
 PETSC_INTERN PetscErrorCode SpamMonitorAddEnergy(SpamSim);

@@ -89,6 +89,12 @@ struct _p_SpamSim {
   PetscBool     has_walls;                   /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
+  /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
+     a rebuild (up to skin_bound, what the subdomains allow), shrunk back towards skin_start once it is wasteful */
+  PetscReal     skin_start, skin_bound, skin_max, skin_jump;
+  PetscInt      skin_changes, skin_quiet, skin_nhist;
+  PetscInt      skin_hist_step[8];
+  PetscReal     skin_hist[8];
   PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
   PetscBool     artvisc;                                 /* alpha > 0 or beta > 0 */
   PetscInt      aux_c;                                   /* the sound speed's slot in xaux, -1 unless a term registered it */
