@@ -34,6 +34,7 @@ PETSC_EXTERN PetscErrorCode SpamFinalizePackage(void);
 /* Options files (includes relative to the including file, duplicates and cycles as errors) and options nothing read */
 PETSC_EXTERN PetscErrorCode SpamInitialize(int *, char ***, const char[], const char[]);
 PETSC_EXTERN PetscErrorCode SpamOptionsInsertFile(PetscOptions, const char[]);
+PETSC_EXTERN PetscErrorCode SpamOptionsCopy(PetscOptions, PetscOptions);
 PETSC_EXTERN PetscErrorCode SpamOptionsCheckUnused(MPI_Comm, PetscOptions, PetscInt, const char *const[], PetscBool);
 PETSC_EXTERN PetscErrorCode SpamOptionsErrorMessage(PetscOptions, const char[], char[], size_t);
 

@@ -49,6 +49,11 @@ foreach(seed 0 1 2)
   add_test(NAME periodic36_hot_seed${seed} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_skin.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES}/periodic36.opts ${seed} ${CMAKE_CURRENT_BINARY_DIR}/hot_seed${seed}.json)
 endforeach()
 
+# The twin's database is a copy of (name, value) pairs: a value with blanks stays one value, not options of the twin
+# (text re-read gave chaos_separation_final 11.08 here); the figure of the plain name, to ten digits
+spam_add_test(chaos36_value_with_blanks 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 300 -spam_name "a -spam_h 2.5"
+  -check "chaos_separation_final>=9.329588e-12,chaos_separation_final<=9.329589e-12")
+
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)

@@ -181,7 +181,15 @@ def _format_value(value):
     if isinstance(value, float):
         return repr(value)  # shortest text that reads back as the same double
     if isinstance(value, (list, tuple, np.ndarray)):
-        return ",".join(_format_value(v) for v in value)  # PETSc arrays: -spam_lattice_n 6,6
+        # PETSc arrays: -spam_lattice_n 6,6; numbers and bools only, so that no element can bring a comma,
+        # a blank or a quote of its own (names go as one comma-separated string: spam_headline="a,b")
+        for v in (value.tolist() if isinstance(value, np.ndarray) else value):
+            if isinstance(v, np.generic):
+                v = v.item()
+            if not isinstance(v, (bool, int, float)):
+                raise ValueError(f"option list values take numbers or bools, not {type(v).__name__} {v!r}: "
+                                 f"give names as one comma-separated string")
+        return ",".join(_format_value(v) for v in value)
     if isinstance(value, os.PathLike):
         value = os.fspath(value)
     if isinstance(value, str):

@@ -354,15 +354,12 @@ static PetscErrorCode FlatSimDestroy(spam_sim **sp)
 static PetscErrorCode FlatSimCreate(spam_sim **out)
 {
   spam_sim *s;
-  char     *all;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&s));
   *out = s; /* from here on a failure leaves something for spam_sim_create to destroy */
   PetscCall(PetscOptionsCreate(&s->options));
-  PetscCall(PetscOptionsGetAll(NULL, &all));
-  PetscCall(PetscOptionsInsertString(s->options, all));
-  PetscCall(PetscFree(all));
+  PetscCall(SpamOptionsCopy(NULL, s->options)); /* pairs, not text: a value with blanks stays one value */
   PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &s->sim));
   PetscCall(PetscObjectSetOptions((PetscObject)s->sim, s->options));
   PetscFunctionReturn(0);

@@ -188,6 +188,61 @@ static PetscErrorCode OptionsInsertFile(PetscOptions options, const char path[],
 }
 
 /*@C
+  SpamOptionsCopy - Copies every option of one database into another as (name, value) pairs, so that no value is
+  ever read again as text (a value with blanks stays one value)
+
+  Not collective
+
+  Input Parameters:
++ from - the database copied (NULL: the global one); which of its options count as used does not change
+- to - the database that receives them (its own options of the same names are replaced)
+
+  Notes:
+  PETSc 3.18 has no copy of a database: its text (PetscOptionsGetAll()) is walked name by name, each value taken
+  from the database itself (PetscOptionsLeftGet() for those not yet used, PetscOptionsFindPair() for the others,
+  which marks nothing new), and its length skipped.
+
+  Level: developer
+
+.seealso: SpamOptionsInsertFile()
+@*/
+PetscErrorCode SpamOptionsCopy(PetscOptions from, PetscOptions to)
+{
+  char    *all, *at, **lnames, **lvalues;
+  PetscInt nleft;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetAll(from, &all));
+  PetscCall(PetscOptionsLeftGet(from, &nleft, &lnames, &lvalues));
+  for (at = all; *at;) {
+    char        name[512];
+    const char *value = NULL;
+    size_t      n     = strcspn(at, " "), vlen;
+    PetscBool   found = PETSC_FALSE;
+
+    PetscCheck(at[0] == '-' && n < sizeof(name), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the options database at: %.40s", at);
+    PetscCall(PetscStrncpy(name, at, n + 1));
+    for (PetscInt k = 0; k < nleft && !found; k++) {
+      PetscCall(PetscStrcasecmp(lnames[k], name + 1, &found));
+      if (found) value = lvalues[k];
+    }
+    if (!found) PetscCall(PetscOptionsFindPair(from, NULL, name, &value, &found)); /* used already: nothing changes */
+    PetscCheck(found, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the option %s", name);
+    at += n;
+    if (value) {
+      PetscCall(PetscStrlen(value, &vlen));
+      PetscCheck(at[0] == ' ' && !strncmp(at + 1, value, vlen), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the option %s", name);
+      at += 1 + vlen;
+    }
+    while (*at == ' ') at++;
+    PetscCall(PetscOptionsSetValue(to, name, value));
+  }
+  PetscCall(PetscOptionsLeftRestore(from, &nleft, &lnames, &lvalues));
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*@C
   SpamOptionsInsertFile - Inserts the options of a file into a database: one option a line, -name [value], # comments
 
   Not collective (every rank reads the file)

@@ -223,7 +223,6 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
 {
   PetscOptions opts;
-  char        *all;
   PetscBool    iso;
 
   PetscFunctionBegin;
@@ -234,9 +233,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
     PetscCheck(isen && sim->default_type == SPAM_TYPE_FLUID, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_twin isomorph compares an isentropic SPAM fluid with MD: it needs -spam_model spam -spam_eos isentropic");
   }
   PetscCall(PetscOptionsCreate(&opts));
-  PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
-  PetscCall(PetscOptionsInsertString(opts, all));
-  PetscCall(PetscFree(all));
+  PetscCall(SpamOptionsCopy(((PetscObject)sim)->options, opts)); /* pairs, not text: a value with blanks stays one value */
   PetscCall(PetscOptionsClearValue(opts, "-spam_summary"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_output"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_monitor"));
