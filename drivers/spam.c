@@ -129,7 +129,7 @@ static PetscErrorCode DriverErrorHandler(MPI_Comm comm, int line, const char *fu
   return n;
 }
 
-static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping)
+static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping, PetscBool *unstable)
 {
   SpamSim      sim;
   PetscBool    view = PETSC_FALSE, debug = PETSC_FALSE;
@@ -166,6 +166,12 @@ static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files,
   if (view) PetscCall(SpamSimView(sim, PETSC_VIEWER_STDOUT_WORLD));
   PetscCall(SpamSimSolve(sim));
   PetscCall(SpamSimViewFigures(sim, PETSC_VIEWER_STDOUT_WORLD));
+  {
+    PetscReal u = 0.0;
+    PetscBool found;
+    PetscCall(SpamSimGetFigure(sim, "unstable", &u, &found));
+    *unstable = (PetscBool)(found && u != 0.0);
+  }
   PetscCall(SpamSimDestroy(&sim));
   PetscFunctionReturn(0);
 }
@@ -174,7 +180,7 @@ int main(int argc, char **argv)
 {
   PetscErrorCode ierr;
   PetscMPIInt    size    = 1;
-  PetscBool      helping = PETSC_FALSE;
+  PetscBool      helping = PETSC_FALSE, unstable = PETSC_FALSE;
   char         **files;
   int            nfiles = 0, kept = 1;
 
@@ -199,7 +205,7 @@ int main(int argc, char **argv)
 
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
-  ierr = DriverRun(argc, argv, nfiles, files, helping);
+  ierr = DriverRun(argc, argv, nfiles, files, helping, &unstable);
   free(files);
   free(help_text);
   if (ierr) {
@@ -209,5 +215,6 @@ int main(int argc, char **argv)
     return 1;
   }
   ierr = PetscFinalize();
-  return ierr ? 1 : 0;
+  /* a run the library stopped as unstable has its figures and summary, and exit status 3 (README) */
+  return ierr ? 1 : (unstable ? 3 : 0);
 }

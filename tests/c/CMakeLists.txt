@@ -54,6 +54,14 @@ endforeach()
 spam_add_test(chaos36_value_with_blanks 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 300 -spam_name "a -spam_h 2.5"
   -check "chaos_separation_final>=9.329588e-12,chaos_separation_final<=9.329589e-12")
 
+# A negative internal energy of the ideal gas (a long step of a hot, nearly cold gas) is a state the EOS cannot
+# hold: the run stops as unstable, reason 5, naming the particle and its e; the driver exits 3, its summary written
+spam_add_test(ideal_negative_e 1 check_figures ${P36} -spam_e0 1e-2 -spam_kinetic_energy 36 -ts_dt 0.5 -ts_max_steps 100
+  -check "unstable>=1,unstable_reason>=5,unstable_reason<=5,unstable_particle>=0,unstable_e<=0")
+set_tests_properties(ideal_negative_e PROPERTIES PASS_REGULAR_EXPRESSION "-spam_eos ideal: particle [0-9]+ has internal energy e = -[0-9.e-]+ at density" FAIL_REGULAR_EXPRESSION "FAILED|bounds failed")
+add_test(NAME unstable_exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unstable_status.sh ${CMAKE_CURRENT_BINARY_DIR}/unstable_status.json "UNSTABLE at step [0-9]+: a density and energy"
+  -- $<TARGET_FILE:spam_driver> ${P36} -spam_e0 1e-2 -spam_kinetic_energy 36 -ts_dt 0.5 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)

@@ -6,7 +6,7 @@ static PetscBool IdealState(const struct _p_SpamEOS *eos, PetscReal rho, PetscRe
   *P      = rho * e;
   *P_rho2 = e / rho;
   *T      = eos->mass * e;
-  return PETSC_TRUE;
+  return (PetscBool)(e >= 0.0); /* a negative (or NaN) e is no state of a gas: kT < 0 */
 }
 
 static void IdealDerivatives(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde)

@@ -6,6 +6,32 @@
 static const char *const SpamUnstableWhy[] =
   {"", "energy growth past -spam_blowup_energy", "a NaN in the state", "a particle left the box", "a particle jumped past the skin", "a density and energy outside the range of the equation of state -spam_eos"};
 
+/* Which particle the EOS could not hold, and its state: the lowest id over the ranks; collective. */
+static PetscErrorCode EOSInvalidDetail(SpamSim sim)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
+  PetscInt  id = PETSC_MAX_INT, gid, count = sim->stage_eos_invalid, gcount, *pid;
+  PetscReal st[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, gst[2];
+
+  PetscFunctionBegin;
+  if (sim->stage_eos_invalid) {
+    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+    id = pid[sim->stage_eos_invalid_index];
+    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  }
+  PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
+  PetscCall(MPIU_Allreduce(&count, &gcount, 1, MPIU_INT, MPI_SUM, comm));
+  if (id == gid) {
+    st[0] = sim->stage_eos_invalid_rho;
+    st[1] = sim->stage_eos_invalid_e;
+  }
+  PetscCall(MPIU_Allreduce(st, gst, 2, MPIU_REAL, MPIU_MAX, comm));
+  sim->unstable_particle = gid;
+  sim->unstable_e        = gst[1];
+  PetscCall(PetscSNPrintf(sim->unstable_detail, sizeof(sim->unstable_detail), " %s: particle %" PetscInt_FMT " has internal energy e = %g at density rho = %g (%" PetscInt_FMT " particle%s so)", sim->eos_type, gid, (double)gst[1], (double)gst[0], gcount, gcount == 1 ? "" : "s"));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   const SpamEnergies *en  = &o->en;
@@ -28,10 +54,12 @@ static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObserva
     }
   PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   if (glob) {
-    sim->unstable        = PETSC_TRUE;
-    sim->unstable_step   = o->step;
-    sim->unstable_reason = glob;
-    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s; the run stops here\n", o->step, SpamUnstableWhy[glob]));
+    sim->unstable           = PETSC_TRUE;
+    sim->unstable_step      = o->step;
+    sim->unstable_reason    = glob;
+    sim->unstable_detail[0] = 0;
+    if (glob == 5) PetscCall(EOSInvalidDetail(sim));
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s%s; the run stops here\n", o->step, SpamUnstableWhy[glob], sim->unstable_detail));
   }
   PetscFunctionReturn(0);
 }
@@ -45,6 +73,10 @@ static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->unstable_step));
     PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->unstable_reason));
     PetscCall(SpamSimSetFigureString(sim, "unstable_why", SpamUnstableWhy[sim->unstable_reason]));
+    if (sim->unstable_reason == 5) {
+      PetscCall(SpamSimSetFigure(sim, "unstable_particle", (PetscReal)sim->unstable_particle));
+      PetscCall(SpamSimSetFigure(sim, "unstable_e", sim->unstable_e));
+    }
   }
   PetscFunctionReturn(0);
 }

@@ -122,7 +122,11 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   for (PetscInt i = 0; i < n; i++) {
     PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
     if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && sim->ptype[i] == SPAM_TYPE_FLUID) {
-      if (!sim->stage_eos_invalid++) sim->stage_eos_invalid_index = i;
+      if (!sim->stage_eos_invalid++) {
+        sim->stage_eos_invalid_index = i;
+        sim->stage_eos_invalid_rho   = a[SPAM_AUX_RHO];
+        sim->stage_eos_invalid_e     = e;
+      }
     }
     if (sim->ptype[i] != SPAM_TYPE_FLUID) continue;
     sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));

@@ -155,9 +155,13 @@ struct _p_SpamSim {
   PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
-  PetscReal      vmax2;                                      /* largest speed squared at the last observation (0 before any) */
-  PetscReal      blowup_energy;                              /* a relative energy change beyond this stops the run as unstable */
-  PetscBool      unstable;                                   /* the run stopped: energy growth, NaN, or a particle out of the box */
+  PetscReal      stage_eos_invalid_rho, stage_eos_invalid_e; /* ... and its state */
+  char           unstable_detail[256];                       /* which particle, which quantity */
+  PetscInt       unstable_particle;
+  PetscReal      unstable_e;
+  PetscReal      vmax2;         /* largest speed squared at the last observation (0 before any) */
+  PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
+  PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
   PetscInt       unstable_step, unstable_reason;
   SpamFigure    *figures;
   PetscInt       nfigures, capfigures;
