@@ -35,6 +35,7 @@ PETSC_EXTERN PetscErrorCode SpamFinalizePackage(void);
 PETSC_EXTERN PetscErrorCode SpamInitialize(int *, char ***, const char[], const char[]);
 PETSC_EXTERN PetscErrorCode SpamOptionsInsertFile(PetscOptions, const char[]);
 PETSC_EXTERN PetscErrorCode SpamOptionsCopy(PetscOptions, PetscOptions);
+PETSC_EXTERN PetscErrorCode SpamOptionsCheckFinite(MPI_Comm, PetscOptions);
 PETSC_EXTERN PetscErrorCode SpamOptionsCheckUnused(MPI_Comm, PetscOptions, PetscInt, const char *const[], PetscBool);
 PETSC_EXTERN PetscErrorCode SpamOptionsErrorMessage(PetscOptions, const char[], char[], size_t);
 

@@ -3,6 +3,14 @@
    vectors need); the wrap into the box is a per-particle offset fixed between rebuilds. */
 #include <spam/impl/simimpl.h>
 
+/* floor(q) clamped to [0, n - 1], NaN to 0: a real that does not fit a PetscInt must not be cast (undefined) */
+static inline PetscInt CellIndex(PetscReal q, PetscInt n)
+{
+  if (!(q >= 1.0)) return 0;
+  if (q >= (PetscReal)(n - 1)) return n - 1;
+  return (PetscInt)q;
+}
+
 /* Owned particles in cell order (cells of the list range over this rank's subdomain): neighbours then sit
    close in memory. A counting sort, then every per-particle swarm field permuted the same way. */
 static PetscErrorCode SortByCell(SpamSim sim)
@@ -15,7 +23,7 @@ static PetscErrorCode SortByCell(SpamSim sim)
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
   if (n < 2) PetscFunctionReturn(0);
   for (PetscInt d = 0; d < dim; d++) {
-    nc[d] = PetscMax(1, (PetscInt)((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rlist));
+    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rlist, 1000001));
     ncell *= nc[d];
   }
   PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->ncarrier, &start, n, &perm));
@@ -34,8 +42,8 @@ static PetscErrorCode SortByCell(SpamSim sim)
       PetscReal x = u[p * bs + d], w = sim->sub_hi[d] - sim->sub_lo[d];
       PetscInt  k;
       if (sim->periodic[d]) x -= sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
-      k = (PetscInt)PetscFloorReal((x - sim->sub_lo[d]) / w * nc[d]);
-      c = c * nc[d] + PetscMin(PetscMax(k, 0), nc[d] - 1);
+      k = CellIndex((x - sim->sub_lo[d]) / w * nc[d], nc[d]);
+      c = c * nc[d] + k;
     }
     cell[p] = c;
     start[c + 1]++;

@@ -14,6 +14,14 @@ static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, Petsc
   PetscFunctionReturn(0);
 }
 
+/* floor(q) clamped to [0, n - 1], NaN to 0: a real that does not fit a PetscInt must not be cast (undefined) */
+static inline PetscInt CellIndex(PetscReal q, PetscInt n)
+{
+  if (!(q >= 1.0)) return 0;
+  if (q >= (PetscReal)(n - 1)) return n - 1;
+  return (PetscInt)q;
+}
+
 PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 {
   SpamNeighbors   *nb  = &sim->nbr;
@@ -35,7 +43,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     }
   for (PetscInt d = 0; d < dim; d++) {
     if (ntot == 0) lo[d] = hi[d] = 0.0;
-    nc[d] = (PetscInt)PetscFloorReal((hi[d] - lo[d]) / sim->rlist);
+    nc[d] = CellIndex((hi[d] - lo[d]) / sim->rlist, 8 * (ntot + 8) + 1); /* huge or NaN spreads: bounded before the cast */
     if (nc[d] < 1) nc[d] = 1;
     while (nc[d] > 1 && ncell * nc[d] > 8 * (ntot + 8)) nc[d]--; /* sparse or strung-out sets: bound the cell count */
     cw[d] = (hi[d] - lo[d]) / nc[d];
@@ -47,10 +55,8 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
   for (PetscInt p = 0; p < ntot; p++) {
     PetscInt c = 0;
     for (PetscInt d = dim - 1; d >= 0; d--) {
-      PetscInt k = (PetscInt)((x[p * nvar + d] - lo[d]) / cw[d]);
-      if (k >= nc[d]) k = nc[d] - 1;
-      if (k < 0) k = 0;
-      c = c * nc[d] + k;
+      PetscInt k = CellIndex((x[p * nvar + d] - lo[d]) / cw[d], nc[d]);
+      c          = c * nc[d] + k;
     }
     cell[p] = c;
     start[c + 1]++;

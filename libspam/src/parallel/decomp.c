@@ -1,6 +1,14 @@
 /* The box decomposition: a DMDA of interaction-range cells, used only for its ownership ranges. */
 #include <spam/impl/simimpl.h>
 
+/* floor(q) clamped to [0, n - 1], NaN to 0: a real that does not fit a PetscInt must not be cast (undefined) */
+static inline PetscInt CellIndex(PetscReal q, PetscInt n)
+{
+  if (!(q >= 1.0)) return 0;
+  if (q >= (PetscReal)(n - 1)) return n - 1;
+  return (PetscInt)q;
+}
+
 PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
 {
   MPI_Comm        comm = PetscObjectComm((PetscObject)sim);
@@ -13,8 +21,11 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   for (PetscInt d = 0; d < sim->dim; d++) {
-    M[d] = (PetscInt)PetscFloorReal(sim->L[d] / sim->rlist);
-    if (M[d] < 1) M[d] = 1;
+    PetscReal q = sim->L[d] / sim->rlist;
+    /* cells of the list range, counted in reals first: a tiny h or a huge box must not overflow the count */
+    PetscCheck(PetscIsNormalReal(sim->L[d]) && PetscIsNormalReal(sim->rlist) && q < 1e6 && (PetscReal)ncells * PetscMax(q, 1.0) < 1e8, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is %g wide in direction %" PetscInt_FMT ", %g times the list range %g (-spam_h %g plus -spam_skin %g): at most 1e6 cells a direction and 1e8 in all; enlarge -spam_h or make the box (its scene's size options) smaller",
+               (double)sim->L[d], d, (double)q, (double)sim->rlist, (double)sim->h, (double)sim->skin);
+    M[d] = PetscMax(1, CellIndex(q, PETSC_MAX_INT));
     ncells *= M[d];
     bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
   }
@@ -62,9 +73,7 @@ PetscErrorCode SpamOwnerRank(SpamSim sim, const PetscReal x[], PetscMPIInt *owne
     PetscInt  c, lo = 0, hi = sim->proc_grid[d];
 
     if (sim->periodic[d]) s -= sim->ncell_global[d] * PetscFloorReal(s / sim->ncell_global[d]);
-    c = (PetscInt)PetscFloorReal(s);
-    if (c < 0) c = 0;
-    if (c >= sim->ncell_global[d]) c = sim->ncell_global[d] - 1;
+    c = CellIndex(s, sim->ncell_global[d]);
     while (hi - lo > 1) { /* the process whose cell range holds c */
       PetscInt mid = (lo + hi) / 2;
       if (sim->cell_ranges[d][mid] <= c) lo = mid;

@@ -67,7 +67,14 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
   PetscFunctionBegin;
   for (PetscInt d = 0; d < sim->dim; d++)
     PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
-  PetscCheck(lat->spacing > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive, got %g", (double)lat->spacing);
+  {
+    /* counted in reals: the product of the counts must not overflow, nor the state arrays (nvar reals each) */
+    PetscReal total = 1.0, most = (PetscReal)PETSC_MAX_INT / 64;
+    for (PetscInt d = 0; d < sim->dim; d++) total *= (PetscReal)lat->n[d];
+    PetscCheck(total <= most, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n asks for %g particles, more than the %g the state's indices allow", (double)total, (double)most);
+  }
+  PetscCheck(lat->spacing > 0.0 && !PetscIsInfOrNanReal(lat->spacing), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive and finite, got %g", (double)lat->spacing);
+  PetscCheck(lat->jitter >= 0.0 && lat->jitter < 1.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_jitter must be at least 0 and below 1 (a fraction of the spacing), got %g", (double)lat->jitter);
   PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
   PetscCheck(!PetscIsInfOrNanReal(lat->wave), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave must be finite");
   PetscCheck(lat->wave == 0.0 || lat->wave_mode >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave_mode must be a positive whole number of wavelengths in the box, got %" PetscInt_FMT, lat->wave_mode);

@@ -188,6 +188,77 @@ static PetscErrorCode OptionsInsertFile(PetscOptions options, const char path[],
 }
 
 /*@C
+  SpamOptionsCheckFinite - Stops with an error naming the option if a value of spam's or the TS's options (-spam_*,
+  -ts_*) is a number that is not finite (nan, inf, 1e999), in any element of a list
+
+  Not collective (every rank holds the same options)
+
+  Input Parameters:
++ comm - the communicator of the error
+- options - the database (NULL: the global one)
+
+  Notes:
+  No option of spam takes a non-finite number; the options whose values are text (names of files, figures, the
+  run, pair rules) are not looked at. Called at the end of SpamSimSetFromOptions(), after the checks that have a
+  message of their own.
+
+  Level: developer
+
+.seealso: SpamSimSetFromOptions()
+@*/
+PetscErrorCode SpamOptionsCheckFinite(MPI_Comm comm, PetscOptions options)
+{
+  static const char *const text[] = {"-spam_name", "-spam_summary", "-spam_output", "-spam_headline", "-spam_rule_", "-spam_particles_file", "-spam_ref_", "-spam_theory_", "-spam_unused"};
+  char                    *all, *at;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetAll(options, &all));
+  /* names have no blanks; a value with blanks is text, which is skipped anyway */
+  for (at = all; *at;) {
+    char     *name = at, *value, save;
+    size_t    n    = strcspn(at, " ");
+    PetscBool look = PETSC_FALSE;
+
+    at += n;
+    save = *at;
+    *at  = 0;
+    if (!strncmp(name, "-spam_", 6) || !strncmp(name, "-ts_", 4)) look = PETSC_TRUE;
+    for (size_t k = 0; k < sizeof(text) / sizeof(text[0]) && look; k++)
+      if (!strncmp(name, text[k], strlen(text[k]))) look = PETSC_FALSE;
+    *at = save;
+    while (*at == ' ') at++;
+    value = at;
+    if (*value == '-' && value[1] && !(value[1] >= '0' && value[1] <= '9') && value[1] != '.' && !strchr("iInN", value[1])) continue; /* the next name: a flag */
+    n = strcspn(at, " ");
+    at += n;
+    if (look) {
+      char   tok[128];
+      size_t s = 0;
+      while (s < n) {
+        size_t l = strcspn(value + s, ",");
+        if (l > n - s) l = n - s;
+        if (l && l < sizeof(tok)) {
+          char  *end;
+          double v;
+          PetscCall(PetscStrncpy(tok, value + s, l + 1));
+          v = strtod(tok, &end);
+          if (end != tok && !*end && PetscIsInfOrNanReal((PetscReal)v)) {
+            char opt[256];
+            PetscCall(PetscStrncpy(opt, name, PetscMin(sizeof(opt), strcspn(name, " ") + 1)));
+            PetscCall(PetscFree(all));
+            SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: '%s' is not a finite number", opt, tok);
+          }
+        }
+        s += l + 1;
+      }
+    }
+    while (*at == ' ') at++;
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*@C
   SpamOptionsCopy - Copies every option of one database into another as (name, value) pairs, so that no value is
   ever read again as text (a value with blanks stays one value)
 

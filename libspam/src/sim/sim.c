@@ -216,6 +216,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
                PetscMin(sim->ensemble, (PetscInt)size), sim->ensemble_groups);
     if (!sim->ensemble_groups) sim->ensemble_groups = PetscMin(sim->ensemble, (PetscInt)size);
   }
+  /* the checks with messages of their own first; then no option may be nan or inf (-ts_dt, temperatures, ...) */
+  PetscCall(SpamOptionsCheckFinite(comm, ((PetscObject)sim)->options));
   PetscFunctionReturn(0);
 }
 
@@ -333,6 +335,17 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(TSSetMaxTime(sim->ts, PETSC_MAX_REAL));
   PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
   PetscCall(TSSetFromOptions(sim->ts));
+  {
+    /* a zero step never reaches -ts_max_time, a negative count or time runs no step: say so instead */
+    PetscReal dt, tmax;
+    PetscInt  nmax;
+    PetscCall(TSGetTimeStep(sim->ts, &dt));
+    PetscCall(TSGetMaxSteps(sim->ts, &nmax));
+    PetscCall(TSGetMaxTime(sim->ts, &tmax));
+    PetscCheck(dt > 0.0 && !PetscIsInfOrNanReal(dt), comm, PETSC_ERR_ARG_OUTOFRANGE, "The time step -ts_dt must be positive and finite, got %g", (double)dt);
+    PetscCheck(nmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_steps takes a step count >= 0, got %" PetscInt_FMT, nmax);
+    PetscCheck(tmax > 0.0 && !PetscIsNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_time must be positive, got %g", (double)tmax);
+  }
 
   sim->nvar            = 2 * sim->dim + 1;
   sim->nledger         = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
