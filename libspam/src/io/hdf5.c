@@ -10,6 +10,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 typedef struct {
   PetscViewer viewer;
@@ -55,8 +56,10 @@ static PetscErrorCode OutputOpen(SpamSim sim, const char file[], const char orig
 
   /* HDF5's own failure report is a stack of library internals: probe the path first to name the option */
   if (rank == 0) {
-    FILE *fp = fopen(out->h5part, "w");
-    if (!fp) err = errno;
+    struct stat st;
+    FILE       *fp = NULL;
+    if ((!stat(out->h5, &st) && S_ISDIR(st.st_mode)) || (!stat(out->xmf, &st) && S_ISDIR(st.st_mode))) err = EISDIR; /* nor is a directory removed below */
+    else if (!(fp = fopen(out->h5part, "w"))) err = errno;
     else {
       fclose(fp);
       remove(out->h5part);

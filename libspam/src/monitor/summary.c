@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/stat.h>
 
 /* The figure named name, created if new (its value released if it had one). */
 static PetscErrorCode FigureSlot(SpamSim sim, const char name[], SpamFigure **fig)
@@ -340,8 +341,10 @@ PetscErrorCode SpamSummaryPrepare(SpamSim sim, const char file[], PetscBool clea
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
   if (rank == 0) {
-    FILE *fp = fopen(part, "w");
-    if (!fp) err = errno ? errno : EIO;
+    struct stat st;
+    FILE       *fp = NULL;
+    if (!stat(file, &st) && S_ISDIR(st.st_mode)) err = EISDIR; /* nor is a directory removed below */
+    else if (!(fp = fopen(part, "w"))) err = errno ? errno : EIO;
     else {
       (void)fclose(fp);
       (void)remove(part);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define SPAM_OPTIONS_MAX_DEPTH 16
 
@@ -40,13 +41,23 @@ static PetscErrorCode OptionsReadWhole(const char path[], char **text, PetscBool
   PetscFunctionBegin;
   *text  = NULL;
   *found = PETSC_FALSE;
-  fp     = fopen(path, "rb");
+  {
+    struct stat st;
+    if (!stat(path, &st)) PetscCheck(!S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "The options file %s is a directory", path);
+  }
+  fp = fopen(path, "rb");
   if (!fp) PetscFunctionReturn(0);
   PetscCheck(!fseek(fp, 0, SEEK_END) && (len = ftell(fp)) >= 0 && !fseek(fp, 0, SEEK_SET), PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "Cannot read the options file %s", path);
   PetscCall(PetscMalloc1((size_t)len + 1, text));
   got          = fread(*text, 1, (size_t)len, fp);
   (*text)[got] = 0;
   (void)fclose(fp);
+  /* a binary file would be read as far as its first NUL, silently */
+  if (strlen(*text) != got) {
+    size_t at = strlen(*text);
+    PetscCall(PetscFree(*text));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "The options file %s is not text (a NUL byte at offset %zu)", path, at);
+  }
   *found = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
@@ -528,6 +539,9 @@ PetscErrorCode SpamOptionsErrorMessage(PetscOptions options, const char mess[], 
     {"Input string ", " has no numeric value", "is not a real number"},
     {"Input string ", " has no integer value (do not include . in it)", "is not an integer"},
     {"Unknown logical value: ", "", "is not a truth value (true, false, yes, no, 1, 0)"},
+    {"Unknown TS type: ", "", "is not a known type (-help lists them)"},
+    {"Unknown TSAdapt type \"", "\" given", "is not a known type (-help lists them)"},
+    {"Unknown type. Check for miss-spelling or missing package: ", "", "is not a known type (-help lists them)"},
   };
   char value[256], name[256];
 
