@@ -91,6 +91,21 @@ spam_bad(artvisc_leapfrog "the artificial viscosity" -spam_eos isentropic -spam_
 spam_bad(artvisc_stoermer4 "the artificial viscosity" -spam_eos isentropic -spam_artvisc_beta 1 -ts_type stoermer4)
 spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_alpha 1 -spam_eta 1)
 spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
+# The bad-input corpus (tests/c/bad_input.txt, ~100 cases): each a non-zero exit, not a signal nor a hang, a message
+# naming the option, no file left in its output directory
+add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:spam_driver> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt 60)
+set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
+# output paths are checked at set-up, before the first step (couette would run for seconds first)
+spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -spam_summary /nonexistent/dir/s.json)
+add_test(NAME bad_summary_before_steps COMMAND ${BAD} "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -- timeout 5 $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -spam_summary /nonexistent/dir/s.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+spam_bad(lattice_overflow "-spam_lattice_n asks for 4.29503e+09 particles" -spam_lattice_n 65536,65537)
+spam_bad(h_tiny "-spam_h 1e-300" -spam_h 1e-300)
+spam_bad(h_nan "-spam_h" -spam_h nan)
+spam_bad(ts_dt_zero "-ts_dt must be positive" -ts_dt 0)
+spam_bad(ts_max_steps_negative "-ts_max_steps takes a step count >= 0" -ts_max_steps -1)
+spam_bad(ts_max_time_negative "-ts_max_time must be positive" -ts_max_time -1)
+spam_bad(mass_inf "-spam_mass: 'inf' is not a finite number" -spam_mass inf)
+
 # Options that catch mistakes: spam's reader of options files (includes relative to the including file, cycles,
 # a value given twice in one file), options nothing read, one line naming the option, -help without a run.
 set(OPTS ${CMAKE_CURRENT_SOURCE_DIR}/options)

@@ -505,7 +505,10 @@ static PetscErrorCode OptionsWithValue(PetscOptions options, const char value[],
       for (; e && !same; e = strchr(e, ',') ? strchr(e, ',') + 1 : NULL) same = (PetscBool)(!strncmp(e, value, vl) && (e[vl] == ',' || !e[vl]));
     }
     if (same) PetscCall(PetscOptionsUsed(options, s + 1, &used)); /* PETSc 3.18 finds names without the dash here */
-    if (used && !out[0]) PetscCall(PetscStrncpy(out, s, len));
+    if (used) {                                                   /* several options with this value: name them all, PETSc does not say which it was reading */
+      if (out[0]) PetscCall(PetscStrlcat(out, " or ", len));
+      PetscCall(PetscStrlcat(out, s, len));
+    }
     s = strtok(NULL, " ");
   }
   PetscCall(PetscFree(all));
