@@ -49,6 +49,25 @@ spam_add_test(lyapunov16_mpi2 2 check_figures -options_file ${SPAM_SCENES}/lyapu
 spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
 
+# A hot periodic36 gas (e0 1, kinetic energy 36) jumps past half the default skin within one step right after a
+# rebuild (the old code stopped after 82-603 steps): the skin grows and the run goes on, E drifting as RK4's does
+foreach(seed 0 1 2)
+  add_test(NAME periodic36_hot_seed${seed} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_skin.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES}/periodic36.opts ${seed} ${CMAKE_CURRENT_BINARY_DIR}/hot_seed${seed}.json)
+endforeach()
+
+# The twin's database is a copy of (name, value) pairs: a value with blanks stays one value, not options of the twin
+# (text re-read gave chaos_separation_final 11.08 here); the figure of the plain name, to ten digits
+spam_add_test(chaos36_value_with_blanks 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 300 -spam_name "a -spam_h 2.5"
+  -check "chaos_separation_final>=9.329588e-12,chaos_separation_final<=9.329589e-12")
+
+# A negative internal energy of the ideal gas (a long step of a hot, nearly cold gas) is a state the EOS cannot
+# hold: the run stops as unstable, reason 5, naming the particle and its e; the driver exits 3, its summary written
+spam_add_test(ideal_negative_e 1 check_figures ${P36} -spam_e0 1e-2 -spam_kinetic_energy 36 -ts_dt 0.5 -ts_max_steps 100
+  -check "unstable>=1,unstable_reason>=5,unstable_reason<=5,unstable_particle>=0,unstable_e<=0")
+set_tests_properties(ideal_negative_e PROPERTIES PASS_REGULAR_EXPRESSION "-spam_eos ideal: particle [0-9]+ has internal energy e = -[0-9.e-]+ at density" FAIL_REGULAR_EXPRESSION "FAILED|bounds failed")
+add_test(NAME unstable_exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unstable_status.sh ${CMAKE_CURRENT_BINARY_DIR}/unstable_status.json "UNSTABLE at step [0-9]+: a density and energy"
+  -- $<TARGET_FILE:spam_driver> ${P36} -spam_e0 1e-2 -spam_kinetic_energy 36 -ts_dt 0.5 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)
@@ -81,6 +100,23 @@ spam_bad(artvisc_leapfrog "the artificial viscosity" -spam_eos isentropic -spam_
 spam_bad(artvisc_stoermer4 "the artificial viscosity" -spam_eos isentropic -spam_artvisc_beta 1 -ts_type stoermer4)
 spam_bad(artvisc_transport "acts in the inviscid equations only" -spam_artvisc_alpha 1 -spam_eta 1)
 spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -spam_eos_gamma_gamma 1)
+# The bad-input corpus (tests/c/bad_input.txt, ~100 cases): each a non-zero exit, not a signal nor a hang, a message
+# naming the option, no file left in its output directory
+add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:spam_driver> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt 60)
+set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
+# output paths are checked at set-up, before the first step (couette would run for seconds first)
+spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -spam_summary /nonexistent/dir/s.json)
+add_test(NAME bad_summary_before_steps COMMAND ${BAD} "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -- timeout 5 $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -spam_summary /nonexistent/dir/s.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# an earlier run's summary and output of the same names are gone once a run has started: a killed run leaves none
+add_test(NAME stale_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stale_output.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES})
+spam_bad(lattice_overflow "-spam_lattice_n asks for 4.29503e+09 particles" -spam_lattice_n 65536,65537)
+spam_bad(h_tiny "-spam_h 1e-300" -spam_h 1e-300)
+spam_bad(h_nan "-spam_h" -spam_h nan)
+spam_bad(ts_dt_zero "-ts_dt must be positive" -ts_dt 0)
+spam_bad(ts_max_steps_negative "-ts_max_steps takes a step count >= 0" -ts_max_steps -1)
+spam_bad(ts_max_time_negative "-ts_max_time must be positive" -ts_max_time -1)
+spam_bad(mass_inf "-spam_mass: 'inf' is not a finite number" -spam_mass inf)
+
 # Options that catch mistakes: spam's reader of options files (includes relative to the including file, cycles,
 # a value given twice in one file), options nothing read, one line naming the option, -help without a run.
 set(OPTS ${CMAKE_CURRENT_SOURCE_DIR}/options)

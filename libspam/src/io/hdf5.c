@@ -33,6 +33,7 @@
 #include "output.h"
 #include <errno.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <string.h>
 
 struct _SpamOutputH5 {
@@ -123,8 +124,22 @@ PetscErrorCode SpamOutputH5Open(SpamSim sim, const char file[], const char origi
   ierr = SpamOutputProbe(comm, origin, file, out->h5part);
   if (ierr) PetscCall(PetscFree(out));
   PetscCall(ierr);
-  PetscCall(PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer));
-  PetscCall(PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE));
+  {
+    PetscMPIInt rank;
+    struct stat st;
+    PetscCallMPI(MPI_Comm_rank(comm, &rank));
+    if (!rank && !(stat(out->xmf, &st) == 0 && S_ISDIR(st.st_mode))) remove(out->xmf); /* an earlier run's sidecar goes too */
+  }
+  ierr = PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer);
+  if (!ierr) ierr = PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE);
+  if (ierr) { /* nothing half-made stays behind */
+    PetscMPIInt rank;
+    (void)PetscViewerDestroy(&out->viewer);
+    (void)MPI_Comm_rank(comm, &rank);
+    if (!rank) remove(out->h5part);
+    (void)PetscFree(out);
+  }
+  PetscCall(ierr);
   PetscCall(WriteMetadata(sim, out->viewer));
   out->nvertices = -1;
   *outp          = out;

@@ -4,6 +4,7 @@
    written under FILE.part and renamed when complete, so no half-written output remains under a final name. */
 #include "output.h"
 #include <errno.h>
+#include <sys/stat.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -25,11 +26,14 @@ PetscErrorCode SpamOutputProbe(MPI_Comm comm, const char origin[], const char fi
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   if (rank == 0) {
-    FILE *fp = fopen(part, "w");
-    if (!fp) err = errno ? errno : EIO;
+    struct stat st;
+    FILE       *fp = NULL;
+    if (!stat(file, &st) && S_ISDIR(st.st_mode)) err = EISDIR; /* nor is a directory removed below */
+    else if (!(fp = fopen(part, "w"))) err = errno ? errno : EIO;
     else {
       fclose(fp);
       remove(part);
+      remove(file); /* an earlier run's output of the same name goes now: a failed or killed run leaves none that looks like its own */
     }
   }
   PetscCall(SpamOutputShareErrno(comm, &err));

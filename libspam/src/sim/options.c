@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define SPAM_OPTIONS_MAX_DEPTH 16
 
@@ -40,13 +41,23 @@ static PetscErrorCode OptionsReadWhole(const char path[], char **text, PetscBool
   PetscFunctionBegin;
   *text  = NULL;
   *found = PETSC_FALSE;
-  fp     = fopen(path, "rb");
+  {
+    struct stat st;
+    if (!stat(path, &st)) PetscCheck(!S_ISDIR(st.st_mode), PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "The options file %s is a directory", path);
+  }
+  fp = fopen(path, "rb");
   if (!fp) PetscFunctionReturn(0);
   PetscCheck(!fseek(fp, 0, SEEK_END) && (len = ftell(fp)) >= 0 && !fseek(fp, 0, SEEK_SET), PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "Cannot read the options file %s", path);
   PetscCall(PetscMalloc1((size_t)len + 1, text));
   got          = fread(*text, 1, (size_t)len, fp);
   (*text)[got] = 0;
   (void)fclose(fp);
+  /* a binary file would be read as far as its first NUL, silently */
+  if (strlen(*text) != got) {
+    size_t at = strlen(*text);
+    PetscCall(PetscFree(*text));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "The options file %s is not text (a NUL byte at offset %zu)", path, at);
+  }
   *found = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
@@ -184,6 +195,132 @@ static PetscErrorCode OptionsInsertFile(PetscOptions options, const char path[],
   PetscCall(PetscFree(seen));
   PetscCall(PetscFree(text));
   stack->depth--;
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamOptionsCheckFinite - Stops with an error naming the option if a value of spam's or the TS's options (-spam_*,
+  -ts_*) is a number that is not finite (nan, inf, 1e999), in any element of a list
+
+  Not collective (every rank holds the same options)
+
+  Input Parameters:
++ comm - the communicator of the error
+- options - the database (NULL: the global one)
+
+  Notes:
+  No option of spam takes a non-finite number; the options whose values are text (names of files, figures, the
+  run, pair rules) are not looked at. Called at the end of SpamSimSetFromOptions(), after the checks that have a
+  message of their own.
+
+  Level: developer
+
+.seealso: SpamSimSetFromOptions()
+@*/
+PetscErrorCode SpamOptionsCheckFinite(MPI_Comm comm, PetscOptions options)
+{
+  static const char *const text[] = {"-spam_name", "-spam_summary", "-spam_output", "-spam_headline", "-spam_rule_", "-spam_particles_file", "-spam_ref_", "-spam_theory_", "-spam_unused"};
+  char                    *all, *at;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetAll(options, &all));
+  /* names have no blanks; a value with blanks is text, which is skipped anyway */
+  for (at = all; *at;) {
+    char     *name = at, *value, save;
+    size_t    n    = strcspn(at, " ");
+    PetscBool look = PETSC_FALSE;
+
+    at += n;
+    save = *at;
+    *at  = 0;
+    if (!strncmp(name, "-spam_", 6) || !strncmp(name, "-ts_", 4)) look = PETSC_TRUE;
+    for (size_t k = 0; k < sizeof(text) / sizeof(text[0]) && look; k++)
+      if (!strncmp(name, text[k], strlen(text[k]))) look = PETSC_FALSE;
+    *at = save;
+    while (*at == ' ') at++;
+    value = at;
+    if (*value == '-' && value[1] && !(value[1] >= '0' && value[1] <= '9') && value[1] != '.' && !strchr("iInN", value[1])) continue; /* the next name: a flag */
+    n = strcspn(at, " ");
+    at += n;
+    if (look) {
+      char   tok[128];
+      size_t s = 0;
+      while (s < n) {
+        size_t l = strcspn(value + s, ",");
+        if (l > n - s) l = n - s;
+        if (l && l < sizeof(tok)) {
+          char  *end;
+          double v;
+          PetscCall(PetscStrncpy(tok, value + s, l + 1));
+          v = strtod(tok, &end);
+          if (end != tok && !*end && PetscIsInfOrNanReal((PetscReal)v)) {
+            char opt[256];
+            PetscCall(PetscStrncpy(opt, name, PetscMin(sizeof(opt), strcspn(name, " ") + 1)));
+            PetscCall(PetscFree(all));
+            SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: '%s' is not a finite number", opt, tok);
+          }
+        }
+        s += l + 1;
+      }
+    }
+    while (*at == ' ') at++;
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamOptionsCopy - Copies every option of one database into another as (name, value) pairs, so that no value is
+  ever read again as text (a value with blanks stays one value)
+
+  Not collective
+
+  Input Parameters:
++ from - the database copied (NULL: the global one); which of its options count as used does not change
+- to - the database that receives them (its own options of the same names are replaced)
+
+  Notes:
+  PETSc 3.18 has no copy of a database: its text (PetscOptionsGetAll()) is walked name by name, each value taken
+  from the database itself (PetscOptionsLeftGet() for those not yet used, PetscOptionsFindPair() for the others,
+  which marks nothing new), and its length skipped.
+
+  Level: developer
+
+.seealso: SpamOptionsInsertFile()
+@*/
+PetscErrorCode SpamOptionsCopy(PetscOptions from, PetscOptions to)
+{
+  char    *all, *at, **lnames, **lvalues;
+  PetscInt nleft;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetAll(from, &all));
+  PetscCall(PetscOptionsLeftGet(from, &nleft, &lnames, &lvalues));
+  for (at = all; *at;) {
+    char        name[512];
+    const char *value = NULL;
+    size_t      n     = strcspn(at, " "), vlen;
+    PetscBool   found = PETSC_FALSE;
+
+    PetscCheck(at[0] == '-' && n < sizeof(name), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the options database at: %.40s", at);
+    PetscCall(PetscStrncpy(name, at, n + 1));
+    for (PetscInt k = 0; k < nleft && !found; k++) {
+      PetscCall(PetscStrcasecmp(lnames[k], name + 1, &found));
+      if (found) value = lvalues[k];
+    }
+    if (!found) PetscCall(PetscOptionsFindPair(from, NULL, name, &value, &found)); /* used already: nothing changes */
+    PetscCheck(found, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the option %s", name);
+    at += n;
+    if (value) {
+      PetscCall(PetscStrlen(value, &vlen));
+      PetscCheck(at[0] == ' ' && !strncmp(at + 1, value, vlen), PETSC_COMM_SELF, PETSC_ERR_PLIB, "Cannot copy the option %s", name);
+      at += 1 + vlen;
+    }
+    while (*at == ' ') at++;
+    PetscCall(PetscOptionsSetValue(to, name, value));
+  }
+  PetscCall(PetscOptionsLeftRestore(from, &nleft, &lnames, &lvalues));
+  PetscCall(PetscFree(all));
   PetscFunctionReturn(0);
 }
 
@@ -368,7 +505,10 @@ static PetscErrorCode OptionsWithValue(PetscOptions options, const char value[],
       for (; e && !same; e = strchr(e, ',') ? strchr(e, ',') + 1 : NULL) same = (PetscBool)(!strncmp(e, value, vl) && (e[vl] == ',' || !e[vl]));
     }
     if (same) PetscCall(PetscOptionsUsed(options, s + 1, &used)); /* PETSc 3.18 finds names without the dash here */
-    if (used && !out[0]) PetscCall(PetscStrncpy(out, s, len));
+    if (used) {                                                   /* several options with this value: name them all, PETSc does not say which it was reading */
+      if (out[0]) PetscCall(PetscStrlcat(out, " or ", len));
+      PetscCall(PetscStrlcat(out, s, len));
+    }
     s = strtok(NULL, " ");
   }
   PetscCall(PetscFree(all));
@@ -402,6 +542,9 @@ PetscErrorCode SpamOptionsErrorMessage(PetscOptions options, const char mess[], 
     {"Input string ", " has no numeric value", "is not a real number"},
     {"Input string ", " has no integer value (do not include . in it)", "is not an integer"},
     {"Unknown logical value: ", "", "is not a truth value (true, false, yes, no, 1, 0)"},
+    {"Unknown TS type: ", "", "is not a known type (-help lists them)"},
+    {"Unknown TSAdapt type \"", "\" given", "is not a known type (-help lists them)"},
+    {"Unknown type. Check for miss-spelling or missing package: ", "", "is not a known type (-help lists them)"},
   };
   char value[256], name[256];
 

@@ -222,6 +222,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
                PetscMin(sim->ensemble, (PetscInt)size), sim->ensemble_groups);
     if (!sim->ensemble_groups) sim->ensemble_groups = PetscMin(sim->ensemble, (PetscInt)size);
   }
+  /* the checks with messages of their own first; then no option may be nan or inf (-ts_dt, temperatures, ...) */
+  PetscCall(SpamOptionsCheckFinite(comm, ((PetscObject)sim)->options));
   PetscFunctionReturn(0);
 }
 
@@ -229,7 +231,6 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
 {
   PetscOptions opts;
-  char        *all;
   PetscBool    iso;
 
   PetscFunctionBegin;
@@ -240,9 +241,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
     PetscCheck(isen && sim->default_type == SPAM_TYPE_FLUID, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_twin isomorph compares an isentropic SPAM fluid with MD: it needs -spam_model spam -spam_eos isentropic");
   }
   PetscCall(PetscOptionsCreate(&opts));
-  PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
-  PetscCall(PetscOptionsInsertString(opts, all));
-  PetscCall(PetscFree(all));
+  PetscCall(SpamOptionsCopy(((PetscObject)sim)->options, opts)); /* pairs, not text: a value with blanks stays one value */
   PetscCall(PetscOptionsClearValue(opts, "-spam_summary"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_output"));
   PetscCall(PetscOptionsClearValue(opts, "-spam_output_xyz"));
@@ -324,6 +323,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   if (sim->setupcalled) PetscFunctionReturn(0);
   PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
   if (sim->ensemble) { /* the members set themselves up, one by one, in SpamSimSolve() */
+    PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_TRUE));
     sim->setupcalled = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
@@ -343,6 +343,17 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(TSSetMaxTime(sim->ts, PETSC_MAX_REAL));
   PetscCall(TSSetExactFinalTime(sim->ts, TS_EXACTFINALTIME_STEPOVER));
   PetscCall(TSSetFromOptions(sim->ts));
+  {
+    /* a zero step never reaches -ts_max_time, a negative count or time runs no step: say so instead */
+    PetscReal dt, tmax;
+    PetscInt  nmax;
+    PetscCall(TSGetTimeStep(sim->ts, &dt));
+    PetscCall(TSGetMaxSteps(sim->ts, &nmax));
+    PetscCall(TSGetMaxTime(sim->ts, &tmax));
+    PetscCheck(dt > 0.0 && !PetscIsInfOrNanReal(dt), comm, PETSC_ERR_ARG_OUTOFRANGE, "The time step -ts_dt must be positive and finite, got %g", (double)dt);
+    PetscCheck(nmax >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_steps takes a step count >= 0, got %" PetscInt_FMT, nmax);
+    PetscCheck(tmax > 0.0 && !PetscIsNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_time must be positive, got %g", (double)tmax);
+  }
 
   sim->nvar            = 2 * sim->dim + 1;
   sim->nledger         = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
@@ -471,13 +482,17 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
 
   PetscCall(SpamLyapunovSetUp(sim));
   PetscCall(SpamDecompositionSetUp(sim));
+  PetscCall(SpamSkinSetUp(sim));
 
   PetscCall(SpamRebuild(sim));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
   /* every object has read its options now, and nothing is written yet: a mistake leaves no output behind */
   if (sim->check_unused) PetscCall(SpamOptionsCheckUnused(comm, ((PetscObject)sim)->options, sim->nstrict, (const char *const *)sim->strict, sim->check_unused_print));
+  if (!sim->is_twin) PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_FALSE));
   if (!sim->is_twin && (sim->output_file[0] || sim->output_xyz_file[0])) PetscCall(SpamOutputOpen(sim));
+  /* the run starts: an earlier summary of the same name goes, so that none can pass for this run's */
+  if (!sim->is_twin) PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_TRUE));
   sim->setupcalled = PETSC_TRUE;
   PetscCall(PetscTime(&sim->wall_start));
   PetscCall(SpamSimMonitorsStart(sim));

@@ -90,6 +90,12 @@ struct _p_SpamSim {
   PetscBool     has_walls;                   /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
+  /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
+     a rebuild (up to skin_bound, what the subdomains allow), shrunk back towards skin_start once it is wasteful */
+  PetscReal     skin_start, skin_bound, skin_max, skin_jump;
+  PetscInt      skin_changes, skin_quiet, skin_nhist;
+  PetscInt      skin_hist_step[8];
+  PetscReal     skin_hist[8];
   PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
   PetscBool     artvisc;                                 /* alpha > 0 or beta > 0 */
   PetscInt      aux_c;                                   /* the sound speed's slot in xaux, -1 unless a term registered it */
@@ -151,9 +157,13 @@ struct _p_SpamSim {
   PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
-  PetscReal      vmax2;                                      /* largest speed squared at the last observation (0 before any) */
-  PetscReal      blowup_energy;                              /* a relative energy change beyond this stops the run as unstable */
-  PetscBool      unstable;                                   /* the run stopped: energy growth, NaN, or a particle out of the box */
+  PetscReal      stage_eos_invalid_rho, stage_eos_invalid_e; /* ... and its state */
+  char           unstable_detail[256];                       /* which particle, which quantity */
+  PetscInt       unstable_particle;
+  PetscReal      unstable_e;
+  PetscReal      vmax2;         /* largest speed squared at the last observation (0 before any) */
+  PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
+  PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
   PetscInt       unstable_step, unstable_reason;
   SpamFigure    *figures;
   PetscInt       nfigures, capfigures;
