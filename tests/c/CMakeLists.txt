@@ -279,3 +279,19 @@ spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/co
   -check "average_from_time>=200,wall_momentum_transfer_tau>=0.01,wall_momentum_transfer_err>=1e-5,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>=1e-5,heat_extracted_over_work_err<=0.02")
 # A wall scene stopped before -spam_average_after still gives its figures (every interval averaged, the rule says so)
 spam_add_test(couette_short 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 400 -check "wall_momentum_transfer>=0.5,average_err_lower_bound>=1")
+
+# Issue 14, masses by type (doc/equations.md). With every mass equal but the per-member loops forced
+# (-spam_mass_typed_always, masses given per type), the recorded single-mass states bit for bit: Euler, viscous and
+# conducting, walls and gravity, MD.
+set(P36H ${P36} -spam_lattice_n 12,12 -spam_lattice_atom_strip 4,8 -spam_potential kernel -spam_kinetic_energy 4 -spam_e0 0.1)
+spam_add_test(mass_typed_equal_periodic36 1 test_regression ${P36} -spam_mass_typed_always -spam_mass_fluid 1 -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/periodic36.state)
+spam_add_test(mass_typed_equal_viscous 1 test_regression ${P36} -spam_eta 0.2 -spam_eta_v 0.1 -spam_kappa 0.2 -spam_rho_mean arithmetic -spam_mass_typed_always -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/viscous_periodic.state)
+spam_add_test(mass_typed_equal_walls 1 test_regression -options_file ${SPAM_SCENES}/heatflow.opts -spam_channel_start rest -spam_gravity 0,-0.05 -spam_mass_typed_always -spam_mass_wall 1 -steps 100 -rtol 0 -compare ${REGDIR}/heatflow_gravity.state)
+spam_add_test(mass_typed_equal_md 1 test_regression ${P36} -spam_model md -spam_potential kernel -ts_type leapfrog -spam_mass_typed_always -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/md_leapfrog.state)
+# Two types of masses 1 and 2 (a strip of atoms of mass 2 in a 12x12 ideal gas; then the fluid of mass 2, viscous
+# and conducting): momentum to 1e-12, energy to RK4 accuracy at dt = 0.025 (3.7e-8 and 5.8e-9 measured; 3.1e-9 at
+# dt = 0.0125: it converges with the step, as a wrong mass would not).
+spam_add_test(mass_two_types 1 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_add_test(mass_two_types_viscous 1 check_figures ${P36H} -spam_mass_fluid 2 -spam_eta 0.1 -spam_kappa 0.1 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_add_test(mass_two_types_n2 2 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_bad(mass_atom "-spam_mass_atom must be positive" -spam_mass_atom -1)

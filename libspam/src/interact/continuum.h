@@ -6,7 +6,17 @@
 
 #include <petscsys.h>
 
-/* Density: each member of a pair receives m w(r_ij). */
+/* Masses. Every pair function here takes the mass m of the member's partner: with masses by type
+   (-spam_mass_atom, ...) the loops (pairs/passes.c) call a function once for i with m = m_j and once for j
+   with m = m_i, and with one mass once for both. So
+     rho_i   = sum_j m_j w_ij,
+     dv_i/dt = -sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) grad_i w_ij,
+     de_i/dt =  (1/2) sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) v_ij . grad_i w_ij,
+   and likewise the gradients, the viscous and conducting rates (transport.h) and the artificial viscosity
+   (artvisc.h); the pair then exchanges momentum m_i m_j (...) both ways, and m_i de_i + m_j de_j balances the
+   kinetic energy. MD (md.h) divides the pair force F_ij = -grad_i phi by the member's own mass: a_i = F_ij / m_i.
+
+   Density: each member of a pair receives m w(r_ij), m the partner's mass. */
 static inline PetscReal SpamIactDensity(PetscReal m, PetscReal w)
 {
   return m * w;

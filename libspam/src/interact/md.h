@@ -4,7 +4,8 @@
 
 #include <petscsys.h>
 
-/* dv_i/dt += f, dv_j/dt -= f with f = -(1/m) phi'(r) r_ij / r; dphir = phi'(r)/r. */
+/* dv_i/dt += f with f = -(1/m_i) phi'(r) r_ij / r (invm = 1/m_i, the member's own mass: a = F/m); j gets -f
+   with invm = 1/m_j (one call for both with one mass); dphir = phi'(r)/r. */
 static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscReal dx[], PetscReal dphir, PetscReal f[])
 {
   PetscReal coef = -invm * dphir;

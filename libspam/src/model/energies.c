@@ -11,6 +11,7 @@ PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergie
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs];
     if (sim->ptype[p] == SPAM_TYPE_WALL) continue;
+    if (sim->mass_typed) m = sim->type_mass[sim->ptype[p]];
     for (PetscInt d = 0; d < dim; d++) {
       loc[0] += 0.5 * m * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
       loc[3 + d] += m * up[SPAM_V(dim) + d];

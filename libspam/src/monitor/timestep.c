@@ -61,7 +61,7 @@ static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservat
   s.v2max  = glob[1];
   s.rhomin = -glob[2];
   s.h      = sim->h;
-  s.mass   = sim->mass;
+  s.mass   = sim->type_mass[SPAM_TYPE_FLUID];
   for (PetscInt t = 0; t < sim->nterms; t++) {
     const char *names[SPAM_MAX_STEP_ESTIMATES];
     PetscReal   dts[SPAM_MAX_STEP_ESTIMATES];

@@ -132,7 +132,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
 {
   SpamWallSeries  *w   = &sim->walls;
   PetscInt         dim = sim->dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
-  PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], m = sim->mass, t = o->t;
+  PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], mbulk = 0.0, t = o->t;
   const PetscReal *u     = o->u;
   PetscInt         nbulk = 0;
 
@@ -150,8 +150,9 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
         loc[2 * G + g * dim + d] += lp[SPAM_LEDGER_IMPULSE(dim) + d];
       }
     } else {
-      PetscReal v2 = 0.0;
+      PetscReal v2 = 0.0, m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass;
       nbulk++;
+      mbulk += m;
       loc[2 * G + G * dim] += lp[SPAM_LEDGER_SXY(dim)];
       for (PetscInt d = 0; d < dim; d++) {
         v2 += up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
@@ -163,6 +164,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   }
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(MPIU_Allreduce(&nbulk, &w->nbulk, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
+  PetscCall(MPIU_Allreduce(&mbulk, &w->mbulk, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(WallsPush(w, dim, t, glob));
   if (w->profile_bins > 0 && t >= sim->average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim, u));
   if (G == 2) PetscCall(WallsPushRates(sim, t));
@@ -243,7 +245,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   for (PetscInt d = 0; d < dim; d++) {
     PetscReal bal = w->pbulk[(n - 1) * dim + d] - w->pbulk[d];
     for (PetscInt g = 0; g < G; g++) bal += w->impulse[((n - 1) * G + g) * dim + d] - w->impulse[g * dim + d];
-    bal -= w->nbulk * sim->mass * sim->gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
+    bal -= (sim->mass_typed ? w->mbulk : w->nbulk * sim->mass) * sim->gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
     pbal = PetscMax(pbal, PetscAbsReal(bal));
   }
   PetscCall(SpamSimSetFigure(sim, "bulk_energy_change", dE));

@@ -39,9 +39,10 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
 {
   SpamPairTable   *pt   = &sim->pairs;
   const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
-  const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec;
-  PetscReal       *aux  = sim->aux;
-  const SpamKernel kern = sim->kernel;
+  const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec, *tm = sim->type_mass;
+  PetscReal       *aux   = sim->aux;
+  const SpamKernel kern  = sim->kernel;
+  const PetscBool  typed = sim->mass_typed;
 
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *xi   = &x[i * nvar];
@@ -61,9 +62,14 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       pt->j[k]   = j;
       pt->dwr[k] = dw / r;
       if (density && PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) == SPAM_PAIR_DENSITY) {
-        PetscReal c = SpamIactDensity(m, w); /* zero out of range */
-        rhoi += c;
-        if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
+        if (typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
+          rhoi += SpamIactDensity(tm[sim->ptype[j]], w);
+          if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += SpamIactDensity(tm[sim->ptype[i]], w);
+        } else {
+          PetscReal c = SpamIactDensity(m, w); /* zero out of range */
+          rhoi += c;
+          if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += c;
+        }
       }
       k += (PetscInt)(r2 < rc2);
     }
@@ -85,7 +91,7 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
   if (density) {
     PetscReal w0, dw0;
     SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->mass, w0);
+    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->mass_typed ? sim->type_mass[sim->ptype[i]] : sim->mass, w0);
   }
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
@@ -140,6 +146,8 @@ static inline void GradientPairs(SpamSim sim, PetscInt fixed)
   PetscInt         n = sim->nown, nvar = sim->nvar, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
   const PetscReal *x = sim->rec, *aux = sim->aux;
   PetscReal       *grad = sim->grad, m = sim->mass;
+  const PetscReal *tm    = sim->type_mass;
+  const PetscBool  typed = sim->mass_typed;
 
   (void)n;
   (void)nf;
@@ -149,10 +157,13 @@ static inline void GradientPairs(SpamSim sim, PetscInt fixed)
     if (PairKind(&sim->rules, SPAM_PASS_GRADIENTS, fixed, sim->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
     rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
-    SpamIactGradients(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+    /* i's sum takes m_j, j's m_i */
+    SpamIactGradients(dim, typed ? tm[sim->ptype[j]] : m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
-    if (k < pt->nsym)
+    if (k < pt->nsym) {
+      if (typed) SpamIactGradients(dim, tm[sim->ptype[i]], dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
+    }
   }
 }
 
@@ -175,44 +186,63 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* The pair sums of pass 3 for a constant dim (compiled once per dimension, loops unrolled). */
+/* One pair's rates on one member: f to its dv/dt, de and heat to its de/dt, for the member of mass m_self
+   whose partner has mass m_other (both sim->mass with one mass). The continuum forms take the partner's mass,
+   MD the member's own (a = F / m_i); continuum.h states the equations. */
+static inline void PairRates(SpamSim sim, const PetscInt dim, PetscInt kind, PetscInt k, PetscInt i, PetscInt j, const PetscReal dx[], PetscReal m_other, PetscReal invm_self, PetscReal f[], PetscReal *de, PetscReal *heat)
+{
+  SpamPairTable   *pt   = &sim->pairs;
+  const PetscInt   nvar = 2 * dim + 1, nf = sim->nflux, nsig = sim->nsig;
+  const PetscReal *x = sim->rec, *aux = sim->aux;
+
+  if (kind == SPAM_PAIR_MD) {
+    PetscReal phi, dphi, r = PairDistance(dim, dx);
+    sim->potential->eval(sim->potential, r, &phi, &dphi);
+    SpamIactPairForce(dim, invm_self, dx, dphi / r, f);
+  } else if (sim->transport) {
+    const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
+    SpamIactTransportRates(dim, m_other, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, de, heat);
+  } else {
+    SpamIactEulerRates(dim, m_other, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, de);
+    /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta): per particle it needs rho and c, on ghosts too */
+    if (sim->aux_c >= 0) {
+      const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX], *xaux = sim->xaux;
+      const PetscInt   nx = sim->nxaux, ac = sim->aux_c;
+      PetscReal        fav[SPAM_MAX_DIM], deav;
+      SpamIactArtViscRates(dim, m_other, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
+      for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
+      *de += deav;
+    }
+  }
+}
+
+/* The pair sums of pass 3 for a constant dim (compiled once per dimension, loops unrolled). With one mass a
+   pair's rates are formed once, f to i and -f to j; with masses by type, once for each member. */
 static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fixed, PetscReal F[])
 {
   SpamPairTable   *pt   = &sim->pairs;
-  const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate, nf = sim->nflux, nsig = sim->nsig;
-  const PetscReal *x = sim->rec, *aux = sim->aux, m = sim->mass, invm = 1.0 / sim->mass;
-  const PetscInt  *type      = sim->ptype;
-  const PetscBool  transport = sim->transport, artvisc = (PetscBool)(sim->aux_c >= 0);
-  const PetscInt   nx = sim->nxaux, ac = sim->aux_c;
-  const PetscReal *xaux = sim->xaux;
+  const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate;
+  const PetscReal *x = sim->rec, m = sim->mass, invm = 1.0 / sim->mass, *tm = sim->type_mass;
+  const PetscInt  *type  = sim->ptype;
+  const PetscBool  typed = sim->mass_typed;
+  PetscReal        invtm[SPAM_NTYPES];
 
+  for (PetscInt t = 0; t < SPAM_NTYPES; t++) invtm[t] = 1.0 / tm[t];
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->rules, SPAM_PASS_RATES, fixed, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
     if (kind == SPAM_PAIR_NONE) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
-    if (kind == SPAM_PAIR_MD) {
-      PetscReal phi, dphi, r = PairDistance(dim, dx);
-      sim->potential->eval(sim->potential, r, &phi, &dphi);
-      SpamIactPairForce(dim, invm, dx, dphi / r, f);
-    } else if (transport) {
-      const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
-      SpamIactTransportRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, &de, &heat);
-    } else {
-      SpamIactEulerRates(dim, m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, &de);
-      /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta): per particle it needs rho and c, on ghosts too */
-      if (artvisc) {
-        const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
-        PetscReal        fav[SPAM_MAX_DIM], deav;
-        SpamIactArtViscRates(dim, m, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
-        for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
-        de += deav;
-      }
-    }
+    PairRates(sim, dim, kind, k, i, j, dx, typed ? tm[type[j]] : m, typed ? invtm[type[i]] : invm, f, &de, &heat);
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
     F[i * bs + SPAM_E(dim)] += de + heat;
     if (k < pt->nsym) {
+      if (typed) {
+        de   = 0.0;
+        heat = 0.0;
+        PairRates(sim, dim, kind, k, i, j, dx, tm[type[i]], invtm[type[j]], f, &de, &heat);
+      }
       for (PetscInt d = 0; d < dim; d++) F[j * bs + SPAM_V(dim) + d] -= f[d];
       F[j * bs + SPAM_E(dim)] += de - heat;
     }
@@ -265,7 +295,7 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
 
   PetscFunctionBegin;
   SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-  for (PetscInt i = 0; i < n + sim->halo.nghost; i++) rho[i] = i < n ? SpamIactDensity(m, w0) : 0.0;
+  for (PetscInt i = 0; i < n + sim->halo.nghost; i++) rho[i] = i < n ? SpamIactDensity(sim->mass_typed ? sim->type_mass[sim->ptype[i]] : m, w0) : 0.0;
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     for (PetscInt i = 0; i < n; i++) {
@@ -279,6 +309,11 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
         }
         if (PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) != SPAM_PAIR_DENSITY) continue;
         SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw);
+        if (sim->mass_typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
+          rhoi += SpamIactDensity(sim->type_mass[sim->ptype[j]], w);
+          if (!pass) rho[j] += SpamIactDensity(sim->type_mass[sim->ptype[i]], w);
+          continue;
+        }
         c = SpamIactDensity(m, w);
         rhoi += c;
         if (!pass) rho[j] += c;

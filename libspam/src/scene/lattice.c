@@ -13,6 +13,8 @@ typedef struct {
   PetscReal jitter;
   PetscReal wave;      /* amplitude of v_x = A sin(2 pi K x / L_x); 0: random velocities */
   PetscInt  wave_mode; /* K */
+  PetscReal strip[2];  /* sites with strip[0] <= y < strip[1] are atoms (-spam_lattice_atom_strip) */
+  PetscBool has_strip;
 } Lattice;
 
 static const char *const LatticeKinds[] = {"square", "triangular", "LatticeKind", "LATTICE_", NULL};
@@ -33,6 +35,9 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_wave", "Amplitude A of the initial velocity v_x = A sin(2 pi K x / L_x), instead of random velocities (0: off)", "SpamSceneCreate_Lattice", lat->wave, &lat->wave, NULL));
   PetscCall(PetscOptionsInt("-spam_lattice_wave_mode", "Wave number K (whole wavelengths in the box) of -spam_lattice_wave", "SpamSceneCreate_Lattice", lat->wave_mode, &lat->wave_mode, NULL));
+  nn = 2;
+  PetscCall(PetscOptionsRealArray("-spam_lattice_atom_strip", "Sites with y0 <= y < y1 (before the jitter) are MD atoms, the others the -spam_model type: y0,y1", "SpamSceneCreate_Lattice", lat->strip, &nn, &lat->has_strip));
+  PetscCheck(!lat->has_strip || (nn == 2 && lat->strip[0] < lat->strip[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_lattice_atom_strip takes y0,y1 with y0 < y1");
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }
@@ -93,9 +98,11 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       idx[d] = r % lat->n[d];
       r /= lat->n[d];
     }
+    type[nloc] = sim->default_type;
     for (PetscInt d = 0; d < dim; d++) {
       up[d] = (idx[d] + 0.5) * a[d];
       if (lat->kind == 1 && d == 0 && idx[1] % 2) up[d] += 0.5 * a[0];
+      if (lat->has_strip && d == 1 && up[1] >= lat->strip[0] && up[1] < lat->strip[1]) type[nloc] = SPAM_TYPE_ATOM;
       if (lat->jitter > 0.0) up[d] += lat->jitter * lat->spacing * (SpamRandomUniform(sim->seed, g, 10 + (PetscInt)d) - 0.5);
     }
     /* a sinusoidal v_x, or a random direction: uniform angle in 2D, normalized Gaussian in 3D */
@@ -115,18 +122,23 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       }
       for (PetscInt d = 0; d < 3; d++) up[dim + d] /= PetscSqrtReal(norm);
     }
-    up[2 * dim] = sim->e0;
-    for (PetscInt d = 0; d < dim; d++) mom[d] += up[dim + d];
-    id[nloc]   = g;
-    type[nloc] = sim->default_type;
+    up[2 * dim] = sim->e0; /* atoms keep it unchanged and it counts for nothing */
+    if (sim->mass_typed) {
+      for (PetscInt d = 0; d < dim; d++) mom[d] += sim->type_mass[type[nloc]] * up[dim + d];
+      mom[dim] += sim->type_mass[type[nloc]];
+    } else
+      for (PetscInt d = 0; d < dim; d++) mom[d] += up[dim + d];
+    id[nloc] = g;
     nloc++;
   }
-  /* zero total momentum, then (random velocities) each direction's kinetic energy to kinetic0 / dim */
-  PetscCall(MPIU_Allreduce(mom, gmom, dim, MPIU_REAL, MPIU_SUM, comm));
+  /* zero total momentum (with masses by type: sum m v), then (random velocities) each direction's kinetic
+     energy to kinetic0 / dim */
+  PetscCall(MPIU_Allreduce(mom, gmom, dim + 1, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt p = 0; p < nloc; p++)
     for (PetscInt d = 0; d < dim; d++) {
-      u[p * nvar + dim + d] -= gmom[d] / ntot;
-      ke[d] += 0.5 * sim->mass * u[p * nvar + dim + d] * u[p * nvar + dim + d];
+      PetscReal m = sim->mass_typed ? sim->type_mass[type[p]] : sim->mass;
+      u[p * nvar + dim + d] -= sim->mass_typed ? gmom[d] / gmom[dim] : gmom[d] / ntot;
+      ke[d] += 0.5 * m * u[p * nvar + dim + d] * u[p * nvar + dim + d];
     }
   PetscCall(MPIU_Allreduce(ke, gke, dim, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt p = 0; p < nloc && lat->wave == 0.0; p++)

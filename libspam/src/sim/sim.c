@@ -119,6 +119,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscCall(SpamPotentialCreate(sim->potential_type, "spam_potential_", &sim->potential));
     PetscCall(SpamPotentialSetFromOptions(sim->potential, PetscOptionsObject));
   }
+  PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
   if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
@@ -381,6 +382,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(DMSwarmFinalizeFieldRegister(sim->swarm));
   PetscCall(DMSwarmSetLocalSizes(sim->swarm, 0, 16));
 
+  PetscCall(SpamMassesSetUp(sim));
   PetscCall((*sim->scene_ops.build)(sim));
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &nloc));
   PetscCall(MPIU_Allreduce(&nloc, &sim->nglobal, 1, MPIU_INT, MPI_SUM, comm));

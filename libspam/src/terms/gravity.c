@@ -43,7 +43,7 @@ static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (sim->ptype[p] != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
+    if (sim->ptype[p] != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
   *energy = sum;
   PetscFunctionReturn(0);
 }

@@ -16,12 +16,12 @@ static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
   const PetscInt   n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
   const PetscInt  *type = sim->ptype;
-  const PetscReal *aux = sim->aux, m = sim->mass;
+  const PetscReal *aux  = sim->aux;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
+    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar], m = sim->type_mass[SPAM_TYPE_WALL];
     if (sim->nledger) {
       for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
       if (type[i] == SPAM_TYPE_WALL) {

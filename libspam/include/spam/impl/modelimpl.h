@@ -12,6 +12,9 @@ PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
+PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 
 #endif

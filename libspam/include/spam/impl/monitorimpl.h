@@ -35,6 +35,7 @@ typedef struct {
   PetscInt   ngroups, n, cap;
   PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
   PetscInt   nbulk;
+  PetscReal  mbulk; /* the bulk's mass */
   /* time-averaged profiles across the channel */
   PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
   PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;

@@ -67,7 +67,10 @@ struct _p_SpamSim {
   /* physics */
   char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
   PetscReal     h, mass;
-  PetscInt      default_type; /* SpamParticleType of the scene's particles (-spam_model) */
+  PetscReal     type_mass[SPAM_NTYPES];        /* each type's mass (model/masses.c), set before the scene is built */
+  PetscReal     type_mass_given[SPAM_NTYPES];  /* -spam_mass_fluid, _atom, _wall (0: -spam_mass) */
+  PetscBool     mass_typed, mass_typed_always; /* the pair loops take each member's mass (unequal masses) */
+  PetscInt      default_type;                  /* SpamParticleType of the scene's particles (-spam_model) */
   SpamKernel    kernel;
   SpamEOS       eos;
   SpamPotential potential;

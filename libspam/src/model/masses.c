@@ -1,0 +1,54 @@
+/* Masses by particle type. -spam_mass is every type's mass unless -spam_mass_fluid, -spam_mass_atom or
+   -spam_mass_wall gives that type its own; the equation of state's kT = m e uses the fluid's. With every type
+   present of one mass the pair loops run as they always did (one m, the same bits); with unequal masses (or
+   -spam_mass_typed_always, which tests that path) each pair member's rates take its partner's mass
+   (interact/continuum.h states how m_i and m_j enter). */
+#include <spam/impl/simimpl.h>
+
+static const char *const MassOption[SPAM_NTYPES] = {"-spam_mass_fluid", "-spam_mass_atom", "-spam_mass_wall"};
+
+PetscErrorCode SpamMassesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  for (PetscInt t = 0; t < SPAM_NTYPES; t++) {
+    char      help[128];
+    PetscReal m = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Mass of the %s particles (default -spam_mass)", SpamParticleTypeNames[t]));
+    PetscCall(PetscOptionsReal(MassOption[t], help, "SpamSimSetFromOptions", m, &m, &flg));
+    if (flg) {
+      PetscCheck(m > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The mass %s must be positive, got %g", MassOption[t], (double)m);
+      sim->type_mass_given[t] = m;
+    }
+  }
+  PetscCall(PetscOptionsBool("-spam_mass_typed_always", "Run the pair loops of unequal masses even when every mass is the same (tests that path)", "SpamSimSetFromOptions", sim->mass_typed_always, &sim->mass_typed_always, NULL));
+  /* the EOS's kT = m e is the fluid's */
+  if (sim->eos && sim->type_mass_given[SPAM_TYPE_FLUID] > 0.0 && sim->type_mass_given[SPAM_TYPE_FLUID] != sim->eos->mass) {
+    char type[sizeof(sim->eos->type)];
+    PetscCall(PetscStrncpy(type, sim->eos->type, sizeof(type)));
+    PetscCall(SpamEOSDestroy(&sim->eos));
+    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->type_mass_given[SPAM_TYPE_FLUID], &sim->eos));
+    PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Before the scene is built: each type's mass, and whether the loops need the masses by type. */
+PetscErrorCode SpamMassesSetUp(SpamSim sim)
+{
+  PetscFunctionBegin;
+  sim->mass_typed = sim->mass_typed_always;
+  for (PetscInt t = 0; t < SPAM_NTYPES; t++) {
+    sim->type_mass[t] = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
+    if (sim->type_mass[t] != sim->type_mass[0]) sim->mass_typed = PETSC_TRUE;
+  }
+  if (!sim->mass_typed) sim->mass = sim->type_mass[0]; /* one mass, given per type: the loops' m */
+  PetscFunctionReturn(0);
+}
+
+/* The mass of a particle of type t (carriers of global slots have none). */
+PetscReal SpamMassOfType(SpamSim sim, PetscInt t)
+{
+  return t >= 0 && t < SPAM_NTYPES ? sim->type_mass[t] : 0.0;
+}
