@@ -295,3 +295,21 @@ spam_add_test(mass_two_types 1 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.
 spam_add_test(mass_two_types_viscous 1 check_figures ${P36H} -spam_mass_fluid 2 -spam_eta 0.1 -spam_kappa 0.1 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
 spam_add_test(mass_two_types_n2 2 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
 spam_bad(mass_atom "-spam_mass_atom must be positive" -spam_mass_atom -1)
+
+# Thermostats (terms/thermostat.c) on the dense MD fluid (share/scenes/dense_md.opts: 256 atoms, quartic phi, rho = 1,
+# kT = 1, RK4 dt = 0.002), 2000 steps from the melting lattice. Isokinetic: K constant to RK4 accuracy (7.8e-8
+# measured), E + R conserved (2.6e-7). Nose-Hoover: E + K0 tau^2 zeta^2 + ... = E + R conserved (2.5e-7 measured);
+# over 20000 steps (t = 40, tau = 0.2) the mean kinetic temperature 0.9997 +- 0.0034: the band 1 +- 0.02.
+set(DENSE -options_file ${SPAM_SCENES}/dense_md.opts)
+spam_add_test(thermostat_isokinetic 1 check_figures ${DENSE} -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "atom_kinetic_drift_rel<=1e-6,thermostat_conserved_drift_rel<=1e-6")
+spam_add_test(thermostat_nosehoover 1 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-6,momentum_max<=1e-11")
+spam_add_test(thermostat_nosehoover_kT 1 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 4 -ts_max_steps 20000 -check "atom_kT>=0.98,atom_kT<=1.02,thermostat_conserved_drift_rel<=1e-5")
+spam_add_test(thermostat_nosehoover_n2 2 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-6")
+# by type and region: the atoms of the lower half of a hybrid strip (fluid untouched), E + R to RK4 accuracy
+spam_add_test(thermostat_region 1 check_figures ${P36H} -spam_thermostat nosehoover -spam_thermostat_T 0.02 -spam_thermostat_types atom -spam_thermostat_region 0,6 -ts_dt 0.025 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-7")
+spam_bad(thermostat_kind "-spam_thermostat" -spam_thermostat berendsen)
+spam_bad(thermostat_types "-spam_thermostat_types: unknown type 'gas'" -spam_thermostat isokinetic -spam_thermostat_types atom,gas)
+spam_bad(thermostat_tau "-spam_thermostat_tau must be positive" -spam_thermostat nosehoover -spam_thermostat_tau 0)
+# The dense fluid's MD pressure (virial) and energy per particle after t = 10 of isokinetic equilibration and 10 of
+# NVE: 5.18 and 1.506 at the kT = 1.045 the switch-off left (the seed's expansions give 5.16 and 1.51 there).
+spam_add_test(dense_md_short 1 check_figures ${DENSE} -ts_max_steps 10000 -check "pv_over_n_eps>=4.9,pv_over_n_eps<=5.4,e_over_n_eps>=1.4,e_over_n_eps<=1.6,energy_drift_rel<=1e-5,momentum_max<=1e-11")

@@ -13,6 +13,12 @@ static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscRe
   for (PetscInt d = 0; d < dim; d++) f[d] = coef * dx[d];
 }
 
+/* A pair's virial r_ij . F_ij = -phi'(r) r (F_ij = -phi'(r) r_ij / r, the force on i). */
+static inline PetscReal SpamIactPairVirial(PetscReal dphi, PetscReal r)
+{
+  return -dphi * r;
+}
+
 /* Each member of a pair is given half the pair energy. */
 static inline PetscReal SpamIactPotentialShare(PetscReal phi)
 {

@@ -94,7 +94,7 @@ PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
 
   PetscFunctionBegin;
   (void)ts;
-  (void)t;
+  sim->stage_time = t;
   PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
   sim->rhs_evals++;
   PetscCall(VecGetArrayRead(X, &u));
@@ -154,5 +154,23 @@ PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], Pe
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   *epair  = glob[0];
   *eterms = glob[1];
+  PetscFunctionReturn(0);
+}
+
+/* The pair virial sum_pairs r_ij . F_ij of the terms at the state u (the md pairs'), for the MD pressure
+   P V = N kT + (1/d) sum r.F. Collective. */
+PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], PetscReal *virial)
+{
+  PetscReal loc = 0.0;
+
+  PetscFunctionBegin;
+  PetscCall(ObserveLoad(sim, u));
+  for (PetscInt t = 0; t < sim->nterms; t++)
+    if (sim->terms[t]->ops.virial) {
+      PetscReal w;
+      PetscCall((*sim->terms[t]->ops.virial)(sim->terms[t], sim, u, &w));
+      loc += w;
+    }
+  PetscCall(MPIU_Allreduce(&loc, virial, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
 }

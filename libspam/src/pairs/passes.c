@@ -353,3 +353,33 @@ PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscRe
   *epot = sum;
   PetscFunctionReturn(0);
 }
+
+/* This rank's pair virial of the md pairs, sum r_ij . F_ij = -sum phi'(r) r, each pair once (the MD pressure
+   P V = N kT + (1/d) sum_pairs r_ij . F_ij); a pair with a ghost counts once on each rank, so half to each. */
+PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal *virial)
+{
+  SpamNeighbors  *nb  = &sim->nbr;
+  PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
+  const PetscReal rc2 = sim->rcut * sim->rcut;
+  PetscReal       sum = 0.0;
+
+  PetscFunctionBegin;
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++)
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j = nbr[q];
+        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, r;
+        for (PetscInt d = 0; d < dim; d++) {
+          dx[d] = x[i * nvar + d] - x[j * nvar + d];
+          r2 += dx[d] * dx[d];
+        }
+        if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
+        r = PairDistance(dim, dx);
+        sim->potential->eval(sim->potential, r, &phi, &dphi);
+        sum += (pass ? 0.5 : 1.0) * SpamIactPairVirial(dphi, r);
+      }
+  }
+  *virial = sum;
+  PetscFunctionReturn(0);
+}

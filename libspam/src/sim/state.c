@@ -16,6 +16,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   sim->walls.profile_samples = 0;
   PetscCall(SpamMonitorAddTwin(sim));
   PetscCall(SpamMonitorAddEnergy(sim));
+  PetscCall(SpamMonitorAddThermo(sim));
   PetscCall(SpamMonitorAddWalls(sim));
   PetscCall(SpamMonitorAddStability(sim));
   PetscCall(SpamMonitorAddTimeStep(sim));

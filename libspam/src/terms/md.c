@@ -22,6 +22,16 @@ static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionReturn(0);
 }
 
+/* this rank's pair virial sum r.F of the md pairs, on the observers' records (loaded by the caller) */
+static PetscErrorCode MDVirial(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *virial)
+{
+  PetscFunctionBegin;
+  (void)term;
+  (void)u;
+  PetscCall(SpamPairsSweepVirial(sim, sim->obs.rec, virial));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode MDView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
   PetscFunctionBegin;
@@ -37,5 +47,6 @@ PetscErrorCode SpamTermCreate_MD(SpamTerm term)
   term->ops.setup    = MDSetUp;
   term->ops.particle = MDParticle;
   term->ops.view     = MDView;
+  term->ops.virial   = MDVirial;
   PetscFunctionReturn(0);
 }

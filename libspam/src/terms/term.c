@@ -35,6 +35,7 @@ PetscErrorCode SpamTermRegisterAll(void)
   PetscCall(SpamTermRegister("md", SpamTermCreate_MD));
   PetscCall(SpamTermRegister("walls", SpamTermCreate_Walls));
   PetscCall(SpamTermRegister("gravity", SpamTermCreate_Gravity));
+  PetscCall(SpamTermRegister("thermostat", SpamTermCreate_Thermostat)); /* last: it balances the others' forces */
   PetscFunctionReturn(0);
 }
 

@@ -29,6 +29,7 @@ PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
 PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
 
 #endif

@@ -152,6 +152,7 @@ struct _p_SpamSim {
   SpamMonitor    monitors[16]; /* in observation order */
   PetscInt       nmonitors, observed_steps, last_observed_step;
   PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
+  PetscReal      stage_time;                                 /* the time of the RHS being evaluated */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
   PetscReal      vmax2;                                      /* largest speed squared at the last observation (0 before any) */

@@ -72,7 +72,7 @@ typedef struct {
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
   /* up to SPAM_MAX_STEP_ESTIMATES named limits of the step (sound, viscous, ...; PETSC_MAX_REAL: none) */
   PetscErrorCode (*timestep)(SpamTerm, SpamSim, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
-  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);                 /* pair virial sum r.f (MD pressure): the hybrid issue fills it */
+  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);                 /* this rank's pair virial sum r.F (MD pressure), on sim->obs.rec as the sequencer loaded them */
   PetscErrorCode (*jvp)(SpamTerm, SpamSim, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
   PetscErrorCode (*destroy)(SpamTerm);
 } SpamTermOps;
@@ -110,5 +110,6 @@ PETSC_INTERN PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_MD(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Walls(SpamTerm);
 PETSC_INTERN PetscErrorCode SpamTermCreate_Gravity(SpamTerm);
+PETSC_INTERN PetscErrorCode SpamTermCreate_Thermostat(SpamTerm);
 
 #endif

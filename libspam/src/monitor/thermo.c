@@ -1,0 +1,185 @@
+/* The MD and hybrid monitor: at every observation of a run with atoms, their kinetic energy and temperature,
+   and (all particles atoms) the virial pressure and the energy per particle as time averages with errors
+   (the statistics module), in the seed's reduced units (section 8):
+     pv_over_n_eps = P V / (N eps),  P V = N kT + (1/d) sum_pairs r_ij . F_ij,  N kT = sum m v^2 / d
+     e_over_n_eps  = (K + Phi) / (N eps), the kinetic plus the potential energy per particle
+     kT_atoms      = sum m v^2 / (d N)
+   with a thermostat, the extended energy E + R (R the reservoir, the heat the friction took) and its drift
+   (thermostat_conserved_drift_rel); in a hybrid run, the atoms' kinetic energy against the continuum's internal
+   energy and its decay rate (atom_kinetic_decay_rate, from a least-squares fit of ln K_atoms against t). */
+#include <spam/impl/simimpl.h>
+
+typedef struct {
+  SpamStats  pv, en, kT;
+  PetscInt   n, cap, slot_res;
+  PetscReal *t, *katom, *internal, *conserved;
+  PetscReal  natoms;
+} Thermo;
+
+static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
+{
+  Thermo   *th  = (Thermo *)mon->ctx;
+  PetscInt  dim = sim->dim, bs = sim->nstate;
+  PetscReal loc[2] = {0.0, 0.0}, glob[2], K, eps = sim->potential && sim->potential->eps > 0.0 ? sim->potential->eps : 1.0, res = 0.0;
+
+  PetscFunctionBegin;
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    const PetscReal *up = &o->u[p * bs];
+    if (sim->ptype[p] != SPAM_TYPE_ATOM) continue;
+    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->type_mass[SPAM_TYPE_ATOM] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
+    loc[1] += 1.0;
+  }
+  PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  K          = glob[0];
+  th->natoms = glob[1];
+  if (th->slot_res >= 0) {
+    PetscReal g[SPAM_MAX_GLOBAL];
+    PetscCall(SpamGlobalSlotsShare(sim, o->u, g));
+    res = g[th->slot_res];
+  }
+  if (th->n == th->cap) {
+    th->cap = PetscMax(2 * th->cap, 256);
+    PetscCall(PetscRealloc(sizeof(PetscReal) * th->cap, &th->t));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * th->cap, &th->katom));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * th->cap, &th->internal));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * th->cap, &th->conserved));
+  }
+  th->t[th->n]         = o->t;
+  th->katom[th->n]     = K;
+  th->internal[th->n]  = o->en.internal;
+  th->conserved[th->n] = o->en.total; /* the thermostat's reservoir R is among the terms' energies */
+  th->n++;
+  if (th->natoms > 0 && !sim->has_fluid) {
+    PetscReal vir, N = th->natoms;
+    if (!th->pv) {
+      SpamStatsOptions opt;
+      PetscReal        dt;
+      PetscCall(TSGetTimeStep(sim->ts, &dt));
+      PetscCall(SpamStatsOptionsDefault(&opt));
+      opt.t0    = o->t;
+      opt.t_min = sim->average_after;
+      opt.start = SPAM_STATS_START_FIXED; /* the equilibration ends at -spam_average_after (the thermostat's -spam_thermostat_until) */
+      PetscCall(SpamStatsCreate(dt, &opt, &th->pv));
+      PetscCall(SpamStatsCreate(dt, &opt, &th->en));
+      PetscCall(SpamStatsCreate(dt, &opt, &th->kT));
+    }
+    PetscCall(SpamPipelineObserveVirial(sim, o->u, &vir));
+    PetscCall(SpamStatsPush(th->pv, (2.0 * K + vir) / (dim * N * eps)));
+    PetscCall(SpamStatsPush(th->en, (K + o->en.potential - res) / (N * eps)));
+    PetscCall(SpamStatsPush(th->kT, 2.0 * K / (dim * N)));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode StatsFigures(SpamSim sim, SpamStats s, const char name[])
+{
+  SpamStatsResult r;
+  PetscInt64      count;
+  char            fig[SPAM_NAME_LEN];
+
+  PetscFunctionBegin;
+  if (!s) PetscFunctionReturn(0);
+  PetscCall(SpamStatsGetCount(s, &count));
+  if (count < 3) PetscFunctionReturn(0);
+  PetscCall(SpamStatsCompute(s, &r));
+  if (!r.n) PetscFunctionReturn(0);
+  PetscCall(SpamSimSetFigure(sim, name, r.mean));
+  PetscCall(PetscSNPrintf(fig, sizeof(fig), "%s_err", name));
+  PetscCall(SpamSimSetFigure(sim, fig, r.err));
+  PetscCall(PetscSNPrintf(fig, sizeof(fig), "%s_tau", name));
+  PetscCall(SpamSimSetFigure(sim, fig, r.tau));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ThermoFinish(SpamMonitor mon, SpamSim sim)
+{
+  Thermo  *th = (Thermo *)mon->ctx;
+  PetscInt n  = th->n;
+
+  PetscFunctionBegin;
+  if (!n) PetscFunctionReturn(0);
+  PetscCall(StatsFigures(sim, th->pv, "pv_over_n_eps"));
+  PetscCall(StatsFigures(sim, th->en, "e_over_n_eps"));
+  PetscCall(StatsFigures(sim, th->kT, "atom_kT"));
+  if (th->natoms > 0) {
+    PetscReal drift = 0.0, st = 0.0, sy = 0.0, stt = 0.0, sty = 0.0, m = 0.0;
+    for (PetscInt k = 0; k < n; k++) drift = PetscMax(drift, PetscAbsReal(th->katom[k] - th->katom[0]));
+    PetscCall(SpamSimSetFigure(sim, "atom_kinetic_initial", th->katom[0]));
+    PetscCall(SpamSimSetFigure(sim, "atom_kinetic_final", th->katom[n - 1]));
+    PetscCall(SpamSimSetFigure(sim, "atom_kinetic_drift_rel", th->katom[0] > 0.0 ? drift / th->katom[0] : drift));
+    if (sim->has_fluid && n > 2) { /* ln K_atoms = a - rate t */
+      for (PetscInt k = 0; k < n; k++)
+        if (th->katom[k] > 0.0) {
+          PetscReal y = PetscLogReal(th->katom[k]);
+          st += th->t[k];
+          sy += y;
+          stt += th->t[k] * th->t[k];
+          sty += th->t[k] * y;
+          m += 1.0;
+        }
+      if (m > 2 && m * stt - st * st > 0.0) PetscCall(SpamSimSetFigure(sim, "atom_kinetic_decay_rate", -(m * sty - st * sy) / (m * stt - st * st)));
+    }
+  }
+  if (th->slot_res >= 0) {
+    PetscReal c0 = th->conserved[0], drift = 0.0;
+    for (PetscInt k = 0; k < n; k++) drift = PetscMax(drift, PetscAbsReal(th->conserved[k] - c0));
+    PetscCall(SpamSimSetFigure(sim, "thermostat_conserved_drift_rel", c0 != 0.0 ? drift / PetscAbsReal(c0) : drift));
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ThermoJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
+{
+  Thermo          *th       = (Thermo *)mon->ctx;
+  PetscInt         every    = th->n > 2000 ? (th->n + 1999) / 2000 : 1;
+  const char      *names[4] = {"t", "atom_kinetic", "internal", "conserved"};
+  const PetscReal *cols[4]  = {th->t, th->katom, th->internal, th->conserved};
+
+  PetscFunctionBegin;
+  (void)sim;
+  if (!fp || !th->n || th->natoms <= 0) PetscFunctionReturn(0);
+  fprintf(fp, ",\n  \"atom_series\": {");
+  for (PetscInt c = 0; c < 4; c++) {
+    fprintf(fp, "%s\n    \"%s\": [", c ? "," : "", names[c]);
+    for (PetscInt k = 0; k < th->n; k += every) fprintf(fp, "%s%.17g", k ? ", " : "", (double)cols[c][k]);
+    fprintf(fp, "]");
+  }
+  fprintf(fp, "\n  }");
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ThermoDestroy(SpamMonitor mon)
+{
+  Thermo *th = (Thermo *)mon->ctx;
+
+  PetscFunctionBegin;
+  PetscCall(SpamStatsDestroy(&th->pv));
+  PetscCall(SpamStatsDestroy(&th->en));
+  PetscCall(SpamStatsDestroy(&th->kT));
+  PetscCall(PetscFree(th->t));
+  PetscCall(PetscFree(th->katom));
+  PetscCall(PetscFree(th->internal));
+  PetscCall(PetscFree(th->conserved));
+  PetscCall(PetscFree(mon->ctx));
+  PetscFunctionReturn(0);
+}
+
+/* After the energy monitor (it reads the observation's energies); only in runs with atoms or a thermostat. */
+PetscErrorCode SpamMonitorAddThermo(SpamSim sim)
+{
+  Thermo        *th;
+  SpamMonitorOps ops = {ThermoObserve, ThermoFinish, ThermoJSON, ThermoDestroy};
+  PetscInt       res = -1;
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
+    PetscBool same;
+    PetscCall(PetscStrcmp(sim->global_names[k], "thermostat_reservoir", &same));
+    if (same) res = k;
+  }
+  if (!sim->has_atoms && res < 0) PetscFunctionReturn(0);
+  PetscCall(PetscNew(&th));
+  th->slot_res = res;
+  PetscCall(SpamSimMonitorAdd(sim, "thermo", &ops, th));
+  PetscFunctionReturn(0);
+}
