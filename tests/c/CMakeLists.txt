@@ -313,3 +313,17 @@ spam_bad(thermostat_tau "-spam_thermostat_tau must be positive" -spam_thermostat
 # The dense fluid's MD pressure (virial) and energy per particle after t = 10 of isokinetic equilibration and 10 of
 # NVE: 5.18 and 1.506 at the kT = 1.045 the switch-off left (the seed's expansions give 5.16 and 1.51 there).
 spam_add_test(dense_md_short 1 check_figures ${DENSE} -ts_max_steps 10000 -check "pv_over_n_eps>=4.9,pv_over_n_eps<=5.4,e_over_n_eps>=1.4,e_over_n_eps<=1.6,energy_drift_rel<=1e-5,momentum_max<=1e-11")
+
+# The hybrid (share/scenes/hybrid_periodic.opts, seed section 10): a strip of atoms inside a viscous conducting ideal
+# gas, one mass, phi = w. The full 10^4 steps give energy_drift_rel 5.7e-9, momentum 2e-14 and
+# atom_kinetic_decay_rate 0.018; here 2000 steps (2.9e-9 measured).
+set(HYB -options_file ${SPAM_SCENES}/hybrid_periodic.opts)
+spam_add_test(hybrid_periodic 1 check_figures ${HYB} -ts_max_steps 2000 -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,atom_kinetic_decay_rate>=0.005")
+spam_add_test(hybrid_periodic_n2 2 check_figures ${HYB} -ts_max_steps 1000 -check "energy_drift_rel<=1e-8,momentum_max<=1e-12")
+# Its limits, bit for bit over 100 steps: every site an atom is the pure MD run of the same lattice (-spam_model md);
+# no site an atom is the pure SPAM run.
+set(HYBPURE -options_file ${SPAM_SCENES}/periodic36.opts -spam_lattice_n 16,16 -spam_kinetic_energy 8 -spam_e0 0.1 -spam_eta 0.1 -spam_kappa 0.1 -spam_potential kernel -ts_dt 0.02)
+add_test(NAME hybrid_limit_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_md.state 100 -- ${HYBPURE} -spam_model md -- ${HYB} -spam_lattice_atom_strip -1,100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME hybrid_limit_spam COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_spam.state 100 -- ${HYBPURE} -- ${HYB} -spam_lattice_atom_strip 100,101 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(hybrid_limit_md hybrid_limit_spam PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+spam_bad(lattice_strip "-spam_lattice_atom_strip takes y0,y1 with y0 < y1" -spam_lattice_atom_strip 3,1)
