@@ -98,9 +98,11 @@ static PetscErrorCode ThermoFinish(SpamMonitor mon, SpamSim sim)
 
   PetscFunctionBegin;
   if (!n) PetscFunctionReturn(0);
-  PetscCall(StatsFigures(sim, th->pv, "pv_over_n_eps"));
-  PetscCall(StatsFigures(sim, th->en, "e_over_n_eps"));
-  PetscCall(StatsFigures(sim, th->kT, "atom_kT"));
+  if (th->t[n - 1] > sim->average_after) { /* the averages start there: a run that ends before has none */
+    PetscCall(StatsFigures(sim, th->pv, "pv_over_n_eps"));
+    PetscCall(StatsFigures(sim, th->en, "e_over_n_eps"));
+    PetscCall(StatsFigures(sim, th->kT, "atom_kT"));
+  }
   if (th->natoms > 0) {
     PetscReal drift = 0.0, st = 0.0, sy = 0.0, stt = 0.0, sty = 0.0, m = 0.0;
     for (PetscInt k = 0; k < n; k++) drift = PetscMax(drift, PetscAbsReal(th->katom[k] - th->katom[0]));
