@@ -315,3 +315,51 @@ spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/co
   -check "average_from_time>=200,wall_momentum_transfer_tau>=0.01,wall_momentum_transfer_err>=1e-5,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>=1e-5,heat_extracted_over_work_err<=0.02")
 # A wall scene stopped before -spam_average_after still gives its figures (every interval averaged, the rule says so)
 spam_add_test(couette_short 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 400 -check "wall_momentum_transfer>=0.5,average_err_lower_bound>=1")
+
+# Issue 14, masses by type (doc/equations.md). With every mass equal but the per-member loops forced
+# (-spam_mass_typed_always, masses given per type), the recorded single-mass states bit for bit: Euler, viscous and
+# conducting, walls and gravity, MD.
+set(P36H ${P36} -spam_lattice_n 12,12 -spam_lattice_atom_strip 4,8 -spam_potential kernel -spam_kinetic_energy 4 -spam_e0 0.1)
+spam_add_test(mass_typed_equal_periodic36 1 test_regression ${P36} -spam_mass_typed_always -spam_mass_fluid 1 -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/periodic36.state)
+spam_add_test(mass_typed_equal_viscous 1 test_regression ${P36} -spam_eta 0.2 -spam_eta_v 0.1 -spam_kappa 0.2 -spam_rho_mean arithmetic -spam_mass_typed_always -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/viscous_periodic.state)
+spam_add_test(mass_typed_equal_walls 1 test_regression -options_file ${SPAM_SCENES}/heatflow.opts -spam_channel_start rest -spam_gravity 0,-0.05 -spam_mass_typed_always -spam_mass_wall 1 -steps 100 -rtol 0 -compare ${REGDIR}/heatflow_gravity.state)
+spam_add_test(mass_typed_equal_md 1 test_regression ${P36} -spam_model md -spam_potential kernel -ts_type leapfrog -spam_mass_typed_always -spam_mass_atom 1 -steps 100 -rtol 0 -compare ${REGDIR}/md_leapfrog.state)
+# Two types of masses 1 and 2 (a strip of atoms of mass 2 in a 12x12 ideal gas; then the fluid of mass 2, viscous
+# and conducting): momentum to 1e-12, energy to RK4 accuracy at dt = 0.025 (3.7e-8 and 5.8e-9 measured; 3.1e-9 at
+# dt = 0.0125: it converges with the step, as a wrong mass would not).
+spam_add_test(mass_two_types 1 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_add_test(mass_two_types_viscous 1 check_figures ${P36H} -spam_mass_fluid 2 -spam_eta 0.1 -spam_kappa 0.1 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_add_test(mass_two_types_n2 2 check_figures ${P36H} -spam_mass_atom 2 -ts_dt 0.025 -ts_max_steps 2000 -check "momentum_max<=1e-12,energy_drift_rel<=1e-7,energy_drift_rel>=-1e-7")
+spam_bad(mass_atom "-spam_mass_atom must be positive" -spam_mass_atom -1)
+
+# Thermostats (terms/thermostat.c) on the dense MD fluid (share/scenes/dense_md.opts: 256 atoms, quartic phi, rho = 1,
+# kT = 1, RK4 dt = 0.002), 2000 steps from the melting lattice. Isokinetic: K constant to RK4 accuracy (7.8e-8
+# measured), E + R conserved (2.6e-7). Nose-Hoover: E + K0 tau^2 zeta^2 + ... = E + R conserved (2.5e-7 measured);
+# over 20000 steps (t = 40, tau = 0.2) the mean kinetic temperature 0.9997 +- 0.0034: the band 1 +- 0.02.
+set(DENSE -options_file ${SPAM_SCENES}/dense_md.opts)
+spam_add_test(thermostat_isokinetic 1 check_figures ${DENSE} -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "atom_kinetic_drift_rel<=1e-6,thermostat_conserved_drift_rel<=1e-6")
+spam_add_test(thermostat_nosehoover 1 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-6,momentum_max<=1e-11")
+spam_add_test(thermostat_nosehoover_kT 1 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 4 -ts_max_steps 20000 -check "atom_kT>=0.98,atom_kT<=1.02,thermostat_conserved_drift_rel<=1e-5")
+spam_add_test(thermostat_nosehoover_n2 2 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-6")
+# by type and region: the atoms of the lower half of a hybrid strip (fluid untouched), E + R to RK4 accuracy
+spam_add_test(thermostat_region 1 check_figures ${P36H} -spam_thermostat nosehoover -spam_thermostat_T 0.02 -spam_thermostat_types atom -spam_thermostat_region 0,6 -ts_dt 0.025 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-7")
+spam_bad(thermostat_kind "-spam_thermostat" -spam_thermostat berendsen)
+spam_bad(thermostat_types "-spam_thermostat_types: unknown type 'gas'" -spam_thermostat isokinetic -spam_thermostat_types atom,gas)
+spam_bad(thermostat_tau "-spam_thermostat_tau must be positive" -spam_thermostat nosehoover -spam_thermostat_tau 0)
+# The dense fluid's MD pressure (virial) and energy per particle after t = 10 of isokinetic equilibration and 10 of
+# NVE: 5.18 and 1.506 at the kT = 1.045 the switch-off left (the seed's expansions give 5.16 and 1.51 there).
+spam_add_test(dense_md_short 1 check_figures ${DENSE} -ts_max_steps 10000 -check "pv_over_n_eps>=4.9,pv_over_n_eps<=5.4,e_over_n_eps>=1.4,e_over_n_eps<=1.6,energy_drift_rel<=1e-5,momentum_max<=1e-11")
+
+# The hybrid (share/scenes/hybrid_periodic.opts, seed section 10): a strip of atoms inside a viscous conducting ideal
+# gas, one mass, phi = w. The full 10^4 steps give energy_drift_rel 5.7e-9, momentum 2e-14 and
+# atom_kinetic_decay_rate 0.018; here 2000 steps (2.9e-9 measured).
+set(HYB -options_file ${SPAM_SCENES}/hybrid_periodic.opts)
+spam_add_test(hybrid_periodic 1 check_figures ${HYB} -ts_max_steps 2000 -check "energy_drift_rel<=1e-8,momentum_max<=1e-12,atom_kinetic_decay_rate>=0.005")
+spam_add_test(hybrid_periodic_n2 2 check_figures ${HYB} -ts_max_steps 1000 -check "energy_drift_rel<=1e-8,momentum_max<=1e-12")
+# Its limits, bit for bit over 100 steps: every site an atom is the pure MD run of the same lattice (-spam_model md);
+# no site an atom is the pure SPAM run.
+set(HYBPURE -options_file ${SPAM_SCENES}/periodic36.opts -spam_lattice_n 16,16 -spam_kinetic_energy 8 -spam_e0 0.1 -spam_eta 0.1 -spam_kappa 0.1 -spam_potential kernel -ts_dt 0.02)
+add_test(NAME hybrid_limit_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_md.state 100 -- ${HYBPURE} -spam_model md -- ${HYB} -spam_lattice_atom_strip -1,100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME hybrid_limit_spam COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_spam.state 100 -- ${HYBPURE} -- ${HYB} -spam_lattice_atom_strip 100,101 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(hybrid_limit_md hybrid_limit_spam PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+spam_bad(lattice_strip "-spam_lattice_atom_strip takes y0,y1 with y0 < y1" -spam_lattice_atom_strip 3,1)

@@ -4,12 +4,19 @@
 
 #include <petscsys.h>
 
-/* dv_i/dt += f, dv_j/dt -= f with f = -(1/m) phi'(r) r_ij / r; dphir = phi'(r)/r. */
+/* dv_i/dt += f with f = -(1/m_i) phi'(r) r_ij / r (invm = 1/m_i, the member's own mass: a = F/m); j gets -f
+   with invm = 1/m_j (one call for both with one mass); dphir = phi'(r)/r. */
 static inline void SpamIactPairForce(PetscInt dim, PetscReal invm, const PetscReal dx[], PetscReal dphir, PetscReal f[])
 {
   PetscReal coef = -invm * dphir;
 
   for (PetscInt d = 0; d < dim; d++) f[d] = coef * dx[d];
+}
+
+/* A pair's virial r_ij . F_ij = -phi'(r) r (F_ij = -phi'(r) r_ij / r, the force on i). */
+static inline PetscReal SpamIactPairVirial(PetscReal dphi, PetscReal r)
+{
+  return -dphi * r;
 }
 
 /* Each member of a pair is given half the pair energy. */

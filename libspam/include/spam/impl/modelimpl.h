@@ -10,11 +10,15 @@ PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscRea
 PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSkinGrow(SpamSim, PetscInt, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
+PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 
 #endif

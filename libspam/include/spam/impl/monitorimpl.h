@@ -35,6 +35,7 @@ typedef struct {
   PetscInt   ngroups, n, cap;
   PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
   PetscInt   nbulk;
+  PetscReal  mbulk; /* the bulk's mass */
   /* time-averaged profiles across the channel */
   PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
   PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
@@ -81,6 +82,7 @@ PETSC_INTERN PetscErrorCode SpamSummaryPrepare(SpamSim, const char[], PetscBool)
 
 /* the built-in monitors, added by SpamSimSetUp in this order */
 PETSC_INTERN PetscErrorCode SpamMonitorAddEnergy(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddThermo(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddTwin(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddWalls(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddStability(SpamSim);

@@ -67,7 +67,10 @@ struct _p_SpamSim {
   /* physics */
   char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
   PetscReal     h, mass;
-  PetscInt      default_type; /* SpamParticleType of the scene's particles (-spam_model) */
+  PetscReal     type_mass[SPAM_NTYPES];        /* each type's mass (model/masses.c), set before the scene is built */
+  PetscReal     type_mass_given[SPAM_NTYPES];  /* -spam_mass_fluid, _atom, _wall (0: -spam_mass) */
+  PetscBool     mass_typed, mass_typed_always; /* the pair loops take each member's mass (unequal masses) */
+  PetscInt      default_type;                  /* SpamParticleType of the scene's particles (-spam_model) */
   SpamKernel    kernel;
   SpamEOS       eos;
   SpamPotential potential;
@@ -155,6 +158,7 @@ struct _p_SpamSim {
   SpamMonitor    monitors[16]; /* in observation order */
   PetscInt       nmonitors, observed_steps, last_observed_step;
   PetscReal      flux_interval;                              /* averaging interval of the wall rates, for their fluctuations */
+  PetscReal      stage_time;                                 /* the time of the RHS being evaluated */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
   PetscReal      stage_eos_invalid_rho, stage_eos_invalid_e; /* ... and its state */
