@@ -100,6 +100,8 @@ spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexisten
 add_test(NAME bad_summary_before_steps COMMAND ${BAD} "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -- timeout 5 $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -spam_summary /nonexistent/dir/s.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # an earlier run's summary and output of the same names are gone once a run has started: a killed run leaves none
 add_test(NAME stale_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stale_output.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES})
+# the summary of a 2-rank run: every rank takes part in its collective parts
+spam_add_test(summary_mpi2 2 check_figures ${P36} -ts_max_steps 20 -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/summary_mpi2.json -check "steps>=20")
 spam_bad(lattice_overflow "-spam_lattice_n asks for 4.29503e+09 particles" -spam_lattice_n 65536,65537)
 spam_bad(h_tiny "-spam_h 1e-300" -spam_h 1e-300)
 spam_bad(h_nan "-spam_h" -spam_h nan)

@@ -278,13 +278,9 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
 }
 
 /* The summary's header up to its monitors' sections; rank 0 only. */
-static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscMPIInt size)
+static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscMPIInt size, PetscReal wall, PetscInt64 rhs, PetscInt64 pairs)
 {
-  PetscReal  wall;
-  PetscInt64 rhs, pairs;
-
   PetscFunctionBegin;
-  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
   JSONString(fp, sim->scene_type);
   fprintf(fp, ",\n  \"name\": ");
@@ -377,10 +373,13 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   FILE          *fp   = NULL;
   int            err  = 0;
   PetscErrorCode ierr = 0, jerr;
+  PetscReal      wall;
+  PetscInt64     rhs, pairs;
 
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
+  PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs)); /* collective */
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
   PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
   if (rank == 0) {
@@ -390,7 +389,7 @@ PetscErrorCode SpamSimWriteSummary(SpamSim sim, const char file[])
   PetscCallMPI(MPI_Bcast(&err, 1, MPI_INT, 0, comm)); /* every rank stops, not rank 0 alone before a collective */
   if (err) PetscCall(PetscFree(all));
   PetscCheck(!err, comm, PETSC_ERR_FILE_OPEN, "Cannot write the summary -spam_summary %s: %s", file, strerror(err));
-  if (rank == 0) ierr = SummaryHead(sim, fp, all, size);
+  if (rank == 0) ierr = SummaryHead(sim, fp, all, size, wall, rhs, pairs);
   jerr = SpamSimMonitorsJSON(sim, fp); /* collective */
   if (!ierr) ierr = jerr;
   if (rank == 0) {
