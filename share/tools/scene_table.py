@@ -52,6 +52,8 @@ def rows(E, F):
     iso = F["isomorph"]["figures"]
     chaos = F["chaos36"]["figures"]
     lyap = F["lyapunov16"]["figures"]
+    dmd = F["dense_md"]["figures"]
+    hyb = F["hybrid_periodic"]["figures"]
     pairing = max(abs(lyap["exponents"][i] + lyap["exponents"][-1 - i]) for i in range(len(lyap["exponents"]) // 2))
     return [
         ("periodic36", "36-particle periodic ideal gas, Lucy h = 1.5, RK4 dt = 0.05, 10^4 steps (5)",
@@ -95,6 +97,18 @@ def rows(E, F):
          "Smale pairs; 8 vanishing pairs (16 exponents)",
          f"the pairs and the sum hold; over t = {g(lyap['lyapunov_time'], 3)} the small exponents still converge like 1/t, "
          "so fewer than the seed's 16 are resolved as zero (drivers/python/lyapunov.py runs longer)"),
+        ("dense_md", "256 atoms, phi = 100 eps (1 - (r/sigma)^2)^4, number density 1, isokinetic at kT = 1 to t = 10, then NVE (8)",
+         f"PV/(N eps) {g(dmd['pv_over_n_eps'], 4)} ± {g(dmd['pv_over_n_eps_err'], 2)}, E/(N eps) {g(dmd['e_over_n_eps'], 4)}, at kT "
+         f"{g(dmd['atom_kT'], 4)} ± {g(dmd['atom_kT_err'], 2)}; moved to kT = 1 along the seed's slopes: "
+         f"{g(dmd['pv_over_n_eps'] - 3.75 * (dmd['atom_kT'] - 1), 4)} and {g(dmd['e_over_n_eps'] - 1.5 * (dmd['atom_kT'] - 1), 4)}",
+         "5.04 and 1.44 at kT = 1",
+         "NVE keeps the kT the thermostat left, 1/N^(1/2) off; at kT = 1 the figures sit 0.6 % below the seed's and do not move "
+         "from N = 256 to 4096 (drivers/python/dense_md.py)"),
+        ("hybrid_periodic", "a strip of atoms (phi = w) inside a viscous, conducting smoothed-particle gas, periodic, equal masses (10)",
+         f"{run(F, 'hybrid_periodic', 'energy_drift_rel', 'energy drift')}; {run(F, 'hybrid_periodic', 'momentum_max', 'momentum')}; "
+         f"the atoms' kinetic energy decays at {g(hyb['atom_kinetic_decay_rate'], 2)} per unit time",
+         "E conserved; the atoms' kinetic energy drains into the continuum",
+         "the seed's unphysical feature, measured: the atoms have no internal energy to hold what the continuum's viscosity takes"),
         ("tait_wave", "standing sound wave in a Tait liquid (c0 = 10), 1D lattice of 128, Lucy h = 2.5, RK4",
          f"{run(F, 'tait_wave', 'energy_drift_rel', 'energy drift')}; omega/k against SPH's discrete dispersion: `ctest -R sound_wave`",
          "sqrt(dP/drho) = 10", ""),
