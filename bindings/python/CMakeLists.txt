@@ -20,7 +20,7 @@ add_custom_command(
   COMMAND ${CMAKE_COMMAND} -E make_directory ${SPAM_PY_OUT}/spam
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${SPAM_PY_MODULES} ${SPAM_PY_OUT}/spam/
   # depending on the target re-runs this when libspam is relinked
-  DEPENDS spam ${SPAM_PY_SRC}/_build.py ${SPAM_PY_SRC}/_flat.h ${SPAM_PY_SRC}/_flat.c ${SPAM_PY_MODULES}
+  DEPENDS spam ${SPAM_PY_SRC}/_build.py ${SPAM_PY_SRC}/_shim.h ${SPAM_PY_SRC}/_shim.c ${SPAM_PY_MODULES}
           ${CMAKE_SOURCE_DIR}/libspam/include/spam.h
   COMMENT "Building the Python package spam in ${SPAM_PY_OUT}"
   VERBATIM)

@@ -53,6 +53,7 @@ class Error(RuntimeError):
 
 
 _MSG_LEN = 4096
+_PetscInt = np.dtype(f"i{ffi.sizeof('PetscInt')}")  # 32 or 64 bits, as PETSc was configured
 
 
 def _check(rc):
@@ -63,10 +64,29 @@ def _check(rc):
         raise Error(text, code or rc)
 
 
+def _call(fn, *args, options=ffi.NULL):
+    """Call a PETSc-style function of spam.h (or of the shim) with the shim's error handler around it: a nonzero
+    code raises Error with PETSc's message. options: the database whose option a bad value's message names."""
+    _check(lib.spam_py_begin(options))
+    try:
+        rc = fn(*args)
+    except BaseException:  # an argument cffi refused: the call never ran
+        lib.spam_py_end(0)
+        raise
+    _check(lib.spam_py_end(rc))
+
+
+def _out(ctype, fn, *args):
+    """Call fn(*args, out) with one output argument of type ctype (e.g. "PetscInt") and return its value."""
+    out = ffi.new(ctype + " *")
+    _call(fn, *args, out)
+    return out[0]
+
+
 def _take_string(pp):
-    """Decode and free a string the flat layer allocated."""
+    """Decode and free a string PETSc allocated."""
     text = ffi.string(pp[0]).decode() if pp[0] != ffi.NULL else ""
-    _check(lib.spam_free(pp[0]))
+    _call(lib.SpamPyFree, pp[0])
     return text
 
 
@@ -135,22 +155,20 @@ def comm_world():
     """(rank, size) of PETSC_COMM_WORLD, the communicator of every Simulation."""
     _ensure_initialized()
     r, s = ffi.new("int *"), ffi.new("int *")
-    _check(lib.spam_comm_world(r, s))
+    _call(lib.SpamPyCommWorld, r, s)
     return r[0], s[0]
 
 
 def memory_usage():
     """Bytes PETSc has allocated now (0 unless PETSc was started with -malloc_debug)."""
     _ensure_initialized()
-    m = ffi.new("double *")
-    _check(lib.spam_memory_usage(m))
-    return m[0]
+    return _out("PetscLogDouble", lib.PetscMallocGetCurrentUsage)
 
 
-def _option_get(handle, name):
+def _option_get(options, name):
     value = ffi.new("char[]", _MSG_LEN)
-    found = ffi.new("int *")
-    _check(lib.spam_option_get(handle, name.encode(), value, _MSG_LEN, found))
+    found = ffi.new("PetscBool *")
+    _call(lib.SpamPyOptionGet, options, name.encode(), value, _MSG_LEN, found)
     return ffi.string(value).decode() if found[0] else None
 
 
@@ -328,9 +346,7 @@ def scene_file(name):
 
 def _any_rank(flag):
     """True on every rank when flag is true on some rank (collective)."""
-    out = ffi.new("int *")
-    _check(lib.spam_comm_any(1 if flag else 0, out))
-    return bool(out[0])
+    return bool(_out("int", lib.SpamPyCommAny, 1 if flag else 0))
 
 
 class _StateView:
@@ -400,7 +416,8 @@ class Simulation:
     """
 
     def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, **kw):
-        self._pp = None
+        self._sp = None  # SpamSim *, PetscOptions *: the simulation and its private options database
+        self._op = None
         self._setup = False
         given = None
         if isinstance(particles, (str, os.PathLike)):  # a file: spam's HDF5 frames or extended XYZ
@@ -418,22 +435,25 @@ class Simulation:
         text, self._given = _format_options(options, kw)  # reject bad names before creating anything
         scene_path = scene_file(scene) if scene is not None else None
         _ensure_initialized()
-        pp = ffi.new("spam_sim **")
-        _check(lib.spam_sim_create(pp))
-        self._pp = pp
+        sp, op = ffi.new("SpamSim *"), ffi.new("PetscOptions *")
+        _call(lib.SpamPySimCreate, sp, op)
+        self._sp, self._op = sp, op
         _live.add(self)
         try:
+            h, opts = sp[0], op[0]
             if scene_path is not None:
-                _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(scene_path)))
+                _call(lib.SpamOptionsInsertFile, opts, os.fsencode(scene_path))
             if options_file is not None:
-                _check(lib.spam_sim_insert_options_file(pp[0], os.fsencode(options_file)))
+                _call(lib.SpamOptionsInsertFile, opts, os.fsencode(options_file))
             if text:
-                _check(lib.spam_sim_insert_options(pp[0], text.encode()))
+                _call(lib.PetscOptionsInsertString, opts, text.encode())
             if given is not None:
                 self._set_particles(given)
-            _check(lib.spam_sim_set_from_options(pp[0]))
+            _call(lib.SpamSimSetFromOptions, h, options=opts)
             # set-up stops with an error naming those of these that nothing read by then: misspellings
-            _check(lib.spam_sim_check_unused(pp[0], " ".join(self._given).encode()))
+            names = [ffi.new("char[]", k.encode()) for k in self._given]
+            _call(lib.SpamSimSetCheckUnused, h, len(names), ffi.new("char *[]", names) if names else ffi.NULL,
+                  lib.PETSC_FALSE)
         except BaseException:
             self.close()
             raise
@@ -447,11 +467,12 @@ class Simulation:
             a = g.get(key)
             if a is None or n == 0:
                 return ffi.NULL
+            if ctype == "PetscInt *":
+                a = a.astype(_PetscInt)
             keep.append(a)
             return ffi.cast(ctype, ffi.from_buffer(a))
-        _check(lib.spam_sim_set_particles(self._pp[0], g["dim"], n, ptr("double *", "x"), ptr("double *", "v"),
-                                          ptr("double *", "e"), ptr("long long *", "id"), ptr("int *", "type"),
-                                          ptr("int *", "group")))
+        _call(lib.SpamSimSetParticles, self._h, g["dim"], n, ptr("PetscReal *", "x"), ptr("PetscReal *", "v"),
+              ptr("PetscReal *", "e"), ptr("PetscInt *", "id"), ptr("PetscInt *", "type"), ptr("PetscInt *", "group"))
 
     def set_state(self, x=None, v=None, e=None, id=None):
         """SpamSimSetState: new positions x (n x dim), velocities v (n x dim) and specific internal energies e
@@ -469,22 +490,24 @@ class Simulation:
             a = np.ascontiguousarray(a, dtype=dtype)
             if a.size != int(np.prod(shape)):
                 raise ValueError(f"set_state: {name} must have shape {shape}, got {a.shape}")
+            if dtype is np.int64:
+                a = a.astype(_PetscInt)
             keep.append(a)
-            return ffi.cast("long long *" if dtype is np.int64 else "double *", ffi.from_buffer(a))
+            return ffi.cast("PetscInt *" if dtype is np.int64 else "PetscReal *", ffi.from_buffer(a))
         d = self.dim
-        _check(lib.spam_sim_set_state(self._h, n, arr(id, np.int64, (n,), "id"), arr(x, np.float64, (n, d), "x"),
-                                      arr(v, np.float64, (n, d), "v"), arr(e, np.float64, (n,), "e")))
+        _call(lib.SpamSimSetState, self._h, n, arr(id, np.int64, (n,), "id"), arr(x, np.float64, (n, d), "x"),
+              arr(v, np.float64, (n, d), "v"), arr(e, np.float64, (n,), "e"))
 
     # lifecycle
     @property
     def closed(self):
-        return self._pp is None or self._pp[0] == ffi.NULL
+        return self._sp is None or self._sp[0] == ffi.NULL
 
     @property
     def _h(self):
         if self.closed:
             raise Error("the simulation is closed")
-        return self._pp[0]
+        return self._sp[0]
 
     def setup(self):
         """SpamSimSetUp: build the scene, neighbours and TS (collective). Done by the first step or
@@ -492,7 +515,7 @@ class Simulation:
         if not self._setup:
             h = self._h
             try:
-                _check(lib.spam_sim_setup(h))
+                _call(lib.SpamSimSetUp, h, options=self._op[0])
             except Error:
                 self.close()
                 raise
@@ -502,15 +525,14 @@ class Simulation:
     def close(self):
         """SpamSimDestroy and free the simulation's options (collective). Idempotent."""
         self._no_view("close()")
-        pp = self._pp
-        if pp is None or pp[0] == ffi.NULL:
+        if self.closed:
             return
         _live.discard(self)
         running, finalized, _ = _petsc_state()
         if not running or finalized:  # PETSc already took everything down
-            pp[0] = ffi.NULL
+            self._sp[0], self._op[0] = ffi.NULL, ffi.NULL
             return
-        _check(lib.spam_sim_destroy(pp))
+        _call(lib.SpamPySimDestroy, self._sp, self._op)
 
     destroy = close
 
@@ -543,7 +565,8 @@ class Simulation:
             raise ValueError(f"step count must not be negative, got {n}")
         self.setup()
         sys.stdout.flush()  # before -spam_monitor lines from C
-        _check(lib.spam_sim_step(self._h, n))
+        _call(lib.SpamSimStep, self._h, n)
+        lib.SpamPyFlushStdout()
 
     def run(self, t_end, callback=None, every=1):
         """Step until the time reaches t_end (collective): whole steps of the TS's step size, the last of
@@ -576,9 +599,7 @@ class Simulation:
 
     def _dt(self):
         self.setup()
-        dt = ffi.new("double *")
-        _check(lib.spam_sim_get_time_step(self._h, dt))
-        return dt[0]
+        return _out("PetscReal", lib.TSGetTimeStep, _out("TS", lib.SpamSimGetTS, self._h))
 
     def write(self, path):
         """Write the present particles (wrapped and unwrapped positions with image counts, velocities,
@@ -588,7 +609,7 @@ class Simulation:
         appear only once complete. Returns the path."""
         self._no_view("write()")
         self.setup()
-        _check(lib.spam_sim_write(self._h, os.fsencode(os.fspath(path))))
+        _call(lib.SpamSimWrite, self._h, os.fsencode(os.fspath(path)))
         return path
 
     def solve(self):
@@ -597,14 +618,15 @@ class Simulation:
         self._no_view("solve()")
         self.setup()
         sys.stdout.flush()
-        _check(lib.spam_sim_solve(self._h))
+        _call(lib.SpamSimSolve, self._h)
+        lib.SpamPyFlushStdout()
 
     # sizes and clock
     def _sizes(self):
         self.setup()
-        d, nl, ng = ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
-        _check(lib.spam_sim_get_sizes(self._h, d, nl, ng))
-        return d[0], nl[0], ng[0]
+        h = self._h
+        return (_out("PetscInt", lib.SpamSimGetDimension, h), _out("PetscInt", lib.SpamSimGetLocalSize, h),
+                _out("PetscInt", lib.SpamSimGetGlobalSize, h))
 
     @property
     def dim(self):
@@ -621,9 +643,8 @@ class Simulation:
 
     def _clock(self):
         self.setup()
-        t, k = ffi.new("double *"), ffi.new("int *")
-        _check(lib.spam_sim_get_time(self._h, t, k))
-        return t[0], k[0]
+        h = self._h
+        return _out("PetscReal", lib.SpamSimGetTime, h), _out("PetscInt", lib.SpamSimGetStepNumber, h)
 
     @property
     def time(self):
@@ -638,9 +659,13 @@ class Simulation:
         """A read-only zero-copy array (nlocal, stride) over the swarm's memory: positions, velocities, e,
         then the wall ledgers and integrator slots. Valid only while that memory stays put."""
         self.setup()
-        u, n, stride, dim = ffi.new("double **"), ffi.new("int *"), ffi.new("int *"), ffi.new("int *")
-        _check(lib.spam_sim_get_state(self._h, u, n, stride, dim))
-        n, stride = n[0], stride[0]
+        h = self._h
+        n = _out("PetscInt", lib.SpamSimGetLocalSize, h)
+        u, bs = ffi.new("const PetscReal **"), ffi.new("PetscInt *")
+        _call(lib.SpamSimGetStateArray, h, u, bs)
+        ptr, stride = u[0], bs[0]
+        _call(lib.SpamSimRestoreStateArray, h, u)  # nulls u[0]; the memory stays the swarm's until it moves
+        u = [ptr]
         if n == 0 or u[0] == ffi.NULL:
             arr = np.empty((0, stride))
             arr.flags.writeable = False
@@ -691,60 +716,61 @@ class Simulation:
     @property
     def density(self):
         """Copy (nlocal,) of the densities at the current state (collective)."""
-        n = self.nlocal
-        out = np.empty(n)
-        _check(lib.spam_sim_get_density(self._h, ffi.from_buffer("double[]", out), n))
-        return out
+        return self._copy(lib.SpamSimGetDensity, "PetscReal", np.float64)
 
     @property
     def ids(self):
         """Copy (nlocal,) of the particles' global ids."""
-        n = self.nlocal
-        out = np.empty(n, dtype=np.int64)
-        _check(lib.spam_sim_get_ids(self._h, ffi.from_buffer("long long[]", out), n))
-        return out
+        return self._copy(lib.SpamSimGetParticleIds, "PetscInt", np.int64)
 
     @property
     def types(self):
         """Copy (nlocal,) of the particle types: 0 smoothed particle, 1 MD atom, 2 wall."""
+        return self._copy(lib.SpamSimGetParticleTypes, "PetscInt", np.intc)
+
+    def _copy(self, fn, ctype, dtype):
+        """A copy, as dtype, of a per-particle array the library lends (nlocal entries of ctype)."""
         n = self.nlocal
-        out = np.empty(n, dtype=np.intc)
-        _check(lib.spam_sim_get_types(self._h, ffi.from_buffer("int[]", out), n))
-        return out
+        p = _out(f"const {ctype} *", fn, self._h)
+        if n == 0:
+            return np.empty(0, dtype=dtype)
+        src = np.frombuffer(ffi.buffer(p, n * ffi.sizeof(ctype)), dtype=np.float64 if ctype == "PetscReal" else _PetscInt)
+        return src.astype(dtype)  # always a new array
 
     # observables
     def energies(self):
         """Totals over all ranks: kinetic, internal, potential, total, momentum (array of 3). Collective."""
         self.setup()
-        out = ffi.new("double[7]")
-        _check(lib.spam_sim_get_energies(self._h, out))
-        return {"kinetic": out[0], "internal": out[1], "potential": out[2], "total": out[3],
-                "momentum": np.array([out[4], out[5], out[6]])}
+        out = ffi.new("SpamEnergies *")
+        _call(lib.SpamSimGetEnergies, self._h, out)
+        en = out[0]
+        return {"kinetic": en.kinetic, "internal": en.internal, "potential": en.potential, "total": en.total,
+                "momentum": np.array([en.momentum[0], en.momentum[1], en.momentum[2]])}
 
     def cost(self):
         """wall_seconds (stepping), rhs_evaluations, pair_evaluations (over all ranks). Collective."""
-        w, r, p = ffi.new("double *"), ffi.new("long long *"), ffi.new("long long *")
-        _check(lib.spam_sim_get_cost(self._h, w, r, p))
+        w, r, p = ffi.new("PetscReal *"), ffi.new("PetscInt64 *"), ffi.new("PetscInt64 *")
+        _call(lib.SpamSimGetCost, self._h, w, r, p)
         return {"wall_seconds": w[0], "rhs_evaluations": r[0], "pair_evaluations": p[0]}
 
     def figure(self, name):
         """A figure of the run (most are computed by solve()); KeyError if it is not known."""
-        v, found = ffi.new("double *"), ffi.new("int *")
-        _check(lib.spam_sim_get_figure(self._h, name.encode(), v, found))
+        v, found = ffi.new("PetscReal *"), ffi.new("PetscBool *")
+        _call(lib.SpamSimGetFigure, self._h, name.encode(), v, found)
         if not found[0]:
             raise KeyError(f"no figure {name!r} (yet): solve() computes the run's figures")
         return v[0]
 
     def set_figure(self, name, value):
         """Record a figure of your own; it appears in summary() and view_figures()."""
-        _check(lib.spam_sim_set_figure(self._h, name.encode(), float(value)))
+        _call(lib.SpamSimSetFigure, self._h, name.encode(), float(value))
 
     def summary(self):
         """The JSON summary as a dict: figures, reference, cost, options, ... (collective; every rank
         gets it). NaN figures come back as None."""
         import json
         pp = ffi.new("char **")
-        _check(lib.spam_sim_summary(self._h, pp))
+        _call(lib.SpamSimGetSummary, self._h, pp)
         return json.loads(_take_string(pp))
 
     def figures(self):
@@ -755,32 +781,40 @@ class Simulation:
     def option(self, name):
         """The value of an option in this simulation's database ('' for a flag), None if unset.
         name is the option's own name: "spam_h", "ts_dt" (a dash is allowed). Marks it as used."""
-        return _option_get(self._h, name)
+        self._h  # Error if closed
+        return _option_get(self._op[0], name)
 
     def unused_options(self):
         """Names of options in this simulation's database that nothing has read so far: misspellings.
         (-spam_ref_* options are read only by summary() and view_figures().)"""
         pp = ffi.new("char **")
-        _check(lib.spam_sim_unused_options(self._h, pp))
+        self._h  # Error if closed
+        _call(lib.SpamPyOptionsUnused, self._op[0], pp)
         return _take_string(pp).split()
 
     # printing (to the process's stdout, from rank 0)
     def view_config(self):
         """SpamSimView: the configuration (collective). (sim.view() gives zero-copy arrays.)"""
-        sys.stdout.flush()
-        _check(lib.spam_sim_view(self._h))
+        self._print(lib.SpamSimView)
 
     def view_figures(self):
         """SpamSimViewFigures: figures beside their references, then the cost (collective)."""
+        self._print(lib.SpamSimViewFigures)
+
+    def _print(self, fn):
+        h = self._h
         sys.stdout.flush()
-        _check(lib.spam_sim_view_figures(self._h))
+        viewer = _out("PetscViewer", lib.SpamPyStdoutViewer)
+        _call(fn, h, viewer)
+        _call(lib.PetscViewerFlush, viewer)
+        lib.SpamPyFlushStdout()
 
     # PETSc objects
     def _handles(self):
         self.setup()
-        ts, sw, x = ffi.new("void **"), ffi.new("void **"), ffi.new("void **")
-        _check(lib.spam_sim_get_handles(self._h, ts, sw, x))
-        return ts[0], sw[0], x[0]
+        h = self._h
+        return (_out("TS", lib.SpamSimGetTS, h), _out("DM", lib.SpamSimGetSwarm, h),
+                _out("Vec", lib.SpamSimGetSolution, h))
 
     def ts_handle(self):
         """The TS pointer as an int (borrowed; valid while the simulation is open)."""
@@ -800,7 +834,8 @@ class Simulation:
         # petsc4py 3.18 cannot wrap a raw pointer; a composed object comes back typed, with a reference
         carrier = PETSc.Vec().create(comm=PETSc.COMM_SELF)
         try:
-            _check(lib.spam_object_compose(ffi.cast("void *", carrier.handle), b"spam_object", pointer))
+            _call(lib.PetscObjectCompose, ffi.cast("PetscObject", carrier.handle), b"spam_object",
+                  ffi.cast("PetscObject", pointer))
             return carrier.query("spam_object")
         finally:
             carrier.destroy()

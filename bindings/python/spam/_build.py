@@ -1,7 +1,11 @@
 """cffi builder (API mode) for spam._spam_cffi, the compiled half of the Python package.
 
-The declarations cffi sees are _flat.h; the implementation _flat.c includes spam.h and the same
-_flat.h, so the C compiler checks both against the real library: the binding cannot drift.
+cffi sees the real public header: the Spam* declarations are extracted from libspam/include/spam.h at build
+time (public_functions below: its PETSC_EXTERN lines), after _shim.h, which declares the PETSc types they use
+(cffi cannot parse PETSc's headers) and the small C shim _shim.c (error capture, argv, PETSC_COMM_WORLD, stdout
+routing, private options). cffi's generated C includes spam.h, so the compiler checks every declaration against
+the library: the binding cannot drift. Every public function is either exposed or listed in NOT_EXPOSED with
+the reason (tests/python/test_binding.py checks that).
 
 Where libspam is comes from the environment (CMake sets both; for pip, see README.md):
   SPAM_INCLUDE_DIR   directory holding spam.h     (default: ../../../libspam/include from here)
@@ -12,6 +16,7 @@ Run directly to build into a directory:  python3 _build.py --outdir BUILD/python
 (the extension lands in BUILD/python/spam/); setup.py uses `ffibuilder` via cffi_modules.
 """
 import os
+import re
 import shlex
 import shutil
 import subprocess
@@ -20,6 +25,53 @@ import sys
 import cffi
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+
+# Public functions of spam.h that the Python package deliberately does not see, with the reason.
+NOT_EXPOSED = {
+    "SpamInitialize": "argv must outlive PETSc: the shim's spam_initialize owns the copy",
+    "SpamFinalizePackage": "PetscFinalize calls it",
+    "SpamSimCreate": "takes an MPI_Comm: the shim's SpamPySimCreate (PETSC_COMM_WORLD, private options)",
+    "SpamOptionsCheckFinite": "takes an MPI_Comm; SpamSimSetFromOptions calls it",
+    "SpamOptionsCheckUnused": "takes an MPI_Comm; SpamSimSetCheckUnused is the per-simulation form",
+    "SpamOptionsCopy": "the shim's SpamPySimCreate copies the global database",
+    "SpamOptionsErrorMessage": "the shim's error handler names the option with it",
+    "SpamKernelRegister": "a C create function: new models are C extensions",
+    "SpamEOSRegister": "a C create function: new models are C extensions",
+    "SpamPotentialRegister": "a C create function: new models are C extensions",
+    "SpamSceneRegister": "a C create function: new models are C extensions",
+    "SpamTermRegister": "a C create function: new models are C extensions",
+    "SpamKernelSetShape": "for a kernel's C create function",
+    "SpamEOSSetFunctions": "for an EOS's C create function",
+    "SpamEOSSetSound": "for an EOS's C create function",
+    "SpamEOSSetData": "for an EOS's C create function",
+    "SpamEOSGetMass": "for an EOS's C callbacks",
+    "SpamEOSGetData": "for an EOS's C callbacks",
+    "SpamPotentialSetFunction": "for a potential's C create function",
+    "SpamPotentialGetEps": "for a potential's C callbacks",
+    "SpamPotentialGetSigma": "for a potential's C callbacks",
+}
+
+_DECL = re.compile(r"^\s*PETSC_EXTERN\s+([^;(]*?)\b(Spam\w+)\s*\(([^;]*)\)\s*;", re.M)
+
+
+def public_functions(header):
+    """{name: declaration} of the functions spam.h declares PETSC_EXTERN (one declaration a line)."""
+    with open(header) as fh:
+        text = re.sub(r"/\*.*?\*/", " ", fh.read(), flags=re.S)
+    out = {}
+    for m in _DECL.finditer(text):
+        ret, name, args = (" ".join(g.split()) for g in m.groups())
+        out[name] = f"{ret} {name}({args});"
+    return out
+
+
+def spam_cdef(header):
+    """The declarations of spam.h that cffi sees: every public function not in NOT_EXPOSED."""
+    funcs = public_functions(header)
+    stale = sorted(set(NOT_EXPOSED) - set(funcs))
+    if stale:
+        raise RuntimeError(f"spam build: NOT_EXPOSED names functions spam.h does not declare: {stale}")
+    return "\n".join(decl for name, decl in funcs.items() if name not in NOT_EXPOSED) + "\n"
 
 
 def _run(cmd):
@@ -85,18 +137,20 @@ def make_builder():
                                  "-Werror=incompatible-pointer-types", "-Werror=int-conversion",
                                  "-Werror=return-type"]
     ffi = cffi.FFI()
-    with open(os.path.join(HERE, "_flat.h")) as fh:
+    with open(os.path.join(HERE, "_shim.h")) as fh:
         ffi.cdef(fh.read())
+    ffi.cdef(spam_cdef(os.path.join(inc, "spam.h")))
     ffi.cdef('extern "Python" int spam_py_write(const char *, int);')  # PETSc's stdout, into sys.stdout
-    # one translation unit: the implementation is compiled with cffi's wrappers, nothing else to ship
-    # depends: the generated source only #includes _flat.c, so its changes must be named for rebuilds
-    ffi.set_source("spam._spam_cffi", 'static int spam_py_write(const char *, int);\n#include "_flat.c"\n',
-                   depends=[os.path.join(HERE, "_flat.c"), os.path.join(HERE, "_flat.h"), os.path.join(inc, "spam.h")], **kw)
+    # one translation unit: the shim (which includes spam.h) is compiled with cffi's wrappers
+    # depends: the generated source only #includes _shim.c, so its changes must be named for rebuilds
+    ffi.set_source("spam._spam_cffi", 'static int spam_py_write(const char *, int);\n#include "_shim.c"\n',
+                   depends=[os.path.join(HERE, "_shim.c"), os.path.join(HERE, "_shim.h"), os.path.join(inc, "spam.h")], **kw)
     return ffi
 
 
-# cffi_modules (setup.py) executes this file and takes `ffibuilder`; run as a script, main() builds
-ffibuilder = None if __name__ == "__main__" else make_builder()
+# cffi_modules (setup.py) executes this file and takes `ffibuilder`, calling it when it is a function: importing
+# this file (tests, main()) builds nothing
+ffibuilder = make_builder
 
 
 def main(argv):
