@@ -665,18 +665,20 @@ class Simulation:
         _call(lib.SpamSimGetStateArray, h, u, bs)
         ptr, stride = u[0], bs[0]
         _call(lib.SpamSimRestoreStateArray, h, u)  # nulls u[0]; the memory stays the swarm's until it moves
-        u = [ptr]
-        if n == 0 or u[0] == ffi.NULL:
+        if n == 0 or ptr == ffi.NULL:
             arr = np.empty((0, stride))
             arr.flags.writeable = False
             return arr
         # a read-only buffer: numpy then refuses flags.writeable = True (writes would bypass the records)
-        return np.frombuffer(memoryview(ffi.buffer(u[0], n * stride * 8)).toreadonly(), dtype=np.float64).reshape(n, stride)
+        buf = memoryview(ffi.buffer(ptr, n * stride * ffi.sizeof("PetscReal"))).toreadonly()
+        return np.frombuffer(buf, dtype=np.float64).reshape(n, stride)
 
     @property
     def state(self):
-        """Copy (nlocal, 2*dim+1) of the owned particles' state: positions, velocities, e, in the swarm's
-        order (see ids). For arrays without copying, `with sim.view() as v:`."""
+        """A copy (nlocal, 2*dim+1) of the owned particles' state: positions, velocities, e, in the swarm's
+        order (see ids). Each access copies the swarm's memory into a new, writable array, which stays valid
+        after later steps and close(); writing to it changes nothing in the simulation (set_state() does).
+        For read-only arrays without copying, `with sim.view() as v: v.state` (valid inside the block only)."""
         d = self.dim
         return self._state_view()[:, :2 * d + 1].copy()
 

@@ -15,56 +15,56 @@
 
 /* ---------------------------------------------------------------- errors */
 
-#define FLAT_MSG_LEN 4096
-static char           flat_msg[FLAT_MSG_LEN]; /* message, then one "  in f() at file:line" line per level */
-static PetscErrorCode flat_code;              /* code of the first error since the call began */
-static PetscOptions   flat_options;           /* the database the call reads: a bad value's message names its option */
+#define SHIM_MSG_LEN 4096
+static char           shim_msg[SHIM_MSG_LEN]; /* message, then one "  in f() at file:line" line per level */
+static PetscErrorCode shim_code;              /* code of the first error since the call began */
+static PetscOptions   shim_options;           /* the database the call reads: a bad value's message names its option */
 
-static void FlatAppend(const char *s)
+static void ShimAppend(const char *s)
 {
-  size_t used = strlen(flat_msg);
-  if (used + 1 < FLAT_MSG_LEN) strncat(flat_msg, s, FLAT_MSG_LEN - used - 1);
+  size_t used = strlen(shim_msg);
+  if (used + 1 < SHIM_MSG_LEN) strncat(shim_msg, s, SHIM_MSG_LEN - used - 1);
 }
 
 /* Record the first error of a call with PETSc's message, then the call chain as PETSc unwinds it.
    The first call is normally PETSC_ERROR_INITIAL; a code returned without SETERRQ starts at a
    PETSC_ERROR_REPEAT with a blank message, and then the generic text of the code stands in. */
-static PetscErrorCode FlatErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+static PetscErrorCode ShimErrorHandler(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
 {
   char where[512];
 
   (void)comm;
   (void)ctx;
   (void)p;
-  if (!flat_code) {
+  if (!shim_code) {
     const char *text = NULL;
     size_t      k;
 
-    flat_code   = n;
-    flat_msg[0] = 0;
+    shim_code   = n;
+    shim_msg[0] = 0;
     /* SETERRQ messages are specific; PetscCallMPI and friends may only give a blank */
     if (mess && mess[strspn(mess, " \t\n")]) {
       char named[1024];
-      if (flat_options && !SpamOptionsErrorMessage(flat_options, mess, named, sizeof(named))) FlatAppend(named);
-      else FlatAppend(mess);
-    } else if (!PetscErrorMessage(n, &text, NULL) && text) FlatAppend(text);
-    else FlatAppend("PETSc error");
-    for (k = 0; flat_msg[k]; k++)
-      if (flat_msg[k] == '\n') flat_msg[k] = ' '; /* the first line is the whole message */
+      if (shim_options && !SpamOptionsErrorMessage(shim_options, mess, named, sizeof(named))) ShimAppend(named);
+      else ShimAppend(mess);
+    } else if (!PetscErrorMessage(n, &text, NULL) && text) ShimAppend(text);
+    else ShimAppend("PETSc error");
+    for (k = 0; shim_msg[k]; k++)
+      if (shim_msg[k] == '\n') shim_msg[k] = ' '; /* the first line is the whole message */
   }
-  if (flat_code) {
+  if (shim_code) {
     snprintf(where, sizeof(where), "\n  in %s() at %s:%d", func ? func : "?", file ? file : "?", line);
-    FlatAppend(where);
+    ShimAppend(where);
   }
   return n;
 }
 
 /* An error detected here rather than inside PETSc. */
-static int FlatFail(PetscErrorCode code, const char *message)
+static int ShimFail(PetscErrorCode code, const char *message)
 {
-  if (!flat_code) {
-    flat_code = code;
-    snprintf(flat_msg, FLAT_MSG_LEN, "%s", message);
+  if (!shim_code) {
+    shim_code = code;
+    snprintf(shim_msg, SHIM_MSG_LEN, "%s", message);
   }
   return (int)code;
 }
@@ -74,16 +74,16 @@ int spam_py_begin(PetscOptions options)
   PetscBool      running = PETSC_FALSE, done = PETSC_FALSE;
   PetscErrorCode ierr;
 
-  flat_code    = 0;
-  flat_msg[0]  = 0;
-  flat_options = NULL;
+  shim_code    = 0;
+  shim_msg[0]  = 0;
+  shim_options = NULL;
   ierr         = PetscInitialized(&running);
   if (!ierr) ierr = PetscFinalized(&done);
-  if (ierr) return FlatFail(ierr, "Cannot query the state of PETSc");
-  if (!running || done) return FlatFail(PETSC_ERR_ORDER, done ? "PETSc has been finalized in this process" : "PETSc is not initialized: call spam_initialize() first");
-  ierr = PetscPushErrorHandler(FlatErrorHandler, NULL);
-  if (ierr) return FlatFail(ierr, "Cannot push the spam error handler");
-  flat_options = options;
+  if (ierr) return ShimFail(ierr, "Cannot query the state of PETSc");
+  if (!running || done) return ShimFail(PETSC_ERR_ORDER, done ? "PETSc has been finalized in this process" : "PETSc is not initialized: call spam_initialize() first");
+  ierr = PetscPushErrorHandler(ShimErrorHandler, NULL);
+  if (ierr) return ShimFail(ierr, "Cannot push the spam error handler");
+  shim_options = options;
   return 0;
 }
 
@@ -91,22 +91,23 @@ int spam_py_end(int ierr)
 {
   PetscErrorCode perr = PetscPopErrorHandler();
 
-  if (!ierr && perr) return FlatFail(perr, "Cannot pop the spam error handler");
-  if (ierr && !flat_code) {
+  shim_options = NULL;
+  if (!ierr && perr) return ShimFail(perr, "Cannot pop the spam error handler");
+  if (ierr && !shim_code) {
     /* a code returned without PetscError(): say at least what it means */
     const char *text = NULL;
     char        buf[256];
     if (PetscErrorMessage(ierr, &text, NULL) || !text) text = "unknown error";
     snprintf(buf, sizeof(buf), "PETSc error %d: %s", (int)ierr, text);
-    return FlatFail(ierr, buf);
+    return ShimFail(ierr, buf);
   }
   return (int)ierr;
 }
 
 int spam_last_error(char *message, int len)
 {
-  if (message && len > 0) snprintf(message, (size_t)len, "%s", flat_msg);
-  return (int)flat_code;
+  if (message && len > 0) snprintf(message, (size_t)len, "%s", shim_msg);
+  return (int)shim_code;
 }
 
 PetscErrorCode SpamPyFree(void *p)
@@ -118,18 +119,18 @@ PetscErrorCode SpamPyFree(void *p)
 
 /* ---------------------------------------------------------------- PETSc lifecycle */
 
-static int    flat_started; /* spam_initialize called PetscInitialize */
-static int    flat_argc;
-static char **flat_argv; /* PETSc keeps argv (PetscGetArgs): the copy lives until spam_finalize */
+static int    shim_started; /* spam_initialize called PetscInitialize */
+static int    shim_argc;
+static char **shim_argv; /* PETSc keeps argv (PetscGetArgs): the copy lives until spam_finalize */
 
-static const char flat_help[] = "spam: smoothed-particle applied mechanics and molecular dynamics (Python bindings)\n";
+static const char shim_help[] = "spam: smoothed-particle applied mechanics and molecular dynamics (Python bindings)\n";
 
-static void FlatFreeArgs(void)
+static void ShimFreeArgs(void)
 {
-  for (int k = 0; k < flat_argc; k++) free(flat_argv[k]);
-  free(flat_argv);
-  flat_argv = NULL;
-  flat_argc = 0;
+  for (int k = 0; k < shim_argc; k++) free(shim_argv[k]);
+  free(shim_argv);
+  shim_argv = NULL;
+  shim_argc = 0;
 }
 
 int spam_initialize(int argc, char **argv)
@@ -137,12 +138,12 @@ int spam_initialize(int argc, char **argv)
   PetscBool      running = PETSC_FALSE, done = PETSC_FALSE;
   PetscErrorCode ierr;
 
-  flat_code   = 0;
-  flat_msg[0] = 0;
+  shim_code   = 0;
+  shim_msg[0] = 0;
   ierr        = PetscInitialized(&running);
   if (!ierr) ierr = PetscFinalized(&done);
-  if (ierr) return FlatFail(ierr, "Cannot query the state of PETSc");
-  if (done) return FlatFail(PETSC_ERR_ORDER, "PETSc has been finalized in this process and cannot be started again");
+  if (ierr) return ShimFail(ierr, "Cannot query the state of PETSc");
+  if (done) return ShimFail(PETSC_ERR_ORDER, "PETSc has been finalized in this process and cannot be started again");
   if (running) {
     /* someone else (petsc4py) started PETSc: their database is the global one, add ours to it */
     if (argc > 1) {
@@ -155,20 +156,20 @@ int spam_initialize(int argc, char **argv)
   if (argc <= 1) {
     ierr = PetscInitializeNoArguments();
   } else {
-    flat_argv = (char **)calloc((size_t)argc + 1, sizeof(char *));
-    if (!flat_argv) return FlatFail(PETSC_ERR_MEM, "Out of memory copying the PETSc arguments");
-    for (flat_argc = 0; flat_argc < argc; flat_argc++) {
-      flat_argv[flat_argc] = (char *)malloc(strlen(argv[flat_argc]) + 1);
-      if (!flat_argv[flat_argc]) {
-        FlatFreeArgs();
-        return FlatFail(PETSC_ERR_MEM, "Out of memory copying the PETSc arguments");
+    shim_argv = (char **)calloc((size_t)argc + 1, sizeof(char *));
+    if (!shim_argv) return ShimFail(PETSC_ERR_MEM, "Out of memory copying the PETSc arguments");
+    for (shim_argc = 0; shim_argc < argc; shim_argc++) {
+      shim_argv[shim_argc] = (char *)malloc(strlen(argv[shim_argc]) + 1);
+      if (!shim_argv[shim_argc]) {
+        ShimFreeArgs();
+        return ShimFail(PETSC_ERR_MEM, "Out of memory copying the PETSc arguments");
       }
-      strcpy(flat_argv[flat_argc], argv[flat_argc]);
+      strcpy(shim_argv[shim_argc], argv[shim_argc]);
     }
-    ierr = SpamInitialize(&flat_argc, &flat_argv, NULL, flat_help); /* -options_file as spam reads it */
+    ierr = SpamInitialize(&shim_argc, &shim_argv, NULL, shim_help); /* -options_file as spam reads it */
   }
-  if (ierr) return FlatFail(ierr, "PetscInitialize() failed");
-  flat_started = 1;
+  if (ierr) return ShimFail(ierr, "PetscInitialize() failed");
+  shim_started = 1;
   return 0;
 }
 
@@ -177,38 +178,38 @@ int spam_initialize(int argc, char **argv)
    PETSc prints through its function pointer PetscVFPrintf; text for stdout goes to spam_py_write, a Python
    function (cffi extern "Python", declared before this file), which writes to sys.stdout as it is at the
    time: redirect_stdout and notebooks see it. Other streams (stderr) keep PETSc's own printing. */
-static PetscErrorCode (*flat_vfprintf_petsc)(FILE *, const char[], va_list);
-static char  *flat_print_buf;
-static size_t flat_print_cap;
+static PetscErrorCode (*shim_vfprintf_petsc)(FILE *, const char[], va_list);
+static char  *shim_print_buf;
+static size_t shim_print_cap;
 
-static PetscErrorCode FlatVFPrintf(FILE *fd, const char format[], va_list ap)
+static PetscErrorCode ShimVFPrintf(FILE *fd, const char format[], va_list ap)
 {
   va_list again;
   int     len;
 
-  if (fd != stdout && fd != PETSC_STDOUT) return flat_vfprintf_petsc(fd, format, ap);
+  if (fd != stdout && fd != PETSC_STDOUT) return shim_vfprintf_petsc(fd, format, ap);
   va_copy(again, ap);
-  len = vsnprintf(flat_print_buf, flat_print_cap, format, ap);
-  if (len >= 0 && (size_t)len >= flat_print_cap) {
+  len = vsnprintf(shim_print_buf, shim_print_cap, format, ap);
+  if (len >= 0 && (size_t)len >= shim_print_cap) {
     size_t cap = (size_t)len + 1024;
-    char  *buf = (char *)realloc(flat_print_buf, cap);
+    char  *buf = (char *)realloc(shim_print_buf, cap);
     if (!buf) {
       va_end(again);
       return PETSC_ERR_MEM;
     }
-    flat_print_buf = buf;
-    flat_print_cap = cap;
-    len            = vsnprintf(flat_print_buf, flat_print_cap, format, again);
+    shim_print_buf = buf;
+    shim_print_cap = cap;
+    len            = vsnprintf(shim_print_buf, shim_print_cap, format, again);
   }
   va_end(again);
-  if (len > 0) (void)spam_py_write(flat_print_buf, len);
+  if (len > 0) (void)spam_py_write(shim_print_buf, len);
   return 0;
 }
 
 int spam_print_through_python(int on)
 {
-  if (!flat_vfprintf_petsc) flat_vfprintf_petsc = PetscVFPrintf;
-  PetscVFPrintf = on ? FlatVFPrintf : flat_vfprintf_petsc;
+  if (!shim_vfprintf_petsc) shim_vfprintf_petsc = PetscVFPrintf;
+  PetscVFPrintf = on ? ShimVFPrintf : shim_vfprintf_petsc;
   return 0;
 }
 
@@ -217,16 +218,16 @@ int spam_finalize(void)
   PetscBool      done = PETSC_FALSE;
   PetscErrorCode ierr;
 
-  flat_code   = 0;
-  flat_msg[0] = 0;
-  if (!flat_started) return 0; /* not ours to finalize (petsc4py's, or never started) */
+  shim_code   = 0;
+  shim_msg[0] = 0;
+  if (!shim_started) return 0; /* not ours to finalize (petsc4py's, or never started) */
   ierr = PetscFinalized(&done);
-  if (ierr) return FlatFail(ierr, "Cannot query the state of PETSc");
-  flat_started = 0;
+  if (ierr) return ShimFail(ierr, "Cannot query the state of PETSc");
+  shim_started = 0;
   if (done) return 0;
   ierr = PetscFinalize();
-  FlatFreeArgs();
-  if (ierr) return FlatFail(ierr, "PetscFinalize() failed");
+  ShimFreeArgs();
+  if (ierr) return ShimFail(ierr, "PetscFinalize() failed");
   return 0;
 }
 
@@ -235,14 +236,14 @@ int spam_petsc_state(int *initialized, int *finalized, int *started_by_spam)
   PetscBool      running = PETSC_FALSE, done = PETSC_FALSE;
   PetscErrorCode ierr;
 
-  flat_code   = 0;
-  flat_msg[0] = 0;
+  shim_code   = 0;
+  shim_msg[0] = 0;
   ierr        = PetscInitialized(&running);
   if (!ierr) ierr = PetscFinalized(&done);
-  if (ierr) return FlatFail(ierr, "Cannot query the state of PETSc");
+  if (ierr) return ShimFail(ierr, "Cannot query the state of PETSc");
   *initialized     = running ? 1 : 0;
   *finalized       = done ? 1 : 0;
-  *started_by_spam = flat_started;
+  *started_by_spam = shim_started;
   return 0;
 }
 
