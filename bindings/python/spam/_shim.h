@@ -4,11 +4,14 @@
    structs (PETSc's own spelling, so the compiler checks them too). No macros and no #include: cffi reads it. */
 
 typedef int... PetscErrorCode;
-typedef int... PetscInt;   /* 32 or 64 bits, as PETSc was configured (PETSC_USE_64BIT_INDICES) */
+typedef int... PetscInt; /* 32 or 64 bits, as PETSc was configured (PETSC_USE_64BIT_INDICES) */
 typedef int... PetscInt64;
-typedef double PetscReal;  /* spam needs a real, double-precision PETSc */
+typedef double PetscReal; /* spam needs a real, double-precision PETSc */
 typedef double PetscLogDouble;
-typedef enum { PETSC_FALSE, PETSC_TRUE } PetscBool;
+typedef enum {
+  PETSC_FALSE,
+  PETSC_TRUE
+} PetscBool;
 
 typedef struct _p_PetscObject  *PetscObject;
 typedef struct _n_PetscOptions *PetscOptions;
@@ -61,6 +64,6 @@ PetscErrorCode SpamPySimDestroy(SpamSim *sim, PetscOptions *options);
 PetscErrorCode SpamPyOptionGet(PetscOptions options, const char *name, char *value, size_t len, PetscBool *found);
 /* Space-separated names of the options in the database nothing has read; free with SpamPyFree. */
 PetscErrorCode SpamPyOptionsUnused(PetscOptions options, char **names);
-PetscErrorCode SpamPyFree(void *p); /* PetscFree */
+PetscErrorCode SpamPyFree(void *p);                     /* PetscFree */
 PetscErrorCode SpamPyStdoutViewer(PetscViewer *viewer); /* PETSC_VIEWER_STDOUT_WORLD */
-void SpamPyFlushStdout(void);                           /* C stdout (fflush), best effort */
+void           SpamPyFlushStdout(void);                 /* C stdout (fflush), best effort */
