@@ -632,10 +632,10 @@ def test_callback_stop_on_one_rank(tmp_path, periodic36):
         rank, size = spam.comm_world()
         sim = spam.Simulation({periodic36!r})
         sim.run(10.0, callback=lambda s: not (rank == 1 and s.step_number >= 20), every=10)
-        print("rank", rank, "stopped at", sim.step_number, flush=True)
+        open(f"rank{{rank}}.txt", "w").write(str(sim.step_number))  # a file each: the ranks' stdout interleaves
     """
-    out = run_python(tmp_path, code, nproc=2, timeout=60).stdout
-    assert "rank 0 stopped at 20" in out and "rank 1 stopped at 20" in out, out
+    run_python(tmp_path, code, nproc=2, timeout=60)
+    assert [(tmp_path / f"rank{r}.txt").read_text() for r in (0, 1)] == ["20", "20"]
 
 
 # (m) what the library prints goes through sys.stdout: redirect_stdout (and a notebook) sees it
