@@ -80,6 +80,7 @@ PETSC_EXTERN PetscErrorCode SpamSimSetFigureString(SpamSim, const char[], const 
 PETSC_EXTERN PetscErrorCode SpamSimWriteSummary(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimGetSummary(SpamSim, char **);
 PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
+PETSC_EXTERN PetscErrorCode SpamSimCheckpoint(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
 
 /* Registries: a new weight function, equation of state, pair potential or scene is a create function and one

@@ -249,7 +249,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   }
   PetscCall(SpamSimGetParticleIds(sim, &id));
   PetscCall(VecGetArray(sim->X, &u));
-  for (PetscInt p = 0; p < sim->nown; p++)
+  for (PetscInt p = 0; p < sim->nown && !sim->keep_tangent; p++) /* a restart keeps the checkpoint's vectors */
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) {
         PetscBool out                    = (PetscBool)(sim->ptype[p] == SPAM_TYPE_WALL || (sim->ptype[p] == SPAM_TYPE_ATOM && c == SPAM_E(sim->dim)));
@@ -257,7 +257,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
       }
   PetscCall(PetscMalloc1(K, &logdiag));
   PetscCall(PetscArrayzero(logdiag, K));
-  PetscCall(SpamLyapunovOrthonormalize(sim, u, logdiag));
+  if (!sim->keep_tangent) PetscCall(SpamLyapunovOrthonormalize(sim, u, logdiag));
   PetscCall(PetscFree(logdiag));
   PetscCall(TSGetTime(sim->ts, &t));
   ly->started = PETSC_FALSE;

@@ -32,19 +32,20 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->h             = 1.5;
-  sim->mass          = 1.0;
-  sim->default_type  = SPAM_TYPE_FLUID;
-  sim->skin          = -1.0; /* 0.2 h unless set */
-  sim->seed          = 1;
-  sim->e0            = 1.0;
-  sim->kinetic0      = 1.0;
-  sim->perturb       = 0.0;
-  sim->twin_offset   = 1e-12;
-  sim->twin_tol      = 1e-6;
-  sim->flux_interval = 1.0;
-  sim->blowup_energy = 0.5;
-  sim->stage_rhomin  = PETSC_MAX_REAL;
+  sim->h                    = 1.5;
+  sim->mass                 = 1.0;
+  sim->default_type         = SPAM_TYPE_FLUID;
+  sim->skin                 = -1.0; /* 0.2 h unless set */
+  sim->seed                 = 1;
+  sim->e0                   = 1.0;
+  sim->kinetic0             = 1.0;
+  sim->perturb              = 0.0;
+  sim->twin_offset          = 1e-12;
+  sim->twin_tol             = 1e-6;
+  sim->flux_interval        = 1.0;
+  sim->blowup_energy        = 0.5;
+  sim->stage_rhomin         = PETSC_MAX_REAL;
+  sim->checkpoint_last_step = -1;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
   PetscFunctionReturn(0);
@@ -145,6 +146,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   if (!flg) sim->nheadline = 0;
   PetscCall(PetscOptionsString("-spam_output", "HDF5 particle output file (with an XDMF sidecar)", "SpamSimSetFromOptions", sim->output_file, sim->output_file, sizeof(sim->output_file), NULL));
   PetscCall(PetscOptionsString("-spam_output_xyz", "Extended-XYZ particle output file (.xyz or .extxyz), at the frames of -spam_output", "SpamSimSetFromOptions", sim->output_xyz_file, sim->output_xyz_file, sizeof(sim->output_xyz_file), NULL));
+  PetscCall(PetscOptionsString("-spam_checkpoint", "HDF5 checkpoint file: the whole state, for -spam_restart (written as FILE.part, then renamed)", "SpamSimCheckpoint", sim->checkpoint_file, sim->checkpoint_file, sizeof(sim->checkpoint_file), NULL));
+  PetscCall(PetscOptionsInt("-spam_checkpoint_every", "Write the -spam_checkpoint file every N steps (0: never)", "SpamSimCheckpoint", sim->checkpoint_every, &sim->checkpoint_every, NULL));
+  PetscCall(PetscOptionsString("-spam_restart", "Continue from this checkpoint of a run with the same options (see SpamSimCheckpoint())", "SpamSimCheckpoint", sim->restart_file, sim->restart_file, sizeof(sim->restart_file), NULL));
   PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
   PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
   PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
@@ -188,6 +192,10 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
   PetscCheck(scene_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
+  PetscCheck(sim->checkpoint_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_checkpoint_every must not be negative (0: never), got %" PetscInt_FMT, sim->checkpoint_every);
+  PetscCheck(!sim->checkpoint_every || sim->checkpoint_file[0], comm, PETSC_ERR_ARG_WRONG, "-spam_checkpoint_every %" PetscInt_FMT " needs the file to write: -spam_checkpoint FILE.h5", sim->checkpoint_every);
+  PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
+  PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
   if (!eos_create) PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos)); /* its error names the types */
   PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->potential_type);
   PetscCheck(sim->dim >= 1 && sim->dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
@@ -485,6 +493,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamSkinSetUp(sim));
 
   PetscCall(SpamRebuild(sim));
+  if (sim->restart_file[0]) PetscCall(SpamCheckpointRestart(sim, sim->restart_file));
+  if (sim->checkpoint_file[0]) PetscCall(SpamCheckpointProbe(sim, sim->checkpoint_file));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));
   /* every object has read its options now, and nothing is written yet: a mistake leaves no output behind */

@@ -21,7 +21,8 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscCall(SpamMonitorAddTimeStep(sim));
   PetscCall(SpamMonitorAddPrint(sim));
   PetscCall(SpamMonitorAddOutput(sim));
-  PetscCall(SpamLyapunovStart(sim)); /* new tangent vectors at this state, and the module's monitor */
+  PetscCall(SpamLyapunovStart(sim)); /* new tangent vectors at this state (a restart's own), and the module's monitor */
+  sim->keep_tangent = PETSC_FALSE;
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
   sim->observed_steps = 0; /* a new first observation, even at a step observed before */
@@ -113,5 +114,59 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
   sim->needs_rebuild = PETSC_TRUE;
   PetscCall(SpamRebuild(sim));
   PetscCall(SpamSimMonitorsStart(sim));
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimCheckpoint - Writes the whole state of the run to an HDF5 checkpoint, from which -spam_restart continues
+
+  Collective
+
+  Input Parameters:
++ sim  - the simulation (set up first if it is not)
+- file - the checkpoint's name; written as FILE.part and renamed when complete, so that an earlier checkpoint of
+         the name stays whole until the new one is
+
+  Options Database Keys:
++ -spam_checkpoint FILE.h5 - the file that -spam_checkpoint_every writes
+. -spam_checkpoint_every N - write it after every N-th step (0, the default: never)
+- -spam_restart FILE.h5 - set the scene up as usual, then continue from the checkpoint's state
+
+  Notes:
+  The checkpoint holds every slot of every particle's state (positions, velocities, e, wall ledgers, integrator
+  history, Lyapunov tangent vectors) with its id, type and wall group, the records of the global slots (a
+  thermostat's friction), the positions at the last re-neighbouring, the TS's time, step number and step size,
+  the Verlet skin and its adaptive state, the pending rebuild, the cost counters, and the writing run's options.
+  A restart on as many ranks as wrote the checkpoint rebuilds the same lists in the same order and continues bit
+  for bit; on another number of ranks it continues to rounding.
+
+  A restart must be given the options of the run that wrote the checkpoint. Checked, with an error naming the
+  file: the scene, -spam_dim, -spam_kernel, -spam_eos, -spam_potential, -spam_model, -spam_h, -spam_mass,
+  -spam_seed, -ts_type, -ts_adapt_type, the particle count and the state slots per particle (integrator history,
+  -spam_lyapunov vectors, ledgers). The step size is the checkpoint's (-ts_dt is not read again). What may change:
+  -ts_max_steps and -ts_max_time (counted from the run's start, not the restart), -spam_output, -spam_output_xyz,
+  -spam_output_every, -spam_summary, -spam_monitor, -spam_log and the checkpoint options.
+
+  The monitors' series and statistics are not in the checkpoint: a restarted run observes anew from the restart,
+  so that its figures (energy drift, averages, wall rates, Lyapunov sums) cover only the restarted segment, while
+  its state is the uninterrupted run's. A twin (-spam_twin) and an ensemble are not checkpointed.
+
+  Level: intermediate
+
+.seealso: SpamSimSolve(), SpamSimWrite()
+@*/
+PetscErrorCode SpamSimCheckpoint(SpamSim sim, const char file[])
+{
+  size_t len;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  PetscCall(PetscStrlen(file, &len));
+  PetscCheck(len > 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "SpamSimCheckpoint() needs a file name");
+  PetscCall(SpamSimSetUp(sim));
+  PetscCheck(!sim->ensemble, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONGSTATE, "An ensemble (-spam_ensemble %" PetscInt_FMT ") holds no particles of its own to checkpoint", sim->ensemble);
+  PetscCheck(!sim->twin, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "SpamSimCheckpoint() does not carry the twin (-spam_twin %s): not supported", sim->twin_type);
+  PetscCall(SpamCheckpointProbe(sim, file));
+  PetscCall(SpamCheckpointWrite(sim, file));
   PetscFunctionReturn(0);
 }

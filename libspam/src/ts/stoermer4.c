@@ -265,6 +265,44 @@ static PetscErrorCode TSSetUp_Stoermer4(TS ts)
   PetscFunctionReturn(0);
 }
 
+/* The step counters that say how much of the history in the state is valid, for a checkpoint
+   ("SpamTSCheckpointGet_C", "SpamTSCheckpointSet_C"): with them a restart continues the multistep scheme
+   instead of starting it anew with RK4 */
+static PetscErrorCode TSStoermer4CheckpointGet(TS ts, PetscInt *n, PetscReal a[])
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+
+  PetscFunctionBegin;
+  *n   = 7;
+  a[0] = (PetscReal)st->start_step;
+  a[1] = (PetscReal)st->last_step;
+  a[2] = st->hist_dt;
+  a[3] = (PetscReal)st->evals;
+  a[4] = (PetscReal)st->steps;
+  a[5] = (PetscReal)st->rk4_steps;
+  a[6] = (PetscReal)st->starts;
+  PetscFunctionReturn(0);
+}
+
+/* ... and back, after the restart's re-neighbouring (the generation seen is then not the present one, as after
+   any re-neighbouring) */
+static PetscErrorCode TSStoermer4CheckpointSet(TS ts, PetscInt n, const PetscReal a[])
+{
+  TS_Stoermer4 *st = (TS_Stoermer4 *)ts->data;
+
+  PetscFunctionBegin;
+  PetscCheck(n == 7, PetscObjectComm((PetscObject)ts), PETSC_ERR_ARG_SIZ, "-ts_type stoermer4: the checkpoint holds %" PetscInt_FMT " values of the scheme's own state, not 7", n);
+  st->start_step      = (PetscInt)a[0];
+  st->last_step       = (PetscInt)a[1];
+  st->hist_dt         = a[2];
+  st->evals           = (PetscInt64)a[3];
+  st->steps           = (PetscInt64)a[4];
+  st->rk4_steps       = (PetscInt64)a[5];
+  st->starts          = (PetscInt64)a[6];
+  st->generation_seen = -1;
+  PetscFunctionReturn(0);
+}
+
 /* Work vectors only: the history stays in the state, and the step counters that say how much of it is valid
    stay here (a reset comes with every re-neighbouring). */
 static PetscErrorCode TSReset_Stoermer4(TS ts)
@@ -283,6 +321,8 @@ static PetscErrorCode TSDestroy_Stoermer4(TS ts)
   PetscFunctionBegin;
   PetscCall(TSReset_Stoermer4(ts));
   PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSGetStateSlots_C", NULL));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSCheckpointGet_C", NULL));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSCheckpointSet_C", NULL));
   PetscCall(PetscFree(ts->data));
   PetscFunctionReturn(0);
 }
@@ -317,5 +357,7 @@ PetscErrorCode SpamTSCreate_Stoermer4(TS ts)
   ts->usessnes           = PETSC_FALSE;
   ts->default_adapt_type = TSADAPTNONE;
   PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSGetStateSlots_C", TSStoermer4GetStateSlots));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSCheckpointGet_C", TSStoermer4CheckpointGet));
+  PetscCall(PetscObjectComposeFunction((PetscObject)ts, "SpamTSCheckpointSet_C", TSStoermer4CheckpointSet));
   PetscFunctionReturn(0);
 }

@@ -26,6 +26,9 @@ PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamOutputWriteFile(SpamSim, const char[]);
+PETSC_INTERN PetscErrorCode SpamCheckpointProbe(SpamSim, const char[]);
+PETSC_INTERN PetscErrorCode SpamCheckpointWrite(SpamSim, const char[]);
+PETSC_INTERN PetscErrorCode SpamCheckpointRestart(SpamSim, const char[]);
 PETSC_INTERN PetscErrorCode SpamOutputXYZCheckName(MPI_Comm, const char[], const char[]);
 
 #endif

@@ -34,7 +34,11 @@ PETSC_INTERN PetscErrorCode SpamTSSetLayout(TS, SpamLayout *);
 
 /* ts/: spam's own TS types (-ts_type leapfrog, stoermer4), for forces that depend on positions only. A type
    that keeps per-particle history in the state composes "SpamTSGetStateSlots_C" (TS, const SpamLayout *,
-   PetscInt *): SpamSimSetUp asks it for the slot count before it lays out the swarm's state field. */
+   PetscInt *): SpamSimSetUp asks it for the slot count before it lays out the swarm's state field. A type with
+   state of its own beyond the slots (step counters) composes "SpamTSCheckpointGet_C" (TS, PetscInt *n,
+   PetscReal a[SPAM_TS_CHECKPOINT_MAX]) and "SpamTSCheckpointSet_C" (TS, PetscInt n, const PetscReal a[]): a
+   checkpoint saves those values, a restart sets them after its re-neighbouring. */
+#define SPAM_TS_CHECKPOINT_MAX 8
 PETSC_INTERN PetscErrorCode SpamTSCreate_Leapfrog(TS);
 PETSC_INTERN PetscErrorCode SpamTSCreate_Stoermer4(TS);
 PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, const SpamLayout *, const char[]);

@@ -195,6 +195,12 @@ struct _p_SpamSim {
   char    **strict;
   PetscInt  nstrict;
 
+  /* checkpoint and restart (io/checkpoint.c) */
+  char      checkpoint_file[PETSC_MAX_PATH_LEN], restart_file[PETSC_MAX_PATH_LEN]; /* -spam_checkpoint, -spam_restart */
+  PetscInt  checkpoint_every;                                                      /* -spam_checkpoint_every N (0: never) */
+  PetscInt  checkpoint_last_step;                                                  /* the step of the last one written or read, -1 before */
+  PetscBool keep_tangent;                                                          /* the state came from a checkpoint: the Lyapunov start keeps its tangent vectors */
+
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
   PetscInt64     rhs_evals, pair_evals, rebuilds;
