@@ -315,3 +315,45 @@ spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/co
   -check "average_from_time>=200,wall_momentum_transfer_tau>=0.01,wall_momentum_transfer_err>=1e-5,wall_momentum_transfer_err<=0.02,heat_extracted_over_work_err>=1e-5,heat_extracted_over_work_err<=0.02")
 # A wall scene stopped before -spam_average_after still gives its figures (every interval averaged, the rule says so)
 spam_add_test(couette_short 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 400 -check "wall_momentum_transfer>=0.5,average_err_lower_bound>=1")
+
+# Checkpoint and restart (io/checkpoint.c): a run of N steps against a run of N/2 steps that writes a checkpoint,
+# restarted from it for the rest; the final states (every slot of every record, by id) agree bit for bit on the
+# ranks that wrote the checkpoint, to rounding on another number of ranks; a run killed (SIGKILL) at a random
+# moment after its first checkpoint restarts and reaches the uninterrupted run's state.
+set(CKPT ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_restart.py --driver $<TARGET_FILE:spam_driver> --mpiexec ${MPIEXEC_EXECUTABLE} --workdir ${CMAKE_CURRENT_BINARY_DIR})
+function(spam_ckpt name ranks)
+  add_test(NAME checkpoint_${name} COMMAND ${CKPT} --name ckpt_${name} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(checkpoint_${name} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1" PROCESSORS ${ranks} PASS_REGULAR_EXPRESSION "OK")
+endfunction()
+spam_ckpt(p36 1 --steps 40 -- ${P36})
+spam_ckpt(couette 1 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)                 # wall ledgers
+spam_ckpt(lyapunov 1 --steps 40 -- -options_file ${SPAM_SCENES}/lyapunov16.opts)             # tangent vectors
+spam_ckpt(stoermer4 1 --steps 40 -- ${P36} -spam_model md -ts_type stoermer4)                # history slots, the scheme's counters
+spam_ckpt(leapfrog 1 --steps 40 -- ${P36} -spam_model md -ts_type leapfrog)
+spam_ckpt(adaptive 1 --steps 40 -- ${P36} -ts_rk_type 5dp -ts_adapt_type basic)              # the step size
+spam_ckpt(couette_mpi2 2 --ranks 2 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)  # bit for bit on 2 ranks too
+spam_ckpt(couette_2to1 2 --ranks 2 --restart-ranks 1 --tol 1e-10 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(couette_1to3 3 --ranks 1 --restart-ranks 3 --tol 1e-10 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(kill 1 --kill --every 200 --steps 6000 -- -options_file ${SPAM_SCENES}/couette.opts)
+
+# A restart from what is not a checkpoint of this run: an error naming the file and what is wrong.
+add_test(NAME checkpoint_bad_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_bad_files.py $<TARGET_FILE:spam_driver> ${SPAM_SCENES} ${CMAKE_CURRENT_BINARY_DIR} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(checkpoint_bad_files PROPERTIES FIXTURES_SETUP ckpt_files)
+function(spam_bad_restart name pattern file)
+  spam_bad(restart_${name} "${pattern}" -spam_restart ${CMAKE_CURRENT_BINARY_DIR}/${file} ${ARGN})
+  set_tests_properties(bad_restart_${name} PROPERTIES FIXTURES_REQUIRED ckpt_files)
+endfunction()
+spam_bad_restart(truncated "ckpt_truncated.h5 is not a whole HDF5 file (truncated" ckpt_truncated.h5)
+spam_bad_restart(foreign "ckpt_foreign.h5 is not a spam checkpoint: it has no root attribute format" ckpt_foreign.h5)
+spam_bad_restart(output "ckpt_output.h5 is spam's particle output (format spam-particles), not a checkpoint" ckpt_output.h5)
+spam_bad_restart(scene "ckpt_couette.h5 was written with -spam_scene channel, this run has -spam_scene lattice" ckpt_couette.h5)
+spam_bad_restart(dim "ckpt_dim1.h5 was written by a run with -spam_dim 1, this run has 2" ckpt_dim1.h5)
+spam_bad_restart(missing "ckpt_none.h5: cannot read the checkpoint: No such file" ckpt_none.h5)
+spam_bad_restart(h "was written with -spam_h 1.5, this run has -spam_h 2" ckpt_p36.h5 -spam_h 2)
+spam_bad_restart(slots "ckpt_p36.h5 holds 5 state slots per particle, this run has 15" ckpt_p36.h5 -spam_lyapunov 2)
+spam_bad_restart(integrator "was written with -ts_type rk -ts_rk_type 4, this run has -ts_type rk -ts_rk_type 5dp" ckpt_p36.h5 -ts_rk_type 5dp)
+spam_bad_restart(count "was written by a run with a particle count 36, this run has 42" ckpt_p36.h5 -spam_lattice_n 6,7)
+spam_bad_restart(eos "was written with -spam_eos ideal, this run has -spam_eos tait" ckpt_p36.h5 -spam_eos tait)
+spam_bad_restart(twin "-spam_checkpoint and -spam_restart do not carry the twin" ckpt_p36.h5 -spam_twin chaos)
+spam_bad(checkpoint_every "-spam_checkpoint_every 5 needs the file to write: -spam_checkpoint FILE.h5" -spam_checkpoint_every 5)
+spam_bad(checkpoint_dir "Cannot write the checkpoint -spam_checkpoint /nonexistent/c.h5" -spam_checkpoint /nonexistent/c.h5 -spam_checkpoint_every 5)

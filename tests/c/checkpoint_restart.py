@@ -19,9 +19,9 @@ import h5py
 import numpy as np
 
 
-def command(args, ranks, opts):
+def command(args, ranks, opts, direct=False):
     cmd = [args.driver] + opts
-    if args.mpiexec:
+    if args.mpiexec and not direct:
         cmd = args.mpiexec.split() + ["-n", str(ranks)] + cmd
     return cmd
 
@@ -50,6 +50,7 @@ def main():
     ap.add_argument("--tol", type=float, default=0.0)
     ap.add_argument("--kill", action="store_true")
     ap.add_argument("--every", type=int, default=10)
+    ap.add_argument("--kill-within", type=float, default=1.0, help="seconds after the first checkpoint within which the kill comes")
     ap.add_argument("--workdir", default=".")
     ap.add_argument("--name", default="ckpt")
     ap.add_argument("opts", nargs=argparse.REMAINDER)
@@ -67,21 +68,27 @@ def main():
         run(args, args.ranks, opts + ["-ts_max_steps", str(N // 2), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(N // 2)], f"{w}_half.log")
     else:
         # the same run, checkpointing every K steps, killed at a random moment once a checkpoint exists
-        cmd = command(args, args.ranks, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(args.every)])
+        # on one rank without mpiexec, whose ranks sit in process groups of their own: the kill must reach the run
+        if args.ranks != 1:
+            sys.exit("--kill runs on one rank")
+        cmd = command(args, 1, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(args.every)], direct=True)
         with open(f"{w}_half.log", "w") as fp:
             p = subprocess.Popen(cmd, stdout=fp, stderr=subprocess.STDOUT, start_new_session=True)
             t0 = time.time()
             while not os.path.exists(f"{w}_half.h5") and p.poll() is None and time.time() - t0 < 300:
                 time.sleep(0.005)
-            time.sleep(random.uniform(0.0, 0.5))
+            time.sleep(random.uniform(0.0, args.kill_within))
             killed = p.poll() is None
             if killed:
-                os.killpg(p.pid, signal.SIGKILL)  # the whole session: mpiexec and its ranks
+                os.killpg(p.pid, signal.SIGKILL)  # the whole session: the run and Open MPI's singleton daemon
             p.wait()
         if not os.path.exists(f"{w}_half.h5"):
             sys.exit(f"FAILED: no checkpoint {w}_half.h5 was written before the run ended; see {w}_half.log")
         print(f"killed: {killed}, checkpoint at step {load(f'{w}_half.h5')[2]}")
-    run(args, B, opts + ["-ts_max_steps", str(N), "-spam_restart", f"{w}_half.h5", "-spam_checkpoint", f"{w}_rest.h5", "-spam_checkpoint_every", str(N)], f"{w}_rest.log")
+    if load(f"{w}_half.h5")[2] == N:  # the run was not killed before its end: its last checkpoint is the final state
+        os.replace(f"{w}_half.h5", f"{w}_rest.h5")
+    else:
+        run(args, B, opts + ["-ts_max_steps", str(N), "-spam_restart", f"{w}_half.h5", "-spam_checkpoint", f"{w}_rest.h5", "-spam_checkpoint_every", str(N)], f"{w}_rest.log")
 
     ida, a, sa, ta = load(f"{w}_ref.h5")
     idb, b, sb, tb = load(f"{w}_rest.h5")

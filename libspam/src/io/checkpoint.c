@@ -22,6 +22,7 @@
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 
 #define CK_FORMAT  "spam-checkpoint"
 #define CK_VERSION 1
@@ -48,6 +49,24 @@ enum {
   CK_TS,
   CK_N = CK_TS + SPAM_TS_CHECKPOINT_MAX
 };
+
+/* The integrator as the checkpoint names it: the TS type, with the RK tableau (-ts_rk_type) */
+static PetscErrorCode IntegratorName(TS ts, char name[], size_t len)
+{
+  const char *type;
+  PetscBool   rk;
+
+  PetscFunctionBegin;
+  PetscCall(PetscObjectGetType((PetscObject)ts, &type));
+  PetscCall(PetscStrncpy(name, type ? type : "", len));
+  PetscCall(PetscObjectTypeCompare((PetscObject)ts, TSRK, &rk));
+  if (rk) {
+    TSRKType rktype;
+    PetscCall(TSRKGetType(ts, &rktype));
+    PetscCall(PetscSNPrintf(name, len, "%s -ts_rk_type %s", type, rktype));
+  }
+  PetscFunctionReturn(0);
+}
 
 /* ------------------------------------------------------------------ writing (rank 0) */
 
@@ -111,12 +130,12 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   int         version = CK_VERSION, idim = (int)dim, inst = (int)bs, inr = (int)c->nranks, *itype, *igroup;
   PetscInt64  np = sim->nglobal, nc = sim->ncarrier, seed = sim->seed, *id, *cnt;
   PetscReal  *state, *xref;
-  char        str[64];
-  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *tstype, *adtype;
+  char        str[64], tstype[128];
+  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
   TSAdapt     adapt;
 
   PetscFunctionBegin;
-  PetscCall(PetscObjectGetType((PetscObject)sim->ts, &tstype));
+  PetscCall(IntegratorName(sim->ts, tstype, sizeof(tstype)));
   PetscCall(TSGetAdapt(sim->ts, &adapt));
   PetscCall(PetscObjectGetType((PetscObject)adapt, &adtype));
   PetscCall(PetscMalloc6(R * bs + 1, &state, R * dim + 1, &xref, R + 1, &id, R + 1, &itype, R + 1, &igroup, c->nranks, &cnt));
@@ -139,7 +158,7 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(AttrString(f, "eos", sim->eos_type));
   PetscCall(AttrString(f, "potential", sim->potential_type));
   PetscCall(AttrString(f, "model", model));
-  PetscCall(AttrString(f, "ts_type", tstype ? tstype : ""));
+  PetscCall(AttrString(f, "ts_type", tstype));
   PetscCall(AttrString(f, "ts_adapt", adtype ? adtype : ""));
   PetscCall(AttrNumber(f, "dim", H5T_STD_I32LE, H5T_NATIVE_INT, &idim));
   PetscCall(AttrNumber(f, "nstate", H5T_STD_I32LE, H5T_NATIVE_INT, &inst));
@@ -398,8 +417,8 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscInt64  np, nc, step, seed, *cnt, *id;
   PetscReal   time, dt, simstate[CK_N], *state, *xref, *u;
   char       *format;
-  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *tstype, *adtype;
-  char        hstr[2][64];
+  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
+  char        hstr[2][64], tstype[128];
   TSAdapt     adapt;
   PetscHMapI  where;
 
@@ -426,8 +445,8 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(CheckSame(f, file, "eos", "-spam_eos", sim->eos_type));
   PetscCall(CheckSame(f, file, "potential", "-spam_potential", sim->potential_type));
   PetscCall(CheckSame(f, file, "model", "-spam_model", model));
-  PetscCall(PetscObjectGetType((PetscObject)sim->ts, &tstype));
-  PetscCall(CheckSame(f, file, "ts_type", "-ts_type", tstype ? tstype : ""));
+  PetscCall(IntegratorName(sim->ts, tstype, sizeof(tstype)));
+  PetscCall(CheckSame(f, file, "ts_type", "-ts_type", tstype));
   PetscCall(TSGetAdapt(sim->ts, &adapt));
   PetscCall(PetscObjectGetType((PetscObject)adapt, &adtype));
   PetscCall(CheckSame(f, file, "ts_adapt", "-ts_adapt_type", adtype ? adtype : ""));
@@ -599,6 +618,11 @@ PetscErrorCode SpamCheckpointRestart(SpamSim sim, const char file[])
   int            bad, gbad;
 
   PetscFunctionBegin;
+  {
+    int err = access(file, R_OK) ? (errno ? errno : EIO) : 0, gerr;
+    PetscCall(MPIU_Allreduce(&err, &gerr, 1, MPI_INT, MPI_MAX, comm));
+    PetscCheck(!gerr, comm, PETSC_ERR_FILE_OPEN, "-spam_restart %s: cannot read the checkpoint: %s", file, strerror(gerr));
+  }
   PetscCallHDF5(H5Eget_auto2, (H5E_DEFAULT, &func, &data));
   PetscCallHDF5(H5Eset_auto2, (H5E_DEFAULT, NULL, NULL));
   f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
@@ -606,7 +630,7 @@ PetscErrorCode SpamCheckpointRestart(SpamSim sim, const char file[])
   bad = f < 0;
   PetscCall(MPIU_Allreduce(&bad, &gbad, 1, MPI_INT, MPI_MAX, comm));
   if (!bad && gbad) PetscCallHDF5(H5Fclose, (f));
-  PetscCheck(!gbad, comm, PETSC_ERR_FILE_OPEN, "-spam_restart %s: cannot open it as an HDF5 file (missing, unreadable, truncated or not HDF5)", file);
+  PetscCheck(!gbad, comm, PETSC_ERR_FILE_OPEN, "-spam_restart %s is not a whole HDF5 file (truncated, say by a killed run, or not HDF5)", file);
   PetscCallHDF5(H5Eset_auto2, (H5E_DEFAULT, NULL, NULL));
   ierr = RestartFromFile(sim, f, file);
   PetscCallHDF5(H5Eset_auto2, (H5E_DEFAULT, func, data));
