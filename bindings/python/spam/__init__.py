@@ -384,6 +384,8 @@ class Simulation:
       **kw          h=1.5 means -spam_h 1.5; ts_dt=0.05 means -ts_dt 0.05 (ts_, log_, options_ and
                     spam_ names are passed unchanged); True/False -> true/false, lists -> comma-separated
                     arrays; None is an error (in options, None is a bare flag: {"log_view": None}).
+      restart       a checkpoint (Simulation.checkpoint(), -spam_checkpoint): -spam_restart; give the options
+                    of the run that wrote it, and the run continues from its state (SpamSimCheckpoint)
     Later sources win: the global database, then scene, then options_file, then options, then keywords.
     Options files are read by spam (includes relative to the including file; an option given twice
     in one file, or an include cycle, is an error).
@@ -399,10 +401,13 @@ class Simulation:
     on every rank, in the same order: a call made on one rank only waits for the others forever.
     """
 
-    def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, **kw):
+    def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, restart=None, **kw):
         self._pp = None
         self._setup = False
         given = None
+        if restart is not None:
+            kw = dict(kw)
+            kw["spam_restart"] = os.path.abspath(os.fspath(restart))
         if isinstance(particles, (str, os.PathLike)):  # a file: spam's HDF5 frames or extended XYZ
             kw = dict(kw)
             kw.setdefault("spam_scene", "particles")
@@ -589,6 +594,16 @@ class Simulation:
         self._no_view("write()")
         self.setup()
         _check(lib.spam_sim_write(self._h, os.fsencode(os.fspath(path))))
+        return path
+
+    def checkpoint(self, path):
+        """Write the whole state (every slot of every particle's record by id, the TS's time, step and step size,
+        the Verlet skin, the counters) to an HDF5 checkpoint, from which Simulation(restart=path) with the same
+        options continues bit for bit (SpamSimCheckpoint; collective). Written as path.part, then renamed.
+        Returns the path."""
+        self._no_view("checkpoint()")
+        self.setup()
+        _check(lib.spam_sim_checkpoint(self._h, os.fsencode(os.fspath(path))))
         return path
 
     def solve(self):

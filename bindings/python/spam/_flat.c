@@ -811,6 +811,19 @@ int spam_sim_write(spam_sim *sim, const char *file)
   FLAT_CALL(FlatSimWrite(sim, file));
 }
 
+static PetscErrorCode FlatSimCheckpoint(spam_sim *s, const char *file)
+{
+  PetscFunctionBegin;
+  PetscCall(FlatSimNeedSetUp(s));
+  PetscCall(SpamSimCheckpoint(s->sim, file));
+  PetscFunctionReturn(0);
+}
+
+int spam_sim_checkpoint(spam_sim *sim, const char *file)
+{
+  FLAT_CALL(FlatSimCheckpoint(sim, file));
+}
+
 static PetscErrorCode FlatSimGetHandles(spam_sim *s, void **ts, void **swarm, void **solution)
 {
   TS  t;

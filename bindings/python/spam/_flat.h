@@ -87,6 +87,9 @@ int spam_sim_summary(spam_sim *sim, char **json); /* collective */
 /* SpamSimWrite: the present state as a one-frame HDF5 file with its XDMF sidecar. */
 int spam_sim_write(spam_sim *sim, const char *file); /* collective */
 
+/* SpamSimCheckpoint: the whole state as an HDF5 checkpoint, for -spam_restart (Simulation(restart=...)). */
+int spam_sim_checkpoint(spam_sim *sim, const char *file); /* collective */
+
 /* Borrowed PETSc objects (TS, DMSwarm, solution Vec), as pointers for petsc4py. */
 int spam_sim_get_handles(spam_sim *sim, void **ts, void **swarm, void **solution);
 
