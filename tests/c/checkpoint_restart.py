@@ -8,6 +8,7 @@ uninterrupted run's final state.
 usage: checkpoint_restart.py --driver SPAM [--mpiexec MPIEXEC] [--ranks A] [--restart-ranks B] [--steps N]
                              [--tol TOL] [--kill --every K] [--workdir DIR] -- scene options..."""
 import argparse
+import json
 import os
 import random
 import signal
@@ -33,6 +34,19 @@ def run(args, ranks, opts, log):
         sys.exit(f"FAILED: {' '.join(command(args, ranks, opts))} exited {r.returncode}; see {log}:\n" + open(log).read()[-3000:])
 
 
+def flatten(d, prefix=""):
+    out = {}
+    if isinstance(d, dict):
+        for k, v in d.items():
+            out.update(flatten(v, f"{prefix}/{k}"))
+    elif isinstance(d, list):
+        for i, v in enumerate(d):
+            out.update(flatten(v, f"{prefix}[{i}]"))
+    else:
+        out[prefix] = d
+    return out
+
+
 def load(path):
     with h5py.File(path, "r") as h:
         ids = h["id"][:]
@@ -53,6 +67,7 @@ def main():
     ap.add_argument("--kill-within", type=float, default=1.0, help="seconds after the first checkpoint within which the kill comes")
     ap.add_argument("--workdir", default=".")
     ap.add_argument("--name", default="ckpt")
+    ap.add_argument("--figures", action="store_true", help="the summaries' figures and series must agree too (the monitors' records in the checkpoint)")
     ap.add_argument("opts", nargs=argparse.REMAINDER)
     args = ap.parse_args()
     opts = [o for o in args.opts if o != "--"]
@@ -63,7 +78,7 @@ def main():
         if os.path.exists(f"{w}_{suffix}"):
             os.remove(f"{w}_{suffix}")
 
-    run(args, args.ranks, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_ref.h5", "-spam_checkpoint_every", str(N)], f"{w}_ref.log")
+    run(args, args.ranks, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_ref.h5", "-spam_checkpoint_every", str(N), "-spam_summary", f"{w}_ref.json"], f"{w}_ref.log")
     if not args.kill:
         run(args, args.ranks, opts + ["-ts_max_steps", str(N // 2), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(N // 2)], f"{w}_half.log")
     else:
@@ -88,7 +103,7 @@ def main():
     if load(f"{w}_half.h5")[2] == N:  # the run was not killed before its end: its last checkpoint is the final state
         os.replace(f"{w}_half.h5", f"{w}_rest.h5")
     else:
-        run(args, B, opts + ["-ts_max_steps", str(N), "-spam_restart", f"{w}_half.h5", "-spam_checkpoint", f"{w}_rest.h5", "-spam_checkpoint_every", str(N)], f"{w}_rest.log")
+        run(args, B, opts + ["-ts_max_steps", str(N), "-spam_restart", f"{w}_half.h5", "-spam_checkpoint", f"{w}_rest.h5", "-spam_checkpoint_every", str(N), "-spam_summary", f"{w}_rest.json"], f"{w}_rest.log")
 
     ida, a, sa, ta = load(f"{w}_ref.h5")
     idb, b, sb, tb = load(f"{w}_rest.h5")
@@ -105,6 +120,19 @@ def main():
         print(f"step {sa}, t {ta!r} and {tb!r}: largest relative difference {diff:g} (tolerance {args.tol:g})")
     if not ok:
         sys.exit("FAILED: the restarted run's final state is not the uninterrupted run's")
+    if args.figures and os.path.exists(f"{w}_rest.json"):
+        fa, fb = (flatten({k: v for k, v in json.load(open(f"{w}_{s}.json")).items() if k in ("figures", "series", "wall_series")}) for s in ("ref", "rest"))
+        bad = []
+        for k in sorted(set(fa) | set(fb)):
+            x, y = fa.get(k), fb.get(k)
+            if isinstance(x, float) and isinstance(y, float) and args.tol > 0.0:
+                if abs(x - y) > args.tol * max(1.0, abs(x)):
+                    bad.append(k)
+            elif x != y:
+                bad.append(k)
+        print(f"summary: {len(fa)} figures and series entries, {len(bad)} differ{': ' + ', '.join(bad[:20]) if bad else ''}")
+        if bad:
+            sys.exit("FAILED: the restarted run's summary is not the uninterrupted run's")
     print("OK")
 
 

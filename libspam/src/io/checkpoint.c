@@ -45,6 +45,8 @@ enum {
   CK_NEEDS_REBUILD,
   CK_VMAX2,
   CK_WALL,
+  CK_OBSERVED, /* observations so far, and the last one's step */
+  CK_LAST_OBSERVED,
   CK_TS_N, /* the integrator's own state (SpamTSCheckpointGet_C): how many values */
   CK_TS,
   CK_N = CK_TS + SPAM_TS_CHECKPOINT_MAX
@@ -179,6 +181,12 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(Dataset(f, "group", H5T_STD_I32LE, H5T_NATIVE_INT, (hsize_t)R, 0, igroup));
   PetscCall(Dataset(f, "rank_count", H5T_STD_I64LE, H5T_NATIVE_INT64, (hsize_t)c->nranks, 0, cnt));
   PetscCall(Dataset(f, "sim", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, CK_N, 0, c->simstate));
+  {
+    hid_t g;
+    PetscCallHDF5Return(g, H5Gcreate2, (f, "monitors", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
+    for (PetscInt k = 0; k < sim->ckpt_nblob; k++) PetscCall(Dataset(g, sim->ckpt_blob_name[k], H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, (hsize_t)sim->ckpt_blob_n[k], 0, sim->ckpt_blob[k]));
+    PetscCallHDF5(H5Gclose, (g));
+  }
   PetscCallHDF5(H5Fclose, (f));
   PetscCall(PetscFree6(state, xref, id, itype, igroup, cnt));
   PetscFunctionReturn(0);
@@ -269,6 +277,8 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
   simstate[CK_NEEDS_REBUILD] = sim->needs_rebuild ? 1.0 : 0.0;
   simstate[CK_VMAX2]         = sim->vmax2;
   simstate[CK_WALL]          = sim->wall_seconds;
+  simstate[CK_OBSERVED]      = (PetscReal)sim->observed_steps;
+  simstate[CK_LAST_OBSERVED] = (PetscReal)sim->last_observed_step;
   {
     PetscErrorCode (*get)(TS, PetscInt *, PetscReal[]) = NULL;
     PetscInt nts                                       = 0;
@@ -586,16 +596,52 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   }
   PetscCall(PetscHMapIDestroy(&where));
   PetscCall(PetscFree5(state, xref, id, itype, igroup));
+  /* the monitors' records, which SpamSimMonitorsStart() hands to them */
+  {
+    hid_t      g;
+    H5G_info_t info;
+    htri_t     has;
+    PetscCallHDF5Return(has, H5Lexists, (f, "monitors", H5P_DEFAULT));
+    PetscCheck(has > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: the checkpoint has no group /monitors (damaged, or not written by spam)", file);
+    PetscCallHDF5Return(g, H5Gopen2, (f, "monitors", H5P_DEFAULT));
+    PetscCallHDF5(H5Gget_info, (g, &info));
+    PetscCheck(info.nlinks <= 16, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: more than 16 monitor records", file);
+    sim->ckpt_nblob = 0;
+    for (hsize_t k = 0; k < info.nlinks; k++) {
+      char    name[64], path[80];
+      hid_t   d, space;
+      hsize_t dims[1] = {0};
+      int     rk;
+      ssize_t len = H5Lget_name_by_idx(g, ".", H5_INDEX_NAME, H5_ITER_INC, k, name, sizeof(name), H5P_DEFAULT);
+      PetscCheck(len > 0 && len < (ssize_t)sizeof(name), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: a monitor record without a fitting name", file);
+      PetscCallHDF5Return(d, H5Dopen2, (g, name, H5P_DEFAULT));
+      PetscCallHDF5Return(space, H5Dget_space, (d));
+      PetscCallHDF5Return(rk, H5Sget_simple_extent_dims, (space, dims, NULL));
+      PetscCallHDF5(H5Sclose, (space));
+      PetscCallHDF5(H5Dclose, (d));
+      PetscCheck(rk == 1, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: monitor record /monitors/%s is not one-dimensional", file, name);
+      PetscCall(PetscStrncpy(sim->ckpt_blob_name[sim->ckpt_nblob], name, sizeof(sim->ckpt_blob_name[0])));
+      sim->ckpt_blob_n[sim->ckpt_nblob] = (PetscInt)dims[0];
+      PetscCall(PetscMalloc1(dims[0] + 1, &sim->ckpt_blob[sim->ckpt_nblob]));
+      sim->ckpt_nblob++;
+      PetscCall(PetscSNPrintf(path, sizeof(path), "monitors/%s", name));
+      PetscCall(ReadRows(f, file, path, H5T_NATIVE_DOUBLE, dims[0], 0, 0, dims[0], sim->ckpt_blob[sim->ckpt_nblob - 1]));
+    }
+    PetscCallHDF5(H5Gclose, (g));
+    sim->ckpt_restore = PETSC_TRUE;
+  }
   PetscCall(TSSetTime(sim->ts, time));
   PetscCall(TSSetStepNumber(sim->ts, (PetscInt)step));
   PetscCall(TSSetTimeStep(sim->ts, dt));
-  sim->rhs_evals     = (PetscInt64)simstate[CK_RHS];
-  sim->pair_evals    = (PetscInt64)simstate[CK_PAIRS];
-  sim->rebuilds      = (PetscInt64)simstate[CK_REBUILDS];
-  sim->redos         = (PetscInt64)simstate[CK_REDOS];
-  sim->needs_rebuild = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
-  sim->vmax2         = simstate[CK_VMAX2];
-  sim->wall_seconds  = simstate[CK_WALL];
+  sim->rhs_evals          = (PetscInt64)simstate[CK_RHS];
+  sim->pair_evals         = (PetscInt64)simstate[CK_PAIRS];
+  sim->rebuilds           = (PetscInt64)simstate[CK_REBUILDS];
+  sim->redos              = (PetscInt64)simstate[CK_REDOS];
+  sim->needs_rebuild      = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
+  sim->vmax2              = simstate[CK_VMAX2];
+  sim->wall_seconds       = simstate[CK_WALL];
+  sim->observed_steps     = (PetscInt)simstate[CK_OBSERVED];
+  sim->last_observed_step = (PetscInt)simstate[CK_LAST_OBSERVED];
   {
     PetscErrorCode (*set)(TS, PetscInt, const PetscReal[]) = NULL;
     PetscCall(PetscObjectQueryFunction((PetscObject)sim->ts, "SpamTSCheckpointSet_C", &set));

@@ -238,7 +238,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   PetscInt        K, nv = sim->nvar, bs = sim->nstate;
   PetscReal      *u, t, *logdiag;
   const PetscInt *id;
-  SpamMonitorOps  ops = {NULL, LyapunovFinish, LyapunovJSON, LyapunovMonitorDestroy};
+  SpamMonitorOps  ops = {NULL, LyapunovFinish, LyapunovJSON, LyapunovMonitorDestroy, NULL, NULL};
 
   PetscFunctionBegin;
   if (!ly || !ly->K) PetscFunctionReturn(0);

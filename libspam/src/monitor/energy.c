@@ -198,10 +198,70 @@ static PetscErrorCode EnergyJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   PetscFunctionReturn(0);
 }
 
+/* The series and the internal energy's statistics, for a checkpoint: n, whether there are statistics, the eight
+   series of n, then the statistics' record. */
+static PetscErrorCode EnergySave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  Series    *s  = (Series *)mon->ctx;
+  PetscInt   ns = 0, k = 0, N = s->n;
+  PetscReal *st = NULL, *b;
+
+  PetscFunctionBegin;
+  (void)sim;
+  if (s->ustats) PetscCall(SpamStatsSave(s->ustats, &ns, &st));
+  PetscCall(PetscMalloc1(2 + 8 * N + ns, &b));
+  b[k++] = (PetscReal)N;
+  b[k++] = s->ustats ? 1.0 : 0.0;
+  for (PetscInt i = 0; i < N; i++) b[k++] = (PetscReal)s->step[i];
+  PetscCall(PetscArraycpy(b + k, s->t, N));
+  PetscCall(PetscArraycpy(b + k + N, s->kinetic, N));
+  PetscCall(PetscArraycpy(b + k + 2 * N, s->internal, N));
+  PetscCall(PetscArraycpy(b + k + 3 * N, s->potential, N));
+  PetscCall(PetscArraycpy(b + k + 4 * N, s->total, N));
+  PetscCall(PetscArraycpy(b + k + 5 * N, s->pmax, N));
+  PetscCall(PetscArraycpy(b + k + 6 * N, s->twin_sep, N));
+  k += 7 * N;
+  if (ns) PetscCall(PetscArraycpy(b + k, st, ns));
+  PetscCall(PetscFree(st));
+  *n   = k + ns;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode EnergyLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  Series  *s = (Series *)mon->ctx;
+  PetscInt N, k = 2;
+
+  PetscFunctionBegin;
+  (void)sim;
+  PetscCheck(n >= 2 && (N = (PetscInt)b[0]) >= 0 && n >= 2 + 8 * N, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The energy monitor's record in the checkpoint is damaged");
+  s->n = s->cap = N;
+  PetscCall(PetscMalloc1(N + 1, &s->step));
+  PetscCall(PetscMalloc1(N + 1, &s->t));
+  PetscCall(PetscMalloc1(N + 1, &s->kinetic));
+  PetscCall(PetscMalloc1(N + 1, &s->internal));
+  PetscCall(PetscMalloc1(N + 1, &s->potential));
+  PetscCall(PetscMalloc1(N + 1, &s->total));
+  PetscCall(PetscMalloc1(N + 1, &s->pmax));
+  PetscCall(PetscMalloc1(N + 1, &s->twin_sep));
+  for (PetscInt i = 0; i < N; i++) s->step[i] = (PetscInt)b[k++];
+  PetscCall(PetscArraycpy(s->t, b + k, N));
+  PetscCall(PetscArraycpy(s->kinetic, b + k + N, N));
+  PetscCall(PetscArraycpy(s->internal, b + k + 2 * N, N));
+  PetscCall(PetscArraycpy(s->potential, b + k + 3 * N, N));
+  PetscCall(PetscArraycpy(s->total, b + k + 4 * N, N));
+  PetscCall(PetscArraycpy(s->pmax, b + k + 5 * N, N));
+  PetscCall(PetscArraycpy(s->twin_sep, b + k + 6 * N, N));
+  k += 7 * N;
+  if (b[1] != 0.0) PetscCall(SpamStatsLoad(n - k, b + k, &s->ustats));
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamMonitorAddEnergy(SpamSim sim)
 {
   Series        *s;
-  SpamMonitorOps ops = {EnergyObserve, EnergyFinish, EnergyJSON, EnergyDestroy};
+  SpamMonitorOps ops = {EnergyObserve, EnergyFinish, EnergyJSON, EnergyDestroy, EnergySave, EnergyLoad};
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&s));

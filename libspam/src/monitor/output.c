@@ -13,7 +13,7 @@ static PetscErrorCode OutputObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
 
 PetscErrorCode SpamMonitorAddOutput(SpamSim sim)
 {
-  SpamMonitorOps ops = {OutputObserve, NULL, NULL, NULL};
+  SpamMonitorOps ops = {OutputObserve, NULL, NULL, NULL, NULL, NULL};
 
   PetscFunctionBegin;
   if (!sim->output) PetscFunctionReturn(0);

@@ -157,7 +157,7 @@ static PetscErrorCode PrintDestroy(SpamMonitor mon)
 
 PetscErrorCode SpamMonitorAddPrint(SpamSim sim)
 {
-  SpamMonitorOps ops  = {PrintObserve, NULL, NULL, PrintDestroy};
+  SpamMonitorOps ops  = {PrintObserve, NULL, NULL, PrintDestroy, NULL, NULL};
   MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
   Print         *pr;
 

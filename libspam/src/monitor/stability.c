@@ -83,7 +83,7 @@ static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
 
 PetscErrorCode SpamMonitorAddStability(SpamSim sim)
 {
-  SpamMonitorOps ops = {StabilityObserve, StabilityFinish, NULL, NULL};
+  SpamMonitorOps ops = {StabilityObserve, StabilityFinish, NULL, NULL, NULL, NULL};
 
   PetscFunctionBegin;
   PetscCall(SpamSimMonitorAdd(sim, "stability", &ops, NULL));

@@ -101,10 +101,49 @@ static PetscErrorCode TimeStepFinish(SpamMonitor mon, SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/* For a checkpoint: n, warned, the n smallest estimates, then their names, a real per character. */
+static PetscErrorCode TimeStepSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  Estimates *est = (Estimates *)mon->ctx;
+  PetscInt   len = sizeof(est->name[0]);
+  PetscReal *b;
+
+  PetscFunctionBegin;
+  (void)sim;
+  PetscCall(PetscMalloc1(2 + est->n * (1 + len), &b));
+  b[0] = (PetscReal)est->n;
+  b[1] = est->warned ? 1.0 : 0.0;
+  for (PetscInt k = 0; k < est->n; k++) {
+    b[2 + k] = est->dt[k];
+    for (PetscInt c = 0; c < len; c++) b[2 + est->n + k * len + c] = (PetscReal)(unsigned char)est->name[k][c];
+  }
+  *n   = 2 + est->n * (1 + len);
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode TimeStepLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  Estimates *est = (Estimates *)mon->ctx;
+  PetscInt   len = sizeof(est->name[0]);
+
+  PetscFunctionBegin;
+  (void)sim;
+  PetscCheck(n >= 2 && b[0] >= 0 && b[0] <= MAX_NAMES && n == 2 + (PetscInt)b[0] * (1 + len), PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The time-step monitor's record in the checkpoint is damaged");
+  est->n      = (PetscInt)b[0];
+  est->warned = (PetscBool)(b[1] != 0.0);
+  for (PetscInt k = 0; k < est->n; k++) {
+    est->dt[k] = b[2 + k];
+    for (PetscInt c = 0; c < len; c++) est->name[k][c] = (char)(unsigned char)b[2 + est->n + k * len + c];
+    est->name[k][len - 1] = 0;
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamMonitorAddTimeStep(SpamSim sim)
 {
   Estimates     *est;
-  SpamMonitorOps ops = {TimeStepObserve, TimeStepFinish, NULL, NULL};
+  SpamMonitorOps ops = {TimeStepObserve, TimeStepFinish, NULL, NULL, TimeStepSave, TimeStepLoad};
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&est));

@@ -126,7 +126,7 @@ static PetscErrorCode TwinDestroy(SpamMonitor mon)
 PetscErrorCode SpamMonitorAddTwin(SpamSim sim)
 {
   Twin          *tw;
-  SpamMonitorOps ops = {TwinObserve, TwinFinish, NULL, TwinDestroy};
+  SpamMonitorOps ops = {TwinObserve, TwinFinish, NULL, TwinDestroy, NULL, NULL};
 
   PetscFunctionBegin;
   if (!sim->twin) PetscFunctionReturn(0);

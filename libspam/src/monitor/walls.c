@@ -333,9 +333,141 @@ static PetscErrorCode WallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal
   PetscFunctionReturn(0);
 }
 
+/* For a checkpoint: a header (groups, series length, bulk count, profile samples and bins, rates started, the
+   rates' last time and integrals), the series, the profiles summed over the ranks, the rates' statistics, each
+   record after its length. Collective (the profiles are this rank's sums until the summary adds them). */
+enum {
+  WH_G = 0,
+  WH_N,
+  WH_NBULK,
+  WH_PSAMPLES,
+  WH_PBINS,
+  WH_RSTARTED,
+  WH_RLAST_T,
+  WH_RLAST,
+  WH_NHEAD = WH_RLAST + SPAM_WALL_NRATES
+};
+
+static PetscErrorCode WallsSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  SpamWallSeries *w   = &sim->walls;
+  PetscInt        dim = sim->dim, G = w->ngroups, N = w->n, B = w->prof_count ? w->profile_bins : 0, m, k, ns[SPAM_WALL_NRATES] = {0};
+  PetscReal      *b, *st[SPAM_WALL_NRATES] = {NULL};
+
+  PetscFunctionBegin;
+  (void)mon;
+  m = WH_NHEAD + N * (3 + 2 * G + G * dim + dim) + 4 * B;
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES && w->rate_started; r++) {
+    PetscCall(SpamStatsSave(w->rate[r], &ns[r], &st[r]));
+    m += 1 + ns[r];
+  }
+  PetscCall(PetscMalloc1(m, &b));
+  b[WH_G]        = (PetscReal)G;
+  b[WH_N]        = (PetscReal)N;
+  b[WH_NBULK]    = (PetscReal)w->nbulk;
+  b[WH_PSAMPLES] = (PetscReal)w->profile_samples;
+  b[WH_PBINS]    = (PetscReal)B;
+  b[WH_RSTARTED] = w->rate_started ? 1.0 : 0.0;
+  b[WH_RLAST_T]  = w->rate_last_t;
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) b[WH_RLAST + r] = w->rate_last[r];
+  k = WH_NHEAD;
+  PetscCall(PetscArraycpy(b + k, w->t, N));
+  k += N;
+  PetscCall(PetscArraycpy(b + k, w->heat, N * G));
+  k += N * G;
+  PetscCall(PetscArraycpy(b + k, w->impulse, N * G * dim));
+  k += N * G * dim;
+  PetscCall(PetscArraycpy(b + k, w->work, N * G));
+  k += N * G;
+  PetscCall(PetscArraycpy(b + k, w->sxy, N));
+  k += N;
+  PetscCall(PetscArraycpy(b + k, w->ebulk, N));
+  k += N;
+  PetscCall(PetscArraycpy(b + k, w->pbulk, N * dim));
+  k += N * dim;
+  if (B) {
+    PetscCall(PetscArraycpy(b + k, w->prof_count, B));
+    PetscCall(PetscArraycpy(b + k + B, w->prof_T, B));
+    PetscCall(PetscArraycpy(b + k + 2 * B, w->prof_vx, B));
+    PetscCall(PetscArraycpy(b + k + 3 * B, w->prof_rho, B));
+    PetscCall(MPIU_Allreduce(MPI_IN_PLACE, b + k, 4 * B, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+    k += 4 * B;
+  }
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES && w->rate_started; r++) {
+    b[k++] = (PetscReal)ns[r];
+    PetscCall(PetscArraycpy(b + k, st[r], ns[r]));
+    k += ns[r];
+    PetscCall(PetscFree(st[r]));
+  }
+  *n   = k;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+/* ... and back: rank 0 holds the profiles' sums, the others start theirs from zero */
+static PetscErrorCode WallsLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  SpamWallSeries *w   = &sim->walls;
+  PetscInt        dim = sim->dim, G, N, B, k = WH_NHEAD;
+  PetscMPIInt     rank;
+
+  PetscFunctionBegin;
+  (void)mon;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)sim), &rank));
+  PetscCheck(n >= WH_NHEAD, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The walls monitor's record in the checkpoint is damaged");
+  G = (PetscInt)b[WH_G];
+  N = (PetscInt)b[WH_N];
+  B = (PetscInt)b[WH_PBINS];
+  PetscCheck(G == w->ngroups && N >= 0 && (B == 0 || B == w->profile_bins) && n >= WH_NHEAD + N * (3 + 2 * G + G * dim + dim) + 4 * B, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The walls monitor's record in the checkpoint does not fit this run's %" PetscInt_FMT " walls and %" PetscInt_FMT " profile bins", w->ngroups, w->profile_bins);
+  w->nbulk           = (PetscInt)b[WH_NBULK];
+  w->profile_samples = (PetscInt)b[WH_PSAMPLES];
+  w->rate_last_t     = b[WH_RLAST_T];
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) w->rate_last[r] = b[WH_RLAST + r];
+  w->n = w->cap = N;
+  PetscCall(PetscMalloc1(N * G + 1, &w->heat));
+  PetscCall(PetscMalloc1(N * G * dim + 1, &w->impulse));
+  PetscCall(PetscMalloc1(N * G + 1, &w->work));
+  PetscCall(PetscMalloc1(N + 1, &w->t));
+  PetscCall(PetscMalloc1(N + 1, &w->sxy));
+  PetscCall(PetscMalloc1(N + 1, &w->ebulk));
+  PetscCall(PetscMalloc1(N * dim + 1, &w->pbulk));
+  PetscCall(PetscArraycpy(w->t, b + k, N));
+  k += N;
+  PetscCall(PetscArraycpy(w->heat, b + k, N * G));
+  k += N * G;
+  PetscCall(PetscArraycpy(w->impulse, b + k, N * G * dim));
+  k += N * G * dim;
+  PetscCall(PetscArraycpy(w->work, b + k, N * G));
+  k += N * G;
+  PetscCall(PetscArraycpy(w->sxy, b + k, N));
+  k += N;
+  PetscCall(PetscArraycpy(w->ebulk, b + k, N));
+  k += N;
+  PetscCall(PetscArraycpy(w->pbulk, b + k, N * dim));
+  k += N * dim;
+  if (B) {
+    PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho));
+    if (!rank) {
+      PetscCall(PetscArraycpy(w->prof_count, b + k, B));
+      PetscCall(PetscArraycpy(w->prof_T, b + k + B, B));
+      PetscCall(PetscArraycpy(w->prof_vx, b + k + 2 * B, B));
+      PetscCall(PetscArraycpy(w->prof_rho, b + k + 3 * B, B));
+    }
+    k += 4 * B;
+  }
+  w->rate_started = (PetscBool)(b[WH_RSTARTED] != 0.0);
+  for (PetscInt r = 0; r < SPAM_WALL_NRATES && w->rate_started; r++) {
+    PetscInt ns;
+    PetscCheck(k < n && (ns = (PetscInt)b[k]) >= 0 && k + 1 + ns <= n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The walls monitor's record in the checkpoint is damaged");
+    PetscCall(SpamStatsLoad(ns, b + k + 1, &w->rate[r]));
+    k += 1 + ns;
+  }
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamMonitorAddWalls(SpamSim sim)
 {
-  SpamMonitorOps ops = {WallsObserve, WallsFinish, WallsJSON, NULL};
+  SpamMonitorOps ops = {WallsObserve, WallsFinish, WallsJSON, NULL, WallsSave, WallsLoad};
 
   PetscFunctionBegin;
   if (!sim->has_walls) PetscFunctionReturn(0);

@@ -99,7 +99,7 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     PetscCall(TSGetStepNumber(sim->ts, &step));
     PetscCall(TSGetTime(sim->ts, &t));
     PetscCall(SpamSimMonitorsObserve(sim, step, t));
-    if (sim->checkpoint_every > 0 && step % sim->checkpoint_every == 0 && step != sim->checkpoint_last_step && !sim->unstable) PetscCall(SpamCheckpointWrite(sim, sim->checkpoint_file));
+    if (sim->checkpoint_every > 0 && step % sim->checkpoint_every == 0 && step != sim->checkpoint_last_step && !sim->unstable) PetscCall(SpamSimCheckpointWrite(sim, sim->checkpoint_file));
   }
   PetscCall(PetscTime(&t1));
   sim->wall_seconds += t1 - t0;

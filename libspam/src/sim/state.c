@@ -3,6 +3,23 @@
    that energy drifts, averages and balances refer to the new state, not to the scene's first one. */
 #include <spam/impl/simimpl.h>
 #include <petsc/private/hashmapi.h>
+#include <string.h>
+
+/* A restart: each monitor that can takes its record from the checkpoint */
+static PetscErrorCode MonitorsLoad(SpamSim sim)
+{
+  PetscFunctionBegin;
+  for (PetscInt m = 0; m < sim->nmonitors; m++) {
+    SpamMonitor mon = sim->monitors[m];
+    PetscInt    k;
+    if (!mon->ops.load) continue;
+    for (k = 0; k < sim->ckpt_nblob; k++)
+      if (!strcmp(sim->ckpt_blob_name[k], mon->name)) break;
+    PetscCheck(k < sim->ckpt_nblob, PetscObjectComm((PetscObject)sim), PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s has no record of the %s monitor: it was written by a run with other options", sim->restart_file, mon->name);
+    PetscCall((*mon->ops.load)(mon, sim, sim->ckpt_blob_n[k], sim->ckpt_blob[k]));
+  }
+  PetscFunctionReturn(0);
+}
 
 /* The monitors, in observation order, and their first observation: at set-up and after a new state. */
 PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
@@ -25,6 +42,19 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   sim->keep_tangent = PETSC_FALSE;
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
+  if (sim->ckpt_restore) { /* a restart: the monitors continue from their records; this step was observed */
+    PetscErrorCode ierr;
+    sim->ckpt_restore = PETSC_FALSE;
+    ierr              = MonitorsLoad(sim);
+    for (PetscInt k = 0; k < sim->ckpt_nblob; k++) PetscCall(PetscFree(sim->ckpt_blob[k]));
+    sim->ckpt_nblob = 0;
+    PetscCall(ierr);
+    if (sim->output) { /* the restarted run's output begins with the restart's state */
+      PetscCall(SpamOutputWrite(sim));
+      sim->output_last_step = step;
+    }
+    PetscFunctionReturn(0);
+  }
   sim->observed_steps = 0; /* a new first observation, even at a step observed before */
   PetscCall(SpamSimMonitorsObserve(sim, step, t));
   PetscFunctionReturn(0);
@@ -147,9 +177,12 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
   -ts_max_steps and -ts_max_time (counted from the run's start, not the restart), -spam_output, -spam_output_xyz,
   -spam_output_every, -spam_summary, -spam_monitor, -spam_log and the checkpoint options.
 
-  The monitors' series and statistics are not in the checkpoint: a restarted run observes anew from the restart,
-  so that its figures (energy drift, averages, wall rates, Lyapunov sums) cover only the restarted segment, while
-  its state is the uninterrupted run's. A twin (-spam_twin) and an ensemble are not checkpointed.
+  The monitors' records are in the checkpoint too (the energy series and the internal energy's statistics, the
+  wall series, profiles and rate statistics, the time-step estimates), so that the restarted run's summary
+  figures are those of the uninterrupted run: bit for bit on one rank (on several, the wall profiles to
+  rounding). Not yet: the Lyapunov module's sums, which start anew at the restart (the tangent vectors themselves
+  are kept); the -spam_monitor lines start anew; -spam_output starts a new file at the restart's state. A twin
+  (-spam_twin) and an ensemble are not checkpointed.
 
   Level: intermediate
 
@@ -167,6 +200,29 @@ PetscErrorCode SpamSimCheckpoint(SpamSim sim, const char file[])
   PetscCheck(!sim->ensemble, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONGSTATE, "An ensemble (-spam_ensemble %" PetscInt_FMT ") holds no particles of its own to checkpoint", sim->ensemble);
   PetscCheck(!sim->twin, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "SpamSimCheckpoint() does not carry the twin (-spam_twin %s): not supported", sim->twin_type);
   PetscCall(SpamCheckpointProbe(sim, file));
-  PetscCall(SpamCheckpointWrite(sim, file));
+  PetscCall(SpamSimCheckpointWrite(sim, file));
+  PetscFunctionReturn(0);
+}
+
+/* A checkpoint with the monitors' records: each monitor that can save gives its record, which io/ writes with the
+   state. Collective. */
+PetscErrorCode SpamSimCheckpointWrite(SpamSim sim, const char file[])
+{
+  PetscErrorCode ierr = 0;
+
+  PetscFunctionBegin;
+  sim->ckpt_nblob = 0;
+  for (PetscInt m = 0; m < sim->nmonitors && !ierr; m++) {
+    SpamMonitor mon = sim->monitors[m];
+    if (!mon->ops.save) continue;
+    PetscCheck(sim->ckpt_nblob < 16, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than 16 monitors with checkpoint records");
+    PetscCall(PetscStrncpy(sim->ckpt_blob_name[sim->ckpt_nblob], mon->name, sizeof(sim->ckpt_blob_name[0])));
+    ierr = (*mon->ops.save)(mon, sim, &sim->ckpt_blob_n[sim->ckpt_nblob], &sim->ckpt_blob[sim->ckpt_nblob]);
+    if (!ierr) sim->ckpt_nblob++;
+  }
+  if (!ierr) ierr = SpamCheckpointWrite(sim, file);
+  for (PetscInt k = 0; k < sim->ckpt_nblob; k++) PetscCall(PetscFree(sim->ckpt_blob[k]));
+  sim->ckpt_nblob = 0;
+  PetscCall(ierr);
   PetscFunctionReturn(0);
 }

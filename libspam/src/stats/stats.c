@@ -173,3 +173,101 @@ PetscErrorCode SpamStatsSetStart(SpamStats s, SpamStatsStartRule rule, PetscReal
   s->opt.t_min = t_min;
   PetscFunctionReturn(0);
 }
+
+/* The record of SpamStatsSave(): a header of these, then point[points], sq[points x res], acc[levels + 1],
+   sq_open[levels]. */
+enum {
+  STATS_DT = 0,
+  STATS_T0,
+  STATS_TMIN,
+  STATS_RULE,
+  STATS_BATCH,
+  STATS_S,
+  STATS_POINTS,
+  STATS_LEVELS,
+  STATS_N,
+  STATS_SHIFT,
+  STATS_SUM,
+  STATS_RES,
+  STATS_NPOINTS,
+  STATS_OPEN,
+  STATS_START,
+  STATS_WINDOW,
+  STATS_NHEAD
+};
+
+/* Everything the object holds, as *n reals in a new array *buf (free it with PetscFree()), for a checkpoint:
+   SpamStatsLoad() makes the same object again, so that it continues as if never stopped. Counts are stored as
+   reals, exactly up to 2^53. */
+PetscErrorCode SpamStatsSave(SpamStats s, PetscInt *n, PetscReal **buf)
+{
+  PetscInt   P = s->opt.points, L = s->opt.levels, R = s->sq ? s->res : 0, m = STATS_NHEAD + P + P * R + 2 * L + 1;
+  PetscReal *b;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1(m, &b));
+  b[STATS_DT]      = s->dt;
+  b[STATS_T0]      = s->opt.t0;
+  b[STATS_TMIN]    = s->opt.t_min;
+  b[STATS_RULE]    = (PetscReal)s->opt.start;
+  b[STATS_BATCH]   = (PetscReal)s->opt.mser_batch;
+  b[STATS_S]       = s->opt.window_S;
+  b[STATS_POINTS]  = (PetscReal)P;
+  b[STATS_LEVELS]  = (PetscReal)L;
+  b[STATS_N]       = (PetscReal)s->n;
+  b[STATS_SHIFT]   = s->shift;
+  b[STATS_SUM]     = s->sum;
+  b[STATS_RES]     = (PetscReal)s->res;
+  b[STATS_NPOINTS] = (PetscReal)s->npoints;
+  b[STATS_OPEN]    = (PetscReal)s->open;
+  b[STATS_START]   = (PetscReal)s->start;
+  b[STATS_WINDOW]  = (PetscReal)s->window;
+  PetscCall(PetscArraycpy(b + STATS_NHEAD, s->point, P));
+  if (R) PetscCall(PetscArraycpy(b + STATS_NHEAD + P, s->sq, P * R));
+  PetscCall(PetscArraycpy(b + STATS_NHEAD + P + P * R, s->acc, L + 1));
+  PetscCall(PetscArraycpy(b + STATS_NHEAD + P + P * R + L + 1, s->sq_open, L));
+  *n   = m;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+/* A new object from n reals of SpamStatsSave(); an error if they are not such a record. */
+PetscErrorCode SpamStatsLoad(PetscInt n, const PetscReal buf[], SpamStats *stats)
+{
+  SpamStatsOptions opt;
+  SpamStats        s;
+  PetscInt         P, L, R;
+
+  PetscFunctionBegin;
+  PetscCheck(n >= STATS_NHEAD, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "A time series' record holds at least %d reals, got %" PetscInt_FMT, STATS_NHEAD, n);
+  P = (PetscInt)buf[STATS_POINTS];
+  L = (PetscInt)buf[STATS_LEVELS];
+  R = (PetscInt)buf[STATS_RES];
+  PetscCheck(P >= 16 && L >= 1 && L <= 56 && R >= 0 && R <= L && n == STATS_NHEAD + P + P * R + 2 * L + 1, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "Not a time series' record: %" PetscInt_FMT " reals for %" PetscInt_FMT " points, %" PetscInt_FMT " levels, resolution %" PetscInt_FMT, n, P, L, R);
+  PetscCall(SpamStatsOptionsDefault(&opt));
+  opt.t0         = buf[STATS_T0];
+  opt.t_min      = buf[STATS_TMIN];
+  opt.start      = (SpamStatsStartRule)(PetscInt)buf[STATS_RULE];
+  opt.mser_batch = (PetscInt)buf[STATS_BATCH];
+  opt.window_S   = buf[STATS_S];
+  opt.points     = P;
+  opt.levels     = L;
+  PetscCall(SpamStatsCreate(buf[STATS_DT], &opt, &s));
+  s->n       = (PetscInt64)buf[STATS_N];
+  s->shift   = buf[STATS_SHIFT];
+  s->sum     = buf[STATS_SUM];
+  s->res     = R;
+  s->npoints = (PetscInt)buf[STATS_NPOINTS];
+  s->open    = (PetscInt64)buf[STATS_OPEN];
+  s->start   = (PetscInt)buf[STATS_START];
+  s->window  = (PetscInt)buf[STATS_WINDOW];
+  PetscCall(PetscArraycpy(s->point, buf + STATS_NHEAD, P));
+  if (R) {
+    PetscCall(PetscMalloc1((size_t)P * R, &s->sq));
+    PetscCall(PetscArraycpy(s->sq, buf + STATS_NHEAD + P, P * R));
+  }
+  PetscCall(PetscArraycpy(s->acc, buf + STATS_NHEAD + P + P * R, L + 1));
+  PetscCall(PetscArraycpy(s->sq_open, buf + STATS_NHEAD + P + P * R + L + 1, L));
+  *stats = s;
+  PetscFunctionReturn(0);
+}

@@ -64,6 +64,10 @@ typedef struct {
   PetscErrorCode (*finish)(SpamMonitor, SpamSim);
   PetscErrorCode (*json)(SpamMonitor, SpamSim, FILE *); /* collective; fp is NULL except on rank 0 */
   PetscErrorCode (*destroy)(SpamMonitor);
+  /* checkpoints: what the monitor gathered so far as n reals in a new array (collective; the same on every
+     rank), and back in a restarted run instead of its first observation */
+  PetscErrorCode (*save)(SpamMonitor, SpamSim, PetscInt *, PetscReal **);
+  PetscErrorCode (*load)(SpamMonitor, SpamSim, PetscInt, const PetscReal[]);
 } SpamMonitorOps;
 
 struct _p_SpamMonitor {

@@ -196,10 +196,15 @@ struct _p_SpamSim {
   PetscInt  nstrict;
 
   /* checkpoint and restart (io/checkpoint.c) */
-  char      checkpoint_file[PETSC_MAX_PATH_LEN], restart_file[PETSC_MAX_PATH_LEN]; /* -spam_checkpoint, -spam_restart */
-  PetscInt  checkpoint_every;                                                      /* -spam_checkpoint_every N (0: never) */
-  PetscInt  checkpoint_last_step;                                                  /* the step of the last one written or read, -1 before */
-  PetscBool keep_tangent;                                                          /* the state came from a checkpoint: the Lyapunov start keeps its tangent vectors */
+  char       checkpoint_file[PETSC_MAX_PATH_LEN], restart_file[PETSC_MAX_PATH_LEN]; /* -spam_checkpoint, -spam_restart */
+  PetscInt   checkpoint_every;                                                      /* -spam_checkpoint_every N (0: never) */
+  PetscInt   checkpoint_last_step;                                                  /* the step of the last one written or read, -1 before */
+  PetscBool  ckpt_restore;                                                          /* a restart: the monitors take their records below instead of a first observation */
+  PetscInt   ckpt_nblob;                                                            /* the monitors' records, by monitor name: gathered for a checkpoint, or read from one */
+  char       ckpt_blob_name[16][64];
+  PetscInt   ckpt_blob_n[16];
+  PetscReal *ckpt_blob[16];
+  PetscBool  keep_tangent; /* the state came from a checkpoint: the Lyapunov start keeps its tangent vectors */
 
   /* cost */
   PetscLogDouble wall_start, wall_seconds;
@@ -210,5 +215,6 @@ struct _p_SpamSim {
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimSolveEnsemble(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsStart(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSimCheckpointWrite(SpamSim, const char[]);
 
 #endif

@@ -71,6 +71,8 @@ PETSC_EXTERN PetscErrorCode SpamStatsRatio(const SpamStatsResult *, const SpamSt
 PETSC_EXTERN PetscErrorCode SpamStatsSetStart(SpamStats, SpamStatsStartRule, PetscReal);
 PETSC_EXTERN PetscErrorCode SpamStatsView(SpamStats, PetscViewer);
 PETSC_EXTERN PetscErrorCode SpamStatsDestroy(SpamStats *);
+PETSC_EXTERN PetscErrorCode SpamStatsSave(SpamStats, PetscInt *, PetscReal **);
+PETSC_EXTERN PetscErrorCode SpamStatsLoad(PetscInt, const PetscReal[], SpamStats *);
 
 /* The object itself, for the module's files only. */
 struct _p_SpamStats {
