@@ -317,24 +317,27 @@ spam_add_test(couette_statistics 1 check_figures -options_file ${SPAM_SCENES}/co
 spam_add_test(couette_short 1 check_figures -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 400 -check "wall_momentum_transfer>=0.5,average_err_lower_bound>=1")
 
 # Checkpoint and restart (io/checkpoint.c): a run of N steps against a run of N/2 steps that writes a checkpoint,
-# restarted from it for the rest; the final states (every slot of every record, by id) agree bit for bit on the
-# ranks that wrote the checkpoint, to rounding on another number of ranks; a run killed (SIGKILL) at a random
-# moment after its first checkpoint restarts and reaches the uninterrupted run's state.
+# restarted from it for the rest; the final states (every slot of every record, by id) and with --figures the
+# summaries' figures and series agree bit for bit on the ranks that wrote the checkpoint, to rounding on another
+# number of ranks; a run killed (SIGKILL) at a random moment after its first checkpoint restarts and reaches the
+# uninterrupted run's state and summary.
 set(CKPT ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_restart.py --driver $<TARGET_FILE:spam_driver> --mpiexec ${MPIEXEC_EXECUTABLE} --workdir ${CMAKE_CURRENT_BINARY_DIR})
 function(spam_ckpt name ranks)
   add_test(NAME checkpoint_${name} COMMAND ${CKPT} --name ckpt_${name} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(checkpoint_${name} PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1" PROCESSORS ${ranks} PASS_REGULAR_EXPRESSION "OK")
 endfunction()
-spam_ckpt(p36 1 --steps 40 -- ${P36})
-spam_ckpt(couette 1 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)                 # wall ledgers
-spam_ckpt(lyapunov 1 --steps 40 -- -options_file ${SPAM_SCENES}/lyapunov16.opts)             # tangent vectors
-spam_ckpt(stoermer4 1 --steps 40 -- ${P36} -spam_model md -ts_type stoermer4)                # history slots, the scheme's counters
-spam_ckpt(leapfrog 1 --steps 40 -- ${P36} -spam_model md -ts_type leapfrog)
-spam_ckpt(adaptive 1 --steps 40 -- ${P36} -ts_rk_type 5dp -ts_adapt_type basic)              # the step size
-spam_ckpt(couette_mpi2 2 --ranks 2 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)  # bit for bit on 2 ranks too
-spam_ckpt(couette_2to1 2 --ranks 2 --restart-ranks 1 --tol 1e-10 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
-spam_ckpt(couette_1to3 3 --ranks 1 --restart-ranks 3 --tol 1e-10 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
-spam_ckpt(kill 1 --kill --every 200 --steps 6000 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(p36 1 --steps 400 --figures -- ${P36})
+spam_ckpt(couette 1 --steps 40 --figures -- -options_file ${SPAM_SCENES}/couette.opts)              # wall ledgers
+spam_ckpt(couette_profiles 1 --steps 400 --figures -- -options_file ${SPAM_SCENES}/couette.opts -spam_average_after 5)  # wall rates, profiles
+spam_ckpt(lyapunov 1 --steps 600 --figures -- -options_file ${SPAM_SCENES}/lyapunov16.opts)       # tangent vectors, the sums past the transient
+spam_ckpt(stoermer4 1 --steps 40 --figures -- ${P36} -spam_model md -ts_type stoermer4)           # history slots, the scheme's counters
+spam_ckpt(leapfrog 1 --steps 40 --figures -- ${P36} -spam_model md -ts_type leapfrog)
+spam_ckpt(adaptive 1 --steps 40 --figures -- ${P36} -ts_rk_type 5dp -ts_adapt_type basic)         # the step size
+spam_ckpt(couette_mpi2 2 --ranks 2 --steps 400 --tol 1e-10 --figures -- -options_file ${SPAM_SCENES}/couette.opts -spam_average_after 5)
+spam_ckpt(couette_mpi2_bits 2 --ranks 2 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)  # the state bit for bit on 2 ranks too
+spam_ckpt(couette_2to1 2 --ranks 2 --restart-ranks 1 --tol 1e-10 --figures --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(couette_1to3 3 --ranks 1 --restart-ranks 3 --tol 1e-10 --figures --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(kill 1 --kill --every 200 --steps 6000 --figures -- -options_file ${SPAM_SCENES}/couette.opts)
 
 # A restart from what is not a checkpoint of this run: an error naming the file and what is wrong.
 add_test(NAME checkpoint_bad_files COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/checkpoint_bad_files.py $<TARGET_FILE:spam_driver> ${SPAM_SCENES} ${CMAKE_CURRENT_BINARY_DIR} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

@@ -121,7 +121,7 @@ def main():
     if not ok:
         sys.exit("FAILED: the restarted run's final state is not the uninterrupted run's")
     if args.figures and os.path.exists(f"{w}_rest.json"):
-        fa, fb = (flatten({k: v for k, v in json.load(open(f"{w}_{s}.json")).items() if k in ("figures", "series", "wall_series")}) for s in ("ref", "rest"))
+        fa, fb = (flatten({k: v for k, v in json.load(open(f"{w}_{s}.json")).items() if k in ("figures", "series", "wall_series", "profiles")}) for s in ("ref", "rest"))
         bad = []
         for k in sorted(set(fa) | set(fb)):
             x, y = fa.get(k), fb.get(k)

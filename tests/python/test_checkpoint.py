@@ -1,5 +1,5 @@
 """Checkpoint and restart through Python: Simulation.checkpoint(path) mid-run, Simulation(restart=path) with the
-same options, and the final state is the uninterrupted run's, bit for bit; a file that is not a checkpoint of
+same options, and the final state and the summary figures are the uninterrupted run's, bit for bit; a file that is not a checkpoint of
 this run is a spam.Error naming it."""
 import numpy as np
 import pytest
@@ -18,6 +18,7 @@ def test_restart_bit_for_bit(tmp_path, scene, extra):
     with spam.Simulation(options_file=str(scene), ts_max_steps=60, **extra) as ref:
         ref.solve()
         want, t_want = final_state(ref)
+        want_figures = ref.figures()
     path = tmp_path / "half.h5"
     with spam.Simulation(options_file=str(scene), ts_max_steps=60, **extra) as sim:
         sim.step(30)
@@ -27,8 +28,10 @@ def test_restart_bit_for_bit(tmp_path, scene, extra):
         assert sim.option("spam_restart") == str(path)
         sim.solve()
         got, t_got = final_state(sim)
+        got_figures = sim.figures()
     assert t_got == t_want
     assert np.array_equal(got, want)
+    assert got_figures == want_figures  # the monitors' records travel in the checkpoint
 
 
 def test_restart_mismatch_names_file(tmp_path):

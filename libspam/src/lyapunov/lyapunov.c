@@ -230,6 +230,112 @@ static PetscErrorCode LyapunovMonitorDestroy(SpamMonitor mon)
   PetscFunctionReturn(0);
 }
 
+/* For a checkpoint: a header, the sums, the series of running exponents, and the three statistics' records, each
+   after its length (the tangent vectors themselves are in the state). */
+enum {
+  LH_K = 0,
+  LH_STARTED,
+  LH_T_START,
+  LH_T_LAST,
+  LH_S_START,
+  LH_S_LAST,
+  LH_NRENORM,
+  LH_STEPS,
+  LH_NSERIES,
+  LH_STRIDE,
+  LH_JVP,
+  LH_NHEAD
+};
+
+static PetscErrorCode LyapunovSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  SpamLyapunov ly = sim->lyap;
+  PetscInt     K = ly->K, ns = ly->nseries, m = LH_NHEAD + K + ns * (1 + K), k, len[3] = {0, 0, 0};
+  PetscReal   *b, *st[3] = {NULL, NULL, NULL};
+  SpamStats    s[3] = {ly->first, ly->total, ly->compress};
+
+  PetscFunctionBegin;
+  (void)mon;
+  for (PetscInt j = 0; j < 3; j++) {
+    if (s[j]) PetscCall(SpamStatsSave(s[j], &len[j], &st[j]));
+    m += 1 + len[j];
+  }
+  PetscCall(PetscMalloc1(m, &b));
+  b[LH_K]       = (PetscReal)K;
+  b[LH_STARTED] = ly->started ? 1.0 : 0.0;
+  b[LH_T_START] = ly->t_start;
+  b[LH_T_LAST]  = ly->t_last;
+  b[LH_S_START] = ly->S_start;
+  b[LH_S_LAST]  = ly->S_last;
+  b[LH_NRENORM] = (PetscReal)ly->nrenorm;
+  b[LH_STEPS]   = (PetscReal)ly->steps;
+  b[LH_NSERIES] = (PetscReal)ns;
+  b[LH_STRIDE]  = (PetscReal)ly->stride;
+  b[LH_JVP]     = (PetscReal)ly->jvp_evals;
+  k             = LH_NHEAD;
+  PetscCall(PetscArraycpy(b + k, ly->sum, K));
+  k += K;
+  PetscCall(PetscArraycpy(b + k, ly->series_t, ns));
+  k += ns;
+  PetscCall(PetscArraycpy(b + k, ly->series, ns * K));
+  k += ns * K;
+  for (PetscInt j = 0; j < 3; j++) {
+    b[k++] = s[j] ? (PetscReal)len[j] : -1.0;
+    PetscCall(PetscArraycpy(b + k, st[j], len[j]));
+    k += len[j];
+    PetscCall(PetscFree(st[j]));
+  }
+  *n   = k;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode LyapunovLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  SpamLyapunov ly = sim->lyap;
+  PetscInt     K = ly->K, ns, k = LH_NHEAD;
+  SpamStats   *s[3];
+
+  PetscFunctionBegin;
+  (void)mon;
+  s[0] = &ly->first;
+  s[1] = &ly->total;
+  s[2] = &ly->compress;
+  PetscCheck(n >= LH_NHEAD && (PetscInt)b[LH_K] == K && (ns = (PetscInt)b[LH_NSERIES]) >= 0 && n >= LH_NHEAD + K + ns * (1 + K) + 3, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint does not fit this run's %" PetscInt_FMT " vectors", K);
+  ly->started   = (PetscBool)(b[LH_STARTED] != 0.0);
+  ly->t_start   = b[LH_T_START];
+  ly->t_last    = b[LH_T_LAST];
+  ly->S_start   = b[LH_S_START];
+  ly->S_last    = b[LH_S_LAST];
+  ly->nrenorm   = (PetscInt)b[LH_NRENORM];
+  ly->steps     = (PetscInt)b[LH_STEPS];
+  ly->stride    = (PetscInt)b[LH_STRIDE];
+  ly->jvp_evals = (PetscInt64)b[LH_JVP];
+  PetscCall(PetscArraycpy(ly->sum, b + k, K));
+  k += K;
+  if (ns > ly->cap_series) {
+    ly->cap_series = ns;
+    PetscCall(PetscRealloc(sizeof(PetscReal) * ly->cap_series, &ly->series_t));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * ly->cap_series * K, &ly->series));
+  }
+  ly->nseries = ns;
+  PetscCall(PetscArraycpy(ly->series_t, b + k, ns));
+  k += ns;
+  PetscCall(PetscArraycpy(ly->series, b + k, ns * K));
+  k += ns * K;
+  for (PetscInt j = 0; j < 3; j++) {
+    PetscInt len;
+    PetscCheck(k < n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint is damaged");
+    len = (PetscInt)b[k++];
+    PetscCall(SpamStatsDestroy(s[j]));
+    if (len < 0) continue;
+    PetscCheck(k + len <= n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint is damaged");
+    PetscCall(SpamStatsLoad(len, b + k, s[j]));
+    k += len;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* New vectors at the present state (set-up, or a new state by SpamSimSetState), the sums started anew when the
    transient is over, and the module's monitor. Called where the monitors start; collective. */
 PetscErrorCode SpamLyapunovStart(SpamSim sim)
@@ -238,7 +344,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   PetscInt        K, nv = sim->nvar, bs = sim->nstate;
   PetscReal      *u, t, *logdiag;
   const PetscInt *id;
-  SpamMonitorOps  ops = {NULL, LyapunovFinish, LyapunovJSON, LyapunovMonitorDestroy, NULL, NULL};
+  SpamMonitorOps  ops = {NULL, LyapunovFinish, LyapunovJSON, LyapunovMonitorDestroy, LyapunovSave, LyapunovLoad};
 
   PetscFunctionBegin;
   if (!ly || !ly->K) PetscFunctionReturn(0);
