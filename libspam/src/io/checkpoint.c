@@ -12,7 +12,10 @@
      /id         int64   [R]          the particle's id (carriers: -1, -2, ...)
      /type       int32   [R], /group int32 [R]
      /rank_count int64   [nranks]     rows per rank
-     /sim        float64 [CK_N]       the Verlet skin and its adaptive state, cost counters, the pending rebuild
+     /sim        float64 [CK_N]       the Verlet skin and its adaptive state, cost counters, the pending rebuild,
+                                      the observation count, the integrator's own state (SpamTSCheckpointGet_C)
+     /monitors/NAME float64 [n]       each monitor's record (SpamMonitorOps save/load): energy, walls, timestep,
+                                      lyapunov
    Rank 0 gathers and writes FILE.h5.part with serial HDF5, then renames it: the previous checkpoint stays until
    the new one is whole. Every rank reads the file itself at a restart (its own rows on as many ranks as wrote
    it, else rank 0 reads them all and the rebuild's migration distributes them). */
