@@ -360,3 +360,12 @@ spam_bad_restart(eos "was written with -spam_eos ideal, this run has -spam_eos t
 spam_bad_restart(twin "-spam_checkpoint and -spam_restart do not carry the twin" ckpt_p36.h5 -spam_twin chaos)
 spam_bad(checkpoint_every "-spam_checkpoint_every 5 needs the file to write: -spam_checkpoint FILE.h5" -spam_checkpoint_every 5)
 spam_bad(checkpoint_dir "Cannot write the checkpoint -spam_checkpoint /nonexistent/c.h5" -spam_checkpoint /nonexistent/c.h5 -spam_checkpoint_every 5)
+
+# The global slots (carrier records) through a checkpoint at step 50, restarted on 1 and on 2 ranks
+spam_add_test(global_slots_checkpoint 1 test_global ${P36} -ts_max_steps 100 -compare ${REGDIR}/periodic36.state -checkpoint ${CMAKE_CURRENT_BINARY_DIR}/global_slots.h5 -checkpoint_at 50)
+set_tests_properties(global_slots_checkpoint PROPERTIES FIXTURES_SETUP global_ckpt)
+foreach(n 1 2)
+  spam_add_test(global_slots_restart_n${n} ${n} test_global ${P36} -ts_max_steps 100 -compare ${REGDIR}/periodic36.state -spam_restart ${CMAKE_CURRENT_BINARY_DIR}/global_slots.h5)
+  set_tests_properties(global_slots_restart_n${n} PROPERTIES FIXTURES_REQUIRED global_ckpt)
+endforeach()
+spam_bad(checkpoint_ensemble "-spam_checkpoint ens.h5: an ensemble (-spam_ensemble 2) is not checkpointed" -spam_checkpoint ens.h5 -spam_ensemble 2)

@@ -195,6 +195,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->checkpoint_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_checkpoint_every must not be negative (0: never), got %" PetscInt_FMT, sim->checkpoint_every);
   PetscCheck(!sim->checkpoint_every || sim->checkpoint_file[0], comm, PETSC_ERR_ARG_WRONG, "-spam_checkpoint_every %" PetscInt_FMT " needs the file to write: -spam_checkpoint FILE.h5", sim->checkpoint_every);
   PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
+  PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
   if (!eos_create) PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos)); /* its error names the types */
   PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->potential_type);
