@@ -47,6 +47,21 @@ def flatten(d, prefix=""):
     return out
 
 
+def ranks_of(marker):
+    """The processes whose command line names marker (the ranks of one run), this one excepted."""
+    pids = []
+    for d in os.listdir("/proc"):
+        if not d.isdigit() or int(d) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{d}/cmdline", "rb") as fp:
+                if marker.encode() in fp.read():
+                    pids.append(int(d))
+        except OSError:
+            pass
+    return pids
+
+
 def load(path):
     with h5py.File(path, "r") as h:
         ids = h["id"][:]
@@ -83,10 +98,9 @@ def main():
         run(args, args.ranks, opts + ["-ts_max_steps", str(N // 2), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(N // 2)], f"{w}_half.log")
     else:
         # the same run, checkpointing every K steps, killed at a random moment once a checkpoint exists
-        # on one rank without mpiexec, whose ranks sit in process groups of their own: the kill must reach the run
-        if args.ranks != 1:
-            sys.exit("--kill runs on one rank")
-        cmd = command(args, 1, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(args.every)], direct=True)
+        # one rank runs without mpiexec; mpiexec's ranks sit in process groups of their own, so they are found by
+        # the checkpoint's name on their command lines and killed one by one
+        cmd = command(args, args.ranks, opts + ["-ts_max_steps", str(N), "-spam_checkpoint", f"{w}_half.h5", "-spam_checkpoint_every", str(args.every)], direct=args.ranks == 1)
         with open(f"{w}_half.log", "w") as fp:
             p = subprocess.Popen(cmd, stdout=fp, stderr=subprocess.STDOUT, start_new_session=True)
             t0 = time.time()
@@ -95,7 +109,12 @@ def main():
             time.sleep(random.uniform(0.0, args.kill_within))
             killed = p.poll() is None
             if killed:
-                os.killpg(p.pid, signal.SIGKILL)  # the whole session: the run and Open MPI's singleton daemon
+                for pid in ranks_of(f"{w}_half.h5"):
+                    try:
+                        os.kill(pid, signal.SIGKILL)
+                    except ProcessLookupError:
+                        pass
+                os.killpg(p.pid, signal.SIGKILL)  # the whole session: the run (or mpiexec) and Open MPI's daemons
             p.wait()
         if not os.path.exists(f"{w}_half.h5"):
             sys.exit(f"FAILED: no checkpoint {w}_half.h5 was written before the run ended; see {w}_half.log")
