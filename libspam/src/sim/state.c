@@ -178,10 +178,10 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
   -spam_output_every, -spam_summary, -spam_monitor, -spam_log and the checkpoint options.
 
   The monitors' records are in the checkpoint too (the energy series and the internal energy's statistics, the
-  wall series, profiles and rate statistics, the time-step estimates), so that the restarted run's summary
-  figures are those of the uninterrupted run: bit for bit on one rank (on several, the wall profiles to
-  rounding). Not yet: the Lyapunov module's sums, which start anew at the restart (the tangent vectors themselves
-  are kept); the -spam_monitor lines start anew; -spam_output starts a new file at the restart's state. A twin
+  wall series, profiles and rate statistics, the time-step estimates, the Lyapunov sums, series and statistics),
+  so that the restarted run's summary figures are those of the uninterrupted run: bit for bit on as many ranks
+  (the wall profiles, summed onto rank 0 in the checkpoint, may differ in rounding on several). The -spam_monitor
+  lines continue without a new first line; -spam_output starts a new file at the restart's state. A twin
   (-spam_twin) and an ensemble are not checkpointed.
 
   Level: intermediate
