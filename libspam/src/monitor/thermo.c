@@ -166,11 +166,75 @@ static PetscErrorCode ThermoDestroy(SpamMonitor mon)
   PetscFunctionReturn(0);
 }
 
+/* Checkpoints: the series (t, K_atoms, internal, conserved), natoms, then each statistics object with its length
+   first (0: none yet). */
+static PetscErrorCode ThermoSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  Thermo    *th    = (Thermo *)mon->ctx;
+  SpamStats  st[3] = {th->pv, th->en, th->kT};
+  PetscInt   ns[3] = {0, 0, 0}, N = th->n, k = 0;
+  PetscReal *sb[3] = {NULL, NULL, NULL}, *b;
+
+  PetscFunctionBegin;
+  (void)sim;
+  for (PetscInt q = 0; q < 3; q++)
+    if (st[q]) PetscCall(SpamStatsSave(st[q], &ns[q], &sb[q]));
+  PetscCall(PetscMalloc1(5 + 4 * N + ns[0] + ns[1] + ns[2], &b));
+  b[k++] = (PetscReal)N;
+  b[k++] = th->natoms;
+  PetscCall(PetscArraycpy(b + k, th->t, N));
+  PetscCall(PetscArraycpy(b + k + N, th->katom, N));
+  PetscCall(PetscArraycpy(b + k + 2 * N, th->internal, N));
+  PetscCall(PetscArraycpy(b + k + 3 * N, th->conserved, N));
+  k += 4 * N;
+  for (PetscInt q = 0; q < 3; q++) {
+    b[k++] = (PetscReal)ns[q];
+    if (ns[q]) PetscCall(PetscArraycpy(b + k, sb[q], ns[q]));
+    k += ns[q];
+    PetscCall(PetscFree(sb[q]));
+  }
+  *n   = k;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode ThermoLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  Thermo    *th    = (Thermo *)mon->ctx;
+  SpamStats *st[3] = {&th->pv, &th->en, &th->kT};
+  PetscInt   N, k = 2;
+
+  PetscFunctionBegin;
+  (void)sim;
+  PetscCheck(n >= 5 && (N = (PetscInt)b[0]) >= 0 && n >= 5 + 4 * N, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The MD monitor's record in the checkpoint is damaged");
+  th->natoms = b[1];
+  th->n = th->cap = N;
+  PetscCall(PetscMalloc1(N + 1, &th->t));
+  PetscCall(PetscMalloc1(N + 1, &th->katom));
+  PetscCall(PetscMalloc1(N + 1, &th->internal));
+  PetscCall(PetscMalloc1(N + 1, &th->conserved));
+  PetscCall(PetscArraycpy(th->t, b + k, N));
+  PetscCall(PetscArraycpy(th->katom, b + k + N, N));
+  PetscCall(PetscArraycpy(th->internal, b + k + 2 * N, N));
+  PetscCall(PetscArraycpy(th->conserved, b + k + 3 * N, N));
+  k += 4 * N;
+  for (PetscInt q = 0; q < 3; q++) {
+    PetscInt len;
+    PetscCheck(k < n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The MD monitor's record in the checkpoint is damaged");
+    len = (PetscInt)b[k++];
+    PetscCheck(len >= 0 && k + len <= n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The MD monitor's record in the checkpoint is damaged");
+    PetscCall(SpamStatsDestroy(st[q]));
+    if (len) PetscCall(SpamStatsLoad(len, b + k, st[q]));
+    k += len;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* After the energy monitor (it reads the observation's energies); only in runs with atoms or a thermostat. */
 PetscErrorCode SpamMonitorAddThermo(SpamSim sim)
 {
   Thermo        *th;
-  SpamMonitorOps ops = {ThermoObserve, ThermoFinish, ThermoJSON, ThermoDestroy};
+  SpamMonitorOps ops = {ThermoObserve, ThermoFinish, ThermoJSON, ThermoDestroy, ThermoSave, ThermoLoad};
   PetscInt       res = -1;
 
   PetscFunctionBegin;
