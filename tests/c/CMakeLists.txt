@@ -106,7 +106,8 @@ add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh 
 set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
 # output paths are checked at set-up, before the first step (couette would run for seconds first)
 spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -spam_summary /nonexistent/dir/s.json)
-add_test(NAME bad_summary_before_steps COMMAND ${BAD} "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -- timeout 5 $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -spam_summary /nonexistent/dir/s.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# (a run of 10^8 steps: only a check before the first step ends it within the timeout, however slow MPI starts)
+add_test(NAME bad_summary_before_steps COMMAND ${BAD} "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -- timeout 120 $<TARGET_FILE:spam_driver> -options_file ${SPAM_SCENES}/couette.opts -ts_max_steps 100000000 -spam_summary /nonexistent/dir/s.json WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 # an earlier run's summary and output of the same names are gone once a run has started: a killed run leaves none
 add_test(NAME stale_output COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stale_output.sh $<TARGET_FILE:spam_driver> ${SPAM_SCENES})
 # the summary of a 2-rank run: every rank takes part in its collective parts
