@@ -328,44 +328,15 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
   PetscFunctionReturn(0);
 }
 
-/* This rank's potential energy of the md pairs, phi/2 to each member. */
-PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscReal *epot)
-{
-  SpamNeighbors  *nb  = &sim->nbr;
-  PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
-  const PetscReal rc2 = sim->rcut * sim->rcut;
-  PetscReal       sum = 0.0;
-
-  PetscFunctionBegin;
-  for (PetscInt pass = 0; pass < 2; pass++) {
-    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
-    for (PetscInt i = 0; i < n; i++)
-      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
-        PetscInt  j = nbr[q];
-        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, s;
-        for (PetscInt d = 0; d < dim; d++) {
-          dx[d] = x[i * nvar + d] - x[j * nvar + d];
-          r2 += dx[d] * dx[d];
-        }
-        if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
-        sim->potential->eval(sim->potential, PairDistance(dim, dx), &phi, &dphi);
-        s = SpamIactPotentialShare(phi);
-        sum += s;
-        if (!pass) sum += s;
-      }
-  }
-  *epot = sum;
-  PetscFunctionReturn(0);
-}
-
-/* This rank's pair virial of the md pairs, sum r_ij . F_ij = -sum phi'(r) r, each pair once (the MD pressure
+/* One sweep over the md pairs for this rank's potential energy (phi/2 to each member; epot may be NULL) and pair
+   virial (virial may be NULL): sum r_ij . F_ij = -sum phi'(r) r, each pair once (the MD pressure
    P V = N kT + (1/d) sum_pairs r_ij . F_ij); a pair with a ghost counts once on each rank, so half to each. */
-PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal *virial)
+static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial)
 {
   SpamNeighbors  *nb  = &sim->nbr;
   PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
   const PetscReal rc2 = sim->rcut * sim->rcut;
-  PetscReal       sum = 0.0;
+  PetscReal       sum = 0.0, vsum = 0.0;
 
   PetscFunctionBegin;
   for (PetscInt pass = 0; pass < 2; pass++) {
@@ -373,7 +344,7 @@ PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal 
     for (PetscInt i = 0; i < n; i++)
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
         PetscInt  j = nbr[q];
-        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, r;
+        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, r, s;
         for (PetscInt d = 0; d < dim; d++) {
           dx[d] = x[i * nvar + d] - x[j * nvar + d];
           r2 += dx[d] * dx[d];
@@ -381,9 +352,27 @@ PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal 
         if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
         r = PairDistance(dim, dx);
         sim->potential->eval(sim->potential, r, &phi, &dphi);
-        sum += (pass ? 0.5 : 1.0) * SpamIactPairVirial(dphi, r);
+        s = SpamIactPotentialShare(phi);
+        sum += s;
+        if (!pass) sum += s;
+        vsum += (pass ? 0.5 : 1.0) * SpamIactPairVirial(dphi, r);
       }
   }
-  *virial = sum;
+  if (epot) *epot = sum;
+  if (virial) *virial = vsum;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscReal *epot)
+{
+  PetscFunctionBegin;
+  PetscCall(SweepMD(sim, x, epot, NULL));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal *virial)
+{
+  PetscFunctionBegin;
+  PetscCall(SweepMD(sim, x, NULL, virial));
   PetscFunctionReturn(0);
 }
