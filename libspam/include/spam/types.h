@@ -21,8 +21,13 @@ typedef PetscBool (*SpamEOSStateFn)(const struct _p_SpamEOS *, PetscReal rho, Pe
 typedef void (*SpamEOSDerivativesFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *dPdrho, PetscReal *dPde, PetscReal *dTdrho, PetscReal *dTde);
 typedef PetscReal (*SpamEOSSoundFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e);
 typedef PetscErrorCode (*SpamEOSEnergyFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal T, PetscReal *e);
+/* The exact partial derivatives of the P / rho^2 the state function returns, d/drho at constant e and d/de at
+   constant rho: the linearised EOS of the tangent dynamics (Lyapunov), optional. */
+typedef void (*SpamEOSLinearFn)(const struct _p_SpamEOS *, PetscReal rho, PetscReal e, PetscReal *dPrho2_drho, PetscReal *dPrho2_de);
 
 /* A pair potential: phi(r) and dphi/dr. */
 typedef void (*SpamPotentialFn)(const struct _p_SpamPotential *, PetscReal r, PetscReal *phi, PetscReal *dphi);
+/* ... and d^2 phi/dr^2, for the linearised forces of the tangent dynamics (Lyapunov), optional. */
+typedef PetscReal (*SpamPotentialSecondFn)(const struct _p_SpamPotential *, PetscReal r);
 
 #endif

@@ -18,6 +18,14 @@ static void IdealDerivatives(const struct _p_SpamEOS *eos, PetscReal rho, PetscR
   *dTde   = eos->mass;
 }
 
+/* P/rho^2 = e/rho */
+static void IdealLinear(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *da_drho, PetscReal *da_de)
+{
+  (void)eos;
+  *da_drho = -e / (rho * rho);
+  *da_de   = 1.0 / rho;
+}
+
 static PetscErrorCode IdealEnergy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
 {
   PetscFunctionBegin;
@@ -41,5 +49,6 @@ PetscErrorCode SpamEOSCreate_Ideal(SpamEOS eos)
   eos->derivatives      = IdealDerivatives;
   eos->sound2           = IdealSound2;
   eos->energy           = IdealEnergy;
+  eos->linear           = IdealLinear;
   PetscFunctionReturn(0);
 }

@@ -27,6 +27,16 @@ static void IsentropicDerivatives(const struct _p_SpamEOS *eos, PetscReal rho, P
   *dTde   = eos->mass;
 }
 
+/* P/rho^2 is the constant 1/(2 m^2) */
+static void IsentropicLinear(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *da_drho, PetscReal *da_de)
+{
+  (void)eos;
+  (void)rho;
+  (void)e;
+  *da_drho = 0.0;
+  *da_de   = 0.0;
+}
+
 static PetscErrorCode IsentropicEnergy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
 {
   PetscFunctionBegin;
@@ -47,5 +57,6 @@ PetscErrorCode SpamEOSCreate_Isentropic(SpamEOS eos)
   eos->state            = IsentropicState;
   eos->derivatives      = IsentropicDerivatives;
   eos->energy           = IsentropicEnergy;
+  eos->linear           = IsentropicLinear;
   PetscFunctionReturn(0);
 }

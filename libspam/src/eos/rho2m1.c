@@ -18,6 +18,15 @@ static void Rho2m1Derivatives(const struct _p_SpamEOS *eos, PetscReal rho, Petsc
   *dTde   = eos->mass;
 }
 
+/* P/rho^2 = 1 - 1/rho^2 */
+static void Rho2m1Linear(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e, PetscReal *da_drho, PetscReal *da_de)
+{
+  (void)eos;
+  (void)e;
+  *da_drho = 2.0 / (rho * rho * rho);
+  *da_de   = 0.0;
+}
+
 static PetscErrorCode Rho2m1Energy(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal T, PetscReal *e)
 {
   PetscFunctionBegin;
@@ -33,5 +42,6 @@ PetscErrorCode SpamEOSCreate_Rho2m1(SpamEOS eos)
   eos->state            = Rho2m1State;
   eos->derivatives      = Rho2m1Derivatives;
   eos->energy           = Rho2m1Energy;
+  eos->linear           = Rho2m1Linear;
   PetscFunctionReturn(0);
 }

@@ -22,6 +22,15 @@ static inline PetscReal SpamIactDensity(PetscReal m, PetscReal w)
   return m * w;
 }
 
+/* Its linearisation (the tangent dynamics, Lyapunov): with ddx = delta x_i - delta x_j, d rho_i = m w'(r) r_ij . ddx / r. */
+static inline PetscReal SpamIactDensityJVP(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, const PetscReal ddx[])
+{
+  PetscReal s = 0.0;
+
+  for (PetscInt d = 0; d < dim; d++) s += dx[d] * ddx[d];
+  return m * dwr * s;
+}
+
 /* Inviscid motion and energy: with sigma = -P I,
      dv_i/dt += f,  dv_j/dt -= f,  f = -m (P_i/rho_i^2 + P_j/rho_j^2) w'(r) r_ij / r
      de_i/dt = de_j/dt += (m/2) (P_i/rho_i^2 + P_j/rho_j^2) w'(r) v_ij . r_ij / r
@@ -36,6 +45,23 @@ static inline void SpamIactEulerRates(PetscInt dim, PetscReal m, const PetscReal
     vdx += (vi[d] - vj[d]) * dx[d];
   }
   *de = -0.5 * coef * vdx;
+}
+
+/* The linearisation of SpamIactEulerRates in the direction (ddx, ddv, dai, daj): ddx = delta x_i - delta x_j,
+   ddv = delta v_i - delta v_j, dai = delta (P_i/rho_i^2) (likewise daj), d2wr = (d(w'/r)/dr) / r, so that
+   delta (w'/r) = d2wr r_ij . ddx. Gives delta f (j gets -delta f) and delta de (the same for both members). */
+static inline void SpamIactEulerRatesJVP(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, PetscReal d2wr, const PetscReal vi[], const PetscReal vj[], PetscReal ai, PetscReal aj, const PetscReal ddx[], const PetscReal ddv[], PetscReal dai, PetscReal daj, PetscReal df[], PetscReal *dde)
+{
+  PetscReal coef = -m * (ai + aj) * dwr, s = 0.0, vdx = 0.0, dvdx = 0.0, dcoef;
+
+  for (PetscInt d = 0; d < dim; d++) {
+    s += dx[d] * ddx[d];
+    vdx += (vi[d] - vj[d]) * dx[d];
+    dvdx += ddv[d] * dx[d] + (vi[d] - vj[d]) * ddx[d];
+  }
+  dcoef = -m * ((dai + daj) * dwr + (ai + aj) * d2wr * s);
+  for (PetscInt d = 0; d < dim; d++) df[d] = dcoef * dx[d] + coef * ddx[d];
+  *dde = -0.5 * (dcoef * vdx + coef * dvdx);
 }
 
 #endif

@@ -16,14 +16,16 @@ PetscErrorCode SpamLyapunovSetFromOptions(SpamSim sim, PetscOptionItems *PetscOp
     sim->lyap->every    = 1;
     sim->lyap->fd_eps   = 1e-6;
     sim->lyap->zero_tol = 0.02;
-    sim->lyap->jvp      = SPAM_LYAPUNOV_JVP_FD;
+    sim->lyap->jvp      = SPAM_LYAPUNOV_JVP_EXACT;
   }
   ly = sim->lyap;
   PetscCall(PetscOptionsInt("-spam_lyapunov", "Tangent vectors integrated with the state for the Lyapunov exponents: 0 (off) to the phase-space dimension", "SpamLyapunovSetFromOptions", ly->K, &ly->K, NULL));
   PetscCall(PetscOptionsInt("-spam_lyapunov_every", "Steps between re-orthonormalisations of the tangent vectors", "SpamLyapunovSetFromOptions", ly->every, &ly->every, NULL));
   PetscCall(PetscOptionsReal("-spam_lyapunov_transient", "Time discarded before the sums of the exponents start", "SpamLyapunovSetFromOptions", ly->transient, &ly->transient, NULL));
-  PetscCall(PetscOptionsEnum("-spam_lyapunov_jvp", "Product of the Jacobian with a tangent vector: fd (centred directional difference of the RHS)", "SpamLyapunovSetFromOptions", SpamLyapunovJVPs, (PetscEnum)ly->jvp, (PetscEnum *)&ly->jvp, NULL));
+  PetscCall(PetscOptionsEnum("-spam_lyapunov_jvp", "Product of the Jacobian with a tangent vector: exact (the linearised pair passes) or fd (centred directional difference of the RHS)", "SpamLyapunovSetFromOptions", SpamLyapunovJVPs, (PetscEnum)ly->jvp,
+                             (PetscEnum *)&ly->jvp, NULL));
   PetscCall(PetscOptionsReal("-spam_lyapunov_fd_eps", "Relative step of the directional difference: eps sqrt(1 + |u|) / |delta|", "SpamLyapunovSetFromOptions", ly->fd_eps, &ly->fd_eps, NULL));
+  PetscCall(PetscOptionsBool("-spam_lyapunov_jvp_check", "Test: compare the exact product with the centred difference (step -spam_lyapunov_fd_eps) at every RHS evaluation (figure lyapunov_jvp_check_err)", "SpamLyapunovSetFromOptions", ly->jvp_check, &ly->jvp_check, NULL));
   PetscCall(PetscOptionsReal("-spam_lyapunov_zero_tol", "An exponent with |lambda| < tol lambda_max counts as vanishing (figure lyapunov_near_zero)", "SpamLyapunovSetFromOptions", ly->zero_tol, &ly->zero_tol, NULL));
   if (sim->is_twin) ly->K = 0; /* the chaos twin runs without vectors */
   PetscCheck(ly->K >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov takes 0 (off) or a number of tangent vectors from 1 to the phase-space dimension, got %" PetscInt_FMT, ly->K);
@@ -31,7 +33,6 @@ PetscErrorCode SpamLyapunovSetFromOptions(SpamSim sim, PetscOptionItems *PetscOp
   PetscCheck(ly->transient >= 0.0 && !PetscIsInfOrNanReal(ly->transient), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov_transient takes a time >= 0, got %g", (double)ly->transient);
   PetscCheck(ly->fd_eps > 0.0 && ly->fd_eps < 1.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov_fd_eps takes a relative step in (0, 1), e.g. 1e-6, got %g", (double)ly->fd_eps);
   PetscCheck(ly->zero_tol > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov_zero_tol must be positive, got %g", (double)ly->zero_tol);
-  PetscCheck(ly->jvp == SPAM_LYAPUNOV_JVP_FD, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact (the linearised pair passes) is not implemented yet: use -spam_lyapunov_jvp fd");
   PetscFunctionReturn(0);
 }
 
@@ -91,6 +92,7 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_SUM, comm));
   ly->nphase = glob[0] * (2 * sim->dim + 1) + glob[1] * 2 * sim->dim;
   PetscCheck(ly->K <= ly->nphase, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov %" PetscInt_FMT " exceeds the phase-space dimension %" PetscInt_FMT " (2 dim + 1 per smoothed particle, 2 dim per atom, none for walls): use 1 to %" PetscInt_FMT, ly->K, ly->nphase, ly->nphase);
+  if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT) PetscCall(SpamLyapunovJVPCheck(sim));
   PetscCall(TSSetRHSFunction(sim->ts, NULL, SpamLyapunovRHSFunction, sim));
 
   /* tr J, independently of the vectors. dx/dt = v has no trace, and inviscid forces do not depend on v. For
@@ -508,6 +510,8 @@ static PetscErrorCode LyapunovFinish(SpamMonitor mon, SpamSim sim)
   PetscCall(SpamSimSetFigure(sim, "lyapunov_time", T));
   PetscCall(SpamSimSetFigure(sim, "lyapunov_renormalizations", (PetscReal)ly->nrenorm));
   PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_evaluations", (PetscReal)ly->jvp_evals));
+  PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_exact", ly->jvp == SPAM_LYAPUNOV_JVP_EXACT ? 1.0 : 0.0));
+  if (ly->jvp_check) PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_check_err", ly->jvp_check_err));
   if (T <= 0.0) PetscFunctionReturn(0);
   PetscCall(PetscMalloc1(K, &lam));
   for (PetscInt k = 0; k < K; k++) {
@@ -591,6 +595,7 @@ PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *lyp)
   PetscCall(PetscFree(ly->series_t));
   PetscCall(PetscFree(ly->series));
   PetscCall(PetscFree4(ly->up, ly->fp, ly->fm, ly->rate));
+  PetscCall(PetscFree3(ly->tan, ly->drho, ly->da));
   PetscCall(SpamStatsDestroy(&ly->first));
   PetscCall(SpamStatsDestroy(&ly->total));
   PetscCall(SpamStatsDestroy(&ly->compress));

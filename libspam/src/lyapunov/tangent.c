@@ -1,5 +1,6 @@
-/* The tangent RHS: the TS integrates [u, delta_1 .. delta_K] together. For each vector a centred directional
-   difference of the model's RHS,
+/* The tangent RHS: the TS integrates [u, delta_1 .. delta_K] together. With -spam_lyapunov_jvp exact (the
+   default) the base state's RHS first, then the linearised pair passes on its tables (jvp.c). With fd, for each
+   vector a centred directional difference of the model's RHS,
      J(u) delta_k ~ (f(u + eps_k delta_k) - f(u - eps_k delta_k)) / (2 eps_k),  eps_k = fd_eps sqrt(1 + |u|) / |delta_k|
    (|u| over the particles' records x, v, e), on perturbed copies of the state; the base state's RHS comes last, so
    that the records, densities, pair table and stage scales the RHS leaves behind are the base state's. The
@@ -7,27 +8,14 @@
    an atom's e) get no rate and stay zero. */
 #include <spam/impl/simimpl.h>
 
-PetscErrorCode SpamLyapunovRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
+/* The fd rates of the K vectors into ly->rate, and the base state's RHS into f, last. Collective. */
+static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], PetscReal f[], PetscInt nloc)
 {
-  SpamSim          sim = (SpamSim)ctx;
-  SpamLyapunov     ly  = sim->lyap;
-  const PetscReal *u;
-  PetscReal       *f, *norms, *gnorms;
-  PetscInt         K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown, nloc;
+  SpamLyapunov ly = sim->lyap;
+  PetscReal   *norms, *gnorms;
+  PetscInt     K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown;
 
   PetscFunctionBegin;
-  (void)ts;
-  (void)t;
-  PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
-  sim->rhs_evals++;
-  PetscCall(VecGetLocalSize(X, &nloc));
-  if (ly->cap < nloc) {
-    PetscCall(PetscFree4(ly->up, ly->fp, ly->fm, ly->rate));
-    ly->cap = nloc + nloc / 4 + 1;
-    PetscCall(PetscMalloc4(ly->cap, &ly->up, ly->cap, &ly->fp, ly->cap, &ly->fm, ly->cap, &ly->rate));
-  }
-  PetscCall(VecGetArrayRead(X, &u));
-  PetscCall(VecGetArray(F, &f));
   PetscCall(PetscCalloc2(K + 1, &norms, K + 1, &gnorms));
   for (PetscInt p = 0; p < n; p++) {
     if (sim->ptype[p] == SPAM_TYPE_WALL) continue;
@@ -58,8 +46,67 @@ PetscErrorCode SpamLyapunovRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *c
       }
     ly->jvp_evals += 2;
   }
-  PetscCall(PetscFree2(norms, gnorms));
   PetscCall(SpamPipelineRHS(sim, u, f)); /* the base state last */
+  PetscCall(PetscFree2(norms, gnorms));
+  PetscFunctionReturn(0);
+}
+
+/* The test hook -spam_lyapunov_jvp_check: the centred difference, then the exact product (the base state's RHS
+   last in both, so f and the tables are the base state's); the largest relative difference over the vectors is
+   kept. Collective. */
+static PetscErrorCode CheckExact(SpamSim sim, const PetscReal u[], PetscReal f[], PetscInt nloc)
+{
+  SpamLyapunov ly = sim->lyap;
+  PetscInt     K = ly->K, nv = sim->nvar, n = sim->nown;
+  PetscReal   *fd, *loc, *glob;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMalloc1(n * K * nv, &fd));
+  PetscCall(PetscCalloc2(2 * K, &loc, 2 * K, &glob));
+  PetscCall(DirectionalDifference(sim, u, f, nloc));
+  PetscCall(PetscArraycpy(fd, ly->rate, n * K * nv));
+  PetscCall(SpamLyapunovJVPExact(sim, u, ly->rate));
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt k = 0; k < K; k++)
+      for (PetscInt c = 0; c < nv; c++) {
+        PetscReal a = ly->rate[(p * K + k) * nv + c], b = fd[(p * K + k) * nv + c];
+        loc[2 * k] += (a - b) * (a - b);
+        loc[2 * k + 1] += a * a;
+      }
+  PetscCall(MPIU_Allreduce(loc, glob, 2 * K, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  for (PetscInt k = 0; k < K; k++)
+    if (glob[2 * k + 1] > 0.0) ly->jvp_check_err = PetscMax(ly->jvp_check_err, PetscSqrtReal(glob[2 * k] / glob[2 * k + 1]));
+  PetscCall(PetscFree2(loc, glob));
+  PetscCall(PetscFree(fd));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamLyapunovRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
+{
+  SpamSim          sim = (SpamSim)ctx;
+  SpamLyapunov     ly  = sim->lyap;
+  const PetscReal *u;
+  PetscReal       *f;
+  PetscInt         K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown, nloc;
+
+  PetscFunctionBegin;
+  (void)ts;
+  (void)t;
+  PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
+  sim->rhs_evals++;
+  PetscCall(VecGetLocalSize(X, &nloc));
+  if (ly->cap < nloc) {
+    PetscCall(PetscFree4(ly->up, ly->fp, ly->fm, ly->rate));
+    ly->cap = nloc + nloc / 4 + 1;
+    PetscCall(PetscMalloc4(ly->cap, &ly->up, ly->cap, &ly->fp, ly->cap, &ly->fm, ly->cap, &ly->rate));
+  }
+  PetscCall(VecGetArrayRead(X, &u));
+  PetscCall(VecGetArray(F, &f));
+  if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT && ly->jvp_check) PetscCall(CheckExact(sim, u, f, nloc));
+  else if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT) {
+    PetscCall(SpamPipelineRHS(sim, u, f));
+    PetscCall(SpamLyapunovJVPExact(sim, u, ly->rate));
+  } else PetscCall(DirectionalDifference(sim, u, f, nloc));
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) f[p * bs + off + k * nv + c] = ly->rate[(p * K + k) * nv + c];

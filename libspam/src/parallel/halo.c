@@ -227,3 +227,22 @@ PetscErrorCode SpamHaloRefreshFlux(SpamSim sim)
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
+
+/* Ghost copies of any per-particle block of bs reals, without shifts: data holds the owned blocks then room for
+   the ghosts'. What a module's own fields need on ghosts (the tangent vectors and their linearised densities,
+   lyapunov/jvp.c), of a width only known at run time: one SF unit of bs reals over the particles' SF. */
+PetscErrorCode SpamHaloRefreshBlock(SpamSim sim, PetscInt bs, PetscReal data[])
+{
+  MPI_Datatype unit;
+
+  PetscFunctionBegin;
+  if (bs <= 0) PetscFunctionReturn(0);
+  PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)bs, MPIU_REAL, &unit));
+  PetscCallMPI(MPI_Type_commit(&unit));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, unit, data, data + sim->nown * bs, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, unit, data, data + sim->nown * bs, MPI_REPLACE));
+  PetscCallMPI(MPI_Type_free(&unit));
+  PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}

@@ -11,6 +11,11 @@ static void KernelPotential(const struct _p_SpamPotential *p, PetscReal r, Petsc
   *dphi = p->eps * dw;
 }
 
+static PetscReal KernelPotentialSecond(const struct _p_SpamPotential *p, PetscReal r)
+{
+  return p->eps * SpamKernelSecond(p->kernel, r);
+}
+
 static PetscErrorCode KernelPotentialSetUp(SpamPotential p)
 {
   PetscFunctionBegin;
@@ -23,6 +28,7 @@ PetscErrorCode SpamPotentialCreate_Kernel(SpamPotential p)
 {
   PetscFunctionBegin;
   p->eval      = KernelPotential;
+  p->second    = KernelPotentialSecond;
   p->ops.setup = KernelPotentialSetUp;
   PetscFunctionReturn(0);
 }

@@ -15,6 +15,15 @@ static void QuarticPotential(const struct _p_SpamPotential *p, PetscReal r, Pets
   *dphi = -800.0 * p->eps * a * a * a * s / p->sigma;
 }
 
+/* phi'' = -800 eps a^2 (a - 6 s^2) / sigma^2, a = 1 - s^2 */
+static PetscReal QuarticSecond(const struct _p_SpamPotential *p, PetscReal r)
+{
+  PetscReal s = r / p->sigma, a = 1.0 - s * s;
+
+  if (s >= 1.0) return 0.0;
+  return -800.0 * p->eps * a * a * (a - 6.0 * s * s) / (p->sigma * p->sigma);
+}
+
 static PetscErrorCode QuarticSetUp(SpamPotential p)
 {
   PetscFunctionBegin;
@@ -26,6 +35,7 @@ PetscErrorCode SpamPotentialCreate_Quartic(SpamPotential p)
 {
   PetscFunctionBegin;
   p->eval      = QuarticPotential;
+  p->second    = QuarticSecond;
   p->ops.setup = QuarticSetUp;
   PetscFunctionReturn(0);
 }

@@ -22,6 +22,20 @@ static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionReturn(0);
 }
 
+/* Linearised: the md pairs' part is the linearised rates pass (SpamIactPairForceJVP); an atom's e has no rate. */
+static PetscErrorCode MDJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
+{
+  const PetscInt dim = sim->dim, nv = sim->nvar;
+
+  PetscFunctionBegin;
+  (void)term;
+  (void)dtan;
+  for (PetscInt i = 0; i < sim->nown; i++)
+    if (sim->ptype[i] == SPAM_TYPE_ATOM)
+      for (PetscInt k = 0; k < K; k++) drate[(i * K + k) * nv + SPAM_E(dim)] = 0.0;
+  PetscFunctionReturn(0);
+}
+
 /* this rank's pair virial sum r.F of the md pairs, on the observers' records (loaded by the caller) */
 static PetscErrorCode MDVirial(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *virial)
 {
@@ -48,5 +62,6 @@ PetscErrorCode SpamTermCreate_MD(SpamTerm term)
   term->ops.particle = MDParticle;
   term->ops.view     = MDView;
   term->ops.virial   = MDVirial;
+  term->ops.jvp      = MDJVP;
   PetscFunctionReturn(0);
 }

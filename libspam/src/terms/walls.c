@@ -39,11 +39,27 @@ static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionReturn(0);
 }
 
+/* Linearised: a wall's state is prescribed, so it has no tangent rate (the ledgers lie outside phase space); its
+   partners' rates keep the wall as a neighbour of fixed state (the linearised pair passes). */
+static PetscErrorCode WallsJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
+{
+  const PetscInt nv = sim->nvar;
+
+  PetscFunctionBegin;
+  (void)term;
+  (void)dtan;
+  for (PetscInt i = 0; i < sim->nown; i++)
+    if (sim->ptype[i] == SPAM_TYPE_WALL)
+      for (PetscInt c = 0; c < K * nv; c++) drate[i * K * nv + c] = 0.0;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamTermCreate_Walls(SpamTerm term)
 {
   PetscFunctionBegin;
   term->pair         = SPAM_PAIR_NONE;
   term->ops.setup    = WallsSetUp;
   term->ops.particle = WallsParticle;
+  term->ops.jvp      = WallsJVP;
   PetscFunctionReturn(0);
 }

@@ -23,6 +23,7 @@ struct _p_SpamEOS {
   SpamEOSDerivativesFn derivatives;
   SpamEOSSoundFn       sound2; /* optional */
   SpamEOSEnergyFn      energy;
+  SpamEOSLinearFn      linear; /* optional: d(P/rho^2)/drho, d(P/rho^2)/de, for the exact tangent dynamics */
   SpamEOSOps           ops;
   void                *data; /* the type's parameters */
 };

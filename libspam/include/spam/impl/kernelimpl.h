@@ -88,6 +88,27 @@ static inline void SpamKernelEvaluate(const struct _p_SpamKernel *k, PetscReal r
   *dw = k->dwscale * dfdq;
 }
 
+/* w''(r) of a built-in shape (for the linearised forces of the tangent dynamics); a custom shape has none
+   (SpamKernelHasSecond). The built-in shapes' w'' is continuous, also at Monaghan's q = 1/2 and at q = 1. */
+static inline PetscBool SpamKernelHasSecond(const struct _p_SpamKernel *k)
+{
+  return (PetscBool)(k->kind != SPAM_KERNEL_CUSTOM);
+}
+
+static inline PetscReal SpamKernelSecond(const struct _p_SpamKernel *k, PetscReal r)
+{
+  PetscReal q = r * k->invh, a = 1.0 - q, f2;
+
+  if (q >= 1.0) return 0.0;
+  switch (k->kind) {
+  case SPAM_KERNEL_LUCY: f2 = -12.0 * a * (1.0 - 3.0 * q); break;
+  case SPAM_KERNEL_CUSP: f2 = 6.0 * a; break;
+  case SPAM_KERNEL_MONAGHAN: f2 = q < 0.5 ? -12.0 + 36.0 * q : 12.0 * a; break;
+  default: return 0.0;
+  }
+  return k->dwscale * k->invh * f2;
+}
+
 /* The same without a branch on the range for the built-in shapes, which vanish with their slope at q = 1:
    q is clamped there instead. Pair loops over candidates half of which lie out of range use it. */
 static inline void SpamKernelEvaluateClamped(const struct _p_SpamKernel *k, PetscReal r, PetscReal *w, PetscReal *dw)

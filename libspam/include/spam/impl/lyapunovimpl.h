@@ -4,8 +4,9 @@
    The K tangent vectors are module-owned per-particle slots of the state field "u" (the layout's tangent,
    ntangent: K records of 2 dim + 1 reals each, after the ledgers and the integrator's history), so that they
    migrate, are sorted and integrate with their particles. Their rates d delta/dt = J(u) delta come from the
-   model's RHS (tangent.c: a centred directional difference, two RHS evaluations per vector); the base state's
-   RHS is evaluated last, so that everything the RHS leaves behind (records, densities, pair table, stage
+   linearised pair passes (jvp.c, -spam_lyapunov_jvp exact, the default) or from the model's RHS (tangent.c,
+   -spam_lyapunov_jvp fd: a centred directional difference, two RHS evaluations per vector); the base state's
+   RHS is evaluated last there, so that everything the RHS leaves behind (records, densities, pair table, stage
    scales) belongs to the base state. Components outside phase space stay zero: all of a wall particle's (its
    state is prescribed) and an atom's e. After every -spam_lyapunov_every steps the vectors are
    re-orthonormalised by CholeskyQR2 across ranks (one reduction of a K x K Gram matrix per pass), and the
@@ -19,7 +20,7 @@
 
 typedef enum {
   SPAM_LYAPUNOV_JVP_FD = 0, /* centred directional difference of the RHS */
-  SPAM_LYAPUNOV_JVP_EXACT   /* the linearised pair passes: not yet */
+  SPAM_LYAPUNOV_JVP_EXACT   /* the linearised pair passes (jvp.c), the default */
 } SpamLyapunovJVP;
 
 typedef struct _p_SpamLyapunov *SpamLyapunov;
@@ -44,7 +45,11 @@ struct _p_SpamLyapunov {
   /* work of the tangent RHS */
   PetscInt   cap;
   PetscReal *up, *fp, *fm, *rate; /* perturbed states and their rates (stride nstate); tangent rates */
-  PetscInt64 jvp_evals;           /* RHS evaluations of perturbed states */
+  PetscInt64 jvp_evals;           /* fd: RHS evaluations of perturbed states; exact: linearised products (one a vector) */
+  PetscInt   jcap;                /* exact: tangent records (K nvar), d rho and d(P/rho^2) (K) of owned and ghosts */
+  PetscReal *tan, *drho, *da;
+  PetscBool  jvp_check;     /* test hook: the exact product against the centred difference at every RHS evaluation */
+  PetscReal  jvp_check_err; /* ... the largest |J delta - fd| / |J delta| over the vectors and the evaluations */
 
   /* sums, from t_start on */
   PetscBool  started;
@@ -67,6 +72,8 @@ PETSC_INTERN PetscErrorCode SpamLyapunovStart(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovPreStep(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovPostStep(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovRHSFunction(TS, PetscReal, Vec, Vec, void *);
+PETSC_INTERN PetscErrorCode SpamLyapunovJVPCheck(SpamSim);
+PETSC_INTERN PetscErrorCode SpamLyapunovJVPExact(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamLyapunovOrthonormalize(SpamSim, PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *);
 

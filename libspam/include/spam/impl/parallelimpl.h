@@ -24,6 +24,7 @@ PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshBlock(SpamSim, PetscInt, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamGlobalSlotsShare(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamGatherToZero(SpamSim, PetscInt, PetscInt, const PetscReal[], PetscInt *, PetscReal **);

@@ -11,15 +11,16 @@ typedef struct {
 } SpamPotentialOps;
 
 struct _p_SpamPotential {
-  char             type[64];
-  char             prefix[64];  /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
-  PetscReal        eps, sigma;  /* energy and length scales */
-  PetscReal        range;       /* phi = 0 beyond */
-  PetscReal        range_sigma; /* ... in units of sigma, for types without a setup op */
-  SpamKernel       kernel;      /* borrowed: phi = eps w uses the simulation's weight function */
-  SpamPotentialFn  eval;
-  SpamPotentialOps ops;
-  void            *data;
+  char                  type[64];
+  char                  prefix[64];  /* option names of this instance: -<prefix>eps, -<prefix>sigma, ... */
+  PetscReal             eps, sigma;  /* energy and length scales */
+  PetscReal             range;       /* phi = 0 beyond */
+  PetscReal             range_sigma; /* ... in units of sigma, for types without a setup op */
+  SpamKernel            kernel;      /* borrowed: phi = eps w uses the simulation's weight function */
+  SpamPotentialFn       eval;
+  SpamPotentialSecondFn second; /* optional: phi''(r), for the exact tangent dynamics */
+  SpamPotentialOps      ops;
+  void                 *data;
 };
 
 PETSC_EXTERN PetscFunctionList SpamPotentialList;

@@ -72,8 +72,11 @@ typedef struct {
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
   /* up to SPAM_MAX_STEP_ESTIMATES named limits of the step (sound, viscous, ...; PETSC_MAX_REAL: none) */
   PetscErrorCode (*timestep)(SpamTerm, SpamSim, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
-  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);                 /* this rank's pair virial sum r.F (MD pressure), on sim->obs.rec as the sequencer loaded them */
-  PetscErrorCode (*jvp)(SpamTerm, SpamSim, const PetscReal[], const PetscReal[], PetscReal[]); /* linearisation (Lyapunov): later */
+  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's pair virial sum r.F (MD pressure), on sim->obs.rec as the sequencer loaded them */
+  /* its linearisation (the exact tangent dynamics): the per-particle part of J delta for K directions, given the
+     tangent records dtan[(p K + k) nvar + c] (owned, then ghosts) into drate (same layout, owned), after the
+     linearised pair sums of the term's pair kind; a term without one is refused with -spam_lyapunov_jvp exact */
+  PetscErrorCode (*jvp)(SpamTerm, SpamSim, PetscInt, const PetscReal[], PetscReal[]);
   PetscErrorCode (*destroy)(SpamTerm);
 } SpamTermOps;
 

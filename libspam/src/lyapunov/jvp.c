@@ -1,0 +1,178 @@
+/* The exact Jacobian-vector product J(u) delta of the pair passes (-spam_lyapunov_jvp exact, the default), for
+   all K tangent vectors at once, on the tables the base state's RHS leaves behind (pair table with w'/r, rho,
+   P/rho^2 of owned particles and ghosts), driving the linearised pair functions of interact/ over the same pair
+   table and rule table:
+     tangent records of the ghosts                       SpamHaloRefreshBlock (K records of 2 dim + 1)
+     d rho_i = sum_j m_j w'_ij/r_ij r_ij . (dx_i - dx_j)  the density pass's pairs (SpamIactDensityJVP)
+     d(P/rho^2)_i = a_rho d rho_i + a_e de_i              the EOS's linear function
+     ghost d(P/rho^2)                                    SpamHaloRefreshBlock (K reals)
+     d(dx/dt) = dv; d(dv/dt), d(de/dt)                   the rates pass's pairs (SpamIactEulerRatesJVP,
+                                                         SpamIactPairForceJVP)
+     per-particle parts                                  each term's ops.jvp (walls, atoms' e, body forces)
+   Walls are neighbours of fixed state: their tangent components are zero, yet their density moves with their
+   fluid neighbours, so their d rho and d(P/rho^2) enter their partners' rates. Each pair's geometry is formed
+   once for all K vectors, so the product costs about one pair sweep per vector, not two RHS evaluations. */
+#include <spam/impl/simimpl.h>
+#include "../interact/continuum.h"
+#include "../interact/md.h"
+
+/* Refuses, by name, what has no linearisation: a term without ops.jvp, an EOS without its linear function, a
+   kernel or potential without a second derivative. Collective (the same decision on every rank). */
+PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
+{
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  const char *fd   = "use -spam_lyapunov_jvp fd (a centred directional difference of the RHS)";
+  PetscBool   kpot = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  for (PetscInt t = 0; t < sim->nterms; t++) PetscCheck(sim->terms[t]->ops.jvp, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the term %s provides no linearisation (ops.jvp): %s", sim->terms[t]->name, fd);
+  if (sim->has_fluid) {
+    PetscCheck(sim->eos->linear, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_eos %s provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; ideal, isentropic and rho2m1 do): %s", sim->eos_type, fd);
+    PetscCheck(SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+  }
+  if (sim->has_atoms) {
+    PetscCheck(sim->potential && sim->potential->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential %s provides no second derivative (kernel and quartic do): %s", sim->potential_type, fd);
+    PetscCall(PetscStrcmp(sim->potential->type, "kernel", &kpot));
+    PetscCheck(!kpot || SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+  }
+  PetscFunctionReturn(0);
+}
+
+static inline PetscInt Kind(const SpamRuleTable *rt, SpamPass pass, const PetscInt *type, PetscInt i, PetscInt j)
+{
+  return (PetscInt)rt->kind[pass][type[i]][type[j]];
+}
+
+/* d rho of the owned particles, then d(P/rho^2) of owned particles and ghosts into ly->da (K a particle). */
+static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
+{
+  SpamLyapunov     ly = sim->lyap;
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, n = sim->nown, *type = sim->ptype;
+  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
+  PetscReal       *drho = ly->drho, *da = ly->da;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(drho, n * K));
+  for (PetscInt q = 0; q < pt->npairs; q++) {
+    PetscInt  i = pt->i[q], j = pt->j[q];
+    PetscReal dx[SPAM_MAX_DIM], mi, mj;
+    if (Kind(&sim->rules, SPAM_PASS_DENSITY, type, i, j) != SPAM_PAIR_DENSITY) continue;
+    for (PetscInt d = 0; d < dim; d++) dx[d] = x[i * nv + d] - x[j * nv + d];
+    mj = sim->mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
+    mi = sim->mass_typed ? tm[type[i]] : m;
+    for (PetscInt k = 0; k < K; k++) {
+      const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
+      PetscReal        ddx[SPAM_MAX_DIM];
+      for (PetscInt d = 0; d < dim; d++) ddx[d] = ti[d] - tj[d];
+      drho[i * K + k] += SpamIactDensityJVP(dim, mj, dx, pt->dwr[q], ddx);
+      if (q < pt->nsym) drho[j * K + k] += SpamIactDensityJVP(dim, mi, dx, pt->dwr[q], ddx);
+    }
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal ar, ae;
+    sim->eos->linear(sim->eos, sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], x[i * nv + SPAM_E(dim)], &ar, &ae);
+    for (PetscInt k = 0; k < K; k++) da[i * K + k] = ar * drho[i * K + k] + ae * tan[(i * K + k) * nv + SPAM_E(dim)];
+  }
+  PetscCall(SpamHaloRefreshBlock(sim, K, da));
+  PetscFunctionReturn(0);
+}
+
+/* One member's (self's) linearised pair rates for all K vectors, added to drate with fsign on the forces (+1 for
+   i, -1 for j); other >= 0 (one mass) gives the partner -delta f and the same delta de in the same sweep. */
+static inline void PairJVP(SpamSim sim, PetscInt kind, PetscInt q, PetscInt i, PetscInt j, PetscInt self, PetscInt other, const PetscReal dx[], PetscReal r, PetscReal m_other, PetscReal invm_self, PetscReal fsign, const PetscReal tan[], PetscReal drate[])
+{
+  SpamLyapunov     ly = sim->lyap;
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim;
+  const PetscReal *x = sim->rec, *aux = sim->aux, *da = ly->da;
+  PetscReal        dwr = 0.0, d2wr = 0.0;
+
+  if (kind == SPAM_PAIR_MD) {
+    PetscReal phi, dphi, d2phi = sim->potential->second(sim->potential, r);
+    sim->potential->eval(sim->potential, r, &phi, &dphi);
+    dwr  = dphi / r;
+    d2wr = (d2phi - dwr) / (r * r);
+  } else {
+    dwr  = pt->dwr[q];
+    d2wr = (SpamKernelSecond(sim->kernel, r) - dwr) / (r * r);
+  }
+  for (PetscInt k = 0; k < K; k++) {
+    const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
+    PetscReal       *ds = &drate[(self * K + k) * nv];
+    PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], df[SPAM_MAX_DIM], dde = 0.0;
+    for (PetscInt d = 0; d < dim; d++) {
+      ddx[d] = ti[d] - tj[d];
+      ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
+    }
+    if (kind == SPAM_PAIR_MD) SpamIactPairForceJVP(dim, invm_self, dx, dwr, d2wr, ddx, df);
+    else SpamIactEulerRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], ddx, ddv, da[i * K + k], da[j * K + k], df, &dde);
+    for (PetscInt d = 0; d < dim; d++) ds[SPAM_V(dim) + d] += fsign * df[d];
+    ds[SPAM_E(dim)] += dde;
+    if (other >= 0) {
+      PetscReal *dt = &drate[(other * K + k) * nv];
+      for (PetscInt d = 0; d < dim; d++) dt[SPAM_V(dim) + d] -= fsign * df[d];
+      dt[SPAM_E(dim)] += dde;
+    }
+  }
+}
+
+/* rate[(p K + k) nv + c] = (J(u) delta_k) of owned particle p, component c, for the state u whose RHS was just
+   evaluated (its tables are current). Collective (ghost refreshes). */
+PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal rate[])
+{
+  SpamLyapunov     ly = sim->lyap;
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, dim = sim->dim, n = sim->nown, ntot = n + sim->halo.nghost, *type = sim->ptype;
+  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
+  PetscReal       *tan;
+
+  PetscFunctionBegin;
+  if (ly->jcap < ntot) {
+    PetscCall(PetscFree3(ly->tan, ly->drho, ly->da));
+    ly->jcap = ntot + ntot / 4 + 1;
+    PetscCall(PetscMalloc3(ly->jcap * K * nv, &ly->tan, ly->jcap * K, &ly->drho, ly->jcap * K, &ly->da));
+  }
+  tan = ly->tan;
+  /* the owned tangent records (walls and atoms' e are outside phase space: zero), then the ghosts' */
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt k = 0; k < K; k++)
+      for (PetscInt c = 0; c < nv; c++) {
+        PetscBool out             = (PetscBool)(type[p] == SPAM_TYPE_WALL || (type[p] == SPAM_TYPE_ATOM && c == SPAM_E(dim)));
+        tan[(p * K + k) * nv + c] = out ? 0.0 : u[p * bs + off + k * nv + c];
+      }
+  PetscCall(SpamHaloRefreshBlock(sim, K * nv, tan));
+  if (sim->has_fluid) PetscCall(DensityJVP(sim, tan));
+  else PetscCall(PetscArrayzero(ly->da, ntot * K));
+
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt k = 0; k < K; k++) {
+      PetscReal *rp = &rate[(p * K + k) * nv];
+      for (PetscInt d = 0; d < dim; d++) {
+        rp[SPAM_X(dim) + d] = tan[(p * K + k) * nv + SPAM_V(dim) + d];
+        rp[SPAM_V(dim) + d] = 0.0;
+      }
+      rp[SPAM_E(dim)] = 0.0;
+    }
+  for (PetscInt q = 0; q < pt->npairs; q++) {
+    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->rules, SPAM_PASS_RATES, type, i, j);
+    PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
+    if (kind == SPAM_PAIR_NONE) continue;
+    for (PetscInt d = 0; d < dim; d++) {
+      dx[d] = x[i * nv + d] - x[j * nv + d];
+      r2 += dx[d] * dx[d];
+    }
+    r  = PetscSqrtReal(r2);
+    mj = sim->mass_typed ? tm[type[j]] : m;
+    mi = sim->mass_typed ? tm[type[i]] : m;
+    if (!sim->mass_typed) PairJVP(sim, kind, q, i, j, i, q < pt->nsym ? j : -1, dx, r, m, 1.0 / m, 1.0, tan, rate);
+    else {
+      PairJVP(sim, kind, q, i, j, i, -1, dx, r, mj, 1.0 / mi, 1.0, tan, rate);
+      if (q < pt->nsym) PairJVP(sim, kind, q, i, j, j, -1, dx, r, mi, 1.0 / mj, -1.0, tan, rate);
+    }
+  }
+  for (PetscInt t = 0; t < sim->nterms; t++) PetscCall((*sim->terms[t]->ops.jvp)(sim->terms[t], sim, K, tan, rate));
+  ly->jvp_evals += K;                /* one linearised product per vector */
+  sim->pair_evals += K * pt->npairs; /* and its pair work, beside the RHS's */
+  PetscFunctionReturn(0);
+}
