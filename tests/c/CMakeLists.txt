@@ -46,6 +46,24 @@ spam_add_test(lyapunov16 1 check_figures -options_file ${SPAM_SCENES}/lyapunov16
   -check "lyapunov_vectors>=80,lyapunov_vectors<=80,lyapunov_max>=0.2,lyapunov_max<=0.45,kaplan_yorke_dimension>=79,ks_entropy>=2,ks_entropy<=8,energy_drift_rel<=1e-7")
 spam_add_test(lyapunov16_mpi2 2 check_figures -options_file ${SPAM_SCENES}/lyapunov16.opts -ts_max_steps 600
   -check "lyapunov_max>=0.2,lyapunov_max<=0.45,kaplan_yorke_dimension>=79")
+# the exact Jacobian-vector product against the centred difference of the RHS at every RHS evaluation of a
+# 20-step run, random tangent directions, jittered states (test hook -spam_lyapunov_jvp_check): the relative
+# difference is the difference's own error, O(eps^2) + O(1e-16/eps) at eps = 1e-6 (measured 5e-11 to 2e-9);
+# inviscid gas with each kernel and energy-free EOS, 3D, MD atoms (quartic, kernel potential), the hybrid with
+# unequal masses, fluid between walls; 1 and 2 ranks
+set(JVPCHECK -spam_lyapunov 6 -spam_lyapunov_jvp_check -ts_max_steps 20 -check "lyapunov_jvp_check_err<=1e-7,lyapunov_jvp_exact>=1")
+set(JVPGAS ${P36} -spam_lattice_jitter 0.2)
+foreach(n 1 2)
+  spam_add_test(jvp_check_lyapunov16_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/lyapunov16.opts ${JVPCHECK})
+  spam_add_test(jvp_check_hybrid_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/hybrid_periodic.opts -spam_eta 0 -spam_kappa 0 -spam_mass_atom 2 ${JVPCHECK})
+  spam_add_test(jvp_check_walls_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/heatflow.opts -spam_eta 0 -spam_kappa 0 ${JVPCHECK})
+endforeach()
+spam_add_test(jvp_check_monaghan 1 check_figures ${JVPGAS} -spam_kernel monaghan ${JVPCHECK})
+spam_add_test(jvp_check_cusp_rho2m1 1 check_figures ${JVPGAS} -spam_kernel cusp -spam_eos rho2m1 ${JVPCHECK})
+spam_add_test(jvp_check_isentropic 1 check_figures ${JVPGAS} -spam_eos isentropic ${JVPCHECK})
+spam_add_test(jvp_check_3d 1 check_figures ${JVPGAS} -spam_dim 3 -spam_lattice_n 4,4,4 -spam_h 1.8 ${JVPCHECK})
+spam_add_test(jvp_check_md_quartic 1 check_figures ${JVPGAS} -spam_model md -spam_potential quartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 ${JVPCHECK})
+spam_add_test(jvp_check_md_kernel_n2 2 check_figures ${JVPGAS} -spam_model md -spam_potential kernel ${JVPCHECK})
 spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
 
@@ -78,7 +96,9 @@ spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
 spam_bad(lyapunov_leapfrog "-spam_lyapunov integrates the tangent vectors with the state, which -ts_type leapfrog" -spam_lyapunov 2 -ts_type leapfrog)
 spam_bad(lyapunov_range "-spam_lyapunov 181 exceeds the phase-space dimension 180" -spam_lyapunov 181)
-spam_bad(lyapunov_jvp "-spam_lyapunov_jvp exact (the linearised pair passes) is not implemented yet" -spam_lyapunov 1 -spam_lyapunov_jvp exact)
+spam_bad(lyapunov_jvp_eos "-spam_lyapunov_jvp exact: -spam_eos tait provides no linearisation" -spam_lyapunov 1 -spam_eos tait)
+spam_bad(lyapunov_jvp_term "-spam_lyapunov_jvp exact: the term transport provides no linearisation" -spam_lyapunov 1 -spam_eta 0.1)
+spam_bad(lyapunov_jvp_value "Unknown option foo for -spam_lyapunov_jvp" -spam_lyapunov 1 -spam_lyapunov_jvp foo)
 spam_bad(ensemble_one "-spam_ensemble takes 0 (one run) or a member count >= 2" -spam_ensemble 1)
 spam_bad(ensemble_groups "-spam_ensemble_groups takes 0 (automatic) or 1 to 1" -spam_ensemble 2 -spam_ensemble_groups 2)
 spam_bad(eos "-spam_eos foo" -spam_eos foo)

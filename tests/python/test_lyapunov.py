@@ -28,14 +28,35 @@ def two_seeds():
     return {seed: spectrum(ts_max_steps=STEPS, spam_seed=seed) for seed in (1, 2)}
 
 
-# (a) the directional difference: two steps 100x apart give the same spectrum. Truncation is O(eps^2 |f'''|) and
+# (a) the directional difference (-spam_lyapunov_jvp fd; the exact product is the default): two steps 100x apart
+# give the same spectrum. Truncation is O(eps^2 |f'''|) and
 # rounding O(1e-16 / eps); both are far below 1e-6 at eps = 1e-5 and 1e-7 (measured: 1.7e-9 over 200 steps)
 
 def test_fd_step_does_not_matter():
-    a, _ = spectrum(ts_max_steps=200, spam_lyapunov_transient=0, spam_lyapunov_fd_eps=1e-5)
-    b, _ = spectrum(ts_max_steps=200, spam_lyapunov_transient=0, spam_lyapunov_fd_eps=1e-7)
+    a, _ = spectrum(ts_max_steps=200, spam_lyapunov_transient=0, spam_lyapunov_fd_eps=1e-5, spam_lyapunov_jvp="fd")
+    b, _ = spectrum(ts_max_steps=200, spam_lyapunov_transient=0, spam_lyapunov_fd_eps=1e-7, spam_lyapunov_jvp="fd")
     assert a.shape == (80,) and a[0] > 0.1
     assert np.max(np.abs(a - b)) < 1e-6 * np.max(np.abs(a)), np.max(np.abs(a - b))
+
+
+# (a') the exact product (lyapunov/jvp.c, the default) against the directional difference: the same start, the
+# same trajectory (the vectors do not disturb it), so the spectra differ only by the difference's error, far
+# inside the statistical error, i.e. the spread between the two seeds (measured over 600 steps: max 1e-10; over
+# 2000 steps max 1.0e-10 and mean 2.2e-11 against a seed spread of max 0.047 and mean 0.0086). The exact
+# product costs a pair sweep per vector instead of two RHS evaluations: its count of pair evaluations is about
+# half the difference's (the linearised sweep also skips the pair table and the EOS).
+
+def test_exact_equals_fd(two_seeds):
+    a, fa = spectrum(ts_max_steps=600)
+    b, fb = spectrum(ts_max_steps=600, spam_lyapunov_jvp="fd")
+    spread = np.abs(two_seeds[1][0] - two_seeds[2][0])
+    diff = np.abs(a - b)
+    assert fa["lyapunov_jvp_exact"] == 1 and fb["lyapunov_jvp_exact"] == 0
+    assert diff.max() <= spread.max() and diff.mean() <= spread.mean(), (diff.max(), spread.max())
+    assert diff.max() < 1e-7 * a[0], diff.max()
+    assert fa["lyapunov_sum"] == pytest.approx(fb["lyapunov_sum"], abs=1e-8)
+    assert fa["lyapunov_jvp_evaluations"] == 4 * 600 * 80  # one product per vector and RK4 stage
+    assert fb["lyapunov_jvp_evaluations"] == 2 * 4 * 600 * 80  # two RHS evaluations per vector and stage
 
 
 # (b) Smale pairing lambda_i + lambda_{81-i} = 0 (time-reversible equations). Finite-time exponents scatter
@@ -163,7 +184,11 @@ def test_bad_options():
         spectrum(spam_lyapunov=2, ts_type="leapfrog")
     with pytest.raises(spam.Error, match="exceeds the phase-space dimension 80"):
         spectrum(spam_lyapunov=81)
-    with pytest.raises(spam.Error, match="-spam_lyapunov_jvp exact"):
-        spectrum(spam_lyapunov_jvp="exact")
+    with pytest.raises(spam.Error, match="-spam_lyapunov_jvp exact: -spam_eos tait provides no linearisation.*-spam_lyapunov_jvp fd"):
+        spectrum(spam_eos="tait")
+    with pytest.raises(spam.Error, match="the term artvisc provides no linearisation"):
+        spectrum(spam_artvisc_alpha=1)
+    with pytest.raises(spam.Error, match="Unknown option foo for -spam_lyapunov_jvp"):
+        spectrum(spam_lyapunov_jvp="foo")
     with pytest.raises(spam.Error, match="-spam_lyapunov_every"):
         spectrum(spam_lyapunov_every=0)
