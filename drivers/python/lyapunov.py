@@ -8,8 +8,12 @@ seed's figure gives two initial ratios of internal to kinetic energy, which its 
 runs ratio 1 (total kinetic energy 1, e = 1/16 each: flow as fast as sound) and ratio 10 (e = 0.625: sound three
 times faster, nearer the seed's "two-dimensional solid").
 
+The tangent dynamics use the exact Jacobian-vector product of the pair passes (lyapunov/jvp.c, the default);
+ratio 1 is run a second time with the centred directional difference of the RHS (-spam_lyapunov_jvp fd), and
+the two spectra compared.
+
 Full: 8,000 steps per ratio (T = 390 of sums), cost runs of 400 steps. --quick: 1,000 steps (T = 40), 200-step
-cost runs (about 15 s in all).
+cost runs (about 25 s in all).
 
 Figures, for each ratio, and their bands:
   lyapunov_max            the largest exponent                               0.05 .. 2 (chaos; reported)
@@ -22,8 +26,13 @@ Figures, for each ratio, and their bands:
   near_zero_5pct          exponents with |lambda| < 0.05 lambda_max          reported (the seed: 8 pairs, 16;
                           exactly 6 vanish in the limit: translations, momenta, time and energy)
   kaplan_yorke_dimension, ks_entropy                                         reported
-Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors, and the ratio to K = 0
-(the directional difference costs 2K + 1 RHS evaluations per evaluation: reported, the 2K + 1 line drawn).
+  exact_minus_fd_max      max_i |lambda_i(exact) - lambda_i(fd)| / lambda_max, same start (ratio 1)
+                          <= 1e-6 (the difference's own error; the seeds scatter by ~0.1 lambda_max)
+  exact_minus_fd_sum, fd_lyapunov_max, fd_pairing_max                       reported beside the exact ones
+Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors with each product, the
+ratio to K = 0 (the directional difference costs 2K + 1 RHS evaluations per evaluation: the 2K + 1 line
+drawn), and the exact/fd ratios of the whole run's wall time and of the products' own time (figure
+lyapunov_jvp_seconds; at K = 80 the run's time is mostly the K^2 N re-orthonormalisation, shared by both).
 
 Picture (OUT/lyapunov.png): left, lambda_i against i for both ratios with -lambda_{81-i} mirrored over it (the
 pairing); right, the cost against K.
@@ -64,16 +73,35 @@ def main():
                  note="the seed: 8 vanishing pairs; 6 vanish exactly")
         d.figure("kaplan_yorke_dimension", s, label=label)
         d.figure("ks_entropy", s, label=label)
-    cost = {}
+    # the same start with the directional difference: the trajectory is the same, so the spectra differ only by
+    # the difference's error
+    with d.simulation("lyapunov16", {"ts_max_steps": steps, "spam_e0": RATIOS["ratio1"], "spam_lyapunov_jvp": "fd"},
+                      label="ratio1_fd") as sim:
+        s = d.run(sim)
+    fd = np.array(s["figures"]["exponents"])
+    ex = spectra["ratio1"]
+    d.figure("exact_minus_fd_max", value=float(np.max(np.abs(ex - fd)) / ex[0]), label="ratio1", band=(None, 1e-6),
+             note="same start; the seeds scatter by ~0.1 lambda_max")
+    d.figure("exact_minus_fd_sum", value=float(abs(ex.sum() - fd.sum())), label="ratio1")
+    d.figure("fd_lyapunov_max", value=float(fd[0]), label="ratio1")
+    d.figure("fd_pairing_max", value=float(np.max(np.abs(fd + fd[::-1])) / fd[0]), label="ratio1")
+    cost, jvp = {}, {}
     for K in COST_K:
-        with d.simulation("lyapunov16", {"ts_max_steps": cost_steps, "spam_lyapunov": K, "spam_lyapunov_transient": 0},
-                          label=f"cost_K{K}") as sim:
-            s = d.run(sim)
-        cost[K] = s["cost"]["wall_seconds"] / s["figures"]["time"]
-    for K in COST_K:
-        d.figure("seconds_per_time", value=cost[K], label=f"K{K}")
-        if K:
-            d.figure("cost_ratio", value=cost[K] / cost[0], label=f"K{K}", note=f"2K + 1 = {2 * K + 1}")
+        for how in ("exact", "fd") if K else ("exact",):
+            with d.simulation("lyapunov16", {"ts_max_steps": cost_steps, "spam_lyapunov": K, "spam_lyapunov_transient": 0,
+                                             "spam_lyapunov_jvp": how}, label=f"cost_K{K}_{how}") as sim:
+                s = d.run(sim)
+            cost[K, how] = s["cost"]["wall_seconds"] / s["figures"]["time"]
+            jvp[K, how] = s["figures"].get("lyapunov_jvp_seconds", 0.0)
+    cost[0, "fd"] = cost[0, "exact"]
+    d.figure("seconds_per_time", value=cost[0, "exact"], label="K0")
+    for K in COST_K[1:]:
+        for how in ("exact", "fd"):
+            d.figure("seconds_per_time", value=cost[K, how], label=f"K{K}_{how}")
+            d.figure("cost_ratio", value=cost[K, how] / cost[0, "exact"], label=f"K{K}_{how}", note=f"2K + 1 = {2 * K + 1}")
+        d.figure("exact_over_fd_wall", value=cost[K, "exact"] / cost[K, "fd"], label=f"K{K}", band=(None, 1.0))
+        d.figure("exact_over_fd_jvp", value=jvp[K, "exact"] / jvp[K, "fd"], label=f"K{K}", band=(None, 0.5),
+                 note="the products' own time (lyapunov_jvp_seconds)")
     if d.rank == 0:
         picture(d, spectra, cost)
     return d.finish()
@@ -92,11 +120,12 @@ def picture(d, spectra, cost):
     ax.set_title("16 smoothed particles, ideal gas, Lucy h = 1.5, periodic 4 x 12^(1/2): 80 exponents", fontsize=9)
     ax.legend(fontsize=8)
     K = np.array(COST_K[1:], dtype=float)
-    bx.loglog(K, [cost[k] / cost[0] for k in COST_K[1:]], "o-", label="measured wall time / (K = 0)")
+    for how, mark in (("exact", "o-"), ("fd", "s--")):
+        bx.loglog(K, [cost[k, how] / cost[0, how] for k in COST_K[1:]], mark, label=f"{how} JVP: wall time / (K = 0)")
     bx.loglog(K, 2 * K + 1, "k:", label="2K + 1 RHS evaluations")
     bx.set_xlabel("tangent vectors K")
     bx.set_ylabel("cost relative to no vectors")
-    bx.set_title("cost of the directional-difference JVP", fontsize=9)
+    bx.set_title("cost of the tangent vectors: exact and directional-difference JVP", fontsize=9)
     bx.legend(fontsize=8)
     fig.tight_layout()
     d.save(fig)

@@ -143,6 +143,8 @@ def main():
         fa, fb = (flatten({k: v for k, v in json.load(open(f"{w}_{s}.json")).items() if k in ("figures", "series", "wall_series", "profiles")}) for s in ("ref", "rest"))
         bad = []
         for k in sorted(set(fa) | set(fb)):
+            if k.endswith("_seconds"):  # a figure that is a wall time (lyapunov_jvp_seconds) differs run to run
+                continue
             x, y = fa.get(k), fb.get(k)
             if isinstance(x, float) and isinstance(y, float) and args.tol > 0.0:
                 if abs(x - y) > args.tol * max(1.0, abs(x)):

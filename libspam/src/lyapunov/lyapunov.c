@@ -512,6 +512,11 @@ static PetscErrorCode LyapunovFinish(SpamMonitor mon, SpamSim sim)
   PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_evaluations", (PetscReal)ly->jvp_evals));
   PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_exact", ly->jvp == SPAM_LYAPUNOV_JVP_EXACT ? 1.0 : 0.0));
   if (ly->jvp_check) PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_check_err", ly->jvp_check_err));
+  {
+    PetscReal s;
+    PetscCall(MPIU_Allreduce(&ly->jvp_seconds, &s, 1, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
+    PetscCall(SpamSimSetFigure(sim, "lyapunov_jvp_seconds", s)); /* the products alone, the slowest rank's */
+  }
   if (T <= 0.0) PetscFunctionReturn(0);
   PetscCall(PetscMalloc1(K, &lam));
   for (PetscInt k = 0; k < K; k++) {

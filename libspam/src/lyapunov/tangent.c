@@ -11,9 +11,10 @@
 /* The fd rates of the K vectors into ly->rate, and the base state's RHS into f, last. Collective. */
 static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], PetscReal f[], PetscInt nloc)
 {
-  SpamLyapunov ly = sim->lyap;
-  PetscReal   *norms, *gnorms;
-  PetscInt     K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown;
+  SpamLyapunov   ly = sim->lyap;
+  PetscReal     *norms, *gnorms;
+  PetscInt       K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown;
+  PetscLogDouble t0, t1;
 
   PetscFunctionBegin;
   PetscCall(PetscCalloc2(K + 1, &norms, K + 1, &gnorms));
@@ -25,6 +26,7 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
   }
   PetscCall(MPIU_Allreduce(norms, gnorms, K + 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(PetscArraycpy(ly->up, u, nloc));
+  PetscCall(PetscTime(&t0));
   for (PetscInt k = 0; k < K; k++) {
     PetscReal eps;
     if (gnorms[1 + k] == 0.0) { /* the same on every rank */
@@ -46,6 +48,8 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
       }
     ly->jvp_evals += 2;
   }
+  PetscCall(PetscTime(&t1));
+  ly->jvp_seconds += (PetscReal)(t1 - t0);
   PetscCall(SpamPipelineRHS(sim, u, f)); /* the base state last */
   PetscCall(PetscFree2(norms, gnorms));
   PetscFunctionReturn(0);
@@ -104,8 +108,12 @@ PetscErrorCode SpamLyapunovRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *c
   PetscCall(VecGetArray(F, &f));
   if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT && ly->jvp_check) PetscCall(CheckExact(sim, u, f, nloc));
   else if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT) {
+    PetscLogDouble t0, t1;
     PetscCall(SpamPipelineRHS(sim, u, f));
+    PetscCall(PetscTime(&t0));
     PetscCall(SpamLyapunovJVPExact(sim, u, ly->rate));
+    PetscCall(PetscTime(&t1));
+    ly->jvp_seconds += (PetscReal)(t1 - t0);
   } else PetscCall(DirectionalDifference(sim, u, f, nloc));
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt k = 0; k < K; k++)

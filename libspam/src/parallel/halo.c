@@ -68,6 +68,8 @@ PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
   PetscCall(PetscSFDestroy(&halo->sf_aux));
   PetscCall(PetscSFDestroy(&halo->sf_xaux));
   PetscCall(PetscSFDestroy(&halo->sf_flux));
+  for (PetscInt b = 0; b < halo->nblock; b++) PetscCall(PetscSFDestroy(&halo->sf_block[b]));
+  halo->nblock = 0;
   halo->nghost = 0;
   PetscFunctionReturn(0);
 }
@@ -230,19 +232,32 @@ PetscErrorCode SpamHaloRefreshFlux(SpamSim sim)
 
 /* Ghost copies of any per-particle block of bs reals, without shifts: data holds the owned blocks then room for
    the ghosts'. What a module's own fields need on ghosts (the tangent vectors and their linearised densities,
-   lyapunov/jvp.c), of a width only known at run time: one SF unit of bs reals over the particles' SF. */
+   lyapunov/jvp.c), of widths only known at run time: the block SF of each width is made on first use after a
+   halo build (a few widths at most) and kept until the next. */
 PetscErrorCode SpamHaloRefreshBlock(SpamSim sim, PetscInt bs, PetscReal data[])
 {
-  MPI_Datatype unit;
+  SpamHalo *halo = &sim->halo;
+  PetscInt  b;
 
   PetscFunctionBegin;
   if (bs <= 0) PetscFunctionReturn(0);
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCallMPI(MPI_Type_contiguous((PetscMPIInt)bs, MPIU_REAL, &unit));
-  PetscCallMPI(MPI_Type_commit(&unit));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, unit, data, data + sim->nown * bs, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, unit, data, data + sim->nown * bs, MPI_REPLACE));
-  PetscCallMPI(MPI_Type_free(&unit));
+  for (b = 0; b < halo->nblock && halo->bs_block[b] != bs; b++) { }
+  if (b == halo->nblock) {
+    PetscSFNode *remote;
+    PetscCheck(halo->nblock < 4, PETSC_COMM_SELF, PETSC_ERR_SUP, "More than 4 widths of ghost blocks");
+    PetscCall(PetscMalloc1(halo->nghost, &remote));
+    for (PetscInt g = 0; g < halo->nghost; g++) {
+      remote[g].rank  = halo->origin_rank[g];
+      remote[g].index = halo->origin_index[g];
+    }
+    PetscCall(BlockSF(PetscObjectComm((PetscObject)sim), sim->nown, halo->nghost, remote, bs, &halo->sf_block[b]));
+    PetscCall(PetscFree(remote));
+    halo->bs_block[b] = bs;
+    halo->nblock++;
+  }
+  PetscCall(PetscSFBcastBegin(halo->sf_block[b], MPIU_REAL, data, data + sim->nown * bs, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(halo->sf_block[b], MPIU_REAL, data, data + sim->nown * bs, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -46,6 +46,7 @@ struct _p_SpamLyapunov {
   PetscInt   cap;
   PetscReal *up, *fp, *fm, *rate; /* perturbed states and their rates (stride nstate); tangent rates */
   PetscInt64 jvp_evals;           /* fd: RHS evaluations of perturbed states; exact: linearised products (one a vector) */
+  PetscReal  jvp_seconds;         /* wall time of the products alone (the base state's RHS excluded) */
   PetscInt   jcap;                /* exact: tangent records (K nvar), d rho and d(P/rho^2) (K) of owned and ghosts */
   PetscReal *tan, *drho, *da;
   PetscBool  jvp_check;     /* test hook: the exact product against the centred difference at every RHS evaluation */

@@ -14,6 +14,8 @@ typedef struct {
   PetscReal *shift;                            /* nghost x dim periodic shifts */
   PetscSF    sf;                               /* roots: owned particles; leaves: ghosts */
   PetscSF    sf_rec, sf_aux, sf_xaux, sf_flux; /* the same, for records of nvar, SPAM_NAUX, nxaux and nflux reals */
+  PetscInt   nblock, bs_block[4];              /* SpamHaloRefreshBlock's SFs, made on first use for each width */
+  PetscSF    sf_block[4];
 } SpamHalo;
 
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
