@@ -50,14 +50,18 @@ spam_add_test(lyapunov16_mpi2 2 check_figures -options_file ${SPAM_SCENES}/lyapu
 # 20-step run, random tangent directions, jittered states (test hook -spam_lyapunov_jvp_check): the relative
 # difference is the difference's own error, O(eps^2) + O(1e-16/eps) at eps = 1e-6 (measured 5e-11 to 2e-9);
 # inviscid gas with each kernel and energy-free EOS, 3D, MD atoms (quartic, kernel potential), the hybrid with
-# unequal masses, fluid between walls; 1 and 2 ranks
+# unequal masses, fluid between walls, viscous and conducting (both pair densities, walls, the hybrid); 1 and 2 ranks
 set(JVPCHECK -spam_lyapunov 6 -spam_lyapunov_jvp_check -ts_max_steps 20 -check "lyapunov_jvp_check_err<=1e-7,lyapunov_jvp_exact>=1")
 set(JVPGAS ${P36} -spam_lattice_jitter 0.2)
 foreach(n 1 2)
   spam_add_test(jvp_check_lyapunov16_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/lyapunov16.opts ${JVPCHECK})
   spam_add_test(jvp_check_hybrid_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/hybrid_periodic.opts -spam_eta 0 -spam_kappa 0 -spam_mass_atom 2 ${JVPCHECK})
   spam_add_test(jvp_check_walls_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/heatflow.opts -spam_eta 0 -spam_kappa 0 ${JVPCHECK})
+  spam_add_test(jvp_check_heatflow_n${n} ${n} check_figures -options_file ${SPAM_SCENES}/heatflow.opts ${JVPCHECK})
 endforeach()
+spam_add_test(jvp_check_transport 1 check_figures ${JVPGAS} -spam_eta 0.3 -spam_eta_v 0.2 -spam_kappa 0.5 ${JVPCHECK})
+spam_add_test(jvp_check_transport_arithmetic 1 check_figures ${JVPGAS} -spam_eta 0.3 -spam_kappa 0.5 -spam_rho_mean arithmetic ${JVPCHECK})
+spam_add_test(jvp_check_hybrid_transport_n2 2 check_figures -options_file ${SPAM_SCENES}/hybrid_periodic.opts -spam_mass_atom 2 ${JVPCHECK})
 spam_add_test(jvp_check_monaghan 1 check_figures ${JVPGAS} -spam_kernel monaghan ${JVPCHECK})
 spam_add_test(jvp_check_cusp_rho2m1 1 check_figures ${JVPGAS} -spam_kernel cusp -spam_eos rho2m1 ${JVPCHECK})
 spam_add_test(jvp_check_isentropic 1 check_figures ${JVPGAS} -spam_eos isentropic ${JVPCHECK})
@@ -97,7 +101,7 @@ spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
 spam_bad(lyapunov_leapfrog "-spam_lyapunov integrates the tangent vectors with the state, which -ts_type leapfrog" -spam_lyapunov 2 -ts_type leapfrog)
 spam_bad(lyapunov_range "-spam_lyapunov 181 exceeds the phase-space dimension 180" -spam_lyapunov 181)
 spam_bad(lyapunov_jvp_eos "-spam_lyapunov_jvp exact: -spam_eos tait provides no linearisation" -spam_lyapunov 1 -spam_eos tait)
-spam_bad(lyapunov_jvp_term "-spam_lyapunov_jvp exact: the term transport provides no linearisation" -spam_lyapunov 1 -spam_eta 0.1)
+spam_bad(lyapunov_jvp_term "-spam_lyapunov_jvp exact: the term artvisc provides no linearisation" -spam_lyapunov 1 -spam_artvisc_alpha 1)
 spam_bad(lyapunov_jvp_value "Unknown option foo for -spam_lyapunov_jvp" -spam_lyapunov 1 -spam_lyapunov_jvp foo)
 spam_bad(ensemble_one "-spam_ensemble takes 0 (one run) or a member count >= 2" -spam_ensemble 1)
 spam_bad(ensemble_groups "-spam_ensemble_groups takes 0 (automatic) or 1 to 1" -spam_ensemble 2 -spam_ensemble_groups 2)

@@ -65,4 +65,69 @@ static inline void SpamIactTransportRates(PetscInt dim, PetscReal m, const Petsc
   *de_heat = -m * heat;
 }
 
+/* The linearisations of the four above for the tangent dynamics (Lyapunov), in the direction ddx = delta x_i -
+   delta x_j, ddv = delta v_i - delta v_j, with d2wr = (d(w'/r)/dr) / r (delta (w'/r) = d2wr r_ij . ddx) and the
+   members' delta rho, delta T, delta P. */
+static inline PetscReal SpamIactPairDensityJVP(PetscInt mean, PetscReal rhoi, PetscReal rhoj, PetscReal drhoi, PetscReal drhoj)
+{
+  return mean ? 0.5 * (drhoi + drhoj) : 0.5 * PetscSqrtReal(rhoi * rhoj) * (drhoi / rhoi + drhoj / rhoj);
+}
+
+static inline void SpamIactGradientsJVP(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, PetscReal d2wr, const PetscReal vi[], const PetscReal vj[], PetscReal Ti, PetscReal Tj, PetscReal rhoij, const PetscReal ddx[], const PetscReal ddv[], PetscReal dTi, PetscReal dTj, PetscReal drhoij, PetscReal dg[])
+{
+  PetscReal c = -m * dwr / rhoij, s = 0.0, dc;
+
+  for (PetscInt a = 0; a < dim; a++) s += dx[a] * ddx[a];
+  dc = -m * (d2wr * s / rhoij - dwr * drhoij / (rhoij * rhoij));
+  for (PetscInt a = 0; a < dim; a++) {
+    for (PetscInt b = 0; b < dim; b++) dg[a * dim + b] = dc * dx[a] * (vi[b] - vj[b]) + c * (ddx[a] * (vi[b] - vj[b]) + dx[a] * ddv[b]);
+    dg[dim * dim + a] = dc * dx[a] * (Ti - Tj) + c * (ddx[a] * (Ti - Tj) + dx[a] * (dTi - dTj));
+  }
+}
+
+/* delta (sigma / rho^2) = delta sigma / rho^2 - 2 sigma delta rho / rho^3, and the same of Q. */
+static inline void SpamIactStressJVP(PetscInt dim, PetscReal eta, PetscReal eta_v, PetscReal kappa, PetscReal rho, PetscReal P, const PetscReal g[], const PetscReal dg[], PetscReal drho, PetscReal dP, PetscReal dS[], PetscReal dq[])
+{
+  PetscReal tr = 0.0, dtr = 0.0, irho2 = 1.0 / (rho * rho), c = 2.0 * drho / rho;
+
+  for (PetscInt a = 0; a < dim; a++) {
+    tr += g[a * dim + a];
+    dtr += dg[a * dim + a];
+  }
+  for (PetscInt a = 0; a < dim; a++)
+    for (PetscInt b = a; b < dim; b++) {
+      PetscReal sig = eta * (g[a * dim + b] + g[b * dim + a]), dsig = eta * (dg[a * dim + b] + dg[b * dim + a]);
+      if (a == b) {
+        sig += -P + eta_v * tr - 2.0 * eta * tr / dim;
+        dsig += -dP + eta_v * dtr - 2.0 * eta * dtr / dim;
+      }
+      dS[SpamSymIndex(dim, a, b)] = (dsig - c * sig) * irho2;
+    }
+  for (PetscInt a = 0; a < dim; a++) dq[a] = -kappa * (dg[dim * dim + a] - c * g[dim * dim + a]) * irho2;
+}
+
+static inline void SpamIactTransportRatesJVP(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, PetscReal d2wr, const PetscReal vi[], const PetscReal vj[], const PetscReal Si[], const PetscReal Sj[], const PetscReal qi[], const PetscReal qj[], const PetscReal ddx[], const PetscReal ddv[], const PetscReal dSi[], const PetscReal dSj[], const PetscReal dqi[], const PetscReal dqj[], PetscReal df[], PetscReal *dde_mech, PetscReal *dde_heat)
+{
+  PetscReal gw[SPAM_MAX_DIM], dgw[SPAM_MAX_DIM], s = 0.0, mech = 0.0, heat = 0.0;
+
+  for (PetscInt a = 0; a < dim; a++) s += dx[a] * ddx[a];
+  for (PetscInt a = 0; a < dim; a++) {
+    gw[a]  = dwr * dx[a];
+    dgw[a] = d2wr * s * dx[a] + dwr * ddx[a];
+  }
+  for (PetscInt a = 0; a < dim; a++) {
+    PetscReal fa = 0.0;
+    for (PetscInt b = 0; b < dim; b++) {
+      PetscInt  k = SpamSymIndex(dim, a, b);
+      PetscReal S = Si[k] + Sj[k], dS = dSi[k] + dSj[k];
+      fa += dS * gw[b] + S * dgw[b];
+      mech += dS * (vi[a] - vj[a]) * gw[b] + S * (ddv[a] * gw[b] + (vi[a] - vj[a]) * dgw[b]);
+    }
+    df[a] = m * fa;
+    heat += (dqi[a] + dqj[a]) * gw[a] + (qi[a] + qj[a]) * dgw[a];
+  }
+  *dde_mech = -0.5 * m * mech;
+  *dde_heat = -m * heat;
+}
+
 #endif

@@ -4,10 +4,13 @@
    table and rule table:
      tangent records of the ghosts                       SpamHaloRefreshBlock (K records of 2 dim + 1)
      d rho_i = sum_j m_j w'_ij/r_ij r_ij . (dx_i - dx_j)  the density pass's pairs (SpamIactDensityJVP)
-     d(P/rho^2)_i = a_rho d rho_i + a_e de_i              the EOS's linear function
-     ghost d(P/rho^2)                                    SpamHaloRefreshBlock (K reals)
+     d(P/rho^2)_i = a_rho d rho_i + a_e de_i, d kT_i     the EOS's linear function and derivatives
+     ghost d rho, d(P/rho^2), d kT                       SpamHaloRefreshBlock (3 K reals)
+     d grad v, d grad T; d(sigma/rho^2), d(Q/rho^2)      viscous or conducting: the gradient pass's pairs
+                                                         (SpamIactGradientsJVP), SpamIactStressJVP
+     their ghosts'                                       SpamHaloRefreshBlock (K nflux reals)
      d(dx/dt) = dv; d(dv/dt), d(de/dt)                   the rates pass's pairs (SpamIactEulerRatesJVP,
-                                                         SpamIactPairForceJVP)
+                                                         SpamIactTransportRatesJVP, SpamIactPairForceJVP)
      per-particle parts                                  each term's ops.jvp (walls, atoms' e, body forces)
    Walls are neighbours of fixed state: their tangent components are zero, yet their density moves with their
    fluid neighbours, so their d rho and d(P/rho^2) enter their partners' rates. Each pair's geometry is formed
@@ -15,6 +18,7 @@
 #include <spam/impl/simimpl.h>
 #include "../interact/continuum.h"
 #include "../interact/md.h"
+#include "../interact/transport.h"
 
 /* Refuses, by name, what has no linearisation: a term without ops.jvp, an EOS without its linear function, a
    kernel or potential without a second derivative. Collective (the same decision on every rank). */
@@ -43,17 +47,18 @@ static inline PetscInt Kind(const SpamRuleTable *rt, SpamPass pass, const PetscI
   return (PetscInt)rt->kind[pass][type[i]][type[j]];
 }
 
-/* d rho of the owned particles, then d(P/rho^2) of owned particles and ghosts into ly->da (K a particle). */
+/* d rho of the owned particles, then (d rho, d(P/rho^2), d kT) of owned particles and ghosts into ly->dd (3 K a
+   particle). */
 static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
 {
   SpamLyapunov     ly = sim->lyap;
   SpamPairTable   *pt = &sim->pairs;
   const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, n = sim->nown, *type = sim->ptype;
   const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
-  PetscReal       *drho = ly->drho, *da = ly->da;
+  PetscReal       *dd = ly->dd;
 
   PetscFunctionBegin;
-  PetscCall(PetscArrayzero(drho, n * K));
+  PetscCall(PetscArrayzero(dd, n * K * 3));
   for (PetscInt q = 0; q < pt->npairs; q++) {
     PetscInt  i = pt->i[q], j = pt->j[q];
     PetscReal dx[SPAM_MAX_DIM], mi, mj;
@@ -65,16 +70,77 @@ static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
       const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
       PetscReal        ddx[SPAM_MAX_DIM];
       for (PetscInt d = 0; d < dim; d++) ddx[d] = ti[d] - tj[d];
-      drho[i * K + k] += SpamIactDensityJVP(dim, mj, dx, pt->dwr[q], ddx);
-      if (q < pt->nsym) drho[j * K + k] += SpamIactDensityJVP(dim, mi, dx, pt->dwr[q], ddx);
+      dd[(i * K + k) * 3] += SpamIactDensityJVP(dim, mj, dx, pt->dwr[q], ddx);
+      if (q < pt->nsym) dd[(j * K + k) * 3] += SpamIactDensityJVP(dim, mi, dx, pt->dwr[q], ddx);
     }
   }
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal ar, ae;
-    sim->eos->linear(sim->eos, sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], x[i * nv + SPAM_E(dim)], &ar, &ae);
-    for (PetscInt k = 0; k < K; k++) da[i * K + k] = ar * drho[i * K + k] + ae * tan[(i * K + k) * nv + SPAM_E(dim)];
+    PetscReal ar, ae, rho = sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], e = x[i * nv + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde;
+    sim->eos->linear(sim->eos, rho, e, &ar, &ae);
+    sim->eos->derivatives(sim->eos, rho, e, &dPdrho, &dPde, &dTdrho, &dTde);
+    for (PetscInt k = 0; k < K; k++) {
+      PetscReal *di = &dd[(i * K + k) * 3], de = tan[(i * K + k) * nv + SPAM_E(dim)];
+      di[1] = ar * di[0] + ae * de;
+      di[2] = dTdrho * di[0] + dTde * de;
+    }
   }
-  PetscCall(SpamHaloRefreshBlock(sim, K, da));
+  PetscCall(SpamHaloRefreshBlock(sim, 3 * K, dd));
+  PetscFunctionReturn(0);
+}
+
+/* Viscous or conducting: the linearised gradients of the owned particles, their linearised sigma/rho^2 and
+   Q/rho^2 (delta P from the EOS's derivatives), and the ghosts'. */
+static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
+{
+  SpamLyapunov     ly = sim->lyap;
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, n = sim->nown, ng = dim * dim + dim, nf = sim->nflux, *type = sim->ptype;
+  const PetscReal *x = sim->rec, *aux = sim->aux, *tm = sim->type_mass, m = sim->mass, *dd = ly->dd;
+  PetscReal       *dgrad = ly->dgrad;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(dgrad, n * K * ng));
+  for (PetscInt q = 0; q < pt->npairs; q++) {
+    PetscInt         i = pt->i[q], j = pt->j[q];
+    const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
+    PetscReal        dx[SPAM_MAX_DIM], r2          = 0.0, r, d2wr, rhoij, mi, mj;
+    if (Kind(&sim->rules, SPAM_PASS_GRADIENTS, type, i, j) != SPAM_PAIR_GRADIENT) continue;
+    for (PetscInt d = 0; d < dim; d++) {
+      dx[d] = x[i * nv + d] - x[j * nv + d];
+      r2 += dx[d] * dx[d];
+    }
+    r     = PetscSqrtReal(r2);
+    d2wr  = (SpamKernelSecond(sim->kernel, r) - pt->dwr[q]) / r2;
+    rhoij = SpamIactPairDensity(sim->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO]);
+    mj    = sim->mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
+    mi    = sim->mass_typed ? tm[type[i]] : m;
+    for (PetscInt k = 0; k < K; k++) {
+      const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv], *di = &dd[(i * K + k) * 3], *dj = &dd[(j * K + k) * 3];
+      PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], drhoij;
+      for (PetscInt d = 0; d < dim; d++) {
+        ddx[d] = ti[d] - tj[d];
+        ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
+      }
+      drhoij = SpamIactPairDensityJVP(sim->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], di[0], dj[0]);
+      SpamIactGradientsJVP(dim, mj, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
+      for (PetscInt c = 0; c < ng; c++) dgrad[(i * K + k) * ng + c] += g[c];
+      if (q < pt->nsym) {
+        if (sim->mass_typed) SpamIactGradientsJVP(dim, mi, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
+        for (PetscInt c = 0; c < ng; c++) dgrad[(j * K + k) * ng + c] += g[c];
+      }
+    }
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    const PetscReal *a = &aux[i * SPAM_NAUX];
+    PetscReal        dPdrho, dPde, dTdrho, dTde;
+    sim->eos->derivatives(sim->eos, a[SPAM_AUX_RHO], x[i * nv + SPAM_E(dim)], &dPdrho, &dPde, &dTdrho, &dTde);
+    for (PetscInt k = 0; k < K; k++) {
+      PetscReal  drho = dd[(i * K + k) * 3], dP = dPdrho * drho + dPde * tan[(i * K + k) * nv + SPAM_E(dim)];
+      PetscReal *fl = &ly->dflux[(i * K + k) * nf];
+      SpamIactStressJVP(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &sim->grad[i * ng], &dgrad[(i * K + k) * ng], drho, dP, fl, fl + sim->nsig);
+    }
+  }
+  PetscCall(SpamHaloRefreshBlock(sim, K * nf, ly->dflux));
   PetscFunctionReturn(0);
 }
 
@@ -84,8 +150,8 @@ static inline void PairJVP(SpamSim sim, PetscInt kind, PetscInt q, PetscInt i, P
 {
   SpamLyapunov     ly = sim->lyap;
   SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim;
-  const PetscReal *x = sim->rec, *aux = sim->aux, *da = ly->da;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, nf = sim->nflux, nsig = sim->nsig;
+  const PetscReal *x = sim->rec, *aux = sim->aux, *dd = ly->dd;
   PetscReal        dwr = 0.0, d2wr = 0.0;
 
   if (kind == SPAM_PAIR_MD) {
@@ -100,19 +166,24 @@ static inline void PairJVP(SpamSim sim, PetscInt kind, PetscInt q, PetscInt i, P
   for (PetscInt k = 0; k < K; k++) {
     const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
     PetscReal       *ds = &drate[(self * K + k) * nv];
-    PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], df[SPAM_MAX_DIM], dde = 0.0;
+    PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], df[SPAM_MAX_DIM], dde = 0.0, dheat = 0.0;
     for (PetscInt d = 0; d < dim; d++) {
       ddx[d] = ti[d] - tj[d];
       ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
     }
     if (kind == SPAM_PAIR_MD) SpamIactPairForceJVP(dim, invm_self, dx, dwr, d2wr, ddx, df);
-    else SpamIactEulerRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], ddx, ddv, da[i * K + k], da[j * K + k], df, &dde);
+    else if (sim->transport) {
+      const PetscReal *fi = &sim->flux[i * nf], *fj = &sim->flux[j * nf], *dfi = &ly->dflux[(i * K + k) * nf], *dfj = &ly->dflux[(j * K + k) * nf];
+      SpamIactTransportRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], fi, fj, fi + nsig, fj + nsig, ddx, ddv, dfi, dfj, dfi + nsig, dfj + nsig, df, &dde, &dheat);
+    } else
+      SpamIactEulerRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], ddx, ddv, dd[(i * K + k) * 3 + 1], dd[(j * K + k) * 3 + 1], df, &dde);
+    /* the heat goes from one member to the other: + for i, - for j, as fsign */
     for (PetscInt d = 0; d < dim; d++) ds[SPAM_V(dim) + d] += fsign * df[d];
-    ds[SPAM_E(dim)] += dde;
+    ds[SPAM_E(dim)] += dde + fsign * dheat;
     if (other >= 0) {
       PetscReal *dt = &drate[(other * K + k) * nv];
       for (PetscInt d = 0; d < dim; d++) dt[SPAM_V(dim) + d] -= fsign * df[d];
-      dt[SPAM_E(dim)] += dde;
+      dt[SPAM_E(dim)] += dde - fsign * dheat;
     }
   }
 }
@@ -129,9 +200,10 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
 
   PetscFunctionBegin;
   if (ly->jcap < ntot) {
-    PetscCall(PetscFree3(ly->tan, ly->drho, ly->da));
+    PetscInt ng = sim->transport ? dim * dim + dim : 0, nf = sim->transport ? sim->nflux : 0;
+    PetscCall(PetscFree4(ly->tan, ly->dd, ly->dgrad, ly->dflux));
     ly->jcap = ntot + ntot / 4 + 1;
-    PetscCall(PetscMalloc3(ly->jcap * K * nv, &ly->tan, ly->jcap * K, &ly->drho, ly->jcap * K, &ly->da));
+    PetscCall(PetscMalloc4(ly->jcap * K * nv, &ly->tan, ly->jcap * K * 3, &ly->dd, ly->jcap * K * ng, &ly->dgrad, ly->jcap * K * nf, &ly->dflux));
   }
   tan = ly->tan;
   /* the owned tangent records (walls and atoms' e are outside phase space: zero), then the ghosts' */
@@ -143,7 +215,8 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
       }
   PetscCall(SpamHaloRefreshBlock(sim, K * nv, tan));
   if (sim->has_fluid) PetscCall(DensityJVP(sim, tan));
-  else PetscCall(PetscArrayzero(ly->da, ntot * K));
+  else PetscCall(PetscArrayzero(ly->dd, ntot * K * 3));
+  if (sim->transport) PetscCall(GradientsJVP(sim, tan));
 
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt k = 0; k < K; k++) {

@@ -600,7 +600,7 @@ PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *lyp)
   PetscCall(PetscFree(ly->series_t));
   PetscCall(PetscFree(ly->series));
   PetscCall(PetscFree4(ly->up, ly->fp, ly->fm, ly->rate));
-  PetscCall(PetscFree3(ly->tan, ly->drho, ly->da));
+  PetscCall(PetscFree4(ly->tan, ly->dd, ly->dgrad, ly->dflux));
   PetscCall(SpamStatsDestroy(&ly->first));
   PetscCall(SpamStatsDestroy(&ly->total));
   PetscCall(SpamStatsDestroy(&ly->compress));

@@ -47,8 +47,9 @@ struct _p_SpamLyapunov {
   PetscReal *up, *fp, *fm, *rate; /* perturbed states and their rates (stride nstate); tangent rates */
   PetscInt64 jvp_evals;           /* fd: RHS evaluations of perturbed states; exact: linearised products (one a vector) */
   PetscReal  jvp_seconds;         /* wall time of the products alone (the base state's RHS excluded) */
-  PetscInt   jcap;                /* exact: tangent records (K nvar), d rho and d(P/rho^2) (K) of owned and ghosts */
-  PetscReal *tan, *drho, *da;
+  PetscInt   jcap;                /* exact, for owned particles and ghosts: K tangent records (nvar), K (d rho, d(P/rho^2), d kT), */
+  PetscReal *tan;                 /* K linearised gradients (owned only) and K linearised fluxes sigma/rho^2, Q/rho^2 (nflux) */
+  PetscReal *dd, *dgrad, *dflux;
   PetscBool  jvp_check;     /* test hook: the exact product against the centred difference at every RHS evaluation */
   PetscReal  jvp_check_err; /* ... the largest |J delta - fd| / |J delta| over the vectors and the evaluations */
 
