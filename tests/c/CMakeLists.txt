@@ -16,6 +16,8 @@ endfunction()
 
 spam_c_test(test_kernels)
 spam_add_test(kernels 1 test_kernels)
+spam_c_test(test_linearised)
+spam_add_test(linearised 1 test_linearised)
 
 spam_c_test(test_lattice_density)
 spam_add_test(lattice_density 1 test_lattice_density)
