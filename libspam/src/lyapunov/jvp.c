@@ -146,11 +146,11 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
 
 /* One member's (self's) linearised pair rates for all K vectors, added to drate with fsign on the forces (+1 for
    i, -1 for j); other >= 0 (one mass) gives the partner -delta f and the same delta de in the same sweep. */
-static inline void PairJVP(SpamSim sim, PetscInt kind, PetscInt q, PetscInt i, PetscInt j, PetscInt self, PetscInt other, const PetscReal dx[], PetscReal r, PetscReal m_other, PetscReal invm_self, PetscReal fsign, const PetscReal tan[], PetscReal drate[])
+static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, PetscInt q, PetscInt i, PetscInt j, PetscInt self, PetscInt other, const PetscReal dx[], PetscReal r, PetscReal m_other, PetscReal invm_self, PetscReal fsign, const PetscReal tan[], PetscReal drate[])
 {
   SpamLyapunov     ly = sim->lyap;
   SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, nf = sim->nflux, nsig = sim->nsig;
+  const PetscInt   K = ly->K, nv = 2 * dim + 1, nf = sim->nflux, nsig = sim->nsig;
   const PetscReal *x = sim->rec, *aux = sim->aux, *dd = ly->dd;
   PetscReal        dwr = 0.0, d2wr = 0.0;
 
@@ -188,15 +188,40 @@ static inline void PairJVP(SpamSim sim, PetscInt kind, PetscInt q, PetscInt i, P
   }
 }
 
+/* The linearised rates pass over the pair table, for a constant dim (compiled once per dimension, loops
+   unrolled, as the RHS's own passes). */
+static inline void RatesPairsJVP(SpamSim sim, const PetscInt dim, const PetscReal tan[], PetscReal rate[])
+{
+  SpamPairTable   *pt = &sim->pairs;
+  const PetscInt   nv = 2 * dim + 1, *type = sim->ptype;
+  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
+
+  for (PetscInt q = 0; q < pt->npairs; q++) {
+    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->rules, SPAM_PASS_RATES, type, i, j);
+    PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
+    if (kind == SPAM_PAIR_NONE) continue;
+    for (PetscInt d = 0; d < dim; d++) {
+      dx[d] = x[i * nv + d] - x[j * nv + d];
+      r2 += dx[d] * dx[d];
+    }
+    r  = PetscSqrtReal(r2);
+    mj = sim->mass_typed ? tm[type[j]] : m;
+    mi = sim->mass_typed ? tm[type[i]] : m;
+    if (!sim->mass_typed) PairJVP(sim, dim, kind, q, i, j, i, q < pt->nsym ? j : -1, dx, r, m, 1.0 / m, 1.0, tan, rate);
+    else {
+      PairJVP(sim, dim, kind, q, i, j, i, -1, dx, r, mj, 1.0 / mi, 1.0, tan, rate);
+      if (q < pt->nsym) PairJVP(sim, dim, kind, q, i, j, j, -1, dx, r, mi, 1.0 / mj, -1.0, tan, rate);
+    }
+  }
+}
+
 /* rate[(p K + k) nv + c] = (J(u) delta_k) of owned particle p, component c, for the state u whose RHS was just
    evaluated (its tables are current). Collective (ghost refreshes). */
 PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal rate[])
 {
-  SpamLyapunov     ly = sim->lyap;
-  SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, dim = sim->dim, n = sim->nown, ntot = n + sim->halo.nghost, *type = sim->ptype;
-  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
-  PetscReal       *tan;
+  SpamLyapunov   ly = sim->lyap;
+  const PetscInt K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, dim = sim->dim, n = sim->nown, ntot = n + sim->halo.nghost, *type = sim->ptype;
+  PetscReal     *tan;
 
   PetscFunctionBegin;
   if (ly->jcap < ntot) {
@@ -227,25 +252,11 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
       }
       rp[SPAM_E(dim)] = 0.0;
     }
-  for (PetscInt q = 0; q < pt->npairs; q++) {
-    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->rules, SPAM_PASS_RATES, type, i, j);
-    PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
-    if (kind == SPAM_PAIR_NONE) continue;
-    for (PetscInt d = 0; d < dim; d++) {
-      dx[d] = x[i * nv + d] - x[j * nv + d];
-      r2 += dx[d] * dx[d];
-    }
-    r  = PetscSqrtReal(r2);
-    mj = sim->mass_typed ? tm[type[j]] : m;
-    mi = sim->mass_typed ? tm[type[i]] : m;
-    if (!sim->mass_typed) PairJVP(sim, kind, q, i, j, i, q < pt->nsym ? j : -1, dx, r, m, 1.0 / m, 1.0, tan, rate);
-    else {
-      PairJVP(sim, kind, q, i, j, i, -1, dx, r, mj, 1.0 / mi, 1.0, tan, rate);
-      if (q < pt->nsym) PairJVP(sim, kind, q, i, j, j, -1, dx, r, mi, 1.0 / mj, -1.0, tan, rate);
-    }
-  }
+  if (dim == 2) RatesPairsJVP(sim, 2, tan, rate);
+  else if (dim == 3) RatesPairsJVP(sim, 3, tan, rate);
+  else RatesPairsJVP(sim, 1, tan, rate);
   for (PetscInt t = 0; t < sim->nterms; t++) PetscCall((*sim->terms[t]->ops.jvp)(sim->terms[t], sim, K, tan, rate));
-  ly->jvp_evals += K;                /* one linearised product per vector */
-  sim->pair_evals += K * pt->npairs; /* and its pair work, beside the RHS's */
+  ly->jvp_evals += K;                       /* one linearised product per vector */
+  sim->pair_evals += K * sim->pairs.npairs; /* and its pair work, beside the RHS's */
   PetscFunctionReturn(0);
 }
