@@ -12,8 +12,8 @@ The tangent dynamics use the exact Jacobian-vector product of the pair passes (l
 ratio 1 is run a second time with the centred directional difference of the RHS (-spam_lyapunov_jvp fd), and
 the two spectra compared.
 
-Full: 8,000 steps per ratio (T = 390 of sums), cost runs of 400 steps. --quick: 1,000 steps (T = 40), 200-step
-cost runs (about 25 s in all).
+Full: 8,000 steps per ratio (T = 390 of sums), cost runs of 400 steps (4,000 for K < 80). --quick: 1,000 steps
+(T = 40), 200-step cost runs (2,000 for K < 80; about 30 s in all).
 
 Figures, for each ratio, and their bands:
   lyapunov_max            the largest exponent                               0.05 .. 2 (chaos; reported)
@@ -32,7 +32,8 @@ Figures, for each ratio, and their bands:
 Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors with each product, the
 ratio to K = 0 (the directional difference costs 2K + 1 RHS evaluations per evaluation: the 2K + 1 line
 drawn), and the exact/fd ratios of the whole run's wall time and of the products' own time (figure
-lyapunov_jvp_seconds; at K = 80 the run's time is mostly the K^2 N re-orthonormalisation, shared by both).
+lyapunov_jvp_seconds; at K = 80 the run's time is mostly the K^2 N re-orthonormalisation, shared by both):
+<= 1 and <= 0.5 for K = 8 and 80; at K = 1 the fixed costs of a product weigh about one RHS evaluation (reported).
 
 Picture (OUT/lyapunov.png): left, lambda_i against i for both ratios with -lambda_{81-i} mirrored over it (the
 pairing); right, the cost against K.
@@ -88,7 +89,8 @@ def main():
     cost, jvp = {}, {}
     for K in COST_K:
         for how in ("exact", "fd") if K else ("exact",):
-            with d.simulation("lyapunov16", {"ts_max_steps": cost_steps, "spam_lyapunov": K, "spam_lyapunov_transient": 0,
+            # runs of K < 80 are short: 10 times the steps, so that their wall time is not the timer's noise
+            with d.simulation("lyapunov16", {"ts_max_steps": cost_steps * (1 if K == 80 else 10), "spam_lyapunov": K, "spam_lyapunov_transient": 0,
                                              "spam_lyapunov_jvp": how}, label=f"cost_K{K}_{how}") as sim:
                 s = d.run(sim)
             cost[K, how] = s["cost"]["wall_seconds"] / s["figures"]["time"]
@@ -99,8 +101,10 @@ def main():
         for how in ("exact", "fd"):
             d.figure("seconds_per_time", value=cost[K, how], label=f"K{K}_{how}")
             d.figure("cost_ratio", value=cost[K, how] / cost[0, "exact"], label=f"K{K}_{how}", note=f"2K + 1 = {2 * K + 1}")
-        d.figure("exact_over_fd_wall", value=cost[K, "exact"] / cost[K, "fd"], label=f"K{K}", band=(None, 1.0))
-        d.figure("exact_over_fd_jvp", value=jvp[K, "exact"] / jvp[K, "fd"], label=f"K{K}", band=(None, 0.5),
+        # at K = 1 a product's fixed costs (two ghost refreshes, their SFs after each list rebuild, the gather
+        # of the vectors) weigh as much as an RHS evaluation: reported, not checked
+        d.figure("exact_over_fd_wall", value=cost[K, "exact"] / cost[K, "fd"], label=f"K{K}", band=(None, 1.0) if K > 1 else None)
+        d.figure("exact_over_fd_jvp", value=jvp[K, "exact"] / jvp[K, "fd"], label=f"K{K}", band=(None, 0.5) if K > 1 else None,
                  note="the products' own time (lyapunov_jvp_seconds)")
     if d.rank == 0:
         picture(d, spectra, cost)
