@@ -347,7 +347,7 @@ spam_add_test(thermostat_nosehoover_n2 2 check_figures ${DENSE} -spam_thermostat
 # by type and region: the atoms of the lower half of a hybrid strip (fluid untouched), E + R to RK4 accuracy
 spam_add_test(thermostat_region 1 check_figures ${P36H} -spam_thermostat nosehoover -spam_thermostat_T 0.02 -spam_thermostat_types atom -spam_thermostat_region 0,6 -ts_dt 0.025 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-7")
 spam_bad(thermostat_kind "-spam_thermostat" -spam_thermostat berendsen)
-spam_bad(thermostat_types "-spam_thermostat_types: unknown type 'gas'" -spam_thermostat isokinetic -spam_thermostat_types atom,gas)
+spam_bad(thermostat_types "-spam_thermostat_types: unknown particle type 'gas' (the types of -spam_types are fluid, atom, wall)" -spam_thermostat isokinetic -spam_thermostat_types atom,gas)
 spam_bad(thermostat_tau "-spam_thermostat_tau must be positive" -spam_thermostat nosehoover -spam_thermostat_tau 0)
 # The dense fluid's MD pressure (virial) and energy per particle after t = 10 of isokinetic equilibration and 10 of
 # NVE: 5.18 and 1.506 at the kT = 1.045 the switch-off left (the seed's expansions give 5.16 and 1.51 there).
@@ -366,6 +366,38 @@ add_test(NAME hybrid_limit_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh 
 add_test(NAME hybrid_limit_spam COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_spam.state 100 -- ${HYBPURE} -- ${HYB} -spam_lattice_atom_strip 100,101 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(hybrid_limit_md hybrid_limit_spam PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 spam_bad(lattice_strip "-spam_lattice_atom_strip takes y0,y1 with y0 < y1" -spam_lattice_atom_strip 3,1)
+# Particle types as data (model/types.c): a binary MD mixture of the built-in atoms and a user-named species,
+# share/scenes/binary_md.opts (masses 1 and 2, sigma 1, 1.1 across, 1.2). 2000 RK4 steps of dt = 0.001 conserve
+# E to 2.0e-9 (measured) and the momentum to 4e-14; swapping the species' labels (the heavy, large ones named atom,
+# the others a user-named xenon: every number the same) gives the same state bit for bit; 2 ranks the serial state
+# to rounding.
+set(BINMD -options_file ${SPAM_SCENES}/binary_md.opts)
+set(BINMD_SWAP -options_file ${CMAKE_CURRENT_SOURCE_DIR}/options/binary_md_swapped.opts)
+spam_add_test(types_binary_md 1 check_figures ${BINMD} -check "energy_drift_rel<=1e-8,momentum_max<=1e-12")
+add_test(NAME types_binary_md_swap COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/types_binary_md.state 200 -- ${BINMD} -- ${BINMD_SWAP} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(types_binary_md_swap PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1" FIXTURES_SETUP types_binary)
+spam_add_test(types_binary_md_n2 2 test_regression ${BINMD} -steps 200 -rtol 1e-10 -compare ${CMAKE_CURRENT_BINARY_DIR}/types_binary_md.state)
+set_tests_properties(types_binary_md_n2 PROPERTIES FIXTURES_REQUIRED types_binary)
+# the particles scene: the first frame as extended XYZ, read back by its type column and by the species names alone
+add_test(NAME types_particles_file COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/types_particles_file.sh $<TARGET_FILE:spam_driver> $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR} ${SPAM_SCENES}/binary_md.opts WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(types_particles_file PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+# the default list is the built-in three: naming it changes nothing (bit for bit against the pinned MD state)
+spam_add_test(types_default_list 1 test_regression ${P36} -spam_model md -spam_potential kernel -ts_type leapfrog -spam_types fluid,atom,wall -steps 100 -rtol 0 -compare ${REGDIR}/md_leapfrog.state)
+# a user-named type of class atom, with the atoms' mass and potential, is the atom: the pure MD run bit for bit
+spam_add_test(types_alias_atom 1 test_regression ${P36} -spam_model md -spam_potential kernel -ts_type leapfrog -spam_types fluid,atom,wall,ar -spam_type_ar_class atom -spam_lattice_type ar -steps 100 -rtol 0 -compare ${REGDIR}/md_leapfrog.state)
+# bad types: the option and the allowed values named
+spam_bad(types_class_missing "-spam_type_argon_class: the type argon of -spam_types needs its behaviour class, fluid, atom or wall" -spam_types fluid,atom,wall,argon)
+spam_bad(types_class_unknown "-spam_type_argon_class: unknown class 'gas' (the classes are fluid, atom or wall)" -spam_types fluid,atom,wall,argon -spam_type_argon_class gas)
+spam_bad(types_builtin_first "-spam_types atom,fluid: the list starts with the built-in types fluid,atom,wall" -spam_types atom,fluid)
+spam_bad(types_name_chars "the type name 'ar_1' has a '_'" -spam_types fluid,atom,wall,ar_1)
+spam_bad(types_name_twice "the type argon is named twice" -spam_types fluid,atom,wall,argon,argon)
+spam_bad(types_builtin_class "-spam_type_atom_class: the built-in type atom is its own class" -spam_type_atom_class fluid)
+spam_bad(types_class_unknown_type "-spam_type_xenon_class: unknown particle type 'xenon' (the types of -spam_types are fluid, atom, wall)" -spam_type_xenon_class atom)
+spam_bad(types_pair_unknown "-spam_potential_atom:xenon_sigma: unknown particle type 'xenon' (the types of -spam_types are fluid, atom, wall, argon)" -spam_types fluid,atom,wall,argon -spam_type_argon_class atom -spam_potential_atom:xenon_sigma 2)
+spam_bad(types_pair_potential "Unknown pair potential -spam_potential_atom:argon lj: use kernel or quartic" -spam_types fluid,atom,wall,argon -spam_type_argon_class atom -spam_potential_atom:argon lj)
+spam_bad(types_pair_twice "-spam_potential_atom:argon and -spam_potential_argon:atom name one pair" -spam_types fluid,atom,wall,argon -spam_type_argon_class atom -spam_potential_atom:argon quartic -spam_potential_argon:atom quartic)
+spam_bad(types_strip "-spam_lattice_strip_type: unknown particle type 'xenon' (the types of -spam_types are fluid, atom, wall)" -spam_lattice_atom_strip 1,2 -spam_lattice_strip_type xenon)
+spam_bad(types_rule "-spam_rule_rates: unknown particle type 'xenon' (the types of -spam_types are fluid, atom, wall, argon)" -spam_types fluid,atom,wall,argon -spam_type_argon_class atom -spam_rule_rates atom:xenon=md)
 # Checkpoint and restart (io/checkpoint.c): a run of N steps against a run of N/2 steps that writes a checkpoint,
 # restarted from it for the rest; the final states (every slot of every record, by id) and with --figures the
 # summaries' figures and series agree bit for bit on the ranks that wrote the checkpoint, to rounding on another

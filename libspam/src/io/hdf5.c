@@ -21,7 +21,8 @@
        internal_energy     float64 [N]     specific internal energy e
        density             float64 [N]     the density sum at this state
        id                  int64   [N]     the particle's id, unique and fixed for the run
-       type                int32   [N]     0 smoothed particle, 1 MD atom, 2 wall particle (SpamParticleType)
+       type                int32   [N]     0 smoothed particle, 1 MD atom, 2 wall particle (SpamParticleType), 3, ...
+                                           the user-named types of -spam_types (root attribute types: their names)
        wall_group          int32   [N]     a wall particle's wall (1, 2, ...), 0 for the others
      /vertices  int64 [N][1], 0 .. N-1: the XDMF sidecar's Polyvertex connectivity (readers such as meshio need
        one), written with the first frame; a later frame with another N carries its own /frame_K/vertices
@@ -92,6 +93,11 @@ static PetscErrorCode WriteMetadata(SpamSim sim, PetscViewer viewer)
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "model", PETSC_STRING, model));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "potential", PETSC_STRING, sim->potential_type));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "scene", PETSC_STRING, sim->scene_type));
+  if (sim->rules.ntypes > SPAM_NTYPES) { /* the names of the type numbers, with user-named types (-spam_types) */
+    char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
+    PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
+    PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "types", PETSC_STRING, list));
+  }
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "name", PETSC_STRING, sim->run_name));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
   PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "options", PETSC_STRING, all));

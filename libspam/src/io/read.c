@@ -179,7 +179,7 @@ static PetscBool XYZKey(const char line[], const char key[], char val[], size_t 
   return PETSC_FALSE;
 }
 
-static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, SpamParticleData **out, SpamParticleBox *box)
+static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, const SpamRuleTable *rt, SpamParticleData **out, SpamParticleBox *box)
 {
   FILE             *fp;
   char             *line = NULL, val[1024];
@@ -300,6 +300,8 @@ static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, S
     else if (col[C_SPECIES] >= 0) {
       const char *s = words[col[C_SPECIES]];
       p->type[k]    = !strcmp(s, "wall") ? SPAM_TYPE_WALL : (!strcmp(s, "atom") ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID);
+      for (PetscInt t = SPAM_NTYPES; rt && t < rt->ntypes; t++) /* the user-named types of -spam_types by name; other species are fluid */
+        if (!strcmp(s, rt->name[t])) p->type[k] = t;
     }
     if (col[C_GROUP] >= 0) p->group[k] = (PetscInt)strtol(words[col[C_GROUP]], NULL, 10);
   }
@@ -310,7 +312,7 @@ static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, S
 }
 
 /* One frame of file into *out on rank 0 (the other ranks: no particles), the box known to every rank. */
-PetscErrorCode SpamParticleFileRead(MPI_Comm comm, const char file[], PetscInt frame, PetscInt dim, SpamParticleData **out, SpamParticleBox *box)
+PetscErrorCode SpamParticleFileRead(MPI_Comm comm, const char file[], PetscInt frame, PetscInt dim, const SpamRuleTable *rt, SpamParticleData **out, SpamParticleBox *box)
 {
   PetscMPIInt    rank, size;
   size_t         len;
@@ -328,10 +330,10 @@ PetscErrorCode SpamParticleFileRead(MPI_Comm comm, const char file[], PetscInt f
   *out = NULL;
   if (size == 1) { /* the reader's own message, straight */
     if (h5) PetscCall(ReadH5(file, frame, dim, out, box));
-    else PetscCall(ReadXYZ(file, frame, dim, out, box));
+    else PetscCall(ReadXYZ(file, frame, dim, rt, out, box));
     PetscFunctionReturn(0);
   }
-  if (!rank) ierr = h5 ? ReadH5(file, frame, dim, out, box) : ReadXYZ(file, frame, dim, out, box);
+  if (!rank) ierr = h5 ? ReadH5(file, frame, dim, out, box) : ReadXYZ(file, frame, dim, rt, out, box);
   PetscCallMPI(MPI_Bcast(&ierr, 1, MPI_INT, 0, comm));
   PetscCheck(!ierr, comm, ierr, "Reading -spam_particles_file %s failed (rank 0's message above)", file);
   if (rank) PetscCall(SpamParticleDataCreate(dim, 0, out));

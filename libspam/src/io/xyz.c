@@ -4,8 +4,8 @@
      Lattice="Lx 0 0 0 Ly 0 0 0 Lz" Origin="lox loy loz" pbc="T T F" Properties=species:S:1:pos:R:3:velo:R:3:
        id:I:1:type:I:1:wall_group:I:1:internal_energy:R:1:density:R:1 Time=t step=s energy_kinetic=...
        energy_internal=... energy_potential=... energy_total=... (on one line)
-     one line per particle: species (fluid, atom or wall), the wrapped position (the HDF5 output's position),
-     velocity, id, type (0, 1, 2), wall group, e and density, reals with 17 significant digits
+     one line per particle: species (fluid, atom, wall or a -spam_types name), the wrapped position (the HDF5 output's position),
+     velocity, id, type (0, 1, 2, ... in the order of -spam_types), wall group, e and density, reals with 17 significant digits
    The box is padded to 3D: a dimension beyond dim gets origin 0, length 1 and pbc F (the particles sit at 0).
    Rank 0 writes FILE.part and renames it to FILE when the run finishes; a failed run leaves neither. */
 #include "output.h"
@@ -75,8 +75,7 @@ PetscErrorCode SpamOutputXYZOpen(SpamSim sim, const char file[], const char orig
 
 static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt N, const PetscReal *rec, const PetscInt *perm)
 {
-  static const char *species[] = {"fluid", "atom", "wall"};
-  PetscInt           dim       = sim->dim;
+  PetscInt dim = sim->dim;
 
   fprintf(fp, "%" PetscInt_FMT "\nLattice=\"", N);
   for (PetscInt d = 0; d < 3; d++)
@@ -90,7 +89,7 @@ static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt
     const PetscReal *r    = &rec[perm[q] * R_N];
     int              type = (int)r[R_TYPE];
 
-    fprintf(fp, "%s", type >= 0 && type < 3 ? species[type] : "other");
+    fprintf(fp, "%s", type >= 0 && type < sim->rules.ntypes ? sim->rules.name[type] : "other"); /* the names of -spam_types */
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_X + c]);
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_V + c]);
     fprintf(fp, " %.0f %d %.0f %.17g %.17g\n", (double)r[R_ID], type, (double)r[R_GROUP], (double)r[R_E], (double)r[R_RHO]);

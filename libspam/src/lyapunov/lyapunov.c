@@ -83,8 +83,8 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
     PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
     PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
     for (PetscInt p = 0; p < n; p++) {
-      if (type[p] == SPAM_TYPE_FLUID) loc[0]++;
-      if (type[p] == SPAM_TYPE_ATOM) loc[1]++;
+      if (SpamTypeClass(sim, type[p]) == SPAM_TYPE_FLUID) loc[0]++;
+      if (SpamTypeClass(sim, type[p]) == SPAM_TYPE_ATOM) loc[1]++;
     }
     PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   }
@@ -103,7 +103,7 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
   PetscCall(PetscStrcmp(sim->eos_type, "ideal", &ideal));
   if (sim->transport || sim->artvisc) PetscCall(PetscStrncpy(ly->compress_why, "viscosity, heat conduction or artificial viscosity make the rates depend on v and e beyond the Euler form", sizeof(ly->compress_why)));
   else if (sim->has_atoms && sim->has_fluid) PetscCall(PetscStrncpy(ly->compress_why, "a hybrid of atoms and smoothed particles", sizeof(ly->compress_why)));
-  else if (sim->type_present[SPAM_TYPE_WALL]) PetscCall(PetscStrncpy(ly->compress_why, "wall particles", sizeof(ly->compress_why)));
+  else if (SpamTypeClassPresent(sim, SPAM_TYPE_WALL)) PetscCall(PetscStrncpy(ly->compress_why, "wall particles", sizeof(ly->compress_why)));
   else if (sim->has_fluid && sim->eos->energy_dependent && !ideal) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "-spam_eos %s (only the ideal gas and energy-free pressures are done)", sim->eos_type));
   for (PetscInt t = 0; t < sim->nterms && !ly->compress_why[0]; t++) {
     PetscBool known = PETSC_FALSE;
@@ -187,7 +187,7 @@ static PetscErrorCode SumLogDensity(SpamSim sim, const PetscReal u[], PetscReal 
   if (sim->lyap->compress_why[0] || sim->lyap->compress_factor == 0.0) PetscFunctionReturn(0);
   PetscCall(SpamPipelineObserveDensity(sim, u));
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (sim->ptype[p] == SPAM_TYPE_FLUID) loc += PetscLogReal(sim->obs.rho[p]);
+    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID) loc += PetscLogReal(sim->obs.rho[p]);
   PetscCall(MPIU_Allreduce(&loc, S, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
 }
@@ -358,7 +358,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   for (PetscInt p = 0; p < sim->nown && !sim->keep_tangent; p++) /* a restart keeps the checkpoint's vectors */
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) {
-        PetscBool out                    = (PetscBool)(sim->ptype[p] == SPAM_TYPE_WALL || (sim->ptype[p] == SPAM_TYPE_ATOM && c == SPAM_E(sim->dim)));
+        PetscBool out                    = (PetscBool)(SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->dim)));
         u[p * bs + ly->off + k * nv + c] = out ? 0.0 : Hash01(sim->seed, id[p], k, c);
       }
   PetscCall(PetscMalloc1(K, &logdiag));

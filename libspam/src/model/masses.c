@@ -5,20 +5,19 @@
    (interact/continuum.h states how m_i and m_j enter). */
 #include <spam/impl/simimpl.h>
 
-static const char *const MassOption[SPAM_NTYPES] = {"-spam_mass_fluid", "-spam_mass_atom", "-spam_mass_wall"};
-
 PetscErrorCode SpamMassesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
   PetscBool flg;
 
   PetscFunctionBegin;
-  for (PetscInt t = 0; t < SPAM_NTYPES; t++) {
-    char      help[128];
+  for (PetscInt t = 0; t < sim->rules.ntypes; t++) { /* -spam_mass_NAME, every type of -spam_types */
+    char      help[128], opt[64];
     PetscReal m = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
-    PetscCall(PetscSNPrintf(help, sizeof(help), "Mass of the %s particles (default -spam_mass)", SpamParticleTypeNames[t]));
-    PetscCall(PetscOptionsReal(MassOption[t], help, "SpamSimSetFromOptions", m, &m, &flg));
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_mass_%s", sim->rules.name[t]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Mass of the %s particles (default -spam_mass)", sim->rules.name[t]));
+    PetscCall(PetscOptionsReal(opt, help, "SpamSimSetFromOptions", m, &m, &flg));
     if (flg) {
-      PetscCheck(m > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The mass %s must be positive, got %g", MassOption[t], (double)m);
+      PetscCheck(m > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The mass %s must be positive, got %g", opt, (double)m);
       sim->type_mass_given[t] = m;
     }
   }
@@ -39,7 +38,7 @@ PetscErrorCode SpamMassesSetUp(SpamSim sim)
 {
   PetscFunctionBegin;
   sim->mass_typed = sim->mass_typed_always;
-  for (PetscInt t = 0; t < SPAM_NTYPES; t++) {
+  for (PetscInt t = 0; t < sim->rules.ntypes; t++) {
     sim->type_mass[t] = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
     if (sim->type_mass[t] != sim->type_mass[0]) sim->mass_typed = PETSC_TRUE;
   }
@@ -50,5 +49,5 @@ PetscErrorCode SpamMassesSetUp(SpamSim sim)
 /* The mass of a particle of type t (carriers of global slots have none). */
 PetscReal SpamMassOfType(SpamSim sim, PetscInt t)
 {
-  return t >= 0 && t < SPAM_NTYPES ? sim->type_mass[t] : 0.0;
+  return t >= 0 && t < sim->rules.ntypes ? sim->type_mass[t] : 0.0;
 }

@@ -45,7 +45,7 @@ static PetscErrorCode FluidMeans(SpamSim sim, SpamObservation *o, PetscReal mean
   PetscCall(SpamPipelineObserveDensity(sim, o->u));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal Prho2, P, kT;
-    if (sim->ptype[p] != SPAM_TYPE_FLUID) continue;
+    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_FLUID) continue;
     (void)sim->eos->state(sim->eos, sim->obs.rho[p], o->u[p * sim->nstate + SPAM_E(sim->dim)], &Prho2, &P, &kT);
     loc[0] += kT;
     loc[1] += P;

@@ -25,8 +25,8 @@ static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &o->u[p * bs];
-    if (sim->ptype[p] != SPAM_TYPE_ATOM) continue;
-    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->type_mass[SPAM_TYPE_ATOM] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
+    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_ATOM) continue;
+    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->type_mass[sim->ptype[p]] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     loc[1] += 1.0;
   }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));

@@ -50,7 +50,7 @@ static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservat
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal v2 = 0.0;
-    if (sim->ptype[p] == SPAM_TYPE_WALL) continue;
+    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
     for (PetscInt d = 0; d < sim->dim; d++) v2 += PetscSqr(o->u[p * sim->nstate + SPAM_V(sim->dim) + d]);
     loc[1] = PetscMax(loc[1], v2);
   }

@@ -63,7 +63,7 @@ static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal y = u[p * bs + dir] + sim->offset[p * dim + dir];
     PetscInt  b = (PetscInt)PetscFloorReal((y - lo) / (hi - lo) * B);
-    if (sim->ptype[p] != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
+    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
     w->prof_count[b] += 1.0;
     w->prof_T[b] += sim->obs.T[p];
     w->prof_vx[b] += u[p * bs + SPAM_V(dim)];
@@ -141,7 +141,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   PetscCall(PetscArrayzero(loc, nv));
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs], *lp = &u[p * bs + sim->nvar];
-    if (sim->ptype[p] == SPAM_TYPE_WALL) {
+    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) {
       PetscInt g = sim->pgroup[p] - 1;
       if (g < 0 || g >= G) continue;
       loc[g] += lp[SPAM_LEDGER_HEAT(dim)];
@@ -158,7 +158,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
         v2 += up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
         loc[2 * G + G * dim + 2 + d] += m * up[SPAM_V(dim) + d];
       }
-      loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (sim->ptype[p] == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
+      loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
       if (sim->has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
     }
   }

@@ -127,14 +127,14 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
   sim->stage_eos_invalid = 0;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
-    if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && sim->ptype[i] == SPAM_TYPE_FLUID) {
+    if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_FLUID) {
       if (!sim->stage_eos_invalid++) {
         sim->stage_eos_invalid_index = i;
         sim->stage_eos_invalid_rho   = a[SPAM_AUX_RHO];
         sim->stage_eos_invalid_e     = e;
       }
     }
-    if (sim->ptype[i] != SPAM_TYPE_FLUID) continue;
+    if (SpamTypeClass(sim, sim->ptype[i]) != SPAM_TYPE_FLUID) continue;
     sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));
     sim->stage_rhomin = PetscMin(sim->stage_rhomin, a[SPAM_AUX_RHO]);
   }
@@ -200,8 +200,9 @@ static inline void PairRates(SpamSim sim, const PetscInt dim, PetscInt kind, Pet
   const PetscReal *x = sim->rec, *aux = sim->aux;
 
   if (kind == SPAM_PAIR_MD) {
-    PetscReal phi, dphi, r = PairDistance(dim, dx);
-    sim->potential->eval(sim->potential, r, &phi, &dphi);
+    PetscReal     phi, dphi, r = PairDistance(dim, dx);
+    SpamPotential pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]); /* -spam_potential unless the pair has its own */
+    pot->eval(pot, r, &phi, &dphi);
     SpamIactPairForce(dim, invm_self, dx, dphi / r, f);
   } else if (sim->transport) {
     const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
@@ -229,9 +230,9 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fi
   const PetscReal *x = sim->rec, m = sim->mass, invm = 1.0 / sim->mass, *tm = sim->type_mass;
   const PetscInt  *type  = sim->ptype;
   const PetscBool  typed = sim->mass_typed;
-  PetscReal        invtm[SPAM_NTYPES];
+  PetscReal        invtm[SPAM_MAX_TYPES];
 
-  for (PetscInt t = 0; t < SPAM_NTYPES; t++) invtm[t] = 1.0 / tm[t];
+  for (PetscInt t = 0; t < sim->rules.ntypes; t++) invtm[t] = 1.0 / tm[t];
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->rules, SPAM_PASS_RATES, fixed, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
@@ -343,15 +344,17 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     for (PetscInt i = 0; i < n; i++)
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
-        PetscInt  j = nbr[q];
-        PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, r, s;
+        PetscInt      j = nbr[q];
+        PetscReal     dx[SPAM_MAX_DIM], r2 = 0.0, phi, dphi, r, s;
+        SpamPotential pot;
         for (PetscInt d = 0; d < dim; d++) {
           dx[d] = x[i * nvar + d] - x[j * nvar + d];
           r2 += dx[d] * dx[d];
         }
         if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
-        r = PairDistance(dim, dx);
-        sim->potential->eval(sim->potential, r, &phi, &dphi);
+        r   = PairDistance(dim, dx);
+        pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]);
+        pot->eval(pot, r, &phi, &dphi);
         s = SpamIactPotentialShare(phi);
         sum += s;
         if (!pass) sum += s;

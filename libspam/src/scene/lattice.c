@@ -15,6 +15,7 @@ typedef struct {
   PetscInt  wave_mode; /* K */
   PetscReal strip[2];  /* sites with strip[0] <= y < strip[1] are atoms (-spam_lattice_atom_strip) */
   PetscBool has_strip;
+  PetscInt  strip_type, site_type; /* the strip's type (default atom), the other sites' (default: -spam_model's; -1) */
 } Lattice;
 
 static const char *const LatticeKinds[] = {"square", "triangular", "LatticeKind", "LATTICE_", NULL};
@@ -38,6 +39,14 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   nn = 2;
   PetscCall(PetscOptionsRealArray("-spam_lattice_atom_strip", "Sites with y0 <= y < y1 (before the jitter) are MD atoms, the others the -spam_model type: y0,y1", "SpamSceneCreate_Lattice", lat->strip, &nn, &lat->has_strip));
   PetscCheck(!lat->has_strip || (nn == 2 && lat->strip[0] < lat->strip[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_lattice_atom_strip takes y0,y1 with y0 < y1");
+  { /* the types by name (-spam_types): the strip's, and the other sites' */
+    char name[SPAM_TYPE_NAMES] = "";
+    PetscCall(PetscOptionsString("-spam_lattice_strip_type", "Type of the sites of -spam_lattice_atom_strip (a name of -spam_types; default atom)", "SpamSceneCreate_Lattice", name, name, sizeof(name), &set));
+    if (set) PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_lattice_strip_type", name, &lat->strip_type));
+    name[0] = 0;
+    PetscCall(PetscOptionsString("-spam_lattice_type", "Type of the sites outside the strip (a name of -spam_types; default fluid, or atom with -spam_model md)", "SpamSceneCreate_Lattice", name, name, sizeof(name), &set));
+    if (set) PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_lattice_type", name, &lat->site_type));
+  }
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }
@@ -105,11 +114,11 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       idx[d] = r % lat->n[d];
       r /= lat->n[d];
     }
-    type[nloc] = sim->default_type;
+    type[nloc] = lat->site_type >= 0 ? lat->site_type : sim->default_type;
     for (PetscInt d = 0; d < dim; d++) {
       up[d] = (idx[d] + 0.5) * a[d];
       if (lat->kind == 1 && d == 0 && idx[1] % 2) up[d] += 0.5 * a[0];
-      if (lat->has_strip && d == 1 && up[1] >= lat->strip[0] && up[1] < lat->strip[1]) type[nloc] = SPAM_TYPE_ATOM;
+      if (lat->has_strip && d == 1 && up[1] >= lat->strip[0] && up[1] < lat->strip[1]) type[nloc] = lat->strip_type;
       if (lat->jitter > 0.0) up[d] += lat->jitter * lat->spacing * (SpamRandomUniform(sim->seed, g, 10 + (PetscInt)d) - 0.5);
     }
     /* a sinusoidal v_x, or a random direction: uniform angle in 2D, normalized Gaussian in 3D */
@@ -163,6 +172,8 @@ PetscErrorCode SpamSceneCreate_Lattice(SpamSim sim)
   PetscCall(PetscNew(&lat));
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) lat->n[d] = 6;
   lat->spacing                  = 1.0;
+  lat->strip_type               = SPAM_TYPE_ATOM;
+  lat->site_type                = -1;
   lat->wave_mode                = 1;
   sim->scene_data               = lat;
   sim->scene_ops.setfromoptions = LatticeSetFromOptions;

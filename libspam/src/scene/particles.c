@@ -23,7 +23,7 @@ static PetscErrorCode ParticlesWalls(SpamSim sim)
 
   PetscFunctionBegin;
   for (PetscInt p = 0; g && g->type_given && p < g->n; p++)
-    if (g->type[p] == SPAM_TYPE_WALL) {
+    if (g->type[p] >= 0 && g->type[p] < sim->rules.ntypes && SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL) {
       loc[0] = 1;
       loc[1] = PetscMax(loc[1], g->group[p]);
     }
@@ -49,7 +49,7 @@ static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *Pet
   PetscOptionsHeadEnd();
   if (has_file && pa->file[0]) { /* read now: the walls decide the state's layout at set-up */
     PetscCheck(!sim->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
-    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->dim, &sim->given, &pa->filebox));
+    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->dim, &sim->rules, &sim->given, &pa->filebox));
   }
   PetscCall(ParticlesWalls(sim));
   PetscFunctionReturn(0);
@@ -194,8 +194,12 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
     g->id[p]    = id ? id[p] : offset + p;
     g->type[p]  = type ? type[p] : SPAM_TYPE_FLUID;
     g->group[p] = group ? group[p] : 0;
-    PetscCheck(g->type[p] >= 0 && g->type[p] <= SPAM_TYPE_WALL, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has type %" PetscInt_FMT ": the types are 0 (fluid), 1 (atom) and 2 (wall)", p, g->type[p]);
-    PetscCheck(g->group[p] >= 0 && (g->type[p] == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
+    if (g->type[p] < 0 || g->type[p] >= sim->rules.ntypes) {
+      char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
+      PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has type %" PetscInt_FMT ": the types are those of -spam_types, numbered from 0: %s", p, g->type[p], list);
+    }
+    PetscCheck(g->group[p] >= 0 && (SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
     PetscCheck(!PetscIsInfOrNanReal(g->e[p]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has an internal energy that is not finite", p);
   }
   sim->given = g;

@@ -32,9 +32,13 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->h                    = 1.5;
-  sim->mass                 = 1.0;
-  sim->default_type         = SPAM_TYPE_FLUID;
+  sim->h            = 1.5;
+  sim->mass         = 1.0;
+  sim->default_type = SPAM_TYPE_FLUID;
+  {
+    PetscBool extra;
+    PetscCall(SpamRuleTableSetTypes(&sim->rules, NULL, &extra)); /* the built-in types until -spam_types */
+  }
   sim->skin                 = -1.0; /* 0.2 h unless set */
   sim->seed                 = 1;
   sim->e0                   = 1.0;
@@ -115,11 +119,13 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
   }
   PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(SpamTypesDestroy(sim));
   PetscCall(PetscFunctionListFind(SpamPotentialList, sim->potential_type, &pot_create));
   if (pot_create) {
     PetscCall(SpamPotentialCreate(sim->potential_type, "spam_potential_", &sim->potential));
     PetscCall(SpamPotentialSetFromOptions(sim->potential, PetscOptionsObject));
   }
+  PetscCall(SpamTypesSetFromOptions(sim, PetscOptionsObject));
   PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
   if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
@@ -158,7 +164,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   for (PetscInt p = 0; p < SPAM_NPASS; p++) {
     char opt[64], help[512];
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_rule_%s", SpamPassNames[p]));
-    PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (types fluid, atom, wall or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (the types of -spam_types or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
     PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->rule_spec[p], sim->rule_spec[p], sizeof(sim->rule_spec[p]), NULL));
   }
   /* every registered term, each reading its own options */
@@ -324,7 +330,7 @@ PetscErrorCode SpamSimSetCheckUnused(SpamSim sim, PetscInt n, const char *const 
 PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
-  PetscInt  nloc, flags[SPAM_NTYPES], gflags[SPAM_NTYPES];
+  PetscInt  nloc, flags[SPAM_MAX_TYPES], gflags[SPAM_MAX_TYPES];
   PetscBool continuum;
   PetscInt *type;
   PetscBool notwin;
@@ -339,6 +345,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
   PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
   PetscCall(SpamPotentialSetUp(sim->potential, sim->kernel));
+  PetscCall(SpamTypesSetUp(sim));
   /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that
      migration carries it and re-neighbouring does not restart the scheme */
   PetscCall(TSCreate(comm, &sim->ts));
@@ -415,17 +422,25 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   /* what the pair loops must model */
-  for (PetscInt k = 0; k < SPAM_NTYPES; k++) flags[k] = 0;
+  for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) flags[k] = 0;
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
   for (PetscInt p = 0; p < nloc; p++) {
-    PetscCheck(type[p] >= 0 && type[p] < SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of fluid (0), atom (1), wall (2)", type[p]);
+    if (type[p] < 0 || type[p] >= sim->rules.ntypes) {
+      char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
+      PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of the %" PetscInt_FMT " types of -spam_types, numbered from 0: %s", type[p], sim->rules.ntypes, list);
+    }
     flags[type[p]] = 1;
   }
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(MPIU_Allreduce(flags, gflags, SPAM_NTYPES, MPIU_INT, MPI_MAX, comm));
-  for (PetscInt k = 0; k < SPAM_NTYPES; k++) sim->type_present[k] = (PetscBool)gflags[k];
-  sim->has_fluid = (PetscBool)(gflags[SPAM_TYPE_FLUID] || gflags[SPAM_TYPE_WALL]);
-  sim->has_atoms = (PetscBool)gflags[SPAM_TYPE_ATOM];
+  PetscCall(MPIU_Allreduce(flags, gflags, SPAM_MAX_TYPES, MPIU_INT, MPI_MAX, comm));
+  sim->has_fluid = sim->has_atoms = PETSC_FALSE;
+  for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) {
+    sim->type_present[k] = (PetscBool)(k < sim->rules.ntypes && gflags[k]);
+    if (!sim->type_present[k]) continue;
+    if (SpamTypeClass(sim, k) == SPAM_TYPE_ATOM) sim->has_atoms = PETSC_TRUE;
+    else sim->has_fluid = PETSC_TRUE;
+  }
   PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
   /* the terms that act in this run, in registration order; they register the ghost fields they need */
   sim->nterms        = 0;
@@ -463,8 +478,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->layout.velocity_rates         = (PetscBool)(sim->has_fluid || sim->nledger > 0);
   sim->layout.position_forces_why[0] = 0;
   continuum                          = PETSC_FALSE; /* does some pair present interact by the continuum equations? */
-  for (PetscInt a = 0; a < SPAM_NTYPES; a++)
-    for (PetscInt b = 0; b < SPAM_NTYPES; b++)
+  for (PetscInt a = 0; a < sim->rules.ntypes; a++)
+    for (PetscInt b = 0; b < sim->rules.ntypes; b++)
       if (sim->type_present[a] && sim->type_present[b] && sim->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
   if (!continuum) {
   } else if (sim->artvisc)
@@ -477,6 +492,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->eos_type));
   sim->rcut = sim->has_fluid ? sim->h : 0.0;
   if (sim->has_atoms) sim->rcut = PetscMax(sim->rcut, sim->potential->range);
+  sim->rcut  = PetscMax(sim->rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
   sim->rlist = sim->rcut + sim->skin;
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
@@ -548,6 +564,7 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
     }
   }
   if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->rules, sim->type_present, viewer));
+  if (sim->setupcalled) PetscCall(SpamTypesView(sim, viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1,
                                    sim->dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
@@ -595,6 +612,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamKernelDestroy(&sim->kernel));
   PetscCall(SpamEOSDestroy(&sim->eos));
   PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(SpamTypesDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->halo));
   PetscCall(SpamNeighborsDestroy(&sim->nbr));
   PetscCall(SpamPairTableDestroy(&sim->pairs));

@@ -31,7 +31,7 @@ static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (sim->ptype[i] != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->gravity, &F[i * bs + SPAM_V(dim)]);
+    if (SpamTypeClass(sim, sim->ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->gravity, &F[i * bs + SPAM_V(dim)]);
   PetscFunctionReturn(0);
 }
 
@@ -43,7 +43,7 @@ static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (sim->ptype[p] != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
+    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
   *energy = sum;
   PetscFunctionReturn(0);
 }

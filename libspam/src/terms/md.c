@@ -18,7 +18,7 @@ static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (sim->ptype[i] == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
+    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }
 

@@ -18,7 +18,7 @@ static const char *const ThermostatKinds[] = {"none", "isokinetic", "nosehoover"
 typedef struct {
   PetscInt  kind;
   PetscReal kT, tau, until;
-  PetscBool type_on[SPAM_NTYPES];
+  PetscBool type_on[SPAM_MAX_TYPES], types_given; /* by type (-spam_thermostat_types); default: the fluid and atom classes */
   PetscReal region[2];
   PetscBool has_region;
   PetscInt  slot_zeta, slot_res;
@@ -37,20 +37,18 @@ static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, Petsc
   PetscCall(PetscOptionsReal("-spam_thermostat_T", "Nose-Hoover target temperature kT", "SpamTermCreate_Thermostat", th->kT, &th->kT, NULL));
   PetscCall(PetscOptionsReal("-spam_thermostat_tau", "Nose-Hoover relaxation time tau", "SpamTermCreate_Thermostat", th->tau, &th->tau, NULL));
   PetscCall(PetscOptionsReal("-spam_thermostat_until", "The thermostat acts while t < this time, then the run is Newtonian", "SpamTermCreate_Thermostat", th->until, &th->until, NULL));
-  PetscCall(PetscOptionsString("-spam_thermostat_types", "Types thermostatted, comma-separated (fluid, atom, wall; default fluid,atom)", "SpamTermCreate_Thermostat", types, types, sizeof(types), &flg));
+  PetscCall(PetscOptionsString("-spam_thermostat_types", "Types thermostatted, comma-separated (names of -spam_types; default every type of class fluid or atom)", "SpamTermCreate_Thermostat", types, types, sizeof(types), &flg));
   if (flg) {
     PetscToken tokens;
     char      *tok;
-    for (PetscInt t = 0; t < SPAM_NTYPES; t++) th->type_on[t] = PETSC_FALSE;
+    for (PetscInt t = 0; t < SPAM_MAX_TYPES; t++) th->type_on[t] = PETSC_FALSE;
+    th->types_given = PETSC_TRUE;
     PetscCall(PetscTokenCreate(types, ',', &tokens));
     PetscCall(PetscTokenFind(tokens, &tok));
     while (tok) {
-      PetscBool found = PETSC_FALSE, same;
-      for (PetscInt t = 0; t < SPAM_NTYPES; t++) {
-        PetscCall(PetscStrcmp(tok, SpamParticleTypeNames[t], &same));
-        if (same) th->type_on[t] = found = PETSC_TRUE;
-      }
-      PetscCheck(found, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_UNKNOWN_TYPE, "-spam_thermostat_types: unknown type '%s' (types fluid, atom, wall)", tok);
+      PetscInt t = -1;
+      PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_thermostat_types", tok, &t));
+      th->type_on[t] = PETSC_TRUE;
       PetscCall(PetscTokenFind(tokens, &tok));
     }
     PetscCall(PetscTokenDestroy(&tokens));
@@ -80,7 +78,8 @@ static inline PetscBool Selected(const Thermostat *th, SpamSim sim, PetscInt i)
 {
   PetscInt t = sim->ptype[i];
 
-  if (t < 0 || t >= SPAM_NTYPES || !th->type_on[t]) return PETSC_FALSE;
+  if (t < 0 || t >= sim->rules.ntypes) return PETSC_FALSE;
+  if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return PETSC_FALSE;
   if (th->has_region) {
     PetscReal y = sim->rec[i * sim->nvar + 1];
     if (y < th->region[0] || y >= th->region[1]) return PETSC_FALSE;
@@ -149,15 +148,14 @@ static PetscErrorCode ThermostatEnergy(SpamTerm term, SpamSim sim, const PetscRe
 
 static PetscErrorCode ThermostatView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
-  Thermostat *th        = (Thermostat *)term->data;
-  char        types[64] = "";
+  Thermostat *th                                            = (Thermostat *)term->data;
+  char        types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 1)] = "";
 
   PetscFunctionBegin;
-  (void)sim;
-  for (PetscInt t = 0; t < SPAM_NTYPES; t++)
-    if (th->type_on[t]) {
+  for (PetscInt t = 0; t < sim->rules.ntypes; t++)
+    if (th->types_given ? th->type_on[t] : (SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) {
       PetscCall(PetscStrlcat(types, types[0] ? "," : "", sizeof(types)));
-      PetscCall(PetscStrlcat(types, SpamParticleTypeNames[t], sizeof(types)));
+      PetscCall(PetscStrlcat(types, sim->rules.name[t], sizeof(types)));
     }
   PetscCall(PetscViewerASCIIPrintf(viewer, "thermostat %s on %s", ThermostatKinds[th->kind], types));
   if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", kT %g, tau %g", (double)th->kT, (double)th->tau));
@@ -173,18 +171,16 @@ PetscErrorCode SpamTermCreate_Thermostat(SpamTerm term)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&th));
-  th->kT                       = 1.0;
-  th->tau                      = 1.0;
-  th->until                    = PETSC_MAX_REAL;
-  th->type_on[SPAM_TYPE_FLUID] = PETSC_TRUE;
-  th->type_on[SPAM_TYPE_ATOM]  = PETSC_TRUE;
-  term->data                   = th;
-  term->pair                   = SPAM_PAIR_NONE;
-  term->ops.setfromoptions     = ThermostatSetFromOptions;
-  term->ops.setup              = ThermostatSetUp;
-  term->ops.particle           = ThermostatParticle;
-  term->ops.global             = ThermostatGlobal;
-  term->ops.energy             = ThermostatEnergy;
-  term->ops.view               = ThermostatView;
+  th->kT                   = 1.0;
+  th->tau                  = 1.0;
+  th->until                = PETSC_MAX_REAL;
+  term->data               = th;
+  term->pair               = SPAM_PAIR_NONE;
+  term->ops.setfromoptions = ThermostatSetFromOptions;
+  term->ops.setup          = ThermostatSetUp;
+  term->ops.particle       = ThermostatParticle;
+  term->ops.global         = ThermostatGlobal;
+  term->ops.energy         = ThermostatEnergy;
+  term->ops.view           = ThermostatView;
   PetscFunctionReturn(0);
 }

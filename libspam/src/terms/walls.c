@@ -8,7 +8,7 @@ static PetscErrorCode WallsSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->has_walls || sim->type_present[SPAM_TYPE_WALL]);
+  *active = (PetscBool)(sim->has_walls || SpamTypeClassPresent(sim, SPAM_TYPE_WALL));
   PetscFunctionReturn(0);
 }
 
@@ -21,17 +21,18 @@ static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar], m = sim->type_mass[SPAM_TYPE_WALL];
+    PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
     if (sim->nledger) {
       for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
-      if (type[i] == SPAM_TYPE_WALL) {
+      if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_WALL) {
+        PetscReal m               = sim->type_mass[type[i]];
         li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
         for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
-      } else if (type[i] == SPAM_TYPE_FLUID && dim > 1) {
+      } else if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_FLUID && dim > 1) {
         li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
       }
     }
-    if (type[i] == SPAM_TYPE_WALL) {
+    if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_WALL) {
       for (PetscInt d = 0; d < dim; d++) fi[SPAM_V(dim) + d] = 0.0;
       fi[SPAM_E(dim)] = 0.0;
     }

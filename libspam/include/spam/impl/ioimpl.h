@@ -3,6 +3,7 @@
 #define SPAM_IOIMPL_H
 
 #include <spam/types.h>
+#include <spam/impl/termimpl.h>
 
 /* Particles as arrays (given through SpamSimSetParticles() or read from a file), one rank's share. */
 typedef struct {
@@ -20,7 +21,7 @@ typedef struct {
 
 PETSC_INTERN PetscErrorCode SpamParticleDataCreate(PetscInt, PetscInt, SpamParticleData **);
 PETSC_INTERN PetscErrorCode SpamParticleDataDestroy(SpamParticleData **);
-PETSC_INTERN PetscErrorCode SpamParticleFileRead(MPI_Comm, const char[], PetscInt, PetscInt, SpamParticleData **, SpamParticleBox *);
+PETSC_INTERN PetscErrorCode SpamParticleFileRead(MPI_Comm, const char[], PetscInt, PetscInt, const SpamRuleTable *, SpamParticleData **, SpamParticleBox *);
 
 PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);

@@ -19,6 +19,11 @@ PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
 PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamTypesSetFromOptions(SpamSim, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamTypesSetUp(SpamSim);
+PETSC_INTERN PetscReal      SpamTypesMDRange(SpamSim);
+PETSC_INTERN PetscErrorCode SpamTypesView(SpamSim, PetscViewer);
+PETSC_INTERN PetscErrorCode SpamTypesDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 
 #endif

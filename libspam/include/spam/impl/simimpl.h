@@ -28,7 +28,7 @@ PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates,
 
 /* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
    rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
-#define SPAM_TYPE_CARRIER 3
+#define SPAM_TYPE_CARRIER SPAM_MAX_TYPES /* past every particle type (termimpl.h) */
 #define SPAM_MAX_GLOBAL   32
 
 /* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
@@ -67,13 +67,17 @@ struct _p_SpamSim {
   /* physics */
   char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
   PetscReal     h, mass;
-  PetscReal     type_mass[SPAM_NTYPES];        /* each type's mass (model/masses.c), set before the scene is built */
-  PetscReal     type_mass_given[SPAM_NTYPES];  /* -spam_mass_fluid, _atom, _wall (0: -spam_mass) */
-  PetscBool     mass_typed, mass_typed_always; /* the pair loops take each member's mass (unequal masses) */
-  PetscInt      default_type;                  /* SpamParticleType of the scene's particles (-spam_model) */
+  PetscReal     type_mass[SPAM_MAX_TYPES];       /* each type's mass (model/masses.c), set before the scene is built */
+  PetscReal     type_mass_given[SPAM_MAX_TYPES]; /* -spam_mass_fluid, _atom, _wall, _NAME (0: -spam_mass) */
+  PetscBool     mass_typed, mass_typed_always;   /* the pair loops take each member's mass (unequal masses) */
+  PetscInt      default_type;                    /* SpamParticleType of the scene's particles (-spam_model) */
   SpamKernel    kernel;
   SpamEOS       eos;
   SpamPotential potential;
+  SpamPotential pair_potential[SPAM_MAX_TYPES][SPAM_MAX_TYPES];     /* by type pair: borrowed, potential or one of pot_own */
+  SpamPotential pot_own[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2]; /* the -spam_potential_A:B instances */
+  PetscInt      pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
+  char          types_spec[512];       /* -spam_types as given */
   PetscBool     has_fluid, has_atoms;  /* over all ranks */
   PetscReal     rcut;                  /* max interaction range */
   PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
@@ -85,12 +89,12 @@ struct _p_SpamSim {
   SpamTerm      all_terms[16]; /* every registered term, created in SetFromOptions */
   PetscInt      nterms, nall_terms;
   SpamRuleTable rules;
-  char          rule_spec[SPAM_NPASS][1024]; /* -spam_rule_<pass> as given */
-  PetscBool     type_present[SPAM_NTYPES];   /* over all ranks */
-  PetscBool     transport;                   /* run the gradient pass and the tensor rates */
-  PetscBool     transport_always;            /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
-  PetscInt      nsig, nflux;                 /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
-  PetscBool     has_walls;                   /* the scene has wall particles: the state carries ledgers */
+  char          rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
+  PetscBool     type_present[SPAM_MAX_TYPES]; /* over all ranks */
+  PetscBool     transport;                    /* run the gradient pass and the tensor rates */
+  PetscBool     transport_always;             /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
+  PetscInt      nsig, nflux;                  /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool     has_walls;                    /* the scene has wall particles: the state carries ledgers */
   PetscInt      nledger;
   PetscReal     skin, rlist;
   /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
@@ -214,6 +218,27 @@ struct _p_SpamSim {
   PetscLogDouble wall_start, wall_seconds;
   PetscInt64     rhs_evals, pair_evals, rebuilds;
 };
+
+/* The behaviour class of a particle type (SPAM_TYPE_FLUID, _ATOM, _WALL; the built-in types are their own):
+   what every per-particle test of a type asks. */
+static inline PetscInt SpamTypeClass(SpamSim sim, PetscInt t)
+{
+  return sim->rules.cls[t];
+}
+
+/* Is a type of this class in the run (over all ranks, after SpamSimSetUp)? */
+static inline PetscBool SpamTypeClassPresent(SpamSim sim, PetscInt cls)
+{
+  for (PetscInt t = 0; t < sim->rules.ntypes; t++)
+    if (sim->type_present[t] && sim->rules.cls[t] == cls) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
+/* The MD potential of a pair of types. */
+static inline SpamPotential SpamPairPotential(SpamSim sim, PetscInt a, PetscInt b)
+{
+  return sim->pair_potential[a][b];
+}
 
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);

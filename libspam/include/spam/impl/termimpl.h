@@ -10,15 +10,27 @@
      rates:     continuum | md | none (default: md for pairs with an atom; continuum is the Euler or the
                                       viscous-conducting form, whichever the scene's transport coefficients ask)
    Options -spam_rule_density, -spam_rule_gradients, -spam_rule_rates take comma lists of TYPE:TYPE=KIND
-   (types fluid, atom, wall, or * for any), applied in order over the defaults; pairs are symmetric. */
+   (the names of -spam_types, or * for any), applied in order over the defaults; pairs are symmetric.
+
+   The types are data too. -spam_types fluid,atom,wall,NAME,... (default fluid,atom,wall: the built-in three,
+   always first, in that order) adds user-named types, each with its behaviour class, -spam_type_NAME_class
+   fluid|atom|wall: a type behaves in every per-particle term (EOS, walls, gravity, thermostat, energies) as its
+   class, and its default pair rules are its class's (a pair with a member of class atom is md and takes no part
+   in the gradients). Each type has its mass (-spam_mass_NAME, default -spam_mass) and each pair of types may have
+   its own MD potential, an instance of the registry with its own options:
+     -spam_potential_A:B TYPE  -spam_potential_A:B_eps E  -spam_potential_A:B_sigma S ...
+   (A:B and B:A are one pair; pairs without one use -spam_potential). Names are letters and digits. */
 #ifndef SPAM_TERMIMPL_H
 #define SPAM_TERMIMPL_H
 
 #include <petscsys.h>
 #include <petscviewer.h>
 #include <spam/types.h>
+#include <string.h>
 
-#define SPAM_NTYPES 3 /* SpamParticleType: fluid, atom, wall */
+#define SPAM_NTYPES     3 /* the built-in SpamParticleType: fluid, atom, wall */
+#define SPAM_MAX_TYPES  8 /* with the user-named ones (-spam_types) */
+#define SPAM_TYPE_NAMES 32
 
 typedef enum {
   SPAM_PASS_DENSITY = 0,
@@ -42,11 +54,43 @@ PETSC_EXTERN const char *const SpamPairKindNames[];
 PETSC_EXTERN const char *const SpamParticleTypeNames[];
 
 typedef struct {
-  unsigned char kind[SPAM_NPASS][SPAM_NTYPES][SPAM_NTYPES];
+  PetscInt      ntypes;                                /* the types of -spam_types, built-in first */
+  char          name[SPAM_MAX_TYPES][SPAM_TYPE_NAMES]; /* their names */
+  PetscInt      cls[SPAM_MAX_TYPES + 1];               /* their behaviour classes (SpamParticleType; -1 for a carrier) */
+  unsigned char kind[SPAM_NPASS][SPAM_MAX_TYPES][SPAM_MAX_TYPES];
   /* over the types present in the run: the one kind every pair of a pass gets, or -1 where they differ */
   PetscInt      uniform[SPAM_NPASS];
 } SpamRuleTable;
 
+/* Inline: the terms (below model/, which owns the table) name types in their options too. */
+/* "fluid, atom, wall, argon": the names of the types, for the errors. */
+static inline PetscErrorCode SpamRuleTableTypeList(const SpamRuleTable *rt, char list[], size_t len)
+{
+  PetscFunctionBegin;
+  list[0] = 0;
+  for (PetscInt t = 0; t < rt->ntypes; t++) {
+    PetscCall(PetscStrlcat(list, t ? ", " : "", len));
+    PetscCall(PetscStrlcat(list, rt->name[t], len));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* The index of the type named word; option names the option for the error, which lists the types. */
+static inline PetscErrorCode SpamRuleTableFindType(const SpamRuleTable *rt, const char option[], const char word[], PetscInt *t)
+{
+  char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < rt->ntypes; k++)
+    if (!strncmp(rt->name[k], word, SPAM_TYPE_NAMES)) {
+      *t = k;
+      PetscFunctionReturn(0);
+    }
+  PetscCall(SpamRuleTableTypeList(rt, list, sizeof(list)));
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "%s: unknown particle type '%s' (the types of -spam_types are %s)", option, word, list);
+}
+
+PETSC_INTERN PetscErrorCode SpamRuleTableSetTypes(SpamRuleTable *, const char[], PetscBool *);
 PETSC_INTERN PetscErrorCode SpamRuleTableSetDefaults(SpamRuleTable *);
 PETSC_INTERN PetscErrorCode SpamRuleTableParse(SpamRuleTable *, SpamPass, const char[]);
 PETSC_INTERN PetscErrorCode SpamRuleTableSetUp(SpamRuleTable *, const PetscBool[]);
