@@ -16,6 +16,10 @@ Figures and bands:
   atom_kinetic_decay_rate   fitted rate of K_atoms       > 0 (0.018 over the full run, 0.031 over the quick one: the
                                                          decay slows as the atoms cool)
   atom_kinetic_final / atom_kinetic_initial              reported
+  atom_private_kT           the atoms' mean private kT (section 10, about the local smoothed velocity) from t = 10
+                            on, beside atom_kinetic_kT = sum m v^2 / (d N): the two agree within their errors
+  pressure_atoms            the atoms' virial pressure (their private volumes), beside pressure_fluid, the
+                            continuum's volume-weighted pressure: reported (the subsystem pressures)
 
 Picture (OUT/hybrid.png): the atoms' kinetic energy and the continuum's internal energy against time; the final
 state coloured by type.
@@ -40,6 +44,12 @@ def main():
     d.figure("atom_kinetic_decay_rate", s, band=(1e-3, None))
     d.figure("atom_kinetic_initial", s)
     d.figure("atom_kinetic_final", s)
+    f = s["figures"]
+    for a, b in (("atom_private_kT", "atom_kinetic_kT"), ("pressure_atoms", "pressure_fluid")):
+        if a in f and b in f:
+            both = np.hypot(f.get(a + "_err", 0.0), f.get(b + "_err", 0.0))
+            d.figure(a, s, note=f"{b} = {f[b]:.4g} +- {f.get(b + '_err', 0.0):.2g}; difference {f[a] - f[b]:.3g} +- {both:.2g}")
+            d.figure(b, s)
     if d.rank == 0:
         picture(d, s, parts)
     return d.finish()
@@ -47,7 +57,7 @@ def main():
 
 def picture(d, s, parts):
     plt = d.pyplot()
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.8))
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(17, 4.8))
     ser = s.get("atom_series", {})
     t = np.array(ser.get("t", []))
     a1.plot(t, ser.get("atom_kinetic", []), label="atoms' kinetic energy")
@@ -71,6 +81,18 @@ def picture(d, s, parts):
     a2.set_ylim(0, box)
     a2.legend(fontsize=8, loc="upper right")
     a2.set_title("final state by type")
+    prof = s.get("private_profiles")
+    if prof:  # section 10's private kT and density across the strip, averaged from t = 10 on
+        y = np.array(prof["y"], dtype=float)
+        a3.plot(y, np.array(prof["kT"], dtype=float), "o-", label="private kT")
+        a3.set_xlabel("y")
+        a3.set_ylabel("private kT")
+        a3b = a3.twinx()
+        a3b.plot(y, np.array(prof["rho"], dtype=float), "s--", color="tab:green", label="private density")
+        a3b.set_ylabel("private density", color="tab:green")
+        a3.axvspan(6, 10, color="tab:red", alpha=0.1, label="atoms")
+        a3.legend(loc="upper left", fontsize=8)
+        a3.set_title("private kT and density across the strip")
     fig.tight_layout()
     d.save(fig)
 

@@ -366,6 +366,16 @@ add_test(NAME hybrid_limit_md COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh 
 add_test(NAME hybrid_limit_spam COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_state.sh $<TARGET_FILE:test_regression> ${CMAKE_CURRENT_BINARY_DIR}/hybrid_limit_spam.state 100 -- ${HYBPURE} -- ${HYB} -spam_lattice_atom_strip 100,101 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(hybrid_limit_md hybrid_limit_spam PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 spam_bad(lattice_strip "-spam_lattice_atom_strip takes y0,y1 with y0 < y1" -spam_lattice_atom_strip 3,1)
+# Section 10's private temperatures and the subsystem pressures (monitor/private.c), averaged from t = 10 over 2000
+# steps: the atoms' mean private kT (about the local smoothed velocity) against their kinetic kT, 0.0132 +- 0.0019
+# against 0.0136 +- 0.0024 (ratio 0.97 measured); the atoms' virial pressure against the continuum's, 0.199 +- 0.030
+# against 0.208 +- 0.009 (ratio 0.96). Bands: the ratios within 1 +- 0.25 and 1 +- 0.3 (about two errors). On 2 ranks
+# the same figures to 1e-9 (1e-14 measured). tests/python/test_private.py checks the definition itself.
+spam_add_test(hybrid_private 1 check_figures ${HYB} -ts_max_steps 2000 -check "atom_private_over_kinetic_kT>=0.75,atom_private_over_kinetic_kT<=1.25,pressure_atoms_over_fluid>=0.7,pressure_atoms_over_fluid<=1.3")
+add_test(NAME hybrid_private_n2 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/same_figures_ranks.py $<TARGET_FILE:spam_driver> ${MPIEXEC_EXECUTABLE} 2 1e-9 ${CMAKE_CURRENT_BINARY_DIR} hybrid_private
+  atom_private_kT,atom_kinetic_kT,fluid_private_kT,pressure_atoms,pressure_fluid -- ${HYB} -ts_max_steps 1000 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(hybrid_private_n2 PROPERTIES PROCESSORS 2 PASS_REGULAR_EXPRESSION "OK")
+spam_bad(private_every "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got 0 and 0" -spam_private_every 0)
 # Particle types as data (model/types.c): a binary MD mixture of the built-in atoms and a user-named species,
 # share/scenes/binary_md.opts (masses 1 and 2, sigma 1, 1.1 across, 1.2). 2000 RK4 steps of dt = 0.001 conserve
 # E to 2.0e-9 (measured) and the momentum to 4e-14; swapping the species' labels (the heavy, large ones named atom,

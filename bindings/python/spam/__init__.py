@@ -240,9 +240,13 @@ def _format_options(options, kw):
 _TYPES = {"fluid": 0, "atom": 1, "wall": 2}
 
 
-def _particle_arrays(particles):
+def _particle_arrays(particles, types=None):
     """Contiguous copies of Simulation(particles=dict(x=..., v=..., e=..., id=..., type=..., group=...)):
-    x is n x dim (required); v n x dim; e, id, type (0/1/2 or "fluid"/"atom"/"wall") and group n each."""
+    x is n x dim (required); v n x dim; e, id, type (0/1/2/... or "fluid"/"atom"/"wall" and the names of
+    spam_types, the comma list `types`) and group n each."""
+    names = dict(_TYPES)
+    if types:
+        names = {t: k for k, t in enumerate(str(types).split(","))}
     if not isinstance(particles, dict):
         raise TypeError("particles must be a dict of arrays: x (n x dim), and optionally v, e, id, type, group")
     unknown = set(particles) - {"x", "v", "e", "id", "type", "group"}
@@ -265,9 +269,9 @@ def _particle_arrays(particles):
             continue
         if key == "type" and np.asarray(a).dtype.kind in "US":
             try:
-                a = [_TYPES[t] for t in np.asarray(a).tolist()]
+                a = [names[t] for t in np.asarray(a).tolist()]
             except KeyError as err:
-                raise ValueError(f"particles: type {err.args[0]!r} is not one of fluid, atom, wall") from None
+                raise ValueError(f"particles: type {err.args[0]!r} is not one of {', '.join(names)}") from None
         a = np.asarray(a)
         if a.size == n * (dim if key == "v" else 1):
             a = a.reshape(shape)
@@ -430,7 +434,8 @@ class Simulation:
             kw.setdefault("spam_scene", "particles")
             kw["spam_particles_file"] = os.path.abspath(os.fspath(particles))
         elif particles is not None:
-            given = _particle_arrays(particles)
+            types = kw.get("spam_types", options.get("spam_types") if isinstance(options, dict) else None)  # names
+            given = _particle_arrays(particles, types)
             kw = dict(kw)
             kw.setdefault("spam_scene", "particles")
             kw.setdefault("spam_dim", given["dim"])

@@ -20,6 +20,10 @@
        velocity            float64 [N][3]  components beyond D zero
        internal_energy     float64 [N]     specific internal energy e
        density             float64 [N]     the density sum at this state
+       private_density     float64 [N]     section 10's rho_i = sum_j m_j w_ij over every pair within h, self
+                                           included, for smoothed particles and atoms alike
+       private_kT          float64 [N]     section 10's private kT_i = sum_j m_j^2 w_ij |v_j - u_i|^2 / (d rho_i),
+                                           u_i = sum_j m_j w_ij v_j / rho_i (doc/equations.md)
        id                  int64   [N]     the particle's id, unique and fixed for the run
        type                int32   [N]     0 smoothed particle, 1 MD atom, 2 wall particle (SpamParticleType), 3, ...
                                            the user-named types of -spam_types (root attribute types: their names)
@@ -27,7 +31,7 @@
      /vertices  int64 [N][1], 0 .. N-1: the XDMF sidecar's Polyvertex connectivity (readers such as meshio need
        one), written with the first frame; a later frame with another N carries its own /frame_K/vertices
    FILE.xmf (FILE without .h5, + .xmf) is an XDMF 3 temporal collection of Polyvertex grids over these
-   datasets: geometry position, attributes velocity, internal_energy, density (Float) and id, type, wall_group
+   datasets: geometry position, attributes velocity, internal_energy, density, private_density, private_kT (Float) and id, type, wall_group
    (Int). Everything is written collectively through PETSc's HDF5 viewer (MPI-IO); FILE.h5.part and
    FILE.xmf.part are renamed to their final names only when the run finishes. */
 #include <petsc/private/viewerhdf5impl.h> /* PetscCallHDF5; before any other HDF5 header */
@@ -210,6 +214,8 @@ PetscErrorCode SpamOutputH5WriteFrame(SpamSim sim, SpamOutputH5 out, const SpamO
   PetscCall(WriteDataset(grp, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->v));
   PetscCall(WriteDataset(grp, "internal_energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->e));
   PetscCall(WriteDataset(grp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->rho));
+  PetscCall(WriteDataset(grp, "private_density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->prho));
+  PetscCall(WriteDataset(grp, "private_kT", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->pkT));
   PetscCall(WriteDataset(grp, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_FALSE, f->id));
   PetscCall(WriteDataset(grp, "type", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->type));
   PetscCall(WriteDataset(grp, "wall_group", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->group));
@@ -275,7 +281,7 @@ static int WriteXDMF(const struct _SpamOutputH5 *out)
   static const struct {
     const char *name, *numbertype;
     int         precision;
-  } scalars[] = {{"internal_energy", "Float", 8}, {"density", "Float", 8}, {"id", "Int", 8}, {"type", "Int", 4}, {"wall_group", "Int", 4}};
+  } scalars[] = {{"internal_energy", "Float", 8}, {"density", "Float", 8}, {"private_density", "Float", 8}, {"private_kT", "Float", 8}, {"id", "Int", 8}, {"type", "Int", 4}, {"wall_group", "Int", 4}};
   FILE *fp    = fopen(out->xmfpart, "w");
   int   err;
 

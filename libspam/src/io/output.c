@@ -56,10 +56,12 @@ static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
   PetscCall(SpamSimGetEnergies(sim, &f->en)); /* collective */
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamPipelineObserveDensity(sim, u)); /* collective */
+  PetscCall(SpamPipelineObservePrivate(sim, u)); /* collective */
   PetscCall(SpamSimGetParticleIds(sim, &id));
   /* one extra entry so that no array is NULL on a rank without particles */
   PetscCall(PetscCalloc5(3 * n + 1, &f->x, dim * n + 1, &f->xu, 3 * n + 1, &f->v, n + 1, &f->e, n + 1, &f->rho));
   PetscCall(PetscCalloc4(n + 1, &f->id, n + 1, &f->type, n + 1, &f->group, dim * n + 1, &f->image));
+  PetscCall(PetscCalloc2(n + 1, &f->prho, n + 1, &f->pkT));
   for (PetscInt p = 0; p < n; p++) {
     const PetscReal *up = &u[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
@@ -81,6 +83,8 @@ static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
     }
     f->e[p]     = up[SPAM_E(dim)];
     f->rho[p]   = sim->obs.rho[p];
+    f->prho[p]  = sim->obs.prho[p];
+    f->pkT[p]   = sim->obs.pkT[p];
     f->id[p]    = (PetscInt64)id[p];
     f->type[p]  = (int)sim->ptype[p];
     f->group[p] = (int)sim->pgroup[p];
@@ -94,6 +98,7 @@ static PetscErrorCode FrameDestroy(SpamOutputFrame *f)
   PetscFunctionBegin;
   PetscCall(PetscFree5(f->x, f->xu, f->v, f->e, f->rho));
   PetscCall(PetscFree4(f->id, f->type, f->group, f->image));
+  PetscCall(PetscFree2(f->prho, f->pkT));
   PetscFunctionReturn(0);
 }
 

@@ -14,6 +14,7 @@ typedef struct {
   PetscReal    time;
   SpamEnergies en;                   /* over all ranks */
   PetscReal   *x, *xu, *v, *e, *rho; /* 3n, dim n, 3n (padded), n, n */
+  PetscReal   *prho, *pkT;           /* section 10's private density and kT (all pairs alike), n, n */
   PetscInt64  *id;
   int         *type, *group, *image; /* n, n, dim n */
 } SpamOutputFrame;

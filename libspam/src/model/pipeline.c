@@ -135,6 +135,40 @@ PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
   PetscFunctionReturn(0);
 }
 
+static PetscErrorCode PrivateAlloc(SpamSim sim)
+{
+  PetscInt ntot = sim->nown + sim->halo.nghost;
+
+  PetscFunctionBegin;
+  if (sim->obs.pcap < ntot) {
+    PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
+    sim->obs.pcap = ntot + ntot / 4 + 1;
+    PetscCall(PetscMalloc5(sim->obs.pcap, &sim->obs.prho, sim->obs.pcap * sim->dim, &sim->obs.pu, sim->obs.pcap, &sim->obs.pkT, sim->obs.pcap, &sim->obs.pvir, sim->obs.pcap, &sim->obs.pw2));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Section 10's private density, smoothed velocity and kT of every owned particle at the state u (pairs/passes.c
+   states them), into sim->obs.prho, pu, pkT. Collective. */
+PetscErrorCode SpamPipelineObservePrivate(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(ObserveLoad(sim, u));
+  PetscCall(PrivateAlloc(sim));
+  PetscCall(SpamPairsSweepPrivate(sim, sim->obs.rec, sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pw2));
+  PetscFunctionReturn(0);
+}
+
+/* Each owned particle's half of its md pairs' virials r_ij . F_ij, into sim->obs.pvir. Collective. */
+PetscErrorCode SpamPipelineObserveVirialShares(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(ObserveLoad(sim, u));
+  PetscCall(PrivateAlloc(sim));
+  PetscCall(SpamPairsSweepVirialShares(sim, sim->obs.rec, sim->obs.pvir));
+  PetscFunctionReturn(0);
+}
+
 /* The global energy of the terms at the state u: the pair potential and each term's own (gravity). Collective. */
 PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], PetscReal *epair, PetscReal *eterms)
 {

@@ -332,7 +332,7 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
 /* One sweep over the md pairs for this rank's potential energy (phi/2 to each member; epot may be NULL) and pair
    virial (virial may be NULL): sum r_ij . F_ij = -sum phi'(r) r, each pair once (the MD pressure
    P V = N kT + (1/d) sum_pairs r_ij . F_ij); a pair with a ghost counts once on each rank, so half to each. */
-static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial)
+static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial, PetscReal share[])
 {
   SpamNeighbors  *nb  = &sim->nbr;
   PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
@@ -359,6 +359,10 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
         sum += s;
         if (!pass) sum += s;
         vsum += (pass ? 0.5 : 1.0) * SpamIactPairVirial(dphi, r);
+        if (share) { /* half of the pair's virial to each member (the other rank gives its member the other half) */
+          share[i] += 0.5 * SpamIactPairVirial(dphi, r);
+          if (!pass) share[j] += 0.5 * SpamIactPairVirial(dphi, r);
+        }
       }
   }
   if (epot) *epot = sum;
@@ -369,13 +373,97 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
 PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscReal *epot)
 {
   PetscFunctionBegin;
-  PetscCall(SweepMD(sim, x, epot, NULL));
+  PetscCall(SweepMD(sim, x, epot, NULL, NULL));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal *virial)
 {
   PetscFunctionBegin;
-  PetscCall(SweepMD(sim, x, NULL, virial));
+  PetscCall(SweepMD(sim, x, NULL, virial, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* Each owned particle's share of the md pairs' virial (share sized owned + ghosts, zeroed here): sum over its md
+   pairs of r_ij . F_ij / 2, so that the shares of all particles sum to the pair virial. */
+PetscErrorCode SpamPairsSweepVirialShares(SpamSim sim, const PetscReal x[], PetscReal share[])
+{
+  PetscReal vsum;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(share, sim->nown + sim->halo.nghost));
+  PetscCall(SweepMD(sim, x, NULL, &vsum, share));
+  PetscFunctionReturn(0);
+}
+
+/* Section 10's private density and temperature of every owned particle alike (smoothed particles and atoms), from
+   all pairs within h whatever the rules, self included: with the weights W_ij = m_j w_ij / rho_i (sum_j W_ij = 1)
+     rho_i = sum_j m_j w_ij,   u_i = sum_j W_ij v_j (the smoothed velocity at r_i),
+     kT_i  = sum_j W_ij m_j |v_j - u_i|^2 / (d (1 - sum_j W_ij^2)).
+   At rest in the lab frame (u_i = 0, many neighbours: sum W^2 -> 0) this is the seed's (m^2/rho_i) sum_j w_ij v_j^2,
+   which estimates m <v^2> = d kT, divided by d. About the local velocity it is Galilean invariant, and the factor
+   1 / (1 - sum W^2) removes the bias the subtraction of a mean of few neighbours leaves (the weighted variance's
+   correction: for independent Maxwellian velocities of one mass its expectation is kT exactly). rho, kT, w2 sized
+   owned + ghosts; two sweeps (u_i first), so that a uniform velocity cancels to rounding. */
+static void PrivateSweep(SpamSim sim, const PetscReal x[], PetscInt stage, PetscReal rho[], PetscReal u[], PetscReal kT[], PetscReal w2[])
+{
+  SpamNeighbors *nb  = &sim->nbr;
+  const PetscInt dim = sim->dim, nvar = sim->nvar, n = sim->nown, v0 = SPAM_V(dim);
+  PetscReal      w0, dw0;
+
+  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal m = sim->type_mass[sim->ptype[i]], c = m * w0;
+    if (!stage) {
+      rho[i] = c;
+      w2[i]  = c * c;
+      for (PetscInt d = 0; d < dim; d++) u[i * dim + d] = c * x[i * nvar + v0 + d];
+    } else {
+      PetscReal s = 0.0;
+      for (PetscInt d = 0; d < dim; d++) s += PetscSqr(x[i * nvar + v0 + d] - u[i * dim + d]);
+      kT[i] = c * m * s;
+    }
+  }
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++)
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j = nbr[q], both = !pass && j < n;
+        PetscReal r2 = 0.0, w, dw, mi = sim->type_mass[sim->ptype[i]], mj = sim->type_mass[sim->ptype[j]];
+        for (PetscInt d = 0; d < dim; d++) r2 += PetscSqr(x[i * nvar + d] - x[j * nvar + d]);
+        SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw);
+        if (w == 0.0) continue;
+        if (!stage) {
+          rho[i] += mj * w;
+          w2[i] += mj * w * mj * w;
+          for (PetscInt d = 0; d < dim; d++) u[i * dim + d] += mj * w * x[j * nvar + v0 + d];
+          if (both) {
+            rho[j] += mi * w;
+            w2[j] += mi * w * mi * w;
+            for (PetscInt d = 0; d < dim; d++) u[j * dim + d] += mi * w * x[i * nvar + v0 + d];
+          }
+        } else {
+          PetscReal si = 0.0, sj = 0.0;
+          for (PetscInt d = 0; d < dim; d++) si += PetscSqr(x[j * nvar + v0 + d] - u[i * dim + d]);
+          kT[i] += mj * w * mj * si;
+          if (both) {
+            for (PetscInt d = 0; d < dim; d++) sj += PetscSqr(x[i * nvar + v0 + d] - u[j * dim + d]);
+            kT[j] += mi * w * mi * sj;
+          }
+        }
+      }
+  }
+  if (!stage)
+    for (PetscInt i = 0; i < n; i++)
+      for (PetscInt d = 0; d < dim; d++) u[i * dim + d] /= rho[i];
+  else
+    for (PetscInt i = 0; i < n; i++) kT[i] /= dim * rho[i] * (1.0 - w2[i] / (rho[i] * rho[i]));
+}
+
+PetscErrorCode SpamPairsSweepPrivate(SpamSim sim, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal kT[], PetscReal w2[])
+{
+  PetscFunctionBegin;
+  PrivateSweep(sim, x, 0, rho, u, kT, w2);
+  PrivateSweep(sim, x, 1, rho, u, kT, w2);
   PetscFunctionReturn(0);
 }

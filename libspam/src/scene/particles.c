@@ -194,12 +194,9 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
     g->id[p]    = id ? id[p] : offset + p;
     g->type[p]  = type ? type[p] : SPAM_TYPE_FLUID;
     g->group[p] = group ? group[p] : 0;
-    if (g->type[p] < 0 || g->type[p] >= sim->rules.ntypes) {
-      char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-      PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has type %" PetscInt_FMT ": the types are those of -spam_types, numbered from 0: %s", p, g->type[p], list);
-    }
-    PetscCheck(g->group[p] >= 0 && (SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
+    /* the user-named types may be read after the particles are given: SpamSimSetUp checks them against -spam_types */
+    PetscCheck(g->type[p] >= 0 && g->type[p] < SPAM_MAX_TYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has type %" PetscInt_FMT ": the types are 0 (fluid), 1 (atom), 2 (wall) and up to %d more of -spam_types", p, g->type[p], SPAM_MAX_TYPES - SPAM_NTYPES);
+    PetscCheck(g->group[p] >= 0 && (g->type[p] >= SPAM_NTYPES || SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
     PetscCheck(!PetscIsInfOrNanReal(g->e[p]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has an internal energy that is not finite", p);
   }
   sim->given = g;

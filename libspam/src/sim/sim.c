@@ -32,9 +32,10 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->h            = 1.5;
-  sim->mass         = 1.0;
-  sim->default_type = SPAM_TYPE_FLUID;
+  sim->h             = 1.5;
+  sim->mass          = 1.0;
+  sim->default_type  = SPAM_TYPE_FLUID;
+  sim->private_every = 10;
   {
     PetscBool extra;
     PetscCall(SpamRuleTableSetTypes(&sim->rules, NULL, &extra)); /* the built-in types until -spam_types */
@@ -134,6 +135,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
   PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
   PetscCall(PetscOptionsReal("-spam_average_after", "Time after which averages and fluctuations are taken", "SpamSimSetFromOptions", sim->average_after, &sim->average_after, NULL));
+  PetscCall(PetscOptionsInt("-spam_private_every", "Steps between samples of the private densities, temperatures and subsystem pressures (section 10)", "SpamSimSetFromOptions", sim->private_every, &sim->private_every, NULL));
+  PetscCall(PetscOptionsInt("-spam_private_bins", "Bins of the profiles of private kT and density across y (0: none)", "SpamSimSetFromOptions", sim->private_bins, &sim->private_bins, NULL));
   PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
@@ -225,6 +228,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscCheck(!PetscIsInfOrNanReal(sim->gravity[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
     if (sim->gravity[d] != 0.0) sim->has_gravity = PETSC_TRUE;
   }
+  PetscCheck(sim->private_every >= 1 && sim->private_bins >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got %" PetscInt_FMT " and %" PetscInt_FMT, sim->private_every, sim->private_bins);
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
   PetscCall(SpamRuleTableSetDefaults(&sim->rules));
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
@@ -622,6 +626,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(PetscFree(sim->offset));
   for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
   PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
+  PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
   PetscCall(PetscFree(sim->density));
   PetscCall(PetscFree(sim->uprev));
   PetscCall(PetscFree(sim->ptype));

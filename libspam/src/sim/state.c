@@ -34,6 +34,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscCall(SpamMonitorAddTwin(sim));
   PetscCall(SpamMonitorAddEnergy(sim));
   PetscCall(SpamMonitorAddThermo(sim));
+  PetscCall(SpamMonitorAddPrivate(sim));
   PetscCall(SpamMonitorAddWalls(sim));
   PetscCall(SpamMonitorAddStability(sim));
   PetscCall(SpamMonitorAddTimeStep(sim));

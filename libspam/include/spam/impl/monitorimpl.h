@@ -87,6 +87,7 @@ PETSC_INTERN PetscErrorCode SpamSummaryPrepare(SpamSim, const char[], PetscBool)
 /* the built-in monitors, added by SpamSimSetUp in this order */
 PETSC_INTERN PetscErrorCode SpamMonitorAddEnergy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddThermo(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddPrivate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddTwin(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddWalls(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddStability(SpamSim);

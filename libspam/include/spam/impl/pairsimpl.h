@@ -31,5 +31,7 @@ PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(SpamSim, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
 
 #endif

@@ -83,10 +83,11 @@ struct _p_SpamSim {
   PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
   PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
   PetscBool     has_gravity;
-  PetscInt      ngravity;      /* components given, checked against dim */
-  PetscInt      rho_mean;      /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
-  SpamTerm      terms[16];     /* the terms that act in this run, in registration order (after SetUp) */
-  SpamTerm      all_terms[16]; /* every registered term, created in SetFromOptions */
+  PetscInt      ngravity;                    /* components given, checked against dim */
+  PetscInt      rho_mean;                    /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  PetscInt      private_every, private_bins; /* section 10's private rho and kT: the monitor's interval, profile bins */
+  SpamTerm      terms[16];                   /* the terms that act in this run, in registration order (after SetUp) */
+  SpamTerm      all_terms[16];               /* every registered term, created in SetFromOptions */
   PetscInt      nterms, nall_terms;
   SpamRuleTable rules;
   char          rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
@@ -146,6 +147,8 @@ struct _p_SpamSim {
   struct {
     PetscInt   cap;
     PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
+    PetscInt   pcap;
+    PetscReal *prho, *pu, *pkT, *pvir, *pw2; /* section 10's private densities, smoothed velocities, kT; virial shares */
   } obs;
   PetscBool  needs_rebuild, list_overrun;
   PetscReal *uprev; /* state before the current step, to redo it after a stale-list rebuild */
