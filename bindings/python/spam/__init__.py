@@ -182,7 +182,7 @@ def option(name):
 
 # keyword arguments with these prefixes are PETSc's own (or already spam's) and are passed as they are
 _UNPREFIXED = ("ts_", "log_", "options_", "spam_")
-_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(:[A-Za-z0-9]+[A-Za-z0-9_]*)?$")  # A:B: a pair of types (-spam_potential_atom:argon)
 
 
 def _format_value(value):

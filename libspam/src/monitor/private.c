@@ -65,7 +65,10 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
     PetscReal        m = sim->type_mass[sim->ptype[p]], mv2 = 0.0;
     for (PetscInt d = 0; d < dim; d++) mv2 += m * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     if (cls == SPAM_TYPE_ATOM) {
-      loc[0] += sim->obs.pkT[p];
+      if (!PetscIsInfOrNanReal(sim->obs.pkT[p])) { /* particles alone within h have no private kT */
+        loc[0] += sim->obs.pkT[p];
+        loc[9] += 1.0;
+      }
       loc[1] += 1.0;
       loc[2] += mv2;
       if (hybrid) {
@@ -73,8 +76,10 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
         loc[6] += m / sim->obs.prho[p];
       }
     } else if (cls == SPAM_TYPE_FLUID) {
-      loc[3] += sim->obs.pkT[p];
-      loc[4] += 1.0;
+      if (!PetscIsInfOrNanReal(sim->obs.pkT[p])) {
+        loc[3] += sim->obs.pkT[p];
+        loc[4] += 1.0;
+      }
       if (hybrid) {
         PetscReal Prho2, P, T, V = m / sim->obs.rho[p];
         (void)sim->eos->state(sim->eos, sim->obs.rho[p], up[SPAM_E(dim)], &Prho2, &P, &T);
@@ -87,7 +92,7 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
       PetscInt  b;
       if (sim->periodic[dir]) y -= PetscFloorReal((y - sim->box_lo[dir]) / L) * L;
       b = (PetscInt)PetscFloorReal((y - sim->box_lo[dir]) / L * pv->B);
-      if (b < 0 || b >= pv->B) continue;
+      if (b < 0 || b >= pv->B || PetscIsInfOrNanReal(sim->obs.pkT[p])) continue;
       pv->pkT[b] += sim->obs.pkT[p];
       pv->prho[b] += sim->obs.prho[p];
       pv->patom[b] += cls == SPAM_TYPE_ATOM ? 1.0 : 0.0;
@@ -97,10 +102,12 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
   PetscCall(MPIU_Allreduce(loc, glob, 10, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   pv->samples++;
   if (glob[1] > 0) {
-    PetscCall(PrivateStats(sim, o, &pv->s[PV_ATOM_KT]));
     PetscCall(PrivateStats(sim, o, &pv->s[PV_ATOM_KIN]));
-    PetscCall(SpamStatsPush(pv->s[PV_ATOM_KT], glob[0] / glob[1]));
     PetscCall(SpamStatsPush(pv->s[PV_ATOM_KIN], glob[2] / (dim * glob[1])));
+  }
+  if (glob[9] > 0) {
+    PetscCall(PrivateStats(sim, o, &pv->s[PV_ATOM_KT]));
+    PetscCall(SpamStatsPush(pv->s[PV_ATOM_KT], glob[0] / glob[9]));
   }
   if (glob[4] > 0) {
     PetscCall(PrivateStats(sim, o, &pv->s[PV_FLUID_KT]));

@@ -404,7 +404,8 @@ PetscErrorCode SpamPairsSweepVirialShares(SpamSim sim, const PetscReal x[], Pets
    which estimates m <v^2> = d kT, divided by d. About the local velocity it is Galilean invariant, and the factor
    1 / (1 - sum W^2) removes the bias the subtraction of a mean of few neighbours leaves (the weighted variance's
    correction: for independent Maxwellian velocities of one mass its expectation is kT exactly). rho, kT, w2 sized
-   owned + ghosts; two sweeps (u_i first), so that a uniform velocity cancels to rounding. */
+   owned + ghosts; two sweeps (u_i first), so that a uniform velocity cancels to rounding. A particle alone within
+   h (sum W^2 = 1) has none: NaN, which the monitors leave out. */
 static void PrivateSweep(SpamSim sim, const PetscReal x[], PetscInt stage, PetscReal rho[], PetscReal u[], PetscReal kT[], PetscReal w2[])
 {
   SpamNeighbors *nb  = &sim->nbr;
@@ -457,7 +458,10 @@ static void PrivateSweep(SpamSim sim, const PetscReal x[], PetscInt stage, Petsc
     for (PetscInt i = 0; i < n; i++)
       for (PetscInt d = 0; d < dim; d++) u[i * dim + d] /= rho[i];
   else
-    for (PetscInt i = 0; i < n; i++) kT[i] /= dim * rho[i] * (1.0 - w2[i] / (rho[i] * rho[i]));
+    for (PetscInt i = 0; i < n; i++) { /* a particle without neighbours within h has no private kT: NaN */
+      PetscReal c = 1.0 - w2[i] / (rho[i] * rho[i]);
+      kT[i]       = c > 1e-12 ? kT[i] / (dim * rho[i] * c) : (PetscReal)NAN;
+    }
 }
 
 PetscErrorCode SpamPairsSweepPrivate(SpamSim sim, const PetscReal x[], PetscReal rho[], PetscReal u[], PetscReal kT[], PetscReal w2[])
