@@ -75,7 +75,7 @@ def picture(d, parts):
     kT = [float((mass[ty == k, None] * v[ty == k] ** 2).sum() / (2 * max((ty == k).sum(), 1))) for k in (1, 3)]
     a2.bar(["atom", "argon"], kT, color=["tab:blue", "tab:red"])
     a2.set_ylabel("final kinetic kT per species")
-    a2.set_title("equipartition between the species")
+    a2.set_title("kinetic kT per species at the end (one instant: it fluctuates)")
     fig.tight_layout()
     d.save(fig)
 
