@@ -11,6 +11,8 @@ PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveVirial(SpamSim, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPipelineObservePrivate(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveVirialShares(SpamSim, const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);
@@ -19,6 +21,11 @@ PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
 PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamTypesSetFromOptions(SpamSim, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamTypesSetUp(SpamSim);
+PETSC_INTERN PetscReal      SpamTypesMDRange(SpamSim);
+PETSC_INTERN PetscErrorCode SpamTypesView(SpamSim, PetscViewer);
+PETSC_INTERN PetscErrorCode SpamTypesDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);
 
 #endif
