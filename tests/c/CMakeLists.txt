@@ -70,6 +70,8 @@ spam_add_test(jvp_check_isentropic 1 check_figures ${JVPGAS} -spam_eos isentropi
 spam_add_test(jvp_check_3d 1 check_figures ${JVPGAS} -spam_dim 3 -spam_lattice_n 4,4,4 -spam_h 1.8 ${JVPCHECK})
 spam_add_test(jvp_check_md_quartic 1 check_figures ${JVPGAS} -spam_model md -spam_potential quartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 ${JVPCHECK})
 spam_add_test(jvp_check_md_kernel_n2 2 check_figures ${JVPGAS} -spam_model md -spam_potential kernel ${JVPCHECK})
+# two atom species with their own pair potentials (-spam_types): the product takes each pair's potential
+spam_add_test(jvp_check_binary_md 1 check_figures -options_file ${SPAM_SCENES}/binary_md.opts ${JVPCHECK})
 spam_add_test(chaos36_e1 1 check_figures -options_file ${SPAM_SCENES}/chaos36.opts -ts_max_steps 6000 -spam_e0 1
   -check "chaos_steps_to_unity>=100,chaos_steps_to_unity<=6000")
 

@@ -35,9 +35,14 @@ PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
     PetscCheck(SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
   }
   if (sim->has_atoms) {
-    PetscCheck(sim->potential && sim->potential->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential %s provides no second derivative (kernel and quartic do): %s", sim->potential_type, fd);
-    PetscCall(PetscStrcmp(sim->potential->type, "kernel", &kpot));
-    PetscCheck(!kpot || SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+    for (PetscInt a = 0; a < sim->rules.ntypes; a++)
+      for (PetscInt b = a; b < sim->rules.ntypes; b++) {
+        SpamPotential pot = SpamPairPotential(sim, a, b);
+        if (!sim->type_present[a] || !sim->type_present[b] || sim->rules.kind[SPAM_PASS_RATES][a][b] != SPAM_PAIR_MD) continue;
+        PetscCheck(pot && pot->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (kernel and quartic do): %s", pot ? pot->type : "(none)", sim->rules.name[a], sim->rules.name[b], fd);
+        PetscCall(PetscStrcmp(pot->type, "kernel", &kpot));
+        PetscCheck(!kpot || SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+      }
   }
   PetscFunctionReturn(0);
 }
@@ -155,8 +160,9 @@ static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, Petsc
   PetscReal        dwr = 0.0, d2wr = 0.0;
 
   if (kind == SPAM_PAIR_MD) {
-    PetscReal phi, dphi, d2phi = sim->potential->second(sim->potential, r);
-    sim->potential->eval(sim->potential, r, &phi, &dphi);
+    SpamPotential pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]); /* -spam_potential unless the pair has its own */
+    PetscReal     phi, dphi, d2phi = pot->second(pot, r);
+    pot->eval(pot, r, &phi, &dphi);
     dwr  = dphi / r;
     d2wr = (d2phi - dwr) / (r * r);
   } else {
@@ -235,7 +241,7 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) {
-        PetscBool out             = (PetscBool)(type[p] == SPAM_TYPE_WALL || (type[p] == SPAM_TYPE_ATOM && c == SPAM_E(dim)));
+        PetscBool out             = (PetscBool)(SpamTypeClass(sim, type[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, type[p]) == SPAM_TYPE_ATOM && c == SPAM_E(dim)));
         tan[(p * K + k) * nv + c] = out ? 0.0 : u[p * bs + off + k * nv + c];
       }
   PetscCall(SpamHaloRefreshBlock(sim, K * nv, tan));
