@@ -38,4 +38,16 @@ static inline void SpamIactEulerRates(PetscInt dim, PetscReal m, const PetscReal
   *de = -0.5 * coef * vdx;
 }
 
+/* The pair's share of the diagonal d(de_i/dt)/de_i of the rates above, through P_i(rho_i, e_i) alone (rho is a
+   function of the positions): (1/2) (dP_i/de_i / rho_i^2) m w'(r) v_ij . r_ij / r. The caller multiplies by
+   (dP_i/de_i) / (2 rho_i^2); this returns m dwr v_ij . r_ij, the same for both members of the pair. The viscous
+   form's mechanical term (transport.h) has the same derivative, its pressure entering S_i as -P_i/rho_i^2. */
+static inline PetscReal SpamIactEulerTraceE(PetscInt dim, PetscReal m, const PetscReal dx[], PetscReal dwr, const PetscReal vi[], const PetscReal vj[])
+{
+  PetscReal vdx = 0.0;
+
+  for (PetscInt d = 0; d < dim; d++) vdx += (vi[d] - vj[d]) * dx[d];
+  return m * dwr * vdx;
+}
+
 #endif

@@ -65,4 +65,31 @@ static inline void SpamIactTransportRates(PetscInt dim, PetscReal m, const Petsc
   *de_heat = -m * heat;
 }
 
+/* Diagonal of the Jacobian of the viscous and conducting rates (for the phase-space compression tr J).
+   dg_i/dv_i and dg_i/dT_i (g the gradients above) are the same vector A_i = sum_j -m_j w'_ij/r_ij r_ij / rho_ij
+   for every component: d<grad v>_ab/dv_i,c = delta_bc A_a. A neighbour j's gradient depends on v_i and T_i through
+   the pair alone, with -m_i w'_ij/r_ij r_ij / rho_ij. Through sigma = 2 eta D + (eta_V - 2 eta/dim) tr D I - P I,
+     sum_a d(dv_i,a/dt)/dv_i,a = C_v Sigma_i,  d(de_i/dt)/de_i (heat) = kappa dT_i/de_i Sigma_i,
+     Sigma_i = A_i . G_i / rho_i^2 + sum_j (-m_i w'_ij/r_ij / rho_ij) m_j w'_ij r_ij / rho_j^2,
+   with G_i = sum_j m_j w'_ij/r_ij r_ij (the rates' kernel gradient sum) and C_v = eta (dim + 1 - 2/dim) + eta_V. */
+static inline PetscReal SpamIactTransportTraceCoefficient(PetscInt dim, PetscReal eta, PetscReal eta_v)
+{
+  return eta * (dim + 1.0 - 2.0 / dim) + eta_v;
+}
+
+/* One pair's share of A_i (the partner's mass m_j) and of G_i, and its neighbour term of Sigma_i (m_i, m_j,
+   the partner's rho_j). Both members of a pair take the same neighbour form with i and j exchanged; A and G
+   change sign with r_ij. */
+static inline PetscReal SpamIactTransportTracePair(PetscInt dim, PetscReal mi, PetscReal mj, const PetscReal dx[], PetscReal dwr, PetscReal rhoij, PetscReal rhoj, PetscReal A[], PetscReal G[])
+{
+  PetscReal r2 = 0.0;
+
+  for (PetscInt a = 0; a < dim; a++) {
+    A[a] += -mj * dwr / rhoij * dx[a];
+    G[a] += mj * dwr * dx[a];
+    r2 += dx[a] * dx[a];
+  }
+  return (-mi * dwr / rhoij) * (mj * dwr * r2) / (rhoj * rhoj);
+}
+
 #endif

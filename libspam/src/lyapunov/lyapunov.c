@@ -24,6 +24,7 @@ PetscErrorCode SpamLyapunovSetFromOptions(SpamSim sim, PetscOptionItems *PetscOp
   PetscCall(PetscOptionsReal("-spam_lyapunov_transient", "Time discarded before the sums of the exponents start", "SpamLyapunovSetFromOptions", ly->transient, &ly->transient, NULL));
   PetscCall(PetscOptionsEnum("-spam_lyapunov_jvp", "Product of the Jacobian with a tangent vector: fd (centred directional difference of the RHS)", "SpamLyapunovSetFromOptions", SpamLyapunovJVPs, (PetscEnum)ly->jvp, (PetscEnum *)&ly->jvp, NULL));
   PetscCall(PetscOptionsReal("-spam_lyapunov_fd_eps", "Relative step of the directional difference: eps sqrt(1 + |u|) / |delta|", "SpamLyapunovSetFromOptions", ly->fd_eps, &ly->fd_eps, NULL));
+  PetscCall(PetscOptionsBool("-spam_lyapunov_trace_check", "Compare the pair sweep's tr J with a centred difference of the RHS at the start (one rank; figures lyapunov_trace_check_*)", "SpamLyapunovSetFromOptions", ly->trace_check, &ly->trace_check, NULL));
   PetscCall(PetscOptionsReal("-spam_lyapunov_zero_tol", "An exponent with |lambda| < tol lambda_max counts as vanishing (figure lyapunov_near_zero)", "SpamLyapunovSetFromOptions", ly->zero_tol, &ly->zero_tol, NULL));
   if (sim->is_twin) ly->K = 0; /* the chaos twin runs without vectors */
   PetscCheck(ly->K >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov takes 0 (off) or a number of tangent vectors from 1 to the phase-space dimension, got %" PetscInt_FMT, ly->K);
@@ -111,6 +112,8 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
     if (!known) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "the term %s", sim->terms[t]->name));
   }
   if (sim->has_fluid && ideal) ly->compress_factor = 0.5;
+  /* the general route: the diagonal of J per particle by a pair sweep (trace.c), integrated over the steps */
+  PetscCall(SpamLyapunovTraceAvailable(sim, ly->trace_why, sizeof(ly->trace_why)));
   PetscFunctionReturn(0);
 }
 
@@ -202,7 +205,12 @@ static PetscErrorCode StartSums(SpamSim sim, const PetscReal u[], PetscReal t)
   ly->started = PETSC_TRUE;
   ly->t_start = ly->t_last = t;
   PetscCall(SumLogDensity(sim, u, &ly->S_start));
-  ly->S_last  = ly->S_start;
+  ly->S_last   = ly->S_start;
+  ly->tr_t     = t;
+  ly->tr_int   = 0.0;
+  ly->tr_total = 0.0;
+  ly->tr_prev  = 0.0;
+  if (!ly->trace_why[0]) PetscCall(SpamLyapunovTrace(sim, u, NULL, &ly->tr_prev));
   ly->nrenorm = 0;
   PetscCall(PetscArrayzero(ly->sum, ly->K));
   PetscCall(TSGetTimeStep(sim->ts, &dt));
@@ -213,6 +221,8 @@ static PetscErrorCode StartSums(SpamSim sim, const PetscReal u[], PetscReal t)
   PetscCall(SpamStatsDestroy(&ly->first));
   PetscCall(SpamStatsDestroy(&ly->total));
   PetscCall(SpamStatsDestroy(&ly->compress));
+  PetscCall(SpamStatsDestroy(&ly->trace));
+  PetscCall(SpamStatsCreate(dt * ly->every, &opt, &ly->trace));
   PetscCall(SpamStatsCreate(dt * ly->every, &opt, &ly->first));
   PetscCall(SpamStatsCreate(dt * ly->every, &opt, &ly->total));
   PetscCall(SpamStatsCreate(dt * ly->every, &opt, &ly->compress));
@@ -244,42 +254,50 @@ enum {
   LH_NSERIES,
   LH_STRIDE,
   LH_JVP,
+  LH_TR_PREV,
+  LH_TR_T,
+  LH_TR_INT,
+  LH_TR_TOTAL,
   LH_NHEAD
 };
 
 static PetscErrorCode LyapunovSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
 {
   SpamLyapunov ly = sim->lyap;
-  PetscInt     K = ly->K, ns = ly->nseries, m = LH_NHEAD + K + ns * (1 + K), k, len[3] = {0, 0, 0};
-  PetscReal   *b, *st[3] = {NULL, NULL, NULL};
-  SpamStats    s[3] = {ly->first, ly->total, ly->compress};
+  PetscInt     K = ly->K, ns = ly->nseries, m = LH_NHEAD + K + ns * (1 + K), k, len[4] = {0, 0, 0, 0};
+  PetscReal   *b, *st[4] = {NULL, NULL, NULL, NULL};
+  SpamStats    s[4] = {ly->first, ly->total, ly->compress, ly->trace};
 
   PetscFunctionBegin;
   (void)mon;
-  for (PetscInt j = 0; j < 3; j++) {
+  for (PetscInt j = 0; j < 4; j++) {
     if (s[j]) PetscCall(SpamStatsSave(s[j], &len[j], &st[j]));
     m += 1 + len[j];
   }
   PetscCall(PetscMalloc1(m, &b));
-  b[LH_K]       = (PetscReal)K;
-  b[LH_STARTED] = ly->started ? 1.0 : 0.0;
-  b[LH_T_START] = ly->t_start;
-  b[LH_T_LAST]  = ly->t_last;
-  b[LH_S_START] = ly->S_start;
-  b[LH_S_LAST]  = ly->S_last;
-  b[LH_NRENORM] = (PetscReal)ly->nrenorm;
-  b[LH_STEPS]   = (PetscReal)ly->steps;
-  b[LH_NSERIES] = (PetscReal)ns;
-  b[LH_STRIDE]  = (PetscReal)ly->stride;
-  b[LH_JVP]     = (PetscReal)ly->jvp_evals;
-  k             = LH_NHEAD;
+  b[LH_K]        = (PetscReal)K;
+  b[LH_STARTED]  = ly->started ? 1.0 : 0.0;
+  b[LH_T_START]  = ly->t_start;
+  b[LH_T_LAST]   = ly->t_last;
+  b[LH_S_START]  = ly->S_start;
+  b[LH_S_LAST]   = ly->S_last;
+  b[LH_NRENORM]  = (PetscReal)ly->nrenorm;
+  b[LH_STEPS]    = (PetscReal)ly->steps;
+  b[LH_NSERIES]  = (PetscReal)ns;
+  b[LH_STRIDE]   = (PetscReal)ly->stride;
+  b[LH_JVP]      = (PetscReal)ly->jvp_evals;
+  b[LH_TR_PREV]  = ly->tr_prev;
+  b[LH_TR_T]     = ly->tr_t;
+  b[LH_TR_INT]   = ly->tr_int;
+  b[LH_TR_TOTAL] = ly->tr_total;
+  k              = LH_NHEAD;
   PetscCall(PetscArraycpy(b + k, ly->sum, K));
   k += K;
   PetscCall(PetscArraycpy(b + k, ly->series_t, ns));
   k += ns;
   PetscCall(PetscArraycpy(b + k, ly->series, ns * K));
   k += ns * K;
-  for (PetscInt j = 0; j < 3; j++) {
+  for (PetscInt j = 0; j < 4; j++) {
     b[k++] = s[j] ? (PetscReal)len[j] : -1.0;
     PetscCall(PetscArraycpy(b + k, st[j], len[j]));
     k += len[j];
@@ -294,14 +312,15 @@ static PetscErrorCode LyapunovLoad(SpamMonitor mon, SpamSim sim, PetscInt n, con
 {
   SpamLyapunov ly = sim->lyap;
   PetscInt     K = ly->K, ns, k = LH_NHEAD;
-  SpamStats   *s[3];
+  SpamStats   *s[4];
 
   PetscFunctionBegin;
   (void)mon;
   s[0] = &ly->first;
   s[1] = &ly->total;
   s[2] = &ly->compress;
-  PetscCheck(n >= LH_NHEAD && (PetscInt)b[LH_K] == K && (ns = (PetscInt)b[LH_NSERIES]) >= 0 && n >= LH_NHEAD + K + ns * (1 + K) + 3, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint does not fit this run's %" PetscInt_FMT " vectors", K);
+  s[3] = &ly->trace;
+  PetscCheck(n >= LH_NHEAD && (PetscInt)b[LH_K] == K && (ns = (PetscInt)b[LH_NSERIES]) >= 0 && n >= LH_NHEAD + K + ns * (1 + K) + 4, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint does not fit this run's %" PetscInt_FMT " vectors", K);
   ly->started   = (PetscBool)(b[LH_STARTED] != 0.0);
   ly->t_start   = b[LH_T_START];
   ly->t_last    = b[LH_T_LAST];
@@ -311,6 +330,10 @@ static PetscErrorCode LyapunovLoad(SpamMonitor mon, SpamSim sim, PetscInt n, con
   ly->steps     = (PetscInt)b[LH_STEPS];
   ly->stride    = (PetscInt)b[LH_STRIDE];
   ly->jvp_evals = (PetscInt64)b[LH_JVP];
+  ly->tr_prev   = b[LH_TR_PREV];
+  ly->tr_t      = b[LH_TR_T];
+  ly->tr_int    = b[LH_TR_INT];
+  ly->tr_total  = b[LH_TR_TOTAL];
   PetscCall(PetscArraycpy(ly->sum, b + k, K));
   k += K;
   if (ns > ly->cap_series) {
@@ -323,7 +346,7 @@ static PetscErrorCode LyapunovLoad(SpamMonitor mon, SpamSim sim, PetscInt n, con
   k += ns;
   PetscCall(PetscArraycpy(ly->series, b + k, ns * K));
   k += ns * K;
-  for (PetscInt j = 0; j < 3; j++) {
+  for (PetscInt j = 0; j < 4; j++) {
     PetscInt len;
     PetscCheck(k < n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The Lyapunov module's record in the checkpoint is damaged");
     len = (PetscInt)b[k++];
@@ -365,6 +388,10 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   PetscCall(PetscArrayzero(logdiag, K));
   if (!sim->keep_tangent) PetscCall(SpamLyapunovOrthonormalize(sim, u, logdiag));
   PetscCall(PetscFree(logdiag));
+  if (ly->trace_check && !sim->keep_tangent) {
+    PetscCheck(!ly->trace_why[0], PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "-spam_lyapunov_trace_check: the sweep forms no tr J for this run: %s", ly->trace_why);
+    PetscCall(SpamLyapunovTraceCheck(sim, u));
+  }
   PetscCall(TSGetTime(sim->ts, &t));
   ly->started = PETSC_FALSE;
   ly->steps   = 0;
@@ -445,8 +472,18 @@ PetscErrorCode SpamLyapunovPostStep(SpamSim sim)
   PetscFunctionBegin;
   if (!ly || !ly->K) PetscFunctionReturn(0);
   K = ly->K;
-  if (++ly->steps % ly->every) PetscFunctionReturn(0);
   PetscCall(TSGetTime(sim->ts, &t));
+  if (ly->started && !ly->trace_why[0] && t > ly->tr_t) { /* tr J at every step, by the trapezoid rule */
+    const PetscReal *uc;
+    PetscReal        tr;
+    PetscCall(VecGetArrayRead(sim->X, &uc));
+    PetscCall(SpamLyapunovTrace(sim, uc, NULL, &tr));
+    PetscCall(VecRestoreArrayRead(sim->X, &uc));
+    ly->tr_int += 0.5 * (ly->tr_prev + tr) * (t - ly->tr_t);
+    ly->tr_prev = tr;
+    ly->tr_t    = t;
+  }
+  if (++ly->steps % ly->every) PetscFunctionReturn(0);
   PetscCall(PetscCalloc1(K, &logdiag));
   PetscCall(VecGetArray(sim->X, &u));
   PetscCall(SpamLyapunovOrthonormalize(sim, u, logdiag));
@@ -463,6 +500,11 @@ PetscErrorCode SpamLyapunovPostStep(SpamSim sim)
     PetscCall(SumLogDensity(sim, u, &S));
     PetscCall(SpamStatsPush(ly->compress, ly->compress_factor * (S - ly->S_last) / dt));
     ly->S_last = S;
+    if (!ly->trace_why[0]) {
+      PetscCall(SpamStatsPush(ly->trace, ly->tr_int / dt));
+      ly->tr_total += ly->tr_int;
+      ly->tr_int = 0.0;
+    }
     ly->t_last = t;
     ly->nrenorm++;
     PetscCall(SeriesAppend(ly, t));
@@ -533,14 +575,24 @@ static PetscErrorCode LyapunovFinish(SpamMonitor mon, SpamSim sim)
   for (j = 0; j < K && acc + lam[j] >= 0.0; j++) acc += lam[j];
   dky = j < K ? j + acc / PetscAbsReal(lam[j]) : (PetscReal)K;
   PetscCall(SpamSimSetFigure(sim, "kaplan_yorke_dimension", dky));
-  if (ly->compress_why[0]) {
-    char why[300];
-    PetscCall(PetscSNPrintf(why, sizeof(why), "not available: %s", ly->compress_why));
-    PetscCall(SpamSimSetFigureString(sim, "compression_rate", why));
-  } else {
+  /* the ln rho route where it applies (exact in time: a difference of sums), else the sweep's trapezoid sum */
+  if (!ly->compress_why[0]) {
     PetscCall(SpamSimSetFigure(sim, "compression_rate", ly->compress_factor * (ly->S_last - ly->S_start) / T));
     PetscCall(StatsErr(ly->compress, &err));
     PetscCall(SpamSimSetFigure(sim, "compression_rate_err", err));
+  } else if (!ly->trace_why[0]) {
+    PetscCall(SpamSimSetFigure(sim, "compression_rate", ly->tr_total / T));
+    PetscCall(StatsErr(ly->trace, &err));
+    PetscCall(SpamSimSetFigure(sim, "compression_rate_err", err));
+  } else {
+    char why[300];
+    PetscCall(PetscSNPrintf(why, sizeof(why), "not available: %s", ly->trace_why));
+    PetscCall(SpamSimSetFigureString(sim, "compression_rate", why));
+  }
+  if (!ly->trace_why[0]) { /* the sweep's figure always, beside the other route's */
+    PetscCall(SpamSimSetFigure(sim, "compression_rate_sweep", ly->tr_total / T));
+    PetscCall(StatsErr(ly->trace, &err));
+    PetscCall(SpamSimSetFigure(sim, "compression_rate_sweep_err", err));
   }
   PetscCall(PetscFree(lam));
   PetscFunctionReturn(0);
@@ -594,6 +646,7 @@ PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *lyp)
   PetscCall(SpamStatsDestroy(&ly->first));
   PetscCall(SpamStatsDestroy(&ly->total));
   PetscCall(SpamStatsDestroy(&ly->compress));
+  PetscCall(SpamStatsDestroy(&ly->trace));
   PetscCall(PetscFree(*lyp));
   PetscFunctionReturn(0);
 }

@@ -135,6 +135,15 @@ PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
   PetscFunctionReturn(0);
 }
 
+/* ... and the ghosts' densities too (sim->obs.rho, owned then ghosts), for sweeps over the pairs. Collective. */
+PetscErrorCode SpamPipelineObserveDensityHalo(SpamSim sim, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamPipelineObserveDensity(sim, u));
+  PetscCall(SpamHaloRefreshReal(sim, sim->obs.rho));
+  PetscFunctionReturn(0);
+}
+
 /* The global energy of the terms at the state u: the pair potential and each term's own (gravity). Collective. */
 PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], PetscReal *epair, PetscReal *eterms)
 {

@@ -202,6 +202,17 @@ PetscErrorCode SpamHaloRefreshRecords(SpamSim sim, PetscReal rec[])
   PetscFunctionReturn(0);
 }
 
+/* Ghost values of one real per particle (an observer's array: owned, then room for the ghosts). */
+PetscErrorCode SpamHaloRefreshReal(SpamSim sim, PetscReal a[])
+{
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_REAL, a, a + sim->nown, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_REAL, a, a + sim->nown, MPI_REPLACE));
+  PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
+  PetscFunctionReturn(0);
+}
+
 /* Ghost densities, pressures and temperatures, after pass 1. */
 PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
 {

@@ -40,6 +40,8 @@ struct _p_SpamLyapunov {
   PetscInt64 generation;        /* of the layout when the tolerance vectors were made */
   char       compress_why[256]; /* empty when the compression rate is available; else why not */
   PetscReal  compress_factor;   /* tr J = compress_factor d/dt sum_i ln rho_i (inviscid, P/rho^2 = e/rho or e-free) */
+  char       trace_why[256];    /* empty when the pair sweep of trace.c forms tr J; else why not */
+  PetscBool  trace_check;       /* -spam_lyapunov_trace_check: the sweep against a difference of the RHS at the start */
 
   /* work of the tangent RHS */
   PetscInt   cap;
@@ -54,6 +56,9 @@ struct _p_SpamLyapunov {
   PetscInt   nrenorm;                          /* renormalisations since the start */
   PetscInt   steps;                            /* steps since the vectors were made */
   SpamStats  first, total, compress;           /* per-interval local exponent of vector 1, of the sum, compression */
+  PetscReal  tr_prev, tr_t, tr_int, tr_total;  /* the sweep's tr J at the last step and its time; its trapezoid integral
+                                                  since the last renormalisation, and from the start to it */
+  SpamStats  trace;                            /* per-interval mean of the sweep's tr J */
 
   /* series of the running exponents for the JSON summary: every stride-th renormalisation, at most cap_series */
   PetscInt   nseries, cap_series, stride;
@@ -69,5 +74,8 @@ PETSC_INTERN PetscErrorCode SpamLyapunovPostStep(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamLyapunovOrthonormalize(SpamSim, PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *);
+PETSC_INTERN PetscErrorCode SpamLyapunovTraceAvailable(SpamSim, char[], size_t);
+PETSC_INTERN PetscErrorCode SpamLyapunovTrace(SpamSim, const PetscReal[], PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamLyapunovTraceCheck(SpamSim, PetscReal[]);
 
 #endif

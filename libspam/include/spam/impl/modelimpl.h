@@ -9,6 +9,7 @@ PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveDensityHalo(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);

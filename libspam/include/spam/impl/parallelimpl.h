@@ -22,6 +22,7 @@ PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshReal(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
