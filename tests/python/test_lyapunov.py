@@ -82,6 +82,70 @@ def test_sum_equals_compression(two_seeds):
         assert 79 < f["kaplan_yorke_dimension"] <= 80
 
 
+# (d') the pair sweep's tr J (lyapunov/trace.c, trapezoid over the steps) against the ln rho route, exact in time,
+# for the inviscid ideal gas: they differ by the trapezoid rule's O(dt^2) alone (measured 5.6e-7 and 1.0e-6
+# against errors 0.042 and 0.036 at T = 90)
+
+def test_sweep_equals_log_density(two_seeds):
+    for seed, (lam, f) in two_seeds.items():
+        diff = abs(f["compression_rate"] - f["compression_rate_sweep"])
+        assert diff < 1e-3 * f["compression_rate_err"], (seed, diff, f["compression_rate_err"])
+        assert f["compression_rate_sweep_err"] == pytest.approx(f["compression_rate_err"], rel=1e-2)
+
+
+# (d'') beyond the ideal gas: viscous (eta, eta_V), conducting (kappa), another EOS, walls, 3D. The sweep's
+# diagonal of each particle against a centred difference of the RHS, sum over the particle's components of
+# (f_c(u + h e_c) - f_c(u - h e_c)) / 2h (-spam_lyapunov_trace_check, h = 1e-5 (1 + |u_c|): truncation
+# O(h^2 f''') and rounding O(1e-16 / h) both ~1e-11; measured 2e-13 .. 6e-11)
+
+VISCOUS = dict(spam_eta=0.5, spam_kappa=0.7)
+
+
+@pytest.mark.parametrize("extra", [
+    {},  # the inviscid ideal gas
+    VISCOUS,
+    dict(VISCOUS, spam_eta_v=0.3, spam_rho_mean="arithmetic"),
+    dict(VISCOUS, spam_eos="gamma"),
+    dict(VISCOUS, spam_dim=3, spam_lattice="square", spam_lattice_n=[3, 3, 3], spam_lattice_spacing=1.2),
+    "couette",  # fluid-wall pairs: the walls' gradients read the fluid's v and T
+], ids=["ideal", "viscous", "bulk_arith", "gamma", "3d", "couette"])
+def test_trace_against_difference(extra):
+    scene, kw = (SCENES / "couette.opts", {}) if extra == "couette" else (L16, extra)
+    with spam.Simulation(str(scene), ts_max_steps=2, spam_lyapunov=1, spam_lyapunov_transient=0,
+                         spam_lyapunov_trace_check=True, **kw) as sim:
+        sim.solve()
+        f = sim.figures()
+    assert f["lyapunov_trace_check_scale"] > 0.1  # something to compare
+    assert f["lyapunov_trace_check_err"] < 1e-6 * max(1.0, f["lyapunov_trace_check_scale"]), f
+    assert f["lyapunov_trace_check_total"] == pytest.approx(f["lyapunov_trace_check_total_fd"], abs=1e-6)
+    if extra:
+        assert f["lyapunov_trace_check_total"] < 0  # dissipation contracts phase space
+
+
+# Liouville beyond the ideal gas: for a viscous conducting periodic system the sum of all 80 exponents is the
+# time average of the sweep's tr J (measured over T = 9: -18.391883 and -18.391891, error 0.44: the difference is
+# the integrators' (RK4's log det against the trapezoid sum), 8e-6)
+
+def test_sum_equals_compression_viscous():
+    lam, f = spectrum(ts_max_steps=200, spam_lyapunov_transient=1, **VISCOUS)
+    assert lam.shape == (80,)
+    assert f["compression_rate"] == f["compression_rate_sweep"]  # no ln rho route with viscosity
+    diff = abs(f["lyapunov_sum"] - f["compression_rate"])
+    assert diff < 1e-3 * f["compression_rate_err"], (diff, f["compression_rate_err"])
+    assert diff < 1e-5 * abs(f["compression_rate"])
+    assert f["compression_rate"] < -10 * f["compression_rate_err"]  # clearly contracting
+
+
+# what the sweep does not cover is named
+def test_trace_not_available_named():
+    with spam.Simulation(L16, ts_max_steps=5, spam_lyapunov=1, spam_lyapunov_transient=0, spam_artvisc_alpha=1.0) as sim:
+        sim.solve()
+        f = sim.figures()
+    assert "artvisc" in f["compression_rate"] and "not available" in f["compression_rate"]
+    with pytest.raises(spam.Error, match="-spam_lyapunov_trace_check.*artvisc"):
+        spectrum(ts_max_steps=2, spam_lyapunov=1, spam_artvisc_alpha=1.0, spam_lyapunov_trace_check=True)
+
+
 # (e) the largest exponent against Benettin's renormalised twin: a second simulation offset by d0 along the
 # tangent vector's own starting direction, pulled back to distance d0 after every interval. Linear response:
 # they agree to O(d0) (measured 1e-8 relative), for renormalisation every step and every 5 steps.
@@ -139,6 +203,29 @@ def test_two_ranks_equal_serial(tmp_path):
     lam = {n: np.array(json.loads(o.split("EXP ")[1].split("\n")[0])) for n, o in out.items()}
     assert lam[1].shape == (10,) and lam[1][0] > 0.1
     assert np.max(np.abs(lam[1] - lam[2])) < 1e-10, lam
+
+
+# the compression rate of a viscous, conducting system and of the walled Couette flow: 2 ranks = serial (the
+# ghosts' densities by the halo, the sum by one reduction)
+
+def test_compression_two_ranks(tmp_path):
+    code = f"""
+        import json, spam
+        rank, size = spam.comm_world()
+        out = []
+        for scene, kw in (({str(PERIODIC36)!r}, dict(spam_eta=0.5, spam_kappa=0.7, ts_max_steps=100)),
+                          ({str(SCENES / "couette.opts")!r}, dict(ts_max_steps=20))):
+            with spam.Simulation(scene, spam_lyapunov=2, spam_lyapunov_transient=0, **kw) as sim:
+                sim.solve()
+                f = sim.figures()
+                out.append([f["compression_rate"], f["compression_rate_err"], f["lyapunov_sum"]])
+        if rank == 0:
+            print("CR", json.dumps(out))
+    """
+    out = {n: run_python(tmp_path, code, nproc=n, timeout=120).stdout for n in (1, 2)}
+    cr = {n: np.array(json.loads(o.split("CR ")[1].split("\n")[0])) for n, o in out.items()}
+    assert np.all(cr[1][:, 0] < 0)
+    assert np.max(np.abs(cr[1] - cr[2]) / np.abs(cr[1])) < 1e-10, cr
 
 
 # the tangent vectors do not disturb the trajectory: with RK4 the state is bitwise the one without vectors, and
