@@ -18,12 +18,16 @@ Figures, for each ratio, and their bands:
   sum_minus_compression   |sum of exponents - <tr J>| (Liouville; tr J from the densities alone)
                           <= 1% of the sum's statistical error (RK4's det of the tangent map against the
                           trapezoidal time integral of tr J: measured 2.5e-7 and 8.5e-6 with --quick)
+  sweep_minus_log_density |<tr J> by the pair sweep (lyapunov/trace.c, trapezoid over the steps) - <tr J> by
+                          the densities| <= 1% of the error (the trapezoid rule's O(dt^2): measured ~1e-6)
   lyapunov_sum            the sum itself, against its statistical error      |sum| <= 3 err (no net contraction)
   near_zero_5pct          exponents with |lambda| < 0.05 lambda_max          reported (the seed: 8 pairs, 16;
                           exactly 6 vanish in the limit: translations, momenta, time and energy)
   kaplan_yorke_dimension, ks_entropy                                         reported
 Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors, and the ratio to K = 0
-(the directional difference costs 2K + 1 RHS evaluations per evaluation: reported, the 2K + 1 line drawn).
+(the directional difference costs 2K + 1 RHS evaluations per evaluation: reported, the 2K + 1 line drawn);
+K = 1 and K = 0 at N = 10^4 (the same lattice, -spam_lattice_n 100,100, the same energies per particle: 100
+steps, --quick 20), and their ratio.
 
 Picture (OUT/lyapunov.png): left, lambda_i against i for both ratios with -lambda_{81-i} mirrored over it (the
 pairing); right, the cost against K.
@@ -59,6 +63,8 @@ def main():
         err = f["lyapunov_sum_err"]
         d.figure("sum_minus_compression", value=abs(f["lyapunov_sum"] - f["compression_rate"]), label=label,
                  band=(None, 0.01 * err), note="Liouville: tr J = (1/2) d/dt sum ln rho")
+        d.figure("sweep_minus_log_density", value=abs(f["compression_rate_sweep"] - f["compression_rate"]), label=label,
+                 band=(None, 0.01 * f["compression_rate_err"]), note="the pair sweep's tr J against (1/2) d/dt sum ln rho")
         d.figure("lyapunov_sum", s, label=label, band=(-3 * err, 3 * err), note=f"+- 3 x {err:.2g}")
         d.figure("near_zero_5pct", value=int(np.sum(np.abs(lam) < 0.05 * lmax)), label=label, seed=16,
                  note="the seed: 8 vanishing pairs; 6 vanish exactly")
@@ -74,6 +80,14 @@ def main():
         d.figure("seconds_per_time", value=cost[K], label=f"K{K}")
         if K:
             d.figure("cost_ratio", value=cost[K] / cost[0], label=f"K{K}", note=f"2K + 1 = {2 * K + 1}")
+    big = {}
+    for K in (0, 1):  # N = 10^4: 100 x 100 lattice points, kinetic energy 1/16 and e0 per particle as in the scene
+        with d.simulation("lyapunov16", {"ts_max_steps": 20 if d.quick else 100, "spam_lyapunov": K, "spam_lyapunov_transient": 0,
+                                         "spam_lattice_n": [100, 100], "spam_kinetic_energy": 10000 / 16.0}, label=f"cost_N1e4_K{K}") as sim:
+            s = d.run(sim)
+        big[K] = s["cost"]["wall_seconds"] / s["figures"]["time"]
+        d.figure("seconds_per_time", value=big[K], label=f"N1e4_K{K}", note=f"{s['particles']} particles")
+    d.figure("cost_ratio", value=big[1] / big[0], label="N1e4_K1", note="2K + 1 = 3")
     if d.rank == 0:
         picture(d, spectra, cost)
     return d.finish()
