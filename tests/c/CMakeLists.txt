@@ -80,6 +80,7 @@ spam_bad(lyapunov_leapfrog "-spam_lyapunov integrates the tangent vectors with t
 spam_bad(lyapunov_range "-spam_lyapunov 181 exceeds the phase-space dimension 180" -spam_lyapunov 181)
 spam_bad(lyapunov_jvp "-spam_lyapunov_jvp exact (the linearised pair passes) is not implemented yet" -spam_lyapunov 1 -spam_lyapunov_jvp exact)
 spam_bad(ensemble_one "-spam_ensemble takes 0 (one run) or a member count >= 2" -spam_ensemble 1)
+spam_bad(lyapunov_trace_check "-spam_lyapunov_trace_check: the sweep forms no tr J for this run: the term artvisc" -spam_lyapunov 1 -spam_lyapunov_trace_check -spam_artvisc_alpha 1)
 spam_bad(ensemble_groups "-spam_ensemble_groups takes 0 (automatic) or 1 to 1" -spam_ensemble 2 -spam_ensemble_groups 2)
 spam_bad(eos "-spam_eos foo" -spam_eos foo)
 spam_bad(scene "-spam_scene foo" -spam_scene foo)
@@ -380,6 +381,9 @@ spam_ckpt(p36 1 --steps 400 --figures -- ${P36})
 spam_ckpt(couette 1 --steps 40 --figures -- -options_file ${SPAM_SCENES}/couette.opts)              # wall ledgers
 spam_ckpt(couette_profiles 1 --steps 400 --figures -- -options_file ${SPAM_SCENES}/couette.opts -spam_average_after 5)  # wall rates, profiles
 spam_ckpt(lyapunov 1 --steps 600 --figures -- -options_file ${SPAM_SCENES}/lyapunov16.opts)       # tangent vectors, the sums past the transient
+# the trace sweep's running integral (viscous, conducting, walls) through a restart, on 1 and 2 ranks
+spam_ckpt(lyapunov_couette 1 --steps 40 --figures -- -options_file ${SPAM_SCENES}/couette.opts -spam_lyapunov 2 -spam_lyapunov_transient 0)
+spam_ckpt(lyapunov_couette_mpi2 2 --ranks 2 --steps 40 --figures -- -options_file ${SPAM_SCENES}/couette.opts -spam_lyapunov 2 -spam_lyapunov_transient 0)
 spam_ckpt(stoermer4 1 --steps 40 --figures -- ${P36} -spam_model md -ts_type stoermer4)           # history slots, the scheme's counters
 spam_ckpt(leapfrog 1 --steps 40 --figures -- ${P36} -spam_model md -ts_type leapfrog)
 spam_ckpt(adaptive 1 --steps 40 --figures -- ${P36} -ts_rk_type 5dp -ts_adapt_type basic)         # the step size

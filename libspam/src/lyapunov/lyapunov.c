@@ -114,6 +114,12 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
   if (sim->has_fluid && ideal) ly->compress_factor = 0.5;
   /* the general route: the diagonal of J per particle by a pair sweep (trace.c), integrated over the steps */
   PetscCall(SpamLyapunovTraceAvailable(sim, ly->trace_why, sizeof(ly->trace_why)));
+  if (ly->trace_check) {
+    PetscMPIInt size;
+    PetscCallMPI(MPI_Comm_size(comm, &size));
+    PetscCheck(!ly->trace_why[0], comm, PETSC_ERR_SUP, "-spam_lyapunov_trace_check: the sweep forms no tr J for this run: %s", ly->trace_why);
+    PetscCheck(size == 1, comm, PETSC_ERR_SUP, "-spam_lyapunov_trace_check runs on one rank (it perturbs the particles one by one), got %d ranks", (int)size);
+  }
   PetscFunctionReturn(0);
 }
 
@@ -388,10 +394,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   PetscCall(PetscArrayzero(logdiag, K));
   if (!sim->keep_tangent) PetscCall(SpamLyapunovOrthonormalize(sim, u, logdiag));
   PetscCall(PetscFree(logdiag));
-  if (ly->trace_check && !sim->keep_tangent) {
-    PetscCheck(!ly->trace_why[0], PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "-spam_lyapunov_trace_check: the sweep forms no tr J for this run: %s", ly->trace_why);
-    PetscCall(SpamLyapunovTraceCheck(sim, u));
-  }
+  if (ly->trace_check && !sim->keep_tangent) PetscCall(SpamLyapunovTraceCheck(sim, u));
   PetscCall(TSGetTime(sim->ts, &t));
   ly->started = PETSC_FALSE;
   ly->steps   = 0;

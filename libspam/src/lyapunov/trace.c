@@ -114,11 +114,8 @@ PetscErrorCode SpamLyapunovTraceCheck(SpamSim sim, PetscReal u[])
   const PetscInt n = sim->nown, nv = sim->nvar, bs = sim->nstate;
   PetscReal     *tr, *fp, *fm, total, err = 0.0, scale = 0.0, fdsum = 0.0;
   PetscInt       nloc;
-  PetscMPIInt    size;
 
-  PetscFunctionBegin;
-  PetscCallMPI(MPI_Comm_size(PetscObjectComm((PetscObject)sim), &size));
-  PetscCheck(size == 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "-spam_lyapunov_trace_check runs on one rank (it perturbs the particles one by one), got %d ranks", (int)size);
+  PetscFunctionBegin; /* one rank: SpamLyapunovSetUp checked */
   PetscCall(VecGetLocalSize(sim->X, &nloc));
   PetscCall(PetscMalloc3(n, &tr, nloc, &fp, nloc, &fm));
   PetscCall(SpamLyapunovTrace(sim, u, tr, &total));
