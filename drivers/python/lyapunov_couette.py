@@ -20,14 +20,22 @@ neighbours by the smoothed viscous and conductive fluxes, per particle
 with the pressure part averaging to zero in a steady state. It does not depend on the shear: it is there at rest.
 The driver reports it beside -Q/(kT), beside the estimate of the sum over a triangular lattice of the fluid's
 density (theory), and beside the same channel with the walls at rest; the difference shear - rest is the only
-part that could be compared with -Q/(kT), and it is far below the statistical error of such runs.
+part that could be compared with -Q/(kT).
+
+Measured (full, T = 300 of sums from t = 100): lambda_1 = 0.058 +- 0.015, 8 of the 20 positive, their sum -0.006
+(Kaplan-Yorke 19.8 from these 20); <tr J> = -397.7 +- 0.12 per unit time (-1.66 per particle), the lattice
+estimate -460; Q = 1.21 (the seed 1.17), so -Q/kT = -1.21: the model's compression is 329 times the entropy
+production. With the walls at rest <tr J> = -400.3 +- 0.17: shear - rest = +2.6 +- 0.2, of the size of Q/kT but of
+the other sign. The shear changes the particles' arrangement (Sigma_i is a sum over the neighbours' distances),
+and that, not the heat removed, is what moves the compression. --quick (T = 25): lambda_1 0.13 +- 0.03, <tr J>
+-397.7 +- 0.4, rest -401.1, Q 1.32.
 
 Full: 8,000 steps (sums and averages after t = 100, T = 300), the rest run with K = 1 likewise. --quick: 600
 steps (after t = 5, T = 25), about 40 s.
 
 Figures and bands:
   lyapunov_max                the largest exponent                          0.02 .. 5 (chaos)
-  lyapunov_partial_sum        the sum of the 20 largest                      reported (> 0: the unstable side)
+  lyapunov_partial_sum        the sum of the 20 largest                      reported (--quick 1.2, full -0.006)
   compression_rate            <tr J>, all 1200 dimensions                    < 0 (contracting)
   compression_over_lattice    compression / the lattice estimate (theory)    0.7 .. 1.3
   heat_extracted              Q, both walls (the seed 1.17)                  reported
@@ -35,7 +43,7 @@ Figures and bands:
   compression_over_minus_Q_kT compression_rate / (-Q/kT)                     > 50 (the model's compression is not
                               the entropy production)
   compression_rest            <tr J> with the walls at rest (K = 1)         within 10% of compression_rate
-  compression_shear_minus_rest  beside -Q/kT, with the two runs' errors       reported
+  compression_shear_minus_rest  beside -Q/kT, with the two runs' errors       reported (+2.6 against -1.2)
   seconds_per_time, cost_ratio  K = 0, 1, 20; the ratio to K = 0 (2K + 1 RHS evaluations per evaluation)
 
 Picture (OUT/lyapunov_couette.png): left, the 20 exponents against their index; middle, the running leading
@@ -146,6 +154,8 @@ def picture(d, lam, series, comp, comp_err, rest, mq, est):
     names = ["<tr J> shear", "<tr J> rest", "lattice estimate", "shear - rest", "-Q/kT"]
     vals = [comp, rest, est, comp - rest, mq]
     cx.barh(names, vals, color=["tab:blue", "tab:green", "tab:gray", "tab:purple", "tab:red"])
+    for y, v in enumerate(vals):
+        cx.text(v, y, f" {v:.3g} ", va="center", ha="right" if v < 0 else "left", fontsize=8)
     cx.set_xscale("symlog", linthresh=1.0)
     cx.errorbar([comp], [0], xerr=[comp_err], fmt="none", color="k")
     cx.axvline(0.0, color="k", lw=0.6)

@@ -58,7 +58,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
     for (PetscInt i = 0; i < n; i++)
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
         PetscInt  j = nbr[q], ti = type[i], tj            = type[j];
-        PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij, Aj[SPAM_MAX_DIM], Gj[SPAM_MAX_DIM];
+        PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij;
         PetscBool rates = (PetscBool)(sim->rules.kind[SPAM_PASS_RATES][ti][tj] == SPAM_PAIR_CONTINUUM), grad = (PetscBool)(transport && sim->rules.kind[SPAM_PASS_GRADIENTS][ti][tj] == SPAM_PAIR_GRADIENT);
         if (!rates && !grad) continue;
         for (PetscInt d = 0; d < dim; d++) {
@@ -76,16 +76,19 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
           D[i] += mj * e;
           if (!pass) D[j] += mi * e;
         }
-        if (!grad || !rates) continue; /* the neighbour terms need both: j's gradient read in i's rates */
+        if (!transport) continue;
+        /* A over the gradient pairs, G over the rate pairs, the neighbour term where j's gradient enters i's
+           rates (both; the default rules give every continuum pair both) */
         rhoij = SpamIactPairDensity(sim->rho_mean, rho[i], rho[j]);
-        S[i] += SpamIactTransportTracePair(dim, mi, mj, dx, dwr, rhoij, rho[j], &A[i * dim], &G[i * dim]);
-        if (!pass) {
-          for (PetscInt d = 0; d < dim; d++) Aj[d] = Gj[d] = 0.0;
-          S[j] += SpamIactTransportTracePair(dim, mj, mi, dxm, dwr, rhoij, rho[i], Aj, Gj);
+        for (PetscInt side = 0; side < (pass ? 1 : 2); side++) {
+          PetscInt  a                = side ? j : i;
+          PetscReal Ap[SPAM_MAX_DIM] = {0}, Gp[SPAM_MAX_DIM] = {0};
+          PetscReal nbt = side ? SpamIactTransportTracePair(dim, mj, mi, dxm, dwr, rhoij, rho[i], Ap, Gp) : SpamIactTransportTracePair(dim, mi, mj, dx, dwr, rhoij, rho[j], Ap, Gp);
           for (PetscInt d = 0; d < dim; d++) {
-            A[j * dim + d] += Aj[d];
-            G[j * dim + d] += Gj[d];
+            if (grad) A[a * dim + d] += Ap[d];
+            if (rates) G[a * dim + d] += Gp[d];
           }
+          if (grad && rates) S[a] += nbt;
         }
       }
   }
