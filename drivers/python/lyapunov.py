@@ -27,7 +27,7 @@ Figures, for each ratio, and their bands:
 Cost (ratio 1): wall seconds per unit of simulated time for K = 0, 1, 8, 80 vectors, and the ratio to K = 0
 (the directional difference costs 2K + 1 RHS evaluations per evaluation: reported, the 2K + 1 line drawn);
 K = 1 and K = 0 at N = 10^4 (the same lattice, -spam_lattice_n 100,100, the same energies per particle: 100
-steps, --quick 20), and their ratio.
+steps, --quick 10), and their ratio.
 
 Picture (OUT/lyapunov.png): left, lambda_i against i for both ratios with -lambda_{81-i} mirrored over it (the
 pairing); right, the cost against K.
@@ -82,7 +82,7 @@ def main():
             d.figure("cost_ratio", value=cost[K] / cost[0], label=f"K{K}", note=f"2K + 1 = {2 * K + 1}")
     big = {}
     for K in (0, 1):  # N = 10^4: 100 x 100 lattice points, kinetic energy 1/16 and e0 per particle as in the scene
-        with d.simulation("lyapunov16", {"ts_max_steps": 20 if d.quick else 100, "spam_lyapunov": K, "spam_lyapunov_transient": 0,
+        with d.simulation("lyapunov16", {"ts_max_steps": 10 if d.quick else 100, "spam_lyapunov": K, "spam_lyapunov_transient": 0,
                                          "spam_lattice_n": [100, 100], "spam_kinetic_energy": 10000 / 16.0}, label=f"cost_N1e4_K{K}") as sim:
             s = d.run(sim)
         big[K] = s["cost"]["wall_seconds"] / s["figures"]["time"]

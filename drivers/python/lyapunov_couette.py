@@ -27,15 +27,15 @@ Measured (full, T = 300 of sums from t = 100): lambda_1 = 0.058 +- 0.015, 8 of t
 estimate -460; Q = 1.21 (the seed 1.17), so -Q/kT = -1.21: the model's compression is 329 times the entropy
 production. With the walls at rest <tr J> = -400.3 +- 0.17: shear - rest = +2.6 +- 0.2, of the size of Q/kT but of
 the other sign. The shear changes the particles' arrangement (Sigma_i is a sum over the neighbours' distances),
-and that, not the heat removed, is what moves the compression. --quick (T = 25): lambda_1 0.13 +- 0.03, <tr J>
--397.7 +- 0.4, rest -401.1, Q 1.32.
+and that, not the heat removed, is what moves the compression. --quick (T = 8, the start still relaxing): lambda_1
+0.24, <tr J> -402.2, rest -402.8, Q 1.77.
 
-Full: 8,000 steps (sums and averages after t = 100, T = 300), the rest run with K = 1 likewise. --quick: 600
-steps (after t = 5, T = 25), about 40 s.
+Full: 8,000 steps (sums and averages after t = 100, T = 300), the rest run with K = 1 likewise. --quick: 200
+steps (after t = 2, T = 8), about 12 s.
 
 Figures and bands:
   lyapunov_max                the largest exponent                          0.02 .. 5 (chaos)
-  lyapunov_partial_sum        the sum of the 20 largest                      reported (--quick 1.2, full -0.006)
+  lyapunov_partial_sum        the sum of the 20 largest                      reported (--quick 3.5, full -0.006)
   compression_rate            <tr J>, all 1200 dimensions                    < 0 (contracting)
   compression_over_lattice    compression / the lattice estimate (theory)    0.7 .. 1.3
   heat_extracted              Q, both walls (the seed 1.17)                  reported
@@ -90,7 +90,7 @@ def lattice_estimate():
 
 def main():
     d = Driver("lyapunov_couette", __doc__)
-    steps, transient = (600, 5.0) if d.quick else (8000, 100.0)
+    steps, transient = (200, 2.0) if d.quick else (8000, 100.0)
     common = {"ts_max_steps": steps, "spam_lyapunov_transient": transient, "spam_average_after": transient}
     with d.simulation("couette", dict(common, spam_lyapunov=K), label="shear") as sim:
         s = d.run(sim)
@@ -121,7 +121,7 @@ def main():
         if k == K:
             cost[k] = s["cost"]["wall_seconds"] / s["figures"]["time"]
             continue
-        with d.simulation("couette", {"ts_max_steps": 100 if d.quick else 400, "spam_lyapunov": k, "spam_lyapunov_transient": 0},
+        with d.simulation("couette", {"ts_max_steps": 50 if d.quick else 400, "spam_lyapunov": k, "spam_lyapunov_transient": 0},
                           label=f"cost_K{k}") as sim:
             c = d.run(sim)
         cost[k] = c["cost"]["wall_seconds"] / c["figures"]["time"]
