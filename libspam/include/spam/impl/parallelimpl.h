@@ -24,6 +24,7 @@ PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamHaloRefreshReal(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshBlock(SpamSim, PetscInt, PetscReal[]);
