@@ -174,3 +174,94 @@ PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], Petsc
   PetscCall(MPIU_Allreduce(&loc, virial, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
 }
+
+/* The observers' copies of the RHS's work arrays, swapped in while an observer runs the passes, so that
+   observing leaves what the RHS built (and its stage figures) as it was. */
+typedef struct {
+  PetscInt      cap, capx, ng;
+  PetscReal    *rec, *aux, *xaux, *flux, *grad;
+  SpamPairTable pairs;
+} ObserveWork;
+
+static void SwapWork(SpamSim sim, ObserveWork *w)
+{
+  PetscReal    *p;
+  SpamPairTable t;
+
+#define SWAP(a, b) (p = (a), (a) = (b), (b) = p)
+  SWAP(sim->rec, w->rec);
+  SWAP(sim->aux, w->aux);
+  SWAP(sim->xaux, w->xaux);
+  SWAP(sim->flux, w->flux);
+  SWAP(sim->grad, w->grad);
+#undef SWAP
+  t          = sim->pairs;
+  sim->pairs = w->pairs;
+  w->pairs   = t;
+}
+
+/* The exchange of every interacting pair at the state u (force and power, pairs/passes.c), through the passes
+   the RHS runs up to its pair rates, on arrays of the observer's own. Collective. */
+PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], void **work, SpamPairVisit visit, void *ctx)
+{
+  ObserveWork *wp;
+  PetscInt     cap = sim->nalloc, ng = sim->dim * sim->dim + sim->dim;
+  PetscBool    overrun = sim->list_overrun;
+  PetscReal    c2 = sim->stage_c2max, rhomin = sim->stage_rhomin, irho = sim->stage_eos_invalid_rho, ie = sim->stage_eos_invalid_e;
+  PetscInt     inv = sim->stage_eos_invalid, invi = sim->stage_eos_invalid_index;
+
+  PetscFunctionBegin;
+  if (!*work) PetscCall(PetscNew((ObserveWork **)work));
+  wp = (ObserveWork *)*work;
+#define w (*wp)
+  if (w.cap < cap || w.ng != ng) {
+    PetscCall(PetscFree5(w.rec, w.aux, w.xaux, w.flux, w.grad));
+    PetscCall(PetscMalloc5(cap * sim->nvar, &w.rec, cap * SPAM_NAUX, &w.aux, cap * sim->nxaux + 1, &w.xaux, cap * (sim->nflux + 1), &w.flux, cap * ng, &w.grad));
+    w.cap = cap;
+    w.ng  = ng;
+  }
+  if (w.pairs.cap < sim->pairs.cap) {
+    PetscCall(PetscFree3(w.pairs.i, w.pairs.j, w.pairs.dwr));
+    w.pairs.cap = sim->pairs.cap;
+    PetscCall(PetscMalloc3(w.pairs.cap, &w.pairs.i, w.pairs.cap, &w.pairs.j, w.pairs.cap, &w.pairs.dwr));
+  }
+  w.pairs.npairs = w.pairs.nsym = 0;
+  SwapWork(sim, &w);
+  (void)LoadRecords(sim, u, sim->rec);
+  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
+  PetscCall(SpamPairTableFill(sim, sim->has_fluid));
+  if (sim->has_fluid) {
+    PetscCall(SpamPassDensity(sim));
+    for (PetscInt t = 0; t < sim->nterms; t++)
+      if (sim->terms[t]->ops.density) PetscCall((*sim->terms[t]->ops.density)(sim->terms[t], sim));
+    PetscCall(SpamHaloRefreshAux(sim));
+  }
+  if (sim->transport) {
+    PetscCall(SpamPassGradients(sim));
+    PetscCall(SpamHaloRefreshFlux(sim));
+  }
+  PetscCall(SpamPairsVisitExchange(sim, visit, ctx));
+  SwapWork(sim, &w);
+#undef w
+  sim->list_overrun            = overrun;
+  sim->stage_c2max             = c2;
+  sim->stage_rhomin            = rhomin;
+  sim->stage_eos_invalid       = inv;
+  sim->stage_eos_invalid_index = invi;
+  sim->stage_eos_invalid_rho   = irho;
+  sim->stage_eos_invalid_e     = ie;
+  PetscFunctionReturn(0);
+}
+
+/* The caller's copies of SpamPipelineObserveExchange, freed. */
+PetscErrorCode SpamPipelineObserveExchangeFree(void **work)
+{
+  ObserveWork *w = (ObserveWork *)*work;
+
+  PetscFunctionBegin;
+  if (!w) PetscFunctionReturn(0);
+  PetscCall(PetscFree5(w->rec, w->aux, w->xaux, w->flux, w->grad));
+  PetscCall(PetscFree3(w->pairs.i, w->pairs.j, w->pairs.dwr));
+  PetscCall(PetscFree(*work));
+  PetscFunctionReturn(0);
+}

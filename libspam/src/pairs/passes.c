@@ -376,3 +376,45 @@ PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal 
   PetscCall(SweepMD(sim, x, NULL, virial));
   PetscFunctionReturn(0);
 }
+
+/* The exchange of every interacting pair of the current stage's table, for the Irving-Kirkwood fluxes: the force
+   F on i from j and the power P from j to i (half the difference of the rates of change of the members' energies,
+   which is either one's where the pair conserves energy): for md pairs F . (v_i + v_j)/2 (the member's kinetic
+   energy and its half of phi), for continuum pairs the rates of m (v^2/2 + e) that pass 3 gives. A pair with a
+   ghost is visited on both ranks (and twice in one rank through a periodic image), so it comes with weight 1/2.
+   Walks the table as pass 3 does and adds nothing to any rate. */
+PetscErrorCode SpamPairsVisitExchange(SpamSim sim, SpamPairVisit visit, void *ctx)
+{
+  SpamPairTable   *pt  = &sim->pairs;
+  const PetscInt   dim = sim->dim, nvar = sim->nvar, *type = sim->ptype;
+  const PetscReal *x = sim->rec;
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; k < pt->npairs; k++) {
+    PetscInt         i = pt->i[k], j = pt->j[k], kind = PairKind(&sim->rules, SPAM_PASS_RATES, -1, type, i, j);
+    PetscReal        dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], F[SPAM_MAX_DIM], de = 0.0, heat = 0.0, P = 0.0, phi = 0.0;
+    PetscReal        mi = sim->mass_typed ? sim->type_mass[type[i]] : sim->mass, mj = sim->mass_typed ? sim->type_mass[type[j]] : sim->mass;
+    const PetscReal *vi = &x[i * nvar + SPAM_V(dim)], *vj = &x[j * nvar + SPAM_V(dim)];
+
+    if (kind == SPAM_PAIR_NONE) continue;
+    PairSeparation(dim, nvar, x, i, j, dx);
+    PairRates(sim, dim, kind, k, i, j, dx, mj, 1.0 / mi, f, &de, &heat);
+    for (PetscInt d = 0; d < dim; d++) F[d] = mi * f[d];
+    if (kind == SPAM_PAIR_MD) {
+      PetscReal dphi;
+      sim->potential->eval(sim->potential, PairDistance(dim, dx), &phi, &dphi);
+      for (PetscInt d = 0; d < dim; d++) P += 0.5 * F[d] * (vi[d] + vj[d]);
+    } else {
+      PetscReal Ei = mi * (de + heat), Ej, dej = 0.0, heatj = 0.0, fj[SPAM_MAX_DIM];
+      PairRates(sim, dim, kind, k, i, j, dx, mi, 1.0 / mj, fj, &dej, &heatj); /* j's share, as pass 3 forms it */
+      Ej = mj * (dej - heatj);
+      for (PetscInt d = 0; d < dim; d++) {
+        Ei += F[d] * vi[d];
+        Ej -= mj * fj[d] * vj[d];
+      }
+      P = 0.5 * (Ei - Ej);
+    }
+    PetscCall((*visit)(ctx, i, j, k < pt->nsym ? 1.0 : 0.5, &x[i * nvar], &x[j * nvar], F, P, phi));
+  }
+  PetscFunctionReturn(0);
+}

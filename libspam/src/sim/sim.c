@@ -43,6 +43,7 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   sim->twin_offset          = 1e-12;
   sim->twin_tol             = 1e-6;
   sim->flux_interval        = 1.0;
+  sim->flux_every           = 10;
   sim->blowup_energy        = 0.5;
   sim->stage_rhomin         = PETSC_MAX_REAL;
   sim->checkpoint_last_step = -1;
@@ -128,6 +129,15 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
   PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
   PetscCall(PetscOptionsReal("-spam_average_after", "Time after which averages and fluctuations are taken", "SpamSimSetFromOptions", sim->average_after, &sim->average_after, NULL));
+  {
+    PetscInt n2 = 2, m2 = 2;
+    PetscCall(PetscOptionsInt("-spam_flux_planes", "Planes y = const of the Irving-Kirkwood fluxes (0: none)", "SpamSimSetFromOptions", sim->flux_planes, &sim->flux_planes, NULL));
+    PetscCall(PetscOptionsInt("-spam_flux_every", "Sample the Irving-Kirkwood fluxes every N steps", "SpamSimSetFromOptions", sim->flux_every, &sim->flux_every, NULL));
+    PetscCall(PetscOptionsRealArray("-spam_flux_range", "lo,hi: the planes' span (default: between the wall rows)", "SpamSimSetFromOptions", sim->flux_range, &n2, &sim->flux_range_given));
+    PetscCheck(!sim->flux_range_given || n2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_range: give lo,hi (two numbers), got %" PetscInt_FMT, n2);
+    PetscCall(PetscOptionsRealArray("-spam_flux_interfaces", "y0,y1: interfaces at which the flux jumps are measured", "SpamSimSetFromOptions", sim->flux_interfaces, &m2, &sim->flux_interfaces_given));
+    PetscCheck(!sim->flux_interfaces_given || m2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_interfaces: give y0,y1 (two numbers), got %" PetscInt_FMT, m2);
+  }
   PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
@@ -223,6 +233,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(SpamRuleTableSetDefaults(&sim->rules));
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
     if (sim->rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->rules, (SpamPass)p, sim->rule_spec[p]));
+  PetscCheck(sim->flux_planes >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_planes: the number of planes must be >= 0 (0: no fluxes), got %" PetscInt_FMT, sim->flux_planes);
+  PetscCheck(sim->flux_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_every: a step count >= 1, got %" PetscInt_FMT, sim->flux_every);
+  PetscCheck(!sim->flux_range_given || sim->flux_range[1] > sim->flux_range[0], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)sim->flux_range[0], (double)sim->flux_range[1]);
   PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
   PetscCheck(sim->ensemble == 0 || sim->ensemble >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts), got %" PetscInt_FMT, sim->ensemble);
   if (sim->ensemble) {

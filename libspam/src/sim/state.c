@@ -35,6 +35,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscCall(SpamMonitorAddEnergy(sim));
   PetscCall(SpamMonitorAddThermo(sim));
   PetscCall(SpamMonitorAddWalls(sim));
+  PetscCall(SpamMonitorAddFluxes(sim));
   PetscCall(SpamMonitorAddStability(sim));
   PetscCall(SpamMonitorAddTimeStep(sim));
   PetscCall(SpamMonitorAddPrint(sim));

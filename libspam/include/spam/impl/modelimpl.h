@@ -11,6 +11,8 @@ PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveDensity(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscReal[], PetscReal *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveVirial(SpamSim, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveExchange(SpamSim, const PetscReal[], void **, SpamPairVisit, void *);
+PETSC_INTERN PetscErrorCode SpamPipelineObserveExchangeFree(void **);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);

@@ -89,6 +89,7 @@ PETSC_INTERN PetscErrorCode SpamMonitorAddEnergy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddThermo(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddTwin(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddWalls(SpamSim);
+PETSC_INTERN PetscErrorCode SpamMonitorAddFluxes(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddStability(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddTimeStep(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddPrint(SpamSim);

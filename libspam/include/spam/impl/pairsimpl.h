@@ -21,6 +21,10 @@ typedef struct {
   PetscReal *dwr; /* w'(r)/r (w goes into the density sums; r_i - r_j is taken again from the records) */
 } SpamPairTable;
 
+/* A pair's exchange for the flux observers: members i, j (their records xi, xj), weight 1 or 1/2 (a pair with a
+   ghost, seen from both sides), force F on i from j, power from j to i, and the pair potential (md pairs). */
+typedef PetscErrorCode (*SpamPairVisit)(void *, PetscInt, PetscInt, PetscReal, const PetscReal[], const PetscReal[], const PetscReal[], PetscReal, PetscReal);
+
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
 PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
@@ -31,5 +35,6 @@ PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(SpamSim, SpamPairVisit, void *);
 
 #endif

@@ -1,0 +1,305 @@
+/* Irving-Kirkwood fluxes across planes y = y_k (-spam_flux_planes N, evenly spaced over -spam_flux_range, by
+   default between the two wall rows): the momentum flux (stress sigma_xy, sigma_yy) and the heat flux, each the
+   sum of
+     - the pairs that straddle the plane: the force F on the member above from the member below, and the power
+       between them (md pairs F . (v_i + v_j)/2, continuum pairs the energy rates of pass 3), per area A;
+     - the kinetic (convective) part in the slab of width dy about the plane: sum m c_y c / (A dy) and
+       sum m c_y (e + c^2/2 + phi_i) / (A dy), with c = v - u_k the velocity relative to the slab's mean u_k;
+   so sigma = -(pair + kinetic momentum flux) and q = the energy flux in the frame moving with u_k (J_E - Pi . u).
+   Pairs of every kind count, wall pairs too: momentum is conserved pair by pair, so in a steady state the
+   time-averaged sigma_xy is the same on every plane and equals the walls' momentum transfer per width.
+   Sampled every -spam_flux_every steps, time-averaged from -spam_average_after with errors by the statistics
+   module; with -spam_flux_interfaces y0,y1 (a hybrid strip's edges), the jump of each flux at the planes nearest
+   the interfaces against the mean over all planes, sampled as a series of its own so its error sees the
+   correlations. */
+#include <spam/impl/simimpl.h>
+
+enum {
+  FX_SXY = 0,
+  FX_SYY,
+  FX_Q,
+  FX_N
+};
+static const char *const FluxNames[FX_N]  = {"sigma_xy", "sigma_yy", "heat_flux"};
+static const char *const JumpNames[2]     = {"sigma_xy", "heat_flux"};
+static const PetscInt    JumpQuantity[2]  = {FX_SXY, FX_Q};
+static const char *const InterfaceName[2] = {"lower", "upper"};
+
+typedef struct {
+  PetscInt   nplanes, every, dir, iface[2], niface;
+  PetscReal  range[2], yiface[2], dy, area;
+  PetscBool  range_given, started;
+  PetscReal *y, *u, *acc; /* planes; slab mean velocities (nplanes x dim); pair sums (nplanes x (dim + 1)) */
+  PetscReal *phi;         /* owned particles' potential energy, phi/2 per md pair */
+  PetscInt   phicap;
+  SpamStats *st; /* nplanes x FX_N */
+  SpamStats  mean[FX_N], jump[2][2];
+  void      *work; /* the sequencer's observer arrays */
+  SpamSim    sim;
+} Fluxes;
+
+/* The pair's share on every plane it straddles: the force on the member above, and the power into it, less
+   u_k . F (so the heat flux is the energy flux in the slab's frame). */
+static PetscErrorCode FluxVisit(void *ctx, PetscInt i, PetscInt j, PetscReal wt, const PetscReal xi[], const PetscReal xj[], const PetscReal F[], PetscReal P, PetscReal phi)
+{
+  Fluxes        *fx  = (Fluxes *)ctx;
+  SpamSim        sim = fx->sim;
+  const PetscInt dim = sim->dim, dir = fx->dir, nown = sim->nown;
+  PetscReal      yi = xi[dir], yj = xj[dir], lo = PetscMin(yi, yj), hi = PetscMax(yi, yj);
+
+  PetscFunctionBegin;
+  if (phi != 0.0) {
+    if (i < nown) fx->phi[i] += 0.5 * phi;
+    if (j < nown) fx->phi[j] += 0.5 * phi;
+  }
+  for (PetscInt k = 0; k < fx->nplanes; k++) {
+    PetscReal s, uF = 0.0, *a = &fx->acc[k * (dim + 1)];
+    if (!(lo < fx->y[k] && fx->y[k] <= hi)) continue;
+    s = yi > yj ? wt : -wt; /* i above: F is the force across the plane on the upper side */
+    for (PetscInt d = 0; d < dim; d++) {
+      a[d] += s * F[d];
+      uF += fx->u[k * dim + d] * F[d];
+    }
+    a[dim] += s * (P - uF);
+  }
+  PetscFunctionReturn(0);
+}
+
+static PetscInt SlabOf(const Fluxes *fx, PetscReal y)
+{
+  PetscInt k = (PetscInt)PetscFloorReal((y - fx->range[0]) / fx->dy);
+  return k >= 0 && k < fx->nplanes ? k : -1;
+}
+
+static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], PetscReal t)
+{
+  PetscInt         dim = sim->dim, bs = sim->nstate, dir = fx->dir;
+  SpamStatsOptions opt;
+  PetscReal        dt, loc[4] = {0.0, 0.0, 0.0, 0.0}, glob[4];
+
+  PetscFunctionBegin;
+  if (!fx->range_given) { /* between the wall rows (groups 1 and 2), else the box */
+    fx->range[0] = sim->box_lo[dir];
+    fx->range[1] = sim->box_hi[dir];
+    for (PetscInt p = 0; p < sim->nown; p++)
+      if (sim->ptype[p] == SPAM_TYPE_WALL && (sim->pgroup[p] == 1 || sim->pgroup[p] == 2)) {
+        loc[2 * (sim->pgroup[p] - 1)] += u[p * bs + dir];
+        loc[2 * (sim->pgroup[p] - 1) + 1] += 1.0;
+      }
+    PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+    if (glob[1] > 0 && glob[3] > 0) {
+      fx->range[0] = PetscMin(glob[0] / glob[1], glob[2] / glob[3]);
+      fx->range[1] = PetscMax(glob[0] / glob[1], glob[2] / glob[3]);
+    }
+  }
+  PetscCheck(fx->range[1] > fx->range[0], PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)fx->range[0], (double)fx->range[1]);
+  fx->dy   = (fx->range[1] - fx->range[0]) / fx->nplanes;
+  fx->area = 1.0;
+  for (PetscInt d = 0; d < dim; d++)
+    if (d != dir) fx->area *= sim->box_hi[d] - sim->box_lo[d];
+  for (PetscInt k = 0; k < fx->nplanes; k++) fx->y[k] = fx->range[0] + (k + 0.5) * fx->dy;
+  for (PetscInt q = 0; q < fx->niface; q++) { /* the plane nearest each interface */
+    PetscInt best = 0;
+    for (PetscInt k = 1; k < fx->nplanes; k++)
+      if (PetscAbsReal(fx->y[k] - fx->yiface[q]) < PetscAbsReal(fx->y[best] - fx->yiface[q])) best = k;
+    fx->iface[q] = best;
+  }
+  PetscCall(TSGetTimeStep(sim->ts, &dt));
+  PetscCall(SpamStatsOptionsDefault(&opt));
+  opt.t0    = t;
+  opt.t_min = sim->average_after;
+  opt.start = SPAM_STATS_START_FIXED;
+  for (PetscInt k = 0; k < fx->nplanes * FX_N; k++) PetscCall(SpamStatsCreate(fx->every * dt, &opt, &fx->st[k]));
+  for (PetscInt q = 0; q < FX_N; q++) PetscCall(SpamStatsCreate(fx->every * dt, &opt, &fx->mean[q]));
+  for (PetscInt q = 0; q < fx->niface; q++)
+    for (PetscInt c = 0; c < 2; c++) PetscCall(SpamStatsCreate(fx->every * dt, &opt, &fx->jump[q][c]));
+  fx->started = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
+{
+  Fluxes          *fx  = (Fluxes *)mon->ctx;
+  PetscInt         dim = sim->dim, bs = sim->nstate, dir = fx->dir, N = fx->nplanes, nacc = N * (dim + 1);
+  const PetscReal *u = o->u;
+  PetscReal       *slab, *kin, *glob, val[FX_N], vmean[FX_N] = {0.0, 0.0, 0.0};
+  MPI_Comm         comm = PetscObjectComm((PetscObject)sim);
+
+  PetscFunctionBegin;
+  if (o->step % fx->every) PetscFunctionReturn(0);
+  if (!fx->started) PetscCall(FluxesStart(fx, sim, u, o->t));
+  if (fx->phicap < sim->nown) {
+    PetscCall(PetscFree(fx->phi));
+    fx->phicap = sim->nown + sim->nown / 4 + 1;
+    PetscCall(PetscMalloc1(fx->phicap, &fx->phi));
+  }
+  PetscCall(PetscCalloc3(N * (dim + 1), &slab, nacc, &kin, N * (dim + 1) + nacc, &glob));
+  /* the slabs' mean velocities: mass and momentum of the particles (walls excluded) in each */
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    PetscInt  k = SlabOf(fx, u[p * bs + dir] + sim->offset[p * dim + dir]);
+    PetscReal m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass;
+    if (k < 0 || sim->ptype[p] == SPAM_TYPE_WALL) continue;
+    slab[k * (dim + 1) + dim] += m;
+    for (PetscInt d = 0; d < dim; d++) slab[k * (dim + 1) + d] += m * u[p * bs + SPAM_V(dim) + d];
+  }
+  PetscCall(MPIU_Allreduce(slab, glob, N * (dim + 1), MPIU_REAL, MPIU_SUM, comm));
+  for (PetscInt k = 0; k < N; k++)
+    for (PetscInt d = 0; d < dim; d++) fx->u[k * dim + d] = glob[k * (dim + 1) + dim] > 0.0 ? glob[k * (dim + 1) + d] / glob[k * (dim + 1) + dim] : 0.0;
+  /* the pairs across each plane */
+  PetscCall(PetscArrayzero(fx->acc, nacc));
+  PetscCall(PetscArrayzero(fx->phi, sim->nown));
+  PetscCall(SpamPipelineObserveExchange(sim, u, &fx->work, FluxVisit, fx));
+  /* the kinetic part in each slab, relative to its mean velocity */
+  for (PetscInt p = 0; p < sim->nown; p++) {
+    const PetscReal *up = &u[p * bs];
+    PetscInt         k  = SlabOf(fx, up[dir] + sim->offset[p * dim + dir]);
+    PetscReal        m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, c[SPAM_MAX_DIM] = {0.0}, c2 = 0.0, en;
+    if (k < 0 || sim->ptype[p] == SPAM_TYPE_WALL) continue;
+    for (PetscInt d = 0; d < dim; d++) {
+      c[d] = up[SPAM_V(dim) + d] - fx->u[k * dim + d];
+      c2 += c[d] * c[d];
+    }
+    en = 0.5 * c2 + fx->phi[p] / m + (sim->ptype[p] == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0);
+    for (PetscInt d = 0; d < dim; d++) kin[k * (dim + 1) + d] += m * c[dir] * c[d];
+    kin[k * (dim + 1) + dim] += m * c[dir] * en;
+  }
+  for (PetscInt q = 0; q < nacc; q++) slab[q] = fx->acc[q] / fx->area + kin[q] / (fx->area * fx->dy);
+  PetscCall(MPIU_Allreduce(slab, glob, nacc, MPIU_REAL, MPIU_SUM, comm));
+  for (PetscInt k = 0; k < N; k++) {
+    const PetscReal *g = &glob[k * (dim + 1)];
+    val[FX_SXY]        = -g[0]; /* the momentum flux upward is -sigma . e_y */
+    val[FX_SYY]        = -g[dir];
+    val[FX_Q]          = g[dim];
+    for (PetscInt q = 0; q < FX_N; q++) {
+      PetscCall(SpamStatsPush(fx->st[k * FX_N + q], val[q]));
+      vmean[q] += val[q] / N;
+    }
+  }
+  for (PetscInt q = 0; q < FX_N; q++) PetscCall(SpamStatsPush(fx->mean[q], vmean[q]));
+  for (PetscInt q = 0; q < fx->niface; q++)
+    for (PetscInt c = 0; c < 2; c++) {
+      PetscInt  Q = JumpQuantity[c];
+      PetscReal v = Q == FX_SXY ? -glob[fx->iface[q] * (dim + 1)] : glob[fx->iface[q] * (dim + 1) + dim];
+      PetscCall(SpamStatsPush(fx->jump[q][c], v - vmean[Q]));
+    }
+  PetscCall(PetscFree3(slab, kin, glob));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
+{
+  Fluxes         *fx = (Fluxes *)mon->ctx;
+  PetscInt        N  = fx->nplanes, mid;
+  PetscInt64      count;
+  PetscReal      *prof, *err;
+  SpamStatsResult r, rm[FX_N];
+  char            name[SPAM_NAME_LEN];
+
+  PetscFunctionBegin;
+  if (!fx->started) PetscFunctionReturn(0);
+  PetscCall(SpamStatsGetCount(fx->mean[0], &count));
+  if (count < 3) PetscFunctionReturn(0);
+  PetscCall(PetscMalloc2(N, &prof, N, &err));
+  PetscCall(SpamSimSetFigureList(sim, "flux_profile_y", N, fx->y));
+  for (PetscInt q = 0; q < FX_N; q++) {
+    for (PetscInt k = 0; k < N; k++) {
+      PetscCall(SpamStatsCompute(fx->st[k * FX_N + q], &r));
+      prof[k] = r.mean;
+      err[k]  = r.err;
+    }
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_profile", FluxNames[q]));
+    PetscCall(SpamSimSetFigureList(sim, name, N, prof));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_profile_err", FluxNames[q]));
+    PetscCall(SpamSimSetFigureList(sim, name, N, err));
+    /* the plane nearest the middle, and the mean over the planes (its own series: its error sees the planes'
+       correlations) */
+    mid = 0;
+    for (PetscInt k = 1; k < N; k++)
+      if (PetscAbsReal(fx->y[k] - 0.5 * (fx->range[0] + fx->range[1])) < PetscAbsReal(fx->y[mid] - 0.5 * (fx->range[0] + fx->range[1]))) mid = k;
+    PetscCall(PetscSNPrintf(name, sizeof(name), "ik_%s_mid", FluxNames[q]));
+    PetscCall(SpamSimSetFigure(sim, name, prof[mid]));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "ik_%s_mid_err", FluxNames[q]));
+    PetscCall(SpamSimSetFigure(sim, name, err[mid]));
+    PetscCall(SpamStatsCompute(fx->mean[q], &rm[q]));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "ik_%s_mean", FluxNames[q]));
+    PetscCall(SpamSimSetFigure(sim, name, rm[q].mean));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "ik_%s_mean_err", FluxNames[q]));
+    PetscCall(SpamSimSetFigure(sim, name, rm[q].err));
+  }
+  /* the walls' figures are totals over the width: sigma_xy A is the momentum transfer, q A the heat flow */
+  PetscCall(SpamSimSetFigure(sim, "ik_momentum_transfer", rm[FX_SXY].mean * fx->area));
+  PetscCall(SpamSimSetFigure(sim, "ik_momentum_transfer_err", rm[FX_SXY].err * fx->area));
+  PetscCall(SpamSimSetFigure(sim, "ik_heat_flow", rm[FX_Q].mean * fx->area));
+  PetscCall(SpamSimSetFigure(sim, "ik_heat_flow_err", rm[FX_Q].err * fx->area));
+  PetscCall(SpamSimSetFigure(sim, "flux_plane_spacing", fx->dy));
+  /* the jumps at the interfaces, relative to the mean over the planes; the figure is the larger of the two */
+  for (PetscInt c = 0; c < 2 && fx->niface; c++) {
+    PetscReal ref = PetscAbsReal(rm[JumpQuantity[c]].mean), worst = 0.0, worst_err = 0.0;
+    for (PetscInt q = 0; q < fx->niface; q++) {
+      PetscReal rel, rel_err;
+      PetscCall(SpamStatsCompute(fx->jump[q][c], &r));
+      rel     = ref > 0.0 ? r.mean / ref : 0.0;
+      rel_err = ref > 0.0 ? PetscSqrtReal(PetscSqr(r.err / ref) + PetscSqr(rel * rm[JumpQuantity[c]].err / ref)) : 0.0;
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_rel_%s", JumpNames[c], InterfaceName[q]));
+      PetscCall(SpamSimSetFigure(sim, name, rel));
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_rel_%s_err", JumpNames[c], InterfaceName[q]));
+      PetscCall(SpamSimSetFigure(sim, name, rel_err));
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_interface_plane_%s", JumpNames[c], InterfaceName[q]));
+      PetscCall(SpamSimSetFigure(sim, name, fx->y[fx->iface[q]]));
+      if (!q || PetscAbsReal(rel) > PetscAbsReal(worst)) {
+        worst     = rel;
+        worst_err = rel_err;
+      }
+    }
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_rel", JumpNames[c]));
+    PetscCall(SpamSimSetFigure(sim, name, worst));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_rel_err", JumpNames[c]));
+    PetscCall(SpamSimSetFigure(sim, name, worst_err));
+  }
+  PetscCall(PetscFree2(prof, err));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode FluxesDestroy(SpamMonitor mon)
+{
+  Fluxes *fx = (Fluxes *)mon->ctx;
+
+  PetscFunctionBegin;
+  for (PetscInt k = 0; fx->st && k < fx->nplanes * FX_N; k++) PetscCall(SpamStatsDestroy(&fx->st[k]));
+  for (PetscInt q = 0; q < FX_N; q++) PetscCall(SpamStatsDestroy(&fx->mean[q]));
+  for (PetscInt q = 0; q < 2; q++)
+    for (PetscInt c = 0; c < 2; c++) PetscCall(SpamStatsDestroy(&fx->jump[q][c]));
+  PetscCall(PetscFree4(fx->y, fx->u, fx->acc, fx->st));
+  PetscCall(PetscFree(fx->phi));
+  PetscCall(SpamPipelineObserveExchangeFree(&fx->work));
+  PetscCall(PetscFree(mon->ctx));
+  PetscFunctionReturn(0);
+}
+
+/* -spam_flux_planes N (0: off) -spam_flux_range lo,hi -spam_flux_every K -spam_flux_interfaces y0,y1, read by
+   SpamSimSetFromOptions */
+PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
+{
+  SpamMonitorOps ops = {FluxesObserve, FluxesFinish, NULL, FluxesDestroy, NULL, NULL};
+  Fluxes        *fx;
+  PetscInt       N = sim->flux_planes;
+
+  PetscFunctionBegin;
+  if (!N) PetscFunctionReturn(0);
+  PetscCheck(sim->dim >= 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_flux_planes: the planes y = const need -spam_dim 2 or 3");
+  PetscCall(PetscNew(&fx));
+  fx->sim      = sim;
+  fx->nplanes  = N;
+  fx->dir      = 1;
+  fx->every    = sim->flux_every;
+  fx->iface[0] = fx->iface[1] = -1;
+  fx->range_given             = sim->flux_range_given;
+  fx->range[0]                = sim->flux_range[0];
+  fx->range[1]                = sim->flux_range[1];
+  fx->niface                  = sim->flux_interfaces_given ? 2 : 0;
+  fx->yiface[0]               = sim->flux_interfaces[0];
+  fx->yiface[1]               = sim->flux_interfaces[1];
+  PetscCall(PetscCalloc4(N, &fx->y, N * sim->dim, &fx->u, N * (sim->dim + 1), &fx->acc, N * FX_N, &fx->st));
+  PetscCall(SpamSimMonitorAdd(sim, "fluxes", &ops, fx));
+  PetscFunctionReturn(0);
+}
