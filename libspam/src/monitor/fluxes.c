@@ -13,6 +13,7 @@
    the interfaces against the mean over all planes, sampled as a series of its own so its error sees the
    correlations. */
 #include <spam/impl/simimpl.h>
+#include <math.h>
 
 enum {
   FX_SXY = 0,
@@ -21,7 +22,7 @@ enum {
   FX_N
 };
 static const char *const FluxNames[FX_N]  = {"sigma_xy", "sigma_yy", "heat_flux"};
-static const char *const JumpNames[2]     = {"sigma_xy", "heat_flux"};
+static const char *const JumpNames[2]     = {"momentum", "heat"};
 static const PetscInt    JumpQuantity[2]  = {FX_SXY, FX_Q};
 static const char *const InterfaceName[2] = {"lower", "upper"};
 
@@ -31,6 +32,8 @@ typedef struct {
   PetscBool  range_given, started;
   PetscReal *y, *u, *acc; /* planes; slab mean velocities (nplanes x dim); pair sums (nplanes x (dim + 1)) */
   PetscReal *phi;         /* owned particles' potential energy, phi/2 per md pair */
+  PetscReal *prof;        /* slab sums over the samples from -spam_average_after: per type count, m vx, kT */
+  PetscInt   nprof;
   PetscInt   phicap;
   SpamStats *st; /* nplanes x FX_N */
   SpamStats  mean[FX_N], jump[2][2];
@@ -145,6 +148,10 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscCall(MPIU_Allreduce(slab, glob, N * (dim + 1), MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt k = 0; k < N; k++)
     for (PetscInt d = 0; d < dim; d++) fx->u[k * dim + d] = glob[k * (dim + 1) + dim] > 0.0 ? glob[k * (dim + 1) + d] / glob[k * (dim + 1) + dim] : 0.0;
+  if (o->t >= sim->average_after) {
+    PetscCall(SpamPipelineObserveDensity(sim, u)); /* the fluid's kT for the profiles */
+    fx->nprof++;
+  }
   /* the pairs across each plane */
   PetscCall(PetscArrayzero(fx->acc, nacc));
   PetscCall(PetscArrayzero(fx->phi, sim->nown));
@@ -160,6 +167,12 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
       c2 += c[d] * c[d];
     }
     en = 0.5 * c2 + fx->phi[p] / m + (sim->ptype[p] == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0);
+    if (o->t >= sim->average_after) { /* the profiles by type: a fluid particle's kT from its EOS, an atom's m c^2 / d */
+      PetscReal *pr = &fx->prof[(k * 2 + (sim->ptype[p] == SPAM_TYPE_ATOM)) * 3];
+      pr[0] += 1.0;
+      pr[1] += up[SPAM_V(dim)];
+      pr[2] += sim->ptype[p] == SPAM_TYPE_ATOM ? m * c2 / dim : sim->obs.T[p];
+    }
     for (PetscInt d = 0; d < dim; d++) kin[k * (dim + 1) + d] += m * c[dir] * c[d];
     kin[k * (dim + 1) + dim] += m * c[dir] * en;
   }
@@ -244,7 +257,7 @@ static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
       PetscCall(SpamSimSetFigure(sim, name, rel));
       PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_rel_%s_err", JumpNames[c], InterfaceName[q]));
       PetscCall(SpamSimSetFigure(sim, name, rel_err));
-      PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_interface_plane_%s", JumpNames[c], InterfaceName[q]));
+      PetscCall(PetscSNPrintf(name, sizeof(name), "%s_flux_jump_plane_%s", JumpNames[c], InterfaceName[q]));
       PetscCall(SpamSimSetFigure(sim, name, fx->y[fx->iface[q]]));
       if (!q || PetscAbsReal(rel) > PetscAbsReal(worst)) {
         worst     = rel;
@@ -257,6 +270,22 @@ static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, name, worst_err));
   }
   PetscCall(PetscFree2(prof, err));
+  if (fx->nprof) { /* the slabs' profiles by type: number density, mean vx, kT (null where the slab had none) */
+    PetscReal  *g, *col;
+    const char *tn[2] = {"fluid", "atom"}, *qn[3] = {"density", "vx", "kT"};
+    PetscCall(PetscMalloc2(6 * N, &g, N, &col));
+    PetscCall(MPIU_Allreduce(fx->prof, g, 6 * N, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+    for (PetscInt t = 0; t < 2; t++)
+      for (PetscInt q = 0; q < 3; q++) {
+        for (PetscInt k = 0; k < N; k++) {
+          PetscReal c = g[(k * 2 + t) * 3];
+          col[k]      = q == 0 ? c / (fx->nprof * fx->area * fx->dy) : (c > 0.0 ? g[(k * 2 + t) * 3 + q] / c : (PetscReal)NAN);
+        }
+        PetscCall(PetscSNPrintf(name, sizeof(name), "slab_%s_%s", qn[q], tn[t]));
+        PetscCall(SpamSimSetFigureList(sim, name, N, col));
+      }
+    PetscCall(PetscFree2(g, col));
+  }
   PetscFunctionReturn(0);
 }
 
@@ -271,6 +300,7 @@ static PetscErrorCode FluxesDestroy(SpamMonitor mon)
     for (PetscInt c = 0; c < 2; c++) PetscCall(SpamStatsDestroy(&fx->jump[q][c]));
   PetscCall(PetscFree4(fx->y, fx->u, fx->acc, fx->st));
   PetscCall(PetscFree(fx->phi));
+  PetscCall(PetscFree(fx->prof));
   PetscCall(SpamPipelineObserveExchangeFree(&fx->work));
   PetscCall(PetscFree(mon->ctx));
   PetscFunctionReturn(0);
@@ -300,6 +330,7 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
   fx->yiface[0]               = sim->flux_interfaces[0];
   fx->yiface[1]               = sim->flux_interfaces[1];
   PetscCall(PetscCalloc4(N, &fx->y, N * sim->dim, &fx->u, N * (sim->dim + 1), &fx->acc, N * FX_N, &fx->st));
+  PetscCall(PetscCalloc1(6 * N, &fx->prof));
   PetscCall(SpamSimMonitorAdd(sim, "fluxes", &ops, fx));
   PetscFunctionReturn(0);
 }

@@ -163,6 +163,11 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
     }
   }
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  if (sim->has_atoms) { /* the bulk's energy holds the pair potential, of atom-wall pairs too (walls book no share) */
+    PetscReal epair, eterms;
+    PetscCall(SpamPipelineObservePotential(sim, u, &epair, &eterms));
+    glob[2 * G + G * dim + 1] += epair;
+  }
   PetscCall(MPIU_Allreduce(&nbulk, &w->nbulk, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(MPIU_Allreduce(&mbulk, &w->mbulk, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(WallsPush(w, dim, t, glob));

@@ -11,6 +11,8 @@ typedef struct {
   PetscReal vwall[2], Twall[2], Tbulk;
   PetscInt  start; /* 0: bulk at rest at Tbulk; 1: the linear conduction and shear profiles */
   PetscReal noise, jitter;
+  PetscReal strip[2]; /* bulk sites with strip[0] <= y < strip[1] (before the jitter) are atoms */
+  PetscBool has_strip;
 } Channel;
 
 static const char *const ChannelStarts[] = {"rest", "linear", "ChannelStart", "CHANNEL_START_", NULL};
@@ -36,6 +38,9 @@ static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsEnum("-spam_channel_start", "Initial bulk state", "SpamSceneCreate_Channel", ChannelStarts, (PetscEnum)ch->start, (PetscEnum *)&ch->start, NULL));
   PetscCall(PetscOptionsReal("-spam_channel_noise", "Random initial velocity amplitude", "SpamSceneCreate_Channel", ch->noise, &ch->noise, NULL));
   PetscCall(PetscOptionsReal("-spam_channel_jitter", "Random initial displacement of the bulk particles, in lattice spacings", "SpamSceneCreate_Channel", ch->jitter, &ch->jitter, NULL));
+  two = 2;
+  PetscCall(PetscOptionsRealArray("-spam_channel_atom_strip", "Bulk sites with y0 <= y < y1 (before the jitter) are MD atoms with thermal velocities: y0,y1", "SpamSceneCreate_Channel", ch->strip, &two, &ch->has_strip));
+  PetscCheck(!ch->has_strip || (two == 2 && ch->strip[0] < ch->strip[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_channel_atom_strip takes y0,y1 with y0 < y1");
   PetscCall(PetscOptionsInt("-spam_profile_bins", "Bins of the profiles across the channel", "SpamSceneCreate_Channel", sim->walls.profile_bins, &sim->walls.profile_bins, NULL));
   PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", sim->walls.profile_every, &sim->walls.profile_every, NULL));
   PetscOptionsHeadEnd();
@@ -48,6 +53,7 @@ static PetscErrorCode ChannelView(SpamSim sim, PetscViewer viewer)
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "channel %g wide, walls %g apart with %" PetscInt_FMT " particles each; bulk %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)ch->width, (double)ch->gap, ch->nwall, ch->n[0], ch->n[1]));
+  if (ch->has_strip) PetscCall(PetscViewerASCIIPrintf(viewer, "atoms: the bulk sites with %g <= y < %g\n", (double)ch->strip[0], (double)ch->strip[1]));
   PetscCall(PetscViewerASCIIPrintf(viewer, "walls: bottom v = %g, T = %g; top v = %g, T = %g; bulk starts %s\n", (double)ch->vwall[0], (double)ch->Twall[0], (double)ch->vwall[1], (double)ch->Twall[1], ChannelStarts[ch->start]));
   PetscFunctionReturn(0);
 }
@@ -66,7 +72,8 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank;
   PetscInt    nb = ch->n[0] * ch->n[1], nw = ch->nwall, ntot = nb + 2 * nw, nvar = 5, k = 0, *id, *type, *group;
-  PetscReal  *u, rho_bulk, ax, ay;
+  PetscReal  *u, rho_bulk, ax, ay, patom[2]                                             = {0.0, 0.0};
+  PetscInt    natom = 0;
 
   PetscFunctionBegin;
   PetscCheck(sim->dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
@@ -125,7 +132,22 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
       id[k]    = k;
       type[k]  = SPAM_TYPE_FLUID;
       group[k] = 0;
+      if (ch->has_strip && y >= ch->strip[0] && y < ch->strip[1]) {
+        /* an atom: no internal energy, and its temperature as Maxwellian velocities about the profile */
+        PetscReal sd = PetscSqrtReal(T / SpamMassOfType(sim, SPAM_TYPE_ATOM));
+        type[k]      = SPAM_TYPE_ATOM;
+        up[4]        = 0.0;
+        for (PetscInt d = 0; d < 2; d++) {
+          PetscReal u1 = SpamRandomUniform(sim->seed, k, 4 + 2 * d), u2 = SpamRandomUniform(sim->seed, k, 5 + 2 * d), g = PetscSqrtReal(-2.0 * PetscLogReal(1.0 - u1)) * PetscCosReal(2.0 * PETSC_PI * u2);
+          up[2 + d] += sd * g;
+          patom[d] += sd * g;
+        }
+        natom++;
+      }
     }
+  for (PetscInt q = 0; q < ntot && natom; q++) /* the thermal velocities carry no net momentum */
+    if (type[q] == SPAM_TYPE_ATOM)
+      for (PetscInt d = 0; d < 2; d++) u[q * nvar + 2 + d] -= patom[d] / natom;
   PetscCall(SpamSimAddParticles(sim, ntot, u, id, type, group));
   PetscCall(PetscFree4(u, id, type, group));
   PetscFunctionReturn(0);
