@@ -30,6 +30,7 @@ typedef struct {
   PetscInt   nplanes, every, dir, iface[2], niface;
   PetscReal  range[2], yiface[2], dy, area;
   PetscBool  range_given, started;
+  PetscReal  t_last;      /* of the last sample */
   PetscReal *y, *u, *acc; /* planes; slab mean velocities (nplanes x dim); pair sums (nplanes x (dim + 1)) */
   PetscReal *phi;         /* owned particles' potential energy, phi/2 per md pair */
   PetscReal *prof;        /* slab sums over the samples from -spam_average_after: per type count, m vx, kT */
@@ -131,6 +132,7 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscFunctionBegin;
   if (o->step % fx->every) PetscFunctionReturn(0);
   if (!fx->started) PetscCall(FluxesStart(fx, sim, u, o->t));
+  fx->t_last = o->t;
   if (fx->phicap < sim->nown) {
     PetscCall(PetscFree(fx->phi));
     fx->phicap = sim->nown + sim->nown / 4 + 1;
@@ -209,7 +211,7 @@ static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
   char            name[SPAM_NAME_LEN];
 
   PetscFunctionBegin;
-  if (!fx->started) PetscFunctionReturn(0);
+  if (!fx->started || fx->t_last <= sim->average_after) PetscFunctionReturn(0); /* the averages start there */
   PetscCall(SpamStatsGetCount(fx->mean[0], &count));
   if (count < 3) PetscFunctionReturn(0);
   PetscCall(PetscMalloc2(N, &prof, N, &err));
