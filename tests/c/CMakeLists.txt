@@ -387,6 +387,8 @@ spam_ckpt(couette_mpi2 2 --ranks 2 --steps 400 --tol 1e-10 --figures -- -options
 spam_ckpt(couette_mpi2_bits 2 --ranks 2 --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)  # the state bit for bit on 2 ranks too
 spam_ckpt(couette_2to1 2 --ranks 2 --restart-ranks 1 --tol 1e-10 --figures --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
 spam_ckpt(couette_1to3 3 --ranks 1 --restart-ranks 3 --tol 1e-10 --figures --steps 40 -- -options_file ${SPAM_SCENES}/couette.opts)
+spam_ckpt(hybrid_fluxes 1 --steps 400 --figures -- -options_file ${SPAM_SCENES}/hybrid_couette.opts -spam_average_after 2 -spam_flux_every 5)  # IK statistics, slab profiles, atoms
+spam_ckpt(hybrid_fluxes_mpi2 2 --ranks 2 --steps 200 --tol 1e-10 --figures -- -options_file ${SPAM_SCENES}/hybrid_couette.opts -spam_average_after 2 -spam_flux_every 5)
 spam_ckpt(kill 1 --kill --every 200 --steps 6000 --figures -- -options_file ${SPAM_SCENES}/couette.opts)
 
 # A restart from what is not a checkpoint of this run: an error naming the file and what is wrong.

@@ -95,3 +95,18 @@ def test_hybrid_couette_balances_and_continuity():
         assert e > 0 and abs(j) <= max(3 * e, 0.05), (side, j, e)
     # the atoms are there and the strip's planes see them
     assert max(f["slab_density_atom"]) > 0.3 and f["slab_density_atom"][0] == 0
+
+
+# Observing the fluxes runs the passes on the sequencer's own arrays: every other figure of a run is the same bits
+# with and without the planes.
+def test_planes_change_no_other_figure():
+    figs = []
+    for planes in (0, 6):
+        with spam.Simulation(COUETTE, ts_max_steps=300, spam_average_after=2, spam_flux_planes=planes, spam_flux_every=3) as sim:
+            sim.solve()
+            figs.append(sim.figures())
+    plain, with_planes = figs
+    assert "sigma_xy_profile" in with_planes and "sigma_xy_profile" not in plain
+    for k, v in plain.items():
+        if k not in ("wall_seconds",) and not k.startswith("cost"):
+            assert with_planes[k] == v, k

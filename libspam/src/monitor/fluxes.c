@@ -308,11 +308,115 @@ static PetscErrorCode FluxesDestroy(SpamMonitor mon)
   PetscFunctionReturn(0);
 }
 
+/* For a checkpoint: a header (started, last sample time, range, spacing, area, profile samples, interface planes,
+   plane count), the planes, the profiles summed over the ranks, then every series' statistics after its length.
+   Collective. */
+enum {
+  FH_STARTED = 0,
+  FH_TLAST,
+  FH_RANGE0,
+  FH_RANGE1,
+  FH_DY,
+  FH_AREA,
+  FH_NPROF,
+  FH_IFACE0,
+  FH_IFACE1,
+  FH_N,
+  FH_NHEAD
+};
+
+static PetscInt FluxesNStats(const Fluxes *fx)
+{
+  return fx->nplanes * FX_N + FX_N + 2 * fx->niface;
+}
+
+static SpamStats *FluxesStatsAt(Fluxes *fx, PetscInt q)
+{
+  PetscInt N = fx->nplanes * FX_N;
+  if (q < N) return &fx->st[q];
+  if (q < N + FX_N) return &fx->mean[q - N];
+  q -= N + FX_N;
+  return &fx->jump[q / 2][q % 2];
+}
+
+static PetscErrorCode FluxesSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
+{
+  Fluxes    *fx = (Fluxes *)mon->ctx;
+  PetscInt   N = fx->nplanes, ns = FluxesNStats(fx), m = FH_NHEAD + 7 * N, k = FH_NHEAD, *len;
+  PetscReal *b, **sb;
+
+  PetscFunctionBegin;
+  PetscCall(PetscCalloc2(ns, &len, ns, &sb));
+  for (PetscInt q = 0; q < ns && fx->started; q++) {
+    PetscCall(SpamStatsSave(*FluxesStatsAt(fx, q), &len[q], &sb[q]));
+    m += 1 + len[q];
+  }
+  PetscCall(PetscMalloc1(m, &b));
+  b[FH_STARTED] = fx->started ? 1.0 : 0.0;
+  b[FH_TLAST]   = fx->t_last;
+  b[FH_RANGE0]  = fx->range[0];
+  b[FH_RANGE1]  = fx->range[1];
+  b[FH_DY]      = fx->dy;
+  b[FH_AREA]    = fx->area;
+  b[FH_NPROF]   = (PetscReal)fx->nprof;
+  b[FH_IFACE0]  = (PetscReal)fx->iface[0];
+  b[FH_IFACE1]  = (PetscReal)fx->iface[1];
+  b[FH_N]       = (PetscReal)N;
+  PetscCall(PetscArraycpy(b + k, fx->y, N));
+  k += N;
+  PetscCall(MPIU_Allreduce(fx->prof, b + k, 6 * N, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
+  k += 6 * N;
+  for (PetscInt q = 0; q < ns && fx->started; q++) {
+    b[k++] = (PetscReal)len[q];
+    PetscCall(PetscArraycpy(b + k, sb[q], len[q]));
+    k += len[q];
+    PetscCall(PetscFree(sb[q]));
+  }
+  PetscCall(PetscFree2(len, sb));
+  *n   = k;
+  *buf = b;
+  PetscFunctionReturn(0);
+}
+
+/* ... and back: rank 0 holds the profiles' sums, the others start theirs from zero */
+static PetscErrorCode FluxesLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
+{
+  Fluxes     *fx = (Fluxes *)mon->ctx;
+  PetscInt    N = fx->nplanes, ns = FluxesNStats(fx), k = FH_NHEAD;
+  PetscMPIInt rank;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(PetscObjectComm((PetscObject)sim), &rank));
+  PetscCheck(n >= FH_NHEAD + 7 * N && (PetscInt)b[FH_N] == N, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The fluxes monitor's record in the checkpoint does not fit this run's %" PetscInt_FMT " planes (-spam_flux_planes)", N);
+  fx->started  = (PetscBool)(b[FH_STARTED] != 0.0);
+  fx->t_last   = b[FH_TLAST];
+  fx->range[0] = b[FH_RANGE0];
+  fx->range[1] = b[FH_RANGE1];
+  fx->dy       = b[FH_DY];
+  fx->area     = b[FH_AREA];
+  fx->nprof    = (PetscInt)b[FH_NPROF];
+  fx->iface[0] = (PetscInt)b[FH_IFACE0];
+  fx->iface[1] = (PetscInt)b[FH_IFACE1];
+  PetscCall(PetscArraycpy(fx->y, b + k, N));
+  k += N;
+  if (!rank) PetscCall(PetscArraycpy(fx->prof, b + k, 6 * N));
+  else PetscCall(PetscArrayzero(fx->prof, 6 * N));
+  k += 6 * N;
+  for (PetscInt q = 0; q < ns && fx->started; q++) {
+    PetscInt len;
+    PetscCheck(k < n && (len = (PetscInt)b[k]) >= 0 && k + 1 + len <= n, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "The fluxes monitor's record in the checkpoint is damaged");
+    PetscCall(SpamStatsDestroy(FluxesStatsAt(fx, q)));
+    PetscCall(SpamStatsLoad(len, b + k + 1, FluxesStatsAt(fx, q)));
+    k += 1 + len;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* -spam_flux_planes N (0: off) -spam_flux_range lo,hi -spam_flux_every K -spam_flux_interfaces y0,y1, read by
    SpamSimSetFromOptions */
 PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
 {
-  SpamMonitorOps ops = {FluxesObserve, FluxesFinish, NULL, FluxesDestroy, NULL, NULL};
+  SpamMonitorOps ops = {FluxesObserve, FluxesFinish, NULL, FluxesDestroy, FluxesSave, FluxesLoad};
   Fluxes        *fx;
   PetscInt       N = sim->flux_planes;
 
