@@ -57,8 +57,9 @@ static PetscErrorCode FluxVisit(void *ctx, PetscInt i, PetscInt j, PetscReal wt,
     if (j < nown) fx->phi[j] += 0.5 * phi;
   }
   for (PetscInt k = 0; k < fx->nplanes; k++) {
-    PetscReal s, uF = 0.0, *a = &fx->acc[k * (dim + 1)];
-    if (!(lo < fx->y[k] && fx->y[k] <= hi)) continue;
+    PetscReal s, uF = 0.0, *a = &fx->acc[k * (dim + 1)], L = sim->periodic[dir] ? sim->box_hi[dir] - sim->box_lo[dir] : 0.0;
+    /* a ghost may be a periodic image: the pair straddles the plane or one of its images */
+    if (!(lo < fx->y[k] && fx->y[k] <= hi) && !(L > 0.0 && ((lo < fx->y[k] - L && fx->y[k] - L <= hi) || (lo < fx->y[k] + L && fx->y[k] + L <= hi)))) continue;
     s = yi > yj ? wt : -wt; /* i above: F is the force across the plane on the upper side */
     for (PetscInt d = 0; d < dim; d++) {
       a[d] += s * F[d];
