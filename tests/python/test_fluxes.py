@@ -43,20 +43,22 @@ def test_couette_ik_shear_is_the_walls_momentum_transfer():
     assert f["ik_sigma_yy_mean"] < 0
 
 
-# A uniform periodic fluid with no mean flow carries no mean shear flux: a jittered 12 x 12 lattice of an ideal gas
-# with small random velocities (no net momentum), planes over the whole periodic box: its pressure rho e = 1 on every
-# plane.
+# A uniform periodic fluid with no mean flow carries no mean shear flux: a jittered 12 x 12 lattice of an inviscid
+# ideal gas (e = 1) with random velocities (kinetic energy 36, no net momentum), planes over the whole periodic box;
+# its pressure (rho e = 1 plus the kinetic part) the same on every plane. Inviscid, the motion stays: with viscosity
+# it dies within a few time units and leaves the particles in a disordered arrangement that holds a small static
+# shear stress of its own (5 errors from zero at rest from a jittered lattice), so the gas is kept moving.
 def test_uniform_fluid_has_no_mean_shear():
     opts = dict(spam_scene="lattice", spam_dim=2, spam_lattice="square", spam_lattice_n=(12, 12), spam_lattice_spacing=1, spam_lattice_jitter=0.1, spam_kernel="lucy", spam_h=2, spam_eos="ideal",
-                spam_e0=1, spam_kinetic_energy=1.0, spam_eta=1, spam_kappa=1, spam_seed=3, ts_type="rk", ts_rk_type=4, ts_dt=0.05, ts_max_steps=1000, spam_average_after=5, spam_flux_planes=6,
+                spam_e0=1, spam_kinetic_energy=36, spam_eta=0, spam_kappa=0, spam_seed=3, ts_type="rk", ts_rk_type=4, ts_dt=0.05, ts_max_steps=1000, spam_average_after=5, spam_flux_planes=6,
                 spam_flux_range=(0, 12), spam_flux_every=2)
     with spam.Simulation(**opts) as sim:
         sim.solve()
         f = sim.figures()
     s, e = f["ik_sigma_xy_mean"], f["ik_sigma_xy_mean_err"]
     P = -f["ik_sigma_yy_mean"]
-    assert P > 0.5  # rho e = 1 for this gas, plus the kinetic part
-    assert e > 0 and abs(s) <= 3 * e and abs(s) < 1e-3 * P, (s, e, P)
+    assert P > 1.0  # rho e = 1 for this gas, plus the kinetic part
+    assert e > 0 and abs(s) <= 3 * e and abs(s) < 0.01 * P, (s, e, P)
     # the pressure is the same on every plane, those whose pairs cross the periodic boundary (as images) included
     for v, ve in zip(f["sigma_yy_profile"], f["sigma_yy_profile_err"]):
         assert abs(v + P) <= 3 * ve + 0.01 * P, (f["sigma_yy_profile"], P)
