@@ -28,10 +28,23 @@ add_custom_target(spam_python ALL DEPENDS ${SPAM_PY_EXT})
 # the source tree, where spam.Simulation(scene=NAME) finds share/scenes/NAME.opts
 file(WRITE ${SPAM_PY_OUT}/spam/_paths.py "# written by CMake\nSOURCE_DIR = r\"${CMAKE_SOURCE_DIR}\"\n")
 
-# pytest over tests/python, against the package in the build tree. No cache in the source tree.
-add_test(NAME pytest
-         COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_SOURCE_DIR}/tests/python)
-set_tests_properties(pytest PROPERTIES
-  ENVIRONMENT "PYTHONPATH=${SPAM_PY_OUT};SPAM_SOURCE_DIR=${CMAKE_SOURCE_DIR};SPAM_MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1;SPAM_VIEWER_VENV=${CMAKE_BINARY_DIR}/viewer-venv"
-  PROCESSORS 2
-  TIMEOUT 600)
+# pytest over tests/python, against the package in the build tree, one ctest entry per test file (ctest runs
+# them side by side; a file that starts mpiexec takes two processors). No cache in the source tree.
+file(GLOB SPAM_PYTEST_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/python/test_*.py)
+foreach(file ${SPAM_PYTEST_FILES})
+  get_filename_component(stem ${file} NAME_WE)
+  string(REGEX REPLACE "^test_" "" stem ${stem})
+  file(READ ${file} body)
+  string(REGEX MATCH "MPIEXEC|mpiexec|nproc=" uses_mpi "${body}")
+  set(procs 1)
+  if(uses_mpi)
+    set(procs 2)
+  endif()
+  add_test(NAME pytest_${stem}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/python)
+  set_tests_properties(pytest_${stem} PROPERTIES
+    ENVIRONMENT "PYTHONPATH=${SPAM_PY_OUT};SPAM_SOURCE_DIR=${CMAKE_SOURCE_DIR};SPAM_MPIEXEC=${MPIEXEC_EXECUTABLE};OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;PYTHONDONTWRITEBYTECODE=1;SPAM_VIEWER_VENV=${CMAKE_BINARY_DIR}/viewer-venv"
+    PROCESSORS ${procs}
+    TIMEOUT 600)
+endforeach()

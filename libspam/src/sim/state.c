@@ -36,6 +36,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscCall(SpamMonitorAddThermo(sim));
   PetscCall(SpamMonitorAddPrivate(sim));
   PetscCall(SpamMonitorAddWalls(sim));
+  PetscCall(SpamMonitorAddFluxes(sim));
   PetscCall(SpamMonitorAddStability(sim));
   PetscCall(SpamMonitorAddTimeStep(sim));
   PetscCall(SpamMonitorAddPrint(sim));
