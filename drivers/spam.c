@@ -129,7 +129,7 @@ static PetscErrorCode DriverErrorHandler(MPI_Comm comm, int line, const char *fu
   return n;
 }
 
-static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping, PetscBool *unstable)
+static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping, PetscBool *unstable, PetscInt *stopped)
 {
   SpamSim      sim;
   PetscBool    view = PETSC_FALSE, debug = PETSC_FALSE;
@@ -164,7 +164,11 @@ static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files,
     PetscFunctionReturn(0);
   }
   if (view) PetscCall(SpamSimView(sim, PETSC_VIEWER_STDOUT_WORLD));
+  /* SIGINT and SIGTERM stop the run after the present step, whole (README "Stopping a run") */
+  PetscCall(SpamSignalsPush());
   PetscCall(SpamSimSolve(sim));
+  PetscCall(SpamSignalsPop());
+  PetscCall(SpamSimGetStopSignal(sim, stopped, NULL));
   PetscCall(SpamSimViewFigures(sim, PETSC_VIEWER_STDOUT_WORLD));
   {
     PetscReal u = 0.0;
@@ -181,6 +185,7 @@ int main(int argc, char **argv)
   PetscErrorCode ierr;
   PetscMPIInt    size    = 1;
   PetscBool      helping = PETSC_FALSE, unstable = PETSC_FALSE;
+  PetscInt       stopped = 0;
   char         **files;
   int            nfiles = 0, kept = 1;
 
@@ -205,7 +210,7 @@ int main(int argc, char **argv)
 
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
-  ierr = DriverRun(argc, argv, nfiles, files, helping, &unstable);
+  ierr = DriverRun(argc, argv, nfiles, files, helping, &unstable, &stopped);
   free(files);
   free(help_text);
   if (ierr) {
@@ -215,6 +220,7 @@ int main(int argc, char **argv)
     return 1;
   }
   ierr = PetscFinalize();
-  /* a run the library stopped as unstable has its figures and summary, and exit status 3 (README) */
-  return ierr ? 1 : (unstable ? 3 : 0);
+  /* a run the library stopped as unstable has its figures and summary, and exit status 3; one stopped by a
+     signal has them too, and the shell's status for that signal, 128 + its number: 130 SIGINT, 143 SIGTERM (README) */
+  return ierr ? 1 : (stopped ? 128 + (int)stopped : (unstable ? 3 : 0));
 }

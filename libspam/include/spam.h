@@ -46,6 +46,10 @@ PETSC_EXTERN PetscErrorCode SpamSimSetCheckUnused(SpamSim, PetscInt, const char 
 PETSC_EXTERN PetscErrorCode SpamSimSetUp(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimSolve(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamSimStep(SpamSim, PetscInt);
+/* Clean stops on SIGINT/SIGTERM at the end of a step (the CLI and Python's solve()/run() install the handler) */
+PETSC_EXTERN PetscErrorCode SpamSignalsPush(void);
+PETSC_EXTERN PetscErrorCode SpamSignalsPop(void);
+PETSC_EXTERN PetscErrorCode SpamSimGetStopSignal(SpamSim, PetscInt *, PetscInt *);
 PETSC_EXTERN PetscErrorCode SpamSimSetParticles(SpamSim, PetscInt, PetscInt, const PetscReal[], const PetscReal[], const PetscReal[], const PetscInt[], const PetscInt[], const PetscInt[]);
 PETSC_EXTERN PetscErrorCode SpamSimSetState(SpamSim, PetscInt, const PetscInt[], const PetscReal[], const PetscReal[], const PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamSimView(SpamSim, PetscViewer);

@@ -420,3 +420,27 @@ foreach(n 1 2)
 endforeach()
 spam_bad(checkpoint_ensemble "-spam_checkpoint ens.h5: an ensemble (-spam_ensemble 2) is not checkpointed" -spam_checkpoint ens.h5 -spam_ensemble 2)
 spam_ckpt(kill_mpi2 2 --kill --ranks 2 --every 200 --steps 6000 --figures -- -options_file ${SPAM_SCENES}/couette.opts)
+
+# SIGINT/SIGTERM stop a run cleanly after the present step (sim/signals.c): exit status, whole summary ("stopped"),
+# output and final checkpoint at that step, and a restart from it bit for bit with an uninterrupted run; on 2
+# ranks with the signal to mpiexec (which sends SIGTERM to every rank) and to one rank only (no deadlock).
+set(SIGSTOP ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/signal_stop.py --driver $<TARGET_FILE:spam_driver> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME signal_int_serial COMMAND ${SIGSTOP} --name sig_int --signal INT -- ${P36} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME signal_term_mpi2 COMMAND ${SIGSTOP} --name sig_term2 --mpiexec ${MPIEXEC_EXECUTABLE} --ranks 2 --signal TERM -- ${P36} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME signal_one_rank_mpi2 COMMAND ${SIGSTOP} --name sig_rank2 --mpiexec ${MPIEXEC_EXECUTABLE} --ranks 2 --target rank --signal INT -- ${P36} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(signal_int_serial signal_term_mpi2 signal_one_rank_mpi2 PROPERTIES ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1" PASS_REGULAR_EXPRESSION "OK")
+set_tests_properties(signal_term_mpi2 signal_one_rank_mpi2 PROPERTIES PROCESSORS 2)
+
+# An unstable run's post-mortem (monitor/stability.c, sim/solve.c): exit 3, the summary names the step, the particle
+# (id), the quantity and its value, checked against FILE.unstable.h5 (the state at that step), beside the last good
+# -spam_checkpoint FILE.h5, untouched; one case per verdict.
+set(POSTM ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/unstable_postmortem.py --driver $<TARGET_FILE:spam_driver> --workdir ${CMAKE_CURRENT_BINARY_DIR})
+add_test(NAME postmortem_wall COMMAND ${POSTM} --name pm_wall --reason 3 --quantity y --every 100 -- -options_file ${SPAM_SCENES}/couette.opts -spam_blowup_energy 1e300 -spam_wall_velocity 30,0 -ts_max_steps 3000 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_growth COMMAND ${POSTM} --name pm_growth --reason 1 --quantity E --every 1 -- ${P36} -spam_blowup_energy 1e-12 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_balance COMMAND ${POSTM} --name pm_balance --reason 1 --quantity energy_balance_residual -- -options_file ${SPAM_SCENES}/heatflow.opts -ts_dt 3 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_negative_e COMMAND ${POSTM} --name pm_eos --reason 5 --quantity e -- ${P36} -spam_e0 1e-2 -spam_kinetic_energy 36 -ts_dt 0.5 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_skin COMMAND ${POSTM} --name pm_skin --reason 4 --quantity speed -- -options_file ${SPAM_SCENES}/shocktube.opts -spam_blowup_energy 1e300 -ts_dt 1 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_nan_energy COMMAND ${POSTM} --name pm_nan --reason 2 --quantity E -- -options_file ${SPAM_SCENES}/couette.opts -spam_wall_velocity 1e300,0 -ts_max_steps 100 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME postmortem_wall_mpi2 COMMAND ${POSTM} --name pm_wall2 --mpiexec ${MPIEXEC_EXECUTABLE} --ranks 2 --reason 3 --quantity y --every 100 -- -options_file ${SPAM_SCENES}/couette.opts -spam_blowup_energy 1e300 -spam_wall_velocity 30,0 -ts_max_steps 3000 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(postmortem_wall postmortem_growth postmortem_balance postmortem_negative_e postmortem_skin postmortem_nan_energy postmortem_wall_mpi2 PROPERTIES PASS_REGULAR_EXPRESSION "OK" ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+set_tests_properties(postmortem_wall_mpi2 PROPERTIES PROCESSORS 2)

@@ -16,9 +16,11 @@ uses that and leaves finalization to petsc4py. Calls marked collective must be m
 PETSc is not thread-safe: use a Simulation from one thread.
 """
 import atexit
+import contextlib
 import os
 import re
 import shlex
+import signal
 import sys
 import weakref
 
@@ -562,15 +564,35 @@ class Simulation:
         return f"<spam.Simulation {self.nglobal} particles, {self.dim}D, step {self.step_number}, t {self.time:g}>"
 
     # running
+    @contextlib.contextmanager
+    def _stoppable(self):
+        """SIGINT and SIGTERM stop the run at the end of the present step on every rank (spam's handler, the one
+        before it restored afterwards); then KeyboardInterrupt, with the simulation whole and able to go on."""
+        _call(lib.SpamSignalsPush)
+        try:
+            yield
+        finally:
+            _call(lib.SpamSignalsPop)
+        self._raise_if_stopped()
+
+    def _raise_if_stopped(self):
+        sig, step = ffi.new("PetscInt *"), ffi.new("PetscInt *")
+        _call(lib.SpamSimGetStopSignal, self._h, sig, step)
+        if sig[0]:
+            name = {int(signal.SIGINT): "SIGINT", int(signal.SIGTERM): "SIGTERM"}.get(int(sig[0]), f"signal {sig[0]}")
+            raise KeyboardInterrupt(f"{name}: the run stopped after step {step[0]}; the simulation can continue")
+
     def step(self, n=1):
-        """Advance n time steps (collective)."""
+        """Advance n time steps (collective). SIGINT (Ctrl-C) or SIGTERM stops after the present step and raises
+        KeyboardInterrupt; the simulation is whole then (step_number says how far it went)."""
         self._no_view("step()")
         n = int(n)
         if n < 0:
             raise ValueError(f"step count must not be negative, got {n}")
         self.setup()
         sys.stdout.flush()  # before -spam_monitor lines from C
-        _call(lib.SpamSimStep, self._h, n)
+        with self._stoppable():
+            _call(lib.SpamSimStep, self._h, n)
         lib.SpamPyFlushStdout()
 
     def run(self, t_end, callback=None, every=1):
@@ -579,27 +601,29 @@ class Simulation:
         less than a step otherwise; adaptive steps alike. callback(sim) is
         called after every `every` steps and at the end, on every rank; a callback returning False on any
         rank stops the run on all of them (the ranks agree, so none waits for the others forever).
-        Stops early, without error, if the library stops an unstable run. Returns self."""
+        Stops early, without error, if the library stops an unstable run; SIGINT (Ctrl-C) or SIGTERM stops it
+        after the present step with KeyboardInterrupt, the simulation whole. Returns self."""
         t_end, every = float(t_end), int(every)
         if every < 1:
             raise ValueError(f"every must be a positive step count, got {every}")
         if not t_end > self.time:
             raise ValueError(f"t_end {t_end:g} is not after the present time {self.time:g}")
         taken = 0
-        while True:
-            dt = self._dt()
-            left = t_end - self.time
-            if left <= 1e-9 * dt:
-                break
-            before = self.step_number
-            self.step(1)
-            if self.step_number == before:  # the run stopped itself (unstable)
-                break
-            taken += 1
-            if callback is not None and taken % every == 0 and _any_rank(callback(self) is False):
-                return self
-        if callback is not None and taken % every != 0:
-            callback(self)
+        with self._stoppable():  # one handler for the whole run: a signal in a callback stops the next step
+            while True:
+                dt = self._dt()
+                left = t_end - self.time
+                if left <= 1e-9 * dt:
+                    break
+                before = self.step_number
+                self.step(1)
+                if self.step_number == before:  # the run stopped itself (unstable)
+                    break
+                taken += 1
+                if callback is not None and taken % every == 0 and _any_rank(callback(self) is False):
+                    return self
+            if callback is not None and taken % every != 0:
+                callback(self)
         return self
 
     def _dt(self):
@@ -629,11 +653,14 @@ class Simulation:
 
     def solve(self):
         """Run to -ts_max_steps / -ts_max_time, compute the run's figures and write -spam_summary
-        if given (collective)."""
+        if given (collective). SIGINT (Ctrl-C) or SIGTERM stops the run after the present step on every rank: the
+        final checkpoint (-spam_checkpoint), output and summary ("stopped": "SIGINT at step N") are written whole,
+        then KeyboardInterrupt; a further solve() or step() continues from there."""
         self._no_view("solve()")
         self.setup()
         sys.stdout.flush()
-        _call(lib.SpamSimSolve, self._h)
+        with self._stoppable():
+            _call(lib.SpamSimSolve, self._h)
         lib.SpamPyFlushStdout()
 
     # sizes and clock

@@ -32,6 +32,81 @@ static PetscErrorCode EOSInvalidDetail(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/* The name of state slot k (positions, velocities, e, then the layout's further slots). */
+static void SlotName(SpamSim sim, PetscInt k, char name[], size_t len)
+{
+  static const char xyz[] = "xyz";
+  if (k < sim->dim) (void)PetscSNPrintf(name, len, "%c", xyz[k]);
+  else if (k < 2 * sim->dim) (void)PetscSNPrintf(name, len, "v%c", xyz[k - sim->dim]);
+  else if (k == 2 * sim->dim) (void)PetscSNPrintf(name, len, "e");
+  else (void)PetscSNPrintf(name, len, "state[%" PetscInt_FMT "]", k);
+}
+
+/* The post-mortem of a verdict: the particle (its id) and the quantity that gave it away, with its value.
+   A NaN or a particle out of the box: the lowest id with a non-finite slot or a coordinate beyond a wall; energy
+   growth and a jump past the skin: the fastest particle (where the energy went), with its speed; the EOS: the
+   particle EOSInvalidDetail() names. total is the energy (or the balance's residual) for growth. Collective. */
+PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt reason, PetscReal total)
+{
+  MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
+  PetscInt *pid, id = PETSC_MAX_INT, gid, slot = -1;
+  PetscReal val[2] = {0.0, 0.0}, gval[2];
+
+  PetscFunctionBegin;
+  if (reason == 5) { /* EOSInvalidDetail() named the particle */
+    PetscCall(PetscStrncpy(sim->unstable_quantity, "e", sizeof(sim->unstable_quantity)));
+    sim->unstable_value = sim->unstable_e;
+    PetscFunctionReturn(0);
+  }
+  sim->unstable_particle = -1;
+  sim->unstable_value    = total;
+  PetscCall(PetscStrncpy(sim->unstable_quantity, reason == 1 ? "E" : "", sizeof(sim->unstable_quantity)));
+  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  if (reason == 2 || reason == 3) {
+    for (PetscInt p = 0; p < sim->nown; p++)
+      for (PetscInt k = 0; k < (reason == 2 ? sim->nstate : sim->dim); k++) {
+        PetscReal x   = u[p * sim->nstate + k];
+        PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->periodic[k] && (x < sim->box_lo[k] - sim->rlist || x > sim->box_hi[k] + sim->rlist));
+        if (bad && pid[p] < id) {
+          id     = pid[p];
+          slot   = k;
+          val[0] = x;
+          break;
+        }
+      }
+    PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
+    if (id != gid) val[0] = 0.0; /* ids are unique: the owner alone adds its value (a sum keeps NaN and inf) */
+    val[1] = id == gid ? (PetscReal)slot : 0.0;
+    PetscCall(MPIU_Allreduce(val, gval, 2, MPIU_REAL, MPIU_SUM, comm));
+    if (gid != PETSC_MAX_INT) {
+      sim->unstable_particle = gid;
+      sim->unstable_value    = gval[0];
+      SlotName(sim, (PetscInt)gval[1], sim->unstable_quantity, sizeof(sim->unstable_quantity));
+    } else PetscCall(PetscStrncpy(sim->unstable_quantity, "E", sizeof(sim->unstable_quantity))); /* the total alone */
+  } else {                                                                                       /* the fastest particle; ties: the lowest id */
+    PetscReal v2   = -1.0, gv2;
+    PetscInt  best = -1;
+    for (PetscInt p = 0; p < sim->nown; p++) {
+      PetscReal s = 0.0;
+      for (PetscInt d = 0; d < sim->dim; d++) s += PetscSqr(u[p * sim->nstate + sim->dim + d]);
+      if (s > v2 || (s == v2 && pid[p] < pid[best])) {
+        v2   = s;
+        best = p;
+      }
+    }
+    PetscCall(MPIU_Allreduce(&v2, &gv2, 1, MPIU_REAL, MPIU_MAX, comm));
+    if (best >= 0 && v2 == gv2) id = pid[best];
+    PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
+    if (gid != PETSC_MAX_INT) sim->unstable_particle = gid;
+    if (reason == 4) {
+      PetscCall(PetscStrncpy(sim->unstable_quantity, "speed", sizeof(sim->unstable_quantity)));
+      sim->unstable_value = PetscSqrtReal(gv2);
+    }
+  }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   const SpamEnergies *en  = &o->en;
@@ -59,6 +134,12 @@ static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObserva
     sim->unstable_reason    = glob;
     sim->unstable_detail[0] = 0;
     if (glob == 5) PetscCall(EOSInvalidDetail(sim));
+    PetscCall(SpamStabilityLocate(sim, o->u, glob, en->total));
+    if ((glob == 1 || (glob == 2 && sim->unstable_particle < 0 && !PetscIsInfOrNanReal(en->total))) && o->has_balance) {
+      /* with walls the verdict is the energy balance's */
+      PetscCall(PetscStrncpy(sim->unstable_quantity, "energy_balance_residual", sizeof(sim->unstable_quantity)));
+      sim->unstable_value = o->balance_residual;
+    }
     PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s%s; the run stops here\n", o->step, SpamUnstableWhy[glob], sim->unstable_detail));
   }
   PetscFunctionReturn(0);
@@ -73,10 +154,11 @@ static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->unstable_step));
     PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->unstable_reason));
     PetscCall(SpamSimSetFigureString(sim, "unstable_why", SpamUnstableWhy[sim->unstable_reason]));
-    if (sim->unstable_reason == 5) {
-      PetscCall(SpamSimSetFigure(sim, "unstable_particle", (PetscReal)sim->unstable_particle));
-      PetscCall(SpamSimSetFigure(sim, "unstable_e", sim->unstable_e));
-    }
+    /* the post-mortem: which particle (id; -1 when none is to blame), which quantity, its value */
+    PetscCall(SpamSimSetFigure(sim, "unstable_particle", (PetscReal)sim->unstable_particle));
+    PetscCall(SpamSimSetFigureString(sim, "unstable_quantity", sim->unstable_quantity));
+    PetscCall(SpamSimSetFigure(sim, "unstable_value", sim->unstable_value));
+    if (sim->unstable_reason == 5) PetscCall(SpamSimSetFigure(sim, "unstable_e", sim->unstable_e));
   }
   PetscFunctionReturn(0);
 }

@@ -16,6 +16,14 @@ typedef struct {
   PetscReal  natoms;
 } Thermo;
 
+/* One element of a JSON list: null for what JSON cannot hold (an unstable run's inf or NaN). */
+static void JSONItem(FILE *fp, PetscInt k, PetscReal v, int digits)
+{
+  if (k) fprintf(fp, ", ");
+  if (PetscIsInfOrNanReal(v)) fprintf(fp, "null");
+  else fprintf(fp, "%.*g", digits, (double)v);
+}
+
 static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Thermo   *th  = (Thermo *)mon->ctx;
@@ -143,7 +151,7 @@ static PetscErrorCode ThermoJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   fprintf(fp, ",\n  \"atom_series\": {");
   for (PetscInt c = 0; c < 4; c++) {
     fprintf(fp, "%s\n    \"%s\": [", c ? "," : "", names[c]);
-    for (PetscInt k = 0; k < th->n; k += every) fprintf(fp, "%s%.17g", k ? ", " : "", (double)cols[c][k]);
+    for (PetscInt k = 0; k < th->n; k += every) JSONItem(fp, k, cols[c][k], 17);
     fprintf(fp, "]");
   }
   fprintf(fp, "\n  }");

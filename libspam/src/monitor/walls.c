@@ -5,6 +5,14 @@
 #include <spam/impl/simimpl.h>
 #include "../interact/body.h"
 
+/* One element of a JSON list: null for what JSON cannot hold (an unstable run's inf or NaN). */
+static void JSONItem(FILE *fp, PetscInt k, PetscReal v, int digits)
+{
+  if (k) fprintf(fp, ", ");
+  if (PetscIsInfOrNanReal(v)) fprintf(fp, "null");
+  else fprintf(fp, "%.*g", digits, (double)v);
+}
+
 static PetscErrorCode WallsPush(SpamWallSeries *w, PetscInt dim, PetscReal t, const PetscReal *vals)
 {
   PetscInt G = w->ngroups;
@@ -271,21 +279,21 @@ static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
     PetscInt    every = w->n > 2000 ? (w->n + 1999) / 2000 : 1, G = w->ngroups, dim = sim->dim;
     const char *wall[2] = {"bottom", "top"};
     fprintf(fp, ",\n  \"wall_series\": {\n    \"t\": [");
-    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.10g", k ? ", " : "", (double)w->t[k]);
+    for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->t[k], 10);
     fprintf(fp, "]");
     for (PetscInt g = 0; g < G && g < 2; g++) {
       fprintf(fp, ",\n    \"heat_%s\": [", wall[g]);
-      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->heat[k * G + g]);
+      for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->heat[k * G + g], 12);
       fprintf(fp, "],\n    \"impulse_x_%s\": [", wall[g]);
-      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->impulse[(k * G + g) * dim]);
+      for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->impulse[(k * G + g) * dim], 12);
       fprintf(fp, "],\n    \"work_%s\": [", wall[g]);
-      for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->work[k * G + g]);
+      for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->work[k * G + g], 12);
       fprintf(fp, "]");
     }
     fprintf(fp, ",\n    \"sigma_xy_bulk_integral\": [");
-    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->sxy[k]);
+    for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->sxy[k], 12);
     fprintf(fp, "],\n    \"bulk_energy\": [");
-    for (PetscInt k = 0; k < w->n; k += every) fprintf(fp, "%s%.12g", k ? ", " : "", (double)w->ebulk[k]);
+    for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->ebulk[k], 12);
     fprintf(fp, "]\n  }");
   }
   if (!w->prof_count || !w->profile_samples) PetscFunctionReturn(0);
@@ -297,7 +305,7 @@ static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   if (fp) {
     PetscReal *cols[4] = {T, vx, rho, c};
     fprintf(fp, ",\n  \"profiles\": {\n    \"samples\": %d,\n    \"y\": [", (int)w->profile_samples);
-    for (PetscInt b = 0; b < B; b++) fprintf(fp, "%s%.10g", b ? ", " : "", (double)(lo + (b + 0.5) * (hi - lo) / B));
+    for (PetscInt b = 0; b < B; b++) JSONItem(fp, b, (lo + (b + 0.5) * (hi - lo) / B), 10);
     fprintf(fp, "]");
     for (PetscInt q = 0; q < 4; q++) {
       fprintf(fp, ",\n    \"%s\": [", names[q]);

@@ -36,6 +36,12 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
         sim->unstable        = PETSC_TRUE;
         sim->unstable_step   = step0 + 1;
         sim->unstable_reason = 4;
+        {
+          const PetscReal *u;
+          PetscCall(VecGetArrayRead(sim->X, &u));
+          PetscCall(SpamStabilityLocate(sim, u, 4, 0.0));
+          PetscCall(VecRestoreArrayRead(sim->X, &u));
+        }
         PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin %g (-spam_skin %g, grown to the most the subdomains allow) in one step of %g; the run stops here\n", step0 + 1,
                               (double)sim->skin, (double)sim->skin_start, (double)dt0));
         break;
@@ -79,20 +85,45 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-/* Advance nsteps steps, or until tmax; both runs of a twin pair advance together. */
+/* The post-mortem checkpoint of a run stopped as unstable: FILE.unstable.h5 beside -spam_checkpoint FILE.h5
+   (FILE.h5.unstable.h5 when the name does not end in .h5), so that the last good one stays. */
+static PetscErrorCode SpamSimCheckpointUnstable(SpamSim sim)
+{
+  char   name[PETSC_MAX_PATH_LEN];
+  size_t len;
+
+  PetscFunctionBegin;
+  if (!sim->checkpoint_file[0] || sim->unstable_ckpt_written) PetscFunctionReturn(0);
+  PetscCall(PetscStrncpy(name, sim->checkpoint_file, sizeof(name)));
+  PetscCall(PetscStrlen(name, &len));
+  if (len > 3 && !strcmp(name + len - 3, ".h5")) name[len - 3] = 0;
+  PetscCall(PetscStrlcat(name, ".unstable.h5", sizeof(name)));
+  PetscCall(SpamSimCheckpointWrite(sim, name));
+  sim->unstable_ckpt_written = PETSC_TRUE;
+  PetscCall(SpamSimSetFigureString(sim, "unstable_checkpoint", name));
+  PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "the state at the unstable step is in the checkpoint %s\n", name));
+  PetscFunctionReturn(0);
+}
+
+/* Advance nsteps steps, or until tmax; both runs of a twin pair advance together. A signal (sim/signals.c)
+   stops it before the next step, on every rank, with the final checkpoint written when -spam_checkpoint is set. */
 static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, PetscReal tmax)
 {
   PetscLogDouble t0, t1;
+  PetscBool      stop = PETSC_FALSE;
 
   PetscFunctionBegin;
   PetscCheck(sim->setupcalled, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Call SpamSimSetUp() first");
   PetscCall(PetscTime(&t0));
+  sim->stop_signal = 0;
   for (PetscInt k = 0; k < nsteps; k++) {
     PetscReal t;
     PetscInt  step;
 
     PetscCall(TSGetTime(sim->ts, &t));
     if (t >= tmax * (1.0 - 1e-14) || sim->unstable) break;
+    PetscCall(SpamSignalsCheck(sim, &stop));
+    if (stop) break;
     PetscCall(SpamSimOneStep(sim));
     if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
     if (!sim->unstable) PetscCall(SpamLyapunovPostStep(sim)); /* re-orthonormalise the tangent vectors, sum their growth */
@@ -100,6 +131,12 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     PetscCall(TSGetTime(sim->ts, &t));
     PetscCall(SpamSimMonitorsObserve(sim, step, t));
     if (sim->checkpoint_every > 0 && step % sim->checkpoint_every == 0 && step != sim->checkpoint_last_step && !sim->unstable) PetscCall(SpamSimCheckpointWrite(sim, sim->checkpoint_file));
+  }
+  if (sim->unstable) PetscCall(SpamSimCheckpointUnstable(sim)); /* also when the start itself was unstable */
+  if (stop && sim->checkpoint_file[0]) {
+    PetscInt step;
+    PetscCall(TSGetStepNumber(sim->ts, &step));
+    if (step != sim->checkpoint_last_step) PetscCall(SpamSimCheckpointWrite(sim, sim->checkpoint_file));
   }
   PetscCall(PetscTime(&t1));
   sim->wall_seconds += t1 - t0;
@@ -128,6 +165,12 @@ static PetscErrorCode SpamSimFinish_Private(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(SpamSimMonitorsFinish(sim));
+  if (sim->stop_signal) {
+    char why[64];
+    PetscCall(PetscSNPrintf(why, sizeof(why), "%s at step %" PetscInt_FMT, SpamSignalName(sim->stop_signal), sim->stop_step));
+    PetscCall(SpamSimSetFigureString(sim, "stopped", why));
+    sim->stop_reported = PETSC_TRUE;
+  } else if (sim->stop_reported) PetscCall(SpamSimSetFigureString(sim, "stopped", "no: continued to the end"));
   if (sim->output) {
     PetscCall(TSGetStepNumber(sim->ts, &step));
     if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */

@@ -169,6 +169,11 @@ struct _p_SpamSim {
   PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
   PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
   PetscInt       unstable_step, unstable_reason;
+  char           unstable_quantity[32]; /* the post-mortem: which quantity of particle unstable_particle, its value */
+  PetscReal      unstable_value;
+  PetscBool      unstable_ckpt_written;  /* the post-mortem checkpoint (FILE.unstable.h5) is written */
+  PetscInt       stop_signal, stop_step; /* a signal stopped the last advance after step stop_step (sim/signals.c) */
+  PetscBool      stop_reported;          /* a summary said "stopped" */
   SpamFigure    *figures;
   PetscInt       nfigures, capfigures;
   char          *headline[16]; /* -spam_headline: the figures a scene leads with */
@@ -220,5 +225,9 @@ PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimSolveEnsemble(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsStart(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimCheckpointWrite(SpamSim, const char[]);
+PETSC_INTERN PetscErrorCode SpamSignalsCheck(SpamSim, PetscBool *);
+PETSC_INTERN const char    *SpamSignalName(PetscInt);
+/* monitor/stability.c: the particle and quantity of an unstable verdict (collective) */
+PETSC_INTERN PetscErrorCode SpamStabilityLocate(SpamSim, const PetscReal[], PetscInt, PetscReal);
 
 #endif
