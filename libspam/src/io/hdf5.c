@@ -27,7 +27,9 @@
        one), written with the first frame; a later frame with another N carries its own /frame_K/vertices
    FILE.xmf (FILE without .h5, + .xmf) is an XDMF 3 temporal collection of Polyvertex grids over these
    datasets: geometry position, attributes velocity, internal_energy, density (Float) and id, type, wall_group
-   (Int). Everything is written collectively through PETSc's HDF5 viewer (MPI-IO); FILE.h5.part and
+   (Int). One rank writes through HDF5's POSIX driver; several write collectively through MPI-IO with collective
+   metadata (bench/output_cost.py: couette, 384 particles, 1 rank 0.98 -> 0.86 ms per frame, 2 ranks 17.5 -> 5.5 ms,
+   against PETSc's HDF5 viewer, which goes through MPI-IO even on one rank); FILE.h5.part and
    FILE.xmf.part are renamed to their final names only when the run finishes. */
 #include <petsc/private/viewerhdf5impl.h> /* PetscCallHDF5; before any other HDF5 header */
 #include "output.h"
@@ -37,7 +39,8 @@
 #include <string.h>
 
 struct _SpamOutputH5 {
-  PetscViewer viewer;
+  hid_t       file;       /* the open FILE.h5.part, -1 when closed */
+  PetscBool   collective; /* through MPI-IO (several ranks) */
   char        h5[PETSC_MAX_PATH_LEN], h5part[PETSC_MAX_PATH_LEN + 8];
   char        xmf[PETSC_MAX_PATH_LEN + 8], xmfpart[PETSC_MAX_PATH_LEN + 16];
   const char *h5base;     /* the final name as the sidecar refers to it, beside the sidecar */
@@ -49,16 +52,17 @@ struct _SpamOutputH5 {
   PetscInt    nvertices;   /* the rows of /vertices, -1 before the first frame */
 };
 
-/* A root attribute of n entries. */
-static PetscErrorCode WriteArrayAttribute(PetscViewer viewer, const char name[], hid_t filetype, hid_t memtype, PetscInt n, const void *a)
+/* An attribute of loc: n entries, or a scalar for n < 0 (the layout PETSc's viewer wrote: int32, float64). */
+static PetscErrorCode WriteArrayAttribute(hid_t file, const char name[], hid_t filetype, hid_t memtype, PetscInt n, const void *a)
 {
-  hid_t   file, space, attr;
+  hid_t   space, attr;
   hsize_t dims;
 
   PetscFunctionBegin;
-  PetscCall(PetscHDF5IntCast(n, &dims));
-  PetscCall(PetscViewerHDF5GetFileId(viewer, &file));
-  PetscCallHDF5Return(space, H5Screate_simple, (1, &dims, NULL));
+  if (n >= 0) {
+    PetscCall(PetscHDF5IntCast(n, &dims));
+    PetscCallHDF5Return(space, H5Screate_simple, (1, &dims, NULL));
+  } else PetscCallHDF5Return(space, H5Screate, (H5S_SCALAR));
   PetscCallHDF5Return(attr, H5Acreate2, (file, name, filetype, space, H5P_DEFAULT, H5P_DEFAULT));
   PetscCallHDF5(H5Awrite, (attr, memtype, a));
   PetscCallHDF5(H5Aclose, (attr));
@@ -66,8 +70,45 @@ static PetscErrorCode WriteArrayAttribute(PetscViewer viewer, const char name[],
   PetscFunctionReturn(0);
 }
 
+/* A string attribute: NUL-terminated ASCII of its length + 1, as PETSc's viewer wrote it. */
+static PetscErrorCode WriteStringAttribute(hid_t loc, const char name[], const char value[])
+{
+  hid_t  type, space, attr;
+  size_t len;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrlen(value, &len));
+  PetscCallHDF5Return(type, H5Tcopy, (H5T_C_S1));
+  PetscCallHDF5(H5Tset_size, (type, len + 1));
+  PetscCallHDF5Return(space, H5Screate, (H5S_SCALAR));
+  PetscCallHDF5Return(attr, H5Acreate2, (loc, name, type, space, H5P_DEFAULT, H5P_DEFAULT));
+  PetscCallHDF5(H5Awrite, (attr, type, value));
+  PetscCallHDF5(H5Aclose, (attr));
+  PetscCallHDF5(H5Sclose, (space));
+  PetscCallHDF5(H5Tclose, (type));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteIntAttribute(hid_t loc, const char name[], PetscInt v)
+{
+  int i = (int)v;
+
+  PetscFunctionBegin;
+  PetscCall(WriteArrayAttribute(loc, name, H5T_STD_I32LE, H5T_NATIVE_INT, -1, &i));
+  PetscFunctionReturn(0);
+}
+
+static PetscErrorCode WriteRealAttribute(hid_t loc, const char name[], PetscReal v)
+{
+  double x = (double)v;
+
+  PetscFunctionBegin;
+  PetscCall(WriteArrayAttribute(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, -1, &x));
+  PetscFunctionReturn(0);
+}
+
 /* The run's description, on the root group. */
-static PetscErrorCode WriteMetadata(SpamSim sim, PetscViewer viewer)
+static PetscErrorCode WriteMetadata(SpamSim sim, hid_t file)
 {
   PetscInt    dim = sim->dim, version = 2;
   int         periodic[SPAM_MAX_DIM];
@@ -76,26 +117,52 @@ static PetscErrorCode WriteMetadata(SpamSim sim, PetscViewer viewer)
 
   PetscFunctionBegin;
   PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "spam_version", PETSC_STRING, str));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "format", PETSC_STRING, "spam-particles"));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "format_version", PETSC_INT, &version));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "dim", PETSC_INT, &dim));
+  PetscCall(WriteStringAttribute(file, "spam_version", str));
+  PetscCall(WriteStringAttribute(file, "format", "spam-particles"));
+  PetscCall(WriteIntAttribute(file, "format_version", version));
+  PetscCall(WriteIntAttribute(file, "dim", dim));
   for (PetscInt d = 0; d < dim; d++) periodic[d] = sim->periodic[d] ? 1 : 0;
-  PetscCall(WriteArrayAttribute(viewer, "box_lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_lo));
-  PetscCall(WriteArrayAttribute(viewer, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_hi));
-  PetscCall(WriteArrayAttribute(viewer, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->L));
-  PetscCall(WriteArrayAttribute(viewer, "periodic", H5T_STD_I32LE, H5T_NATIVE_INT, dim, periodic));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "h", PETSC_REAL, &sim->h));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "mass", PETSC_REAL, &sim->mass));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "kernel", PETSC_STRING, sim->kernel_type));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "eos", PETSC_STRING, sim->eos_type));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "model", PETSC_STRING, model));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "potential", PETSC_STRING, sim->potential_type));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "scene", PETSC_STRING, sim->scene_type));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "name", PETSC_STRING, sim->run_name));
+  PetscCall(WriteArrayAttribute(file, "box_lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_lo));
+  PetscCall(WriteArrayAttribute(file, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_hi));
+  PetscCall(WriteArrayAttribute(file, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->L));
+  PetscCall(WriteArrayAttribute(file, "periodic", H5T_STD_I32LE, H5T_NATIVE_INT, dim, periodic));
+  PetscCall(WriteRealAttribute(file, "h", sim->h));
+  PetscCall(WriteRealAttribute(file, "mass", sim->mass));
+  PetscCall(WriteStringAttribute(file, "kernel", sim->kernel_type));
+  PetscCall(WriteStringAttribute(file, "eos", sim->eos_type));
+  PetscCall(WriteStringAttribute(file, "model", model));
+  PetscCall(WriteStringAttribute(file, "potential", sim->potential_type));
+  PetscCall(WriteStringAttribute(file, "scene", sim->scene_type));
+  PetscCall(WriteStringAttribute(file, "name", sim->run_name));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
-  PetscCall(PetscViewerHDF5WriteAttribute(viewer, "/", "options", PETSC_STRING, all));
+  PetscCall(WriteStringAttribute(file, "options", all));
   PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}
+
+/* The file, created (truncated) collectively: one rank through the POSIX driver, several through MPI-IO with
+   collective metadata reads and writes (fewer, larger metadata operations than independent ones). */
+static PetscErrorCode FileCreate(MPI_Comm comm, const char name[], hid_t *file, PetscBool *collective)
+{
+  PetscMPIInt size;
+  hid_t       fapl;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(comm, &size));
+  *collective = (PetscBool)(size > 1);
+  PetscCallHDF5Return(fapl, H5Pcreate, (H5P_FILE_ACCESS));
+#if defined(H5_HAVE_PARALLEL)
+  if (size > 1) {
+    PetscCallHDF5(H5Pset_fapl_mpio, (fapl, comm, MPI_INFO_NULL));
+    PetscCallHDF5(H5Pset_all_coll_metadata_ops, (fapl, 1));
+    PetscCallHDF5(H5Pset_coll_metadata_write, (fapl, 1));
+  } else PetscCallHDF5(H5Pset_fapl_sec2, (fapl));
+#else
+  PetscCheck(size == 1, comm, PETSC_ERR_SUP, "HDF5 without MPI-IO writes particle files from one rank only");
+  PetscCallHDF5(H5Pset_fapl_sec2, (fapl));
+#endif
+  PetscCallHDF5Return(*file, H5Fcreate, (name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl));
+  PetscCallHDF5(H5Pclose, (fapl));
   PetscFunctionReturn(0);
 }
 
@@ -130,17 +197,16 @@ PetscErrorCode SpamOutputH5Open(SpamSim sim, const char file[], const char origi
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     if (!rank && !(stat(out->xmf, &st) == 0 && S_ISDIR(st.st_mode))) remove(out->xmf); /* an earlier run's sidecar goes too */
   }
-  ierr = PetscViewerHDF5Open(comm, out->h5part, FILE_MODE_WRITE, &out->viewer);
-  if (!ierr) ierr = PetscViewerHDF5SetCollective(out->viewer, PETSC_TRUE);
+  out->file = -1;
+  ierr      = FileCreate(comm, out->h5part, &out->file, &out->collective);
   if (ierr) { /* nothing half-made stays behind */
     PetscMPIInt rank;
-    (void)PetscViewerDestroy(&out->viewer);
     (void)MPI_Comm_rank(comm, &rank);
     if (!rank) remove(out->h5part);
     (void)PetscFree(out);
   }
   PetscCall(ierr);
-  PetscCall(WriteMetadata(sim, out->viewer));
+  PetscCall(WriteMetadata(sim, out->file));
   out->nvertices = -1;
   *outp          = out;
   PetscFunctionReturn(0);
@@ -148,7 +214,7 @@ PetscErrorCode SpamOutputH5Open(SpamSim sim, const char file[], const char origi
 
 /* One dataset of group loc from every rank's n rows of bs entries, rows rstart.. of N; a table [N][bs] when
    table, else [N]. Collective. */
-static PetscErrorCode WriteDataset(hid_t loc, const char name[], hid_t filetype, hid_t memtype, PetscInt N, PetscInt rstart, PetscInt n, PetscInt bs, PetscBool table, const void *a)
+static PetscErrorCode WriteDataset(PetscBool collective, hid_t loc, const char name[], hid_t filetype, hid_t memtype, PetscInt N, PetscInt rstart, PetscInt n, PetscInt bs, PetscBool table, const void *a)
 {
   hsize_t dims[2], start[2], count[2];
   hid_t   filespace, memspace, dset, dxpl;
@@ -170,7 +236,7 @@ static PetscErrorCode WriteDataset(hid_t loc, const char name[], hid_t filetype,
   }
   PetscCallHDF5Return(dxpl, H5Pcreate, (H5P_DATASET_XFER));
 #if defined(H5_HAVE_PARALLEL)
-  PetscCallHDF5(H5Pset_dxpl_mpio, (dxpl, H5FD_MPIO_COLLECTIVE));
+  if (collective) PetscCallHDF5(H5Pset_dxpl_mpio, (dxpl, H5FD_MPIO_COLLECTIVE)); /* MPI-IO's (not on the POSIX driver) */
 #endif
   PetscCallHDF5(H5Dwrite, (dset, memtype, memspace, filespace, dxpl, a));
   PetscCallHDF5(H5Pclose, (dxpl));
@@ -196,32 +262,32 @@ PetscErrorCode SpamOutputH5WriteFrame(SpamSim sim, SpamOutputH5 out, const SpamO
   PetscCall(PetscLayoutDestroy(&map));
 
   PetscCall(PetscSNPrintf(group, sizeof(group), "/frame_%06" PetscInt_FMT, out->nframes));
-  PetscCall(PetscViewerHDF5GetFileId(out->viewer, &file));
+  file = out->file;
   PetscCallHDF5Return(grp, H5Gcreate2, (file, group, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
-  PetscCall(WriteDataset(grp, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->x));
-  PetscCall(WriteDataset(grp, "image", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, dim, PETSC_TRUE, f->image));
-  PetscCall(WriteDataset(grp, "position_unwrapped", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, dim, PETSC_TRUE, f->xu));
-  PetscCall(WriteDataset(grp, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->v));
-  PetscCall(WriteDataset(grp, "internal_energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->e));
-  PetscCall(WriteDataset(grp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->rho));
-  PetscCall(WriteDataset(grp, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_FALSE, f->id));
-  PetscCall(WriteDataset(grp, "type", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->type));
-  PetscCall(WriteDataset(grp, "wall_group", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->group));
+  PetscCall(WriteDataset(out->collective, grp, "position", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->x));
+  PetscCall(WriteDataset(out->collective, grp, "image", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, dim, PETSC_TRUE, f->image));
+  PetscCall(WriteDataset(out->collective, grp, "position_unwrapped", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, dim, PETSC_TRUE, f->xu));
+  PetscCall(WriteDataset(out->collective, grp, "velocity", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 3, PETSC_TRUE, f->v));
+  PetscCall(WriteDataset(out->collective, grp, "internal_energy", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->e));
+  PetscCall(WriteDataset(out->collective, grp, "density", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, N, r0, n, 1, PETSC_FALSE, f->rho));
+  PetscCall(WriteDataset(out->collective, grp, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_FALSE, f->id));
+  PetscCall(WriteDataset(out->collective, grp, "type", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->type));
+  PetscCall(WriteDataset(out->collective, grp, "wall_group", H5T_STD_I32LE, H5T_NATIVE_INT, N, r0, n, 1, PETSC_FALSE, f->group));
   if (N != out->nvertices) { /* the sidecar's connectivity: the rows in order */
     PetscInt64 *vert;
 
     PetscCall(PetscMalloc1(n + 1, &vert));
     for (PetscInt p = 0; p < n; p++) vert[p] = r0 + p;
-    PetscCall(WriteDataset(out->nvertices < 0 ? file : grp, "vertices", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_TRUE, vert));
+    PetscCall(WriteDataset(out->collective, out->nvertices < 0 ? file : grp, "vertices", H5T_STD_I64LE, H5T_NATIVE_INT64, N, r0, n, 1, PETSC_TRUE, vert));
     PetscCall(PetscFree(vert));
   }
+  PetscCall(WriteRealAttribute(grp, "time", f->time));
+  PetscCall(WriteIntAttribute(grp, "step", f->step));
+  PetscCall(WriteRealAttribute(grp, "energy_kinetic", f->en.kinetic));
+  PetscCall(WriteRealAttribute(grp, "energy_internal", f->en.internal));
+  PetscCall(WriteRealAttribute(grp, "energy_potential", f->en.potential));
+  PetscCall(WriteRealAttribute(grp, "energy_total", f->en.total));
   PetscCallHDF5(H5Gclose, (grp));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "time", PETSC_REAL, &f->time));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "step", PETSC_INT, &f->step));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_kinetic", PETSC_REAL, &f->en.kinetic));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_internal", PETSC_REAL, &f->en.internal));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_potential", PETSC_REAL, &f->en.potential));
-  PetscCall(PetscViewerHDF5WriteAttribute(out->viewer, group, "energy_total", PETSC_REAL, &f->en.total));
 
   /* the sidecar, written at close, needs each frame's time and size */
   if (out->nframes == out->cap) {
@@ -301,10 +367,18 @@ static int WriteXDMF(const struct _SpamOutputH5 *out)
   return err;
 }
 
+static PetscErrorCode FileClose(hid_t *file)
+{
+  PetscFunctionBegin;
+  if (*file >= 0) PetscCallHDF5(H5Fclose, (*file));
+  *file = -1;
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode OutputDestroy(SpamOutputH5 *out)
 {
   PetscFunctionBegin;
-  PetscCall(PetscViewerDestroy(&(*out)->viewer));
+  PetscCall(FileClose(&(*out)->file));
   PetscCall(PetscFree((*out)->npart));
   PetscCall(PetscFree((*out)->time));
   PetscCall(PetscFree((*out)->ownvertices));
@@ -323,7 +397,7 @@ PetscErrorCode SpamOutputH5Close(SpamSim sim, SpamOutputH5 *outp, PetscBool succ
   PetscFunctionBegin;
   *outp = NULL;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(PetscViewerDestroy(&out->viewer));
+  PetscCall(FileClose(&out->file)); /* collective: every rank's part is written */
   if (success) {
     /* every rank's part of the file is on disk before rank 0 gives it its final name */
     PetscCallMPI(MPI_Barrier(comm));
