@@ -444,3 +444,13 @@ add_test(NAME postmortem_nan_energy COMMAND ${POSTM} --name pm_nan --reason 2 --
 add_test(NAME postmortem_wall_mpi2 COMMAND ${POSTM} --name pm_wall2 --mpiexec ${MPIEXEC_EXECUTABLE} --ranks 2 --reason 3 --quantity y --every 100 -- -options_file ${SPAM_SCENES}/couette.opts -spam_blowup_energy 1e300 -spam_wall_velocity 30,0 -ts_max_steps 3000 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(postmortem_wall postmortem_growth postmortem_balance postmortem_negative_e postmortem_skin postmortem_nan_energy postmortem_wall_mpi2 PROPERTIES PASS_REGULAR_EXPRESSION "OK" ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
 set_tests_properties(postmortem_wall_mpi2 PROPERTIES PROCESSORS 2)
+
+# The bounded energy series (monitor/energy.c): a run far past -spam_energy_series_max against the unbounded series:
+# drift and maxima exact, the internal energy's moments and fit within the stated bands, the series bounded and evenly
+# spaced; a restart past the bound continues bit for bit, state, figures and series.
+add_test(NAME energy_series_bound COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/energy_series_bound.py $<TARGET_FILE:spam_driver> 64 20000 -- ${P36} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+add_test(NAME energy_series_bound_walls COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/energy_series_bound.py $<TARGET_FILE:spam_driver> 16 3000 -- -options_file ${SPAM_SCENES}/couette.opts -spam_average_after 10 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(energy_series_bound energy_series_bound_walls PROPERTIES PASS_REGULAR_EXPRESSION "OK")
+spam_ckpt(series_bound 1 --steps 400 --figures -- ${P36} -spam_energy_series_max 16)
+spam_ckpt(series_bound_kill 1 --kill --every 500 --steps 6000 --figures -- ${P36} -spam_energy_series_max 32)
+spam_bad(energy_series_max "-spam_energy_series_max must be at least 16, got 3" -spam_energy_series_max 3)

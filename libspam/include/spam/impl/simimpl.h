@@ -152,6 +152,7 @@ struct _p_SpamSim {
   PetscInt       monitor_every, output_every;
   char           monitor_columns[256], log_file[PETSC_MAX_PATH_LEN]; /* -spam_monitor_columns, -spam_log */
   PetscReal      average_after;                                      /* time averages and fluctuations start here, past the initial transient */
+  PetscInt       energy_series_max;                                  /* -spam_energy_series_max: the energy series' bound (monitor/energy.c) */
   char           run_name[SPAM_NAME_LEN];
   char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN], output_xyz_file[PETSC_MAX_PATH_LEN];
   SpamWallSeries walls;
