@@ -4,6 +4,9 @@
    ghost fields between passes. Needs the list range to fit in one subdomain. */
 #include <spam/impl/simimpl.h>
 
+/* The ghosts received so far, in order. Candidate k < nown is owned particle k itself (read from sim->rec, not
+   copied: a copy of every owned particle, grown past its first size by the first ghosts, cost 3 s of 18 at 1.6e7
+   particles), candidate k >= nown ghost k - nown. */
 typedef struct {
   PetscInt   n, cap, dim;
   PetscInt  *orank, *oindex;
@@ -89,18 +92,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
     PetscCheck(sim->rlist <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
                (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->rlist);
   }
-  PetscCall(CandidatesGrow(&c, n));
-  for (PetscInt p = 0; p < n; p++) {
-    c.orank[p]  = rank;
-    c.oindex[p] = p;
-    for (PetscInt d = 0; d < dim; d++) {
-      c.pos[p * dim + d]   = sim->rec[p * sim->nvar + d];
-      c.shift[p * dim + d] = 0.0;
-    }
-  }
-  c.n = n;
   for (PetscInt d = 0; d < dim; d++) {
-    PetscInt ncur = c.n;
+    PetscInt ncur = n + c.n;
     if (!sim->periodic[d] && sim->proc_grid[d] == 1) continue;
     for (PetscInt dir = -1; dir <= 1; dir += 2) {
       PetscMPIInt dest = NeighbourRank(sim, d, dir), src = NeighbourRank(sim, d, -dir);
@@ -119,20 +112,20 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
           PetscCall(PetscMalloc1(capsend, &sendidx));
         }
         for (PetscInt k = 0; k < ncur; k++) {
-          PetscReal xd = c.pos[k * dim + d];
+          PetscReal xd = k < n ? sim->rec[k * sim->nvar + d] : c.pos[(k - n) * dim + d];
           if ((dir < 0 && xd < sim->sub_lo[d] + sim->rlist) || (dir > 0 && xd >= sim->sub_hi[d] - sim->rlist)) sendidx[nsend++] = k;
         }
       }
       PetscCallMPI(MPI_Sendrecv(&nsend, 1, MPIU_INT, dest, tag, &nrecv, 1, MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
       PetscCall(PetscMalloc4(2 * nsend, &ibuf, 2 * nrecv, &ibufr, 2 * dim * nsend, &rbuf, 2 * dim * nrecv, &rbufr));
       for (PetscInt s = 0; s < nsend; s++) {
-        PetscInt k      = sendidx[s];
-        ibuf[2 * s]     = c.orank[k];
-        ibuf[2 * s + 1] = c.oindex[k];
+        PetscInt k = sendidx[s], g = k - n;
+        ibuf[2 * s]     = k < n ? rank : c.orank[g];
+        ibuf[2 * s + 1] = k < n ? k : c.oindex[g];
         for (PetscInt e = 0; e < dim; e++) {
           PetscReal sh                = (e == d) ? shift : 0.0;
-          rbuf[2 * dim * s + e]       = c.pos[k * dim + e] + sh;
-          rbuf[2 * dim * s + dim + e] = c.shift[k * dim + e] + sh;
+          rbuf[2 * dim * s + e]       = (k < n ? sim->rec[k * sim->nvar + e] : c.pos[g * dim + e]) + sh;
+          rbuf[2 * dim * s + dim + e] = (k < n ? 0.0 : c.shift[g * dim + e]) + sh;
         }
       }
       PetscCallMPI(MPI_Sendrecv(ibuf, (PetscMPIInt)(2 * nsend), MPIU_INT, dest, tag, ibufr, (PetscMPIInt)(2 * nrecv), MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
@@ -154,16 +147,16 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscFree(sendidx));
 
   /* keep the ghosts; owned particles are roots of the SF */
-  sim->halo.nghost = c.n - n;
+  sim->halo.nghost = c.n;
   PetscCall(PetscMalloc2(sim->halo.nghost, &sim->halo.origin_rank, sim->halo.nghost, &sim->halo.origin_index));
   PetscCall(PetscMalloc1(sim->halo.nghost * dim, &sim->halo.shift));
   PetscCall(PetscMalloc1(sim->halo.nghost, &remote));
   for (PetscInt g = 0; g < sim->halo.nghost; g++) {
-    sim->halo.origin_rank[g]  = c.orank[n + g];
-    sim->halo.origin_index[g] = c.oindex[n + g];
-    remote[g].rank            = c.orank[n + g];
-    remote[g].index           = c.oindex[n + g];
-    for (PetscInt e = 0; e < dim; e++) sim->halo.shift[g * dim + e] = c.shift[(n + g) * dim + e];
+    sim->halo.origin_rank[g]  = c.orank[g];
+    sim->halo.origin_index[g] = c.oindex[g];
+    remote[g].rank            = c.orank[g];
+    remote[g].index           = c.oindex[g];
+    for (PetscInt e = 0; e < dim; e++) sim->halo.shift[g * dim + e] = c.shift[g * dim + e];
   }
   PetscCall(PetscSFCreate(comm, &sim->halo.sf));
   PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_COPY_VALUES, remote, PETSC_COPY_VALUES));
