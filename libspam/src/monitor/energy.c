@@ -1,8 +1,8 @@
 /* The energy monitor: energies and momentum after every step, their series, and the run's conservation and
    internal-energy figures.
 
-   The series is bounded (-spam_energy_series_max, 65536 points, 4 MB): it keeps every stride-th observation, and when
-   full it keeps every second point and doubles the stride, so that it stays evenly spaced at 64 B a point. What
+   The series is bounded (-spam_energy_series_max, 65536 points, 7 MB): it keeps every stride-th observation, and when
+   full it keeps every second point and doubles the stride, so that it stays evenly spaced at 112 B a point (with the running sums). What
    needs every observation is kept online beside it, exactly: the first and the last observation, the largest
    |E - E0| and the largest momentum component (the statistics module keeps its own online blocks). A run shorter
    than the bound keeps every point, and its figures are those of the unbounded series, bit for bit; a longer

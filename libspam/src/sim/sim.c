@@ -129,7 +129,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
   PetscCall(PetscOptionsReal("-spam_average_after", "Time after which averages and fluctuations are taken", "SpamSimSetFromOptions", sim->average_after, &sim->average_after, NULL));
   {
-    PetscInt emax = sim->energy_series_max ? sim->energy_series_max : 65536; /* 4 MB: every shipped scene is shorter */
+    PetscInt emax = sim->energy_series_max ? sim->energy_series_max : 65536; /* 7 MB: every shipped scene is shorter */
     PetscCall(PetscOptionsInt("-spam_energy_series_max", "Most points the energy series keeps; beyond, every second one goes and the stride doubles (drift and maxima stay exact)", "SpamSimSetFromOptions", emax, &emax, NULL));
     PetscCheck(emax >= 16, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_energy_series_max must be at least 16, got %" PetscInt_FMT, emax);
     sim->energy_series_max = emax - emax % 2; /* even: a halved series stays evenly spaced */
