@@ -147,6 +147,12 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscCall(PetscOptionsRealArray("-spam_flux_interfaces", "y0,y1: interfaces at which the flux jumps are measured", "SpamSimSetFromOptions", sim->flux_interfaces, &m2, &sim->flux_interfaces_given));
     PetscCheck(!sim->flux_interfaces_given || m2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_interfaces: give y0,y1 (two numbers), got %" PetscInt_FMT, m2);
   }
+  {
+    PetscInt emax = sim->energy_series_max ? sim->energy_series_max : 65536; /* 7 MB: every shipped scene is shorter */
+    PetscCall(PetscOptionsInt("-spam_energy_series_max", "Most points the energy series keeps; beyond, every second one goes and the stride doubles (drift and maxima stay exact)", "SpamSimSetFromOptions", emax, &emax, NULL));
+    PetscCheck(emax >= 16, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_energy_series_max must be at least 16, got %" PetscInt_FMT, emax);
+    sim->energy_series_max = emax - emax % 2; /* even: a halved series stays evenly spaced */
+  }
   PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
   PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
   PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
