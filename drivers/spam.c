@@ -111,7 +111,6 @@ static PetscErrorCode DriverErrorHandler(MPI_Comm comm, int line, const char *fu
   PetscMPIInt rank = 0;
 
   (void)line;
-  (void)func;
   (void)file;
   (void)ctx;
   if (p != PETSC_ERROR_INITIAL) return n;
@@ -121,12 +120,42 @@ static PetscErrorCode DriverErrorHandler(MPI_Comm comm, int line, const char *fu
     if (PetscErrorMessage(n, &text, NULL) || !text) text = "PETSc error";
     mess = text;
   }
-  if (SpamOptionsErrorMessage(NULL, mess, out, sizeof(out))) snprintf(out, sizeof(out), "%s", mess);
+  if (n == PETSC_ERR_MEM) /* PETSc's message is empty or the function's name: say what to change */
+    snprintf(out, sizeof(out), "Out of memory in %s: the run asks for more than there is; ask for fewer particles (-spam_lattice_n, -spam_channel_n, -spam_tube_n), members (-spam_ensemble) or tangent vectors (-spam_lyapunov)", func ? func : "spam");
+  else if (SpamOptionsErrorMessage(NULL, mess, out, sizeof(out))) snprintf(out, sizeof(out), "%s", mess);
   for (char *c = out; *c; c++)
     if (*c == '\n') *c = ' ';
   fprintf(stderr, "spam: %s\n", out);
   (void)fflush(stderr);
   return n;
+}
+
+/* An option given twice on the command line with different values is a mistake, as within an options file: PETSc
+   would keep the last silently. A key's value is the next word unless that is a key itself. */
+static PetscErrorCode DriverCheckTwice(int argc, char **argv)
+{
+  PetscFunctionBegin;
+  for (int k = 1; k < argc; k++) {
+    PetscBool   key;
+    const char *val;
+    PetscCall(PetscOptionsValidKey(argv[k], &key));
+    if (!key) continue;
+    val = "";
+    if (k + 1 < argc) {
+      PetscCall(PetscOptionsValidKey(argv[k + 1], &key));
+      if (!key) val = argv[k + 1];
+    }
+    for (int m = k + 1; m < argc; m++) {
+      const char *val2 = "";
+      if (strcmp(argv[m], argv[k])) continue;
+      if (m + 1 < argc) {
+        PetscCall(PetscOptionsValidKey(argv[m + 1], &key));
+        if (!key) val2 = argv[m + 1];
+      }
+      PetscCheck(!strcmp(val, val2), PETSC_COMM_WORLD, PETSC_ERR_ARG_WRONG, "%s is given twice on the command line, as '%s' and '%s': keep one (the command line overrides an options file's value)", argv[k], val, val2);
+    }
+  }
+  PetscFunctionReturn(0);
 }
 
 static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files, PetscBool helping, PetscBool *unstable)
@@ -142,6 +171,7 @@ static PetscErrorCode DriverRun(int argc, char **argv, int nfiles, char **files,
   for (int k = 1; k < argc; k++)
     if (!strncmp(argv[k], "-on_error_", 10)) debug = PETSC_TRUE;
   if (!debug) PetscCall(PetscPushErrorHandler(DriverErrorHandler, NULL));
+  PetscCall(DriverCheckTwice(argc, argv));
   /* the files first, then the command line again on top: it overrides them wherever it stands */
   for (int k = 0; k < nfiles; k++) PetscCall(SpamOptionsInsertFile(NULL, files[k]));
   if (nfiles && argc > 1) PetscCall(PetscOptionsInsertArgs(NULL, argc - 1, argv + 1));

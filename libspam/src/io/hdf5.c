@@ -323,7 +323,7 @@ PetscErrorCode SpamOutputH5Close(SpamSim sim, SpamOutputH5 *outp, PetscBool succ
   PetscFunctionBegin;
   *outp = NULL;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(PetscViewerDestroy(&out->viewer));
+  if (PetscViewerDestroy(&out->viewer)) success = PETSC_FALSE; /* the file is not whole: removed below */
   if (success) {
     /* every rank's part of the file is on disk before rank 0 gives it its final name */
     PetscCallMPI(MPI_Barrier(comm));

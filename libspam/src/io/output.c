@@ -110,14 +110,18 @@ static PetscErrorCode OutputClose(SpamSim sim, SpamOutput *out, PetscBool succes
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode OutputWrite(SpamSim sim, SpamOutput *out)
+/* origin and file name the HDF5 output in an error: the HDF5 library's own message names neither */
+static PetscErrorCode OutputWrite(SpamSim sim, SpamOutput *out, const char origin[], const char file[])
 {
   SpamOutputFrame f;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_Output, 0, 0, 0, 0));
   PetscCall(FrameCreate(sim, &f));
-  if (out->h5) PetscCall(SpamOutputH5WriteFrame(sim, out->h5, &f));
+  if (out->h5 && SpamOutputH5WriteFrame(sim, out->h5, &f)) {
+    (void)FrameDestroy(&f);
+    SETERRQ(PetscObjectComm((PetscObject)sim), PETSC_ERR_FILE_WRITE, "Cannot write a frame of the particle output %s %s (a full disk, a quota?): the run stops and the file is removed", origin, file);
+  }
   if (out->xyz) PetscCall(SpamOutputXYZWriteFrame(sim, out->xyz, &f));
   PetscCall(FrameDestroy(&f));
   PetscCall(PetscLogEventEnd(SPAM_Output, 0, 0, 0, 0));
@@ -151,7 +155,7 @@ PetscErrorCode SpamOutputOpen(SpamSim sim)
 PetscErrorCode SpamOutputWrite(SpamSim sim)
 {
   PetscFunctionBegin;
-  PetscCall(OutputWrite(sim, (SpamOutput *)sim->output));
+  PetscCall(OutputWrite(sim, (SpamOutput *)sim->output, "-spam_output", sim->output_file));
   PetscFunctionReturn(0);
 }
 
@@ -180,7 +184,7 @@ PetscErrorCode SpamOutputWriteFile(SpamSim sim, const char file[])
   PetscFunctionBegin;
   if (SpamOutputIsXYZName(file)) PetscCall(SpamOutputXYZOpen(sim, file, "SpamSimWrite()", &out.xyz));
   else PetscCall(SpamOutputH5Open(sim, file, "SpamSimWrite()", &out.h5));
-  ierr = OutputWrite(sim, &out);
+  ierr = OutputWrite(sim, &out, "SpamSimWrite()", file);
   if (ierr) (void)OutputClose(sim, &out, PETSC_FALSE); /* no half-written file stays behind */
   PetscCall(ierr);
   PetscCall(OutputClose(sim, &out, PETSC_TRUE));

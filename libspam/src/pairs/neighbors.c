@@ -2,6 +2,7 @@
    kept once (j > i) and update both members; owned-ghost pairs update only the owned member (the
    ghost's owner computes the mirror pair), so nothing has to be summed back across ranks. */
 #include <spam/impl/simimpl.h>
+#include <string.h>
 
 static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, PetscInt value)
 {
@@ -126,6 +127,54 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
   }
   PetscCall(PetscLogEventEnd(SPAM_NeighborBuild, 0, 0, 0, 0));
   PetscFunctionReturn(0);
+}
+
+/* Two particles at one point have no pair direction: the kernel's gradient and the potential's force there are
+   0/0, a NaN a step later. Checked once at set-up over the listed pairs, so that the mistake is named. */
+PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
+{
+  SpamNeighbors   *nb  = &sim->nbr;
+  PetscInt         dim = sim->dim, nvar = sim->nvar, *id;
+  const PetscReal *x                 = sim->rec;
+  PetscInt64       loc[2]            = {PETSC_MAX_INT, -1}, glob[2];
+  PetscReal        pos[SPAM_MAX_DIM] = {0, 0, 0}, gpos[SPAM_MAX_DIM];
+  MPI_Comm         comm              = PetscObjectComm((PetscObject)sim);
+
+  PetscFunctionBegin;
+  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  for (PetscInt i = 0; i < nb->nown && loc[1] < 0; i++) {
+    for (PetscInt pass = 0; pass < 2; pass++) {
+      const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+      for (PetscInt k = start[i]; k < start[i + 1]; k++) {
+        PetscInt  j  = nbr[k];
+        PetscReal r2 = 0.0;
+        for (PetscInt d = 0; d < dim; d++) r2 += PetscSqr(x[i * nvar + d] - x[j * nvar + d]);
+        if (r2 > 0.0) continue;
+        loc[0] = id[i];
+        loc[1] = j < nb->nown ? id[j] : PETSC_MAX_INT; /* a ghost's id is its owner's to know */
+        for (PetscInt d = 0; d < dim; d++) pos[d] = x[i * nvar + d];
+        break;
+      }
+      if (loc[1] >= 0) break;
+    }
+  }
+  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  glob[0] = loc[0];
+  PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, glob, 1, MPIU_INT64, MPI_MIN, comm));
+  if (glob[0] == PETSC_MAX_INT) PetscFunctionReturn(0);
+  /* the lowest id found names the error on every rank, with its position and partner from the rank that found it */
+  if (loc[0] != glob[0]) {
+    loc[1] = PETSC_MAX_INT;
+    for (PetscInt d = 0; d < dim; d++) pos[d] = PETSC_MAX_REAL;
+  }
+  PetscCallMPI(MPI_Allreduce(&loc[1], &glob[1], 1, MPIU_INT64, MPI_MIN, comm));
+  PetscCall(MPIU_Allreduce(pos, gpos, dim, MPIU_REAL, MPIU_MIN, comm));
+  {
+    char at[128] = "", with[64] = "a particle of another rank";
+    for (PetscInt d = 0; d < dim; d++) PetscCall(PetscSNPrintf(at + strlen(at), sizeof(at) - strlen(at), "%s%g", d ? ", " : "", (double)gpos[d]));
+    if (glob[1] != PETSC_MAX_INT) PetscCall(PetscSNPrintf(with, sizeof(with), "particle %" PetscInt64_FMT, glob[1]));
+    SETERRQ(comm, PETSC_ERR_ARG_WRONG, "Particle %" PetscInt64_FMT " is at the same position (%s) as %s: coincident particles have no pair direction (a NaN); move one apart (-spam_particles_file, SpamSimSetParticles())", glob[0], at, with);
+  }
 }
 
 PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *nb)

@@ -1,5 +1,6 @@
 /* The box decomposition: a DMDA of interaction-range cells, used only for its ownership ranges. */
 #include <spam/impl/simimpl.h>
+#include <string.h>
 
 /* floor(q) clamped to [0, n - 1], NaN to 0: a real that does not fit a PetscInt must not be cast (undefined) */
 static inline PetscInt CellIndex(PetscReal q, PetscInt n)
@@ -29,7 +30,13 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
     ncells *= M[d];
     bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
   }
-  PetscCheck(ncells >= size, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box holds only %" PetscInt_FMT " cells of the list range %g (-spam_h plus -spam_skin) but %d ranks were started: use fewer ranks or a larger box", ncells, (double)sim->rlist, size);
+  /* each rank's subdomain must be at least one list range wide: its halo reaches only its neighbours */
+  if (ncells < size) {
+    char box[128] = "";
+    for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscSNPrintf(box + strlen(box), sizeof(box) - strlen(box), "%s%g", d ? " x " : "", (double)sim->L[d]));
+    SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "The box %s holds only %" PetscInt_FMT " cell(s) of the list range %g (-spam_h %g plus -spam_skin %g) but %d ranks were started: each rank needs one; use at most %" PetscInt_FMT " rank(s), a smaller -spam_h or a larger box", box, ncells,
+            (double)sim->rlist, (double)sim->h, (double)sim->skin, size, ncells);
+  }
   switch (sim->dim) {
   case 1: PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp)); break;
   case 2: PetscCall(DMDACreate2d(comm, bt[0], bt[1], DMDA_STENCIL_BOX, M[0], M[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, &sim->decomp)); break;

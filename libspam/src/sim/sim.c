@@ -224,7 +224,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
     if (sim->rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->rules, (SpamPass)p, sim->rule_spec[p]));
   PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
-  PetscCheck(sim->ensemble == 0 || sim->ensemble >= 2, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts), got %" PetscInt_FMT, sim->ensemble);
+  /* the bound keeps the per-member tables small; 10^5 starts are far more than a standard error needs */
+  PetscCheck(sim->ensemble == 0 || (sim->ensemble >= 2 && sim->ensemble <= 100000), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts) and at most 100000, got %" PetscInt_FMT,
+             sim->ensemble);
   if (sim->ensemble) {
     PetscMPIInt size;
     PetscCallMPI(MPI_Comm_size(comm, &size));
@@ -496,6 +498,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamSkinSetUp(sim));
 
   PetscCall(SpamRebuild(sim));
+  PetscCall(SpamNeighborsCheckCoincident(sim));
   if (sim->restart_file[0]) PetscCall(SpamCheckpointRestart(sim, sim->restart_file));
   if (sim->checkpoint_file[0]) PetscCall(SpamCheckpointProbe(sim, sim->checkpoint_file));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));

@@ -22,6 +22,7 @@ typedef struct {
 } SpamPairTable;
 
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamNeighborsCheckCoincident(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
 PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
