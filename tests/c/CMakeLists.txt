@@ -103,7 +103,10 @@ spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -s
 # The bad-input corpus (tests/c/bad_input.txt, ~100 cases): each a non-zero exit, not a signal nor a hang, a message
 # naming the option, no file left in its output directory
 add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:spam_driver> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt 60)
-set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
+set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900 ENVIRONMENT "MPIEXEC=${MPIEXEC_EXECUTABLE}")
+# A short fixed-seed fuzz (share/tools/fuzz.py): 60 random option sets, none a crash, a hang, or an error naming no option
+add_test(NAME fuzz_short COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/share/tools/fuzz.py --spam $<TARGET_FILE:spam_driver> --cases 60 --seed 15 --timeout 60 --jobs 2 --quiet)
+set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300 PROCESSORS 2)
 # output paths are checked at set-up, before the first step (couette would run for seconds first)
 spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -spam_summary /nonexistent/dir/s.json)
 # (a run of 10^8 steps: only a check before the first step ends it within the timeout, however slow MPI starts)

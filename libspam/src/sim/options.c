@@ -209,7 +209,7 @@ static PetscErrorCode OptionsInsertFile(PetscOptions options, const char path[],
 - options - the database (NULL: the global one)
 
   Notes:
-  No option of spam takes a non-finite number; the options whose values are text (names of files, figures, the
+  No option of spam takes a non-finite number, nor an integer beyond PetscInt (PETSc would wrap it); the options whose values are text (names of files, figures, the
   run, pair rules) are not looked at. Called at the end of SpamSimSetFromOptions(), after the checks that have a
   message of their own.
 
@@ -258,6 +258,13 @@ PetscErrorCode SpamOptionsCheckFinite(MPI_Comm comm, PetscOptions options)
             PetscCall(PetscStrncpy(opt, name, PetscMin(sizeof(opt), strcspn(name, " ") + 1)));
             PetscCall(PetscFree(all));
             SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: '%s' is not a finite number", opt, tok);
+          }
+          /* PETSc casts an integer's text to PetscInt unchecked: 2147483648 would become -2147483648 */
+          if (end != tok && !*end && tok[strspn(tok, "+-0123456789")] == 0 && PetscAbsReal((PetscReal)v) > (PetscReal)PETSC_MAX_INT) {
+            char opt[256];
+            PetscCall(PetscStrncpy(opt, name, PetscMin(sizeof(opt), strcspn(name, " ") + 1)));
+            PetscCall(PetscFree(all));
+            SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "%s: '%s' does not fit an integer (at most %" PetscInt_FMT " in magnitude; a real this large is written with an exponent, e.g. %.3g)", opt, tok, PETSC_MAX_INT, v);
           }
         }
         s += l + 1;
@@ -475,8 +482,10 @@ PetscErrorCode SpamOptionsCheckUnused(MPI_Comm comm, PetscOptions options, Petsc
   PetscFunctionReturn(0);
 }
 
-/* the options that hold VALUE and have been read: the one whose conversion failed is among them */
-static PetscErrorCode OptionsWithValue(PetscOptions options, const char value[], char out[], size_t len)
+/* the options that hold VALUE and have been read: the one whose conversion failed is among them. An empty VALUE
+   stands for two cases PETSc's text cannot show: no value at all (-ts_type '') and an empty element of a list
+   (1,,2 or ","), told apart by EMPTY_ELEMENT. */
+static PetscErrorCode OptionsWithValue(PetscOptions options, const char value[], PetscBool empty_element, char out[], size_t len)
 {
   char *all, *s, *next;
 
@@ -489,17 +498,25 @@ static PetscErrorCode OptionsWithValue(PetscOptions options, const char value[],
     PetscBool key, same = PETSC_FALSE, used = PETSC_FALSE;
     next = strtok(NULL, " ");
     PetscCall(PetscOptionsValidKey(s, &key));
-    if (!key || !next) {
+    if (!key) {
       s = next;
       continue;
     }
-    PetscCall(PetscOptionsValidKey(next, &key));
-    if (key) { /* s is a flag */
+    if (next) PetscCall(PetscOptionsValidKey(next, &key));
+    if (!next || key) { /* s is a flag: the option given without a value */
+      if (!value[0] && !empty_element) {
+        PetscCall(PetscOptionsUsed(options, s + 1, &used));
+        if (used) {
+          if (out[0]) PetscCall(PetscStrlcat(out, " or ", len));
+          PetscCall(PetscStrlcat(out, s, len));
+        }
+      }
       s = next;
       continue;
     }
-    PetscCall(PetscStrcmp(next, value, &same));
-    if (!same) { /* an element of an array: 6,x */
+    if (empty_element) same = (PetscBool)(next[0] == ',' || next[strlen(next) - 1] == ',' || strstr(next, ",,"));
+    else PetscCall(PetscStrcmp(next, value, &same));
+    if (!same && value[0]) { /* an element of an array: 6,x */
       size_t      vl = strlen(value);
       const char *e  = next;
       for (; e && !same; e = strchr(e, ',') ? strchr(e, ',') + 1 : NULL) same = (PetscBool)(!strncmp(e, value, vl) && (e[vl] == ',' || !e[vl]));
@@ -551,14 +568,19 @@ PetscErrorCode SpamOptionsErrorMessage(PetscOptions options, const char mess[], 
   PetscFunctionBegin;
   PetscCall(PetscStrncpy(out, mess ? mess : "", len));
   if (!mess) PetscFunctionReturn(0);
+  if (!strncmp(mess, "String of length zero has no numerical value", 44)) { /* a list with an empty element */
+    PetscCall(OptionsWithValue(options, "", PETSC_TRUE, name, sizeof(name)));
+    if (name[0]) PetscCall(PetscSNPrintf(out, len, "%s: a list with an empty element (numbers separated by single commas, e.g. 0,-1)", name));
+    PetscFunctionReturn(0);
+  }
   for (size_t f = 0; f < sizeof(forms) / sizeof(forms[0]); f++) {
     size_t hl = strlen(forms[f].head), tl = strlen(forms[f].tail), ml = strlen(mess), vl;
-    if (ml <= hl + tl || strncmp(mess, forms[f].head, hl) || strcmp(mess + ml - tl, forms[f].tail)) continue;
+    if (ml < hl + tl || strncmp(mess, forms[f].head, hl) || strcmp(mess + ml - tl, forms[f].tail)) continue;
     vl = ml - hl - tl;
     if (vl >= sizeof(value)) break;
     memcpy(value, mess + hl, vl);
     value[vl] = 0;
-    PetscCall(OptionsWithValue(options, value, name, sizeof(name)));
+    PetscCall(OptionsWithValue(options, value, PETSC_FALSE, name, sizeof(name)));
     if (name[0]) PetscCall(PetscSNPrintf(out, len, "%s: '%s' %s", name, value, forms[f].what));
     break;
   }
