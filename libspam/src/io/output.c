@@ -134,6 +134,8 @@ PetscErrorCode SpamOutputOpen(SpamSim sim)
   PetscErrorCode ierr = 0;
 
   PetscFunctionBegin;
+  /* the format is the option's, not the name's: an HDF5 file named .xyz would be taken for the other format */
+  PetscCheck(!sim->output_file[0] || !SpamOutputIsXYZName(sim->output_file), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_output %s writes HDF5 (FILE.h5); extended XYZ is -spam_output_xyz %s", sim->output_file, sim->output_file);
   PetscCall(PetscNew(&out));
   if (sim->output_file[0]) {
     ierr = SpamOutputH5Open(sim, sim->output_file, "-spam_output", &out->h5);
