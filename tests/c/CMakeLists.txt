@@ -71,8 +71,18 @@ add_test(NAME unstable_exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unstable_
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)
-  # output paths of its own: tests run in parallel, and each checks that its files are not left behind
-  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 -spam_output_xyz ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.xyz ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # output paths of its own: tests run in parallel, and each checks that its files are not left behind; a test
+  # that names one of them itself keeps its own (an option given twice on the command line is an error)
+  set(paths)
+  foreach(opt_ext "-spam_summary;json" "-spam_output;h5" "-spam_output_xyz;xyz")
+    list(GET opt_ext 0 opt)
+    list(GET opt_ext 1 ext)
+    list(FIND ARGN ${opt} given)
+    if(given EQUAL -1)
+      list(APPEND paths ${opt} ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.${ext})
+    endif()
+  endforeach()
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${paths} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
