@@ -70,7 +70,18 @@ CORPUS = [
     (dict(output="/nonexistent/dir/o.h5"), "-spam_output"),
     (dict(hh=2), "-spam_hh"),
     (dict(options_file="/nonexistent/scene.opts"), "/nonexistent/scene.opts"),
+    (dict(seed=99999999999999999999), "-spam_seed: '99999999999999999999' does not fit an integer"),
+    (dict(ensemble=200000), "-spam_ensemble takes 0 (one run)"),
+    (dict(thermostat="foo"), "-spam_thermostat"),
 ]
+
+
+def test_coincident_particles_are_a_named_error():
+    # two smoothed particles at one point (the second through the periodic wrap): named at set-up, not a NaN
+    import numpy as np
+    x = np.array([[1.0, 1.0], [3.0, 2.0], [7.0, 1.0]])
+    with pytest.raises(spam.Error, match=r"Particle 0 is at the same position \(1\., 1\.\) as particle 2"):
+        spam.Simulation(options_file=str(PERIODIC36), particles=dict(x=x), box=([0, 0], [6, 6])).setup()
 
 
 def test_bad_input_corpus(tmp_path):
