@@ -568,7 +568,7 @@ PetscErrorCode SpamOptionsErrorMessage(PetscOptions options, const char mess[], 
   PetscFunctionBegin;
   PetscCall(PetscStrncpy(out, mess ? mess : "", len));
   if (!mess) PetscFunctionReturn(0);
-  if (!strncmp(mess, "String of length zero has no numerical value", 44)) { /* a list with an empty element */
+  if (strstr(mess, "tring of length zero has no numerical value")) { /* a list with an empty element (reals: "String", ints: "character string") */
     PetscCall(OptionsWithValue(options, "", PETSC_TRUE, name, sizeof(name)));
     if (name[0]) PetscCall(PetscSNPrintf(out, len, "%s: a list with an empty element (numbers separated by single commas, e.g. 0,-1)", name));
     PetscFunctionReturn(0);

@@ -227,6 +227,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   /* the bound keeps the per-member tables small; 10^5 starts are far more than a standard error needs */
   PetscCheck(sim->ensemble == 0 || (sim->ensemble >= 2 && sim->ensemble <= 100000), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts) and at most 100000, got %" PetscInt_FMT,
              sim->ensemble);
+  /* each member would need its own twin, made on the member's ranks: not implemented, so said up front */
+  PetscCheck(!sim->ensemble || !strcmp(sim->twin_type, "none"), comm, PETSC_ERR_SUP, "-spam_ensemble %" PetscInt_FMT " does not combine with -spam_twin %s (a twin per member is not implemented): use -spam_twin none, or -spam_ensemble 0 and one run per -spam_seed",
+             sim->ensemble, sim->twin_type);
   if (sim->ensemble) {
     PetscMPIInt size;
     PetscCallMPI(MPI_Comm_size(comm, &size));
