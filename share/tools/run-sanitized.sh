@@ -5,7 +5,10 @@
 #   share/tools/run-sanitized.sh [ctest -R regex]      STAGES="ctest corpus pytest fuzz" (default) chooses the stages
 # Python: the interpreter is not instrumented, so the ASan runtime must be loaded first: LD_PRELOAD of gcc's
 # libasan.so (libubsan comes in as libspam's dependency). The processes pytest starts (build-asan/spam, mpiexec)
-# inherit it; halt_on_error stops at the first report. Reports are counted from every stage's log.
+# inherit it; halt_on_error stops at the first report. Reports are counted from every stage's log. The OVITO viewer
+# test is left out there: OVITO's C++ exceptions stop ASan's __cxa_throw interceptor ("CHECK failed:
+# asan_interceptors.cpp:320") when the runtime is preloaded, in OVITO's frames, not spam's. The viewers' venv is
+# build/viewer-venv when there is one (1.7 GB: not downloaded twice).
 set -uo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$top"
@@ -29,9 +32,11 @@ for stage in $stages; do
     tests/c/bad_input.sh build-asan/spam tests/c/bad_input.txt 300 > "$log" 2>&1 || rc=1
     tail -1 "$log" ;;
   pytest)
+    venv=$top/build-asan/viewer-venv
+    [ -d "$top/build/viewer-venv" ] && venv=$top/build/viewer-venv
     env LD_PRELOAD="$(gcc -print-file-name=libasan.so)" PYTHONPATH="$top/build-asan/python" SPAM_SOURCE_DIR="$top" \
-      SPAM_MPIEXEC="$(command -v mpiexec)" PYTHONDONTWRITEBYTECODE=1 SPAM_VIEWER_VENV="$top/build-asan/viewer-venv" \
-      timeout 3600 /usr/bin/python3 -m pytest -q -p no:cacheprovider tests/python > "$log" 2>&1 || rc=1
+      SPAM_MPIEXEC="$(command -v mpiexec)" PYTHONDONTWRITEBYTECODE=1 SPAM_VIEWER_VENV="$venv" \
+      timeout 3600 /usr/bin/python3 -m pytest -q -p no:cacheprovider -k "not test_ovito" tests/python > "$log" 2>&1 || rc=1
     tail -1 "$log" ;;
   fuzz)
     /usr/bin/python3 share/tools/fuzz.py --spam build-asan/spam --cases 60 --seed 15 --timeout 300 --jobs 2 --quiet > "$log" 2>&1 || rc=1
