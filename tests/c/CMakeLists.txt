@@ -97,8 +97,18 @@ add_test(NAME unstable_exit_status COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unstable_
 # Bad input: an error naming the option, a non-zero exit, no output file.
 set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/expect_error.sh)
 function(spam_bad name pattern)
-  # output paths of its own: tests run in parallel, and each checks that its files are not left behind
-  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} -spam_summary ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.json -spam_output ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.h5 -spam_output_xyz ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.xyz ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  # output paths of its own: tests run in parallel, and each checks that its files are not left behind; a test
+  # that names one of them itself keeps its own (an option given twice on the command line is an error)
+  set(paths)
+  foreach(opt_ext "-spam_summary;json" "-spam_output;h5" "-spam_output_xyz;xyz")
+    list(GET opt_ext 0 opt)
+    list(GET opt_ext 1 ext)
+    list(FIND ARGN ${opt} given)
+    if(given EQUAL -1)
+      list(APPEND paths ${opt} ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}.${ext})
+    endif()
+  endforeach()
+  add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${paths} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
 spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
@@ -132,7 +142,10 @@ spam_bad(gamma "-spam_eos_gamma_gamma must be finite and > 1" -spam_eos gamma -s
 # The bad-input corpus (tests/c/bad_input.txt, ~100 cases): each a non-zero exit, not a signal nor a hang, a message
 # naming the option, no file left in its output directory
 add_test(NAME bad_input_corpus COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.sh $<TARGET_FILE:spam_driver> ${CMAKE_CURRENT_SOURCE_DIR}/bad_input.txt 60)
-set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900)
+set_tests_properties(bad_input_corpus PROPERTIES TIMEOUT 900 ENVIRONMENT "MPIEXEC=${MPIEXEC_EXECUTABLE}")
+# A short fixed-seed fuzz (share/tools/fuzz.py): 60 random option sets, none a crash, a hang, or an error naming no option
+add_test(NAME fuzz_short COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/share/tools/fuzz.py --spam $<TARGET_FILE:spam_driver> --cases 60 --seed 15 --timeout 60 --jobs 2 --quiet)
+set_tests_properties(fuzz_short PROPERTIES TIMEOUT 300 PROCESSORS 2)
 # output paths are checked at set-up, before the first step (couette would run for seconds first)
 spam_bad(summary_dir_missing "Cannot write the summary -spam_summary /nonexistent/dir/s.json" -spam_summary /nonexistent/dir/s.json)
 # (a run of 10^8 steps: only a check before the first step ends it within the timeout, however slow MPI starts)

@@ -409,7 +409,12 @@ PetscErrorCode SpamOutputH5Close(SpamSim sim, SpamOutputH5 *outp, PetscBool succ
   PetscFunctionBegin;
   *outp = NULL;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(FileClose(&out->file)); /* collective: every rank's part is written */
+  { /* collective: every rank's part is written; a failed close (a full disk) means the file is not whole: removed below */
+    int closed = FileClose(&out->file) ? 0 : 1, all;
+    out->file  = -1;
+    PetscCall(MPIU_Allreduce(&closed, &all, 1, MPI_INT, MPI_MIN, comm));
+    if (!all) success = PETSC_FALSE;
+  }
   if (success) {
     /* every rank's part of the file is on disk before rank 0 gives it its final name */
     PetscCallMPI(MPI_Barrier(comm));

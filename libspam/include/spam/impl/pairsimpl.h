@@ -26,6 +26,7 @@ typedef struct {
 typedef PetscErrorCode (*SpamPairVisit)(void *, PetscInt, PetscInt, PetscReal, const PetscReal[], const PetscReal[], const PetscReal[], PetscReal, PetscReal);
 
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamNeighborsCheckCoincident(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
 PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
