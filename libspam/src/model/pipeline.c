@@ -54,11 +54,11 @@ static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
   PetscFunctionReturn(0);
 }
 
-PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
+/* The pair table, then the passes the rates read: densities (and the terms' fields of pass 1) and gradients, each
+   refreshed on the ghosts. */
+static PetscErrorCode PassesBeforeRates(SpamSim sim)
 {
   PetscFunctionBegin;
-  PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
-  PetscCall(SpamPipelineLoad(sim, u));
   PetscCall(SpamPairTableFill(sim, sim->has_fluid));
   if (sim->has_fluid) {
     PetscCall(SpamPassDensity(sim));
@@ -70,6 +70,15 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
     PetscCall(SpamPassGradients(sim));
     PetscCall(SpamHaloRefreshFlux(sim));
   }
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
+{
+  PetscFunctionBegin;
+  PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
+  PetscCall(SpamPipelineLoad(sim, u));
+  PetscCall(PassesBeforeRates(sim));
   sim->pair_evals += sim->pairs.npairs;
   PetscCall(SpamPassRates(sim, f));
   for (PetscInt t = 0; t < sim->nterms; t++)
@@ -272,17 +281,7 @@ PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], voi
   SwapWork(sim, &w);
   (void)LoadRecords(sim, u, sim->rec);
   PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
-  PetscCall(SpamPairTableFill(sim, sim->has_fluid));
-  if (sim->has_fluid) {
-    PetscCall(SpamPassDensity(sim));
-    for (PetscInt t = 0; t < sim->nterms; t++)
-      if (sim->terms[t]->ops.density) PetscCall((*sim->terms[t]->ops.density)(sim->terms[t], sim));
-    PetscCall(SpamHaloRefreshAux(sim));
-  }
-  if (sim->transport) {
-    PetscCall(SpamPassGradients(sim));
-    PetscCall(SpamHaloRefreshFlux(sim));
-  }
+  PetscCall(PassesBeforeRates(sim));
   PetscCall(SpamPairsVisitExchange(sim, visit, ctx));
   SwapWork(sim, &w);
 #undef w

@@ -30,18 +30,6 @@ static PetscErrorCode EulerTimeStep(SpamTerm term, SpamSim sim, const SpamStepSc
   PetscFunctionReturn(0);
 }
 
-/* Linearised: the continuum pairs' part is the linearised rates pass (SpamIactEulerRatesJVP); nothing per particle. */
-static PetscErrorCode EulerJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
-{
-  PetscFunctionBegin;
-  (void)term;
-  (void)sim;
-  (void)K;
-  (void)dtan;
-  (void)drate;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode SpamTermCreate_Euler(SpamTerm term)
 {
   PetscFunctionBegin;
@@ -49,6 +37,7 @@ PetscErrorCode SpamTermCreate_Euler(SpamTerm term)
   term->pair         = SPAM_PAIR_CONTINUUM;
   term->ops.setup    = EulerSetUp;
   term->ops.view     = EulerView;
-  term->ops.jvp      = EulerJVP;
+  /* linearised in the pair passes (SpamIactEulerRatesJVP); nothing per particle */
+  term->ops.jvp      = SpamTermJVPInPairs;
   PetscFunctionReturn(0);
 }

@@ -35,18 +35,6 @@ static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionReturn(0);
 }
 
-/* Linearised: a uniform acceleration has no Jacobian. */
-static PetscErrorCode GravityJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
-{
-  PetscFunctionBegin;
-  (void)term;
-  (void)sim;
-  (void)K;
-  (void)dtan;
-  (void)drate;
-  PetscFunctionReturn(0);
-}
-
 static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
 {
   const PetscInt dim = sim->dim, bs = sim->nstate;
@@ -77,6 +65,7 @@ PetscErrorCode SpamTermCreate_Gravity(SpamTerm term)
   term->ops.particle       = GravityParticle;
   term->ops.energy         = GravityEnergy;
   term->ops.view           = GravityView;
-  term->ops.jvp            = GravityJVP;
+  /* a uniform acceleration has no Jacobian */
+  term->ops.jvp            = SpamTermJVPInPairs;
   PetscFunctionReturn(0);
 }

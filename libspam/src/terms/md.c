@@ -31,7 +31,7 @@ static PetscErrorCode MDJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscR
   (void)term;
   (void)dtan;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (sim->ptype[i] == SPAM_TYPE_ATOM)
+    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_ATOM)
       for (PetscInt k = 0; k < K; k++) drate[(i * K + k) * nv + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }

@@ -116,3 +116,16 @@ PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscIn
   *index = sim->nglobal_slots++;
   PetscFunctionReturn(0);
 }
+
+/* The ops.jvp of a term whose linearisation lies wholly in the linearised pair passes, or that has none (a
+   uniform body force): nothing per particle. */
+PetscErrorCode SpamTermJVPInPairs(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
+{
+  PetscFunctionBegin;
+  (void)term;
+  (void)sim;
+  (void)K;
+  (void)dtan;
+  (void)drate;
+  PetscFunctionReturn(0);
+}

@@ -48,19 +48,6 @@ static PetscErrorCode TransportTimeStep(SpamTerm term, SpamSim sim, const SpamSt
   PetscFunctionReturn(0);
 }
 
-/* Linearised: the gradient and rates passes' pairs (SpamIactGradientsJVP, SpamIactStressJVP,
-   SpamIactTransportRatesJVP in the linearised passes); nothing per particle. */
-static PetscErrorCode TransportJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
-{
-  PetscFunctionBegin;
-  (void)term;
-  (void)sim;
-  (void)K;
-  (void)dtan;
-  (void)drate;
-  PetscFunctionReturn(0);
-}
-
 PetscErrorCode SpamTermCreate_Transport(SpamTerm term)
 {
   PetscFunctionBegin;
@@ -69,6 +56,7 @@ PetscErrorCode SpamTermCreate_Transport(SpamTerm term)
   term->ops.setfromoptions = TransportSetFromOptions;
   term->ops.setup          = TransportSetUp;
   term->ops.view           = TransportView;
-  term->ops.jvp            = TransportJVP;
+  /* linearised in the gradient and rates passes (SpamIactGradientsJVP, SpamIactStressJVP, SpamIactTransportRatesJVP) */
+  term->ops.jvp            = SpamTermJVPInPairs;
   PetscFunctionReturn(0);
 }

@@ -50,7 +50,7 @@ static PetscErrorCode WallsJVP(SpamTerm term, SpamSim sim, PetscInt K, const Pet
   (void)term;
   (void)dtan;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (sim->ptype[i] == SPAM_TYPE_WALL)
+    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_WALL)
       for (PetscInt c = 0; c < K * nv; c++) drate[i * K * nv + c] = 0.0;
   PetscFunctionReturn(0);
 }

@@ -146,6 +146,7 @@ PETSC_INTERN PetscErrorCode    SpamTermRegisterAll(void);
 PETSC_INTERN PetscErrorCode    SpamTermCreate(const char[], SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
+PETSC_INTERN PetscErrorCode    SpamTermJVPInPairs(SpamTerm, SpamSim, PetscInt, const PetscReal[], PetscReal[]);
 
 /* what a term's setup may ask for: a field of pass 1 on ghosts, a global state slot */
 PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
