@@ -4,37 +4,49 @@
                           so that their kinetic energy K is constant;
      nosehoover:          zeta a global state slot, d zeta/dt = (K / K0 - 1) / tau^2, K0 = (d N / 2) kT,
                           N the thermostatted particles (-spam_thermostat_T kT, -spam_thermostat_tau tau).
-   Which particles: by type (-spam_thermostat_types atom,fluid; default every type but walls) and optionally a slab
-   (-spam_thermostat_region y0,y1: y0 <= y < y1, the wrapped position). The friction acts while t < -spam_thermostat_until
+   Which particles: by type (-spam_thermostat_types atom,fluid; default every type but walls) and optionally slabs
+   (-spam_thermostat_region y0,y1[,y2,y3,...]: y0 <= y < y1, the wrapped position), each slab a reservoir of its
+   own, with its own zeta and kT (-spam_thermostat_T kT0,kT1,...; one value serves every slab): a channel's two
+   walls at two temperatures. With -spam_thermostat_frame region the velocities are taken relative to each slab's
+   mean, v_i - <v>, so the friction conserves each slab's momentum (a sheared fluid's streaming is neither heat nor
+   dragged; K0 counts d (N - 1) degrees of freedom). The friction acts while t < -spam_thermostat_until
    (default: always); after it zeta = 0 and the run is Newtonian. The heat the friction takes out, the reservoir
-   energy R with dR/dt = zeta sum m_i v_i^2 = 2 zeta K, is a second global slot, integrated by the TS with the
-   state: E + R is conserved to the integrator's accuracy (the summary's thermostat_conserved_drift_rel; R counts
-   among the terms' energies, so energy_drift_rel is that drift too, and the blow-up check watches it). Runs last
-   among the terms, after the pair forces, walls and body forces it balances. */
+   energy R with dR/dt = sum zeta sum m_i (v_i - <v>)^2 = 2 zeta K, is a second global slot, integrated by the TS
+   with the state: E + R is conserved to the integrator's accuracy (the summary's thermostat_conserved_drift_rel; R
+   counts among the terms' energies, so energy_drift_rel is that drift too, and the blow-up check watches it). Runs
+   last among the terms, after the pair forces, walls and body forces it balances. */
 #include <spam/impl/simimpl.h>
 
-static const char *const ThermostatKinds[] = {"none", "isokinetic", "nosehoover", "SpamThermostatKind", "SPAM_THERMOSTAT_", NULL};
+static const char *const ThermostatKinds[]  = {"none", "isokinetic", "nosehoover", "SpamThermostatKind", "SPAM_THERMOSTAT_", NULL};
+static const char *const ThermostatFrames[] = {"lab", "region", "SpamThermostatFrame", "SPAM_THERMOSTAT_FRAME_", NULL};
+
+#define SPAM_THERMOSTAT_MAX_REGIONS 4
 
 typedef struct {
-  PetscInt  kind;
-  PetscReal kT, tau, until;
+  PetscInt  kind, frame; /* frame 1: velocities relative to each region's mean */
+  PetscReal kT[SPAM_THERMOSTAT_MAX_REGIONS], tau, until;
   PetscBool type_on[SPAM_MAX_TYPES], types_given; /* by type (-spam_thermostat_types); default: the fluid and atom classes */
-  PetscReal region[2];
+  PetscReal region[2 * SPAM_THERMOSTAT_MAX_REGIONS];
+  PetscInt  nreg; /* reservoirs: the slabs of -spam_thermostat_region, or one of every selected particle */
   PetscBool has_region;
-  PetscInt  slot_zeta, slot_res;
-  PetscReal mv2, count, zeta; /* at the last stage: sum m v^2 and the number of thermostatted particles, zeta */
+  PetscInt  slot_zeta[SPAM_THERMOSTAT_MAX_REGIONS], slot_res;
+  /* at the last stage, by region: sum m (v - <v>)^2, the number of thermostatted particles, zeta, <v> */
+  PetscReal mv2[SPAM_THERMOSTAT_MAX_REGIONS], count[SPAM_THERMOSTAT_MAX_REGIONS], zeta[SPAM_THERMOSTAT_MAX_REGIONS], vbar[SPAM_THERMOSTAT_MAX_REGIONS][3];
 } Thermostat;
 
 static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
   Thermostat *th         = (Thermostat *)term->data;
   char        types[256] = "";
-  PetscInt    two        = 2;
+  PetscInt    nr = 2 * SPAM_THERMOSTAT_MAX_REGIONS, nT = SPAM_THERMOSTAT_MAX_REGIONS;
   PetscBool   flg;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
 
   PetscFunctionBegin;
   PetscCall(PetscOptionsEnum("-spam_thermostat", "Thermostat: none, isokinetic (Gauss) or nosehoover", "SpamTermCreate_Thermostat", ThermostatKinds, (PetscEnum)th->kind, (PetscEnum *)&th->kind, NULL));
-  PetscCall(PetscOptionsReal("-spam_thermostat_T", "Nose-Hoover target temperature kT", "SpamTermCreate_Thermostat", th->kT, &th->kT, NULL));
+  PetscCall(PetscOptionsRealArray("-spam_thermostat_T", "Nose-Hoover target temperature kT, or one per region of -spam_thermostat_region", "SpamTermCreate_Thermostat", th->kT, &nT, &flg));
+  if (!flg) nT = 1;
+  PetscCall(PetscOptionsEnum("-spam_thermostat_frame", "Velocities thermostatted: lab, or region (relative to each region's mean velocity; conserves its momentum)", "SpamTermCreate_Thermostat", ThermostatFrames, (PetscEnum)th->frame, (PetscEnum *)&th->frame, NULL));
   PetscCall(PetscOptionsReal("-spam_thermostat_tau", "Nose-Hoover relaxation time tau", "SpamTermCreate_Thermostat", th->tau, &th->tau, NULL));
   PetscCall(PetscOptionsReal("-spam_thermostat_until", "The thermostat acts while t < this time, then the run is Newtonian", "SpamTermCreate_Thermostat", th->until, &th->until, NULL));
   PetscCall(PetscOptionsString("-spam_thermostat_types", "Types thermostatted, comma-separated (names of -spam_types; default every type of class fluid or atom)", "SpamTermCreate_Thermostat", types, types, sizeof(types), &flg));
@@ -53,9 +65,17 @@ static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, Petsc
     }
     PetscCall(PetscTokenDestroy(&tokens));
   }
-  PetscCall(PetscOptionsRealArray("-spam_thermostat_region", "Thermostat only the particles with y0 <= y < y1: y0,y1", "SpamTermCreate_Thermostat", th->region, &two, &th->has_region));
-  PetscCheck(!th->has_region || (two == 2 && th->region[0] < th->region[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_thermostat_region takes y0,y1 with y0 < y1");
-  PetscCheck(!th->kind || th->kT > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_T must be positive, got %g", (double)th->kT);
+  PetscCall(PetscOptionsRealArray("-spam_thermostat_region", "Thermostat only the particles with y0 <= y < y1, each slab its own reservoir: y0,y1[,y2,y3,...]", "SpamTermCreate_Thermostat", th->region, &nr, &th->has_region));
+  th->nreg = th->has_region ? nr / 2 : 1;
+  PetscCheck(!th->has_region || (nr >= 2 && nr % 2 == 0), comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_region takes pairs y0,y1[,y2,y3,...] (at most %d), got %" PetscInt_FMT " values", SPAM_THERMOSTAT_MAX_REGIONS, nr);
+  for (PetscInt r = 0; r < th->nreg && th->has_region; r++) {
+    PetscCheck(th->region[2 * r] < th->region[2 * r + 1], comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_region takes y0,y1 with y0 < y1 (region %" PetscInt_FMT ": %g,%g)", r, (double)th->region[2 * r], (double)th->region[2 * r + 1]);
+    for (PetscInt q = 0; q < r; q++)
+      PetscCheck(th->region[2 * r] >= th->region[2 * q + 1] || th->region[2 * r + 1] <= th->region[2 * q], comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_region: regions %" PetscInt_FMT " and %" PetscInt_FMT " overlap", q, r);
+  }
+  PetscCheck(nT == 1 || nT == th->nreg, comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_T takes one kT or one per region of -spam_thermostat_region (%" PetscInt_FMT "), got %" PetscInt_FMT, th->nreg, nT);
+  for (PetscInt r = nT; r < th->nreg; r++) th->kT[r] = th->kT[0];
+  for (PetscInt r = 0; r < th->nreg; r++) PetscCheck(!th->kind || th->kT[r] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_T must be positive, got %g", (double)th->kT[r]);
   PetscCheck(!th->kind || th->tau > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_tau must be positive, got %g", (double)th->tau);
   PetscFunctionReturn(0);
 }
@@ -68,69 +88,100 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
   *active = (PetscBool)(th->kind != 0);
   if (!*active) PetscFunctionReturn(0);
   PetscCheck(!th->has_region || sim->dim > 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_thermostat_region selects by y: use -spam_dim 2 or 3");
-  th->slot_zeta = -1;
-  if (th->kind == 2) PetscCall(SpamSimRegisterGlobalSlot(sim, "thermostat_zeta", &th->slot_zeta));
+  for (PetscInt r = 0; r < th->nreg; r++) {
+    char name[32]    = "thermostat_zeta";
+    th->slot_zeta[r] = -1;
+    if (r) PetscCall(PetscSNPrintf(name, sizeof(name), "thermostat_zeta_%" PetscInt_FMT, r));
+    if (th->kind == 2) PetscCall(SpamSimRegisterGlobalSlot(sim, name, &th->slot_zeta[r]));
+  }
   PetscCall(SpamSimRegisterGlobalSlot(sim, "thermostat_reservoir", &th->slot_res));
   PetscFunctionReturn(0);
 }
 
-static inline PetscBool Selected(const Thermostat *th, SpamSim sim, PetscInt i)
+/* The reservoir of particle i, or -1 if it is not thermostatted */
+static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i)
 {
   PetscInt t = sim->ptype[i];
 
-  if (t < 0 || t >= sim->rules.ntypes) return PETSC_FALSE;
-  if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return PETSC_FALSE;
+  if (t < 0 || t >= sim->rules.ntypes) return -1;
+  if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return -1;
   if (th->has_region) {
     PetscReal y = sim->rec[i * sim->nvar + 1];
-    if (y < th->region[0] || y >= th->region[1]) return PETSC_FALSE;
+    for (PetscInt r = 0; r < th->nreg; r++)
+      if (y >= th->region[2 * r] && y < th->region[2 * r + 1]) return r;
+    return -1;
   }
-  return PETSC_TRUE;
+  return 0;
 }
 
 static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
   Thermostat *th  = (Thermostat *)term->data;
-  PetscInt    dim = sim->dim, bs = sim->nstate, nvar = sim->nvar;
-  PetscReal   loc[3] = {0.0, 0.0, 0.0}, glob[3], zeta;
+  PetscInt    dim = sim->dim, bs = sim->nstate, nvar = sim->nvar, nreg = th->nreg, nm = SPAM_THERMOSTAT_MAX_REGIONS;
+  PetscReal   loc[3 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, glob[3 * SPAM_THERMOSTAT_MAX_REGIONS];
+  MPI_Comm    comm                                 = PetscObjectComm((PetscObject)sim);
 
   PetscFunctionBegin;
-  for (PetscInt i = 0; i < sim->nown; i++) {
-    const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
-    PetscReal        m;
-    if (!Selected(th, sim, i)) continue;
-    m = sim->type_mass[sim->ptype[i]];
-    for (PetscInt d = 0; d < dim; d++) {
-      loc[0] += m * v[d] * v[d];
-      loc[1] += m * a[d] * v[d];
-    }
-    loc[2] += 1.0;
-  }
-  PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
-  th->mv2   = glob[0];
-  th->count = glob[2];
-  if (sim->stage_time >= th->until) zeta = 0.0;
-  else if (th->kind == 1) zeta = glob[0] > 0.0 ? glob[1] / glob[0] : 0.0;
-  else zeta = sim->gslot[th->slot_zeta];
-  th->zeta = zeta;
-  if (zeta != 0.0)
+  for (PetscInt r = 0; r < nreg; r++)
+    for (PetscInt d = 0; d < 3; d++) th->vbar[r][d] = 0.0;
+  if (th->frame) { /* each region's mean velocity first: the friction acts on the velocities relative to it */
+    PetscReal mom[4 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, gmom[4 * SPAM_THERMOSTAT_MAX_REGIONS];
     for (PetscInt i = 0; i < sim->nown; i++) {
       const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
-      if (!Selected(th, sim, i)) continue;
-      for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] -= zeta * v[d];
+      PetscInt         r = Selected(th, sim, i);
+      PetscReal        m;
+      if (r < 0) continue;
+      m = sim->type_mass[sim->ptype[i]];
+      for (PetscInt d = 0; d < dim; d++) mom[4 * r + d] += m * v[d];
+      mom[4 * r + 3] += m;
     }
+    PetscCall(MPIU_Allreduce(mom, gmom, 4 * nreg, MPIU_REAL, MPIU_SUM, comm));
+    for (PetscInt r = 0; r < nreg; r++)
+      for (PetscInt d = 0; d < dim && gmom[4 * r + 3] > 0.0; d++) th->vbar[r][d] = gmom[4 * r + d] / gmom[4 * r + 3];
+  }
+  for (PetscInt i = 0; i < sim->nown; i++) {
+    const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
+    PetscInt         r = Selected(th, sim, i);
+    PetscReal        m;
+    if (r < 0) continue;
+    m = sim->type_mass[sim->ptype[i]];
+    for (PetscInt d = 0; d < dim; d++) {
+      PetscReal c = v[d] - th->vbar[r][d];
+      loc[r] += m * c * c;
+      loc[nm + r] += m * a[d] * c;
+    }
+    loc[2 * nm + r] += 1.0;
+  }
+  PetscCall(MPIU_Allreduce(loc, glob, 3 * nm, MPIU_REAL, MPIU_SUM, comm));
+  for (PetscInt r = 0; r < nreg; r++) {
+    PetscReal zeta;
+    th->mv2[r]   = glob[r];
+    th->count[r] = glob[2 * nm + r];
+    if (sim->stage_time >= th->until) zeta = 0.0;
+    else if (th->kind == 1) zeta = glob[r] > 0.0 ? glob[nm + r] / glob[r] : 0.0;
+    else zeta = sim->gslot[th->slot_zeta[r]];
+    th->zeta[r] = zeta;
+  }
+  for (PetscInt i = 0; i < sim->nown; i++) {
+    const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
+    PetscInt         r = Selected(th, sim, i);
+    if (r < 0 || th->zeta[r] == 0.0) continue;
+    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] -= th->zeta[r] * (v[d] - th->vbar[r][d]);
+  }
   PetscFunctionReturn(0);
 }
 
-/* dR/dt = zeta sum m v^2; Nose-Hoover's d zeta/dt = (K/K0 - 1)/tau^2 */
+/* dR/dt = sum zeta sum m (v - <v>)^2; Nose-Hoover's d zeta/dt = (K/K0 - 1)/tau^2 in each region */
 static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdot[])
 {
   Thermostat *th = (Thermostat *)term->data;
 
   PetscFunctionBegin;
-  gdot[th->slot_res] = th->zeta * th->mv2;
-  if (th->kind == 2) {
-    PetscReal K0        = 0.5 * sim->dim * th->count * th->kT;
-    gdot[th->slot_zeta] = sim->stage_time < th->until && K0 > 0.0 ? (0.5 * th->mv2 / K0 - 1.0) / (th->tau * th->tau) : 0.0;
+  gdot[th->slot_res] = th->zeta[0] * th->mv2[0];
+  for (PetscInt r = 1; r < th->nreg; r++) gdot[th->slot_res] += th->zeta[r] * th->mv2[r];
+  for (PetscInt r = 0; r < th->nreg && th->kind == 2; r++) {
+    PetscReal K0           = 0.5 * sim->dim * (th->frame ? th->count[r] - 1.0 : th->count[r]) * th->kT[r];
+    gdot[th->slot_zeta[r]] = sim->stage_time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -158,8 +209,12 @@ static PetscErrorCode ThermostatView(SpamTerm term, SpamSim sim, PetscViewer vie
       PetscCall(PetscStrlcat(types, sim->rules.name[t], sizeof(types)));
     }
   PetscCall(PetscViewerASCIIPrintf(viewer, "thermostat %s on %s", ThermostatKinds[th->kind], types));
-  if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", kT %g, tau %g", (double)th->kT, (double)th->tau));
-  if (th->has_region) PetscCall(PetscViewerASCIIPrintf(viewer, ", %g <= y < %g", (double)th->region[0], (double)th->region[1]));
+  if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", tau %g", (double)th->tau));
+  for (PetscInt r = 0; r < th->nreg; r++) {
+    if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", kT %g", (double)th->kT[r]));
+    if (th->has_region) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%g <= y < %g", th->kind == 2 ? " at " : ", ", (double)th->region[2 * r], (double)th->region[2 * r + 1]));
+  }
+  if (th->frame) PetscCall(PetscViewerASCIIPrintf(viewer, ", velocities relative to each region's mean"));
   if (th->until < PETSC_MAX_REAL) PetscCall(PetscViewerASCIIPrintf(viewer, ", until t = %g", (double)th->until));
   PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
   PetscFunctionReturn(0);
@@ -171,7 +226,8 @@ PetscErrorCode SpamTermCreate_Thermostat(SpamTerm term)
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&th));
-  th->kT                   = 1.0;
+  th->kT[0]                = 1.0;
+  th->nreg                 = 1;
   th->tau                  = 1.0;
   th->until                = PETSC_MAX_REAL;
   term->data               = th;
