@@ -170,6 +170,11 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
       if (sim->has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
     }
   }
+  for (PetscInt k = 0; k < sim->nglobal_slots && sim->ncarrier_local; k++) { /* a thermostat's reservoir, the heat its friction took, counts with the bulk */
+    PetscBool same;
+    PetscCall(PetscStrcmp(sim->global_names[k], "thermostat_reservoir", &same));
+    if (same) loc[2 * G + G * dim + 1] += u[sim->nown * bs + k];
+  }
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   if (sim->has_atoms) { /* the bulk's energy holds the pair potential, of atom-wall pairs too (walls book no share) */
     PetscReal epair, eterms;

@@ -9,7 +9,10 @@
    own, with its own zeta and kT (-spam_thermostat_T kT0,kT1,...; one value serves every slab): a channel's two
    walls at two temperatures. With -spam_thermostat_frame region the velocities are taken relative to each slab's
    mean, v_i - <v>, so the friction conserves each slab's momentum (a sheared fluid's streaming is neither heat nor
-   dragged; K0 counts d (N - 1) degrees of freedom). The friction acts while t < -spam_thermostat_until
+   dragged; K0 counts d (N - 1) degrees of freedom). -spam_thermostat_ramp l > 0 fades the friction in over a
+   width l inside each slab's edges, dv_i/dt += -zeta s(y_i) (v_i - <v>) with s rising from 0 to 1 as 6u^5 - 15u^4
+   + 10u^3 (twice differentiable) and <v>, K and N weighted by s: a particle crossing an edge then makes no jump in
+   the rates, which RK4 would integrate to first order only (the energy balance's error). The friction acts while t < -spam_thermostat_until
    (default: always); after it zeta = 0 and the run is Newtonian. The heat the friction takes out, the reservoir
    energy R with dR/dt = sum zeta sum m_i (v_i - <v>)^2 = 2 zeta K, is a second global slot, integrated by the TS
    with the state: E + R is conserved to the integrator's accuracy (the summary's thermostat_conserved_drift_rel; R
@@ -29,9 +32,10 @@ typedef struct {
   PetscReal region[2 * SPAM_THERMOSTAT_MAX_REGIONS];
   PetscInt  nreg; /* reservoirs: the slabs of -spam_thermostat_region, or one of every selected particle */
   PetscBool has_region;
+  PetscReal ramp; /* the width over which each slab's friction fades in (0: a step) */
   PetscInt  slot_zeta[SPAM_THERMOSTAT_MAX_REGIONS], slot_res;
-  /* at the last stage, by region: sum m (v - <v>)^2, the number of thermostatted particles, zeta, <v> */
-  PetscReal mv2[SPAM_THERMOSTAT_MAX_REGIONS], count[SPAM_THERMOSTAT_MAX_REGIONS], zeta[SPAM_THERMOSTAT_MAX_REGIONS], vbar[SPAM_THERMOSTAT_MAX_REGIONS][3];
+  /* at the last stage, by region: sum s m (v - <v>)^2, the degrees of freedom per dimension, zeta, <v> */
+  PetscReal mv2[SPAM_THERMOSTAT_MAX_REGIONS], count[SPAM_THERMOSTAT_MAX_REGIONS], zeta[SPAM_THERMOSTAT_MAX_REGIONS], vbar[SPAM_THERMOSTAT_MAX_REGIONS][4]; /* [3]: the mean's degrees of freedom */
 } Thermostat;
 
 static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
@@ -73,6 +77,11 @@ static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, Petsc
     for (PetscInt q = 0; q < r; q++)
       PetscCheck(th->region[2 * r] >= th->region[2 * q + 1] || th->region[2 * r + 1] <= th->region[2 * q], comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_region: regions %" PetscInt_FMT " and %" PetscInt_FMT " overlap", q, r);
   }
+  PetscCall(PetscOptionsReal("-spam_thermostat_ramp", "Width inside each edge of a -spam_thermostat_region slab over which its friction fades in smoothly (0: a step)", "SpamTermCreate_Thermostat", th->ramp, &th->ramp, NULL));
+  PetscCheck(th->ramp >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_ramp must be >= 0, got %g", (double)th->ramp);
+  for (PetscInt r = 0; r < th->nreg && th->has_region; r++)
+    PetscCheck(2.0 * th->ramp <= th->region[2 * r + 1] - th->region[2 * r], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_ramp %g is wider than half the slab %g,%g of -spam_thermostat_region", (double)th->ramp, (double)th->region[2 * r],
+               (double)th->region[2 * r + 1]);
   PetscCheck(nT == 1 || nT == th->nreg, comm, PETSC_ERR_ARG_WRONG, "-spam_thermostat_T takes one kT or one per region of -spam_thermostat_region (%" PetscInt_FMT "), got %" PetscInt_FMT, th->nreg, nT);
   for (PetscInt r = nT; r < th->nreg; r++) th->kT[r] = th->kT[0];
   for (PetscInt r = 0; r < th->nreg; r++) PetscCheck(!th->kind || th->kT[r] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_thermostat_T must be positive, got %g", (double)th->kT[r]);
@@ -98,17 +107,22 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
   PetscFunctionReturn(0);
 }
 
-/* The reservoir of particle i, or -1 if it is not thermostatted */
-static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i)
+/* The reservoir of particle i, or -1 if it is not thermostatted, and its weight s in it (1 off the ramps) */
+static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i, PetscReal *s)
 {
   PetscInt t = sim->ptype[i];
 
+  *s = 1.0;
   if (t < 0 || t >= sim->rules.ntypes) return -1;
   if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return -1;
   if (th->has_region) {
     PetscReal y = sim->rec[i * sim->nvar + 1];
     for (PetscInt r = 0; r < th->nreg; r++)
-      if (y >= th->region[2 * r] && y < th->region[2 * r + 1]) return r;
+      if (y >= th->region[2 * r] && y < th->region[2 * r + 1]) {
+        PetscReal u = th->ramp > 0.0 ? PetscMin(y - th->region[2 * r], th->region[2 * r + 1] - y) / th->ramp : 1.0;
+        if (u < 1.0) *s = u * u * u * (10.0 + u * (6.0 * u - 15.0));
+        return *s > 0.0 ? r : -1;
+      }
     return -1;
   }
   return 0;
@@ -123,40 +137,43 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
 
   PetscFunctionBegin;
   for (PetscInt r = 0; r < nreg; r++)
-    for (PetscInt d = 0; d < 3; d++) th->vbar[r][d] = 0.0;
+    for (PetscInt d = 0; d < 4; d++) th->vbar[r][d] = 0.0;
   if (th->frame) { /* each region's mean velocity first: the friction acts on the velocities relative to it */
-    PetscReal mom[4 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, gmom[4 * SPAM_THERMOSTAT_MAX_REGIONS];
+    PetscReal mom[5 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, gmom[5 * SPAM_THERMOSTAT_MAX_REGIONS];
     for (PetscInt i = 0; i < sim->nown; i++) {
       const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
-      PetscInt         r = Selected(th, sim, i);
-      PetscReal        m;
+      PetscReal        m, s;
+      PetscInt         r = Selected(th, sim, i, &s);
       if (r < 0) continue;
-      m = sim->type_mass[sim->ptype[i]];
-      for (PetscInt d = 0; d < dim; d++) mom[4 * r + d] += m * v[d];
-      mom[4 * r + 3] += m;
+      m = s * sim->type_mass[sim->ptype[i]];
+      for (PetscInt d = 0; d < dim; d++) mom[5 * r + d] += m * v[d];
+      mom[5 * r + 3] += m;
+      mom[5 * r + 4] += s * m; /* sum s^2 m: the weighted mean's own degrees of freedom */
     }
-    PetscCall(MPIU_Allreduce(mom, gmom, 4 * nreg, MPIU_REAL, MPIU_SUM, comm));
-    for (PetscInt r = 0; r < nreg; r++)
-      for (PetscInt d = 0; d < dim && gmom[4 * r + 3] > 0.0; d++) th->vbar[r][d] = gmom[4 * r + d] / gmom[4 * r + 3];
+    PetscCall(MPIU_Allreduce(mom, gmom, 5 * nreg, MPIU_REAL, MPIU_SUM, comm));
+    for (PetscInt r = 0; r < nreg; r++) {
+      for (PetscInt d = 0; d < dim && gmom[5 * r + 3] > 0.0; d++) th->vbar[r][d] = gmom[5 * r + d] / gmom[5 * r + 3];
+      th->vbar[r][3] = gmom[5 * r + 3] > 0.0 ? gmom[5 * r + 4] / gmom[5 * r + 3] : 0.0;
+    }
   }
   for (PetscInt i = 0; i < sim->nown; i++) {
     const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
-    PetscInt         r = Selected(th, sim, i);
-    PetscReal        m;
+    PetscReal        m, s;
+    PetscInt         r = Selected(th, sim, i, &s);
     if (r < 0) continue;
-    m = sim->type_mass[sim->ptype[i]];
+    m = s * sim->type_mass[sim->ptype[i]];
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal c = v[d] - th->vbar[r][d];
       loc[r] += m * c * c;
       loc[nm + r] += m * a[d] * c;
     }
-    loc[2 * nm + r] += 1.0;
+    loc[2 * nm + r] += s;
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3 * nm, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt r = 0; r < nreg; r++) {
     PetscReal zeta;
     th->mv2[r]   = glob[r];
-    th->count[r] = glob[2 * nm + r];
+    th->count[r] = glob[2 * nm + r] - th->vbar[r][3];
     if (sim->stage_time >= th->until) zeta = 0.0;
     else if (th->kind == 1) zeta = glob[r] > 0.0 ? glob[nm + r] / glob[r] : 0.0;
     else zeta = sim->gslot[th->slot_zeta[r]];
@@ -164,9 +181,10 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
   }
   for (PetscInt i = 0; i < sim->nown; i++) {
     const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
-    PetscInt         r = Selected(th, sim, i);
+    PetscReal        s;
+    PetscInt         r = Selected(th, sim, i, &s);
     if (r < 0 || th->zeta[r] == 0.0) continue;
-    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] -= th->zeta[r] * (v[d] - th->vbar[r][d]);
+    for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] -= s * th->zeta[r] * (v[d] - th->vbar[r][d]);
   }
   PetscFunctionReturn(0);
 }
@@ -180,7 +198,7 @@ static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdo
   gdot[th->slot_res] = th->zeta[0] * th->mv2[0];
   for (PetscInt r = 1; r < th->nreg; r++) gdot[th->slot_res] += th->zeta[r] * th->mv2[r];
   for (PetscInt r = 0; r < th->nreg && th->kind == 2; r++) {
-    PetscReal K0           = 0.5 * sim->dim * (th->frame ? th->count[r] - 1.0 : th->count[r]) * th->kT[r];
+    PetscReal K0           = 0.5 * sim->dim * th->count[r] * th->kT[r];
     gdot[th->slot_zeta[r]] = sim->stage_time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
   }
   PetscFunctionReturn(0);
@@ -214,6 +232,7 @@ static PetscErrorCode ThermostatView(SpamTerm term, SpamSim sim, PetscViewer vie
     if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", kT %g", (double)th->kT[r]));
     if (th->has_region) PetscCall(PetscViewerASCIIPrintf(viewer, "%s%g <= y < %g", th->kind == 2 ? " at " : ", ", (double)th->region[2 * r], (double)th->region[2 * r + 1]));
   }
+  if (th->ramp > 0.0) PetscCall(PetscViewerASCIIPrintf(viewer, ", fading in over %g", (double)th->ramp));
   if (th->frame) PetscCall(PetscViewerASCIIPrintf(viewer, ", velocities relative to each region's mean"));
   if (th->until < PETSC_MAX_REAL) PetscCall(PetscViewerASCIIPrintf(viewer, ", until t = %g", (double)th->until));
   PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
