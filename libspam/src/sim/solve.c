@@ -50,8 +50,11 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
     if (!fixed && attempt >= 2) dt0 *= 0.5;
     if (attempt) {
       PetscReal *u;
+      /* the whole local state as saved (no rebuild since): the particles and the global slots' carrier
+         records (a thermostat's zeta and reservoir), which would otherwise keep the rejected step's values */
+      PetscCall(VecGetLocalSize(sim->X, &nloc));
       PetscCall(VecGetArray(sim->X, &u));
-      PetscCall(PetscArraycpy(u, sim->uprev, sim->nown * sim->nstate));
+      PetscCall(PetscArraycpy(u, sim->uprev, nloc));
       PetscCall(VecRestoreArray(sim->X, &u));
       PetscCall(TSSetTime(sim->ts, t0));
       PetscCall(TSSetStepNumber(sim->ts, step0));
