@@ -52,6 +52,7 @@ from _common import Driver
 FLOWS = {"couette": ("sigma_xy", "wall_momentum_transfer", "ik_momentum_transfer"),
          "heatflow": ("heat_flux", "heat_flux", "ik_heat_flow")}
 PLANES = {"spam_flux_planes": 15, "spam_flux_interfaces": "4.5,10.5", "spam_flux_every": 20, "ts_dt": 0.025}
+DT, DT_MD = 0.025, 0.0075  # the md scenes' step (share/scenes/md_*.opts): the atom:wall quartic is the stiffest pair
 
 
 def main():
@@ -62,9 +63,10 @@ def main():
     runs, parts = {}, {}
     for flow in FLOWS:
         common = {"ts_max_steps": steps[flow], "spam_average_after": after}
+        md_steps = int(round(steps[flow] * DT / DT_MD))  # the same time span
         variants = {"spam": (flow, {**PLANES, **common}),
                     "hybrid": (f"hybrid_{flow}", common),
-                    "md": (f"hybrid_{flow}", {**common, "spam_channel_atom_strip": "-100,100", "spam_wall_n": 288})}
+                    "md": (f"md_{flow}", {**common, "ts_max_steps": md_steps, "spam_flux_every": int(round(20 * DT / DT_MD))})}
         for kind, (scene, opts) in variants.items():
             label = f"{flow}_{kind}"
             with d.simulation(scene, opts, label=label) as sim:
@@ -97,6 +99,25 @@ def report(d, flow, runs, nsig):
                  note="the run stopped as unstable: " + str(s["figures"].get("unstable_why")) if unstable else "")
         d.figure(f"{flow}_{kind}_{ik_name}", value=fig(s, ik_name))
         d.figure(f"{flow}_{kind}_{ik_name}_err", value=fig(s, ik_name + "_err"))
+    # the all-MD run: it holds (no escapes), balances energy with the thermostats' reservoirs and momentum with the
+    # walls, and (Couette) its IK momentum flux between the baths is the walls' transfer
+    d.figure(f"{flow}_md_unstable", value=fig(md, "unstable"), band=(None, 0), note="0: the walls held every atom to the end; 1: the run stopped as unstable")
+    d.figure(f"{flow}_md_energy_accounting_error_rel", value=fig(md, "energy_accounting_error_rel"), band=(None, 1e-5),
+             note="bulk + thermostat reservoirs against the walls' work")
+    d.figure(f"{flow}_md_momentum_balance_error", value=fig(md, "momentum_balance_error"), band=(None, 1e-9),
+             note="the thermostats act on velocities relative to their slab's mean: they move no momentum")
+    if flow == "couette":
+        w, we, ik, ike = fig(md, wall_name), fig(md, wall_name + "_err"), fig(md, ik_name), fig(md, ik_name + "_err")
+        d.figure("couette_md_ik_minus_wall_in_errors", value=abs(ik - w) / math.hypot(we, ike), band=(None, nsig),
+                 note=f"|{ik_name} - {wall_name}| / combined error: {ik:.4g} +- {ike:.2g} against {w:.4g} +- {we:.2g}")
+        d.figure("couette_md_over_spam_momentum_transfer", value=w / fig(sp, wall_name),
+                 note="the atoms' viscosity against the continuum's eta = 1 (slip at the walls in both)")
+    else:
+        d.figure("heatflow_md_over_spam_heat_flow", value=fig(md, ik_name) / fig(sp, ik_name),
+                 note=f"IK heat flow {fig(md, ik_name):.3g} +- {fig(md, ik_name + '_err'):.2g} (baths 1.05 / 0.95) against the all-SPAM {fig(sp, ik_name):.3g}")
+    kTm = listfig(md, "slab_kT_atom")
+    d.figure(f"{flow}_md_atom_kT_mid", value=float(np.nanmean(kTm[3:12])) if kTm.size else float("nan"),
+             note="the atoms' kT between the baths (slabs 3 <= y < 12)")
     # the hybrid's continuity across the interfaces, and its balances
     if flow == "couette":
         j, je = fig(hy, "momentum_flux_jump_rel"), fig(hy, "momentum_flux_jump_rel_err")

@@ -375,6 +375,27 @@ spam_add_test(thermostat_nosehoover_kT 1 check_figures ${DENSE} -spam_thermostat
 spam_add_test(thermostat_nosehoover_n2 2 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-6")
 # by type and region: the atoms of the lower half of a hybrid strip (fluid untouched), E + R to RK4 accuracy
 spam_add_test(thermostat_region 1 check_figures ${P36H} -spam_thermostat nosehoover -spam_thermostat_T 0.02 -spam_thermostat_types atom -spam_thermostat_region 0,6 -ts_dt 0.025 -ts_max_steps 2000 -check "thermostat_conserved_drift_rel<=1e-7")
+# A step redone after a stale neighbour list (-spam_skin 0.05 makes one in these 2000 steps) restores the
+# thermostat's zeta and reservoir with the particles: E + R to 2.5e-7 (1.4e-3 when they kept the rejected step's).
+spam_add_test(thermostat_redo 1 check_figures ${DENSE} -spam_thermostat nosehoover -spam_thermostat_until 1e9 -spam_average_after 1 -ts_max_steps 2000 -spam_skin 0.05 -check "thermostat_conserved_drift_rel<=1e-6")
+# The all-MD channels (share/scenes/md_couette.opts, md_heatflow.opts): the atom:wall quartic holds every atom, two
+# Nose-Hoover baths in slabs at the walls (kT 1.05 and 0.95, fading in over one unit, velocities relative to each
+# slab's mean) take the heat; over t = 15 the bulk's energy with the reservoir balances the walls' work to 1e-5
+# (3e-7 measured) and the momentum balance holds to rounding (the baths move no momentum; with
+# -spam_thermostat_frame lab the friction drags the sheared slabs: 3.5). 2 ranks give the serial state to rounding.
+set(MDHEAT -options_file ${SPAM_SCENES}/md_heatflow.opts -spam_average_after 5)
+set(MDCOU -options_file ${SPAM_SCENES}/md_couette.opts -spam_average_after 5)
+spam_add_test(md_channel_heatflow 1 check_figures ${MDHEAT} -ts_max_steps 2000 -check "unstable<=0,energy_accounting_error_rel<=1e-5,momentum_balance_error<=1e-9,thermostat_conserved_drift_rel<=1e-5")
+spam_add_test(md_channel_couette 1 check_figures ${MDCOU} -ts_max_steps 2000 -check "unstable<=0,energy_accounting_error_rel<=1e-5,momentum_balance_error<=1e-9,wall_momentum_transfer>=0")
+spam_add_test(md_channel_state 1 test_regression ${MDCOU} -steps 300 -write ${CMAKE_CURRENT_BINARY_DIR}/md_channel.state)
+set_tests_properties(md_channel_state PROPERTIES FIXTURES_SETUP md_channel)
+spam_add_test(md_channel_n2 2 test_regression ${MDCOU} -steps 300 -rtol 1e-10 -compare ${CMAKE_CURRENT_BINARY_DIR}/md_channel.state)
+set_tests_properties(md_channel_n2 PROPERTIES FIXTURES_REQUIRED md_channel)
+spam_bad(thermostat_region_pairs "-spam_thermostat_region takes pairs y0,y1[,y2,y3,...]" -spam_thermostat isokinetic -spam_thermostat_region 0,1,2)
+spam_bad(thermostat_region_overlap "-spam_thermostat_region: regions 0 and 1 overlap" -spam_thermostat isokinetic -spam_thermostat_region 0,2,1,3)
+spam_bad(thermostat_T_count "-spam_thermostat_T takes one kT or one per region of -spam_thermostat_region (2), got 3" -spam_thermostat nosehoover -spam_thermostat_region 0,1,2,3 -spam_thermostat_T 1,1,1)
+spam_bad(thermostat_ramp "-spam_thermostat_ramp 1. is wider than half the slab 0.,1." -spam_thermostat isokinetic -spam_thermostat_region 0,1 -spam_thermostat_ramp 1)
+spam_bad(thermostat_frame "-spam_thermostat_frame" -spam_thermostat isokinetic -spam_thermostat_frame wall)
 spam_bad(thermostat_kind "-spam_thermostat" -spam_thermostat berendsen)
 spam_bad(thermostat_types "-spam_thermostat_types: unknown particle type 'gas' (the types of -spam_types are fluid, atom, wall)" -spam_thermostat isokinetic -spam_thermostat_types atom,gas)
 spam_bad(thermostat_tau "-spam_thermostat_tau must be positive" -spam_thermostat nosehoover -spam_thermostat_tau 0)
