@@ -8,10 +8,20 @@ of the same mass (phi = 5 w, the continuum's range), RK4 dt = 0.025. Each flow r
 geometry, planes and step:
   spam    all smoothed particles (the base scene with the same planes)
   hybrid  the strip of atoms
-  md      every bulk particle an atom (walls 288 a row): with this potential the atoms heat up (kT ~ 4 within
-          t = 1, the walls' potential energy released) and leave through the walls within ~100 steps, so the
-          run stops as unstable and its figures are null; a working all-MD channel needs a stiffer wall
-          potential than the one potential the rule table gives every md pair (left undone)
+  md      every bulk particle an atom: share/scenes/md_couette.opts and md_heatflow.opts (which state the
+          choices), options only; the thermostat grew what a channel needs (several slabs, each its own bath
+          with its own kT, -spam_thermostat_frame region, -spam_thermostat_ramp). Atoms interact by the hybrid strip's
+          phi = 5 w; atom:wall pairs by their own quartic (eps 0.3, sigma 1) on wall rows of 24 one unit apart,
+          a barrier of 19 kT that holds the atoms and a corrugation that grips them (the one potential every
+          md pair got before, phi = 5 w on rows of 288, released its energy at the start, kT ~ 4 within t = 1,
+          and the atoms left through the walls within ~100 steps). The walls are rigid prescribed lattices: an
+          atom's collision with them is elastic in the wall's frame, so they move momentum but no heat, and
+          their temperatures reach the atoms only through Nose-Hoover baths on the atoms of a slab at each wall
+          (-1 <= y < 2 and 13 <= y < 16; kT 1, or 1.05 and 0.95 in the heat flow; tau 0.5), with velocities
+          relative to each slab's mean (so the baths move no momentum: the walls take it all) and a friction
+          fading in over one unit inside the slab's edges (a step makes RK4's energy balance first order in
+          dt). RK4 dt = 0.0075 (the atom:wall quartic is the stiffest pair) over the same time spans. The walls'
+          heat_flux is zero by construction; the heat flows from bath to bath and ik_heat_flow measures it.
 The IK fluxes (monitor/fluxes.c) on 15 planes y = 0.5, 1.5, ..., 14.5, two of them the interfaces: pair forces and
 powers of the pairs straddling each plane plus the kinetic part of its unit slab, time-averaged from
 -spam_average_after with errors from their autocorrelation times.
@@ -26,13 +36,21 @@ Figures and bands:
              all-SPAM heat flux per width (the hybrid's own mean is nearly zero, see below)          <= 0.05
              (full run only)
              momentum_balance_error <= 1e-9; energy_accounting_error_rel <= 1e-5
+  md runs:   unstable = 0 (every atom held); energy_accounting_error_rel (the bulk with the baths' reservoir
+             against the walls' work) <= 1e-5; momentum_balance_error <= 1e-9; Couette: the IK momentum
+             transfer minus the walls', in combined errors                                           |.| <= 3 (4)
   reported:  the hybrid's and the md run's momentum transfer and heat flow beside the all-SPAM ones,
              the atoms' and the fluid's kT in the strip and beside it
 What the seed's coupling gives (stated, not hidden): the atoms feel the smoothed particles' positions only, never
 their temperature, so their thermal motion drains into the continuum's internal energy with no way back; the strip
 cools to kT ~ 1e-2 under shear and ~ 1e-6 without (a soft solid), its Couette shear stress is a third of the
 continuum's, and it passes almost no heat: flux continuity holds because energy and momentum are conserved pair by
-pair, not because the strip transports like the fluid.
+pair, not because the strip transports like the fluid. The all-MD runs (full: t = 800 and 600) are a fluid at kT
+0.98 (Couette) and 0.93 (heat flow) between the baths that transports both: momentum transfer 0.89 +- 0.07 (IK
+0.87 +- 0.06), 0.68 of the all-SPAM 1.32 (the atoms slip at the walls: vx ~ -+0.35 beside walls at -+0.5), and a
+heat flow of 0.27 +- 0.11 from bath to bath, 2.5 times the continuum's 0.109; energy balanced to 8e-6, momentum
+to 5e-11. So the hybrid's starved strip is the coupling's doing, not the atoms': on their own, between baths, the
+same atoms conduct and shear.
 
 Full: Couette 32,000 steps (t = 800), heat flow 24,000 (t = 600), averages from t = 200. --quick: 4,000 steps each,
 averages from t = 40.
