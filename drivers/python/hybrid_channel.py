@@ -8,10 +8,20 @@ of the same mass (phi = 5 w, the continuum's range), RK4 dt = 0.025. Each flow r
 geometry, planes and step:
   spam    all smoothed particles (the base scene with the same planes)
   hybrid  the strip of atoms
-  md      every bulk particle an atom (walls 288 a row): with this potential the atoms heat up (kT ~ 4 within
-          t = 1, the walls' potential energy released) and leave through the walls within ~100 steps, so the
-          run stops as unstable and its figures are null; a working all-MD channel needs a stiffer wall
-          potential than the one potential the rule table gives every md pair (left undone)
+  md      every bulk particle an atom: share/scenes/md_couette.opts and md_heatflow.opts (which state the
+          choices), options only; the thermostat grew what a channel needs (several slabs, each its own bath
+          with its own kT, -spam_thermostat_frame region, -spam_thermostat_ramp). Atoms interact by the hybrid strip's
+          phi = 5 w; atom:wall pairs by their own quartic (eps 0.3, sigma 1) on wall rows of 24 one unit apart,
+          a barrier of 19 kT that holds the atoms and a corrugation that grips them (the one potential every
+          md pair got before, phi = 5 w on rows of 288, released its energy at the start, kT ~ 4 within t = 1,
+          and the atoms left through the walls within ~100 steps). The walls are rigid prescribed lattices: an
+          atom's collision with them is elastic in the wall's frame, so they move momentum but no heat, and
+          their temperatures reach the atoms only through Nose-Hoover baths on the atoms of a slab at each wall
+          (-1 <= y < 2 and 13 <= y < 16; kT 1, or 1.05 and 0.95 in the heat flow; tau 0.5), with velocities
+          relative to each slab's mean (so the baths move no momentum: the walls take it all) and a friction
+          fading in over one unit inside the slab's edges (a step makes RK4's energy balance first order in
+          dt). RK4 dt = 0.0075 (the atom:wall quartic is the stiffest pair) over the same time spans. The walls'
+          heat_flux is zero by construction; the heat flows from bath to bath and ik_heat_flow measures it.
 The IK fluxes (monitor/fluxes.c) on 15 planes y = 0.5, 1.5, ..., 14.5, two of them the interfaces: pair forces and
 powers of the pairs straddling each plane plus the kinetic part of its unit slab, time-averaged from
 -spam_average_after with errors from their autocorrelation times.
@@ -26,13 +36,21 @@ Figures and bands:
              all-SPAM heat flux per width (the hybrid's own mean is nearly zero, see below)          <= 0.05
              (full run only)
              momentum_balance_error <= 1e-9; energy_accounting_error_rel <= 1e-5
+  md runs:   unstable = 0 (every atom held); energy_accounting_error_rel (the bulk with the baths' reservoir
+             against the walls' work) <= 1e-5; momentum_balance_error <= 1e-9; Couette: the IK momentum
+             transfer minus the walls', in combined errors                                           |.| <= 3 (4)
   reported:  the hybrid's and the md run's momentum transfer and heat flow beside the all-SPAM ones,
              the atoms' and the fluid's kT in the strip and beside it
 What the seed's coupling gives (stated, not hidden): the atoms feel the smoothed particles' positions only, never
 their temperature, so their thermal motion drains into the continuum's internal energy with no way back; the strip
 cools to kT ~ 1e-2 under shear and ~ 1e-6 without (a soft solid), its Couette shear stress is a third of the
 continuum's, and it passes almost no heat: flux continuity holds because energy and momentum are conserved pair by
-pair, not because the strip transports like the fluid.
+pair, not because the strip transports like the fluid. The all-MD runs (full: t = 800 and 600) are a fluid at kT
+0.98 (Couette) and 0.93 (heat flow) between the baths that transports both: momentum transfer 0.89 +- 0.07 (IK
+0.87 +- 0.06), 0.68 of the all-SPAM 1.32 (the atoms slip at the walls: vx ~ -+0.35 beside walls at -+0.5), and a
+heat flow of 0.27 +- 0.11 from bath to bath, 2.5 times the continuum's 0.109; energy balanced to 8e-6, momentum
+to 5e-11. So the hybrid's starved strip is the coupling's doing, not the atoms': on their own, between baths, the
+same atoms conduct and shear.
 
 Full: Couette 32,000 steps (t = 800), heat flow 24,000 (t = 600), averages from t = 200. --quick: 4,000 steps each,
 averages from t = 40.
@@ -52,6 +70,7 @@ from _common import Driver
 FLOWS = {"couette": ("sigma_xy", "wall_momentum_transfer", "ik_momentum_transfer"),
          "heatflow": ("heat_flux", "heat_flux", "ik_heat_flow")}
 PLANES = {"spam_flux_planes": 15, "spam_flux_interfaces": "4.5,10.5", "spam_flux_every": 20, "ts_dt": 0.025}
+DT, DT_MD = 0.025, 0.0075  # the md scenes' step (share/scenes/md_*.opts): the atom:wall quartic is the stiffest pair
 
 
 def main():
@@ -62,9 +81,10 @@ def main():
     runs, parts = {}, {}
     for flow in FLOWS:
         common = {"ts_max_steps": steps[flow], "spam_average_after": after}
+        md_steps = int(round(steps[flow] * DT / DT_MD))  # the same time span
         variants = {"spam": (flow, {**PLANES, **common}),
                     "hybrid": (f"hybrid_{flow}", common),
-                    "md": (f"hybrid_{flow}", {**common, "spam_channel_atom_strip": "-100,100", "spam_wall_n": 288})}
+                    "md": (f"md_{flow}", {**common, "ts_max_steps": md_steps, "spam_flux_every": int(round(20 * DT / DT_MD))})}
         for kind, (scene, opts) in variants.items():
             label = f"{flow}_{kind}"
             with d.simulation(scene, opts, label=label) as sim:
@@ -97,6 +117,25 @@ def report(d, flow, runs, nsig):
                  note="the run stopped as unstable: " + str(s["figures"].get("unstable_why")) if unstable else "")
         d.figure(f"{flow}_{kind}_{ik_name}", value=fig(s, ik_name))
         d.figure(f"{flow}_{kind}_{ik_name}_err", value=fig(s, ik_name + "_err"))
+    # the all-MD run: it holds (no escapes), balances energy with the thermostats' reservoirs and momentum with the
+    # walls, and (Couette) its IK momentum flux between the baths is the walls' transfer
+    d.figure(f"{flow}_md_unstable", value=fig(md, "unstable"), band=(None, 0), note="0: the walls held every atom to the end; 1: the run stopped as unstable")
+    d.figure(f"{flow}_md_energy_accounting_error_rel", value=fig(md, "energy_accounting_error_rel"), band=(None, 1e-5),
+             note="bulk + thermostat reservoirs against the walls' work")
+    d.figure(f"{flow}_md_momentum_balance_error", value=fig(md, "momentum_balance_error"), band=(None, 1e-9),
+             note="the thermostats act on velocities relative to their slab's mean: they move no momentum")
+    if flow == "couette":
+        w, we, ik, ike = fig(md, wall_name), fig(md, wall_name + "_err"), fig(md, ik_name), fig(md, ik_name + "_err")
+        d.figure("couette_md_ik_minus_wall_in_errors", value=abs(ik - w) / math.hypot(we, ike), band=(None, nsig),
+                 note=f"|{ik_name} - {wall_name}| / combined error: {ik:.4g} +- {ike:.2g} against {w:.4g} +- {we:.2g}")
+        d.figure("couette_md_over_spam_momentum_transfer", value=w / fig(sp, wall_name),
+                 note="the atoms' viscosity against the continuum's eta = 1 (slip at the walls in both)")
+    else:
+        d.figure("heatflow_md_over_spam_heat_flow", value=fig(md, ik_name) / fig(sp, ik_name),
+                 note=f"IK heat flow {fig(md, ik_name):.3g} +- {fig(md, ik_name + '_err'):.2g} (baths 1.05 / 0.95) against the all-SPAM {fig(sp, ik_name):.3g}")
+    kTm = listfig(md, "slab_kT_atom")
+    d.figure(f"{flow}_md_atom_kT_mid", value=float(np.nanmean(kTm[3:12])) if kTm.size else float("nan"),
+             note="the atoms' kT between the baths (slabs 3 <= y < 12)")
     # the hybrid's continuity across the interfaces, and its balances
     if flow == "couette":
         j, je = fig(hy, "momentum_flux_jump_rel"), fig(hy, "momentum_flux_jump_rel_err")
