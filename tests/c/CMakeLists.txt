@@ -517,6 +517,7 @@ spam_bad_restart(slots "ckpt_p36.h5 holds 5 state slots per particle, this run h
 spam_bad_restart(integrator "was written with -ts_type rk -ts_rk_type 4, this run has -ts_type rk -ts_rk_type 5dp" ckpt_p36.h5 -ts_rk_type 5dp)
 spam_bad_restart(count "was written by a run with a particle count 36, this run has 42" ckpt_p36.h5 -spam_lattice_n 6,7)
 spam_bad_restart(eos "was written with -spam_eos ideal, this run has -spam_eos tait" ckpt_p36.h5 -spam_eos tait)
+spam_bad_restart(types "was written with -spam_types fluid, atom, wall, this run has -spam_types fluid, atom, wall, argon" ckpt_p36.h5 -spam_types fluid,atom,wall,argon -spam_type_argon_class atom)
 spam_bad_restart(twin "-spam_checkpoint and -spam_restart do not carry the twin" ckpt_p36.h5 -spam_twin chaos)
 spam_bad(checkpoint_every "-spam_checkpoint_every 5 needs the file to write: -spam_checkpoint FILE.h5" -spam_checkpoint_every 5)
 spam_bad(checkpoint_dir "Cannot write the checkpoint -spam_checkpoint /nonexistent/c.h5" -spam_checkpoint /nonexistent/c.h5 -spam_checkpoint_every 5)

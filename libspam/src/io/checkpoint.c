@@ -164,6 +164,11 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(AttrString(f, "potential", sim->potential_type));
   PetscCall(AttrString(f, "model", model));
   PetscCall(AttrString(f, "ts_type", tstype));
+  {
+    char types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
+    PetscCall(SpamRuleTableTypeList(&sim->rules, types, sizeof(types)));
+    PetscCall(AttrString(f, "types", types));
+  }
   PetscCall(AttrString(f, "ts_adapt", adtype ? adtype : ""));
   PetscCall(AttrNumber(f, "dim", H5T_STD_I32LE, H5T_NATIVE_INT, &idim));
   PetscCall(AttrNumber(f, "nstate", H5T_STD_I32LE, H5T_NATIVE_INT, &inst));
@@ -458,6 +463,17 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(CheckSame(f, file, "eos", "-spam_eos", sim->eos_type));
   PetscCall(CheckSame(f, file, "potential", "-spam_potential", sim->potential_type));
   PetscCall(CheckSame(f, file, "model", "-spam_model", model));
+  { /* the particles' type numbers mean the same types (-spam_types); a checkpoint of before the attribute has the built-in three */
+    char types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)], *theirs;
+    PetscCall(SpamRuleTableTypeList(&sim->rules, types, sizeof(types)));
+    PetscCall(ReadString(f, "types", &theirs));
+    if (theirs) {
+      PetscCall(PetscFree(theirs));
+      PetscCall(CheckSame(f, file, "types", "-spam_types", types));
+    } else {
+      PetscCheck(sim->rules.ntypes == SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with the built-in types, this run has -spam_types %s: restart with the options of the run that wrote it", file, types);
+    }
+  }
   PetscCall(IntegratorName(sim->ts, tstype, sizeof(tstype)));
   PetscCall(CheckSame(f, file, "ts_type", "-ts_type", tstype));
   PetscCall(TSGetAdapt(sim->ts, &adapt));
