@@ -109,6 +109,36 @@ def rows(E, F):
          f"the atoms' kinetic energy decays at {g(hyb['atom_kinetic_decay_rate'], 2)} per unit time",
          "E conserved; the atoms' kinetic energy drains into the continuum",
          "the seed's unphysical feature, measured: the atoms have no internal energy to hold what the continuum's viscosity takes"),
+        ("binary_md", "a binary MD mixture by options alone: atoms and a user-named species argon (mass 2, own quartic sigmas), "
+         "12 x 12 square lattice, RK4 dt = 0.001 (2, 10)",
+         f"{run(F, 'binary_md', 'energy_drift_rel', 'energy drift')}; {run(F, 'binary_md', 'momentum_max', 'momentum')}; "
+         f"private kT {g(F['binary_md']['figures']['atom_private_kT'], 3)} against kinetic {g(F['binary_md']['figures']['atom_kinetic_kT'], 3)}",
+         "E and momentum conserved; section 10's private kT = the kinetic one",
+         "swapping the species' labels gives the same state bit for bit (ctest types_binary_md_swap)"),
+        ("hybrid_couette", "the Couette channel with four rows of atoms (phi = 5 w) across the middle, RK4 dt = 0.025 (6.2, 10)",
+         f"{run(F, 'hybrid_couette', 'wall_momentum_transfer', 'wall momentum transfer')} ± {g(F['hybrid_couette']['figures']['wall_momentum_transfer_err'], 2)}, "
+         f"Irving-Kirkwood {g(F['hybrid_couette']['figures']['ik_momentum_transfer'])} ± {g(F['hybrid_couette']['figures']['ik_momentum_transfer_err'], 2)}; "
+         f"flux jump at the interfaces {g(F['hybrid_couette']['figures']['momentum_flux_jump_rel'], 2)} ± {g(F['hybrid_couette']['figures']['momentum_flux_jump_rel_err'], 2)}; "
+         f"atoms' kT {g(F['hybrid_couette']['figures']['atom_kinetic_kT'], 2)}",
+         "continuous fluxes; all-SPAM 1.22 (`couette.opts`)",
+         "the seed's coupling: the atoms feel the smoothed particles' positions, never their temperature, so the strip cools "
+         "and shears like a soft solid (drivers/python/hybrid_channel.py)"),
+        ("hybrid_heatflow", "the heat-flow channel with the same strip (6.2, 10)",
+         f"heat flux {g(F['hybrid_heatflow']['figures']['heat_flux'], 2)}; atoms' kT {g(F['hybrid_heatflow']['figures']['atom_kinetic_kT'], 2)}",
+         "continuous fluxes; all-SPAM 0.108 (`heatflow.opts`)",
+         "the strip freezes (kT ~ 1e-6) and passes almost no heat: continuity holds only because the flux is nearly zero"),
+        ("md_couette", "the Couette channel all MD: every bulk site an atom, a stiff atom:wall quartic, Nose-Hoover baths in a slab "
+         "at each wall (region frame, ramped edges), RK4 dt = 0.0075",
+         f"{run(F, 'md_couette', 'wall_momentum_transfer', 'wall momentum transfer')} ± {g(F['md_couette']['figures']['wall_momentum_transfer_err'], 2)}, "
+         f"Irving-Kirkwood {g(F['md_couette']['figures']['ik_momentum_transfer'])} ± {g(F['md_couette']['figures']['ik_momentum_transfer_err'], 2)}; "
+         f"{run(F, 'md_couette', 'energy_accounting_error_rel', 'energy accounting')}",
+         "all-SPAM 1.22",
+         "the same atoms do shear between baths; they slip at the walls (vx ~ ±0.35 beside walls at ±0.5)"),
+        ("md_heatflow", "the heat-flow channel all MD, baths at kT 1.05 and 0.95",
+         f"Irving-Kirkwood heat flow {g(F['md_heatflow']['figures']['ik_heat_flow'], 2)} ± {g(F['md_heatflow']['figures']['ik_heat_flow_err'], 2)}; "
+         f"{run(F, 'md_heatflow', 'energy_accounting_error_rel', 'energy accounting')}",
+         "all-SPAM 0.109 (x width)",
+         "the atoms conduct (2.5 times the continuum's flow): the hybrid strip's freeze is the coupling's doing"),
         ("tait_wave", "standing sound wave in a Tait liquid (c0 = 10), 1D lattice of 128, Lucy h = 2.5, RK4",
          f"{run(F, 'tait_wave', 'energy_drift_rel', 'energy drift')}; omega/k against SPH's discrete dispersion: `ctest -R sound_wave`",
          "sqrt(dP/drho) = 10", ""),
