@@ -147,11 +147,7 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
       if (fixed) { /* equal intervals: what the statistics module assumes */
         SpamStatsOptions opt;
         PetscReal        dt;
-        PetscCall(TSGetTimeStep(sim->ts, &dt));
-        PetscCall(SpamStatsOptionsDefault(&opt));
-        opt.t0    = o->t;
-        opt.t_min = sim->average_after;
-        opt.start = SPAM_STATS_START_MSER; /* from the data, at or after -spam_average_after */
+        PetscCall(SpamMonitorStatsOptions(sim, o->t, SPAM_STATS_START_MSER, &opt, &dt)); /* from the data, at or after -spam_average_after */
         PetscCall(SpamStatsCreate(dt, &opt, &s->ustats));
       }
     }

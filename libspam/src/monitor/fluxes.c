@@ -109,11 +109,7 @@ static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], 
       if (PetscAbsReal(fx->y[k] - fx->yiface[q]) < PetscAbsReal(fx->y[best] - fx->yiface[q])) best = k;
     fx->iface[q] = best;
   }
-  PetscCall(TSGetTimeStep(sim->ts, &dt));
-  PetscCall(SpamStatsOptionsDefault(&opt));
-  opt.t0    = t;
-  opt.t_min = sim->average_after;
-  opt.start = SPAM_STATS_START_FIXED;
+  PetscCall(SpamMonitorStatsOptions(sim, t, SPAM_STATS_START_FIXED, &opt, &dt));
   for (PetscInt k = 0; k < fx->nplanes * FX_N; k++) PetscCall(SpamStatsCreate(fx->every * dt, &opt, &fx->st[k]));
   for (PetscInt q = 0; q < FX_N; q++) PetscCall(SpamStatsCreate(fx->every * dt, &opt, &fx->mean[q]));
   for (PetscInt q = 0; q < fx->niface; q++)

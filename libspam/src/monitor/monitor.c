@@ -67,3 +67,16 @@ PetscErrorCode SpamSimMonitorsJSON(SpamSim sim, FILE *fp)
     if (sim->monitors[k]->ops.json) PetscCall((*sim->monitors[k]->ops.json)(sim->monitors[k], sim, fp));
   PetscFunctionReturn(0);
 }
+
+/* A monitor's statistics of a series starting at t0 and averaged from -spam_average_after on (the start chosen by
+   rule at or after it), and the TS step, the series' interval of one sample per step. */
+PetscErrorCode SpamMonitorStatsOptions(SpamSim sim, PetscReal t0, SpamStatsStartRule start, SpamStatsOptions *opt, PetscReal *dt)
+{
+  PetscFunctionBegin;
+  PetscCall(TSGetTimeStep(sim->ts, dt));
+  PetscCall(SpamStatsOptionsDefault(opt));
+  opt->t0    = t0;
+  opt->t_min = sim->average_after;
+  opt->start = start;
+  PetscFunctionReturn(0);
+}

@@ -36,11 +36,7 @@ static PetscErrorCode PrivateStats(SpamSim sim, SpamObservation *o, SpamStats *s
 
   PetscFunctionBegin;
   if (*s) PetscFunctionReturn(0);
-  PetscCall(TSGetTimeStep(sim->ts, &dt));
-  PetscCall(SpamStatsOptionsDefault(&opt));
-  opt.t0    = o->t;
-  opt.t_min = sim->average_after;
-  opt.start = SPAM_STATS_START_FIXED;
+  PetscCall(SpamMonitorStatsOptions(sim, o->t, SPAM_STATS_START_FIXED, &opt, &dt));
   PetscCall(SpamStatsCreate(dt * sim->private_every, &opt, s));
   PetscFunctionReturn(0);
 }

@@ -62,11 +62,8 @@ static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
     if (!th->pv) {
       SpamStatsOptions opt;
       PetscReal        dt;
-      PetscCall(TSGetTimeStep(sim->ts, &dt));
-      PetscCall(SpamStatsOptionsDefault(&opt));
-      opt.t0    = o->t;
-      opt.t_min = sim->average_after;
-      opt.start = SPAM_STATS_START_FIXED; /* the equilibration ends at -spam_average_after (the thermostat's -spam_thermostat_until) */
+      /* the equilibration ends at -spam_average_after (the thermostat's -spam_thermostat_until) */
+      PetscCall(SpamMonitorStatsOptions(sim, o->t, SPAM_STATS_START_FIXED, &opt, &dt));
       PetscCall(SpamStatsCreate(dt, &opt, &th->pv));
       PetscCall(SpamStatsCreate(dt, &opt, &th->en));
       PetscCall(SpamStatsCreate(dt, &opt, &th->kT));

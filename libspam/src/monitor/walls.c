@@ -115,10 +115,7 @@ static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
   if (!w->rate_started) {
     SpamStatsOptions opt;
     PetscReal        dt;
-    PetscCall(TSGetTimeStep(sim->ts, &dt));
-    PetscCall(SpamStatsOptionsDefault(&opt));
-    opt.t0    = t;
-    opt.t_min = sim->average_after;
+    PetscCall(SpamMonitorStatsOptions(sim, t, SPAM_STATS_START_MSER, &opt, &dt));
     for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
       PetscCall(SpamStatsCreate(sim->flux_interval > 0.0 ? sim->flux_interval : dt, &opt, &w->rate[r]));
       w->rate_last[r] = c[r];

@@ -78,6 +78,7 @@ struct _p_SpamMonitor {
 };
 
 PETSC_INTERN PetscErrorCode SpamSimMonitorAdd(SpamSim, const char[], const SpamMonitorOps *, void *);
+PETSC_INTERN PetscErrorCode SpamMonitorStatsOptions(SpamSim, PetscReal, SpamStatsStartRule, SpamStatsOptions *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsObserve(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsFinish(SpamSim);
