@@ -404,6 +404,12 @@ spam_add_test(md_channel_state 1 test_regression ${MDCOU} -steps 300 -write ${CM
 set_tests_properties(md_channel_state PROPERTIES FIXTURES_SETUP md_channel)
 spam_add_test(md_channel_n2 2 test_regression ${MDCOU} -steps 300 -rtol 1e-10 -compare ${CMAKE_CURRENT_BINARY_DIR}/md_channel.state)
 set_tests_properties(md_channel_n2 PROPERTIES FIXTURES_REQUIRED md_channel)
+# The Irving-Kirkwood heat flux's convective phi_i, from the fluxes' own pair visit, against the potential energy's
+# sweep, particle by particle at every sample: the atom:wall pairs have a quartic of their own (the visit once took
+# -spam_potential for every pair: 6.9 off at a scale of 8.4), on 1 and 2 ranks
+foreach(n 1 2)
+  spam_add_test(ik_phi_own_potential_n${n} ${n} check_figures ${MDHEAT} -ts_max_steps 200 -spam_flux_check -check "ik_phi_check_err<=1e-12,ik_phi_check_scale>=1")
+endforeach()
 spam_bad(thermostat_region_pairs "-spam_thermostat_region takes pairs y0,y1[,y2,y3,...]" -spam_thermostat isokinetic -spam_thermostat_region 0,1,2)
 spam_bad(thermostat_region_overlap "-spam_thermostat_region: regions 0 and 1 overlap" -spam_thermostat isokinetic -spam_thermostat_region 0,2,1,3)
 spam_bad(thermostat_T_count "-spam_thermostat_T takes one kT or one per region of -spam_thermostat_region (2), got 3" -spam_thermostat nosehoover -spam_thermostat_region 0,1,2,3 -spam_thermostat_T 1,1,1)

@@ -178,6 +178,15 @@ PetscErrorCode SpamPipelineObserveVirialShares(SpamSim sim, const PetscReal u[])
   PetscFunctionReturn(0);
 }
 
+/* Each owned particle's phi/2 of its md pairs at the state u, into share (owned + ghosts). Collective. */
+PetscErrorCode SpamPipelineObservePotentialShares(SpamSim sim, const PetscReal u[], PetscReal share[])
+{
+  PetscFunctionBegin;
+  PetscCall(ObserveLoad(sim, u));
+  PetscCall(SpamPairsSweepPotentialShares(sim, sim->obs.rec, share));
+  PetscFunctionReturn(0);
+}
+
 /* ... and the ghosts' densities too (sim->obs.rho, owned then ghosts), for sweeps over the pairs. Collective. */
 PetscErrorCode SpamPipelineObserveDensityHalo(SpamSim sim, const PetscReal u[])
 {

@@ -33,7 +33,9 @@ typedef struct {
   PetscReal  t_last;      /* of the last sample */
   PetscReal *y, *u, *acc; /* planes; slab mean velocities (nplanes x dim); pair sums (nplanes x (dim + 1)) */
   PetscReal *phi;         /* owned particles' potential energy, phi/2 per md pair */
-  PetscReal *prof;        /* slab sums over the samples from -spam_average_after: per type count, m vx, kT */
+  PetscBool  check;       /* -spam_flux_check: phi against the md sweep's shares at every sample */
+  PetscReal  check_err, check_scale;
+  PetscReal *prof; /* slab sums over the samples from -spam_average_after: per type count, m vx, kT */
   PetscInt   nprof;
   PetscInt   phicap;
   SpamStats *st; /* nplanes x FX_N */
@@ -155,6 +157,19 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscCall(PetscArrayzero(fx->acc, nacc));
   PetscCall(PetscArrayzero(fx->phi, sim->nown));
   PetscCall(SpamPipelineObserveExchange(sim, u, &fx->work, FluxVisit, fx));
+  if (fx->check) { /* the convective phi_i of the visit against the potential energy's own sweep */
+    PetscReal *share, loc[2] = {0.0, 0.0}, glob[2];
+    PetscCall(PetscMalloc1(sim->nown + sim->halo.nghost, &share));
+    PetscCall(SpamPipelineObservePotentialShares(sim, u, share));
+    for (PetscInt p = 0; p < sim->nown; p++) {
+      loc[0] = PetscMax(loc[0], PetscAbsReal(fx->phi[p] - share[p]));
+      loc[1] = PetscMax(loc[1], PetscAbsReal(share[p]));
+    }
+    PetscCall(PetscFree(share));
+    PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_MAX, comm));
+    fx->check_err   = PetscMax(fx->check_err, glob[0]);
+    fx->check_scale = PetscMax(fx->check_scale, glob[1]);
+  }
   /* the kinetic part in each slab, relative to its mean velocity */
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs];
@@ -208,6 +223,10 @@ static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
   char            name[SPAM_NAME_LEN];
 
   PetscFunctionBegin;
+  if (fx->check) {
+    PetscCall(SpamSimSetFigure(sim, "ik_phi_check_err", fx->check_err));
+    PetscCall(SpamSimSetFigure(sim, "ik_phi_check_scale", fx->check_scale));
+  }
   if (!fx->started || fx->t_last <= sim->average_after) PetscFunctionReturn(0); /* the averages start there */
   PetscCall(SpamStatsGetCount(fx->mean[0], &count));
   if (count < 3) PetscFunctionReturn(0);
@@ -409,7 +428,7 @@ static PetscErrorCode FluxesLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const
   PetscFunctionReturn(0);
 }
 
-/* -spam_flux_planes N (0: off) -spam_flux_range lo,hi -spam_flux_every K -spam_flux_interfaces y0,y1, read by
+/* -spam_flux_planes N (0: off) -spam_flux_range lo,hi -spam_flux_every K -spam_flux_interfaces y0,y1 -spam_flux_check, read by
    SpamSimSetFromOptions */
 PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
 {
@@ -425,6 +444,7 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
   fx->nplanes  = N;
   fx->dir      = 1;
   fx->every    = sim->flux_every;
+  fx->check    = sim->flux_check;
   fx->iface[0] = fx->iface[1] = -1;
   fx->range_given             = sim->flux_range_given;
   fx->range[0]                = sim->flux_range[0];

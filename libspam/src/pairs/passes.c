@@ -332,7 +332,7 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
 /* One sweep over the md pairs for this rank's potential energy (phi/2 to each member; epot may be NULL) and pair
    virial (virial may be NULL): sum r_ij . F_ij = -sum phi'(r) r, each pair once (the MD pressure
    P V = N kT + (1/d) sum_pairs r_ij . F_ij); a pair with a ghost counts once on each rank, so half to each. */
-static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial, PetscReal share[])
+static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial, PetscReal share[], PetscReal pshare[])
 {
   SpamNeighbors  *nb  = &sim->nbr;
   PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
@@ -359,6 +359,10 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
         sum += s;
         if (!pass) sum += s;
         vsum += (pass ? 0.5 : 1.0) * SpamIactPairVirial(dphi, r);
+        if (pshare) { /* phi/2 to each owned member */
+          pshare[i] += s;
+          if (!pass) pshare[j] += s;
+        }
         if (share) { /* half of the pair's virial to each member (the other rank gives its member the other half) */
           share[i] += 0.5 * SpamIactPairVirial(dphi, r);
           if (!pass) share[j] += 0.5 * SpamIactPairVirial(dphi, r);
@@ -373,14 +377,14 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
 PetscErrorCode SpamPairsSweepPotential(SpamSim sim, const PetscReal x[], PetscReal *epot)
 {
   PetscFunctionBegin;
-  PetscCall(SweepMD(sim, x, epot, NULL, NULL));
+  PetscCall(SweepMD(sim, x, epot, NULL, NULL, NULL));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamPairsSweepVirial(SpamSim sim, const PetscReal x[], PetscReal *virial)
 {
   PetscFunctionBegin;
-  PetscCall(SweepMD(sim, x, NULL, virial, NULL));
+  PetscCall(SweepMD(sim, x, NULL, virial, NULL, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -392,7 +396,19 @@ PetscErrorCode SpamPairsSweepVirialShares(SpamSim sim, const PetscReal x[], Pets
 
   PetscFunctionBegin;
   PetscCall(PetscArrayzero(share, sim->nown + sim->halo.nghost));
-  PetscCall(SweepMD(sim, x, NULL, &vsum, share));
+  PetscCall(SweepMD(sim, x, NULL, &vsum, share, NULL));
+  PetscFunctionReturn(0);
+}
+
+/* Each owned particle's potential energy, phi/2 of each of its md pairs (share sized owned + ghosts, zeroed here):
+   the shares of all particles sum to the potential energy. */
+PetscErrorCode SpamPairsSweepPotentialShares(SpamSim sim, const PetscReal x[], PetscReal share[])
+{
+  PetscReal epot;
+
+  PetscFunctionBegin;
+  PetscCall(PetscArrayzero(share, sim->nown + sim->halo.nghost));
+  PetscCall(SweepMD(sim, x, &epot, NULL, NULL, share));
   PetscFunctionReturn(0);
 }
 
@@ -496,8 +512,9 @@ PetscErrorCode SpamPairsVisitExchange(SpamSim sim, SpamPairVisit visit, void *ct
     PairRates(sim, dim, kind, k, i, j, dx, mj, 1.0 / mi, f, &de, &heat);
     for (PetscInt d = 0; d < dim; d++) F[d] = mi * f[d];
     if (kind == SPAM_PAIR_MD) {
-      PetscReal dphi;
-      sim->potential->eval(sim->potential, PairDistance(dim, dx), &phi, &dphi);
+      PetscReal     dphi;
+      SpamPotential pot = SpamPairPotential(sim, type[i], type[j]); /* the pair's own, as its force */
+      pot->eval(pot, PairDistance(dim, dx), &phi, &dphi);
       for (PetscInt d = 0; d < dim; d++) P += 0.5 * F[d] * (vi[d] + vj[d]);
     } else {
       PetscReal Ei = mi * (de + heat), Ej, dej = 0.0, heatj = 0.0, fj[SPAM_MAX_DIM];

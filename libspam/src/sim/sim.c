@@ -142,6 +142,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscInt n2 = 2, m2 = 2;
     PetscCall(PetscOptionsInt("-spam_flux_planes", "Planes y = const of the Irving-Kirkwood fluxes (0: none)", "SpamSimSetFromOptions", sim->flux_planes, &sim->flux_planes, NULL));
     PetscCall(PetscOptionsInt("-spam_flux_every", "Sample the Irving-Kirkwood fluxes every N steps", "SpamSimSetFromOptions", sim->flux_every, &sim->flux_every, NULL));
+    PetscCall(PetscOptionsBool("-spam_flux_check", "Test: each particle's phi of the fluxes' pair visit against the potential energy's own sweep at every sample (figures ik_phi_check_err, _scale)", "SpamSimSetFromOptions", sim->flux_check, &sim->flux_check, NULL));
     PetscCall(PetscOptionsRealArray("-spam_flux_range", "lo,hi: the planes' span (default: between the wall rows)", "SpamSimSetFromOptions", sim->flux_range, &n2, &sim->flux_range_given));
     PetscCheck(!sim->flux_range_given || n2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_range: give lo,hi (two numbers), got %" PetscInt_FMT, n2);
     PetscCall(PetscOptionsRealArray("-spam_flux_interfaces", "y0,y1: interfaces at which the flux jumps are measured", "SpamSimSetFromOptions", sim->flux_interfaces, &m2, &sim->flux_interfaces_given));

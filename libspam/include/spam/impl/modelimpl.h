@@ -14,6 +14,7 @@ PETSC_INTERN PetscErrorCode SpamPipelineObservePotential(SpamSim, const PetscRea
 PETSC_INTERN PetscErrorCode SpamPipelineObserveVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPipelineObservePrivate(SpamSim, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveVirialShares(SpamSim, const PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPipelineObservePotentialShares(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveExchange(SpamSim, const PetscReal[], void **, SpamPairVisit, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveExchangeFree(void **);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);

@@ -37,6 +37,7 @@ PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], Pe
 PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(SpamSim, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(SpamSim, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(SpamSim, SpamPairVisit, void *);
 

@@ -168,7 +168,7 @@ struct _p_SpamSim {
   PetscReal      flux_interval;                     /* averaging interval of the wall rates, for their fluctuations */
   PetscInt       flux_planes, flux_every;           /* the Irving-Kirkwood planes (monitor/fluxes.c) and their sampling */
   PetscReal      flux_range[2], flux_interfaces[2]; /* -spam_flux_range, -spam_flux_interfaces */
-  PetscBool      flux_range_given, flux_interfaces_given;
+  PetscBool      flux_range_given, flux_interfaces_given, flux_check;
   PetscReal      stage_time;                                 /* the time of the RHS being evaluated */
   PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
   PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
