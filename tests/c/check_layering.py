@@ -44,7 +44,7 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "statsimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "lyapunovimpl.h", "sceneimpl.h", "simimpl.h"]
+layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "statsimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "stageimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "lyapunovimpl.h", "sceneimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
 for f in sorted(list((src / "include" / "spam").glob("*.h")) + list((src / "include" / "spam" / "impl").glob("*.h"))):
     for n, inc in includes(f):

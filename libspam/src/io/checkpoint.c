@@ -131,12 +131,12 @@ typedef struct {
 static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
 {
   hid_t       f;
-  PetscInt    dim = sim->dim, bs = sim->nstate, R = c->R;
+  PetscInt    dim = sim->model.dim, bs = sim->nstate, R = c->R;
   int         version = CK_VERSION, idim = (int)dim, inst = (int)bs, inr = (int)c->nranks, *itype, *igroup;
   PetscInt64  np = sim->nglobal, nc = sim->ncarrier, seed = sim->seed, *id, *cnt;
   PetscReal  *state, *xref;
   char        str[64], tstype[128];
-  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
+  const char *model = sim->model.default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
   TSAdapt     adapt;
 
   PetscFunctionBegin;
@@ -159,14 +159,14 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
   PetscCall(AttrString(f, "spam_version", str));
   PetscCall(AttrString(f, "scene", sim->scene_type));
-  PetscCall(AttrString(f, "kernel", sim->kernel_type));
-  PetscCall(AttrString(f, "eos", sim->eos_type));
-  PetscCall(AttrString(f, "potential", sim->potential_type));
+  PetscCall(AttrString(f, "kernel", sim->model.kernel_type));
+  PetscCall(AttrString(f, "eos", sim->model.eos_type));
+  PetscCall(AttrString(f, "potential", sim->model.potential_type));
   PetscCall(AttrString(f, "model", model));
   PetscCall(AttrString(f, "ts_type", tstype));
   {
     char types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-    PetscCall(SpamRuleTableTypeList(&sim->rules, types, sizeof(types)));
+    PetscCall(SpamRuleTableTypeList(&sim->model.rules, types, sizeof(types)));
     PetscCall(AttrString(f, "types", types));
   }
   PetscCall(AttrString(f, "ts_adapt", adtype ? adtype : ""));
@@ -179,8 +179,8 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(AttrNumber(f, "seed", H5T_STD_I64LE, H5T_NATIVE_INT64, &seed));
   PetscCall(AttrNumber(f, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &c->time));
   PetscCall(AttrNumber(f, "dt", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &c->dt));
-  PetscCall(AttrNumber(f, "h", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &sim->h));
-  PetscCall(AttrNumber(f, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &sim->mass));
+  PetscCall(AttrNumber(f, "h", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &sim->model.h));
+  PetscCall(AttrNumber(f, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &sim->model.mass));
   PetscCall(AttrString(f, "options", c->options));
   PetscCall(Dataset(f, "state", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, (hsize_t)R, (hsize_t)bs, state));
   PetscCall(Dataset(f, "xref", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, (hsize_t)R, (hsize_t)dim, xref));
@@ -230,7 +230,7 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt      rank, size;
-  PetscInt         nl, bs = sim->nstate, dim = sim->dim, rb = bs + dim + 3, nr;
+  PetscInt         nl, bs = sim->nstate, dim = sim->model.dim, rb = bs + dim + 3, nr;
   PetscReal       *loc, *all = NULL, *counts = NULL, cnt, simstate[CK_N];
   const PetscReal *u;
   PetscInt        *id, *type, *group, step;
@@ -430,12 +430,12 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
-  PetscInt    dim = sim->dim, bs = sim->nstate, n, off = 0, R, *pid, *ptype, *pgroup, ncar = 0;
+  PetscInt    dim = sim->model.dim, bs = sim->nstate, n, off = 0, R, *pid, *ptype, *pgroup, ncar = 0;
   int         version, idim, inst, inr, *itype, *igroup;
   PetscInt64  np, nc, step, seed, *cnt, *id;
   PetscReal   time, dt, simstate[CK_N], *state, *xref, *u;
   char       *format;
-  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
+  const char *model = sim->model.default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
   char        hstr[2][64], tstype[128];
   TSAdapt     adapt;
   PetscHMapI  where;
@@ -459,19 +459,19 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(CheckSame(f, file, "scene", "-spam_scene", sim->scene_type));
   PetscCall(ReadNumber(f, file, "dim", H5T_NATIVE_INT, &idim));
   PetscCall(CheckInt(file, "-spam_dim", idim, dim));
-  PetscCall(CheckSame(f, file, "kernel", "-spam_kernel", sim->kernel_type));
-  PetscCall(CheckSame(f, file, "eos", "-spam_eos", sim->eos_type));
-  PetscCall(CheckSame(f, file, "potential", "-spam_potential", sim->potential_type));
+  PetscCall(CheckSame(f, file, "kernel", "-spam_kernel", sim->model.kernel_type));
+  PetscCall(CheckSame(f, file, "eos", "-spam_eos", sim->model.eos_type));
+  PetscCall(CheckSame(f, file, "potential", "-spam_potential", sim->model.potential_type));
   PetscCall(CheckSame(f, file, "model", "-spam_model", model));
   { /* the particles' type numbers mean the same types (-spam_types); a checkpoint of before the attribute has the built-in three */
     char types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)], *theirs;
-    PetscCall(SpamRuleTableTypeList(&sim->rules, types, sizeof(types)));
+    PetscCall(SpamRuleTableTypeList(&sim->model.rules, types, sizeof(types)));
     PetscCall(ReadString(f, "types", &theirs));
     if (theirs) {
       PetscCall(PetscFree(theirs));
       PetscCall(CheckSame(f, file, "types", "-spam_types", types));
     } else {
-      PetscCheck(sim->rules.ntypes == SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with the built-in types, this run has -spam_types %s: restart with the options of the run that wrote it", file, types);
+      PetscCheck(sim->model.rules.ntypes == SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with the built-in types, this run has -spam_types %s: restart with the options of the run that wrote it", file, types);
     }
   }
   PetscCall(IntegratorName(sim->ts, tstype, sizeof(tstype)));
@@ -484,9 +484,9 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
     PetscCall(ReadNumber(f, file, "h", H5T_NATIVE_DOUBLE, &h));
     PetscCall(ReadNumber(f, file, "mass", H5T_NATIVE_DOUBLE, &mass));
     PetscCall(PetscSNPrintf(hstr[0], sizeof(hstr[0]), "%.17g", (double)h));
-    PetscCall(PetscSNPrintf(hstr[1], sizeof(hstr[1]), "%.17g", (double)sim->h));
-    PetscCheck(h == sim->h, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with -spam_h %s, this run has -spam_h %s: restart with the options of the run that wrote it", file, hstr[0], hstr[1]);
-    PetscCheck(mass == sim->mass, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with -spam_mass %g, this run has -spam_mass %g: restart with the options of the run that wrote it", file, (double)mass, (double)sim->mass);
+    PetscCall(PetscSNPrintf(hstr[1], sizeof(hstr[1]), "%.17g", (double)sim->model.h));
+    PetscCheck(h == sim->model.h, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with -spam_h %s, this run has -spam_h %s: restart with the options of the run that wrote it", file, hstr[0], hstr[1]);
+    PetscCheck(mass == sim->model.mass, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with -spam_mass %g, this run has -spam_mass %g: restart with the options of the run that wrote it", file, (double)mass, (double)sim->model.mass);
   }
   PetscCall(ReadNumber(f, file, "nparticles", H5T_NATIVE_INT64, &np));
   PetscCall(CheckInt(file, "a particle count", np, sim->nglobal));
@@ -565,7 +565,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   }
   if (inr == size) sim->skin_bound = simstate[CK_SKIN_BOUND];
   sim->skin  = PetscMin(simstate[CK_SKIN], sim->skin_bound);
-  sim->rlist = sim->rcut + sim->skin;
+  sim->rlist = sim->model.rcut + sim->skin;
   PetscCall(SpamRebuild(sim));
   /* then the positions of the state */
   PetscCall(PetscHMapICreate(&where));

@@ -115,10 +115,10 @@ static PetscErrorCode WriteRealAttribute(hid_t loc, const char name[], PetscReal
 /* The run's description, on the root group. */
 static PetscErrorCode WriteMetadata(SpamSim sim, hid_t file)
 {
-  PetscInt    dim = sim->dim, version = 2;
+  PetscInt    dim = sim->model.dim, version = 2;
   int         periodic[SPAM_MAX_DIM];
   char        str[64], *all;
-  const char *model = sim->default_type == SPAM_TYPE_ATOM ? "md" : "spam";
+  const char *model = sim->model.default_type == SPAM_TYPE_ATOM ? "md" : "spam";
 
   PetscFunctionBegin;
   PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
@@ -131,16 +131,16 @@ static PetscErrorCode WriteMetadata(SpamSim sim, hid_t file)
   PetscCall(WriteArrayAttribute(file, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_hi));
   PetscCall(WriteArrayAttribute(file, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->L));
   PetscCall(WriteArrayAttribute(file, "periodic", H5T_STD_I32LE, H5T_NATIVE_INT, dim, periodic));
-  PetscCall(WriteRealAttribute(file, "h", sim->h));
-  PetscCall(WriteRealAttribute(file, "mass", sim->mass));
-  PetscCall(WriteStringAttribute(file, "kernel", sim->kernel_type));
-  PetscCall(WriteStringAttribute(file, "eos", sim->eos_type));
+  PetscCall(WriteRealAttribute(file, "h", sim->model.h));
+  PetscCall(WriteRealAttribute(file, "mass", sim->model.mass));
+  PetscCall(WriteStringAttribute(file, "kernel", sim->model.kernel_type));
+  PetscCall(WriteStringAttribute(file, "eos", sim->model.eos_type));
   PetscCall(WriteStringAttribute(file, "model", model));
-  PetscCall(WriteStringAttribute(file, "potential", sim->potential_type));
+  PetscCall(WriteStringAttribute(file, "potential", sim->model.potential_type));
   PetscCall(WriteStringAttribute(file, "scene", sim->scene_type));
-  if (sim->rules.ntypes > SPAM_NTYPES) { /* the names of the type numbers, with user-named types (-spam_types) */
+  if (sim->model.rules.ntypes > SPAM_NTYPES) { /* the names of the type numbers, with user-named types (-spam_types) */
     char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-    PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
+    PetscCall(SpamRuleTableTypeList(&sim->model.rules, list, sizeof(list)));
     PetscCall(WriteStringAttribute(file, "types", list));
   }
   PetscCall(WriteStringAttribute(file, "name", sim->run_name));

@@ -43,7 +43,7 @@ PetscErrorCode SpamOutputProbe(MPI_Comm comm, const char origin[], const char fi
 
 static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
 {
-  PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate;
+  PetscInt         n = sim->nown, dim = sim->model.dim, bs = sim->nstate;
   const PetscReal *u;
   const PetscInt  *id;
 
@@ -86,8 +86,8 @@ static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
     f->prho[p]  = sim->obs.prho[p];
     f->pkT[p]   = sim->obs.pkT[p];
     f->id[p]    = (PetscInt64)id[p];
-    f->type[p]  = (int)sim->ptype[p];
-    f->group[p] = (int)sim->pgroup[p];
+    f->type[p]  = (int)sim->stage.ptype[p];
+    f->group[p] = (int)sim->stage.pgroup[p];
   }
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   PetscFunctionReturn(0);

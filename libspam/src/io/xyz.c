@@ -75,7 +75,7 @@ PetscErrorCode SpamOutputXYZOpen(SpamSim sim, const char file[], const char orig
 
 static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt N, const PetscReal *rec, const PetscInt *perm)
 {
-  PetscInt dim = sim->dim;
+  PetscInt dim = sim->model.dim;
 
   fprintf(fp, "%" PetscInt_FMT "\nLattice=\"", N);
   for (PetscInt d = 0; d < 3; d++)
@@ -89,7 +89,7 @@ static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt
     const PetscReal *r    = &rec[perm[q] * R_N];
     int              type = (int)r[R_TYPE];
 
-    fprintf(fp, "%s", type >= 0 && type < sim->rules.ntypes ? sim->rules.name[type] : "other"); /* the names of -spam_types */
+    fprintf(fp, "%s", type >= 0 && type < sim->model.rules.ntypes ? sim->model.rules.name[type] : "other"); /* the names of -spam_types */
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_X + c]);
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_V + c]);
     fprintf(fp, " %.0f %d %.0f %.17g %.17g\n", (double)r[R_ID], type, (double)r[R_GROUP], (double)r[R_E], (double)r[R_RHO]);

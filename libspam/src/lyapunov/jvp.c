@@ -29,19 +29,20 @@ PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
   PetscBool   kpot = PETSC_FALSE;
 
   PetscFunctionBegin;
-  for (PetscInt t = 0; t < sim->nterms; t++) PetscCheck(sim->terms[t]->ops.jvp, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the term %s provides no linearisation (ops.jvp): %s", sim->terms[t]->name, fd);
-  if (sim->has_fluid) {
-    PetscCheck(sim->eos->linear, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_eos %s provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; ideal, isentropic and rho2m1 do): %s", sim->eos_type, fd);
-    PetscCheck(SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+  for (PetscInt t = 0; t < sim->model.nterms; t++) PetscCheck(sim->model.terms[t]->ops.jvp, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the term %s provides no linearisation (ops.jvp): %s", sim->model.terms[t]->name, fd);
+  if (sim->model.has_fluid) {
+    PetscCheck(sim->model.eos->linear, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_eos %s provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; ideal, isentropic and rho2m1 do): %s", sim->model.eos_type, fd);
+    PetscCheck(SpamKernelHasSecond(sim->model.kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (lucy, cusp and monaghan do): %s", sim->model.kernel_type, fd);
   }
-  if (sim->has_atoms) {
-    for (PetscInt a = 0; a < sim->rules.ntypes; a++)
-      for (PetscInt b = a; b < sim->rules.ntypes; b++) {
+  if (sim->model.has_atoms) {
+    for (PetscInt a = 0; a < sim->model.rules.ntypes; a++)
+      for (PetscInt b = a; b < sim->model.rules.ntypes; b++) {
         SpamPotential pot = SpamPairPotential(sim, a, b);
-        if (!sim->type_present[a] || !sim->type_present[b] || sim->rules.kind[SPAM_PASS_RATES][a][b] != SPAM_PAIR_MD) continue;
-        PetscCheck(pot && pot->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (kernel and quartic do): %s", pot ? pot->type : "(none)", sim->rules.name[a], sim->rules.name[b], fd);
+        if (!sim->model.type_present[a] || !sim->model.type_present[b] || sim->model.rules.kind[SPAM_PASS_RATES][a][b] != SPAM_PAIR_MD) continue;
+        PetscCheck(pot && pot->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (kernel and quartic do): %s", pot ? pot->type : "(none)", sim->model.rules.name[a],
+                   sim->model.rules.name[b], fd);
         PetscCall(PetscStrcmp(pot->type, "kernel", &kpot));
-        PetscCheck(!kpot || SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+        PetscCheck(!kpot || SpamKernelHasSecond(sim->model.kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->model.kernel_type, fd);
       }
   }
   PetscFunctionReturn(0);
@@ -57,9 +58,9 @@ static inline PetscInt Kind(const SpamRuleTable *rt, SpamPass pass, const PetscI
 static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
 {
   SpamLyapunov     ly = sim->lyap;
-  SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, n = sim->nown, *type = sim->ptype;
-  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
+  SpamPairTable   *pt = &sim->stage.pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->model.dim, n = sim->nown, *type = sim->stage.ptype;
+  const PetscReal *x = sim->stage.rec, *tm = sim->model.type_mass, m = sim->model.mass;
   PetscReal       *dd = ly->dd;
 
   PetscFunctionBegin;
@@ -67,10 +68,10 @@ static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
   for (PetscInt q = 0; q < pt->npairs; q++) {
     PetscInt  i = pt->i[q], j = pt->j[q];
     PetscReal dx[SPAM_MAX_DIM], mi, mj;
-    if (Kind(&sim->rules, SPAM_PASS_DENSITY, type, i, j) != SPAM_PAIR_DENSITY) continue;
+    if (Kind(&sim->model.rules, SPAM_PASS_DENSITY, type, i, j) != SPAM_PAIR_DENSITY) continue;
     for (PetscInt d = 0; d < dim; d++) dx[d] = x[i * nv + d] - x[j * nv + d];
-    mj = sim->mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
-    mi = sim->mass_typed ? tm[type[i]] : m;
+    mj = sim->model.mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
+    mi = sim->model.mass_typed ? tm[type[i]] : m;
     for (PetscInt k = 0; k < K; k++) {
       const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
       PetscReal        ddx[SPAM_MAX_DIM];
@@ -80,9 +81,9 @@ static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
     }
   }
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal ar, ae, rho = sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], e = x[i * nv + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde;
-    sim->eos->linear(sim->eos, rho, e, &ar, &ae);
-    sim->eos->derivatives(sim->eos, rho, e, &dPdrho, &dPde, &dTdrho, &dTde);
+    PetscReal ar, ae, rho = sim->stage.aux[i * SPAM_NAUX + SPAM_AUX_RHO], e = x[i * nv + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde;
+    sim->model.eos->linear(sim->model.eos, rho, e, &ar, &ae);
+    sim->model.eos->derivatives(sim->model.eos, rho, e, &dPdrho, &dPde, &dTdrho, &dTde);
     for (PetscInt k = 0; k < K; k++) {
       PetscReal *di = &dd[(i * K + k) * 3], de = tan[(i * K + k) * nv + SPAM_E(dim)];
       di[1] = ar * di[0] + ae * de;
@@ -98,9 +99,9 @@ static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
 static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
 {
   SpamLyapunov     ly = sim->lyap;
-  SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->dim, n = sim->nown, ng = dim * dim + dim, nf = sim->nflux, *type = sim->ptype;
-  const PetscReal *x = sim->rec, *aux = sim->aux, *tm = sim->type_mass, m = sim->mass, *dd = ly->dd;
+  SpamPairTable   *pt = &sim->stage.pairs;
+  const PetscInt   K = ly->K, nv = sim->nvar, dim = sim->model.dim, n = sim->nown, ng = dim * dim + dim, nf = sim->model.nflux, *type = sim->stage.ptype;
+  const PetscReal *x = sim->stage.rec, *aux = sim->stage.aux, *tm = sim->model.type_mass, m = sim->model.mass, *dd = ly->dd;
   PetscReal       *dgrad = ly->dgrad;
 
   PetscFunctionBegin;
@@ -109,16 +110,16 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
     PetscInt         i = pt->i[q], j = pt->j[q];
     const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
     PetscReal        dx[SPAM_MAX_DIM], r2          = 0.0, r, d2wr, rhoij, mi, mj;
-    if (Kind(&sim->rules, SPAM_PASS_GRADIENTS, type, i, j) != SPAM_PAIR_GRADIENT) continue;
+    if (Kind(&sim->model.rules, SPAM_PASS_GRADIENTS, type, i, j) != SPAM_PAIR_GRADIENT) continue;
     for (PetscInt d = 0; d < dim; d++) {
       dx[d] = x[i * nv + d] - x[j * nv + d];
       r2 += dx[d] * dx[d];
     }
     r     = PetscSqrtReal(r2);
-    d2wr  = (SpamKernelSecond(sim->kernel, r) - pt->dwr[q]) / r2;
-    rhoij = SpamIactPairDensity(sim->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO]);
-    mj    = sim->mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
-    mi    = sim->mass_typed ? tm[type[i]] : m;
+    d2wr  = (SpamKernelSecond(sim->model.kernel, r) - pt->dwr[q]) / r2;
+    rhoij = SpamIactPairDensity(sim->model.rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO]);
+    mj    = sim->model.mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
+    mi    = sim->model.mass_typed ? tm[type[i]] : m;
     for (PetscInt k = 0; k < K; k++) {
       const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv], *di = &dd[(i * K + k) * 3], *dj = &dd[(j * K + k) * 3];
       PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], drhoij;
@@ -126,11 +127,11 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
         ddx[d] = ti[d] - tj[d];
         ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
       }
-      drhoij = SpamIactPairDensityJVP(sim->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], di[0], dj[0]);
+      drhoij = SpamIactPairDensityJVP(sim->model.rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], di[0], dj[0]);
       SpamIactGradientsJVP(dim, mj, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
       for (PetscInt c = 0; c < ng; c++) dgrad[(i * K + k) * ng + c] += g[c];
       if (q < pt->nsym) {
-        if (sim->mass_typed) SpamIactGradientsJVP(dim, mi, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
+        if (sim->model.mass_typed) SpamIactGradientsJVP(dim, mi, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
         for (PetscInt c = 0; c < ng; c++) dgrad[(j * K + k) * ng + c] += g[c];
       }
     }
@@ -138,11 +139,11 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *a = &aux[i * SPAM_NAUX];
     PetscReal        dPdrho, dPde, dTdrho, dTde;
-    sim->eos->derivatives(sim->eos, a[SPAM_AUX_RHO], x[i * nv + SPAM_E(dim)], &dPdrho, &dPde, &dTdrho, &dTde);
+    sim->model.eos->derivatives(sim->model.eos, a[SPAM_AUX_RHO], x[i * nv + SPAM_E(dim)], &dPdrho, &dPde, &dTdrho, &dTde);
     for (PetscInt k = 0; k < K; k++) {
       PetscReal  drho = dd[(i * K + k) * 3], dP = dPdrho * drho + dPde * tan[(i * K + k) * nv + SPAM_E(dim)];
       PetscReal *fl = &ly->dflux[(i * K + k) * nf];
-      SpamIactStressJVP(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &sim->grad[i * ng], &dgrad[(i * K + k) * ng], drho, dP, fl, fl + sim->nsig);
+      SpamIactStressJVP(dim, sim->model.eta, sim->model.eta_v, sim->model.kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &sim->stage.grad[i * ng], &dgrad[(i * K + k) * ng], drho, dP, fl, fl + sim->model.nsig);
     }
   }
   PetscCall(SpamHaloRefreshBlock(sim, K * nf, ly->dflux));
@@ -154,20 +155,20 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
 static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, PetscInt q, PetscInt i, PetscInt j, PetscInt self, PetscInt other, const PetscReal dx[], PetscReal r, PetscReal m_other, PetscReal invm_self, PetscReal fsign, const PetscReal tan[], PetscReal drate[])
 {
   SpamLyapunov     ly = sim->lyap;
-  SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   K = ly->K, nv = 2 * dim + 1, nf = sim->nflux, nsig = sim->nsig;
-  const PetscReal *x = sim->rec, *aux = sim->aux, *dd = ly->dd;
+  SpamPairTable   *pt = &sim->stage.pairs;
+  const PetscInt   K = ly->K, nv = 2 * dim + 1, nf = sim->model.nflux, nsig = sim->model.nsig;
+  const PetscReal *x = sim->stage.rec, *aux = sim->stage.aux, *dd = ly->dd;
   PetscReal        dwr = 0.0, d2wr = 0.0;
 
   if (kind == SPAM_PAIR_MD) {
-    SpamPotential pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]); /* -spam_potential unless the pair has its own */
+    SpamPotential pot = SpamPairPotential(sim, sim->stage.ptype[i], sim->stage.ptype[j]); /* -spam_potential unless the pair has its own */
     PetscReal     phi, dphi, d2phi = pot->second(pot, r);
     pot->eval(pot, r, &phi, &dphi);
     dwr  = dphi / r;
     d2wr = (d2phi - dwr) / (r * r);
   } else {
     dwr  = pt->dwr[q];
-    d2wr = (SpamKernelSecond(sim->kernel, r) - dwr) / (r * r);
+    d2wr = (SpamKernelSecond(sim->model.kernel, r) - dwr) / (r * r);
   }
   for (PetscInt k = 0; k < K; k++) {
     const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
@@ -178,8 +179,8 @@ static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, Petsc
       ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
     }
     if (kind == SPAM_PAIR_MD) SpamIactPairForceJVP(dim, invm_self, dx, dwr, d2wr, ddx, df);
-    else if (sim->transport) {
-      const PetscReal *fi = &sim->flux[i * nf], *fj = &sim->flux[j * nf], *dfi = &ly->dflux[(i * K + k) * nf], *dfj = &ly->dflux[(j * K + k) * nf];
+    else if (sim->model.transport) {
+      const PetscReal *fi = &sim->stage.flux[i * nf], *fj = &sim->stage.flux[j * nf], *dfi = &ly->dflux[(i * K + k) * nf], *dfj = &ly->dflux[(j * K + k) * nf];
       SpamIactTransportRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], fi, fj, fi + nsig, fj + nsig, ddx, ddv, dfi, dfj, dfi + nsig, dfj + nsig, df, &dde, &dheat);
     } else
       SpamIactEulerRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], ddx, ddv, dd[(i * K + k) * 3 + 1], dd[(j * K + k) * 3 + 1], df, &dde);
@@ -198,12 +199,12 @@ static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, Petsc
    unrolled, as the RHS's own passes). */
 static inline void RatesPairsJVP(SpamSim sim, const PetscInt dim, const PetscReal tan[], PetscReal rate[])
 {
-  SpamPairTable   *pt = &sim->pairs;
-  const PetscInt   nv = 2 * dim + 1, *type = sim->ptype;
-  const PetscReal *x = sim->rec, *tm = sim->type_mass, m = sim->mass;
+  SpamPairTable   *pt = &sim->stage.pairs;
+  const PetscInt   nv = 2 * dim + 1, *type = sim->stage.ptype;
+  const PetscReal *x = sim->stage.rec, *tm = sim->model.type_mass, m = sim->model.mass;
 
   for (PetscInt q = 0; q < pt->npairs; q++) {
-    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->rules, SPAM_PASS_RATES, type, i, j);
+    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->model.rules, SPAM_PASS_RATES, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
     if (kind == SPAM_PAIR_NONE) continue;
     for (PetscInt d = 0; d < dim; d++) {
@@ -211,9 +212,9 @@ static inline void RatesPairsJVP(SpamSim sim, const PetscInt dim, const PetscRea
       r2 += dx[d] * dx[d];
     }
     r  = PetscSqrtReal(r2);
-    mj = sim->mass_typed ? tm[type[j]] : m;
-    mi = sim->mass_typed ? tm[type[i]] : m;
-    if (!sim->mass_typed) PairJVP(sim, dim, kind, q, i, j, i, q < pt->nsym ? j : -1, dx, r, m, 1.0 / m, 1.0, tan, rate);
+    mj = sim->model.mass_typed ? tm[type[j]] : m;
+    mi = sim->model.mass_typed ? tm[type[i]] : m;
+    if (!sim->model.mass_typed) PairJVP(sim, dim, kind, q, i, j, i, q < pt->nsym ? j : -1, dx, r, m, 1.0 / m, 1.0, tan, rate);
     else {
       PairJVP(sim, dim, kind, q, i, j, i, -1, dx, r, mj, 1.0 / mi, 1.0, tan, rate);
       if (q < pt->nsym) PairJVP(sim, dim, kind, q, i, j, j, -1, dx, r, mi, 1.0 / mj, -1.0, tan, rate);
@@ -226,12 +227,12 @@ static inline void RatesPairsJVP(SpamSim sim, const PetscInt dim, const PetscRea
 PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal rate[])
 {
   SpamLyapunov   ly = sim->lyap;
-  const PetscInt K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, dim = sim->dim, n = sim->nown, ntot = n + sim->halo.nghost, *type = sim->ptype;
+  const PetscInt K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, dim = sim->model.dim, n = sim->nown, ntot = n + sim->halo.nghost, *type = sim->stage.ptype;
   PetscReal     *tan;
 
   PetscFunctionBegin;
   if (ly->jcap < ntot) {
-    PetscInt ng = sim->transport ? dim * dim + dim : 0, nf = sim->transport ? sim->nflux : 0;
+    PetscInt ng = sim->model.transport ? dim * dim + dim : 0, nf = sim->model.transport ? sim->model.nflux : 0;
     PetscCall(PetscFree4(ly->tan, ly->dd, ly->dgrad, ly->dflux));
     ly->jcap = ntot + ntot / 4 + 1;
     PetscCall(PetscMalloc4(ly->jcap * K * nv, &ly->tan, ly->jcap * K * 3, &ly->dd, ly->jcap * K * ng, &ly->dgrad, ly->jcap * K * nf, &ly->dflux));
@@ -245,9 +246,9 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
         tan[(p * K + k) * nv + c] = out ? 0.0 : u[p * bs + off + k * nv + c];
       }
   PetscCall(SpamHaloRefreshBlock(sim, K * nv, tan));
-  if (sim->has_fluid) PetscCall(DensityJVP(sim, tan));
+  if (sim->model.has_fluid) PetscCall(DensityJVP(sim, tan));
   else PetscCall(PetscArrayzero(ly->dd, ntot * K * 3));
-  if (sim->transport) PetscCall(GradientsJVP(sim, tan));
+  if (sim->model.transport) PetscCall(GradientsJVP(sim, tan));
 
   for (PetscInt p = 0; p < n; p++)
     for (PetscInt k = 0; k < K; k++) {
@@ -261,8 +262,8 @@ PetscErrorCode SpamLyapunovJVPExact(SpamSim sim, const PetscReal u[], PetscReal 
   if (dim == 2) RatesPairsJVP(sim, 2, tan, rate);
   else if (dim == 3) RatesPairsJVP(sim, 3, tan, rate);
   else RatesPairsJVP(sim, 1, tan, rate);
-  for (PetscInt t = 0; t < sim->nterms; t++) PetscCall((*sim->terms[t]->ops.jvp)(sim->terms[t], sim, K, tan, rate));
-  ly->jvp_evals += K;                       /* one linearised product per vector */
-  sim->pair_evals += K * sim->pairs.npairs; /* and its pair work, beside the RHS's */
+  for (PetscInt t = 0; t < sim->model.nterms; t++) PetscCall((*sim->model.terms[t]->ops.jvp)(sim->model.terms[t], sim, K, tan, rate));
+  ly->jvp_evals += K;                             /* one linearised product per vector */
+  sim->pair_evals += K * sim->stage.pairs.npairs; /* and its pair work, beside the RHS's */
   PetscFunctionReturn(0);
 }

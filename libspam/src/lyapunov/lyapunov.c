@@ -91,7 +91,7 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
     PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_SUM, comm));
-  ly->nphase = glob[0] * (2 * sim->dim + 1) + glob[1] * 2 * sim->dim;
+  ly->nphase = glob[0] * (2 * sim->model.dim + 1) + glob[1] * 2 * sim->model.dim;
   PetscCheck(ly->K <= ly->nphase, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_lyapunov %" PetscInt_FMT " exceeds the phase-space dimension %" PetscInt_FMT " (2 dim + 1 per smoothed particle, 2 dim per atom, none for walls): use 1 to %" PetscInt_FMT, ly->K, ly->nphase, ly->nphase);
   if (ly->jvp == SPAM_LYAPUNOV_JVP_EXACT) PetscCall(SpamLyapunovJVPCheck(sim));
   PetscCall(TSSetRHSFunction(sim->ts, NULL, SpamLyapunovRHSFunction, sim));
@@ -103,17 +103,17 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
      has g = 0. */
   ly->compress_why[0] = 0;
   ly->compress_factor = 0.0;
-  PetscCall(PetscStrcmp(sim->eos_type, "ideal", &ideal));
-  if (sim->transport || sim->artvisc) PetscCall(PetscStrncpy(ly->compress_why, "viscosity, heat conduction or artificial viscosity make the rates depend on v and e beyond the Euler form", sizeof(ly->compress_why)));
-  else if (sim->has_atoms && sim->has_fluid) PetscCall(PetscStrncpy(ly->compress_why, "a hybrid of atoms and smoothed particles", sizeof(ly->compress_why)));
+  PetscCall(PetscStrcmp(sim->model.eos_type, "ideal", &ideal));
+  if (sim->model.transport || sim->model.artvisc) PetscCall(PetscStrncpy(ly->compress_why, "viscosity, heat conduction or artificial viscosity make the rates depend on v and e beyond the Euler form", sizeof(ly->compress_why)));
+  else if (sim->model.has_atoms && sim->model.has_fluid) PetscCall(PetscStrncpy(ly->compress_why, "a hybrid of atoms and smoothed particles", sizeof(ly->compress_why)));
   else if (SpamTypeClassPresent(sim, SPAM_TYPE_WALL)) PetscCall(PetscStrncpy(ly->compress_why, "wall particles", sizeof(ly->compress_why)));
-  else if (sim->has_fluid && sim->eos->energy_dependent && !ideal) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "-spam_eos %s (only the ideal gas and energy-free pressures are done)", sim->eos_type));
-  for (PetscInt t = 0; t < sim->nterms && !ly->compress_why[0]; t++) {
+  else if (sim->model.has_fluid && sim->model.eos->energy_dependent && !ideal) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "-spam_eos %s (only the ideal gas and energy-free pressures are done)", sim->model.eos_type));
+  for (PetscInt t = 0; t < sim->model.nterms && !ly->compress_why[0]; t++) {
     PetscBool known = PETSC_FALSE;
-    for (PetscInt k = 0; k < 3 && !known; k++) PetscCall(PetscStrcmp(sim->terms[t]->name, (const char *[]){"euler", "gravity", "md"}[k], &known));
-    if (!known) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "the term %s", sim->terms[t]->name));
+    for (PetscInt k = 0; k < 3 && !known; k++) PetscCall(PetscStrcmp(sim->model.terms[t]->name, (const char *[]){"euler", "gravity", "md"}[k], &known));
+    if (!known) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "the term %s", sim->model.terms[t]->name));
   }
-  if (sim->has_fluid && ideal) ly->compress_factor = 0.5;
+  if (sim->model.has_fluid && ideal) ly->compress_factor = 0.5;
   /* the general route: the diagonal of J per particle by a pair sweep (trace.c), integrated over the steps */
   PetscCall(SpamLyapunovTraceAvailable(sim, ly->trace_why, sizeof(ly->trace_why)));
   if (ly->trace_check) {
@@ -198,7 +198,7 @@ static PetscErrorCode SumLogDensity(SpamSim sim, const PetscReal u[], PetscReal 
   if (sim->lyap->compress_why[0] || sim->lyap->compress_factor == 0.0) PetscFunctionReturn(0);
   PetscCall(SpamPipelineObserveDensity(sim, u));
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID) loc += PetscLogReal(sim->obs.rho[p]);
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID) loc += PetscLogReal(sim->obs.rho[p]);
   PetscCall(MPIU_Allreduce(&loc, S, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
 }
@@ -389,7 +389,7 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   for (PetscInt p = 0; p < sim->nown && !sim->keep_tangent; p++) /* a restart keeps the checkpoint's vectors */
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) {
-        PetscBool out                    = (PetscBool)(SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->dim)));
+        PetscBool out                    = (PetscBool)(SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->model.dim)));
         u[p * bs + ly->off + k * nv + c] = out ? 0.0 : Hash01(sim->seed, id[p], k, c);
       }
   PetscCall(PetscMalloc1(K, &logdiag));

@@ -19,7 +19,7 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
   PetscFunctionBegin;
   PetscCall(PetscCalloc2(K + 1, &norms, K + 1, &gnorms));
   for (PetscInt p = 0; p < n; p++) {
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
     for (PetscInt c = 0; c < nv; c++) norms[0] += u[p * bs + c] * u[p * bs + c];
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) norms[1 + k] += u[p * bs + off + k * nv + c] * u[p * bs + off + k * nv + c];
@@ -43,7 +43,7 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
     }
     for (PetscInt p = 0; p < n; p++)
       for (PetscInt c = 0; c < nv; c++) {
-        PetscBool out                  = (PetscBool)(SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->dim)));
+        PetscBool out                  = (PetscBool)(SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->model.dim)));
         ly->rate[(p * K + k) * nv + c] = out ? 0.0 : (ly->fp[p * bs + c] - ly->fm[p * bs + c]) / (2.0 * eps);
       }
     ly->jvp_evals += 2;

@@ -17,16 +17,16 @@ PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
 {
   PetscFunctionBegin;
   why[0] = 0;
-  if (sim->has_atoms && sim->has_fluid) {
+  if (sim->model.has_atoms && sim->model.has_fluid) {
     PetscCall(PetscStrncpy(why, "a hybrid of atoms and smoothed particles (the atom-fluid pair rates have no trace here)", len));
     PetscFunctionReturn(0);
   }
-  for (PetscInt t = 0; t < sim->nterms; t++) {
+  for (PetscInt t = 0; t < sim->model.nterms; t++) {
     PetscBool known = PETSC_FALSE;
     /* euler, md, gravity and walls: no v-dependence beyond the Euler form; transport: done below */
-    for (PetscInt k = 0; k < 5 && !known; k++) PetscCall(PetscStrcmp(sim->terms[t]->name, (const char *[]){"euler", "gravity", "md", "walls", "transport"}[k], &known));
+    for (PetscInt k = 0; k < 5 && !known; k++) PetscCall(PetscStrcmp(sim->model.terms[t]->name, (const char *[]){"euler", "gravity", "md", "walls", "transport"}[k], &known));
     if (!known) {
-      PetscCall(PetscSNPrintf(why, len, "the term %s provides no trace of its Jacobian", sim->terms[t]->name));
+      PetscCall(PetscSNPrintf(why, len, "the term %s provides no trace of its Jacobian", sim->model.terms[t]->name));
       PetscFunctionReturn(0);
     }
   }
@@ -38,17 +38,17 @@ PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
 PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[], PetscReal *total)
 {
   SpamNeighbors   *nb  = &sim->nbr;
-  const PetscInt   dim = sim->dim, nvar = sim->nvar, n = sim->nown;
-  const PetscInt  *type = sim->ptype;
+  const PetscInt   dim = sim->model.dim, nvar = sim->nvar, n = sim->nown;
+  const PetscInt  *type = sim->stage.ptype;
   const PetscReal *x, *rho;
-  const PetscBool  transport = sim->transport;
-  PetscReal        loc = 0.0, *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, sim->eta, sim->eta_v);
+  const PetscBool  transport = sim->model.transport;
+  PetscReal        loc = 0.0, *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, sim->model.eta, sim->model.eta_v);
 
   PetscFunctionBegin;
   *total = 0.0;
   if (tr)
     for (PetscInt p = 0; p < n; p++) tr[p] = 0.0;
-  if (!sim->has_fluid) PetscFunctionReturn(0); /* MD: forces of the positions alone, tr J = 0 */
+  if (!sim->model.has_fluid) PetscFunctionReturn(0); /* MD: forces of the positions alone, tr J = 0 */
   PetscCall(SpamPipelineObserveDensityHalo(sim, u));
   x   = sim->obs.rec;
   rho = sim->obs.rho;
@@ -59,18 +59,18 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
         PetscInt  j = nbr[q], ti = type[i], tj            = type[j];
         PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij;
-        PetscBool rates = (PetscBool)(sim->rules.kind[SPAM_PASS_RATES][ti][tj] == SPAM_PAIR_CONTINUUM), grad = (PetscBool)(transport && sim->rules.kind[SPAM_PASS_GRADIENTS][ti][tj] == SPAM_PAIR_GRADIENT);
+        PetscBool rates = (PetscBool)(sim->model.rules.kind[SPAM_PASS_RATES][ti][tj] == SPAM_PAIR_CONTINUUM), grad = (PetscBool)(transport && sim->model.rules.kind[SPAM_PASS_GRADIENTS][ti][tj] == SPAM_PAIR_GRADIENT);
         if (!rates && !grad) continue;
         for (PetscInt d = 0; d < dim; d++) {
           dx[d]  = x[i * nvar + d] - x[j * nvar + d];
           dxm[d] = -dx[d];
           r2 += dx[d] * dx[d];
         }
-        SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw); /* zero out of range */
+        SpamKernelEvaluateClamped(sim->model.kernel, PetscSqrtReal(r2), &w, &dw); /* zero out of range */
         if (dw == 0.0) continue;
         dwr = dw / PetscSqrtReal(r2);
-        mi  = sim->mass_typed ? sim->type_mass[ti] : sim->mass;
-        mj  = sim->mass_typed ? sim->type_mass[tj] : sim->mass;
+        mi  = sim->model.mass_typed ? sim->model.type_mass[ti] : sim->model.mass;
+        mj  = sim->model.mass_typed ? sim->model.type_mass[tj] : sim->model.mass;
         if (rates) {
           PetscReal e = SpamIactEulerTraceE(dim, 1.0, dx, dwr, &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)]);
           D[i] += mj * e;
@@ -79,7 +79,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
         if (!transport) continue;
         /* A over the gradient pairs, G over the rate pairs, the neighbour term where j's gradient enters i's
            rates (both; the default rules give every continuum pair both) */
-        rhoij = SpamIactPairDensity(sim->rho_mean, rho[i], rho[j]);
+        rhoij = SpamIactPairDensity(sim->model.rho_mean, rho[i], rho[j]);
         for (PetscInt side = 0; side < (pass ? 1 : 2); side++) {
           PetscInt  a                = side ? j : i;
           PetscReal Ap[SPAM_MAX_DIM] = {0}, Gp[SPAM_MAX_DIM] = {0};
@@ -95,11 +95,11 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
   for (PetscInt i = 0; i < n; i++) {
     PetscReal e = x[i * nvar + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde, t, ag = 0.0;
     if (SpamTypeClass(sim, type[i]) != SPAM_TYPE_FLUID) continue;
-    sim->eos->derivatives(sim->eos, rho[i], e, &dPdrho, &dPde, &dTdrho, &dTde);
+    sim->model.eos->derivatives(sim->model.eos, rho[i], e, &dPdrho, &dPde, &dTdrho, &dTde);
     t = 0.5 * dPde / (rho[i] * rho[i]) * D[i];
     if (transport) {
       for (PetscInt d = 0; d < dim; d++) ag += A[i * dim + d] * G[i * dim + d];
-      t += (cv + sim->kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
+      t += (cv + sim->model.kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
     }
     if (tr) tr[i] = t;
     loc += t;
@@ -124,7 +124,7 @@ PetscErrorCode SpamLyapunovTraceCheck(SpamSim sim, PetscReal u[])
   PetscCall(SpamLyapunovTrace(sim, u, tr, &total));
   for (PetscInt p = 0; p < n; p++) {
     PetscReal fd = 0.0;
-    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_FLUID) continue;
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_FLUID) continue;
     for (PetscInt c = 0; c < nv; c++) {
       PetscReal u0 = u[p * bs + c], h = 1e-5 * (1.0 + PetscAbsReal(u0));
       u[p * bs + c] = u0 + h;

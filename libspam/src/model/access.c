@@ -95,7 +95,7 @@ PetscErrorCode SpamSimGetSolution(SpamSim sim, Vec *X)
 PetscErrorCode SpamSimGetDimension(SpamSim sim, PetscInt *dim)
 {
   PetscFunctionBegin;
-  *dim = sim->dim;
+  *dim = sim->model.dim;
   PetscFunctionReturn(0);
 }
 
@@ -379,6 +379,6 @@ PetscErrorCode SpamSimGetParticleTypes(SpamSim sim, const PetscInt **type)
 {
   PetscFunctionBegin;
   PetscCall(CheckParticles(sim, "particles"));
-  *type = sim->ptype;
+  *type = sim->stage.ptype;
   PetscFunctionReturn(0);
 }

@@ -4,19 +4,19 @@
 
 PetscErrorCode SpamComputeEnergies(SpamSim sim, const PetscReal u[], SpamEnergies *en)
 {
-  PetscInt  dim = sim->dim, bs = sim->nstate;
-  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->mass, epair, eterms;
+  PetscInt  dim = sim->model.dim, bs = sim->nstate;
+  PetscReal loc[3 + SPAM_MAX_DIM] = {0, 0, 0, 0, 0, 0}, glob[3 + SPAM_MAX_DIM], m = sim->model.mass, epair, eterms;
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs];
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
-    if (sim->mass_typed) m = sim->type_mass[sim->ptype[p]];
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
+    if (sim->model.mass_typed) m = sim->model.type_mass[sim->stage.ptype[p]];
     for (PetscInt d = 0; d < dim; d++) {
       loc[0] += 0.5 * m * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
       loc[3 + d] += m * up[SPAM_V(dim) + d];
     }
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID) loc[1] += m * up[SPAM_E(dim)];
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID) loc[1] += m * up[SPAM_E(dim)];
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3 + SPAM_MAX_DIM, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(SpamPipelineObservePotential(sim, u, &epair, &eterms));

@@ -10,25 +10,25 @@ PetscErrorCode SpamMassesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOpti
   PetscBool flg;
 
   PetscFunctionBegin;
-  for (PetscInt t = 0; t < sim->rules.ntypes; t++) { /* -spam_mass_NAME, every type of -spam_types */
+  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++) { /* -spam_mass_NAME, every type of -spam_types */
     char      help[128], opt[64];
-    PetscReal m = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_mass_%s", sim->rules.name[t]));
-    PetscCall(PetscSNPrintf(help, sizeof(help), "Mass of the %s particles (default -spam_mass)", sim->rules.name[t]));
+    PetscReal m = sim->model.type_mass_given[t] > 0.0 ? sim->model.type_mass_given[t] : sim->model.mass;
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_mass_%s", sim->model.rules.name[t]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Mass of the %s particles (default -spam_mass)", sim->model.rules.name[t]));
     PetscCall(PetscOptionsReal(opt, help, "SpamSimSetFromOptions", m, &m, &flg));
     if (flg) {
       PetscCheck(m > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The mass %s must be positive, got %g", opt, (double)m);
-      sim->type_mass_given[t] = m;
+      sim->model.type_mass_given[t] = m;
     }
   }
-  PetscCall(PetscOptionsBool("-spam_mass_typed_always", "Run the pair loops of unequal masses even when every mass is the same (tests that path)", "SpamSimSetFromOptions", sim->mass_typed_always, &sim->mass_typed_always, NULL));
+  PetscCall(PetscOptionsBool("-spam_mass_typed_always", "Run the pair loops of unequal masses even when every mass is the same (tests that path)", "SpamSimSetFromOptions", sim->model.mass_typed_always, &sim->model.mass_typed_always, NULL));
   /* the EOS's kT = m e is the fluid's */
-  if (sim->eos && sim->type_mass_given[SPAM_TYPE_FLUID] > 0.0 && sim->type_mass_given[SPAM_TYPE_FLUID] != sim->eos->mass) {
-    char type[sizeof(sim->eos->type)];
-    PetscCall(PetscStrncpy(type, sim->eos->type, sizeof(type)));
-    PetscCall(SpamEOSDestroy(&sim->eos));
-    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->type_mass_given[SPAM_TYPE_FLUID], &sim->eos));
-    PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
+  if (sim->model.eos && sim->model.type_mass_given[SPAM_TYPE_FLUID] > 0.0 && sim->model.type_mass_given[SPAM_TYPE_FLUID] != sim->model.eos->mass) {
+    char type[sizeof(sim->model.eos->type)];
+    PetscCall(PetscStrncpy(type, sim->model.eos->type, sizeof(type)));
+    PetscCall(SpamEOSDestroy(&sim->model.eos));
+    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->model.type_mass_given[SPAM_TYPE_FLUID], &sim->model.eos));
+    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
   }
   PetscFunctionReturn(0);
 }
@@ -37,17 +37,17 @@ PetscErrorCode SpamMassesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOpti
 PetscErrorCode SpamMassesSetUp(SpamSim sim)
 {
   PetscFunctionBegin;
-  sim->mass_typed = sim->mass_typed_always;
-  for (PetscInt t = 0; t < sim->rules.ntypes; t++) {
-    sim->type_mass[t] = sim->type_mass_given[t] > 0.0 ? sim->type_mass_given[t] : sim->mass;
-    if (sim->type_mass[t] != sim->type_mass[0]) sim->mass_typed = PETSC_TRUE;
+  sim->model.mass_typed = sim->model.mass_typed_always;
+  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++) {
+    sim->model.type_mass[t] = sim->model.type_mass_given[t] > 0.0 ? sim->model.type_mass_given[t] : sim->model.mass;
+    if (sim->model.type_mass[t] != sim->model.type_mass[0]) sim->model.mass_typed = PETSC_TRUE;
   }
-  if (!sim->mass_typed) sim->mass = sim->type_mass[0]; /* one mass, given per type: the loops' m */
+  if (!sim->model.mass_typed) sim->model.mass = sim->model.type_mass[0]; /* one mass, given per type: the loops' m */
   PetscFunctionReturn(0);
 }
 
 /* The mass of a particle of type t (carriers of global slots have none). */
 PetscReal SpamMassOfType(SpamSim sim, PetscInt t)
 {
-  return t >= 0 && t < sim->rules.ntypes ? sim->type_mass[t] : 0.0;
+  return t >= 0 && t < sim->model.rules.ntypes ? sim->model.type_mass[t] : 0.0;
 }

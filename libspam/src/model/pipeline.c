@@ -19,7 +19,7 @@
    offsets; returns the largest squared displacement since the lists were built. */
 static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
 {
-  PetscInt  dim = sim->dim, nvar = sim->nvar, bs = sim->nstate;
+  PetscInt  dim = sim->model.dim, nvar = sim->nvar, bs = sim->nstate;
   PetscReal maxd2 = 0.0;
 
   for (PetscInt p = 0; p < sim->nown; p++) {
@@ -41,7 +41,7 @@ PetscErrorCode SpamPipelineLoadOwned(SpamSim sim, const PetscReal u[])
 {
   PetscFunctionBegin;
   /* a stage beyond half the skin makes the lists stale: the step is redone after a rebuild */
-  if (LoadRecords(sim, u, sim->rec) > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
+  if (LoadRecords(sim, u, sim->stage.rec) > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
@@ -50,7 +50,7 @@ static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
 {
   PetscFunctionBegin;
   PetscCall(SpamPipelineLoadOwned(sim, u));
-  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
+  PetscCall(SpamHaloRefreshRecords(sim, sim->stage.rec));
   PetscFunctionReturn(0);
 }
 
@@ -59,14 +59,14 @@ static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
 static PetscErrorCode PassesBeforeRates(SpamSim sim)
 {
   PetscFunctionBegin;
-  PetscCall(SpamPairTableFill(sim, sim->has_fluid));
-  if (sim->has_fluid) {
+  PetscCall(SpamPairTableFill(sim, sim->model.has_fluid));
+  if (sim->model.has_fluid) {
     PetscCall(SpamPassDensity(sim));
-    for (PetscInt t = 0; t < sim->nterms; t++)
-      if (sim->terms[t]->ops.density) PetscCall((*sim->terms[t]->ops.density)(sim->terms[t], sim));
+    for (PetscInt t = 0; t < sim->model.nterms; t++)
+      if (sim->model.terms[t]->ops.density) PetscCall((*sim->model.terms[t]->ops.density)(sim->model.terms[t], sim));
     PetscCall(SpamHaloRefreshAux(sim));
   }
-  if (sim->transport) {
+  if (sim->model.transport) {
     PetscCall(SpamPassGradients(sim));
     PetscCall(SpamHaloRefreshFlux(sim));
   }
@@ -79,17 +79,17 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
   PetscCall(SpamPipelineLoad(sim, u));
   PetscCall(PassesBeforeRates(sim));
-  sim->pair_evals += sim->pairs.npairs;
+  sim->pair_evals += sim->stage.pairs.npairs;
   PetscCall(SpamPassRates(sim, f));
-  for (PetscInt t = 0; t < sim->nterms; t++)
-    if (sim->terms[t]->ops.particle) PetscCall((*sim->terms[t]->ops.particle)(sim->terms[t], sim, f));
+  for (PetscInt t = 0; t < sim->model.nterms; t++)
+    if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], sim, f));
   /* slots past the ledger (integrator history, module slots) are their owners' */
   for (PetscInt p = 0; p < sim->nown; p++)
-    for (PetscInt k = sim->nvar + sim->nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
+    for (PetscInt k = sim->nvar + sim->model.nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
   if (sim->nglobal_slots) { /* the terms' global slots, in the records after rank 0's particles */
     for (PetscInt k = 0; k < sim->nglobal_slots; k++) sim->gdot[k] = 0.0;
-    for (PetscInt t = 0; t < sim->nterms; t++)
-      if (sim->terms[t]->ops.global) PetscCall((*sim->terms[t]->ops.global)(sim->terms[t], sim, sim->gdot));
+    for (PetscInt t = 0; t < sim->model.nterms; t++)
+      if (sim->model.terms[t]->ops.global) PetscCall((*sim->model.terms[t]->ops.global)(sim->model.terms[t], sim, sim->gdot));
     for (PetscInt k = 0; k < sim->ncarrier_local * sim->nstate; k++) f[sim->nown * sim->nstate + k] = k < sim->nglobal_slots ? sim->gdot[k] : 0.0;
   }
   PetscFunctionReturn(0);
@@ -103,7 +103,7 @@ PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
 
   PetscFunctionBegin;
   (void)ts;
-  sim->stage_time = t;
+  sim->stage.time = t;
   PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
   sim->rhs_evals++;
   PetscCall(VecGetArrayRead(X, &u));
@@ -139,7 +139,7 @@ PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
   PetscCall(SpamPairsSweepDensity(sim, sim->obs.rec, sim->obs.rho));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal Prho2, P;
-    (void)sim->eos->state(sim->eos, sim->obs.rho[p], sim->obs.rec[p * sim->nvar + SPAM_E(sim->dim)], &Prho2, &P, &sim->obs.T[p]);
+    (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], sim->obs.rec[p * sim->nvar + SPAM_E(sim->model.dim)], &Prho2, &P, &sim->obs.T[p]);
   }
   PetscFunctionReturn(0);
 }
@@ -152,7 +152,7 @@ static PetscErrorCode PrivateAlloc(SpamSim sim)
   if (sim->obs.pcap < ntot) {
     PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
     sim->obs.pcap = ntot + ntot / 4 + 1;
-    PetscCall(PetscMalloc5(sim->obs.pcap, &sim->obs.prho, sim->obs.pcap * sim->dim, &sim->obs.pu, sim->obs.pcap, &sim->obs.pkT, sim->obs.pcap, &sim->obs.pvir, sim->obs.pcap, &sim->obs.pw2));
+    PetscCall(PetscMalloc5(sim->obs.pcap, &sim->obs.prho, sim->obs.pcap * sim->model.dim, &sim->obs.pu, sim->obs.pcap, &sim->obs.pkT, sim->obs.pcap, &sim->obs.pvir, sim->obs.pcap, &sim->obs.pw2));
   }
   PetscFunctionReturn(0);
 }
@@ -202,14 +202,14 @@ PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], Pe
   PetscReal loc[2] = {0.0, 0.0}, glob[2];
 
   PetscFunctionBegin;
-  if (sim->has_atoms) {
+  if (sim->model.has_atoms) {
     PetscCall(ObserveLoad(sim, u));
     PetscCall(SpamPairsSweepPotential(sim, sim->obs.rec, &loc[0]));
   }
-  for (PetscInt t = 0; t < sim->nterms; t++)
-    if (sim->terms[t]->ops.energy) {
+  for (PetscInt t = 0; t < sim->model.nterms; t++)
+    if (sim->model.terms[t]->ops.energy) {
       PetscReal e;
-      PetscCall((*sim->terms[t]->ops.energy)(sim->terms[t], sim, u, &e));
+      PetscCall((*sim->model.terms[t]->ops.energy)(sim->model.terms[t], sim, u, &e));
       loc[1] += e;
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -226,10 +226,10 @@ PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], Petsc
 
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
-  for (PetscInt t = 0; t < sim->nterms; t++)
-    if (sim->terms[t]->ops.virial) {
+  for (PetscInt t = 0; t < sim->model.nterms; t++)
+    if (sim->model.terms[t]->ops.virial) {
       PetscReal w;
-      PetscCall((*sim->terms[t]->ops.virial)(sim->terms[t], sim, u, &w));
+      PetscCall((*sim->model.terms[t]->ops.virial)(sim->model.terms[t], sim, u, &w));
       loc += w;
     }
   PetscCall(MPIU_Allreduce(&loc, virial, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -250,15 +250,15 @@ static void SwapWork(SpamSim sim, ObserveWork *w)
   SpamPairTable t;
 
 #define SWAP(a, b) (p = (a), (a) = (b), (b) = p)
-  SWAP(sim->rec, w->rec);
-  SWAP(sim->aux, w->aux);
-  SWAP(sim->xaux, w->xaux);
-  SWAP(sim->flux, w->flux);
-  SWAP(sim->grad, w->grad);
+  SWAP(sim->stage.rec, w->rec);
+  SWAP(sim->stage.aux, w->aux);
+  SWAP(sim->stage.xaux, w->xaux);
+  SWAP(sim->stage.flux, w->flux);
+  SWAP(sim->stage.grad, w->grad);
 #undef SWAP
-  t          = sim->pairs;
-  sim->pairs = w->pairs;
-  w->pairs   = t;
+  t                = sim->stage.pairs;
+  sim->stage.pairs = w->pairs;
+  w->pairs         = t;
 }
 
 /* The exchange of every interacting pair at the state u (force and power, pairs/passes.c), through the passes
@@ -266,10 +266,10 @@ static void SwapWork(SpamSim sim, ObserveWork *w)
 PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], void **work, SpamPairVisit visit, void *ctx)
 {
   ObserveWork *wp;
-  PetscInt     cap = sim->nalloc, ng = sim->dim * sim->dim + sim->dim;
+  PetscInt     cap = sim->nalloc, ng = sim->model.dim * sim->model.dim + sim->model.dim;
   PetscBool    overrun = sim->list_overrun;
-  PetscReal    c2 = sim->stage_c2max, rhomin = sim->stage_rhomin, irho = sim->stage_eos_invalid_rho, ie = sim->stage_eos_invalid_e;
-  PetscInt     inv = sim->stage_eos_invalid, invi = sim->stage_eos_invalid_index;
+  PetscReal    c2 = sim->stage.c2max, rhomin = sim->stage.rhomin, irho = sim->stage.eos_invalid_rho, ie = sim->stage.eos_invalid_e;
+  PetscInt     inv = sim->stage.eos_invalid, invi = sim->stage.eos_invalid_index;
 
   PetscFunctionBegin;
   if (!*work) PetscCall(PetscNew((ObserveWork **)work));
@@ -277,30 +277,30 @@ PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], voi
 #define w (*wp)
   if (w.cap < cap || w.ng != ng) {
     PetscCall(PetscFree5(w.rec, w.aux, w.xaux, w.flux, w.grad));
-    PetscCall(PetscMalloc5(cap * sim->nvar, &w.rec, cap * SPAM_NAUX, &w.aux, cap * sim->nxaux + 1, &w.xaux, cap * (sim->nflux + 1), &w.flux, cap * ng, &w.grad));
+    PetscCall(PetscMalloc5(cap * sim->nvar, &w.rec, cap * SPAM_NAUX, &w.aux, cap * sim->model.nxaux + 1, &w.xaux, cap * (sim->model.nflux + 1), &w.flux, cap * ng, &w.grad));
     w.cap = cap;
     w.ng  = ng;
   }
-  if (w.pairs.cap < sim->pairs.cap) {
+  if (w.pairs.cap < sim->stage.pairs.cap) {
     PetscCall(PetscFree3(w.pairs.i, w.pairs.j, w.pairs.dwr));
-    w.pairs.cap = sim->pairs.cap;
+    w.pairs.cap = sim->stage.pairs.cap;
     PetscCall(PetscMalloc3(w.pairs.cap, &w.pairs.i, w.pairs.cap, &w.pairs.j, w.pairs.cap, &w.pairs.dwr));
   }
   w.pairs.npairs = w.pairs.nsym = 0;
   SwapWork(sim, &w);
-  (void)LoadRecords(sim, u, sim->rec);
-  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
+  (void)LoadRecords(sim, u, sim->stage.rec);
+  PetscCall(SpamHaloRefreshRecords(sim, sim->stage.rec));
   PetscCall(PassesBeforeRates(sim));
   PetscCall(SpamPairsVisitExchange(sim, visit, ctx));
   SwapWork(sim, &w);
 #undef w
   sim->list_overrun            = overrun;
-  sim->stage_c2max             = c2;
-  sim->stage_rhomin            = rhomin;
-  sim->stage_eos_invalid       = inv;
-  sim->stage_eos_invalid_index = invi;
-  sim->stage_eos_invalid_rho   = irho;
-  sim->stage_eos_invalid_e     = ie;
+  sim->stage.c2max             = c2;
+  sim->stage.rhomin            = rhomin;
+  sim->stage.eos_invalid       = inv;
+  sim->stage.eos_invalid_index = invi;
+  sim->stage.eos_invalid_rho   = irho;
+  sim->stage.eos_invalid_e     = ie;
   PetscFunctionReturn(0);
 }
 

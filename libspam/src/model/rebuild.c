@@ -15,7 +15,7 @@ static inline PetscInt CellIndex(PetscReal q, PetscInt n)
    close in memory. A counting sort, then every per-particle swarm field permuted the same way. */
 static PetscErrorCode SortByCell(SpamSim sim)
 {
-  PetscInt    n, bs, dim = sim->dim, nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm, *ptype, *pid;
+  PetscInt    n, bs, dim = sim->model.dim, nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm, *ptype, *pid;
   PetscReal  *u, *ubuf;
   const char *ifields[3] = {"id", "type", "group"};
 
@@ -72,7 +72,7 @@ static PetscErrorCode SortByCell(SpamSim sim)
 
 PetscErrorCode SpamRebuild(SpamSim sim)
 {
-  PetscInt   n, bs, dim = sim->dim;
+  PetscInt   n, bs, dim = sim->model.dim;
   PetscReal *u;
   PetscInt  *type, *group;
   PetscBool  first = sim->X ? PETSC_FALSE : PETSC_TRUE;
@@ -98,15 +98,15 @@ PetscErrorCode SpamRebuild(SpamSim sim)
       sim->offset[p * dim + d]   = off;
       sim->nbr.xref[p * dim + d] = x;
     }
-    sim->ptype[p]  = type[p];
-    sim->pgroup[p] = group[p];
+    sim->stage.ptype[p]  = type[p];
+    sim->stage.pgroup[p] = group[p];
   }
   PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(SpamPipelineLoadOwned(sim, u));
   PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(SpamHaloBuild(sim));
-  PetscCall(SpamHaloRefreshRecords(sim, sim->rec));
+  PetscCall(SpamHaloRefreshRecords(sim, sim->stage.rec));
   PetscCall(SpamNeighborsBuild(sim));
 
   PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
@@ -132,7 +132,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
    shrinking; collective. */
 PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
 {
-  PetscInt         n = sim->nown, dim = sim->dim, bs = sim->nstate;
+  PetscInt         n = sim->nown, dim = sim->model.dim, bs = sim->nstate;
   const PetscReal *x;
   PetscReal        loc[4] = {0.0, 0.0, sim->list_overrun ? 1.0 : 0.0, 0.0}, glob[4], dt;
 
@@ -168,7 +168,7 @@ static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
 
   PetscFunctionBegin;
   sim->skin          = skin;
-  sim->rlist         = sim->rcut + skin;
+  sim->rlist         = sim->model.rcut + skin;
   sim->skin_max      = PetscMax(sim->skin_max, skin);
   sim->needs_rebuild = PETSC_TRUE;
   sim->skin_quiet    = 0;
@@ -189,15 +189,15 @@ PetscErrorCode SpamSkinSetUp(SpamSim sim)
   PetscReal w = PETSC_MAX_REAL, gw, Lmax = 0.0;
 
   PetscFunctionBegin;
-  for (PetscInt d = 0; d < sim->dim; d++) {
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
     if (sim->periodic[d] || sim->proc_grid[d] > 1) w = PetscMin(w, sim->sub_hi[d] - sim->sub_lo[d]);
     Lmax = PetscMax(Lmax, sim->L[d]);
   }
   PetscCall(MPIU_Allreduce(&w, &gw, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sim)));
-  if (gw == PETSC_MAX_REAL) gw = sim->rcut + Lmax; /* walls all round on one rank: a list past the box gains nothing */
+  if (gw == PETSC_MAX_REAL) gw = sim->model.rcut + Lmax; /* walls all round on one rank: a list past the box gains nothing */
   sim->skin_start        = sim->skin;
   sim->skin_max          = sim->skin;
-  sim->skin_bound        = PetscMax(gw - sim->rcut, sim->skin);
+  sim->skin_bound        = PetscMax(gw - sim->model.rcut, sim->skin);
   sim->skin_changes      = 0;
   sim->skin_quiet        = 0;
   sim->skin_jump         = 0.0;

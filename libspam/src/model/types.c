@@ -23,13 +23,13 @@ static PetscErrorCode CheckOptionNames(SpamSim sim)
       PetscCall(PetscStrncpy(word, tok + 16, sizeof(word)));
       p  = strchr(word, ':');
       *p = 0;
-      PetscCall(SpamRuleTableFindType(&sim->rules, tok, word, &t));
+      PetscCall(SpamRuleTableFindType(&sim->model.rules, tok, word, &t));
       end = strchr(p + 1, '_');
       if (end) *end = 0;
-      PetscCall(SpamRuleTableFindType(&sim->rules, tok, p + 1, &t));
+      PetscCall(SpamRuleTableFindType(&sim->model.rules, tok, p + 1, &t));
     } else if (!strncmp(tok, "-spam_type_", 11) && (end = strstr(tok + 11, "_class")) && !end[6]) { /* -spam_type_NAME_class */
       PetscCall(PetscStrncpy(word, tok + 11, PetscMin(sizeof(word), (size_t)(end - tok - 11) + 1)));
-      PetscCall(SpamRuleTableFindType(&sim->rules, tok, word, &t));
+      PetscCall(SpamRuleTableFindType(&sim->model.rules, tok, word, &t));
       PetscCheck(t >= SPAM_NTYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_WRONG, "%s: the built-in type %s is its own class; only the user-named types of -spam_types take a class", tok, word);
     }
   }
@@ -45,32 +45,33 @@ PetscErrorCode SpamTypesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptio
   char      list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
 
   PetscFunctionBegin;
-  PetscCall(PetscOptionsString("-spam_types", "Particle types, comma-separated: fluid,atom,wall then user-named ones (each with -spam_type_NAME_class fluid|atom|wall)", "SpamSimSetFromOptions", sim->types_spec, sim->types_spec, sizeof(sim->types_spec), NULL));
-  PetscCall(SpamRuleTableSetTypes(&sim->rules, sim->types_spec, &extra));
-  for (PetscInt t = SPAM_NTYPES; t < sim->rules.ntypes; t++) {
+  PetscCall(
+    PetscOptionsString("-spam_types", "Particle types, comma-separated: fluid,atom,wall then user-named ones (each with -spam_type_NAME_class fluid|atom|wall)", "SpamSimSetFromOptions", sim->model.types_spec, sim->model.types_spec, sizeof(sim->model.types_spec), NULL));
+  PetscCall(SpamRuleTableSetTypes(&sim->model.rules, sim->model.types_spec, &extra));
+  for (PetscInt t = SPAM_NTYPES; t < sim->model.rules.ntypes; t++) {
     char opt[64], help[128], cls[32] = "";
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_type_%s_class", sim->rules.name[t]));
-    PetscCall(PetscSNPrintf(help, sizeof(help), "Behaviour class of the particles of type %s: %s", sim->rules.name[t], ClassOptions));
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_type_%s_class", sim->model.rules.name[t]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Behaviour class of the particles of type %s: %s", sim->model.rules.name[t], ClassOptions));
     PetscCall(PetscOptionsString(opt, help, "SpamSimSetFromOptions", cls, cls, sizeof(cls), &flg));
-    PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "%s: the type %s of -spam_types needs its behaviour class, %s", opt, sim->rules.name[t], ClassOptions);
+    PetscCheck(flg, comm, PETSC_ERR_ARG_WRONG, "%s: the type %s of -spam_types needs its behaviour class, %s", opt, sim->model.rules.name[t], ClassOptions);
     for (PetscInt c = 0; c < SPAM_NTYPES; c++)
-      if (!strcmp(cls, SpamParticleTypeNames[c])) sim->rules.cls[t] = c;
-    PetscCheck(sim->rules.cls[t] >= 0, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "%s: unknown class '%s' (the classes are %s)", opt, cls, ClassOptions);
+      if (!strcmp(cls, SpamParticleTypeNames[c])) sim->model.rules.cls[t] = c;
+    PetscCheck(sim->model.rules.cls[t] >= 0, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "%s: unknown class '%s' (the classes are %s)", opt, cls, ClassOptions);
   }
   PetscCall(CheckOptionNames(sim));
   /* the pair potentials, one instance each, under the prefix of the pair as first named */
-  for (PetscInt k = 0; k < sim->npot_own; k++) PetscCall(SpamPotentialDestroy(&sim->pot_own[k]));
-  sim->npot_own = 0;
-  PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
-  for (PetscInt a = 0; a < sim->rules.ntypes; a++)
-    for (PetscInt b = a; b < sim->rules.ntypes; b++) {
+  for (PetscInt k = 0; k < sim->model.npot_own; k++) PetscCall(SpamPotentialDestroy(&sim->model.pot_own[k]));
+  sim->model.npot_own = 0;
+  PetscCall(SpamRuleTableTypeList(&sim->model.rules, list, sizeof(list)));
+  for (PetscInt a = 0; a < sim->model.rules.ntypes; a++)
+    for (PetscInt b = a; b < sim->model.rules.ntypes; b++) {
       char      opt[2][96], type[SPAM_NAME_LEN] = "", prefix[96], help[160];
       PetscBool given[2]                      = {PETSC_FALSE, PETSC_FALSE};
       PetscErrorCode (*create)(SpamPotential) = NULL;
       PetscInt g;
-      PetscCall(PetscSNPrintf(opt[0], sizeof(opt[0]), "-spam_potential_%s:%s", sim->rules.name[a], sim->rules.name[b]));
-      PetscCall(PetscSNPrintf(opt[1], sizeof(opt[1]), "-spam_potential_%s:%s", sim->rules.name[b], sim->rules.name[a]));
-      PetscCall(PetscSNPrintf(help, sizeof(help), "MD pair potential of the %s:%s pairs (default -spam_potential)", sim->rules.name[a], sim->rules.name[b]));
+      PetscCall(PetscSNPrintf(opt[0], sizeof(opt[0]), "-spam_potential_%s:%s", sim->model.rules.name[a], sim->model.rules.name[b]));
+      PetscCall(PetscSNPrintf(opt[1], sizeof(opt[1]), "-spam_potential_%s:%s", sim->model.rules.name[b], sim->model.rules.name[a]));
+      PetscCall(PetscSNPrintf(help, sizeof(help), "MD pair potential of the %s:%s pairs (default -spam_potential)", sim->model.rules.name[a], sim->model.rules.name[b]));
       PetscCall(PetscOptionsFList(opt[0], help, "SpamPotentialRegister", SpamPotentialList, type, type, sizeof(type), &given[0]));
       if (a != b) PetscCall(PetscOptionsFList(opt[1], help, "SpamPotentialRegister", SpamPotentialList, type, type, sizeof(type), &given[1]));
       if (!given[0] && !given[1]) continue;
@@ -79,11 +80,11 @@ PetscErrorCode SpamTypesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptio
       PetscCall(PetscFunctionListFind(SpamPotentialList, type, &create));
       PetscCheck(create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential %s %s: use kernel or quartic", opt[g], type);
       PetscCall(PetscSNPrintf(prefix, sizeof(prefix), "%s_", opt[g] + 1));
-      PetscCall(SpamPotentialCreate(type, prefix, &sim->pot_own[sim->npot_own]));
-      PetscCall(SpamPotentialSetFromOptions(sim->pot_own[sim->npot_own], PetscOptionsObject));
-      sim->pot_own_a[sim->npot_own] = a;
-      sim->pot_own_b[sim->npot_own] = b;
-      sim->npot_own++;
+      PetscCall(SpamPotentialCreate(type, prefix, &sim->model.pot_own[sim->model.npot_own]));
+      PetscCall(SpamPotentialSetFromOptions(sim->model.pot_own[sim->model.npot_own], PetscOptionsObject));
+      sim->model.pot_own_a[sim->model.npot_own] = a;
+      sim->model.pot_own_b[sim->model.npot_own] = b;
+      sim->model.npot_own++;
     }
   PetscFunctionReturn(0);
 }
@@ -93,10 +94,10 @@ PetscErrorCode SpamTypesSetUp(SpamSim sim)
 {
   PetscFunctionBegin;
   for (PetscInt a = 0; a < SPAM_MAX_TYPES; a++)
-    for (PetscInt b = 0; b < SPAM_MAX_TYPES; b++) sim->pair_potential[a][b] = sim->potential;
-  for (PetscInt k = 0; k < sim->npot_own; k++) {
-    PetscCall(SpamPotentialSetUp(sim->pot_own[k], sim->kernel));
-    sim->pair_potential[sim->pot_own_a[k]][sim->pot_own_b[k]] = sim->pair_potential[sim->pot_own_b[k]][sim->pot_own_a[k]] = sim->pot_own[k];
+    for (PetscInt b = 0; b < SPAM_MAX_TYPES; b++) sim->model.pair_potential[a][b] = sim->model.potential;
+  for (PetscInt k = 0; k < sim->model.npot_own; k++) {
+    PetscCall(SpamPotentialSetUp(sim->model.pot_own[k], sim->model.kernel));
+    sim->model.pair_potential[sim->model.pot_own_a[k]][sim->model.pot_own_b[k]] = sim->model.pair_potential[sim->model.pot_own_b[k]][sim->model.pot_own_a[k]] = sim->model.pot_own[k];
   }
   PetscFunctionReturn(0);
 }
@@ -106,23 +107,23 @@ PetscReal SpamTypesMDRange(SpamSim sim)
 {
   PetscReal range = 0.0;
 
-  for (PetscInt a = 0; a < sim->rules.ntypes; a++)
-    for (PetscInt b = 0; b < sim->rules.ntypes; b++)
-      if (sim->type_present[a] && sim->type_present[b] && sim->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_MD) range = PetscMax(range, sim->pair_potential[a][b]->range);
+  for (PetscInt a = 0; a < sim->model.rules.ntypes; a++)
+    for (PetscInt b = 0; b < sim->model.rules.ntypes; b++)
+      if (sim->model.type_present[a] && sim->model.type_present[b] && sim->model.rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_MD) range = PetscMax(range, sim->model.pair_potential[a][b]->range);
   return range;
 }
 
 PetscErrorCode SpamTypesView(SpamSim sim, PetscViewer viewer)
 {
   PetscFunctionBegin;
-  if (sim->rules.ntypes > SPAM_NTYPES) {
-    for (PetscInt t = SPAM_NTYPES; t < sim->rules.ntypes; t++)
-      PetscCall(PetscViewerASCIIPrintf(viewer, "particle type %s: class %s, mass %g%s\n", sim->rules.name[t], SpamParticleTypeNames[sim->rules.cls[t]], (double)sim->type_mass[t], sim->type_present[t] ? "" : " (none in the scene)"));
+  if (sim->model.rules.ntypes > SPAM_NTYPES) {
+    for (PetscInt t = SPAM_NTYPES; t < sim->model.rules.ntypes; t++)
+      PetscCall(PetscViewerASCIIPrintf(viewer, "particle type %s: class %s, mass %g%s\n", sim->model.rules.name[t], SpamParticleTypeNames[sim->model.rules.cls[t]], (double)sim->model.type_mass[t], sim->model.type_present[t] ? "" : " (none in the scene)"));
   }
-  for (PetscInt k = 0; k < sim->npot_own; k++) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "%s:%s pairs: ", sim->rules.name[sim->pot_own_a[k]], sim->rules.name[sim->pot_own_b[k]]));
+  for (PetscInt k = 0; k < sim->model.npot_own; k++) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "%s:%s pairs: ", sim->model.rules.name[sim->model.pot_own_a[k]], sim->model.rules.name[sim->model.pot_own_b[k]]));
     PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_FALSE));
-    PetscCall(SpamPotentialView(sim->pot_own[k], viewer));
+    PetscCall(SpamPotentialView(sim->model.pot_own[k], viewer));
     PetscCall(PetscViewerASCIIUseTabs(viewer, PETSC_TRUE));
   }
   PetscFunctionReturn(0);
@@ -131,7 +132,7 @@ PetscErrorCode SpamTypesView(SpamSim sim, PetscViewer viewer)
 PetscErrorCode SpamTypesDestroy(SpamSim sim)
 {
   PetscFunctionBegin;
-  for (PetscInt k = 0; k < sim->npot_own; k++) PetscCall(SpamPotentialDestroy(&sim->pot_own[k]));
-  sim->npot_own = 0;
+  for (PetscInt k = 0; k < sim->model.npot_own; k++) PetscCall(SpamPotentialDestroy(&sim->model.pot_own[k]));
+  sim->model.npot_own = 0;
   PetscFunctionReturn(0);
 }

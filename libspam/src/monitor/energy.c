@@ -138,7 +138,7 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   }
   if (!s->max) s->max = PetscMax(sim->energy_series_max, 16);
   PetscCall(SeriesPush(s, o));
-  if (sim->has_fluid) {
+  if (sim->model.has_fluid) {
     if (!s->ustats && s->n == 1) { /* the first observation: at set-up, or after a new state */
       TSAdapt   adapt;
       PetscBool fixed;
@@ -226,7 +226,7 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
       stu   = (s->sum[4] - P[4]) - st * su / m;
     }
   }
-  if (sim->has_fluid && umean != 0.0) {
+  if (sim->model.has_fluid && umean != 0.0) {
     PetscReal slope = stt > 0.0 ? stu / stt : 0.0, tend = s->stride > 1 ? s->last_t : s->t[n - 1];
     PetscCall(SpamSimSetFigure(sim, "internal_energy_mean", umean));
     PetscCall(SpamSimSetFigure(sim, "internal_energy_rms_rel", PetscSqrtReal(uvar) / PetscAbsReal(umean)));

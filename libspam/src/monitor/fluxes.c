@@ -50,7 +50,7 @@ static PetscErrorCode FluxVisit(void *ctx, PetscInt i, PetscInt j, PetscReal wt,
 {
   Fluxes        *fx  = (Fluxes *)ctx;
   SpamSim        sim = fx->sim;
-  const PetscInt dim = sim->dim, dir = fx->dir, nown = sim->nown;
+  const PetscInt dim = sim->model.dim, dir = fx->dir, nown = sim->nown;
   PetscReal      yi = xi[dir], yj = xj[dir], lo = PetscMin(yi, yj), hi = PetscMax(yi, yj);
 
   PetscFunctionBegin;
@@ -80,7 +80,7 @@ static PetscInt SlabOf(const Fluxes *fx, PetscReal y)
 
 static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], PetscReal t)
 {
-  PetscInt         dim = sim->dim, bs = sim->nstate, dir = fx->dir;
+  PetscInt         dim = sim->model.dim, bs = sim->nstate, dir = fx->dir;
   SpamStatsOptions opt;
   PetscReal        dt, loc[4] = {0.0, 0.0, 0.0, 0.0}, glob[4];
 
@@ -89,9 +89,9 @@ static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], 
     fx->range[0] = sim->box_lo[dir];
     fx->range[1] = sim->box_hi[dir];
     for (PetscInt p = 0; p < sim->nown; p++)
-      if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL && (sim->pgroup[p] == 1 || sim->pgroup[p] == 2)) {
-        loc[2 * (sim->pgroup[p] - 1)] += u[p * bs + dir];
-        loc[2 * (sim->pgroup[p] - 1) + 1] += 1.0;
+      if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL && (sim->stage.pgroup[p] == 1 || sim->stage.pgroup[p] == 2)) {
+        loc[2 * (sim->stage.pgroup[p] - 1)] += u[p * bs + dir];
+        loc[2 * (sim->stage.pgroup[p] - 1) + 1] += 1.0;
       }
     PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
     if (glob[1] > 0 && glob[3] > 0) {
@@ -123,7 +123,7 @@ static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], 
 static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Fluxes          *fx  = (Fluxes *)mon->ctx;
-  PetscInt         dim = sim->dim, bs = sim->nstate, dir = fx->dir, N = fx->nplanes, nacc = N * (dim + 1);
+  PetscInt         dim = sim->model.dim, bs = sim->nstate, dir = fx->dir, N = fx->nplanes, nacc = N * (dim + 1);
   const PetscReal *u = o->u;
   PetscReal       *slab, *kin, *glob, val[FX_N], vmean[FX_N] = {0.0, 0.0, 0.0};
   MPI_Comm         comm = PetscObjectComm((PetscObject)sim);
@@ -141,8 +141,8 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   /* the slabs' mean velocities: mass and momentum of the particles (walls excluded) in each */
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscInt  k = SlabOf(fx, u[p * bs + dir] + sim->offset[p * dim + dir]);
-    PetscReal m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass;
-    if (k < 0 || SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
+    PetscReal m = sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass;
+    if (k < 0 || SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
     slab[k * (dim + 1) + dim] += m;
     for (PetscInt d = 0; d < dim; d++) slab[k * (dim + 1) + d] += m * u[p * bs + SPAM_V(dim) + d];
   }
@@ -174,18 +174,18 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs];
     PetscInt         k  = SlabOf(fx, up[dir] + sim->offset[p * dim + dir]);
-    PetscReal        m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, c[SPAM_MAX_DIM] = {0.0}, c2 = 0.0, en;
-    if (k < 0 || SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
+    PetscReal        m = sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, c[SPAM_MAX_DIM] = {0.0}, c2 = 0.0, en;
+    if (k < 0 || SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
     for (PetscInt d = 0; d < dim; d++) {
       c[d] = up[SPAM_V(dim) + d] - fx->u[k * dim + d];
       c2 += c[d] * c[d];
     }
-    en = 0.5 * c2 + fx->phi[p] / m + (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0);
+    en = 0.5 * c2 + fx->phi[p] / m + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0);
     if (o->t >= sim->average_after) { /* the profiles by type: a fluid particle's kT from its EOS, an atom's m c^2 / d */
-      PetscReal *pr = &fx->prof[(k * 2 + (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_ATOM)) * 3];
+      PetscReal *pr = &fx->prof[(k * 2 + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM)) * 3];
       pr[0] += 1.0;
       pr[1] += up[SPAM_V(dim)];
-      pr[2] += SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_ATOM ? m * c2 / dim : sim->obs.T[p];
+      pr[2] += SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM ? m * c2 / dim : sim->obs.T[p];
     }
     for (PetscInt d = 0; d < dim; d++) kin[k * (dim + 1) + d] += m * c[dir] * c[d];
     kin[k * (dim + 1) + dim] += m * c[dir] * en;
@@ -438,7 +438,7 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
 
   PetscFunctionBegin;
   if (!N) PetscFunctionReturn(0);
-  PetscCheck(sim->dim >= 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_flux_planes: the planes y = const need -spam_dim 2 or 3");
+  PetscCheck(sim->model.dim >= 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_flux_planes: the planes y = const need -spam_dim 2 or 3");
   PetscCall(PetscNew(&fx));
   fx->sim      = sim;
   fx->nplanes  = N;
@@ -452,7 +452,7 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
   fx->niface                  = sim->flux_interfaces_given ? 2 : 0;
   fx->yiface[0]               = sim->flux_interfaces[0];
   fx->yiface[1]               = sim->flux_interfaces[1];
-  PetscCall(PetscCalloc4(N, &fx->y, N * sim->dim, &fx->u, N * (sim->dim + 1), &fx->acc, N * FX_N, &fx->st));
+  PetscCall(PetscCalloc4(N, &fx->y, N * sim->model.dim, &fx->u, N * (sim->model.dim + 1), &fx->acc, N * FX_N, &fx->st));
   PetscCall(PetscCalloc1(6 * N, &fx->prof));
   PetscCall(SpamSimMonitorAdd(sim, "fluxes", &ops, fx));
   PetscFunctionReturn(0);

@@ -45,8 +45,8 @@ static PetscErrorCode FluidMeans(SpamSim sim, SpamObservation *o, PetscReal mean
   PetscCall(SpamPipelineObserveDensity(sim, o->u));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal Prho2, P, kT;
-    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_FLUID) continue;
-    (void)sim->eos->state(sim->eos, sim->obs.rho[p], o->u[p * sim->nstate + SPAM_E(sim->dim)], &Prho2, &P, &kT);
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_FLUID) continue;
+    (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], o->u[p * sim->nstate + SPAM_E(sim->model.dim)], &Prho2, &P, &kT);
     loc[0] += kT;
     loc[1] += P;
     loc[2] += sim->obs.rho[p];
@@ -80,7 +80,7 @@ static PetscErrorCode PrintObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   if (o->step % sim->monitor_every) PetscFunctionReturn(0);
   for (PetscInt c = 0; c < pr->ncol; c++)
     if (pr->col[c] == COL_TEMPERATURE || pr->col[c] == COL_PRESSURE || pr->col[c] == COL_DENSITY) fluid = PETSC_TRUE;
-  if (fluid && sim->has_fluid) PetscCall(FluidMeans(sim, o, means)); /* collective: every rank, whatever it prints */
+  if (fluid && sim->model.has_fluid) PetscCall(FluidMeans(sim, o, means)); /* collective: every rank, whatever it prints */
   if (pr->custom && !pr->started) {
     for (PetscInt c = 0; c < pr->ncol; c++) {
       PetscCall(PetscSNPrintf(line + len, sizeof(line) - len, c ? " %21s" : "%8s", ColumnNames[pr->col[c]]));

@@ -44,9 +44,9 @@ static PetscErrorCode PrivateStats(SpamSim sim, SpamObservation *o, SpamStats *s
 static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Private  *pv  = (Private *)mon->ctx;
-  PetscInt  dim = sim->dim, bs = sim->nstate, dir = dim > 1 ? 1 : 0;
+  PetscInt  dim = sim->model.dim, bs = sim->nstate, dir = dim > 1 ? 1 : 0;
   PetscReal loc[10] = {0}, glob[10];
-  PetscBool hybrid  = (PetscBool)(sim->has_atoms && sim->has_fluid);
+  PetscBool hybrid  = (PetscBool)(sim->model.has_atoms && sim->model.has_fluid);
 
   PetscFunctionBegin;
   if (o->t < sim->average_after || o->step % sim->private_every) PetscFunctionReturn(0);
@@ -57,8 +57,8 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
   }
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up  = &o->u[p * bs];
-    PetscInt         cls = SpamTypeClass(sim, sim->ptype[p]);
-    PetscReal        m = sim->type_mass[sim->ptype[p]], mv2 = 0.0;
+    PetscInt         cls = SpamTypeClass(sim, sim->stage.ptype[p]);
+    PetscReal        m = sim->model.type_mass[sim->stage.ptype[p]], mv2 = 0.0;
     for (PetscInt d = 0; d < dim; d++) mv2 += m * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     if (cls == SPAM_TYPE_ATOM) {
       if (!PetscIsInfOrNanReal(sim->obs.pkT[p])) { /* particles alone within h have no private kT */
@@ -78,7 +78,7 @@ static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservati
       }
       if (hybrid) {
         PetscReal Prho2, P, T, V = m / sim->obs.rho[p];
-        (void)sim->eos->state(sim->eos, sim->obs.rho[p], up[SPAM_E(dim)], &Prho2, &P, &T);
+        (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], up[SPAM_E(dim)], &Prho2, &P, &T);
         loc[7] += P * V;
         loc[8] += V;
       }
@@ -148,7 +148,7 @@ static PetscErrorCode PrivateFinish(SpamMonitor mon, SpamSim sim)
 static PetscErrorCode PrivateJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
 {
   Private    *pv = (Private *)mon->ctx;
-  PetscInt    B = pv->B, dir = sim->dim > 1 ? 1 : 0;
+  PetscInt    B = pv->B, dir = sim->model.dim > 1 ? 1 : 0;
   PetscReal  *g;
   const char *names[3] = {"kT", "rho", "atom_fraction"};
 
@@ -245,7 +245,7 @@ PetscErrorCode SpamMonitorAddPrivate(SpamSim sim)
   SpamMonitorOps ops = {PrivateObserve, PrivateFinish, PrivateJSON, PrivateDestroy, PrivateSave, PrivateLoad};
 
   PetscFunctionBegin;
-  if (!sim->has_atoms && sim->private_bins <= 0) PetscFunctionReturn(0);
+  if (!sim->model.has_atoms && sim->private_bins <= 0) PetscFunctionReturn(0);
   PetscCall(PetscNew(&pv));
   pv->B = PetscMax(sim->private_bins, 0);
   if (pv->B) {

@@ -10,25 +10,25 @@ static const char *const SpamUnstableWhy[] =
 static PetscErrorCode EOSInvalidDetail(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
-  PetscInt  id = PETSC_MAX_INT, gid, count = sim->stage_eos_invalid, gcount, *pid;
+  PetscInt  id = PETSC_MAX_INT, gid, count = sim->stage.eos_invalid, gcount, *pid;
   PetscReal st[2] = {PETSC_MIN_REAL, PETSC_MIN_REAL}, gst[2];
 
   PetscFunctionBegin;
-  if (sim->stage_eos_invalid) {
+  if (sim->stage.eos_invalid) {
     PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
-    id = pid[sim->stage_eos_invalid_index];
+    id = pid[sim->stage.eos_invalid_index];
     PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
   }
   PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
   PetscCall(MPIU_Allreduce(&count, &gcount, 1, MPIU_INT, MPI_SUM, comm));
   if (id == gid) {
-    st[0] = sim->stage_eos_invalid_rho;
-    st[1] = sim->stage_eos_invalid_e;
+    st[0] = sim->stage.eos_invalid_rho;
+    st[1] = sim->stage.eos_invalid_e;
   }
   PetscCall(MPIU_Allreduce(st, gst, 2, MPIU_REAL, MPIU_MAX, comm));
   sim->unstable_particle = gid;
   sim->unstable_e        = gst[1];
-  PetscCall(PetscSNPrintf(sim->unstable_detail, sizeof(sim->unstable_detail), " %s: particle %" PetscInt_FMT " has internal energy e = %g at density rho = %g (%" PetscInt_FMT " particle%s so)", sim->eos_type, gid, (double)gst[1], (double)gst[0], gcount, gcount == 1 ? "" : "s"));
+  PetscCall(PetscSNPrintf(sim->unstable_detail, sizeof(sim->unstable_detail), " %s: particle %" PetscInt_FMT " has internal energy e = %g at density rho = %g (%" PetscInt_FMT " particle%s so)", sim->model.eos_type, gid, (double)gst[1], (double)gst[0], gcount, gcount == 1 ? "" : "s"));
   PetscFunctionReturn(0);
 }
 
@@ -36,9 +36,9 @@ static PetscErrorCode EOSInvalidDetail(SpamSim sim)
 static void SlotName(SpamSim sim, PetscInt k, char name[], size_t len)
 {
   static const char xyz[] = "xyz";
-  if (k < sim->dim) (void)PetscSNPrintf(name, len, "%c", xyz[k]);
-  else if (k < 2 * sim->dim) (void)PetscSNPrintf(name, len, "v%c", xyz[k - sim->dim]);
-  else if (k == 2 * sim->dim) (void)PetscSNPrintf(name, len, "e");
+  if (k < sim->model.dim) (void)PetscSNPrintf(name, len, "%c", xyz[k]);
+  else if (k < 2 * sim->model.dim) (void)PetscSNPrintf(name, len, "v%c", xyz[k - sim->model.dim]);
+  else if (k == 2 * sim->model.dim) (void)PetscSNPrintf(name, len, "e");
   else (void)PetscSNPrintf(name, len, "state[%" PetscInt_FMT "]", k);
 }
 
@@ -64,7 +64,7 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
   PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
   if (reason == 2 || reason == 3) {
     for (PetscInt p = 0; p < sim->nown; p++)
-      for (PetscInt k = 0; k < (reason == 2 ? sim->nstate : sim->dim); k++) {
+      for (PetscInt k = 0; k < (reason == 2 ? sim->nstate : sim->model.dim); k++) {
         PetscReal x   = u[p * sim->nstate + k];
         PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->periodic[k] && (x < sim->box_lo[k] - sim->rlist || x > sim->box_hi[k] + sim->rlist));
         if (bad && pid[p] < id) {
@@ -88,7 +88,7 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
     PetscInt  best = -1;
     for (PetscInt p = 0; p < sim->nown; p++) {
       PetscReal s = 0.0;
-      for (PetscInt d = 0; d < sim->dim; d++) s += PetscSqr(u[p * sim->nstate + sim->dim + d]);
+      for (PetscInt d = 0; d < sim->model.dim; d++) s += PetscSqr(u[p * sim->nstate + sim->model.dim + d]);
       if (s > v2 || (s == v2 && pid[p] < pid[best])) {
         v2   = s;
         best = p;
@@ -120,9 +120,9 @@ static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObserva
     if (PetscIsInfOrNanReal(o->balance_residual)) loc = 2;
     else if (PetscAbsReal(o->balance_residual) > sim->blowup_energy * o->balance_scale) loc = 1;
   } else if (o->has_initial && PetscAbsReal(en->total - o->energy_initial) > sim->blowup_energy * PetscAbsReal(o->energy_initial)) loc = 1;
-  if (!loc && sim->stage_eos_invalid) loc = 5; /* the last pass 1 met a state its EOS cannot hold */
+  if (!loc && sim->stage.eos_invalid) loc = 5; /* the last pass 1 met a state its EOS cannot hold */
   for (PetscInt p = 0; p < sim->nown && !loc; p++)
-    for (PetscInt d = 0; d < sim->dim; d++) {
+    for (PetscInt d = 0; d < sim->model.dim; d++) {
       PetscReal x = o->u[p * sim->nstate + d];
       if (PetscIsInfOrNanReal(x)) loc = 2;
       else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->rlist || x > sim->box_hi[d] + sim->rlist)) loc = 3;

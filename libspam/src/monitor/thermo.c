@@ -27,14 +27,14 @@ static void JSONItem(FILE *fp, PetscInt k, PetscReal v, int digits)
 static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Thermo   *th  = (Thermo *)mon->ctx;
-  PetscInt  dim = sim->dim, bs = sim->nstate;
-  PetscReal loc[2] = {0.0, 0.0}, glob[2], K, eps = sim->potential && sim->potential->eps > 0.0 ? sim->potential->eps : 1.0, res = 0.0;
+  PetscInt  dim = sim->model.dim, bs = sim->nstate;
+  PetscReal loc[2] = {0.0, 0.0}, glob[2], K, eps = sim->model.potential && sim->model.potential->eps > 0.0 ? sim->model.potential->eps : 1.0, res = 0.0;
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &o->u[p * bs];
-    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_ATOM) continue;
-    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->type_mass[sim->ptype[p]] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_ATOM) continue;
+    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->model.type_mass[sim->stage.ptype[p]] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     loc[1] += 1.0;
   }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -57,7 +57,7 @@ static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   th->internal[th->n]  = o->en.internal;
   th->conserved[th->n] = o->en.total; /* the thermostat's reservoir R is among the terms' energies */
   th->n++;
-  if (th->natoms > 0 && !sim->has_fluid) {
+  if (th->natoms > 0 && !sim->model.has_fluid) {
     PetscReal vir, N = th->natoms;
     if (!th->pv) {
       SpamStatsOptions opt;
@@ -114,7 +114,7 @@ static PetscErrorCode ThermoFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_initial", th->katom[0]));
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_final", th->katom[n - 1]));
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_drift_rel", th->katom[0] > 0.0 ? drift / th->katom[0] : drift));
-    if (sim->has_fluid && n > 2) { /* ln K_atoms = a - rate t */
+    if (sim->model.has_fluid && n > 2) { /* ln K_atoms = a - rate t */
       for (PetscInt k = 0; k < n; k++)
         if (th->katom[k] > 0.0) {
           PetscReal y = PetscLogReal(th->katom[k]);
@@ -248,7 +248,7 @@ PetscErrorCode SpamMonitorAddThermo(SpamSim sim)
     PetscCall(PetscStrcmp(sim->global_names[k], "thermostat_reservoir", &same));
     if (same) res = k;
   }
-  if (!sim->has_atoms && res < 0) PetscFunctionReturn(0);
+  if (!sim->model.has_atoms && res < 0) PetscFunctionReturn(0);
   PetscCall(PetscNew(&th));
   th->slot_res = res;
   PetscCall(SpamSimMonitorAdd(sim, "thermo", &ops, th));

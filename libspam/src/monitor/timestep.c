@@ -44,30 +44,30 @@ static PetscReal Smallest(const Estimates *est)
 static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Estimates     *est    = (Estimates *)mon->ctx;
-  PetscReal      loc[3] = {sim->stage_c2max, 0.0, -sim->stage_rhomin}, glob[3], dt;
+  PetscReal      loc[3] = {sim->stage.c2max, 0.0, -sim->stage.rhomin}, glob[3], dt;
   SpamStepScales s;
 
   PetscFunctionBegin;
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal v2 = 0.0;
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) continue;
-    for (PetscInt d = 0; d < sim->dim; d++) v2 += PetscSqr(o->u[p * sim->nstate + SPAM_V(sim->dim) + d]);
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
+    for (PetscInt d = 0; d < sim->model.dim; d++) v2 += PetscSqr(o->u[p * sim->nstate + SPAM_V(sim->model.dim) + d]);
     loc[1] = PetscMax(loc[1], v2);
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
-  sim->vmax2 = glob[1];                                                      /* for the step control's cap on adaptive steps */
-  if (!sim->has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
+  sim->vmax2 = glob[1];                                                            /* for the step control's cap on adaptive steps */
+  if (!sim->model.has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
   s.c2max  = glob[0];
   s.v2max  = glob[1];
   s.rhomin = -glob[2];
-  s.h      = sim->h;
-  s.mass   = sim->type_mass[SPAM_TYPE_FLUID];
-  for (PetscInt t = 0; t < sim->nterms; t++) {
+  s.h      = sim->model.h;
+  s.mass   = sim->model.type_mass[SPAM_TYPE_FLUID];
+  for (PetscInt t = 0; t < sim->model.nterms; t++) {
     const char *names[SPAM_MAX_STEP_ESTIMATES];
     PetscReal   dts[SPAM_MAX_STEP_ESTIMATES];
     PetscInt    n = 0;
-    if (!sim->terms[t]->ops.timestep) continue;
-    PetscCall((*sim->terms[t]->ops.timestep)(sim->terms[t], sim, &s, &n, names, dts));
+    if (!sim->model.terms[t]->ops.timestep) continue;
+    PetscCall((*sim->model.terms[t]->ops.timestep)(sim->model.terms[t], sim, &s, &n, names, dts));
     for (PetscInt k = 0; k < n; k++) PetscCall(Fold(est, names[k], dts[k]));
   }
   PetscCall(TSGetTimeStep(sim->ts, &dt));

@@ -30,14 +30,14 @@ typedef struct {
 PetscErrorCode SpamSimCompare(SpamSim a, SpamSim b, PetscReal *dist, PetscReal *maxdiff)
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)a);
-  PetscInt         dim = a->dim, N = a->nglobal;
+  PetscInt         dim = a->model.dim, N = a->nglobal;
   PetscReal       *xa, *xb, *ga, *gb, d2 = 0.0, mx = 0.0;
   const PetscReal *u;
   const PetscInt  *id;
   SpamSim          sims[2] = {a, b};
 
   PetscFunctionBegin;
-  PetscCheck(a->nglobal == b->nglobal && a->dim == b->dim, comm, PETSC_ERR_ARG_INCOMP, "Twin runs must have the same particles");
+  PetscCheck(a->nglobal == b->nglobal && a->model.dim == b->model.dim, comm, PETSC_ERR_ARG_INCOMP, "Twin runs must have the same particles");
   PetscCall(PetscCalloc4(N * dim, &xa, N * dim, &xb, N * dim, &ga, N * dim, &gb));
   for (PetscInt s = 0; s < 2; s++) {
     PetscReal *x = s ? xb : xa;

@@ -62,7 +62,7 @@ PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
 static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
 {
   SpamWallSeries *w = &sim->walls;
-  PetscInt        B = w->profile_bins, dim = sim->dim, bs = sim->nstate, dir = w->profile_dir;
+  PetscInt        B = w->profile_bins, dim = sim->model.dim, bs = sim->nstate, dir = w->profile_dir;
   PetscReal       lo = sim->box_lo[dir], hi = sim->box_hi[dir];
 
   PetscFunctionBegin;
@@ -71,7 +71,7 @@ static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal y = u[p * bs + dir] + sim->offset[p * dim + dir];
     PetscInt  b = (PetscInt)PetscFloorReal((y - lo) / (hi - lo) * B);
-    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
     w->prof_count[b] += 1.0;
     w->prof_T[b] += sim->obs.T[p];
     w->prof_vx[b] += u[p * bs + SPAM_V(dim)];
@@ -111,7 +111,7 @@ static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
   PetscReal       c[SPAM_WALL_NRATES];
 
   PetscFunctionBegin;
-  WallIntegrals(w, sim->dim, w->n - 1, c);
+  WallIntegrals(w, sim->model.dim, w->n - 1, c);
   if (!w->rate_started) {
     SpamStatsOptions opt;
     PetscReal        dt;
@@ -136,7 +136,7 @@ static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
 static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   SpamWallSeries  *w   = &sim->walls;
-  PetscInt         dim = sim->dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
+  PetscInt         dim = sim->model.dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
   PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], mbulk = 0.0, t = o->t;
   const PetscReal *u     = o->u;
   PetscInt         nbulk = 0;
@@ -146,8 +146,8 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   PetscCall(PetscArrayzero(loc, nv));
   for (PetscInt p = 0; p < sim->nown; p++) {
     const PetscReal *up = &u[p * bs], *lp = &u[p * bs + sim->nvar];
-    if (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_WALL) {
-      PetscInt g = sim->pgroup[p] - 1;
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) {
+      PetscInt g = sim->stage.pgroup[p] - 1;
       if (g < 0 || g >= G) continue;
       loc[g] += lp[SPAM_LEDGER_HEAT(dim)];
       for (PetscInt d = 0; d < dim; d++) {
@@ -155,7 +155,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
         loc[2 * G + g * dim + d] += lp[SPAM_LEDGER_IMPULSE(dim) + d];
       }
     } else {
-      PetscReal v2 = 0.0, m = sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass;
+      PetscReal v2 = 0.0, m = sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass;
       nbulk++;
       mbulk += m;
       loc[2 * G + G * dim] += lp[SPAM_LEDGER_SXY(dim)];
@@ -163,8 +163,8 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
         v2 += up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
         loc[2 * G + G * dim + 2 + d] += m * up[SPAM_V(dim) + d];
       }
-      loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (SpamTypeClass(sim, sim->ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
-      if (sim->has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->gravity, &up[SPAM_X(dim)]);
+      loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
+      if (sim->model.has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->model.gravity, &up[SPAM_X(dim)]);
     }
   }
   for (PetscInt k = 0; k < sim->nglobal_slots && sim->ncarrier_local; k++) { /* a thermostat's reservoir, the heat its friction took, counts with the bulk */
@@ -173,7 +173,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
     if (same) loc[2 * G + G * dim + 1] += u[sim->nown * bs + k];
   }
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
-  if (sim->has_atoms) { /* the bulk's energy holds the pair potential, of atom-wall pairs too (walls book no share) */
+  if (sim->model.has_atoms) { /* the bulk's energy holds the pair potential, of atom-wall pairs too (walls book no share) */
     PetscReal epair, eterms;
     PetscCall(SpamPipelineObservePotential(sim, u, &epair, &eterms));
     glob[2 * G + G * dim + 1] += epair;
@@ -196,7 +196,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
 static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
 {
   SpamWallSeries *w   = &sim->walls;
-  PetscInt        dim = sim->dim, G = w->ngroups, n = w->n;
+  PetscInt        dim = sim->model.dim, G = w->ngroups, n = w->n;
   PetscReal       dE, dW = 0.0, dH = 0.0, pbal = 0.0, start = sim->average_after;
   SpamStatsResult res[SPAM_WALL_NRATES];
   PetscBool       short_run = PETSC_FALSE;
@@ -260,7 +260,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   for (PetscInt d = 0; d < dim; d++) {
     PetscReal bal = w->pbulk[(n - 1) * dim + d] - w->pbulk[d];
     for (PetscInt g = 0; g < G; g++) bal += w->impulse[((n - 1) * G + g) * dim + d] - w->impulse[g * dim + d];
-    bal -= (sim->mass_typed ? w->mbulk : w->nbulk * sim->mass) * sim->gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
+    bal -= (sim->model.mass_typed ? w->mbulk : w->nbulk * sim->model.mass) * sim->model.gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
     pbal = PetscMax(pbal, PetscAbsReal(bal));
   }
   PetscCall(SpamSimSetFigure(sim, "bulk_energy_change", dE));
@@ -283,7 +283,7 @@ static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   PetscFunctionBegin;
   (void)mon;
   if (fp && w->n) { /* the ledgers' series, thinned to ~2000 points: heat into, force on and work on each wall */
-    PetscInt    every = w->n > 2000 ? (w->n + 1999) / 2000 : 1, G = w->ngroups, dim = sim->dim;
+    PetscInt    every = w->n > 2000 ? (w->n + 1999) / 2000 : 1, G = w->ngroups, dim = sim->model.dim;
     const char *wall[2] = {"bottom", "top"};
     fprintf(fp, ",\n  \"wall_series\": {\n    \"t\": [");
     for (PetscInt k = 0; k < w->n; k += every) JSONItem(fp, k, w->t[k], 10);
@@ -368,7 +368,7 @@ enum {
 static PetscErrorCode WallsSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
 {
   SpamWallSeries *w   = &sim->walls;
-  PetscInt        dim = sim->dim, G = w->ngroups, N = w->n, B = w->prof_count ? w->profile_bins : 0, m, k, ns[SPAM_WALL_NRATES] = {0};
+  PetscInt        dim = sim->model.dim, G = w->ngroups, N = w->n, B = w->prof_count ? w->profile_bins : 0, m, k, ns[SPAM_WALL_NRATES] = {0};
   PetscReal      *b, *st[SPAM_WALL_NRATES] = {NULL};
 
   PetscFunctionBegin;
@@ -425,7 +425,7 @@ static PetscErrorCode WallsSave(SpamMonitor mon, SpamSim sim, PetscInt *n, Petsc
 static PetscErrorCode WallsLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
 {
   SpamWallSeries *w   = &sim->walls;
-  PetscInt        dim = sim->dim, G, N, B, k = WH_NHEAD;
+  PetscInt        dim = sim->model.dim, G, N, B, k = WH_NHEAD;
   PetscMPIInt     rank;
 
   PetscFunctionBegin;
@@ -487,7 +487,7 @@ PetscErrorCode SpamMonitorAddWalls(SpamSim sim)
   SpamMonitorOps ops = {WallsObserve, WallsFinish, WallsJSON, NULL, WallsSave, WallsLoad};
 
   PetscFunctionBegin;
-  if (!sim->has_walls) PetscFunctionReturn(0);
+  if (!sim->model.has_walls) PetscFunctionReturn(0);
   PetscCall(SpamSimMonitorAdd(sim, "walls", &ops, NULL));
   PetscFunctionReturn(0);
 }

@@ -26,10 +26,10 @@ static inline PetscInt CellIndex(PetscReal q, PetscInt n)
 PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 {
   SpamNeighbors   *nb  = &sim->nbr;
-  PetscInt         dim = sim->dim, nvar = sim->nvar, n = sim->nown, ntot     = n + sim->halo.nghost;
-  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2 = sim->rlist * sim->rlist;
+  PetscInt         dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
+  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2   = sim->rlist * sim->rlist;
   PetscInt         nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
-  const PetscReal *x = sim->rec;
+  const PetscReal *x = sim->stage.rec;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
@@ -117,7 +117,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 
   /* room for the per-stage pair table */
   {
-    SpamPairTable *pt   = &sim->pairs;
+    SpamPairTable *pt   = &sim->stage.pairs;
     PetscInt       need = nb->nsym + nb->none;
     if (need > pt->cap) {
       PetscCall(SpamPairTableDestroy(pt));
@@ -134,8 +134,8 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
 {
   SpamNeighbors   *nb  = &sim->nbr;
-  PetscInt         dim = sim->dim, nvar = sim->nvar, *id;
-  const PetscReal *x                 = sim->rec;
+  PetscInt         dim = sim->model.dim, nvar = sim->nvar, *id;
+  const PetscReal *x                 = sim->stage.rec;
   PetscInt64       loc[2]            = {PETSC_MAX_INT, -1}, glob[2];
   PetscReal        pos[SPAM_MAX_DIM] = {0, 0, 0}, gpos[SPAM_MAX_DIM];
   MPI_Comm         comm              = PetscObjectComm((PetscObject)sim);

@@ -37,12 +37,12 @@ static inline PetscReal PairDistance(PetscInt dim, const PetscReal dx[])
    a constant dim, so that each call below is compiled with its dimension's loops unrolled. */
 static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt *start, const PetscInt *nbr, PetscBool sym, PetscBool density, PetscInt fixed, PetscInt k)
 {
-  SpamPairTable   *pt   = &sim->pairs;
+  SpamPairTable   *pt   = &sim->stage.pairs;
   const PetscInt   nvar = 2 * dim + 1, n = sim->nown;
-  const PetscReal  rc2 = sim->rcut * sim->rcut, m = sim->mass, *x = sim->rec, *tm = sim->type_mass;
-  PetscReal       *aux   = sim->aux;
-  const SpamKernel kern  = sim->kernel;
-  const PetscBool  typed = sim->mass_typed;
+  const PetscReal  rc2 = sim->model.rcut * sim->model.rcut, m = sim->model.mass, *x = sim->stage.rec, *tm = sim->model.type_mass;
+  PetscReal       *aux   = sim->stage.aux;
+  const SpamKernel kern  = sim->model.kernel;
+  const PetscBool  typed = sim->model.mass_typed;
 
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *xi   = &x[i * nvar];
@@ -61,10 +61,10 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
       pt->i[k]   = i;
       pt->j[k]   = j;
       pt->dwr[k] = dw / r;
-      if (density && PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) == SPAM_PAIR_DENSITY) {
+      if (density && PairKind(&sim->model.rules, SPAM_PASS_DENSITY, fixed, sim->stage.ptype, i, j) == SPAM_PAIR_DENSITY) {
         if (typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
-          rhoi += SpamIactDensity(tm[sim->ptype[j]], w);
-          if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += SpamIactDensity(tm[sim->ptype[i]], w);
+          rhoi += SpamIactDensity(tm[sim->stage.ptype[j]], w);
+          if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += SpamIactDensity(tm[sim->stage.ptype[i]], w);
         } else {
           PetscReal c = SpamIactDensity(m, w); /* zero out of range */
           rhoi += c;
@@ -83,21 +83,21 @@ static inline PetscInt FillList(SpamSim sim, const PetscInt dim, const PetscInt 
 PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
 {
   SpamNeighbors *nb  = &sim->nbr;
-  SpamPairTable *pt  = &sim->pairs;
-  PetscInt       dim = sim->dim, k = 0;
+  SpamPairTable *pt  = &sim->stage.pairs;
+  PetscInt       dim = sim->model.dim, k = 0;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(density ? SPAM_PassDensity : SPAM_PairTable, 0, 0, 0, 0));
   if (density) {
     PetscReal w0, dw0;
-    SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-    for (PetscInt i = 0; i < sim->nown; i++) sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->mass_typed ? sim->type_mass[sim->ptype[i]] : sim->mass, w0);
+    SpamKernelEvaluate(sim->model.kernel, 0.0, &w0, &dw0);
+    for (PetscInt i = 0; i < sim->nown; i++) sim->stage.aux[i * SPAM_NAUX + SPAM_AUX_RHO] = SpamIactDensity(sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[i]] : sim->model.mass, w0);
   }
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     PetscBool       sym = pass ? PETSC_FALSE : PETSC_TRUE;
     /* the default rule sums every pair: that loop is instantiated without the lookup */
-    if (sim->rules.uniform[SPAM_PASS_DENSITY] == SPAM_PAIR_DENSITY) {
+    if (sim->model.rules.uniform[SPAM_PASS_DENSITY] == SPAM_PAIR_DENSITY) {
       if (dim == 2) k = FillList(sim, 2, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
       else if (dim == 3) k = FillList(sim, 3, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
       else k = FillList(sim, 1, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
@@ -117,26 +117,26 @@ PetscErrorCode SpamPairTableFill(SpamSim sim, PetscBool density)
    hold are counted (stage_eos_invalid) and the first such particle is remembered. */
 PetscErrorCode SpamPassDensity(SpamSim sim)
 {
-  PetscInt   n = sim->nown, nvar = sim->nvar, dim = sim->dim;
-  PetscReal *aux = sim->aux;
+  PetscInt   n = sim->nown, nvar = sim->nvar, dim = sim->model.dim;
+  PetscReal *aux = sim->stage.aux;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassDensity, 0, 0, 0, 0));
-  sim->stage_c2max       = 0.0;
-  sim->stage_rhomin      = PETSC_MAX_REAL;
-  sim->stage_eos_invalid = 0;
+  sim->stage.c2max       = 0.0;
+  sim->stage.rhomin      = PETSC_MAX_REAL;
+  sim->stage.eos_invalid = 0;
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal *a = &aux[i * SPAM_NAUX], e = sim->rec[i * nvar + SPAM_E(dim)];
-    if (!sim->eos->state(sim->eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_FLUID) {
-      if (!sim->stage_eos_invalid++) {
-        sim->stage_eos_invalid_index = i;
-        sim->stage_eos_invalid_rho   = a[SPAM_AUX_RHO];
-        sim->stage_eos_invalid_e     = e;
+    PetscReal *a = &aux[i * SPAM_NAUX], e = sim->stage.rec[i * nvar + SPAM_E(dim)];
+    if (!sim->model.eos->state(sim->model.eos, a[SPAM_AUX_RHO], e, &a[SPAM_AUX_PRHO2], &a[SPAM_AUX_P], &a[SPAM_AUX_T]) && SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_FLUID) {
+      if (!sim->stage.eos_invalid++) {
+        sim->stage.eos_invalid_index = i;
+        sim->stage.eos_invalid_rho   = a[SPAM_AUX_RHO];
+        sim->stage.eos_invalid_e     = e;
       }
     }
-    if (SpamTypeClass(sim, sim->ptype[i]) != SPAM_TYPE_FLUID) continue;
-    sim->stage_c2max  = PetscMax(sim->stage_c2max, SpamEOSSound2(sim->eos, a[SPAM_AUX_RHO], e));
-    sim->stage_rhomin = PetscMin(sim->stage_rhomin, a[SPAM_AUX_RHO]);
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) != SPAM_TYPE_FLUID) continue;
+    sim->stage.c2max  = PetscMax(sim->stage.c2max, SpamEOSSound2(sim->model.eos, a[SPAM_AUX_RHO], e));
+    sim->stage.rhomin = PetscMin(sim->stage.rhomin, a[SPAM_AUX_RHO]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassDensity, 0, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -146,26 +146,26 @@ PetscErrorCode SpamPassDensity(SpamSim sim)
    its stress and heat flux (divided by rho^2). */
 static inline void GradientPairs(SpamSim sim, PetscInt fixed)
 {
-  SpamPairTable   *pt = &sim->pairs;
-  PetscInt         n = sim->nown, nvar = sim->nvar, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
-  const PetscReal *x = sim->rec, *aux = sim->aux;
-  PetscReal       *grad = sim->grad, m = sim->mass;
-  const PetscReal *tm    = sim->type_mass;
-  const PetscBool  typed = sim->mass_typed;
+  SpamPairTable   *pt = &sim->stage.pairs;
+  PetscInt         n = sim->nown, nvar = sim->nvar, dim = sim->model.dim, ng = dim * dim + dim, nf = sim->model.nflux;
+  const PetscReal *x = sim->stage.rec, *aux = sim->stage.aux;
+  PetscReal       *grad = sim->stage.grad, m = sim->model.mass;
+  const PetscReal *tm    = sim->model.type_mass;
+  const PetscBool  typed = sim->model.mass_typed;
 
   (void)n;
   (void)nf;
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
-    if (PairKind(&sim->rules, SPAM_PASS_GRADIENTS, fixed, sim->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
+    if (PairKind(&sim->model.rules, SPAM_PASS_GRADIENTS, fixed, sim->stage.ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
-    rhoij = SpamIactPairDensity(sim->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
+    rhoij = SpamIactPairDensity(sim->model.rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
     /* i's sum takes m_j, j's m_i */
-    SpamIactGradients(dim, typed ? tm[sim->ptype[j]] : m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+    SpamIactGradients(dim, typed ? tm[sim->stage.ptype[j]] : m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
     if (k < pt->nsym) {
-      if (typed) SpamIactGradients(dim, tm[sim->ptype[i]], dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
+      if (typed) SpamIactGradients(dim, tm[sim->stage.ptype[i]], dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
       for (PetscInt c = 0; c < ng; c++) grad[j * ng + c] += g[c];
     }
   }
@@ -173,18 +173,18 @@ static inline void GradientPairs(SpamSim sim, PetscInt fixed)
 
 PetscErrorCode SpamPassGradients(SpamSim sim)
 {
-  PetscInt         n = sim->nown, dim = sim->dim, ng = dim * dim + dim, nf = sim->nflux;
-  const PetscReal *aux  = sim->aux;
-  PetscReal       *grad = sim->grad;
+  PetscInt         n = sim->nown, dim = sim->model.dim, ng = dim * dim + dim, nf = sim->model.nflux;
+  const PetscReal *aux  = sim->stage.aux;
+  PetscReal       *grad = sim->stage.grad;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassGradients, 0, 0, 0, 0));
   PetscCall(PetscArrayzero(grad, n * ng));
-  if (sim->rules.uniform[SPAM_PASS_GRADIENTS] == SPAM_PAIR_GRADIENT) GradientPairs(sim, SPAM_PAIR_GRADIENT);
+  if (sim->model.rules.uniform[SPAM_PASS_GRADIENTS] == SPAM_PAIR_GRADIENT) GradientPairs(sim, SPAM_PAIR_GRADIENT);
   else GradientPairs(sim, -1);
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *a = &aux[i * SPAM_NAUX];
-    SpamIactStress(dim, sim->eta, sim->eta_v, sim->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &sim->flux[i * nf], &sim->flux[i * nf + sim->nsig]);
+    SpamIactStress(dim, sim->model.eta, sim->model.eta_v, sim->model.kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &sim->stage.flux[i * nf], &sim->stage.flux[i * nf + sim->model.nsig]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassGradients, 0, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -195,26 +195,26 @@ PetscErrorCode SpamPassGradients(SpamSim sim)
    MD the member's own (a = F / m_i); continuum.h states the equations. */
 static inline void PairRates(SpamSim sim, const PetscInt dim, PetscInt kind, PetscInt k, PetscInt i, PetscInt j, const PetscReal dx[], PetscReal m_other, PetscReal invm_self, PetscReal f[], PetscReal *de, PetscReal *heat)
 {
-  SpamPairTable   *pt   = &sim->pairs;
-  const PetscInt   nvar = 2 * dim + 1, nf = sim->nflux, nsig = sim->nsig;
-  const PetscReal *x = sim->rec, *aux = sim->aux;
+  SpamPairTable   *pt   = &sim->stage.pairs;
+  const PetscInt   nvar = 2 * dim + 1, nf = sim->model.nflux, nsig = sim->model.nsig;
+  const PetscReal *x = sim->stage.rec, *aux = sim->stage.aux;
 
   if (kind == SPAM_PAIR_MD) {
     PetscReal     phi, dphi, r = PairDistance(dim, dx);
-    SpamPotential pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]); /* -spam_potential unless the pair has its own */
+    SpamPotential pot = SpamPairPotential(sim, sim->stage.ptype[i], sim->stage.ptype[j]); /* -spam_potential unless the pair has its own */
     pot->eval(pot, r, &phi, &dphi);
     SpamIactPairForce(dim, invm_self, dx, dphi / r, f);
-  } else if (sim->transport) {
-    const PetscReal *fli = &sim->flux[i * nf], *flj = &sim->flux[j * nf];
+  } else if (sim->model.transport) {
+    const PetscReal *fli = &sim->stage.flux[i * nf], *flj = &sim->stage.flux[j * nf];
     SpamIactTransportRates(dim, m_other, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], fli, flj, fli + nsig, flj + nsig, f, de, heat);
   } else {
     SpamIactEulerRates(dim, m_other, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], f, de);
     /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta): per particle it needs rho and c, on ghosts too */
-    if (sim->aux_c >= 0) {
-      const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX], *xaux = sim->xaux;
-      const PetscInt   nx = sim->nxaux, ac = sim->aux_c;
+    if (sim->model.aux_c >= 0) {
+      const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX], *xaux = sim->stage.xaux;
+      const PetscInt   nx = sim->model.nxaux, ac = sim->model.aux_c;
       PetscReal        fav[SPAM_MAX_DIM], deav;
-      SpamIactArtViscRates(dim, m_other, sim->artvisc_alpha, sim->artvisc_beta, sim->h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
+      SpamIactArtViscRates(dim, m_other, sim->model.artvisc_alpha, sim->model.artvisc_beta, sim->model.h, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
       for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
       *de += deav;
     }
@@ -225,16 +225,16 @@ static inline void PairRates(SpamSim sim, const PetscInt dim, PetscInt kind, Pet
    pair's rates are formed once, f to i and -f to j; with masses by type, once for each member. */
 static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fixed, PetscReal F[])
 {
-  SpamPairTable   *pt   = &sim->pairs;
+  SpamPairTable   *pt   = &sim->stage.pairs;
   const PetscInt   nvar = 2 * dim + 1, bs = sim->nstate;
-  const PetscReal *x = sim->rec, m = sim->mass, invm = 1.0 / sim->mass, *tm = sim->type_mass;
-  const PetscInt  *type  = sim->ptype;
-  const PetscBool  typed = sim->mass_typed;
+  const PetscReal *x = sim->stage.rec, m = sim->model.mass, invm = 1.0 / sim->model.mass, *tm = sim->model.type_mass;
+  const PetscInt  *type  = sim->stage.ptype;
+  const PetscBool  typed = sim->model.mass_typed;
   PetscReal        invtm[SPAM_MAX_TYPES];
 
-  for (PetscInt t = 0; t < sim->rules.ntypes; t++) invtm[t] = 1.0 / tm[t];
+  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++) invtm[t] = 1.0 / tm[t];
   for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->rules, SPAM_PASS_RATES, fixed, type, i, j);
+    PetscInt  i = pt->i[k], j = pt->j[k], kind      = PairKind(&sim->model.rules, SPAM_PASS_RATES, fixed, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
     if (kind == SPAM_PAIR_NONE) continue;
@@ -258,8 +258,8 @@ static inline void RatesPairs(SpamSim sim, const PetscInt dim, const PetscInt fi
    parts of the terms (walls, body forces) follow in the sequencer. */
 PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
 {
-  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, uni = sim->rules.uniform[SPAM_PASS_RATES];
-  const PetscReal *x = sim->rec;
+  PetscInt         n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->model.dim, uni = sim->model.rules.uniform[SPAM_PASS_RATES];
+  const PetscReal *x = sim->stage.rec;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassRates, 0, 0, 0, 0));
@@ -295,12 +295,12 @@ PetscErrorCode SpamPassRates(SpamSim sim, PetscReal F[])
 PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal rho[])
 {
   SpamNeighbors *nb  = &sim->nbr;
-  PetscInt       dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_DENSITY];
-  PetscReal      w0, dw0, m = sim->mass;
+  PetscInt       dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, fixed = sim->model.rules.uniform[SPAM_PASS_DENSITY];
+  PetscReal      w0, dw0, m = sim->model.mass;
 
   PetscFunctionBegin;
-  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
-  for (PetscInt i = 0; i < n + sim->halo.nghost; i++) rho[i] = i < n ? SpamIactDensity(sim->mass_typed ? sim->type_mass[sim->ptype[i]] : m, w0) : 0.0;
+  SpamKernelEvaluate(sim->model.kernel, 0.0, &w0, &dw0);
+  for (PetscInt i = 0; i < n + sim->halo.nghost; i++) rho[i] = i < n ? SpamIactDensity(sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[i]] : m, w0) : 0.0;
   for (PetscInt pass = 0; pass < 2; pass++) {
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     for (PetscInt i = 0; i < n; i++) {
@@ -312,11 +312,11 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
           PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
           r2 += dd * dd;
         }
-        if (PairKind(&sim->rules, SPAM_PASS_DENSITY, fixed, sim->ptype, i, j) != SPAM_PAIR_DENSITY) continue;
-        SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw);
-        if (sim->mass_typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
-          rhoi += SpamIactDensity(sim->type_mass[sim->ptype[j]], w);
-          if (!pass) rho[j] += SpamIactDensity(sim->type_mass[sim->ptype[i]], w);
+        if (PairKind(&sim->model.rules, SPAM_PASS_DENSITY, fixed, sim->stage.ptype, i, j) != SPAM_PAIR_DENSITY) continue;
+        SpamKernelEvaluateClamped(sim->model.kernel, PetscSqrtReal(r2), &w, &dw);
+        if (sim->model.mass_typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
+          rhoi += SpamIactDensity(sim->model.type_mass[sim->stage.ptype[j]], w);
+          if (!pass) rho[j] += SpamIactDensity(sim->model.type_mass[sim->stage.ptype[i]], w);
           continue;
         }
         c = SpamIactDensity(m, w);
@@ -335,8 +335,8 @@ PetscErrorCode SpamPairsSweepDensity(SpamSim sim, const PetscReal x[], PetscReal
 static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot, PetscReal *virial, PetscReal share[], PetscReal pshare[])
 {
   SpamNeighbors  *nb  = &sim->nbr;
-  PetscInt        dim = sim->dim, nvar = sim->nvar, n = sim->nown, fixed = sim->rules.uniform[SPAM_PASS_RATES];
-  const PetscReal rc2 = sim->rcut * sim->rcut;
+  PetscInt        dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, fixed = sim->model.rules.uniform[SPAM_PASS_RATES];
+  const PetscReal rc2 = sim->model.rcut * sim->model.rcut;
   PetscReal       sum = 0.0, vsum = 0.0;
 
   PetscFunctionBegin;
@@ -351,9 +351,9 @@ static PetscErrorCode SweepMD(SpamSim sim, const PetscReal x[], PetscReal *epot,
           dx[d] = x[i * nvar + d] - x[j * nvar + d];
           r2 += dx[d] * dx[d];
         }
-        if (!(r2 < rc2) || PairKind(&sim->rules, SPAM_PASS_RATES, fixed, sim->ptype, i, j) != SPAM_PAIR_MD) continue;
+        if (!(r2 < rc2) || PairKind(&sim->model.rules, SPAM_PASS_RATES, fixed, sim->stage.ptype, i, j) != SPAM_PAIR_MD) continue;
         r   = PairDistance(dim, dx);
-        pot = SpamPairPotential(sim, sim->ptype[i], sim->ptype[j]);
+        pot = SpamPairPotential(sim, sim->stage.ptype[i], sim->stage.ptype[j]);
         pot->eval(pot, r, &phi, &dphi);
         s = SpamIactPotentialShare(phi);
         sum += s;
@@ -425,12 +425,12 @@ PetscErrorCode SpamPairsSweepPotentialShares(SpamSim sim, const PetscReal x[], P
 static void PrivateSweep(SpamSim sim, const PetscReal x[], PetscInt stage, PetscReal rho[], PetscReal u[], PetscReal kT[], PetscReal w2[])
 {
   SpamNeighbors *nb  = &sim->nbr;
-  const PetscInt dim = sim->dim, nvar = sim->nvar, n = sim->nown, v0 = SPAM_V(dim);
+  const PetscInt dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, v0 = SPAM_V(dim);
   PetscReal      w0, dw0;
 
-  SpamKernelEvaluate(sim->kernel, 0.0, &w0, &dw0);
+  SpamKernelEvaluate(sim->model.kernel, 0.0, &w0, &dw0);
   for (PetscInt i = 0; i < n; i++) {
-    PetscReal m = sim->type_mass[sim->ptype[i]], c = m * w0;
+    PetscReal m = sim->model.type_mass[sim->stage.ptype[i]], c = m * w0;
     if (!stage) {
       rho[i] = c;
       w2[i]  = c * c;
@@ -446,9 +446,9 @@ static void PrivateSweep(SpamSim sim, const PetscReal x[], PetscInt stage, Petsc
     for (PetscInt i = 0; i < n; i++)
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
         PetscInt  j = nbr[q], both = !pass && j < n;
-        PetscReal r2 = 0.0, w, dw, mi = sim->type_mass[sim->ptype[i]], mj = sim->type_mass[sim->ptype[j]];
+        PetscReal r2 = 0.0, w, dw, mi = sim->model.type_mass[sim->stage.ptype[i]], mj = sim->model.type_mass[sim->stage.ptype[j]];
         for (PetscInt d = 0; d < dim; d++) r2 += PetscSqr(x[i * nvar + d] - x[j * nvar + d]);
-        SpamKernelEvaluateClamped(sim->kernel, PetscSqrtReal(r2), &w, &dw);
+        SpamKernelEvaluateClamped(sim->model.kernel, PetscSqrtReal(r2), &w, &dw);
         if (w == 0.0) continue;
         if (!stage) {
           rho[i] += mj * w;
@@ -496,15 +496,15 @@ PetscErrorCode SpamPairsSweepPrivate(SpamSim sim, const PetscReal x[], PetscReal
    Walks the table as pass 3 does and adds nothing to any rate. */
 PetscErrorCode SpamPairsVisitExchange(SpamSim sim, SpamPairVisit visit, void *ctx)
 {
-  SpamPairTable   *pt  = &sim->pairs;
-  const PetscInt   dim = sim->dim, nvar = sim->nvar, *type = sim->ptype;
-  const PetscReal *x = sim->rec;
+  SpamPairTable   *pt  = &sim->stage.pairs;
+  const PetscInt   dim = sim->model.dim, nvar = sim->nvar, *type = sim->stage.ptype;
+  const PetscReal *x = sim->stage.rec;
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < pt->npairs; k++) {
-    PetscInt         i = pt->i[k], j = pt->j[k], kind = PairKind(&sim->rules, SPAM_PASS_RATES, -1, type, i, j);
+    PetscInt         i = pt->i[k], j = pt->j[k], kind = PairKind(&sim->model.rules, SPAM_PASS_RATES, -1, type, i, j);
     PetscReal        dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], F[SPAM_MAX_DIM], de = 0.0, heat = 0.0, P = 0.0, phi = 0.0;
-    PetscReal        mi = sim->mass_typed ? sim->type_mass[type[i]] : sim->mass, mj = sim->mass_typed ? sim->type_mass[type[j]] : sim->mass;
+    PetscReal        mi = sim->model.mass_typed ? sim->model.type_mass[type[i]] : sim->model.mass, mj = sim->model.mass_typed ? sim->model.type_mass[type[j]] : sim->model.mass;
     const PetscReal *vi = &x[i * nvar + SPAM_V(dim)], *vj = &x[j * nvar + SPAM_V(dim)];
 
     if (kind == SPAM_PAIR_NONE) continue;

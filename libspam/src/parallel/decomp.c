@@ -21,11 +21,11 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   PetscFunctionBegin;
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  for (PetscInt d = 0; d < sim->dim; d++) {
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
     PetscReal q = sim->L[d] / sim->rlist;
     /* cells of the list range, counted in reals first: a tiny h or a huge box must not overflow the count */
     PetscCheck(PetscIsNormalReal(sim->L[d]) && PetscIsNormalReal(sim->rlist) && q < 1e6 && (PetscReal)ncells * PetscMax(q, 1.0) < 1e8, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is %g wide in direction %" PetscInt_FMT ", %g times the list range %g (-spam_h %g plus -spam_skin %g): at most 1e6 cells a direction and 1e8 in all; enlarge -spam_h or make the box (its scene's size options) smaller",
-               (double)sim->L[d], d, (double)q, (double)sim->rlist, (double)sim->h, (double)sim->skin);
+               (double)sim->L[d], d, (double)q, (double)sim->rlist, (double)sim->model.h, (double)sim->skin);
     M[d] = PetscMax(1, CellIndex(q, PETSC_MAX_INT));
     ncells *= M[d];
     bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
@@ -33,11 +33,11 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   /* each rank's subdomain must be at least one list range wide: its halo reaches only its neighbours */
   if (ncells < size) {
     char box[128] = "";
-    for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscSNPrintf(box + strlen(box), sizeof(box) - strlen(box), "%s%g", d ? " x " : "", (double)sim->L[d]));
+    for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscSNPrintf(box + strlen(box), sizeof(box) - strlen(box), "%s%g", d ? " x " : "", (double)sim->L[d]));
     SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "The box %s holds only %" PetscInt_FMT " cell(s) of the list range %g (-spam_h %g plus -spam_skin %g) but %d ranks were started: each rank needs one; use at most %" PetscInt_FMT " rank(s), a smaller -spam_h or a larger box", box, ncells,
-            (double)sim->rlist, (double)sim->h, (double)sim->skin, size, ncells);
+            (double)sim->rlist, (double)sim->model.h, (double)sim->skin, size, ncells);
   }
-  switch (sim->dim) {
+  switch (sim->model.dim) {
   case 1: PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp)); break;
   case 2: PetscCall(DMDACreate2d(comm, bt[0], bt[1], DMDA_STENCIL_BOX, M[0], M[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, &sim->decomp)); break;
   default: PetscCall(DMDACreate3d(comm, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, M[0], M[1], M[2], PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 0, NULL, NULL, NULL, &sim->decomp));
@@ -51,12 +51,12 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   {
     PetscInt r = rank;
     for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
-      PetscInt np        = d < sim->dim ? sim->proc_grid[d] : 1;
+      PetscInt np        = d < sim->model.dim ? sim->proc_grid[d] : 1;
       sim->proc_coord[d] = r % np;
       r /= np;
     }
   }
-  for (PetscInt d = 0; d < sim->dim; d++) {
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
     sim->ncell_global[d] = M[d];
     sim->cell_width[d]   = sim->L[d] / M[d];
     PetscCall(PetscMalloc1(sim->proc_grid[d] + 1, &sim->cell_ranges[d]));
@@ -75,7 +75,7 @@ PetscErrorCode SpamOwnerRank(SpamSim sim, const PetscReal x[], PetscMPIInt *owne
   PetscInt r = 0, stride = 1;
 
   PetscFunctionBegin;
-  for (PetscInt d = 0; d < sim->dim; d++) {
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
     PetscReal s = (x[d] - sim->box_lo[d]) / sim->cell_width[d];
     PetscInt  c, lo = 0, hi = sim->proc_grid[d];
 

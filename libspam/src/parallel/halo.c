@@ -36,7 +36,7 @@ static PetscMPIInt NeighbourRank(SpamSim sim, PetscInt d, PetscInt dir)
     if (!sim->periodic[d]) return MPI_PROC_NULL;
     c[d] = (c[d] + sim->proc_grid[d]) % sim->proc_grid[d];
   }
-  for (PetscInt k = 0; k < sim->dim; k++) {
+  for (PetscInt k = 0; k < sim->model.dim; k++) {
     r += c[k] * stride;
     stride *= sim->proc_grid[k];
   }
@@ -81,7 +81,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
 {
   MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt  rank;
-  PetscInt     dim = sim->dim, n = sim->nown;
+  PetscInt     dim = sim->model.dim, n = sim->nown;
   Candidates   c       = {0, 0, dim, NULL, NULL, NULL, NULL};
   PetscInt    *sendidx = NULL, capsend = 0;
   PetscSFNode *remote;
@@ -114,7 +114,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
           PetscCall(PetscMalloc1(capsend, &sendidx));
         }
         for (PetscInt k = 0; k < ncur; k++) {
-          PetscReal xd = k < n ? sim->rec[k * sim->nvar + d] : c.pos[(k - n) * dim + d];
+          PetscReal xd = k < n ? sim->stage.rec[k * sim->nvar + d] : c.pos[(k - n) * dim + d];
           if ((dir < 0 && xd < sim->sub_lo[d] + sim->rlist) || (dir > 0 && xd >= sim->sub_hi[d] - sim->rlist)) sendidx[nsend++] = k;
         }
       }
@@ -126,7 +126,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
         ibuf[2 * s + 1] = k < n ? k : c.oindex[g];
         for (PetscInt e = 0; e < dim; e++) {
           PetscReal sh                = (e == d) ? shift : 0.0;
-          rbuf[2 * dim * s + e]       = (k < n ? sim->rec[k * sim->nvar + e] : c.pos[g * dim + e]) + sh;
+          rbuf[2 * dim * s + e]       = (k < n ? sim->stage.rec[k * sim->nvar + e] : c.pos[g * dim + e]) + sh;
           rbuf[2 * dim * s + dim + e] = (k < n ? 0.0 : c.shift[g * dim + e]) + sh;
         }
       }
@@ -165,8 +165,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscSFSetUp(sim->halo.sf));
   PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nvar, &sim->halo.sf_rec));
   PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, SPAM_NAUX, &sim->halo.sf_aux));
-  if (sim->nxaux) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nxaux, &sim->halo.sf_xaux));
-  if (sim->transport) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nflux, &sim->halo.sf_flux));
+  if (sim->model.nxaux) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->model.nxaux, &sim->halo.sf_xaux));
+  if (sim->model.transport) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->model.nflux, &sim->halo.sf_flux));
   PetscCall(PetscFree(remote));
   PetscCall(PetscFree(c.orank));
   PetscCall(PetscFree(c.oindex));
@@ -174,8 +174,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscFree(c.shift));
 
   PetscCall(SpamWorkGrow(sim, n + sim->halo.nghost));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_INT, sim->ptype, sim->ptype + n, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_INT, sim->ptype, sim->ptype + n, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_INT, sim->stage.ptype, sim->stage.ptype + n, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_INT, sim->stage.ptype, sim->stage.ptype + n, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_HaloBuild, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -184,7 +184,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
    records then room for the ghosts' (stride nvar): the RHS's own, or an observer's. */
 PetscErrorCode SpamHaloRefreshRecords(SpamSim sim, PetscReal rec[])
 {
-  PetscInt   n = sim->nown, dim = sim->dim, nvar = sim->nvar;
+  PetscInt   n = sim->nown, dim = sim->model.dim, nvar = sim->nvar;
   PetscReal *ghost = rec + n * nvar;
 
   PetscFunctionBegin;
@@ -213,11 +213,11 @@ PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->aux, sim->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  if (sim->nxaux) { /* the fields the terms registered */
-    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, sim->xaux, sim->xaux + sim->nown * sim->nxaux, MPI_REPLACE));
-    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, sim->xaux, sim->xaux + sim->nown * sim->nxaux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->stage.aux, sim->stage.aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->stage.aux, sim->stage.aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  if (sim->model.nxaux) { /* the fields the terms registered */
+    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, sim->stage.xaux, sim->stage.xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, sim->stage.xaux, sim->stage.xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
   }
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -228,8 +228,8 @@ PetscErrorCode SpamHaloRefreshFlux(SpamSim sim)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, sim->flux, sim->flux + sim->nown * sim->nflux, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, sim->flux, sim->flux + sim->nown * sim->nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, sim->stage.flux, sim->stage.flux + sim->nown * sim->model.nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, sim->stage.flux, sim->stage.flux + sim->nown * sim->model.nflux, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

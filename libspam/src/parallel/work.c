@@ -7,15 +7,15 @@ PetscErrorCode SpamWorkGrow(SpamSim sim, PetscInt ntotal)
   PetscFunctionBegin;
   if (ntotal <= sim->nalloc) PetscFunctionReturn(0);
   PetscInt cap = PetscMax(ntotal + ntotal / 4, 64);
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->rec));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * SPAM_NAUX, &sim->aux));
-  if (sim->nxaux) PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nxaux, &sim->xaux));
-  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->dim, &sim->offset));
-  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->ptype));
-  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->pgroup));
-  if (sim->transport) {
-    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nflux, &sim->flux));
-    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * (sim->dim * sim->dim + sim->dim), &sim->grad));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->nvar, &sim->stage.rec));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * SPAM_NAUX, &sim->stage.aux));
+  if (sim->model.nxaux) PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->model.nxaux, &sim->stage.xaux));
+  PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->model.dim, &sim->offset));
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->stage.ptype));
+  PetscCall(PetscRealloc(sizeof(PetscInt) * cap, &sim->stage.pgroup));
+  if (sim->model.transport) {
+    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * sim->model.nflux, &sim->stage.flux));
+    PetscCall(PetscRealloc(sizeof(PetscReal) * cap * (sim->model.dim * sim->model.dim + sim->model.dim), &sim->stage.grad));
   }
   sim->nalloc = cap;
   PetscFunctionReturn(0);

@@ -76,11 +76,11 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   PetscInt    natom = 0;
 
   PetscFunctionBegin;
-  PetscCheck(sim->dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
+  PetscCheck(sim->model.dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
   PetscCheck(ch->width > 0.0 && ch->gap > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_width and -spam_channel_gap must be positive");
   /* narrower, the two walls see each other through the bulk and its profiles have no middle */
-  PetscCheck(ch->gap >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap, (double)(2.0 * sim->h),
-             (double)sim->h);
+  PetscCheck(ch->gap >= 2.0 * sim->model.h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap,
+             (double)(2.0 * sim->model.h), (double)sim->model.h);
   PetscCheck(ch->n[0] >= 1 && ch->n[1] >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_n needs two positive counts, got %" PetscInt_FMT ",%" PetscInt_FMT, ch->n[0], ch->n[1]);
   PetscCheck(sim->walls.profile_bins >= 0 && sim->walls.profile_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
   PetscCheck(nw >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_n must be positive, got %" PetscInt_FMT, nw);
@@ -88,18 +88,18 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   ax               = ch->width / ch->n[0];
   ay               = ch->gap / ch->n[1];
-  rho_bulk         = sim->mass * nb / (ch->width * ch->gap);
+  rho_bulk         = sim->model.mass * nb / (ch->width * ch->gap);
   sim->box_lo[0]   = 0.0;
   sim->box_hi[0]   = ch->width;
   sim->periodic[0] = PETSC_TRUE;
-  sim->box_lo[1]   = -sim->h;
-  sim->box_hi[1]   = ch->gap + sim->h;
+  sim->box_lo[1]   = -sim->model.h;
+  sim->box_hi[1]   = ch->gap + sim->model.h;
   sim->periodic[1] = PETSC_FALSE;
   if (rank) PetscFunctionReturn(0);
   PetscCall(PetscMalloc4(ntot * nvar, &u, ntot, &id, ntot, &type, ntot, &group));
   for (PetscInt w = 0; w < 2; w++) {
     PetscReal e;
-    PetscCall(sim->eos->energy(sim->eos, 3.0 * rho_bulk, ch->Twall[w], &e));
+    PetscCall(sim->model.eos->energy(sim->model.eos, 3.0 * rho_bulk, ch->Twall[w], &e));
     for (PetscInt i = 0; i < nw; i++, k++) {
       PetscReal *up = &u[k * nvar];
       up[0]         = (i + 0.5) * ch->width / nw;
@@ -128,7 +128,7 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
         up[3] += ch->noise * (2.0 * SpamRandomUniform(sim->seed, k, 1) - 1.0);
       }
       if (ch->start) T = ch->Twall[0] + s * (ch->Twall[1] - ch->Twall[0]);
-      PetscCall(sim->eos->energy(sim->eos, rho_bulk, T, &up[4]));
+      PetscCall(sim->model.eos->energy(sim->model.eos, rho_bulk, T, &up[4]));
       id[k]    = k;
       type[k]  = SPAM_TYPE_FLUID;
       group[k] = 0;
@@ -166,7 +166,7 @@ PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
   ch->nwall    = 72;
   ch->Twall[0] = ch->Twall[1]   = 1.0;
   sim->scene_data               = ch;
-  sim->has_walls                = PETSC_TRUE;
+  sim->model.has_walls          = PETSC_TRUE;
   sim->walls.ngroups            = 2;
   sim->walls.profile_bins       = 30;
   sim->walls.profile_dir        = 1;

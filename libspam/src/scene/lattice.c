@@ -31,7 +31,7 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsEnum("-spam_lattice", "Lattice", "SpamSceneCreate_Lattice", LatticeKinds, (PetscEnum)lat->kind, (PetscEnum *)&lat->kind, NULL));
   PetscCall(PetscOptionsIntArray("-spam_lattice_n", "Lattice points in each direction", "SpamSceneCreate_Lattice", lat->n, &nn, &set));
   /* one count per dimension: 10 in 2D would otherwise keep the other count from before, silently */
-  PetscCheck(!set || nn == sim->dim, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_SIZ, "-spam_lattice_n takes %" PetscInt_FMT " counts, one per dimension (-spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, nn);
+  PetscCheck(!set || nn == sim->model.dim, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_SIZ, "-spam_lattice_n takes %" PetscInt_FMT " counts, one per dimension (-spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->model.dim, sim->model.dim, nn);
   PetscCall(PetscOptionsReal("-spam_lattice_spacing", "Nearest-neighbour spacing", "SpamSceneCreate_Lattice", lat->spacing, &lat->spacing, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_jitter", "Random displacement of each point, in units of the spacing", "SpamSceneCreate_Lattice", lat->jitter, &lat->jitter, NULL));
   PetscCall(PetscOptionsReal("-spam_lattice_wave", "Amplitude A of the initial velocity v_x = A sin(2 pi K x / L_x), instead of random velocities (0: off)", "SpamSceneCreate_Lattice", lat->wave, &lat->wave, NULL));
@@ -42,10 +42,10 @@ static PetscErrorCode LatticeSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   { /* the types by name (-spam_types): the strip's, and the other sites' */
     char name[SPAM_TYPE_NAMES] = "";
     PetscCall(PetscOptionsString("-spam_lattice_strip_type", "Type of the sites of -spam_lattice_atom_strip (a name of -spam_types; default atom)", "SpamSceneCreate_Lattice", name, name, sizeof(name), &set));
-    if (set) PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_lattice_strip_type", name, &lat->strip_type));
+    if (set) PetscCall(SpamRuleTableFindType(&sim->model.rules, "-spam_lattice_strip_type", name, &lat->strip_type));
     name[0] = 0;
     PetscCall(PetscOptionsString("-spam_lattice_type", "Type of the sites outside the strip (a name of -spam_types; default fluid, or atom with -spam_model md)", "SpamSceneCreate_Lattice", name, name, sizeof(name), &set));
-    if (set) PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_lattice_type", name, &lat->site_type));
+    if (set) PetscCall(SpamRuleTableFindType(&sim->model.rules, "-spam_lattice_type", name, &lat->site_type));
   }
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
@@ -56,8 +56,8 @@ static PetscErrorCode LatticeView(SpamSim sim, PetscViewer viewer)
   Lattice *lat = (Lattice *)sim->scene_data;
 
   PetscFunctionBegin;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->dim > 1 ? lat->n[1] : 1,
-                                   sim->dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "%s lattice %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT ", spacing %g, seed %" PetscInt_FMT ", e0 %g, kinetic energy %g\n", LatticeKinds[lat->kind], lat->n[0], sim->model.dim > 1 ? lat->n[1] : 1,
+                                   sim->model.dim > 2 ? lat->n[2] : 1, (double)lat->spacing, sim->seed, (double)sim->e0, (double)sim->kinetic0));
   if (lat->wave != 0.0) PetscCall(PetscViewerASCIIPrintf(viewer, "initial velocity v_x = %g sin(2 pi %" PetscInt_FMT " x / L_x) instead of random velocities\n", (double)lat->wave, lat->wave_mode));
   PetscFunctionReturn(0);
 }
@@ -75,21 +75,21 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
   Lattice    *lat  = (Lattice *)sim->scene_data;
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
-  PetscInt    dim = sim->dim, nvar = 2 * dim + 1, ntot = 1, nloc = 0, *id, *type;
+  PetscInt    dim = sim->model.dim, nvar = 2 * dim + 1, ntot = 1, nloc = 0, *id, *type;
   PetscReal  *u, a[SPAM_MAX_DIM], mom[SPAM_MAX_DIM + 1] = {0, 0, 0, 0}, gmom[SPAM_MAX_DIM + 1], ke[SPAM_MAX_DIM] = {0, 0, 0}, gke[SPAM_MAX_DIM];
 
   PetscFunctionBegin;
-  for (PetscInt d = 0; d < sim->dim; d++)
-    PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->dim, lat->n[d], d);
+  for (PetscInt d = 0; d < sim->model.dim; d++)
+    PetscCheck(lat->n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n needs a positive count in each of the %" PetscInt_FMT " directions, got %" PetscInt_FMT " in direction %" PetscInt_FMT, sim->model.dim, lat->n[d], d);
   {
     /* counted in reals: the product of the counts must not overflow, nor the state arrays (nvar reals each) */
     PetscReal total = 1.0, most = (PetscReal)PETSC_MAX_INT / 64;
-    for (PetscInt d = 0; d < sim->dim; d++) total *= (PetscReal)lat->n[d];
+    for (PetscInt d = 0; d < sim->model.dim; d++) total *= (PetscReal)lat->n[d];
     PetscCheck(total <= most, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_n asks for %g particles, more than the %g the state's indices allow", (double)total, (double)most);
   }
   PetscCheck(lat->spacing > 0.0 && !PetscIsInfOrNanReal(lat->spacing), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_spacing must be positive and finite, got %g", (double)lat->spacing);
   PetscCheck(lat->jitter >= 0.0 && lat->jitter < 1.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_jitter must be at least 0 and below 1 (a fraction of the spacing), got %g", (double)lat->jitter);
-  PetscCheck(lat->kind == 0 || sim->dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
+  PetscCheck(lat->kind == 0 || sim->model.dim == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_lattice triangular is two-dimensional: use -spam_dim 2");
   PetscCheck(!PetscIsInfOrNanReal(lat->wave), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave must be finite");
   PetscCheck(lat->wave == 0.0 || lat->wave_mode >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_lattice_wave_mode must be a positive whole number of wavelengths in the box, got %" PetscInt_FMT, lat->wave_mode);
   PetscCheck(lat->kind == 0 || lat->n[1] % 2 == 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "A periodic triangular lattice needs an even number of rows in -spam_lattice_n, got %" PetscInt_FMT, lat->n[1]);
@@ -114,7 +114,7 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       idx[d] = r % lat->n[d];
       r /= lat->n[d];
     }
-    type[nloc] = lat->site_type >= 0 ? lat->site_type : sim->default_type;
+    type[nloc] = lat->site_type >= 0 ? lat->site_type : sim->model.default_type;
     for (PetscInt d = 0; d < dim; d++) {
       up[d] = (idx[d] + 0.5) * a[d];
       if (lat->kind == 1 && d == 0 && idx[1] % 2) up[d] += 0.5 * a[0];
@@ -139,9 +139,9 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
       for (PetscInt d = 0; d < 3; d++) up[dim + d] /= PetscSqrtReal(norm);
     }
     up[2 * dim] = sim->e0; /* atoms keep it unchanged and it counts for nothing */
-    if (sim->mass_typed) {
-      for (PetscInt d = 0; d < dim; d++) mom[d] += sim->type_mass[type[nloc]] * up[dim + d];
-      mom[dim] += sim->type_mass[type[nloc]];
+    if (sim->model.mass_typed) {
+      for (PetscInt d = 0; d < dim; d++) mom[d] += sim->model.type_mass[type[nloc]] * up[dim + d];
+      mom[dim] += sim->model.type_mass[type[nloc]];
     } else
       for (PetscInt d = 0; d < dim; d++) mom[d] += up[dim + d];
     id[nloc] = g;
@@ -152,8 +152,8 @@ static PetscErrorCode LatticeBuild(SpamSim sim)
   PetscCall(MPIU_Allreduce(mom, gmom, dim + 1, MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt p = 0; p < nloc; p++)
     for (PetscInt d = 0; d < dim; d++) {
-      PetscReal m = sim->mass_typed ? sim->type_mass[type[p]] : sim->mass;
-      u[p * nvar + dim + d] -= sim->mass_typed ? gmom[d] / gmom[dim] : gmom[d] / ntot;
+      PetscReal m = sim->model.mass_typed ? sim->model.type_mass[type[p]] : sim->model.mass;
+      u[p * nvar + dim + d] -= sim->model.mass_typed ? gmom[d] / gmom[dim] : gmom[d] / ntot;
       ke[d] += 0.5 * m * u[p * nvar + dim + d] * u[p * nvar + dim + d];
     }
   PetscCall(MPIU_Allreduce(ke, gke, dim, MPIU_REAL, MPIU_SUM, comm));

@@ -23,13 +23,13 @@ static PetscErrorCode ParticlesWalls(SpamSim sim)
 
   PetscFunctionBegin;
   for (PetscInt p = 0; g && g->type_given && p < g->n; p++)
-    if (g->type[p] >= 0 && g->type[p] < sim->rules.ntypes && SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL) {
+    if (g->type[p] >= 0 && g->type[p] < sim->model.rules.ntypes && SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL) {
       loc[0] = 1;
       loc[1] = PetscMax(loc[1], g->group[p]);
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
-  sim->has_walls     = (PetscBool)(glob[0] > 0);
-  sim->walls.ngroups = glob[1];
+  sim->model.has_walls = (PetscBool)(glob[0] > 0);
+  sim->walls.ngroups   = glob[1];
   PetscFunctionReturn(0);
 }
 
@@ -49,7 +49,7 @@ static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *Pet
   PetscOptionsHeadEnd();
   if (has_file && pa->file[0]) { /* read now: the walls decide the state's layout at set-up */
     PetscCheck(!sim->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
-    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->dim, &sim->rules, &sim->given, &pa->filebox));
+    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->model.dim, &sim->model.rules, &sim->given, &pa->filebox));
   }
   PetscCall(ParticlesWalls(sim));
   PetscFunctionReturn(0);
@@ -61,7 +61,7 @@ static PetscErrorCode ParticlesView(SpamSim sim, PetscViewer viewer)
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "given particles in the box"));
-  for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, " [%g, %g)%s", (double)pa->lo[d], (double)pa->hi[d], pa->periodic[d] ? " periodic" : ""));
+  for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, " [%g, %g)%s", (double)pa->lo[d], (double)pa->hi[d], pa->periodic[d] ? " periodic" : ""));
   PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
   PetscFunctionReturn(0);
 }
@@ -78,7 +78,7 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
   Particles        *pa   = (Particles *)sim->scene_data;
   SpamParticleData *g    = sim->given;
   MPI_Comm          comm = PetscObjectComm((PetscObject)sim);
-  PetscInt          dim = sim->dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
+  PetscInt          dim = sim->model.dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
   PetscReal        *u;
 
   PetscFunctionBegin;
@@ -115,7 +115,7 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
       u[p * nvar + dim + d] = g->v[p * dim + d];
     }
     u[p * nvar + 2 * dim] = g->e_given ? g->e[p] : sim->e0;
-    if (!g->type_given) g->type[p] = sim->default_type;
+    if (!g->type_given) g->type[p] = sim->model.default_type;
   }
   PetscCall(SpamSimAddParticles(sim, n, u, g ? g->id : NULL, g ? g->type : NULL, g ? g->group : NULL));
   PetscCall(PetscFree(u));

@@ -18,7 +18,7 @@ typedef struct {
 /* e with P(rho, e) = P, by Newton's method on the EOS (one step for a gas whose P is linear in e). */
 static PetscErrorCode TubeEnergy(SpamSim sim, PetscReal rho, PetscReal P, const char side[], PetscReal *e)
 {
-  SpamEOS   eos = sim->eos;
+  SpamEOS   eos = sim->model.eos;
   PetscReal x   = 1.0, Prho2, p, T, dPdrho, dPde, dTdrho, dTde;
   PetscInt  it;
 
@@ -57,15 +57,15 @@ static PetscErrorCode TubeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOpt
   /* the scene fixes the mass (checked in TubeBuild); the EOS, made with the mass of -spam_mass, is made again with it */
   if (tb->n < 1 || !(tb->length > 0.0) || !(tb->left[0] > 0.0)) PetscFunctionReturn(0);
   mass = tb->left[0] * tb->length / (2.0 * tb->n);
-  if (sim->eos && mass != sim->mass) {
-    char type[sizeof(sim->eos->type)];
-    PetscCall(PetscStrncpy(type, sim->eos->type, sizeof(type)));
-    sim->mass = mass;
-    PetscCall(SpamEOSDestroy(&sim->eos));
-    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->mass, &sim->eos));
-    PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
+  if (sim->model.eos && mass != sim->model.mass) {
+    char type[sizeof(sim->model.eos->type)];
+    PetscCall(PetscStrncpy(type, sim->model.eos->type, sizeof(type)));
+    sim->model.mass = mass;
+    PetscCall(SpamEOSDestroy(&sim->model.eos));
+    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->model.mass, &sim->model.eos));
+    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
   }
-  sim->mass = mass;
+  sim->model.mass = mass;
   PetscFunctionReturn(0);
 }
 
@@ -77,8 +77,8 @@ static PetscErrorCode TubeView(SpamSim sim, PetscViewer viewer)
   PetscFunctionBegin;
   if (!tb->nright) PetscFunctionReturn(0); /* before the build */
   PetscCall(PetscViewerASCIIPrintf(viewer, "shock tube: periodic length %g, left state rho %g, P %g, e %g in [%g, %g] (%" PetscInt_FMT " particles, spacing %g = h / %g); right state rho %g, P %g, e %g outside (%" PetscInt_FMT " particles, spacing %g = h / %g)\n",
-                                   (double)tb->length, (double)tb->left[0], (double)tb->left[1], (double)tb->eleft, (double)(0.25 * tb->length), (double)(0.75 * tb->length), tb->n, (double)dl, (double)(sim->h / dl), (double)tb->right[0], (double)tb->right[1],
-                                   (double)tb->eright, tb->nright, (double)dr, (double)(sim->h / dr)));
+                                   (double)tb->length, (double)tb->left[0], (double)tb->left[1], (double)tb->eleft, (double)(0.25 * tb->length), (double)(0.75 * tb->length), tb->n, (double)dl, (double)(sim->model.h / dl), (double)tb->right[0],
+                                   (double)tb->right[1], (double)tb->eright, tb->nright, (double)dr, (double)(sim->model.h / dr)));
   PetscFunctionReturn(0);
 }
 
@@ -104,7 +104,7 @@ static PetscErrorCode TubeBuild(SpamSim sim)
   PetscCheck(tb->n >= 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_n must be at least 2, got %" PetscInt_FMT, tb->n);
   PetscCheck(tb->length > 0.0 && !PetscIsInfOrNanReal(tb->length), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_length must be positive, got %g", (double)tb->length);
   PetscCheck(tb->left[0] > 0.0 && tb->right[0] > 0.0 && tb->left[1] > 0.0 && tb->right[1] > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_left and -spam_tube_right take a positive density and pressure rho,P each");
-  PetscCheck(sim->dim == 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube is one-dimensional: use -spam_dim 1, got %" PetscInt_FMT, sim->dim);
+  PetscCheck(sim->model.dim == 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube is one-dimensional: use -spam_dim 1, got %" PetscInt_FMT, sim->model.dim);
   /* equal masses: the outer halves hold n rho_R / rho_L particles, which must be (nearly) a whole number */
   ratio      = tb->n * tb->right[0] / tb->left[0];
   tb->nright = (PetscInt)PetscFloorReal(ratio + 0.5);
@@ -135,7 +135,7 @@ static PetscErrorCode TubeBuild(SpamSim sim)
     }
     up[1]      = 0.0;
     id[nloc]   = g;
-    type[nloc] = sim->default_type;
+    type[nloc] = sim->model.default_type;
     nloc++;
   }
   PetscCall(SpamSimAddParticles(sim, nloc, u, id, type, NULL));

@@ -26,19 +26,19 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscValidPointer(simout, 2);
   PetscCall(SpamInitializePackage());
   PetscCall(PetscHeaderCreate(sim, SPAM_SIM_CLASSID, "SpamSim", "Smoothed-particle applied mechanics", "SpamSim", comm, SpamSimDestroy, SpamSimView));
-  sim->dim = 2;
+  sim->model.dim = 2;
   PetscCall(PetscStrncpy(sim->scene_type, "lattice", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->kernel_type, "lucy", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->eos_type, "ideal", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->potential_type, "kernel", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->model.kernel_type, "lucy", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->model.eos_type, "ideal", SPAM_NAME_LEN));
+  PetscCall(PetscStrncpy(sim->model.potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->h             = 1.5;
-  sim->mass          = 1.0;
-  sim->default_type  = SPAM_TYPE_FLUID;
-  sim->private_every = 10;
+  sim->model.h            = 1.5;
+  sim->model.mass         = 1.0;
+  sim->model.default_type = SPAM_TYPE_FLUID;
+  sim->private_every      = 10;
   {
     PetscBool extra;
-    PetscCall(SpamRuleTableSetTypes(&sim->rules, NULL, &extra)); /* the built-in types until -spam_types */
+    PetscCall(SpamRuleTableSetTypes(&sim->model.rules, NULL, &extra)); /* the built-in types until -spam_types */
   }
   sim->skin                 = -1.0; /* 0.2 h unless set */
   sim->seed                 = 1;
@@ -50,7 +50,7 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   sim->flux_interval        = 1.0;
   sim->flux_every           = 10;
   sim->blowup_energy        = 0.5;
-  sim->stage_rhomin         = PETSC_MAX_REAL;
+  sim->stage.rhomin         = PETSC_MAX_REAL;
   sim->checkpoint_last_step = -1;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
@@ -93,7 +93,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
   MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
   PetscErrorCode (*scene_create)(SpamSim) = NULL, (*eos_create)(SpamEOS) = NULL, (*pot_create)(SpamPotential) = NULL;
-  PetscInt    model = sim->default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
+  PetscInt    model = sim->model.default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
   PetscBool   flg;
   const char *twins[] = {"none", "chaos", "isomorph"};
 
@@ -106,31 +106,31 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscObjectOptionsBegin((PetscObject)sim);
   PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
-  PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->dim, &sim->dim, NULL));
-  PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->kernel_type, sim->kernel_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->h, &sim->h, NULL));
-  PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->eos_type, sim->eos_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->model.dim, &sim->model.dim, NULL));
+  PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->model.kernel_type, sim->model.kernel_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->model.h, &sim->model.h, NULL));
+  PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->model.eos_type, sim->model.eos_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[model], &model, NULL));
-  PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->potential_type, sim->potential_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->mass, &sim->mass, NULL));
+  PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->model.potential_type, sim->model.potential_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->model.mass, &sim->model.mass, NULL));
   /* the EOS and the potential read their own parameters, each under its prefix */
-  PetscCall(SpamEOSDestroy(&sim->eos));
-  PetscCall(PetscFunctionListFind(SpamEOSList, sim->eos_type, &eos_create));
-  if (eos_create && sim->mass > 0.0) {
-    PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos));
-    PetscCall(SpamEOSSetFromOptions(sim->eos, PetscOptionsObject));
+  PetscCall(SpamEOSDestroy(&sim->model.eos));
+  PetscCall(PetscFunctionListFind(SpamEOSList, sim->model.eos_type, &eos_create));
+  if (eos_create && sim->model.mass > 0.0) {
+    PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos));
+    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
   }
-  PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(SpamPotentialDestroy(&sim->model.potential));
   PetscCall(SpamTypesDestroy(sim));
-  PetscCall(PetscFunctionListFind(SpamPotentialList, sim->potential_type, &pot_create));
+  PetscCall(PetscFunctionListFind(SpamPotentialList, sim->model.potential_type, &pot_create));
   if (pot_create) {
-    PetscCall(SpamPotentialCreate(sim->potential_type, "spam_potential_", &sim->potential));
-    PetscCall(SpamPotentialSetFromOptions(sim->potential, PetscOptionsObject));
+    PetscCall(SpamPotentialCreate(sim->model.potential_type, "spam_potential_", &sim->model.potential));
+    PetscCall(SpamPotentialSetFromOptions(sim->model.potential, PetscOptionsObject));
   }
   PetscCall(SpamTypesSetFromOptions(sim, PetscOptionsObject));
   PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
-  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->h, &sim->skin, &flg));
-  if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->h;
+  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->model.h, &sim->skin, &flg));
+  if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->model.h;
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
   PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
@@ -185,11 +185,11 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     char opt[64], help[512];
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_rule_%s", SpamPassNames[p]));
     PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (the types of -spam_types or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
-    PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->rule_spec[p], sim->rule_spec[p], sizeof(sim->rule_spec[p]), NULL));
+    PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->model.rule_spec[p], sim->model.rule_spec[p], sizeof(sim->model.rule_spec[p]), NULL));
   }
   /* every registered term, each reading its own options */
-  for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
-  sim->nall_terms = 0;
+  for (PetscInt t = 0; t < sim->model.nall_terms; t++) PetscCall(SpamTermDestroy(&sim->model.all_terms[t]));
+  sim->model.nall_terms = 0;
   {
     const char **names;
     int          nnames;
@@ -197,10 +197,10 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     PetscCall(PetscFunctionListGet(SpamTermList, &names, &nnames));
     for (int k = 0; k < nnames; k++) {
       if (!names[k] || !names[k][0]) continue;
-      PetscCheck(sim->nall_terms < (PetscInt)(sizeof(sim->all_terms) / sizeof(sim->all_terms[0])), comm, PETSC_ERR_SUP, "Too many registered terms");
-      PetscCall(SpamTermCreate(names[k], &sim->all_terms[sim->nall_terms]));
-      if (sim->all_terms[sim->nall_terms]->ops.setfromoptions) PetscCall((*sim->all_terms[sim->nall_terms]->ops.setfromoptions)(sim->all_terms[sim->nall_terms], sim, PetscOptionsObject));
-      sim->nall_terms++;
+      PetscCheck(sim->model.nall_terms < (PetscInt)(sizeof(sim->model.all_terms) / sizeof(sim->model.all_terms[0])), comm, PETSC_ERR_SUP, "Too many registered terms");
+      PetscCall(SpamTermCreate(names[k], &sim->model.all_terms[sim->model.nall_terms]));
+      if (sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions) PetscCall((*sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions)(sim->model.all_terms[sim->model.nall_terms], sim, PetscOptionsObject));
+      sim->model.nall_terms++;
     }
     PetscCall(PetscFree(names));
   }
@@ -208,14 +208,14 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
   if (scene_create) {
     if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-    sim->has_walls = PETSC_FALSE;
+    sim->model.has_walls = PETSC_FALSE;
     PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
     PetscCall((*scene_create)(sim));
     PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
     if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
   }
   PetscOptionsEnd();
-  sim->default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
+  sim->model.default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
   PetscCheck(scene_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
@@ -224,32 +224,34 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
   PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
-  if (!eos_create) PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos)); /* its error names the types */
-  PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->potential_type);
-  PetscCheck(sim->dim >= 1 && sim->dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
-  PetscCheck(sim->h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
-  PetscCheck(sim->mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);
+  if (!eos_create) PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos)); /* its error names the types */
+  PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->model.potential_type);
+  PetscCheck(sim->model.dim >= 1 && sim->model.dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->model.dim);
+  PetscCheck(sim->model.h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->model.h);
+  PetscCheck(sim->model.mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->model.mass);
   PetscCheck(sim->skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
-  PetscCheck(sim->eta >= 0.0 && sim->eta_v >= 0.0 && sim->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
-  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_alpha) && sim->artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g", (double)sim->artvisc_alpha);
-  PetscCheck(!PetscIsInfOrNanReal(sim->artvisc_beta) && sim->artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->artvisc_beta);
-  sim->artvisc = (PetscBool)(sim->artvisc_alpha > 0.0 || sim->artvisc_beta > 0.0);
+  PetscCheck(sim->model.eta >= 0.0 && sim->model.eta_v >= 0.0 && sim->model.kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
+  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_alpha) && sim->model.artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g",
+             (double)sim->model.artvisc_alpha);
+  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_beta) && sim->model.artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->model.artvisc_beta);
+  sim->model.artvisc = (PetscBool)(sim->model.artvisc_alpha > 0.0 || sim->model.artvisc_beta > 0.0);
   if (sim->output_xyz_file[0]) PetscCall(SpamOutputXYZCheckName(comm, "-spam_output_xyz", sim->output_xyz_file));
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
-  PetscCheck(sim->ngravity == 0 || sim->ngravity == sim->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->dim, sim->dim, sim->ngravity);
-  sim->has_gravity = PETSC_FALSE;
+  PetscCheck(sim->model.ngravity == 0 || sim->model.ngravity == sim->model.dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->model.dim,
+             sim->model.dim, sim->model.ngravity);
+  sim->model.has_gravity = PETSC_FALSE;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
-    if (d >= sim->ngravity) sim->gravity[d] = 0.0;
-    PetscCheck(!PetscIsInfOrNanReal(sim->gravity[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
-    if (sim->gravity[d] != 0.0) sim->has_gravity = PETSC_TRUE;
+    if (d >= sim->model.ngravity) sim->model.gravity[d] = 0.0;
+    PetscCheck(!PetscIsInfOrNanReal(sim->model.gravity[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
+    if (sim->model.gravity[d] != 0.0) sim->model.has_gravity = PETSC_TRUE;
   }
   PetscCheck(sim->private_every >= 1 && sim->private_bins >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got %" PetscInt_FMT " and %" PetscInt_FMT, sim->private_every, sim->private_bins);
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
-  PetscCall(SpamRuleTableSetDefaults(&sim->rules));
+  PetscCall(SpamRuleTableSetDefaults(&sim->model.rules));
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
-    if (sim->rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->rules, (SpamPass)p, sim->rule_spec[p]));
+    if (sim->model.rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->model.rules, (SpamPass)p, sim->model.rule_spec[p]));
   PetscCheck(sim->flux_planes >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_planes: the number of planes must be >= 0 (0: no fluxes), got %" PetscInt_FMT, sim->flux_planes);
   PetscCheck(sim->flux_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_every: a step count >= 1, got %" PetscInt_FMT, sim->flux_every);
   PetscCheck(!sim->flux_range_given || sim->flux_range[1] > sim->flux_range[0], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)sim->flux_range[0], (double)sim->flux_range[1]);
@@ -282,8 +284,8 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
   PetscCall(PetscStrcmp(sim->twin_type, "isomorph", &iso));
   if (iso) {
     PetscBool isen;
-    PetscCall(PetscStrcmp(sim->eos_type, "isentropic", &isen));
-    PetscCheck(isen && sim->default_type == SPAM_TYPE_FLUID, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_twin isomorph compares an isentropic SPAM fluid with MD: it needs -spam_model spam -spam_eos isentropic");
+    PetscCall(PetscStrcmp(sim->model.eos_type, "isentropic", &isen));
+    PetscCheck(isen && sim->model.default_type == SPAM_TYPE_FLUID, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_twin isomorph compares an isentropic SPAM fluid with MD: it needs -spam_model spam -spam_eos isentropic");
   }
   PetscCall(PetscOptionsCreate(&opts));
   PetscCall(SpamOptionsCopy(((PetscObject)sim)->options, opts)); /* pairs, not text: a value with blanks stays one value */
@@ -372,8 +374,8 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     sim->setupcalled = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
-  PetscCall(SpamKernelCreate(sim->kernel_type, sim->dim, sim->h, &sim->kernel));
-  PetscCall(SpamPotentialSetUp(sim->potential, sim->kernel));
+  PetscCall(SpamKernelCreate(sim->model.kernel_type, sim->model.dim, sim->model.h, &sim->model.kernel));
+  PetscCall(SpamPotentialSetUp(sim->model.potential, sim->model.kernel));
   PetscCall(SpamTypesSetUp(sim));
   /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that
      migration carries it and re-neighbouring does not restart the scheme */
@@ -401,35 +403,35 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCheck(tmax > 0.0 && !PetscIsNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_time must be positive, got %g", (double)tmax);
   }
 
-  sim->nvar            = 2 * sim->dim + 1;
-  sim->nledger         = sim->has_walls ? SPAM_NLEDGER(sim->dim) : 0;
-  sim->layout.dim      = sim->dim;
+  sim->nvar            = 2 * sim->model.dim + 1;
+  sim->model.nledger   = sim->model.has_walls ? SPAM_NLEDGER(sim->model.dim) : 0;
+  sim->layout.dim      = sim->model.dim;
   sim->layout.x        = SPAM_X(sim->dim);
-  sim->layout.v        = SPAM_V(sim->dim);
-  sim->layout.e        = SPAM_E(sim->dim);
+  sim->layout.v        = SPAM_V(sim->model.dim);
+  sim->layout.e        = SPAM_E(sim->model.dim);
   sim->layout.nrec     = sim->nvar;
   sim->layout.ledger   = sim->nvar;
-  sim->layout.nledger  = sim->nledger;
-  sim->layout.history  = sim->nvar + sim->nledger;
+  sim->layout.nledger  = sim->model.nledger;
+  sim->layout.history  = sim->nvar + sim->model.nledger;
   sim->layout.nhistory = 0;
   PetscCall(SpamTSSetLayout(sim->ts, &sim->layout));
   PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, const SpamLayout *, PetscInt *), (sim->ts, &sim->layout, &sim->layout.nhistory));
   {
     PetscInt ntangent;
     PetscCall(SpamLyapunovGetStateSlots(sim, &ntangent));
-    sim->nstate = sim->nvar + sim->nledger + sim->layout.nhistory + ntangent;
+    sim->nstate = sim->nvar + sim->model.nledger + sim->layout.nhistory + ntangent;
   }
-  sim->layout.nstate = sim->nstate;
-  sim->transport     = (PetscBool)(sim->transport_always || sim->eta > 0.0 || sim->eta_v > 0.0 || sim->kappa > 0.0);
-  sim->nsig          = sim->dim * (sim->dim + 1) / 2;
-  PetscCheck(!sim->artvisc || !sim->transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
-             (double)sim->artvisc_alpha, (double)sim->artvisc_beta, sim->transport_always ? " and drop -spam_transport_always" : "");
-  sim->nflux = sim->nsig + sim->dim;
+  sim->layout.nstate   = sim->nstate;
+  sim->model.transport = (PetscBool)(sim->model.transport_always || sim->model.eta > 0.0 || sim->model.eta_v > 0.0 || sim->model.kappa > 0.0);
+  sim->model.nsig      = sim->model.dim * (sim->model.dim + 1) / 2;
+  PetscCheck(!sim->model.artvisc || !sim->model.transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
+             (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta, sim->model.transport_always ? " and drop -spam_transport_always" : "");
+  sim->model.nflux = sim->model.nsig + sim->model.dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
   PetscCall(DMSetType(sim->swarm, DMSWARM));
-  PetscCall(DMSetDimension(sim->swarm, sim->dim));
+  PetscCall(DMSetDimension(sim->swarm, sim->model.dim));
   PetscCall(DMSwarmSetType(sim->swarm, DMSWARM_BASIC));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "u", sim->nstate, PETSC_REAL));
   PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "id", 1, PETSC_INT));
@@ -443,44 +445,44 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &nloc));
   PetscCall(MPIU_Allreduce(&nloc, &sim->nglobal, 1, MPIU_INT, MPI_SUM, comm));
   PetscCheck(sim->nglobal > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The scene -spam_scene %s made no particles: check its size options", sim->scene_type);
-  for (PetscInt d = 0; d < sim->dim; d++) {
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
     sim->L[d] = sim->box_hi[d] - sim->box_lo[d];
     PetscCheck(sim->L[d] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is empty in direction %" PetscInt_FMT " (-spam_box)", d);
-    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d,
-               (double)(2.0 * sim->h));
+    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->model.h, comm, PETSC_ERR_ARG_OUTOFRANGE, "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d,
+               (double)(2.0 * sim->model.h));
   }
 
   /* what the pair loops must model */
   for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) flags[k] = 0;
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
   for (PetscInt p = 0; p < nloc; p++) {
-    if (type[p] < 0 || type[p] >= sim->rules.ntypes) {
+    if (type[p] < 0 || type[p] >= sim->model.rules.ntypes) {
       char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-      PetscCall(SpamRuleTableTypeList(&sim->rules, list, sizeof(list)));
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of the %" PetscInt_FMT " types of -spam_types, numbered from 0: %s", type[p], sim->rules.ntypes, list);
+      PetscCall(SpamRuleTableTypeList(&sim->model.rules, list, sizeof(list)));
+      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of the %" PetscInt_FMT " types of -spam_types, numbered from 0: %s", type[p], sim->model.rules.ntypes, list);
     }
     flags[type[p]] = 1;
   }
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(MPIU_Allreduce(flags, gflags, SPAM_MAX_TYPES, MPIU_INT, MPI_MAX, comm));
-  sim->has_fluid = sim->has_atoms = PETSC_FALSE;
+  sim->model.has_fluid = sim->model.has_atoms = PETSC_FALSE;
   for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) {
-    sim->type_present[k] = (PetscBool)(k < sim->rules.ntypes && gflags[k]);
-    if (!sim->type_present[k]) continue;
-    if (SpamTypeClass(sim, k) == SPAM_TYPE_ATOM) sim->has_atoms = PETSC_TRUE;
-    else sim->has_fluid = PETSC_TRUE;
+    sim->model.type_present[k] = (PetscBool)(k < sim->model.rules.ntypes && gflags[k]);
+    if (!sim->model.type_present[k]) continue;
+    if (SpamTypeClass(sim, k) == SPAM_TYPE_ATOM) sim->model.has_atoms = PETSC_TRUE;
+    else sim->model.has_fluid = PETSC_TRUE;
   }
-  PetscCall(SpamRuleTableSetUp(&sim->rules, sim->type_present));
+  PetscCall(SpamRuleTableSetUp(&sim->model.rules, sim->model.type_present));
   /* the terms that act in this run, in registration order; they register the ghost fields they need */
-  sim->nterms        = 0;
-  sim->nxaux         = 0;
-  sim->aux_c         = -1;
+  sim->model.nterms  = 0;
+  sim->model.nxaux   = 0;
+  sim->model.aux_c   = -1;
   sim->nglobal_slots = 0;
-  for (PetscInt t = 0; t < sim->nall_terms; t++) {
+  for (PetscInt t = 0; t < sim->model.nall_terms; t++) {
     PetscBool active = PETSC_TRUE;
-    if (sim->all_terms[t]->ops.setup) PetscCall((*sim->all_terms[t]->ops.setup)(sim->all_terms[t], sim, &active));
-    sim->all_terms[t]->active = active;
-    if (active) sim->terms[sim->nterms++] = sim->all_terms[t];
+    if (sim->model.all_terms[t]->ops.setup) PetscCall((*sim->model.all_terms[t]->ops.setup)(sim->model.all_terms[t], sim, &active));
+    sim->model.all_terms[t]->active = active;
+    if (active) sim->model.terms[sim->model.nterms++] = sim->model.all_terms[t];
   }
   /* the records of the global slots the terms registered, on rank 0 after the particles */
   sim->ncarrier       = sim->nglobal_slots ? (sim->nglobal_slots + sim->nstate - 1) / sim->nstate : 0;
@@ -504,25 +506,25 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->layout.nglobal_slots          = sim->nglobal_slots;
   sim->layout.ncarrier_local         = sim->ncarrier_local;
   /* what the integrators need to know of the forces */
-  sim->layout.velocity_rates         = (PetscBool)(sim->has_fluid || sim->nledger > 0);
+  sim->layout.velocity_rates         = (PetscBool)(sim->model.has_fluid || sim->model.nledger > 0);
   sim->layout.position_forces_why[0] = 0;
   continuum                          = PETSC_FALSE; /* does some pair present interact by the continuum equations? */
-  for (PetscInt a = 0; a < sim->rules.ntypes; a++)
-    for (PetscInt b = 0; b < sim->rules.ntypes; b++)
-      if (sim->type_present[a] && sim->type_present[b] && sim->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
+  for (PetscInt a = 0; a < sim->model.rules.ntypes; a++)
+    for (PetscInt b = 0; b < sim->model.rules.ntypes; b++)
+      if (sim->model.type_present[a] && sim->model.type_present[b] && sim->model.rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
   if (!continuum) {
-  } else if (sim->artvisc)
+  } else if (sim->model.artvisc)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "the artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) makes them depend on velocities: set both to 0, or use -ts_type rk",
-                            (double)sim->artvisc_alpha, (double)sim->artvisc_beta));
-  else if (sim->transport)
+                            (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta));
+  else if (sim->model.transport)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk",
-                            (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->transport_always ? " -spam_transport_always" : ""));
-  else if (sim->has_fluid && sim->eos->energy_dependent)
-    PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->eos_type));
-  sim->rcut = sim->has_fluid ? sim->h : 0.0;
-  if (sim->has_atoms) sim->rcut = PetscMax(sim->rcut, sim->potential->range);
-  sim->rcut  = PetscMax(sim->rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
-  sim->rlist = sim->rcut + sim->skin;
+                            (double)sim->model.eta, (double)sim->model.eta_v, (double)sim->model.kappa, sim->model.transport_always ? " -spam_transport_always" : ""));
+  else if (sim->model.has_fluid && sim->model.eos->energy_dependent)
+    PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->model.eos_type));
+  sim->model.rcut = sim->model.has_fluid ? sim->model.h : 0.0;
+  if (sim->model.has_atoms) sim->model.rcut = PetscMax(sim->model.rcut, sim->model.potential->range);
+  sim->model.rcut = PetscMax(sim->model.rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
+  sim->rlist      = sim->model.rcut + sim->skin;
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
   if (sim->perturb != 0.0) {
@@ -581,22 +583,22 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   if (!isascii) PetscFunctionReturn(0);
   PetscCall(PetscObjectPrintClassNamePrefixType((PetscObject)sim, viewer));
   PetscCall(PetscViewerASCIIPushTab(viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, mass %g\n", sim->scene_type, sim->dim, sim->nglobal, (double)sim->mass));
-  for (PetscInt d = 0; d < sim->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
-  if (sim->kernel) PetscCall(SpamKernelView(sim->kernel, viewer));
-  if (sim->has_fluid && sim->eos) PetscCall(SpamEOSView(sim->eos, viewer));
-  for (PetscInt t = 0; t < sim->nterms; t++) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "term %s\n", sim->terms[t]->name));
-    if (sim->terms[t]->ops.view) {
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, mass %g\n", sim->scene_type, sim->model.dim, sim->nglobal, (double)sim->model.mass));
+  for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
+  if (sim->model.kernel) PetscCall(SpamKernelView(sim->model.kernel, viewer));
+  if (sim->model.has_fluid && sim->model.eos) PetscCall(SpamEOSView(sim->model.eos, viewer));
+  for (PetscInt t = 0; t < sim->model.nterms; t++) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "term %s\n", sim->model.terms[t]->name));
+    if (sim->model.terms[t]->ops.view) {
       PetscCall(PetscViewerASCIIPushTab(viewer));
-      PetscCall((*sim->terms[t]->ops.view)(sim->terms[t], sim, viewer));
+      PetscCall((*sim->model.terms[t]->ops.view)(sim->model.terms[t], sim, viewer));
       PetscCall(PetscViewerASCIIPopTab(viewer));
     }
   }
-  if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->rules, sim->type_present, viewer));
+  if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->model.rules, sim->model.type_present, viewer));
   if (sim->setupcalled) PetscCall(SpamTypesView(sim, viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->rcut, (double)sim->skin, sim->proc_grid[0], sim->dim > 1 ? sim->proc_grid[1] : 1,
-                                   sim->dim > 2 ? sim->proc_grid[2] : 1));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->model.rcut, (double)sim->skin, sim->proc_grid[0], sim->model.dim > 1 ? sim->proc_grid[1] : 1,
+                                   sim->model.dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
   if (sim->twin) PetscCall(PetscViewerASCIIPrintf(viewer, "twin run: %s\n", sim->twin_type));
   if (sim->ts) PetscCall(TSView(sim->ts, viewer));
@@ -639,26 +641,26 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(DMDestroy(&sim->swarm));
   PetscCall(DMDestroy(&sim->decomp));
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->cell_ranges[d]));
-  PetscCall(SpamKernelDestroy(&sim->kernel));
-  PetscCall(SpamEOSDestroy(&sim->eos));
-  PetscCall(SpamPotentialDestroy(&sim->potential));
+  PetscCall(SpamKernelDestroy(&sim->model.kernel));
+  PetscCall(SpamEOSDestroy(&sim->model.eos));
+  PetscCall(SpamPotentialDestroy(&sim->model.potential));
   PetscCall(SpamTypesDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->halo));
   PetscCall(SpamNeighborsDestroy(&sim->nbr));
-  PetscCall(SpamPairTableDestroy(&sim->pairs));
-  PetscCall(PetscFree(sim->rec));
-  PetscCall(PetscFree(sim->aux));
-  PetscCall(PetscFree(sim->xaux));
+  PetscCall(SpamPairTableDestroy(&sim->stage.pairs));
+  PetscCall(PetscFree(sim->stage.rec));
+  PetscCall(PetscFree(sim->stage.aux));
+  PetscCall(PetscFree(sim->stage.xaux));
   PetscCall(PetscFree(sim->offset));
-  for (PetscInt t = 0; t < sim->nall_terms; t++) PetscCall(SpamTermDestroy(&sim->all_terms[t]));
+  for (PetscInt t = 0; t < sim->model.nall_terms; t++) PetscCall(SpamTermDestroy(&sim->model.all_terms[t]));
   PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
   PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
   PetscCall(PetscFree(sim->density));
   PetscCall(PetscFree(sim->uprev));
-  PetscCall(PetscFree(sim->ptype));
-  PetscCall(PetscFree(sim->pgroup));
-  PetscCall(PetscFree(sim->flux));
-  PetscCall(PetscFree(sim->grad));
+  PetscCall(PetscFree(sim->stage.ptype));
+  PetscCall(PetscFree(sim->stage.pgroup));
+  PetscCall(PetscFree(sim->stage.flux));
+  PetscCall(PetscFree(sim->stage.grad));
   PetscCall(SpamSimMonitorsDestroy(sim));
   PetscCall(SpamWallsDestroy(&sim->walls));
   PetscCall(SpamSimFiguresDestroy(sim));

@@ -88,7 +88,7 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank;
-  PetscInt    dim = sim->dim, nloc, bs, *pid, *lid, flags[3], missing = 0;
+  PetscInt    dim = sim->model.dim, nloc, bs, *pid, *lid, flags[3], missing = 0;
   PetscReal  *buf, *u;
   PetscHMapI  where;
 

@@ -9,8 +9,8 @@ static PetscErrorCode ArtViscSetFromOptions(SpamTerm term, SpamSim sim, PetscOpt
 {
   PetscFunctionBegin;
   (void)term;
-  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", sim->artvisc_alpha, &sim->artvisc_alpha, NULL));
-  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", sim->artvisc_beta, &sim->artvisc_beta, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", sim->model.artvisc_alpha, &sim->model.artvisc_alpha, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", sim->model.artvisc_beta, &sim->model.artvisc_beta, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -18,21 +18,21 @@ static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->artvisc && sim->has_fluid);
-  if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &sim->aux_c));
+  *active = (PetscBool)(sim->model.artvisc && sim->model.has_fluid);
+  if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &sim->model.aux_c));
   PetscFunctionReturn(0);
 }
 
 /* c of every owned particle, after the EOS of pass 1; the ghost refresh then carries it */
 static PetscErrorCode ArtViscDensity(SpamTerm term, SpamSim sim)
 {
-  const PetscInt nx = sim->nxaux, ac = sim->aux_c, nvar = sim->nvar, dim = sim->dim;
+  const PetscInt nx = sim->model.nxaux, ac = sim->model.aux_c, nvar = sim->nvar, dim = sim->model.dim;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++) {
-    PetscReal c2           = SpamEOSSound2(sim->eos, sim->aux[i * SPAM_NAUX + SPAM_AUX_RHO], sim->rec[i * nvar + SPAM_E(dim)]);
-    sim->xaux[i * nx + ac] = PetscSqrtReal(PetscMax(c2, 0.0));
+    PetscReal c2                 = SpamEOSSound2(sim->model.eos, sim->stage.aux[i * SPAM_NAUX + SPAM_AUX_RHO], sim->stage.rec[i * nvar + SPAM_E(dim)]);
+    sim->stage.xaux[i * nx + ac] = PetscSqrtReal(PetscMax(c2, 0.0));
   }
   PetscFunctionReturn(0);
 }
@@ -41,7 +41,7 @@ static PetscErrorCode ArtViscView(SpamTerm term, SpamSim sim, PetscViewer viewer
 {
   PetscFunctionBegin;
   (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)sim->artvisc_alpha, (double)sim->artvisc_beta, 0.01));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta, 0.01));
   PetscFunctionReturn(0);
 }
 

@@ -6,7 +6,7 @@ static PetscErrorCode EulerSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->has_fluid && !sim->transport);
+  *active = (PetscBool)(sim->model.has_fluid && !sim->model.transport);
   PetscFunctionReturn(0);
 }
 

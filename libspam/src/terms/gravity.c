@@ -9,9 +9,9 @@ static PetscErrorCode GravitySetFromOptions(SpamTerm term, SpamSim sim, PetscOpt
 
   PetscFunctionBegin;
   (void)term;
-  sim->ngravity = SPAM_MAX_DIM;
-  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", sim->gravity, &sim->ngravity, &flg));
-  if (!flg) sim->ngravity = 0;
+  sim->model.ngravity = SPAM_MAX_DIM;
+  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", sim->model.gravity, &sim->model.ngravity, &flg));
+  if (!flg) sim->model.ngravity = 0;
   PetscFunctionReturn(0);
 }
 
@@ -19,31 +19,31 @@ static PetscErrorCode GravitySetUp(SpamTerm term, SpamSim sim, PetscBool *active
 {
   PetscFunctionBegin;
   (void)term;
-  *active = sim->has_gravity;
+  *active = sim->model.has_gravity;
   PetscFunctionReturn(0);
 }
 
 /* after the walls booked the pair forces: walls move as prescribed and feel no gravity */
 static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
-  const PetscInt dim = sim->dim, bs = sim->nstate;
+  const PetscInt dim = sim->model.dim, bs = sim->nstate;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->gravity, &F[i * bs + SPAM_V(dim)]);
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->model.gravity, &F[i * bs + SPAM_V(dim)]);
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
 {
-  const PetscInt dim = sim->dim, bs = sim->nstate;
+  const PetscInt dim = sim->model.dim, bs = sim->nstate;
   PetscReal      sum = 0.0;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (SpamTypeClass(sim, sim->ptype[p]) != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->mass_typed ? sim->type_mass[sim->ptype[p]] : sim->mass, sim->gravity, &u[p * bs + SPAM_X(dim)]);
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, sim->model.gravity, &u[p * bs + SPAM_X(dim)]);
   *energy = sum;
   PetscFunctionReturn(0);
 }
@@ -52,7 +52,7 @@ static PetscErrorCode GravityView(SpamTerm term, SpamSim sim, PetscViewer viewer
 {
   PetscFunctionBegin;
   (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->gravity[0], (double)sim->gravity[1], (double)sim->gravity[2]));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->model.gravity[0], (double)sim->model.gravity[1], (double)sim->model.gravity[2]));
   PetscFunctionReturn(0);
 }
 

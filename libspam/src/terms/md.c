@@ -6,32 +6,32 @@ static PetscErrorCode MDSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
   (void)term;
-  *active = sim->has_atoms;
+  *active = sim->model.has_atoms;
   PetscFunctionReturn(0);
 }
 
 /* atoms carry no internal energy */
 static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
-  const PetscInt dim = sim->dim, bs = sim->nstate;
+  const PetscInt dim = sim->model.dim, bs = sim->nstate;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }
 
 /* Linearised: the md pairs' part is the linearised rates pass (SpamIactPairForceJVP); an atom's e has no rate. */
 static PetscErrorCode MDJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
 {
-  const PetscInt dim = sim->dim, nv = sim->nvar;
+  const PetscInt dim = sim->model.dim, nv = sim->nvar;
 
   PetscFunctionBegin;
   (void)term;
   (void)dtan;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_ATOM)
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_ATOM)
       for (PetscInt k = 0; k < K; k++) drate[(i * K + k) * nv + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }
@@ -50,7 +50,7 @@ static PetscErrorCode MDView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
   PetscFunctionBegin;
   (void)term;
-  if (sim->potential) PetscCall(SpamPotentialView(sim->potential, viewer));
+  if (sim->model.potential) PetscCall(SpamPotentialView(sim->model.potential, viewer));
   PetscFunctionReturn(0);
 }
 

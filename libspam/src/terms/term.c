@@ -83,16 +83,16 @@ PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscIn
 
   PetscFunctionBegin;
   PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
-  for (PetscInt k = 0; k < sim->nxaux; k++) {
-    PetscCall(PetscStrcmp(sim->xaux_names[k], name, &same));
+  for (PetscInt k = 0; k < sim->model.nxaux; k++) {
+    PetscCall(PetscStrcmp(sim->model.xaux_names[k], name, &same));
     if (same) {
       *offset = k;
       PetscFunctionReturn(0);
     }
   }
-  PetscCheck(sim->nxaux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
-  PetscCall(PetscStrncpy(sim->xaux_names[sim->nxaux], name, sizeof(sim->xaux_names[0])));
-  *offset = sim->nxaux++;
+  PetscCheck(sim->model.nxaux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
+  PetscCall(PetscStrncpy(sim->model.xaux_names[sim->model.nxaux], name, sizeof(sim->model.xaux_names[0])));
+  *offset = sim->model.nxaux++;
   PetscFunctionReturn(0);
 }
 

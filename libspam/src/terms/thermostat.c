@@ -63,7 +63,7 @@ static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, Petsc
     PetscCall(PetscTokenFind(tokens, &tok));
     while (tok) {
       PetscInt t = -1;
-      PetscCall(SpamRuleTableFindType(&sim->rules, "-spam_thermostat_types", tok, &t));
+      PetscCall(SpamRuleTableFindType(&sim->model.rules, "-spam_thermostat_types", tok, &t));
       th->type_on[t] = PETSC_TRUE;
       PetscCall(PetscTokenFind(tokens, &tok));
     }
@@ -96,7 +96,7 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
   PetscFunctionBegin;
   *active = (PetscBool)(th->kind != 0);
   if (!*active) PetscFunctionReturn(0);
-  PetscCheck(!th->has_region || sim->dim > 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_thermostat_region selects by y: use -spam_dim 2 or 3");
+  PetscCheck(!th->has_region || sim->model.dim > 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_thermostat_region selects by y: use -spam_dim 2 or 3");
   for (PetscInt r = 0; r < th->nreg; r++) {
     char name[32]    = "thermostat_zeta";
     th->slot_zeta[r] = -1;
@@ -110,13 +110,13 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
 /* The reservoir of particle i, or -1 if it is not thermostatted, and its weight s in it (1 off the ramps) */
 static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i, PetscReal *s)
 {
-  PetscInt t = sim->ptype[i];
+  PetscInt t = sim->stage.ptype[i];
 
   *s = 1.0;
-  if (t < 0 || t >= sim->rules.ntypes) return -1;
+  if (t < 0 || t >= sim->model.rules.ntypes) return -1;
   if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return -1;
   if (th->has_region) {
-    PetscReal y = sim->rec[i * sim->nvar + 1];
+    PetscReal y = sim->stage.rec[i * sim->nvar + 1];
     for (PetscInt r = 0; r < th->nreg; r++)
       if (y >= th->region[2 * r] && y < th->region[2 * r + 1]) {
         PetscReal u = th->ramp > 0.0 ? PetscMin(y - th->region[2 * r], th->region[2 * r + 1] - y) / th->ramp : 1.0;
@@ -131,7 +131,7 @@ static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i, P
 static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
   Thermostat *th  = (Thermostat *)term->data;
-  PetscInt    dim = sim->dim, bs = sim->nstate, nvar = sim->nvar, nreg = th->nreg, nm = SPAM_THERMOSTAT_MAX_REGIONS;
+  PetscInt    dim = sim->model.dim, bs = sim->nstate, nvar = sim->nvar, nreg = th->nreg, nm = SPAM_THERMOSTAT_MAX_REGIONS;
   PetscReal   loc[3 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, glob[3 * SPAM_THERMOSTAT_MAX_REGIONS];
   MPI_Comm    comm                                 = PetscObjectComm((PetscObject)sim);
 
@@ -141,11 +141,11 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
   if (th->frame) { /* each region's mean velocity first: the friction acts on the velocities relative to it */
     PetscReal mom[5 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, gmom[5 * SPAM_THERMOSTAT_MAX_REGIONS];
     for (PetscInt i = 0; i < sim->nown; i++) {
-      const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
+      const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)];
       PetscReal        m, s;
       PetscInt         r = Selected(th, sim, i, &s);
       if (r < 0) continue;
-      m = s * sim->type_mass[sim->ptype[i]];
+      m = s * sim->model.type_mass[sim->stage.ptype[i]];
       for (PetscInt d = 0; d < dim; d++) mom[5 * r + d] += m * v[d];
       mom[5 * r + 3] += m;
       mom[5 * r + 4] += s * m; /* sum s^2 m: the weighted mean's own degrees of freedom */
@@ -157,11 +157,11 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
     }
   }
   for (PetscInt i = 0; i < sim->nown; i++) {
-    const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
+    const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
     PetscReal        m, s;
     PetscInt         r = Selected(th, sim, i, &s);
     if (r < 0) continue;
-    m = s * sim->type_mass[sim->ptype[i]];
+    m = s * sim->model.type_mass[sim->stage.ptype[i]];
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal c = v[d] - th->vbar[r][d];
       loc[r] += m * c * c;
@@ -174,13 +174,13 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
     PetscReal zeta;
     th->mv2[r]   = glob[r];
     th->count[r] = glob[2 * nm + r] - th->vbar[r][3];
-    if (sim->stage_time >= th->until) zeta = 0.0;
+    if (sim->stage.time >= th->until) zeta = 0.0;
     else if (th->kind == 1) zeta = glob[r] > 0.0 ? glob[nm + r] / glob[r] : 0.0;
     else zeta = sim->gslot[th->slot_zeta[r]];
     th->zeta[r] = zeta;
   }
   for (PetscInt i = 0; i < sim->nown; i++) {
-    const PetscReal *v = &sim->rec[i * nvar + SPAM_V(dim)];
+    const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)];
     PetscReal        s;
     PetscInt         r = Selected(th, sim, i, &s);
     if (r < 0 || th->zeta[r] == 0.0) continue;
@@ -198,8 +198,8 @@ static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdo
   gdot[th->slot_res] = th->zeta[0] * th->mv2[0];
   for (PetscInt r = 1; r < th->nreg; r++) gdot[th->slot_res] += th->zeta[r] * th->mv2[r];
   for (PetscInt r = 0; r < th->nreg && th->kind == 2; r++) {
-    PetscReal K0           = 0.5 * sim->dim * th->count[r] * th->kT[r];
-    gdot[th->slot_zeta[r]] = sim->stage_time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
+    PetscReal K0           = 0.5 * sim->model.dim * th->count[r] * th->kT[r];
+    gdot[th->slot_zeta[r]] = sim->stage.time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -221,10 +221,10 @@ static PetscErrorCode ThermostatView(SpamTerm term, SpamSim sim, PetscViewer vie
   char        types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 1)] = "";
 
   PetscFunctionBegin;
-  for (PetscInt t = 0; t < sim->rules.ntypes; t++)
+  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++)
     if (th->types_given ? th->type_on[t] : (SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) {
       PetscCall(PetscStrlcat(types, types[0] ? "," : "", sizeof(types)));
-      PetscCall(PetscStrlcat(types, sim->rules.name[t], sizeof(types)));
+      PetscCall(PetscStrlcat(types, sim->model.rules.name[t], sizeof(types)));
     }
   PetscCall(PetscViewerASCIIPrintf(viewer, "thermostat %s on %s", ThermostatKinds[th->kind], types));
   if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", tau %g", (double)th->tau));

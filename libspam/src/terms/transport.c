@@ -9,11 +9,11 @@ static PetscErrorCode TransportSetFromOptions(SpamTerm term, SpamSim sim, PetscO
 
   PetscFunctionBegin;
   (void)term;
-  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", sim->eta, &sim->eta, NULL));
-  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", sim->eta_v, &sim->eta_v, NULL));
-  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", sim->kappa, &sim->kappa, NULL));
-  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamTermCreate_Transport", means, 2, means[sim->rho_mean], &sim->rho_mean, NULL));
-  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamTermCreate_Transport", sim->transport_always, &sim->transport_always, NULL));
+  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", sim->model.eta, &sim->model.eta, NULL));
+  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", sim->model.eta_v, &sim->model.eta_v, NULL));
+  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", sim->model.kappa, &sim->model.kappa, NULL));
+  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamTermCreate_Transport", means, 2, means[sim->model.rho_mean], &sim->model.rho_mean, NULL));
+  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamTermCreate_Transport", sim->model.transport_always, &sim->model.transport_always, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -21,7 +21,7 @@ static PetscErrorCode TransportSetUp(SpamTerm term, SpamSim sim, PetscBool *acti
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->has_fluid && sim->transport);
+  *active = (PetscBool)(sim->model.has_fluid && sim->model.transport);
   PetscFunctionReturn(0);
 }
 
@@ -29,7 +29,7 @@ static PetscErrorCode TransportView(SpamTerm term, SpamSim sim, PetscViewer view
 {
   PetscFunctionBegin;
   (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->eta, (double)sim->eta_v, (double)sim->kappa, sim->rho_mean ? "arithmetic" : "geometric"));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->model.eta, (double)sim->model.eta_v, (double)sim->model.kappa, sim->model.rho_mean ? "arithmetic" : "geometric"));
   PetscFunctionReturn(0);
 }
 
@@ -41,9 +41,9 @@ static PetscErrorCode TransportTimeStep(SpamTerm term, SpamSim sim, const SpamSt
   names[0] = "sound";
   dt[0]    = SpamSoundStep(s);
   names[1] = "viscous";
-  dt[1]    = sim->eta > 0.0 ? 0.125 * s->rhomin * s->h * s->h / sim->eta : PETSC_MAX_REAL;
+  dt[1]    = sim->model.eta > 0.0 ? 0.125 * s->rhomin * s->h * s->h / sim->model.eta : PETSC_MAX_REAL;
   names[2] = "conductive";
-  dt[2]    = sim->kappa > 0.0 ? 0.125 * s->rhomin * s->h * s->h / (s->mass * sim->kappa) : PETSC_MAX_REAL;
+  dt[2]    = sim->model.kappa > 0.0 ? 0.125 * s->rhomin * s->h * s->h / (s->mass * sim->model.kappa) : PETSC_MAX_REAL;
   *n       = 3;
   PetscFunctionReturn(0);
 }

@@ -8,28 +8,28 @@ static PetscErrorCode WallsSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->has_walls || SpamTypeClassPresent(sim, SPAM_TYPE_WALL));
+  *active = (PetscBool)(sim->model.has_walls || SpamTypeClassPresent(sim, SPAM_TYPE_WALL));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode WallsParticle(SpamTerm term, SpamSim sim, PetscReal F[])
 {
-  const PetscInt   n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->dim, nf = sim->nflux;
-  const PetscInt  *type = sim->ptype;
-  const PetscReal *aux  = sim->aux;
+  const PetscInt   n = sim->nown, nvar = sim->nvar, bs = sim->nstate, dim = sim->model.dim, nf = sim->model.nflux;
+  const PetscInt  *type = sim->stage.ptype;
+  const PetscReal *aux  = sim->stage.aux;
 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < n; i++) {
     PetscReal *fi = &F[i * bs], *li = &F[i * bs + nvar];
-    if (sim->nledger) {
-      for (PetscInt c = 0; c < sim->nledger; c++) li[c] = 0.0;
+    if (sim->model.nledger) {
+      for (PetscInt c = 0; c < sim->model.nledger; c++) li[c] = 0.0;
       if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_WALL) {
-        PetscReal m               = sim->type_mass[type[i]];
+        PetscReal m               = sim->model.type_mass[type[i]];
         li[SPAM_LEDGER_HEAT(dim)] = m * fi[SPAM_E(dim)];
         for (PetscInt d = 0; d < dim; d++) li[SPAM_LEDGER_IMPULSE(dim) + d] = m * fi[SPAM_V(dim) + d];
       } else if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_FLUID && dim > 1) {
-        li[SPAM_LEDGER_SXY(dim)] = sim->transport ? sim->flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
+        li[SPAM_LEDGER_SXY(dim)] = sim->model.transport ? sim->stage.flux[i * nf + SpamSymIndex(dim, 0, 1)] * PetscSqr(aux[i * SPAM_NAUX + SPAM_AUX_RHO]) : 0.0;
       }
     }
     if (SpamTypeClass(sim, type[i]) == SPAM_TYPE_WALL) {
@@ -50,7 +50,7 @@ static PetscErrorCode WallsJVP(SpamTerm term, SpamSim sim, PetscInt K, const Pet
   (void)term;
   (void)dtan;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->ptype[i]) == SPAM_TYPE_WALL)
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_WALL)
       for (PetscInt c = 0; c < K * nv; c++) drate[i * K * nv + c] = 0.0;
   PetscFunctionReturn(0);
 }

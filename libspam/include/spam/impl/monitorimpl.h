@@ -10,7 +10,9 @@
 #include <spam.h>
 #include <spam/impl/statsimpl.h>
 
-#define SPAM_NAME_LEN        64
+#ifndef SPAM_NAME_LEN
+#define SPAM_NAME_LEN 64 /* also in stageimpl.h */
+#endif
 #define SPAM_MAX_WALL_GROUPS 4
 #define SPAM_WALL_NRATES     9 /* the two-wall channel's rates: see monitor/walls.c */
 

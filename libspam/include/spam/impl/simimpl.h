@@ -12,6 +12,7 @@
 #include <spam/impl/kernelimpl.h>
 #include <spam/impl/eosimpl.h>
 #include <spam/impl/potentialimpl.h>
+#include <spam/impl/stageimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/layoutimpl.h>
 #include <spam/impl/parallelimpl.h>
@@ -31,18 +32,6 @@ PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates,
 #define SPAM_TYPE_CARRIER SPAM_MAX_TYPES /* past every particle type (termimpl.h) */
 #define SPAM_MAX_GLOBAL   32
 
-/* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
-   and kT, SPAM_NAUX a particle (a constant stride, for the pair loops); the fields that terms register
-   (SpamSimRegisterGhostField, e.g. the sound speed of the artificial viscosity) in xaux, nxaux a particle. */
-enum {
-  SPAM_AUX_RHO = 0,
-  SPAM_AUX_PRHO2,
-  SPAM_AUX_P,
-  SPAM_AUX_T,
-  SPAM_NAUX
-};
-#define SPAM_MAX_AUX 16
-
 /* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
    own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
    energy and momentum they would receive (heat, impulse); for smoothed particles: the integral of sigma_xy. */
@@ -60,60 +49,26 @@ struct _p_SpamSim {
   PetscBool setupcalled, is_twin;
 
   /* geometry */
-  PetscInt  dim;
   PetscReal box_lo[SPAM_MAX_DIM], box_hi[SPAM_MAX_DIM], L[SPAM_MAX_DIM];
   PetscBool periodic[SPAM_MAX_DIM];
 
-  /* physics */
-  char          scene_type[SPAM_NAME_LEN], kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
-  PetscReal     h, mass;
-  PetscReal     type_mass[SPAM_MAX_TYPES];       /* each type's mass (model/masses.c), set before the scene is built */
-  PetscReal     type_mass_given[SPAM_MAX_TYPES]; /* -spam_mass_fluid, _atom, _wall, _NAME (0: -spam_mass) */
-  PetscBool     mass_typed, mass_typed_always;   /* the pair loops take each member's mass (unequal masses) */
-  PetscInt      default_type;                    /* SpamParticleType of the scene's particles (-spam_model) */
-  SpamKernel    kernel;
-  SpamEOS       eos;
-  SpamPotential potential;
-  SpamPotential pair_potential[SPAM_MAX_TYPES][SPAM_MAX_TYPES];     /* by type pair: borrowed, potential or one of pot_own */
-  SpamPotential pot_own[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2]; /* the -spam_potential_A:B instances */
-  PetscInt      pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
-  char          types_spec[512];       /* -spam_types as given */
-  PetscBool     has_fluid, has_atoms;  /* over all ranks */
-  PetscReal     rcut;                  /* max interaction range */
-  PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
-  PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
-  PetscBool     has_gravity;
-  PetscInt      ngravity;                    /* components given, checked against dim */
-  PetscInt      rho_mean;                    /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
-  PetscInt      private_every, private_bins; /* section 10's private rho and kT: the monitor's interval, profile bins */
-  SpamTerm      terms[16];                   /* the terms that act in this run, in registration order (after SetUp) */
-  SpamTerm      all_terms[16];               /* every registered term, created in SetFromOptions */
-  PetscInt      nterms, nall_terms;
-  SpamRuleTable rules;
-  char          rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
-  PetscBool     type_present[SPAM_MAX_TYPES]; /* over all ranks */
-  PetscBool     transport;                    /* run the gradient pass and the tensor rates */
-  PetscBool     transport_always;             /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
-  PetscInt      nsig, nflux;                  /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
-  PetscBool     has_walls;                    /* the scene has wall particles: the state carries ledgers */
-  PetscInt      nledger;
-  PetscReal     skin, rlist;
+  /* physics, read-only after set-up; one evaluation's working state */
+  SpamModel model;
+  SpamStage stage;
+  PetscInt  private_every, private_bins; /* section 10's private rho and kT: the monitor's interval, profile bins */
+  PetscReal skin, rlist;
   /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
      a rebuild (up to skin_bound, what the subdomains allow), shrunk back towards skin_start once it is wasteful */
-  PetscReal     skin_start, skin_bound, skin_max, skin_jump;
-  PetscInt      skin_changes, skin_quiet, skin_nhist;
-  PetscInt      skin_hist_step[8];
-  PetscReal     skin_hist[8];
-  PetscReal     artvisc_alpha, artvisc_beta;             /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
-  PetscBool     artvisc;                                 /* alpha > 0 or beta > 0 */
-  PetscInt      aux_c;                                   /* the sound speed's slot in xaux, -1 unless a term registered it */
-  PetscInt      nxaux;                                   /* the registered ghost fields per particle */
-  PetscInt      nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
-  char          global_names[SPAM_MAX_GLOBAL][32];
-  PetscReal     gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
-  char          xaux_names[SPAM_MAX_AUX][32];
+  PetscReal skin_start, skin_bound, skin_max, skin_jump;
+  PetscInt  skin_changes, skin_quiet, skin_nhist;
+  PetscInt  skin_hist_step[8];
+  PetscReal skin_hist[8];
+  PetscInt  nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
+  char      global_names[SPAM_MAX_GLOBAL][32];
+  PetscReal gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
 
   /* scene */
+  char                 scene_type[SPAM_NAME_LEN];
   PetscFunctionList    scene_list;
   struct _SpamSceneOps scene_ops;
   void                *scene_data;
@@ -136,14 +91,11 @@ struct _p_SpamSim {
 
   /* work: owned particles first, then ghosts */
   PetscInt      nown, nalloc;
-  PetscReal    *rec, *aux, *xaux, *offset;
-  PetscInt     *ptype, *pgroup;
-  PetscReal    *flux, *grad; /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
-  PetscReal    *density;     /* owned densities handed out by SpamSimGetDensity */
+  PetscReal    *offset;
+  PetscReal    *density; /* owned densities handed out by SpamSimGetDensity */
   PetscInt      density_cap;
   SpamHalo      halo;
   SpamNeighbors nbr;
-  SpamPairTable pairs;
   struct {
     PetscInt   cap;
     PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
@@ -169,11 +121,7 @@ struct _p_SpamSim {
   PetscInt       flux_planes, flux_every;           /* the Irving-Kirkwood planes (monitor/fluxes.c) and their sampling */
   PetscReal      flux_range[2], flux_interfaces[2]; /* -spam_flux_range, -spam_flux_interfaces */
   PetscBool      flux_range_given, flux_interfaces_given, flux_check;
-  PetscReal      stage_time;                                 /* the time of the RHS being evaluated */
-  PetscReal      stage_c2max, stage_rhomin;                  /* this rank's largest sound speed squared and smallest density at the last pass 1 */
-  PetscInt       stage_eos_invalid, stage_eos_invalid_index; /* states outside the EOS's range at the last pass 1, and the first one */
-  PetscReal      stage_eos_invalid_rho, stage_eos_invalid_e; /* ... and its state */
-  char           unstable_detail[256];                       /* which particle, which quantity */
+  char           unstable_detail[256]; /* which particle, which quantity */
   PetscInt       unstable_particle;
   PetscReal      unstable_e;
   PetscReal      vmax2;         /* largest speed squared at the last observation (0 before any) */
@@ -235,21 +183,21 @@ struct _p_SpamSim {
    what every per-particle test of a type asks. */
 static inline PetscInt SpamTypeClass(SpamSim sim, PetscInt t)
 {
-  return sim->rules.cls[t];
+  return sim->model.rules.cls[t];
 }
 
 /* Is a type of this class in the run (over all ranks, after SpamSimSetUp)? */
 static inline PetscBool SpamTypeClassPresent(SpamSim sim, PetscInt cls)
 {
-  for (PetscInt t = 0; t < sim->rules.ntypes; t++)
-    if (sim->type_present[t] && sim->rules.cls[t] == cls) return PETSC_TRUE;
+  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++)
+    if (sim->model.type_present[t] && sim->model.rules.cls[t] == cls) return PETSC_TRUE;
   return PETSC_FALSE;
 }
 
 /* The MD potential of a pair of types. */
 static inline SpamPotential SpamPairPotential(SpamSim sim, PetscInt a, PetscInt b)
 {
-  return sim->pair_potential[a][b];
+  return sim->model.pair_potential[a][b];
 }
 
 /* sim/ */

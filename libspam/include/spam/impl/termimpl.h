@@ -26,41 +26,8 @@
 #include <petscsys.h>
 #include <petscviewer.h>
 #include <spam/types.h>
+#include <spam/impl/stageimpl.h>
 #include <string.h>
-
-#define SPAM_NTYPES     3 /* the built-in SpamParticleType: fluid, atom, wall */
-#define SPAM_MAX_TYPES  8 /* with the user-named ones (-spam_types) */
-#define SPAM_TYPE_NAMES 32
-
-typedef enum {
-  SPAM_PASS_DENSITY = 0,
-  SPAM_PASS_GRADIENTS,
-  SPAM_PASS_RATES,
-  SPAM_NPASS
-} SpamPass;
-
-/* Built-in pair kinds: each one an inlined branch of the pass loops. */
-typedef enum {
-  SPAM_PAIR_NONE = 0,
-  SPAM_PAIR_DENSITY,   /* rho_i += m w_ij */
-  SPAM_PAIR_GRADIENT,  /* velocity and temperature gradients */
-  SPAM_PAIR_CONTINUUM, /* rates of the continuum: Euler, or viscous and conducting */
-  SPAM_PAIR_MD,        /* Newtonian pair force of the potential */
-  SPAM_NPAIRKIND
-} SpamPairKind;
-
-PETSC_EXTERN const char *const SpamPassNames[];
-PETSC_EXTERN const char *const SpamPairKindNames[];
-PETSC_EXTERN const char *const SpamParticleTypeNames[];
-
-typedef struct {
-  PetscInt      ntypes;                                /* the types of -spam_types, built-in first */
-  char          name[SPAM_MAX_TYPES][SPAM_TYPE_NAMES]; /* their names */
-  PetscInt      cls[SPAM_MAX_TYPES + 1];               /* their behaviour classes (SpamParticleType; -1 for a carrier) */
-  unsigned char kind[SPAM_NPASS][SPAM_MAX_TYPES][SPAM_MAX_TYPES];
-  /* over the types present in the run: the one kind every pair of a pass gets, or -1 where they differ */
-  PetscInt      uniform[SPAM_NPASS];
-} SpamRuleTable;
 
 /* Inline: the terms (below model/, which owns the table) name types in their options too. */
 /* "fluid, atom, wall, argon": the names of the types, for the errors. */

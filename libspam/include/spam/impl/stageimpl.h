@@ -1,0 +1,138 @@
+/* The two objects of an RHS evaluation, apart from the particles and the run (SpamSim):
+     SpamModel  the physics, built at set-up and read-only afterwards: dimension, weight function, EOS, pair
+                potentials by type pair, masses by type, the pair-rule table, the interaction range, the terms
+                that act and the fields they register;
+     SpamStage  one evaluation's working state: the records of owned particles and ghosts, the fields of pass 1
+                (density, P/rho^2, P, kT, registered fields), the stresses and heat fluxes, the gradients, the
+                pair table and the stage's figures (largest c^2, smallest rho, states the EOS cannot hold).
+   The RHS evaluates on the simulation's stage; observers evaluate on stages of their own, so observing never
+   touches what the RHS built. The pass functions and the pair kinds (pairs/kinds.h) read a model and a stage,
+   never the simulation. */
+#ifndef SPAM_STAGEIMPL_H
+#define SPAM_STAGEIMPL_H
+
+#include <petscsys.h>
+#include <spam/types.h>
+#include <spam/impl/kernelimpl.h>
+#include <spam/impl/eosimpl.h>
+#include <spam/impl/potentialimpl.h>
+#include <spam/impl/pairsimpl.h>
+#include "../../../src/interact/tensor.h"
+
+#ifndef SPAM_NAME_LEN
+#define SPAM_NAME_LEN 64
+#endif
+
+#define SPAM_NTYPES     3 /* the built-in SpamParticleType: fluid, atom, wall */
+#define SPAM_MAX_TYPES  8 /* with the user-named ones (-spam_types) */
+#define SPAM_TYPE_NAMES 32
+
+typedef enum {
+  SPAM_PASS_DENSITY = 0,
+  SPAM_PASS_GRADIENTS,
+  SPAM_PASS_RATES,
+  SPAM_NPASS
+} SpamPass;
+
+/* Built-in pair kinds: each one an inlined branch of the pass loops. */
+typedef enum {
+  SPAM_PAIR_NONE = 0,
+  SPAM_PAIR_DENSITY,   /* rho_i += m w_ij */
+  SPAM_PAIR_GRADIENT,  /* velocity and temperature gradients */
+  SPAM_PAIR_CONTINUUM, /* rates of the continuum: Euler, or viscous and conducting */
+  SPAM_PAIR_MD,        /* Newtonian pair force of the potential */
+  SPAM_NPAIRKIND
+} SpamPairKind;
+
+PETSC_EXTERN const char *const SpamPassNames[];
+PETSC_EXTERN const char *const SpamPairKindNames[];
+PETSC_EXTERN const char *const SpamParticleTypeNames[];
+
+typedef struct {
+  PetscInt      ntypes;                                /* the types of -spam_types, built-in first */
+  char          name[SPAM_MAX_TYPES][SPAM_TYPE_NAMES]; /* their names */
+  PetscInt      cls[SPAM_MAX_TYPES + 1];               /* their behaviour classes (SpamParticleType; -1 for a carrier) */
+  unsigned char kind[SPAM_NPASS][SPAM_MAX_TYPES][SPAM_MAX_TYPES];
+  /* over the types present in the run: the one kind every pair of a pass gets, or -1 where they differ */
+  PetscInt      uniform[SPAM_NPASS];
+} SpamRuleTable;
+
+/* Per-particle derived quantities of pass 1, refreshed on ghosts before pass 2: density and the EOS's P/rho^2, P
+   and kT, SPAM_NAUX a particle (a constant stride, for the pair loops); the fields that terms register
+   (SpamSimRegisterGhostField, e.g. the sound speed of the artificial viscosity) in xaux, nxaux a particle. */
+enum {
+  SPAM_AUX_RHO = 0,
+  SPAM_AUX_PRHO2,
+  SPAM_AUX_P,
+  SPAM_AUX_T,
+  SPAM_NAUX
+};
+#define SPAM_MAX_AUX 16
+
+typedef struct _n_SpamModel SpamModel;
+typedef struct _n_SpamStage SpamStage;
+
+struct _n_SpamModel {
+  PetscInt      dim;
+  char          kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
+  PetscReal     h, mass;
+  PetscReal     type_mass[SPAM_MAX_TYPES];       /* each type's mass (model/masses.c), set before the scene is built */
+  PetscReal     type_mass_given[SPAM_MAX_TYPES]; /* -spam_mass_fluid, _atom, _wall, _NAME (0: -spam_mass) */
+  PetscBool     mass_typed, mass_typed_always;   /* the pair loops take each member's mass (unequal masses) */
+  PetscInt      default_type;                    /* SpamParticleType of the scene's particles (-spam_model) */
+  SpamKernel    kernel;
+  SpamEOS       eos;
+  SpamPotential potential;
+  SpamPotential pair_potential[SPAM_MAX_TYPES][SPAM_MAX_TYPES];     /* by type pair: borrowed, potential or one of pot_own */
+  SpamPotential pot_own[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2]; /* the -spam_potential_A:B instances */
+  PetscInt      pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
+  char          types_spec[512];       /* -spam_types as given */
+  PetscBool     has_fluid, has_atoms;  /* over all ranks */
+  PetscReal     rcut;                  /* max interaction range */
+  PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
+  PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
+  PetscBool     has_gravity;
+  PetscInt      ngravity;      /* components given, checked against dim */
+  PetscInt      rho_mean;      /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  SpamTerm      terms[16];     /* the terms that act in this run, in registration order (after SetUp) */
+  SpamTerm      all_terms[16]; /* every registered term, created in SetFromOptions */
+  PetscInt      nterms, nall_terms;
+  SpamRuleTable rules;
+  char          rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
+  PetscBool     type_present[SPAM_MAX_TYPES]; /* over all ranks */
+  PetscBool     transport;                    /* run the gradient pass and the tensor rates */
+  PetscBool     transport_always;             /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
+  PetscInt      nsig, nflux;                  /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool     has_walls;                    /* the scene has wall particles: the state carries ledgers */
+  PetscInt      nledger;
+  PetscReal     artvisc_alpha, artvisc_beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
+  PetscBool     artvisc;                     /* alpha > 0 or beta > 0 */
+  PetscInt      aux_c;                       /* the sound speed's slot in xaux, -1 unless a term registered it */
+  PetscInt      nxaux;                       /* the registered ghost fields per particle */
+  char          xaux_names[SPAM_MAX_AUX][32];
+};
+
+struct _n_SpamStage {
+  PetscReal    *rec, *aux, *xaux; /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
+  PetscInt     *ptype, *pgroup;   /* owned then ghosts: type and group */
+  PetscReal    *flux, *grad;      /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
+  SpamPairTable pairs;
+  PetscReal     time;                           /* of the RHS being evaluated */
+  PetscReal     c2max, rhomin;                  /* this rank's largest sound speed squared and smallest density at pass 1 */
+  PetscInt      eos_invalid, eos_invalid_index; /* states outside the EOS's range at pass 1, and the first one */
+  PetscReal     eos_invalid_rho, eos_invalid_e; /* ... and its state */
+};
+
+/* The behaviour class of a particle type (SPAM_TYPE_FLUID, _ATOM, _WALL; the built-in types are their own). */
+static inline PetscInt SpamModelTypeClass(const SpamModel *model, PetscInt t)
+{
+  return model->rules.cls[t];
+}
+
+/* The MD potential of a pair of types. */
+static inline SpamPotential SpamModelPairPotential(const SpamModel *model, PetscInt a, PetscInt b)
+{
+  return model->pair_potential[a][b];
+}
+
+#endif
