@@ -10,6 +10,8 @@ typedef struct _p_SpamKernel    *SpamKernel;
 typedef struct _p_SpamEOS       *SpamEOS;
 typedef struct _p_SpamPotential *SpamPotential;
 typedef struct _p_SpamTerm      *SpamTerm;
+typedef struct _n_SpamModel      SpamModel; /* private: the physics of a run (spam/impl/stageimpl.h) */
+typedef struct _n_SpamStage      SpamStage; /* private: one evaluation's working state */
 
 /* A weight function's shape f(q) and df/dq on 0 <= q < 1 for unit range, zero beyond. */
 typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);

@@ -36,10 +36,24 @@ static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
   return maxd2;
 }
 
+/* A stage's views of the particles: counts, state stride, lists, types and groups (owned, then ghosts). */
+static void StageViews(SpamSim sim, SpamStage *st)
+{
+  st->nown   = sim->nown;
+  st->nghost = sim->halo.nghost;
+  st->nstate = sim->nstate;
+  st->nbr    = &sim->nbr;
+  if (st != &sim->stage) {
+    st->ptype  = sim->stage.ptype;
+    st->pgroup = sim->stage.pgroup;
+  }
+}
+
 /* The RHS's owned records at the state u. */
 PetscErrorCode SpamPipelineLoadOwned(SpamSim sim, const PetscReal u[])
 {
   PetscFunctionBegin;
+  StageViews(sim, &sim->stage);
   /* a stage beyond half the skin makes the lists stale: the step is redone after a rebuild */
   if (LoadRecords(sim, u, sim->stage.rec) > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
   PetscFunctionReturn(0);
@@ -55,20 +69,22 @@ static PetscErrorCode SpamPipelineLoad(SpamSim sim, const PetscReal u[])
 }
 
 /* The pair table, then the passes the rates read: densities (and the terms' fields of pass 1) and gradients, each
-   refreshed on the ghosts. */
-static PetscErrorCode PassesBeforeRates(SpamSim sim)
+   refreshed on the ghosts; on the RHS's stage or an observer's. */
+static PetscErrorCode PassesBeforeRates(SpamSim sim, SpamStage *st)
 {
+  const SpamModel *model = &sim->model;
+
   PetscFunctionBegin;
-  PetscCall(SpamPairTableFill(sim, sim->model.has_fluid));
-  if (sim->model.has_fluid) {
-    PetscCall(SpamPassDensity(sim));
-    for (PetscInt t = 0; t < sim->model.nterms; t++)
-      if (sim->model.terms[t]->ops.density) PetscCall((*sim->model.terms[t]->ops.density)(sim->model.terms[t], sim));
-    PetscCall(SpamHaloRefreshAux(sim));
+  PetscCall(SpamPairTableFill(model, st, model->has_fluid));
+  if (model->has_fluid) {
+    PetscCall(SpamPassDensity(model, st));
+    for (PetscInt t = 0; t < model->nterms; t++)
+      if (model->terms[t]->ops.density) PetscCall((*model->terms[t]->ops.density)(model->terms[t], model, st));
+    PetscCall(SpamHaloRefreshAux(sim, st));
   }
-  if (sim->model.transport) {
-    PetscCall(SpamPassGradients(sim));
-    PetscCall(SpamHaloRefreshFlux(sim));
+  if (model->transport) {
+    PetscCall(SpamPassGradients(model, st));
+    PetscCall(SpamHaloRefreshFlux(sim, st));
   }
   PetscFunctionReturn(0);
 }
@@ -78,9 +94,9 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   PetscFunctionBegin;
   PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
   PetscCall(SpamPipelineLoad(sim, u));
-  PetscCall(PassesBeforeRates(sim));
+  PetscCall(PassesBeforeRates(sim, &sim->stage));
   sim->pair_evals += sim->stage.pairs.npairs;
-  PetscCall(SpamPassRates(sim, f));
+  PetscCall(SpamPassRates(&sim->model, &sim->stage, f));
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], sim, f));
   /* slots past the ledger (integrator history, module slots) are their owners' */
@@ -128,6 +144,8 @@ static PetscErrorCode ObserveLoad(SpamSim sim, const PetscReal u[])
   }
   (void)LoadRecords(sim, u, sim->obs.rec);
   PetscCall(SpamHaloRefreshRecords(sim, sim->obs.rec));
+  StageViews(sim, &sim->obs.stage);
+  sim->obs.stage.rec = sim->obs.rec;
   PetscFunctionReturn(0);
 }
 
@@ -136,7 +154,7 @@ PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
 {
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
-  PetscCall(SpamPairsSweepDensity(sim, sim->obs.rec, sim->obs.rho));
+  PetscCall(SpamPairsSweepDensity(&sim->model, &sim->obs.stage, sim->obs.rec, sim->obs.rho));
   for (PetscInt p = 0; p < sim->nown; p++) {
     PetscReal Prho2, P;
     (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], sim->obs.rec[p * sim->nvar + SPAM_E(sim->model.dim)], &Prho2, &P, &sim->obs.T[p]);
@@ -164,7 +182,7 @@ PetscErrorCode SpamPipelineObservePrivate(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
   PetscCall(PrivateAlloc(sim));
-  PetscCall(SpamPairsSweepPrivate(sim, sim->obs.rec, sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pw2));
+  PetscCall(SpamPairsSweepPrivate(&sim->model, &sim->obs.stage, sim->obs.rec, sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pw2));
   PetscFunctionReturn(0);
 }
 
@@ -174,7 +192,7 @@ PetscErrorCode SpamPipelineObserveVirialShares(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
   PetscCall(PrivateAlloc(sim));
-  PetscCall(SpamPairsSweepVirialShares(sim, sim->obs.rec, sim->obs.pvir));
+  PetscCall(SpamPairsSweepVirialShares(&sim->model, &sim->obs.stage, sim->obs.rec, sim->obs.pvir));
   PetscFunctionReturn(0);
 }
 
@@ -183,7 +201,7 @@ PetscErrorCode SpamPipelineObservePotentialShares(SpamSim sim, const PetscReal u
 {
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
-  PetscCall(SpamPairsSweepPotentialShares(sim, sim->obs.rec, share));
+  PetscCall(SpamPairsSweepPotentialShares(&sim->model, &sim->obs.stage, sim->obs.rec, share));
   PetscFunctionReturn(0);
 }
 
@@ -204,7 +222,7 @@ PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], Pe
   PetscFunctionBegin;
   if (sim->model.has_atoms) {
     PetscCall(ObserveLoad(sim, u));
-    PetscCall(SpamPairsSweepPotential(sim, sim->obs.rec, &loc[0]));
+    PetscCall(SpamPairsSweepPotential(&sim->model, &sim->obs.stage, sim->obs.rec, &loc[0]));
   }
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.energy) {
@@ -236,71 +254,42 @@ PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], Petsc
   PetscFunctionReturn(0);
 }
 
-/* The observers' copies of the RHS's work arrays, swapped in while an observer runs the passes, so that
-   observing leaves what the RHS built (and its stage figures) as it was. */
+/* The exchange observer's stage: arrays of its own, so that observing leaves what the RHS built (and its stage
+   figures) as it was. */
 typedef struct {
-  PetscInt      cap, capx, ng;
-  PetscReal    *rec, *aux, *xaux, *flux, *grad;
-  SpamPairTable pairs;
+  PetscInt  cap, ng;
+  SpamStage stage;
 } ObserveWork;
 
-static void SwapWork(SpamSim sim, ObserveWork *w)
-{
-  PetscReal    *p;
-  SpamPairTable t;
-
-#define SWAP(a, b) (p = (a), (a) = (b), (b) = p)
-  SWAP(sim->stage.rec, w->rec);
-  SWAP(sim->stage.aux, w->aux);
-  SWAP(sim->stage.xaux, w->xaux);
-  SWAP(sim->stage.flux, w->flux);
-  SWAP(sim->stage.grad, w->grad);
-#undef SWAP
-  t                = sim->stage.pairs;
-  sim->stage.pairs = w->pairs;
-  w->pairs         = t;
-}
-
-/* The exchange of every interacting pair at the state u (force and power, pairs/passes.c), through the passes
-   the RHS runs up to its pair rates, on arrays of the observer's own. Collective. */
+/* The exchange of every interacting pair at the state u (force and power, pairs/kinds.h), through the passes
+   the RHS runs up to its pair rates, on a stage of the observer's own. Collective. */
 PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], void **work, SpamPairVisit visit, void *ctx)
 {
-  ObserveWork *wp;
+  ObserveWork *w;
+  SpamStage   *st;
   PetscInt     cap = sim->nalloc, ng = sim->model.dim * sim->model.dim + sim->model.dim;
-  PetscBool    overrun = sim->list_overrun;
-  PetscReal    c2 = sim->stage.c2max, rhomin = sim->stage.rhomin, irho = sim->stage.eos_invalid_rho, ie = sim->stage.eos_invalid_e;
-  PetscInt     inv = sim->stage.eos_invalid, invi = sim->stage.eos_invalid_index;
 
   PetscFunctionBegin;
   if (!*work) PetscCall(PetscNew((ObserveWork **)work));
-  wp = (ObserveWork *)*work;
-#define w (*wp)
-  if (w.cap < cap || w.ng != ng) {
-    PetscCall(PetscFree5(w.rec, w.aux, w.xaux, w.flux, w.grad));
-    PetscCall(PetscMalloc5(cap * sim->nvar, &w.rec, cap * SPAM_NAUX, &w.aux, cap * sim->model.nxaux + 1, &w.xaux, cap * (sim->model.nflux + 1), &w.flux, cap * ng, &w.grad));
-    w.cap = cap;
-    w.ng  = ng;
+  w  = (ObserveWork *)*work;
+  st = &w->stage;
+  if (w->cap < cap || w->ng != ng) {
+    PetscCall(PetscFree5(st->rec, st->aux, st->xaux, st->flux, st->grad));
+    PetscCall(PetscMalloc5(cap * sim->nvar, &st->rec, cap * SPAM_NAUX, &st->aux, cap * sim->model.nxaux + 1, &st->xaux, cap * (sim->model.nflux + 1), &st->flux, cap * ng, &st->grad));
+    w->cap = cap;
+    w->ng  = ng;
   }
-  if (w.pairs.cap < sim->stage.pairs.cap) {
-    PetscCall(PetscFree3(w.pairs.i, w.pairs.j, w.pairs.dwr));
-    w.pairs.cap = sim->stage.pairs.cap;
-    PetscCall(PetscMalloc3(w.pairs.cap, &w.pairs.i, w.pairs.cap, &w.pairs.j, w.pairs.cap, &w.pairs.dwr));
+  if (st->pairs.cap < sim->stage.pairs.cap) {
+    PetscCall(PetscFree3(st->pairs.i, st->pairs.j, st->pairs.dwr));
+    st->pairs.cap = sim->stage.pairs.cap;
+    PetscCall(PetscMalloc3(st->pairs.cap, &st->pairs.i, st->pairs.cap, &st->pairs.j, st->pairs.cap, &st->pairs.dwr));
   }
-  w.pairs.npairs = w.pairs.nsym = 0;
-  SwapWork(sim, &w);
-  (void)LoadRecords(sim, u, sim->stage.rec);
-  PetscCall(SpamHaloRefreshRecords(sim, sim->stage.rec));
-  PetscCall(PassesBeforeRates(sim));
-  PetscCall(SpamPairsVisitExchange(sim, visit, ctx));
-  SwapWork(sim, &w);
-#undef w
-  sim->list_overrun            = overrun;
-  sim->stage.c2max             = c2;
-  sim->stage.rhomin            = rhomin;
-  sim->stage.eos_invalid       = inv;
-  sim->stage.eos_invalid_index = invi;
-  sim->stage.eos_invalid_rho   = irho;
-  sim->stage.eos_invalid_e     = ie;
+  st->pairs.npairs = st->pairs.nsym = 0;
+  StageViews(sim, st);
+  (void)LoadRecords(sim, u, st->rec);
+  PetscCall(SpamHaloRefreshRecords(sim, st->rec));
+  PetscCall(PassesBeforeRates(sim, st));
+  PetscCall(SpamPairsVisitExchange(&sim->model, st, visit, ctx));
   PetscFunctionReturn(0);
 }
 
@@ -311,8 +300,8 @@ PetscErrorCode SpamPipelineObserveExchangeFree(void **work)
 
   PetscFunctionBegin;
   if (!w) PetscFunctionReturn(0);
-  PetscCall(PetscFree5(w->rec, w->aux, w->xaux, w->flux, w->grad));
-  PetscCall(PetscFree3(w->pairs.i, w->pairs.j, w->pairs.dwr));
+  PetscCall(PetscFree5(w->stage.rec, w->stage.aux, w->stage.xaux, w->stage.flux, w->stage.grad));
+  PetscCall(PetscFree3(w->stage.pairs.i, w->stage.pairs.j, w->stage.pairs.dwr));
   PetscCall(PetscFree(*work));
   PetscFunctionReturn(0);
 }

@@ -209,27 +209,27 @@ PetscErrorCode SpamHaloRefreshReal(SpamSim sim, PetscReal a[])
 }
 
 /* Ghost densities, pressures and temperatures, after pass 1. */
-PetscErrorCode SpamHaloRefreshAux(SpamSim sim)
+PetscErrorCode SpamHaloRefreshAux(SpamSim sim, SpamStage *st)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, sim->stage.aux, sim->stage.aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, sim->stage.aux, sim->stage.aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, st->aux, st->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, st->aux, st->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
   if (sim->model.nxaux) { /* the fields the terms registered */
-    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, sim->stage.xaux, sim->stage.xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
-    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, sim->stage.xaux, sim->stage.xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
+    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
   }
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
 
 /* Ghost stresses and heat fluxes (over rho^2), after pass 2. */
-PetscErrorCode SpamHaloRefreshFlux(SpamSim sim)
+PetscErrorCode SpamHaloRefreshFlux(SpamSim sim, SpamStage *st)
 {
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, sim->stage.flux, sim->stage.flux + sim->nown * sim->model.nflux, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, sim->stage.flux, sim->stage.flux + sim->nown * sim->model.nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, st->flux, st->flux + sim->nown * sim->model.nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, st->flux, st->flux + sim->nown * sim->model.nflux, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -24,15 +24,15 @@ static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active
 }
 
 /* c of every owned particle, after the EOS of pass 1; the ghost refresh then carries it */
-static PetscErrorCode ArtViscDensity(SpamTerm term, SpamSim sim)
+static PetscErrorCode ArtViscDensity(SpamTerm term, const SpamModel *model, SpamStage *st)
 {
-  const PetscInt nx = sim->model.nxaux, ac = sim->model.aux_c, nvar = sim->nvar, dim = sim->model.dim;
+  const PetscInt nx = model->nxaux, ac = model->aux_c, dim = model->dim, nvar = 2 * dim + 1;
 
   PetscFunctionBegin;
   (void)term;
-  for (PetscInt i = 0; i < sim->nown; i++) {
-    PetscReal c2                 = SpamEOSSound2(sim->model.eos, sim->stage.aux[i * SPAM_NAUX + SPAM_AUX_RHO], sim->stage.rec[i * nvar + SPAM_E(dim)]);
-    sim->stage.xaux[i * nx + ac] = PetscSqrtReal(PetscMax(c2, 0.0));
+  for (PetscInt i = 0; i < st->nown; i++) {
+    PetscReal c2          = SpamEOSSound2(model->eos, st->aux[i * SPAM_NAUX + SPAM_AUX_RHO], st->rec[i * nvar + SPAM_E(dim)]);
+    st->xaux[i * nx + ac] = PetscSqrtReal(PetscMax(c2, 0.0));
   }
   PetscFunctionReturn(0);
 }

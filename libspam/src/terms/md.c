@@ -42,7 +42,7 @@ static PetscErrorCode MDVirial(SpamTerm term, SpamSim sim, const PetscReal u[], 
   PetscFunctionBegin;
   (void)term;
   (void)u;
-  PetscCall(SpamPairsSweepVirial(sim, sim->obs.rec, virial));
+  PetscCall(SpamPairsSweepVirial(&sim->model, &sim->obs.stage, sim->obs.rec, virial));
   PetscFunctionReturn(0);
 }
 

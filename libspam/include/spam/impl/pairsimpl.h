@@ -28,17 +28,6 @@ typedef PetscErrorCode (*SpamPairVisit)(void *, PetscInt, PetscInt, PetscReal, c
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsCheckCoincident(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
-PETSC_INTERN PetscErrorCode SpamPairTableFill(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
-PETSC_INTERN PetscErrorCode SpamPassDensity(SpamSim);
-PETSC_INTERN PetscErrorCode SpamPassGradients(SpamSim);
-PETSC_INTERN PetscErrorCode SpamPassRates(SpamSim, PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(SpamSim, const PetscReal[], PetscReal *);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(SpamSim, const PetscReal[], PetscReal *);
-PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(SpamSim, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(SpamSim, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(SpamSim, SpamPairVisit, void *);
 
 #endif

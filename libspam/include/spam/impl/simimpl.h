@@ -25,7 +25,7 @@
 #include "../../../src/interact/tensor.h"
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
-PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_RHSEval, SPAM_Observe, SPAM_Output, SPAM_PairTable;
+PETSC_EXTERN PetscLogEvent SPAM_RHSEval, SPAM_Observe, SPAM_Output;
 
 /* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
    rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
@@ -101,6 +101,7 @@ struct _p_SpamSim {
     PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
     PetscInt   pcap;
     PetscReal *prho, *pu, *pkT, *pvir, *pw2; /* section 10's private densities, smoothed velocities, kT; virial shares */
+    SpamStage  stage;                        /* the sweeps' view of rec */
   } obs;
   PetscBool  needs_rebuild, list_overrun;
   PetscReal *uprev; /* state before the current step, to redo it after a stale-list rebuild */

@@ -12,8 +12,9 @@
 #define SPAM_STAGEIMPL_H
 
 #include <petscsys.h>
-#include <spam/types.h>
+#include <spam.h>
 #include <spam/impl/kernelimpl.h>
+#include <spam/impl/layoutimpl.h>
 #include <spam/impl/eosimpl.h>
 #include <spam/impl/potentialimpl.h>
 #include <spam/impl/pairsimpl.h>
@@ -69,9 +70,6 @@ enum {
 };
 #define SPAM_MAX_AUX 16
 
-typedef struct _n_SpamModel SpamModel;
-typedef struct _n_SpamStage SpamStage;
-
 struct _n_SpamModel {
   PetscInt      dim;
   char          kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
@@ -113,14 +111,16 @@ struct _n_SpamModel {
 };
 
 struct _n_SpamStage {
-  PetscReal    *rec, *aux, *xaux; /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
-  PetscInt     *ptype, *pgroup;   /* owned then ghosts: type and group */
-  PetscReal    *flux, *grad;      /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
-  SpamPairTable pairs;
-  PetscReal     time;                           /* of the RHS being evaluated */
-  PetscReal     c2max, rhomin;                  /* this rank's largest sound speed squared and smallest density at pass 1 */
-  PetscInt      eos_invalid, eos_invalid_index; /* states outside the EOS's range at pass 1, and the first one */
-  PetscReal     eos_invalid_rho, eos_invalid_e; /* ... and its state */
+  PetscInt             nown, nghost, nstate; /* owned records, ghosts after them; the stride of the states it reads and the rates it writes */
+  const SpamNeighbors *nbr;                  /* the Verlet lists its records are paired by */
+  PetscReal           *rec, *aux, *xaux;     /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
+  PetscInt            *ptype, *pgroup;       /* owned then ghosts: type and group */
+  PetscReal           *flux, *grad;          /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
+  SpamPairTable        pairs;
+  PetscReal            time;                           /* of the RHS being evaluated */
+  PetscReal            c2max, rhomin;                  /* this rank's largest sound speed squared and smallest density at pass 1 */
+  PetscInt             eos_invalid, eos_invalid_index; /* states outside the EOS's range at pass 1, and the first one */
+  PetscReal            eos_invalid_rho, eos_invalid_e; /* ... and its state */
 };
 
 /* The behaviour class of a particle type (SPAM_TYPE_FLUID, _ATOM, _WALL; the built-in types are their own). */
@@ -134,5 +134,35 @@ static inline SpamPotential SpamModelPairPotential(const SpamModel *model, Petsc
 {
   return model->pair_potential[a][b];
 }
+
+PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_PairTable;
+
+/* pairs/passes.c: the passes (compute only, never communicate) and the observers' sweeps */
+PETSC_INTERN PetscErrorCode SpamPairTableFill(const SpamModel *, SpamStage *, PetscBool);
+PETSC_INTERN PetscErrorCode SpamPassDensity(const SpamModel *, SpamStage *);
+PETSC_INTERN PetscErrorCode SpamPassGradients(const SpamModel *, SpamStage *);
+PETSC_INTERN PetscErrorCode SpamPassRates(const SpamModel *, SpamStage *, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage *, SpamPairVisit, void *);
+
+PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_PairTable;
+
+/* pairs/passes.c: the passes (compute only, never communicate) and the observers' sweeps */
+PETSC_INTERN PetscErrorCode SpamPairTableFill(const SpamModel *, SpamStage *, PetscBool);
+PETSC_INTERN PetscErrorCode SpamPassDensity(const SpamModel *, SpamStage *);
+PETSC_INTERN PetscErrorCode SpamPassGradients(const SpamModel *, SpamStage *);
+PETSC_INTERN PetscErrorCode SpamPassRates(const SpamModel *, SpamStage *, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage *, SpamPairVisit, void *);
 
 #endif

@@ -76,7 +76,7 @@ typedef struct {
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamTerm, SpamSim, PetscOptionItems *);
   PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                     /* says whether the term acts in this run */
-  PetscErrorCode (*density)(SpamTerm, SpamSim);                                /* per-particle fields after pass 1, before the ghost refresh */
+  PetscErrorCode (*density)(SpamTerm, const SpamModel *, SpamStage *);         /* per-particle fields after pass 1, before the ghost refresh */
   PetscErrorCode (*particle)(SpamTerm, SpamSim, PetscReal[]);                  /* per-particle rates, after the pairs */
   PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                    /* rates of its global slots from sim->gslot, on every rank; collective */
   PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's share of its energy */
