@@ -16,9 +16,7 @@
    fluid neighbours, so their d rho and d(P/rho^2) enter their partners' rates. Each pair's geometry is formed
    once for all K vectors, so the product costs about one pair sweep per vector, not two RHS evaluations. */
 #include <spam/impl/simimpl.h>
-#include "../interact/continuum.h"
-#include "../interact/md.h"
-#include "../interact/transport.h"
+#include "../pairs/kinds.h"
 
 /* Refuses, by name, what has no linearisation: a term without ops.jvp, an EOS without its linear function, a
    kernel or potential without a second derivative. Collective (the same decision on every rank). */
@@ -48,11 +46,6 @@ PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
-static inline PetscInt Kind(const SpamRuleTable *rt, SpamPass pass, const PetscInt *type, PetscInt i, PetscInt j)
-{
-  return (PetscInt)rt->kind[pass][type[i]][type[j]];
-}
-
 /* d rho of the owned particles, then (d rho, d(P/rho^2), d kT) of owned particles and ghosts into ly->dd (3 K a
    particle). */
 static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
@@ -68,7 +61,7 @@ static PetscErrorCode DensityJVP(SpamSim sim, const PetscReal tan[])
   for (PetscInt q = 0; q < pt->npairs; q++) {
     PetscInt  i = pt->i[q], j = pt->j[q];
     PetscReal dx[SPAM_MAX_DIM], mi, mj;
-    if (Kind(&sim->model.rules, SPAM_PASS_DENSITY, type, i, j) != SPAM_PAIR_DENSITY) continue;
+    if (!SpamPairKindActive(&sim->model, SPAM_PASS_DENSITY, -1, type, i, j)) continue;
     for (PetscInt d = 0; d < dim; d++) dx[d] = x[i * nv + d] - x[j * nv + d];
     mj = sim->model.mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
     mi = sim->model.mass_typed ? tm[type[i]] : m;
@@ -110,7 +103,7 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
     PetscInt         i = pt->i[q], j = pt->j[q];
     const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX];
     PetscReal        dx[SPAM_MAX_DIM], r2          = 0.0, r, d2wr, rhoij, mi, mj;
-    if (Kind(&sim->model.rules, SPAM_PASS_GRADIENTS, type, i, j) != SPAM_PAIR_GRADIENT) continue;
+    if (!SpamPairKindActive(&sim->model, SPAM_PASS_GRADIENTS, -1, type, i, j)) continue;
     for (PetscInt d = 0; d < dim; d++) {
       dx[d] = x[i * nv + d] - x[j * nv + d];
       r2 += dx[d] * dx[d];
@@ -154,36 +147,20 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
    i, -1 for j); other >= 0 (one mass) gives the partner -delta f and the same delta de in the same sweep. */
 static inline void PairJVP(SpamSim sim, const PetscInt dim, PetscInt kind, PetscInt q, PetscInt i, PetscInt j, PetscInt self, PetscInt other, const PetscReal dx[], PetscReal r, PetscReal m_other, PetscReal invm_self, PetscReal fsign, const PetscReal tan[], PetscReal drate[])
 {
-  SpamLyapunov     ly = sim->lyap;
-  SpamPairTable   *pt = &sim->stage.pairs;
-  const PetscInt   K = ly->K, nv = 2 * dim + 1, nf = sim->model.nflux, nsig = sim->model.nsig;
-  const PetscReal *x = sim->stage.rec, *aux = sim->stage.aux, *dd = ly->dd;
-  PetscReal        dwr = 0.0, d2wr = 0.0;
+  SpamLyapunov     ly    = sim->lyap;
+  const SpamModel *model = &sim->model;
+  const SpamStage *st    = &sim->stage;
+  const PetscInt   K = ly->K, nv = 2 * dim + 1, nf = model->nflux;
+  const PetscReal *dd = ly->dd;
+  PetscReal        dwr, d2wr;
 
-  if (kind == SPAM_PAIR_MD) {
-    SpamPotential pot = SpamPairPotential(sim, sim->stage.ptype[i], sim->stage.ptype[j]); /* -spam_potential unless the pair has its own */
-    PetscReal     phi, dphi, d2phi = pot->second(pot, r);
-    pot->eval(pot, r, &phi, &dphi);
-    dwr  = dphi / r;
-    d2wr = (d2phi - dwr) / (r * r);
-  } else {
-    dwr  = pt->dwr[q];
-    d2wr = (SpamKernelSecond(sim->model.kernel, r) - dwr) / (r * r);
-  }
+  SpamPairKindRatesJVPGeometry(model, st, kind, q, i, j, r, &dwr, &d2wr);
   for (PetscInt k = 0; k < K; k++) {
     const PetscReal *ti = &tan[(i * K + k) * nv], *tj = &tan[(j * K + k) * nv];
+    const PetscReal *dfi = model->transport ? &ly->dflux[(i * K + k) * nf] : NULL, *dfj = model->transport ? &ly->dflux[(j * K + k) * nf] : NULL;
     PetscReal       *ds = &drate[(self * K + k) * nv];
-    PetscReal        ddx[SPAM_MAX_DIM], ddv[SPAM_MAX_DIM], df[SPAM_MAX_DIM], dde = 0.0, dheat = 0.0;
-    for (PetscInt d = 0; d < dim; d++) {
-      ddx[d] = ti[d] - tj[d];
-      ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
-    }
-    if (kind == SPAM_PAIR_MD) SpamIactPairForceJVP(dim, invm_self, dx, dwr, d2wr, ddx, df);
-    else if (sim->model.transport) {
-      const PetscReal *fi = &sim->stage.flux[i * nf], *fj = &sim->stage.flux[j * nf], *dfi = &ly->dflux[(i * K + k) * nf], *dfj = &ly->dflux[(j * K + k) * nf];
-      SpamIactTransportRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], fi, fj, fi + nsig, fj + nsig, ddx, ddv, dfi, dfj, dfi + nsig, dfj + nsig, df, &dde, &dheat);
-    } else
-      SpamIactEulerRatesJVP(dim, m_other, dx, dwr, d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_PRHO2], aux[j * SPAM_NAUX + SPAM_AUX_PRHO2], ddx, ddv, dd[(i * K + k) * 3 + 1], dd[(j * K + k) * 3 + 1], df, &dde);
+    PetscReal        df[SPAM_MAX_DIM], dde = 0.0, dheat = 0.0;
+    SpamPairKindRatesJVP(model, st, dim, kind, i, j, dx, dwr, d2wr, m_other, invm_self, ti, tj, dd[(i * K + k) * 3 + 1], dd[(j * K + k) * 3 + 1], dfi, dfj, df, &dde, &dheat);
     /* the heat goes from one member to the other: + for i, - for j, as fsign */
     for (PetscInt d = 0; d < dim; d++) ds[SPAM_V(dim) + d] += fsign * df[d];
     ds[SPAM_E(dim)] += dde + fsign * dheat;
@@ -204,7 +181,7 @@ static inline void RatesPairsJVP(SpamSim sim, const PetscInt dim, const PetscRea
   const PetscReal *x = sim->stage.rec, *tm = sim->model.type_mass, m = sim->model.mass;
 
   for (PetscInt q = 0; q < pt->npairs; q++) {
-    PetscInt  i = pt->i[q], j = pt->j[q], kind = Kind(&sim->model.rules, SPAM_PASS_RATES, type, i, j);
+    PetscInt  i = pt->i[q], j = pt->j[q], kind = SpamPairKindOf(&sim->model, SPAM_PASS_RATES, -1, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
     if (kind == SPAM_PAIR_NONE) continue;
     for (PetscInt d = 0; d < dim; d++) {

@@ -9,8 +9,7 @@
    prescribed. -spam_lyapunov_trace_check compares the sweep with a centred difference of the RHS, component by
    component, at the start. */
 #include <spam/impl/simimpl.h>
-#include "../interact/continuum.h"
-#include "../interact/transport.h"
+#include "../pairs/kinds.h"
 
 /* Why the sweep cannot form tr J for this run (empty: it can): the terms it knows by name. */
 PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
@@ -59,7 +58,8 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
       for (PetscInt q = start[i]; q < start[i + 1]; q++) {
         PetscInt  j = nbr[q], ti = type[i], tj            = type[j];
         PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij;
-        PetscBool rates = (PetscBool)(sim->model.rules.kind[SPAM_PASS_RATES][ti][tj] == SPAM_PAIR_CONTINUUM), grad = (PetscBool)(transport && sim->model.rules.kind[SPAM_PASS_GRADIENTS][ti][tj] == SPAM_PAIR_GRADIENT);
+        PetscBool rates, grad;
+        SpamPairKindTraceParts(&sim->model, type, i, j, &rates, &grad);
         if (!rates && !grad) continue;
         for (PetscInt d = 0; d < dim; d++) {
           dx[d]  = x[i * nvar + d] - x[j * nvar + d];

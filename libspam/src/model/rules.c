@@ -1,6 +1,7 @@
 /* The type and pair-rule table: the particle types by name and class, and which pair kind each pass gives each
    pair of them (syntax in termimpl.h). */
 #include <spam/impl/termimpl.h>
+#include "../pairs/kinds.h"
 #include <string.h>
 #include <ctype.h>
 
@@ -11,12 +12,7 @@ const char *const SpamParticleTypeNames[] = {"fluid", "atom", "wall"};
 /* The kinds each pass may use. */
 static PetscBool KindAllowed(SpamPass pass, SpamPairKind kind)
 {
-  switch (pass) {
-  case SPAM_PASS_DENSITY: return (PetscBool)(kind == SPAM_PAIR_NONE || kind == SPAM_PAIR_DENSITY);
-  case SPAM_PASS_GRADIENTS: return (PetscBool)(kind == SPAM_PAIR_NONE || kind == SPAM_PAIR_GRADIENT);
-  case SPAM_PASS_RATES: return (PetscBool)(kind == SPAM_PAIR_NONE || kind == SPAM_PAIR_CONTINUUM || kind == SPAM_PAIR_MD);
-  default: return PETSC_FALSE;
-  }
+  return (PetscBool)(kind >= 0 && kind < SPAM_NPAIRKIND && (SpamPairKindTable[kind].pass < 0 || SpamPairKindTable[kind].pass == (PetscInt)pass));
 }
 
 /* The list of -spam_types (NULL or empty: the built-in three). The built-in types come first, in their order, so
