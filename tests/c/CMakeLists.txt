@@ -298,6 +298,11 @@ endforeach()
 # The layer order: pure pair functions include only petscsys.h, MPI outside parallel/ only for reductions,
 # no private header includes a layer above it, spam's TS types never read SpamSim.
 add_test(NAME layering COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR}/libspam)
+# How tangled the data is (SpamSim's fields, the files that see them, writes from outside a field's module,
+# places that branch on a pair kind, hand-written pair loops): each count at most its recorded bound, which is
+# lowered when a count falls (share/tools/structure_counts.json); the counter's own parsing on a synthetic tree.
+add_test(NAME structure_counts COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/share/tools/structure_counts.py --check ${CMAKE_SOURCE_DIR}/share/tools/structure_counts.json)
+add_test(NAME structure_counts_selftest COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/share/tools/structure_counts.py --selftest)
 # Pair rules as data: with every pair given the md kind (-spam_rule_rates *:*=md), the smoothed particles of
 # periodic36 move exactly as MD atoms (-spam_model md, the recorded md_leapfrog state), bit for bit; the leapfrog
 # accepts the ideal gas then, since no pair uses its pressure. Their energies are booked differently (the
