@@ -32,6 +32,7 @@ set_target_properties(spam PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 install(TARGETS spam)
 install(FILES libspam/include/spam.h DESTINATION include)
+install(FILES libspam/include/spam/types.h DESTINATION include/spam) # spam.h includes <spam/types.h>
 
 enable_testing()
 add_subdirectory(drivers)

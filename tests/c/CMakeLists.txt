@@ -111,19 +111,19 @@ function(spam_bad name pattern)
   add_test(NAME bad_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:spam_driver> ${P36} ${paths} ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endfunction()
 spam_bad(gravity_components "-spam_gravity takes 2 components" -spam_gravity 0,-1,0)
-spam_bad(kernel "-spam_kernel foo" -spam_kernel foo)
+spam_bad(kernel "Unknown weight function -spam_kernel foo: use lucy, cusp or monaghan" -spam_kernel foo)
 spam_bad(lyapunov_leapfrog "-spam_lyapunov integrates the tangent vectors with the state, which -ts_type leapfrog" -spam_lyapunov 2 -ts_type leapfrog)
 spam_bad(lyapunov_range "-spam_lyapunov 181 exceeds the phase-space dimension 180" -spam_lyapunov 181)
-spam_bad(lyapunov_jvp_eos "-spam_lyapunov_jvp exact: -spam_eos tait provides no linearisation" -spam_lyapunov 1 -spam_eos tait)
+spam_bad(lyapunov_jvp_eos "-spam_lyapunov_jvp exact: -spam_eos tait provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; the equations of state with one: ideal, isentropic and rho2m1)" -spam_lyapunov 1 -spam_eos tait)
 spam_bad(lyapunov_jvp_term "-spam_lyapunov_jvp exact: the term artvisc provides no linearisation" -spam_lyapunov 1 -spam_artvisc_alpha 1)
 spam_bad(lyapunov_jvp_value "Unknown option foo for -spam_lyapunov_jvp" -spam_lyapunov 1 -spam_lyapunov_jvp foo)
 spam_bad(ensemble_one "-spam_ensemble takes 0 (one run) or a member count >= 2" -spam_ensemble 1)
 spam_bad(lyapunov_trace_check "-spam_lyapunov_trace_check: the sweep forms no tr J for this run: the term artvisc" -spam_lyapunov 1 -spam_lyapunov_jvp fd -spam_lyapunov_trace_check -spam_artvisc_alpha 1)
 spam_bad(ensemble_groups "-spam_ensemble_groups takes 0 (automatic) or 1 to 1" -spam_ensemble 2 -spam_ensemble_groups 2)
-spam_bad(eos "-spam_eos foo" -spam_eos foo)
-spam_bad(scene "-spam_scene foo" -spam_scene foo)
+spam_bad(eos "Unknown equation of state -spam_eos foo: use ideal, isentropic, rho2m1, dense, tait or gamma" -spam_eos foo)
+spam_bad(scene "Unknown scene -spam_scene foo: use lattice, channel, tube or particles" -spam_scene foo)
 spam_bad(model "-spam_model" -spam_model foo)
-spam_bad(potential "-spam_potential foo" -spam_potential foo -spam_model md)
+spam_bad(potential "Unknown pair potential -spam_potential foo: use kernel or quartic" -spam_potential foo -spam_model md)
 spam_bad(h_zero "-spam_h" -spam_h 0)
 spam_bad(h_negative "-spam_h" -spam_h -1)
 spam_bad(box_narrow "narrower than 2h" -spam_h 3.5)
@@ -194,7 +194,7 @@ spam_bad_tube(tube_n "-spam_tube_n 100 puts 12.5" -spam_tube_n 100)
 spam_bad_tube(tube_mass "drop -spam_mass" -spam_mass 1)
 spam_bad_tube(tube_dim "use -spam_dim 1" -spam_dim 2)
 spam_bad_tube(tube_state "-spam_tube_left and -spam_tube_right take rho,P" -spam_tube_left 1)
-spam_bad_tube(tube_eos "does not depend on e" -spam_eos isentropic)
+spam_bad_tube(tube_eos "does not depend on e: use -spam_eos ideal, dense or gamma (the equations of state whose pressure does)" -spam_eos isentropic)
 
 # Monaghan's artificial viscosity: pair symmetry and conservation on random pairs (SWIFT's testSymmetry);
 # the shock tube with it conserves energy (RK4 alone: ~1e-8 at 100 steps) and momentum, on 1 and 2 ranks alike.
@@ -340,6 +340,24 @@ spam_add_test(register_eos 1 test_register ${P36} -spam_eos userideal -compare $
 spam_add_test(register_kernel 1 test_register ${P36} -spam_kernel userlucy -compare ${REGDIR}/periodic36.state)
 spam_add_test(register_potential 1 test_register ${P36} -spam_model md -spam_potential userquartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -ts_type stoermer4 -compare ${REGDIR}/md_stoermer4.state)
 spam_add_test(register_after_finalize 1 test_register ${P36} -finalize_first -compare ${REGDIR}/periodic36.state)
+# The messages that list the registered types are made from the registries: with the user's types registered
+# (test_register: userlucy, userbroken, userideal, userquartic), an unknown name is answered with them too; the
+# lists of the types with a capability (a second derivative, a linearisation, a pressure that depends on e) are
+# made by asking each registered type, so the user's copies are left out where they lack it (userlucy has no w'')
+# and listed where they have it (userideal's P depends on e); a type that cannot be made (userbroken) is left out
+# and its error does not replace the message's.
+function(spam_bad_register name pattern)
+  add_test(NAME bad_register_${name} COMMAND ${BAD} "${pattern}" -- $<TARGET_FILE:test_register> ${ARGN} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endfunction()
+spam_bad_register(kernel "Unknown weight function -spam_kernel foo: use lucy, cusp, monaghan, userlucy or userbroken" ${P36} -spam_kernel foo)
+spam_bad_register(eos "Unknown equation of state -spam_eos foo: use ideal, isentropic, rho2m1, dense, tait, gamma or userideal" ${P36} -spam_eos foo)
+spam_bad_register(potential "Unknown pair potential -spam_potential foo: use kernel, quartic or userquartic" ${P36} -spam_model md -spam_potential foo)
+spam_bad_register(pair_potential "Unknown pair potential -spam_potential_atom:argon lj: use kernel, quartic or userquartic" ${P36} -spam_types fluid,atom,wall,argon -spam_type_argon_class atom -spam_potential_atom:argon lj)
+spam_bad_register(jvp_kernel "-spam_kernel userlucy provides no second derivative (the weight functions with one: lucy, cusp and monaghan)" ${P36} -spam_kernel userlucy -spam_lyapunov 1)
+spam_bad_register(jvp_eos "-spam_eos userideal provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; the equations of state with one: ideal, isentropic and rho2m1)" ${P36} -spam_eos userideal -spam_lyapunov 1)
+spam_bad_register(jvp_kernel_potential "-spam_potential kernel with -spam_kernel userlucy, which provides no second derivative (the weight functions with one: lucy, cusp and monaghan)" ${P36} -spam_model md -spam_potential kernel -spam_kernel userlucy -spam_lyapunov 1)
+spam_bad_register(jvp_potential "the potential userquartic of the pair atom:atom provides no second derivative (the pair potentials with one: kernel and quartic)" ${P36} -spam_model md -spam_potential userquartic -spam_potential_sigma 1.5 -spam_potential_eps 0.01 -spam_lyapunov 1)
+spam_bad_register(tube_eos "the pressure of -spam_eos isentropic does not depend on e: use -spam_eos ideal, dense, gamma or userideal (the equations of state whose pressure does)" -options_file ${SPAM_SCENES}/shocktube.opts -spam_eos isentropic)
 
 # Global state slots: 7 of them (two records) integrated by RK4 beside periodic36's particles, which do not notice;
 # on 1, 2 and 4 ranks; the position-force integrators refuse them by name.

@@ -4,9 +4,10 @@
     messages, gathers, scatters or star forests;
   - no private header includes one of a layer above it, and ts/ (spam's TS types) reads the state layout, never
     SpamSim (no simimpl.h);
-  - kernels, equations of state and potentials know nothing of DM, TS or MPI;
+  - kernels, equations of state and potentials, and util/ (the registries' names for messages, below them
+    all), know nothing of DM, TS or MPI;
   - no module calls a function defined in a module above it, in the order
-    interact < kernel < eos < potential < stats < analysis < ts < parallel < pairs < terms < model < io < monitor < lyapunov
+    interact < util < kernel < eos < potential < stats < analysis < ts < parallel < pairs < terms < model < io < monitor < lyapunov
     < scene < sim; lyapunov/ sits above model/ (its tangent RHS composes the model's RHS, the sequencer) and
     monitor/ (it reports through a monitor and the figures), below sim/, which alone drives it (set-up, the
     steps' pre- and post-step calls); nothing below may know the tangent vectors;
@@ -44,14 +45,14 @@ for f in sorted((src / "src").rglob("*.c")):
                 errors.append(f"{f}:{n}: {name} outside parallel/: only reductions and rank queries belong there")
 
 # layers of the private headers, lowest first: a header may include its own layer and those below
-layers = ["types.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "statsimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "lyapunovimpl.h", "sceneimpl.h", "simimpl.h"]
+layers = ["types.h", "utilimpl.h", "tensor.h", "kernelimpl.h", "eosimpl.h", "potentialimpl.h", "statsimpl.h", "analysisimpl.h", "layoutimpl.h", "parallelimpl.h", "pairsimpl.h", "termimpl.h", "modelimpl.h", "ioimpl.h", "monitorimpl.h", "lyapunovimpl.h", "sceneimpl.h", "simimpl.h"]
 rank = {name: k for k, name in enumerate(layers)}
 for f in sorted(list((src / "include" / "spam").glob("*.h")) + list((src / "include" / "spam" / "impl").glob("*.h"))):
     for n, inc in includes(f):
         base = Path(inc).name
         if base in rank and f.name in rank and rank[base] > rank[f.name]:
             errors.append(f"{f}:{n}: {f.name} includes {base}, a layer above it")
-for sub, banned in (("ts", ("simimpl.h",)), ("kernel", ("simimpl.h", "petscdm", "petscts", "mpi.h")), ("eos", ("simimpl.h", "petscdm", "petscts", "mpi.h")),
+for sub, banned in (("ts", ("simimpl.h",)), ("util", ("simimpl.h", "petscdm", "petscts", "mpi.h")), ("kernel", ("simimpl.h", "petscdm", "petscts", "mpi.h")), ("eos", ("simimpl.h", "petscdm", "petscts", "mpi.h")),
                     ("potential", ("simimpl.h", "petscdm", "petscts", "mpi.h"))):
     for f in sorted((src / "src" / sub).glob("*.c")):
         for n, inc in includes(f):
@@ -62,7 +63,7 @@ for sub, banned in (("ts", ("simimpl.h",)), ("kernel", ("simimpl.h", "petscdm", 
             errors.append(f"{f}: {sub}/ uses DM, TS or MPI")
 
 # the call graph between modules, with comments and strings removed
-order = ["interact", "kernel", "eos", "potential", "stats", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "lyapunov", "scene", "sim"]
+order = ["interact", "util", "kernel", "eos", "potential", "stats", "analysis", "ts", "parallel", "pairs", "terms", "model", "io", "monitor", "lyapunov", "scene", "sim"]
 level = {m: k for k, m in enumerate(order)}
 strip = re.compile(r'/\*.*?\*/|//[^\n]*|"(?:\\.|[^"\\])*"', re.S)
 definition = re.compile(r"^(?:PetscErrorCode|PetscReal|PetscBool|PetscInt|void\s*\*|void\s)\s*(Spam\w+)\s*\(", re.M)

@@ -3,8 +3,11 @@
    SpamPotentialRegister and SpamPotentialSetFunction): each a copy of a built-in one, so a run with it must give
    the recorded state of the built-in one bit for bit (-compare FILE -rtol 0, the scene on the command line).
    -finalize_first empties the registries first (SpamFinalizePackage): the built-in types come back by
-   themselves, the user's are unknown until registered again. */
+   themselves, the user's are unknown until registered again, and the unknown-EOS message lists the registry as it
+   is: the built-ins alone after SpamFinalizePackage(), the user's EOS too once registered again. (The messages of
+   the kernels and potentials, and those listing the types with a capability: ctest bad_register_*.) */
 #include "state_compare.h"
+#include <string.h>
 
 static const char help[] = "User-registered kernel, EOS and potential.\n";
 
@@ -24,6 +27,15 @@ static PetscErrorCode CreateUserLucy(SpamKernel k)
   PetscFunctionBeginUser;
   PetscCall(SpamKernelSetShape(k, UserLucyShape, cnorm));
   PetscFunctionReturn(0);
+}
+
+/* A kernel that cannot be made: the messages listing the kernels with a capability (made one by one and asked)
+   leave it out instead of raising its error in place of theirs. */
+static PetscErrorCode CreateUserBroken(SpamKernel k)
+{
+  PetscFunctionBeginUser;
+  (void)k;
+  SETERRQ(PETSC_COMM_SELF, PETSC_ERR_SUP, "userbroken is a kernel that cannot be made");
 }
 
 /* the ideal gas P = rho e, kT = m e */
@@ -80,10 +92,44 @@ static PetscErrorCode CreateUserQuartic(SpamPotential p)
   PetscFunctionReturn(0);
 }
 
+/* The message of the error being raised (the first call of the handler), for the checks of its text. */
+static char ErrorMessage[1024];
+
+static PetscErrorCode RecordError(MPI_Comm comm, int line, const char *func, const char *file, PetscErrorCode n, PetscErrorType p, const char *mess, void *ctx)
+{
+  (void)comm;
+  (void)line;
+  (void)func;
+  (void)file;
+  (void)ctx;
+  if (p == PETSC_ERROR_INITIAL) snprintf(ErrorMessage, sizeof(ErrorMessage), "%s", mess ? mess : "");
+  return n;
+}
+
+/* A simulation with -spam_eos eos must refuse it as unknown, its message containing text. */
+static PetscErrorCode ExpectUnknownEOS(const char eos[], const char text[])
+{
+  SpamSim        sim;
+  PetscErrorCode ierr;
+
+  PetscFunctionBeginUser;
+  PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));
+  PetscCall(PetscOptionsSetValue(NULL, "-spam_eos", eos));
+  ErrorMessage[0] = 0;
+  PetscCall(PetscPushErrorHandler(RecordError, NULL));
+  ierr = SpamSimSetFromOptions(sim);
+  PetscCall(PetscPopErrorHandler());
+  PetscCheck(ierr == PETSC_ERR_ARG_UNKNOWN_TYPE, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "-spam_eos %s was not refused as an unknown type (error %d)", eos, (int)ierr);
+  PetscCheck(strstr(ErrorMessage, text), PETSC_COMM_WORLD, PETSC_ERR_PLIB, "The message for -spam_eos %s does not say '%s': %s", eos, text, ErrorMessage);
+  PetscCall(SpamSimDestroy(&sim));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode RegisterUserTypes(void)
 {
   PetscFunctionBeginUser;
   PetscCall(SpamKernelRegister("userlucy", CreateUserLucy));
+  PetscCall(SpamKernelRegister("userbroken", CreateUserBroken));
   PetscCall(SpamEOSRegister("userideal", CreateUserIdeal));
   PetscCall(SpamPotentialRegister("userquartic", CreateUserQuartic));
   PetscFunctionReturn(0);
@@ -105,17 +151,14 @@ int main(int argc, char **argv)
   PetscCall(SpamInitializePackage());
   PetscCall(RegisterUserTypes());
   if (finalize_first) {
-    PetscErrorCode ierr;
+    /* before: the user's EOS is listed with the built-in ones */
+    PetscCall(ExpectUnknownEOS("nosuch", "Unknown equation of state -spam_eos nosuch: use ideal, isentropic, rho2m1, dense, tait, gamma or userideal"));
     PetscCall(SpamFinalizePackage());
-    /* the user's EOS is gone with the registries: creating a simulation that names it must fail */
-    PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));
-    PetscCall(PetscOptionsSetValue(NULL, "-spam_eos", "userideal"));
-    PetscCall(PetscPushErrorHandler(PetscReturnErrorHandler, NULL));
-    ierr = SpamSimSetFromOptions(sim);
-    PetscCall(PetscPopErrorHandler());
-    PetscCheck(ierr == PETSC_ERR_ARG_UNKNOWN_TYPE, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "An EOS registered before SpamFinalizePackage() was still known after it (error %d)", (int)ierr);
-    PetscCall(SpamSimDestroy(&sim));
+    /* the user's EOS is gone with the registries: a simulation that names it must fail, listing the built-ins */
+    PetscCall(ExpectUnknownEOS("userideal", "Unknown equation of state -spam_eos userideal: use ideal, isentropic, rho2m1, dense, tait or gamma"));
     PetscCall(RegisterUserTypes());
+    PetscCall(ExpectUnknownEOS("nosuch", "use ideal, isentropic, rho2m1, dense, tait, gamma or userideal"));
+    PetscCall(PetscOptionsSetValue(NULL, "-spam_eos", "userideal")); /* the run below: the user's EOS again */
   }
   PetscCall(SpamSimCreate(PETSC_COMM_WORLD, &sim));
   PetscCall(SpamSimSetFromOptions(sim));

@@ -1,5 +1,6 @@
 /* The two 2D lattices at unit density, the lattice vectors within a radius, and w'' of a weight function. */
 #include <spam/impl/analysisimpl.h>
+#include <spam/impl/utilimpl.h>
 
 const char *const SpamStabilityVerdicts[] = {"neutral", "stable", "unstable"};
 
@@ -103,7 +104,12 @@ PetscErrorCode SpamLatticeSumCreate(const char kernel[], const char lattice[], P
   static SpamShapeD2Fn d2[3]    = {LucyD2, CuspD2, MonaghanD2};
 
   PetscFunctionBegin;
-  PetscCheck(kernel, PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "No weight function given: use lucy, cusp or monaghan");
+  if (!kernel) {
+    char names[512];
+    PetscCall(SpamKernelRegisterAll());
+    PetscCall(SpamRegistryNames(SpamKernelList, "or", names, sizeof(names)));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_NULL, "No weight function given: use %s", names);
+  }
   PetscCheck(h > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The range h of the weight function must be positive, got %g", (double)h);
   PetscCheck(rmax >= h, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Lattice sum radius %g is shorter than the range h = %g", (double)rmax, (double)h);
   PetscCall(PetscMemzero(s, sizeof(*s)));

@@ -1,5 +1,6 @@
 /* The equation-of-state registry and the lifecycle every type shares. */
 #include <spam/impl/eosimpl.h>
+#include <spam/impl/utilimpl.h>
 
 PetscFunctionList SpamEOSList              = NULL;
 static PetscBool  SpamEOSRegisterAllCalled = PETSC_FALSE;
@@ -46,17 +47,9 @@ PetscErrorCode SpamEOSCreate(const char type[], const char prefix[], PetscReal m
   PetscCall(SpamEOSRegisterAll());
   PetscCall(PetscFunctionListFind(SpamEOSList, type, &create));
   if (!create) {
-    char         names[512] = "";
-    const char **list;
-    int          n;
-    PetscCall(PetscFunctionListGet(SpamEOSList, &list, &n));
-    for (int k = 0; k < n; k++) {
-      if (!list[k] || !list[k][0]) continue;
-      PetscCall(PetscStrlcat(names, names[0] ? ", " : "", sizeof(names)));
-      PetscCall(PetscStrlcat(names, list[k], sizeof(names)));
-    }
-    PetscCall(PetscFree(list));
-    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown equation of state -spam_eos %s: use one of %s", type, names);
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamEOSList, "or", names, sizeof(names)));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown equation of state -spam_eos %s: use %s", type, names);
   }
   PetscCheck(mass > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)mass);
   PetscCall(PetscNew(&e));
@@ -66,6 +59,35 @@ PetscErrorCode SpamEOSCreate(const char type[], const char prefix[], PetscReal m
   PetscCall((*create)(e));
   PetscCheck(e->state && e->derivatives && e->energy, PETSC_COMM_SELF, PETSC_ERR_PLIB, "Equation of state %s must set its state, derivatives and energy functions", type);
   *eos = e;
+  PetscFunctionReturn(0);
+}
+
+/* Capabilities of a registered type, filters of SpamRegistryNamesFiltered() for the messages that list the types
+   having one: an instance of unit mass, asked and destroyed. */
+static PetscErrorCode EOSTypeHas(const char type[], PetscBool linear, PetscBool *has)
+{
+  SpamEOS eos;
+
+  PetscFunctionBegin;
+  PetscCall(SpamEOSCreate(type, "", 1.0, &eos));
+  *has = linear ? (PetscBool) !!eos->linear : eos->energy_dependent;
+  PetscCall(SpamEOSDestroy(&eos));
+  PetscFunctionReturn(0);
+}
+
+/* the EOS types with a linearisation (SpamEOSLinearFn) */
+PetscErrorCode SpamEOSTypeIsLinear(const char type[], PetscBool *has)
+{
+  PetscFunctionBegin;
+  PetscCall(EOSTypeHas(type, PETSC_TRUE, has));
+  PetscFunctionReturn(0);
+}
+
+/* the EOS types whose pressure depends on e */
+PetscErrorCode SpamEOSTypeIsEnergyDependent(const char type[], PetscBool *has)
+{
+  PetscFunctionBegin;
+  PetscCall(EOSTypeHas(type, PETSC_FALSE, has));
   PetscFunctionReturn(0);
 }
 

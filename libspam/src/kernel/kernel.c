@@ -1,5 +1,6 @@
 /* The weight-function registry and the range scaling w_h(r) = w_1(r/h) / h^d. */
 #include <spam/impl/kernelimpl.h>
+#include <spam/impl/utilimpl.h>
 
 PetscFunctionList SpamKernelList              = NULL;
 static PetscBool  SpamKernelRegisterAllCalled = PETSC_FALSE;
@@ -43,7 +44,11 @@ PetscErrorCode SpamKernelCreate(const char type[], PetscInt dim, PetscReal h, Sp
   PetscFunctionBegin;
   PetscCall(SpamKernelRegisterAll());
   PetscCall(PetscFunctionListFind(SpamKernelList, type, &create));
-  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown weight function -spam_kernel %s: use lucy, cusp or monaghan", type);
+  if (!create) {
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamKernelList, "or", names, sizeof(names)));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown weight function -spam_kernel %s: use %s", type, names);
+  }
   PetscCheck(dim >= 1 && dim <= 3, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Weight functions are normalized in 1, 2 and 3 dimensions, not -spam_dim %" PetscInt_FMT, dim);
   PetscCheck(h > 0.0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)h);
   PetscCall(PetscNew(&k));
@@ -55,6 +60,19 @@ PetscErrorCode SpamKernelCreate(const char type[], PetscInt dim, PetscReal h, Sp
   k->wscale  = k->cnorm[dim] / PetscPowRealInt(h, dim);
   k->dwscale = k->wscale / h;
   *kernel    = k;
+  PetscFunctionReturn(0);
+}
+
+/* Whether the registered weight function type has w'' (SpamKernelHasSecond), a filter of
+   SpamRegistryNamesFiltered(): the messages that list the kernels with a second derivative. */
+PetscErrorCode SpamKernelTypeHasSecond(const char type[], PetscBool *has)
+{
+  SpamKernel k;
+
+  PetscFunctionBegin;
+  PetscCall(SpamKernelCreate(type, 1, 1.0, &k));
+  *has = SpamKernelHasSecond(k);
+  PetscCall(SpamKernelDestroy(&k));
   PetscFunctionReturn(0);
 }
 

@@ -16,6 +16,7 @@
    fluid neighbours, so their d rho and d(P/rho^2) enter their partners' rates. Each pair's geometry is formed
    once for all K vectors, so the product costs about one pair sweep per vector, not two RHS evaluations. */
 #include <spam/impl/simimpl.h>
+#include <spam/impl/utilimpl.h>
 #include "../interact/continuum.h"
 #include "../interact/md.h"
 #include "../interact/transport.h"
@@ -27,21 +28,34 @@ PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   const char *fd   = "use -spam_lyapunov_jvp fd (a centred directional difference of the RHS)";
   PetscBool   kpot = PETSC_FALSE;
+  char        names[512];
 
   PetscFunctionBegin;
   for (PetscInt t = 0; t < sim->nterms; t++) PetscCheck(sim->terms[t]->ops.jvp, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the term %s provides no linearisation (ops.jvp): %s", sim->terms[t]->name, fd);
   if (sim->has_fluid) {
-    PetscCheck(sim->eos->linear, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_eos %s provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; ideal, isentropic and rho2m1 do): %s", sim->eos_type, fd);
-    PetscCheck(SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+    if (!sim->eos->linear) {
+      PetscCall(SpamRegistryNamesFiltered(SpamEOSList, SpamEOSTypeIsLinear, "and", names, sizeof(names)));
+      SETERRQ(comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_eos %s provides no linearisation (d(P/rho^2)/drho and d(P/rho^2)/de; the equations of state with one: %s): %s", sim->eos_type, names, fd);
+    }
+    if (!SpamKernelHasSecond(sim->kernel)) {
+      PetscCall(SpamRegistryNamesFiltered(SpamKernelList, SpamKernelTypeHasSecond, "and", names, sizeof(names)));
+      SETERRQ(comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_kernel %s provides no second derivative (the weight functions with one: %s): %s", sim->kernel_type, names, fd);
+    }
   }
   if (sim->has_atoms) {
     for (PetscInt a = 0; a < sim->rules.ntypes; a++)
       for (PetscInt b = a; b < sim->rules.ntypes; b++) {
         SpamPotential pot = SpamPairPotential(sim, a, b);
         if (!sim->type_present[a] || !sim->type_present[b] || sim->rules.kind[SPAM_PASS_RATES][a][b] != SPAM_PAIR_MD) continue;
-        PetscCheck(pot && pot->second, comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (kernel and quartic do): %s", pot ? pot->type : "(none)", sim->rules.name[a], sim->rules.name[b], fd);
+        if (!pot || !pot->second) {
+          PetscCall(SpamRegistryNamesFiltered(SpamPotentialList, SpamPotentialTypeHasSecond, "and", names, sizeof(names)));
+          SETERRQ(comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (the pair potentials with one: %s): %s", pot ? pot->type : "(none)", sim->rules.name[a], sim->rules.name[b], names, fd);
+        }
         PetscCall(PetscStrcmp(pot->type, "kernel", &kpot));
-        PetscCheck(!kpot || SpamKernelHasSecond(sim->kernel), comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (lucy, cusp and monaghan do): %s", sim->kernel_type, fd);
+        if (kpot && !SpamKernelHasSecond(sim->kernel)) {
+          PetscCall(SpamRegistryNamesFiltered(SpamKernelList, SpamKernelTypeHasSecond, "and", names, sizeof(names)));
+          SETERRQ(comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: -spam_potential kernel with -spam_kernel %s, which provides no second derivative (the weight functions with one: %s): %s", sim->kernel_type, names, fd);
+        }
       }
   }
   PetscFunctionReturn(0);

@@ -4,6 +4,7 @@
    pair of types, its own MD potential (-spam_potential_A:B TYPE with the options of that instance under the prefix
    spam_potential_A:B_). With the default list and no pair potentials every pair uses -spam_potential, as before. */
 #include <spam/impl/simimpl.h>
+#include <spam/impl/utilimpl.h>
 #include <string.h>
 
 static const char *const ClassOptions = "fluid, atom or wall";
@@ -77,7 +78,11 @@ PetscErrorCode SpamTypesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptio
       PetscCheck(!(given[0] && given[1]), comm, PETSC_ERR_ARG_WRONG, "%s and %s name one pair: give one of them", opt[0], opt[1]);
       g = given[0] ? 0 : 1;
       PetscCall(PetscFunctionListFind(SpamPotentialList, type, &create));
-      PetscCheck(create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential %s %s: use kernel or quartic", opt[g], type);
+      if (!create) {
+        char names[512];
+        PetscCall(SpamRegistryNames(SpamPotentialList, "or", names, sizeof(names)));
+        SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential %s %s: use %s", opt[g], type, names);
+      }
       PetscCall(PetscSNPrintf(prefix, sizeof(prefix), "%s_", opt[g] + 1));
       PetscCall(SpamPotentialCreate(type, prefix, &sim->pot_own[sim->npot_own]));
       PetscCall(SpamPotentialSetFromOptions(sim->pot_own[sim->npot_own], PetscOptionsObject));

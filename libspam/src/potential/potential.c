@@ -1,5 +1,6 @@
 /* The pair-potential registry. */
 #include <spam/impl/potentialimpl.h>
+#include <spam/impl/utilimpl.h>
 
 PetscFunctionList SpamPotentialList              = NULL;
 static PetscBool  SpamPotentialRegisterAllCalled = PETSC_FALSE;
@@ -43,7 +44,11 @@ PetscErrorCode SpamPotentialCreate(const char type[], const char prefix[], SpamP
   PetscFunctionBegin;
   PetscCall(SpamPotentialRegisterAll());
   PetscCall(PetscFunctionListFind(SpamPotentialList, type, &create));
-  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", type);
+  if (!create) {
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamPotentialList, "or", names, sizeof(names)));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use %s", type, names);
+  }
   PetscCall(PetscNew(&p));
   PetscCall(PetscStrncpy(p->type, type, sizeof(p->type)));
   PetscCall(PetscStrncpy(p->prefix, prefix ? prefix : "", sizeof(p->prefix)));
@@ -51,6 +56,19 @@ PetscErrorCode SpamPotentialCreate(const char type[], const char prefix[], SpamP
   p->sigma = 1.0;
   PetscCall((*create)(p));
   *pot = p;
+  PetscFunctionReturn(0);
+}
+
+/* Whether the registered potential type has phi'' (SpamPotentialSecondFn), a filter of
+   SpamRegistryNamesFiltered(): the messages that list the potentials with a second derivative. */
+PetscErrorCode SpamPotentialTypeHasSecond(const char type[], PetscBool *has)
+{
+  SpamPotential p;
+
+  PetscFunctionBegin;
+  PetscCall(SpamPotentialCreate(type, "", &p));
+  *has = (PetscBool) !!p->second;
+  PetscCall(SpamPotentialDestroy(&p));
   PetscFunctionReturn(0);
 }
 

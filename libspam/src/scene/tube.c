@@ -6,6 +6,7 @@
    and x = 0 act as reflecting walls: [L/2, L] is Sod's tube with its diaphragm at 3L/4 until a wave reaches
    x = L/2 or x = L (for L = 2: Sod's [0, 1] with the diaphragm at 0.5, valid beyond t = 0.2). */
 #include <spam/impl/simimpl.h>
+#include <spam/impl/utilimpl.h>
 
 typedef struct {
   PetscInt  n, nright; /* particles in the middle (left-state) half and in the outer (right-state) halves */
@@ -23,7 +24,11 @@ static PetscErrorCode TubeEnergy(SpamSim sim, PetscReal rho, PetscReal P, const 
   PetscInt  it;
 
   PetscFunctionBegin;
-  PetscCheck(eos->energy_dependent, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube sets e from P and rho, but the pressure of -spam_eos %s does not depend on e: use -spam_eos gamma or ideal", eos->type);
+  if (!eos->energy_dependent) {
+    char names[512];
+    PetscCall(SpamRegistryNamesFiltered(SpamEOSList, SpamEOSTypeIsEnergyDependent, "or", names, sizeof(names)));
+    SETERRQ(PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube sets e from P and rho, but the pressure of -spam_eos %s does not depend on e: use -spam_eos %s (the equations of state whose pressure does)", eos->type, names);
+  }
   for (it = 0; it < 50; it++) {
     (void)eos->state(eos, rho, x, &Prho2, &p, &T);
     eos->derivatives(eos, rho, x, &dPdrho, &dPde, &dTdrho, &dTde);

@@ -1,5 +1,6 @@
 /* SpamSim: create, options, set-up, view, destroy. Defaults live in SpamSimCreate only. */
 #include <spam/impl/simimpl.h>
+#include <spam/impl/utilimpl.h>
 
 static const char *const SpamModels[] = {"spam", "md", "SpamModel", "SPAM_MODEL_", NULL};
 
@@ -218,14 +219,22 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   sim->default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
-  PetscCheck(scene_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s", sim->scene_type);
+  if (!scene_create) {
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamSceneList, "or", names, sizeof(names)));
+    SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s: use %s", sim->scene_type, names);
+  }
   PetscCheck(sim->checkpoint_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_checkpoint_every must not be negative (0: never), got %" PetscInt_FMT, sim->checkpoint_every);
   PetscCheck(!sim->checkpoint_every || sim->checkpoint_file[0], comm, PETSC_ERR_ARG_WRONG, "-spam_checkpoint_every %" PetscInt_FMT " needs the file to write: -spam_checkpoint FILE.h5", sim->checkpoint_every);
   PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
   PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
   if (!eos_create) PetscCall(SpamEOSCreate(sim->eos_type, "spam_eos_", sim->mass, &sim->eos)); /* its error names the types */
-  PetscCheck(pot_create, comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use kernel or quartic", sim->potential_type);
+  if (!pot_create) {
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamPotentialList, "or", names, sizeof(names)));
+    SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use %s", sim->potential_type, names);
+  }
   PetscCheck(sim->dim >= 1 && sim->dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->dim);
   PetscCheck(sim->h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->h);
   PetscCheck(sim->mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->mass);

@@ -2,6 +2,7 @@
    simulation instantiates every registered term, in registration order, and keeps those whose setup says
    they act in the run; that order is the order of their per-particle parts. */
 #include <spam/impl/simimpl.h>
+#include <spam/impl/utilimpl.h>
 
 PetscFunctionList SpamTermList              = NULL;
 static PetscBool  SpamTermRegisterAllCalled = PETSC_FALSE;
@@ -47,7 +48,11 @@ PetscErrorCode SpamTermCreate(const char name[], SpamTerm *term)
   PetscFunctionBegin;
   PetscCall(SpamTermRegisterAll());
   PetscCall(PetscFunctionListFind(SpamTermList, name, &create));
-  PetscCheck(create, PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown term %s", name);
+  if (!create) {
+    char names[512];
+    PetscCall(SpamRegistryNames(SpamTermList, "and", names, sizeof(names)));
+    SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown term %s: the registered terms are %s", name, names);
+  }
   PetscCall(PetscNew(&t));
   PetscCall(PetscStrncpy(t->name, name, sizeof(t->name)));
   PetscCall((*create)(t));

@@ -37,6 +37,8 @@ PETSC_EXTERN PetscErrorCode    SpamEOSOptionName(SpamEOS, const char[], char[], 
 PETSC_EXTERN PetscErrorCode    SpamEOSDestroy(SpamEOS *);
 PETSC_EXTERN PetscErrorCode    SpamEOSView(SpamEOS, PetscViewer);
 PETSC_INTERN PetscErrorCode    SpamEOSFinalizePackage(void);
+PETSC_INTERN PetscErrorCode    SpamEOSTypeIsLinear(const char[], PetscBool *);
+PETSC_INTERN PetscErrorCode    SpamEOSTypeIsEnergyDependent(const char[], PetscBool *);
 
 /* Adiabatic sound speed squared, dP/drho at constant entropy = dP/drho|e + (P/rho^2) dP/de|rho. */
 static inline PetscReal SpamEOSSound2(const struct _p_SpamEOS *eos, PetscReal rho, PetscReal e)

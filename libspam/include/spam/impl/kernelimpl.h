@@ -62,6 +62,7 @@ PETSC_EXTERN PetscErrorCode    SpamKernelRegisterAll(void);
 PETSC_EXTERN PetscErrorCode    SpamKernelCreate(const char[], PetscInt, PetscReal, SpamKernel *);
 PETSC_EXTERN PetscErrorCode    SpamKernelDestroy(SpamKernel *);
 PETSC_EXTERN PetscErrorCode    SpamKernelView(SpamKernel, PetscViewer);
+PETSC_INTERN PetscErrorCode    SpamKernelTypeHasSecond(const char[], PetscBool *);
 PETSC_INTERN PetscErrorCode    SpamKernelFinalizePackage(void);
 
 PETSC_EXTERN PetscErrorCode SpamKernelCreate_Lucy(SpamKernel);

@@ -30,6 +30,7 @@ PETSC_EXTERN PetscErrorCode    SpamPotentialCreate(const char[], const char[], S
 PETSC_EXTERN PetscErrorCode    SpamPotentialSetFromOptions(SpamPotential, PetscOptionItems *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialSetUp(SpamPotential, SpamKernel);
 PETSC_INTERN PetscErrorCode    SpamPotentialFinalizePackage(void);
+PETSC_INTERN PetscErrorCode    SpamPotentialTypeHasSecond(const char[], PetscBool *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialDestroy(SpamPotential *);
 PETSC_EXTERN PetscErrorCode    SpamPotentialView(SpamPotential, PetscViewer);
 
