@@ -47,7 +47,8 @@ The counts (each one is better when smaller):
     an ==/!= comparison with one of SPAM_PAIR_NONE, _DENSITY, _GRADIENT, _CONTINUUM, _MD, in an if, a ?:, a
     loop condition, a return or an initialiser alike (rules.c's `return kind == SPAM_PAIR_NONE || ...` decides
     on the kind just as an if would). Assigning a constant, or passing one as an argument, is no switch. Each
-    function counts once.
+    function counts once, except those of the one table of pair kinds (TABLE, libspam/src/pairs/kinds.h), which
+    together count as one place: the goal is that the table is the only one.
 
  5. pair_loops: hand-written loops over pairs, one per `for` statement:
       - over a neighbour list: `for (... q = A[i]; q < A[i + 1]; ...)` where A is a *_start member
@@ -113,6 +114,21 @@ OWNER_OVERRIDES = [
     ("last_observed_step", "monitor"),
     ("vmax2", "monitor"),
     ("redos", "sim"),  # sim/solve.c redoes a step after a stale-list rebuild
+    # SpamModel: built by model/ at set-up (options read elsewhere into it are foreign writes, to be moved), the
+    # terms' parameters by their terms; SpamStage: the passes compute into it, the halo fills its type views
+    ("model.eta", "terms"),
+    ("model.eta_v", "terms"),
+    ("model.kappa", "terms"),
+    ("model.gravity", "terms"),
+    ("model.has_gravity", "terms"),
+    ("model.ngravity", "terms"),
+    ("model.artvisc*", "terms"),
+    ("model.*", "model"),
+    ("model", "model"),
+    ("stage.ptype", "parallel"),
+    ("stage.pgroup", "parallel"),
+    ("stage.*", "pairs"),
+    ("stage", "pairs"),
 ]
 
 # Functions that write through some of their arguments without an `&` (argument indices from 0; None: every
@@ -130,6 +146,7 @@ WRITER_ARGS = {
     "PetscOptionsGetEnumArray": (4,),
 }
 
+TABLE = "libspam/src/pairs/kinds.h"  # the one table of pair kinds: its functions count as one place
 PAIR_KINDS = ("SPAM_PAIR_NONE", "SPAM_PAIR_DENSITY", "SPAM_PAIR_GRADIENT", "SPAM_PAIR_CONTINUUM", "SPAM_PAIR_MD")
 KEYWORDS = {"if", "while", "for", "switch", "return", "sizeof", "do", "else", "case", "goto", "typedef", "struct", "union", "enum", "static", "const", "volatile", "extern", "inline", "_Alignof", "defined"}
 
@@ -844,6 +861,17 @@ def analyse(root, overrides=None):
     lib = root / "libspam"
     simimpl = lib / "include" / "spam" / "impl" / "simimpl.h"
     names, nested, sim_typed = parse_fields(simimpl.read_text())
+    # members that are objects of their own (SpamModel model, SpamStage stage: spam/impl/stageimpl.h) count as one
+    # field of SpamSim, and their own fields are tracked for the writes as model.dim, stage.rec, ...
+    sim_code = code_of(simimpl.read_text())
+    for tag, typ in (("_n_SpamModel", "SpamModel"), ("_n_SpamStage", "SpamStage")):
+        for header in sorted((lib / "include" / "spam" / "impl").glob("*.h")):
+            text = header.read_text()
+            if re.search(r"struct\s+" + tag + r"\s*\{", code_of(text)):
+                members = [n.split(".", 1)[1] for n in parse_fields(text.replace(tag, "_p_SpamSim"))[0] if "." in n] or parse_fields(text.replace(tag, "_p_SpamSim"))[0]
+                for m in re.finditer(r"\b" + typ + r"\s+([A-Za-z_]\w*)\s*;", sim_code[sim_code.find("struct _p_SpamSim"):]):
+                    nested[m.group(1)] = [n for n in members if "." not in n]
+                break
 
     seeing, c_files, headers = include_closure(lib)
     rel = lambda p: p.relative_to(root).as_posix()
@@ -869,7 +897,7 @@ def analyse(root, overrides=None):
             seen.add(key)
             sites.append((module, w))
     found.writes = sites
-    owners = owners_of(found, names, overrides)
+    owners = owners_of(found, names + [f"{o}.{m}" for o in nested for m in nested[o] if f"{o}.{m}" not in names], overrides)
     foreign = defaultdict(list)
     for module, w in found.writes:
         if owners[w.field][0] != module:
@@ -882,7 +910,7 @@ def analyse(root, overrides=None):
             "sim_fields": len(names),
             "files_seeing_sim": len(seeing_c) + len(seeing_h),
             "foreign_writes": sum(len(v) for v in foreign.values()),
-            "pair_kind_switches": len(found.kind_switches),
+            "pair_kind_switches": len([k for k in found.kind_switches if k[1] != TABLE]) + any(k[1] == TABLE for k in found.kind_switches),
             "pair_loops": len(found.pair_loops),
         },
         "info": {
