@@ -123,7 +123,7 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
     }
     r     = PetscSqrtReal(r2);
     d2wr  = (SpamKernelSecond(sim->model.kernel, r) - pt->dwr[q]) / r2;
-    rhoij = SpamIactPairDensity(sim->model.rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO]);
+    rhoij = SpamIactPairDensity(sim->model.transport_params->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO]);
     mj    = sim->model.mass_typed ? tm[type[j]] : m; /* i's sum takes m_j, j's m_i */
     mi    = sim->model.mass_typed ? tm[type[i]] : m;
     for (PetscInt k = 0; k < K; k++) {
@@ -133,7 +133,7 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
         ddx[d] = ti[d] - tj[d];
         ddv[d] = ti[SPAM_V(dim) + d] - tj[SPAM_V(dim) + d];
       }
-      drhoij = SpamIactPairDensityJVP(sim->model.rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], di[0], dj[0]);
+      drhoij = SpamIactPairDensityJVP(sim->model.transport_params->rho_mean, ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], di[0], dj[0]);
       SpamIactGradientsJVP(dim, mj, dx, pt->dwr[q], d2wr, &x[i * nv + SPAM_V(dim)], &x[j * nv + SPAM_V(dim)], ai[SPAM_AUX_T], aj[SPAM_AUX_T], rhoij, ddx, ddv, di[2], dj[2], drhoij, g);
       for (PetscInt c = 0; c < ng; c++) dgrad[(i * K + k) * ng + c] += g[c];
       if (q < pt->nsym) {
@@ -149,7 +149,7 @@ static PetscErrorCode GradientsJVP(SpamSim sim, const PetscReal tan[])
     for (PetscInt k = 0; k < K; k++) {
       PetscReal  drho = dd[(i * K + k) * 3], dP = dPdrho * drho + dPde * tan[(i * K + k) * nv + SPAM_E(dim)];
       PetscReal *fl = &ly->dflux[(i * K + k) * nf];
-      SpamIactStressJVP(dim, sim->model.eta, sim->model.eta_v, sim->model.kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &sim->stage.grad[i * ng], &dgrad[(i * K + k) * ng], drho, dP, fl, fl + sim->model.nsig);
+      SpamIactStressJVP(dim, sim->model.transport_params->eta, sim->model.transport_params->eta_v, sim->model.transport_params->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &sim->stage.grad[i * ng], &dgrad[(i * K + k) * ng], drho, dP, fl, fl + sim->model.nsig);
     }
   }
   PetscCall(SpamHaloRefreshBlock(sim, K * nf, ly->dflux));

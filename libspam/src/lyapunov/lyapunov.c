@@ -104,7 +104,7 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
   ly->compress_why[0] = 0;
   ly->compress_factor = 0.0;
   PetscCall(PetscStrcmp(sim->model.eos_type, "ideal", &ideal));
-  if (sim->model.transport || sim->model.artvisc) PetscCall(PetscStrncpy(ly->compress_why, "viscosity, heat conduction or artificial viscosity make the rates depend on v and e beyond the Euler form", sizeof(ly->compress_why)));
+  if (sim->model.transport || sim->model.artvisc_params->on) PetscCall(PetscStrncpy(ly->compress_why, "viscosity, heat conduction or artificial viscosity make the rates depend on v and e beyond the Euler form", sizeof(ly->compress_why)));
   else if (sim->model.has_atoms && sim->model.has_fluid) PetscCall(PetscStrncpy(ly->compress_why, "a hybrid of atoms and smoothed particles", sizeof(ly->compress_why)));
   else if (SpamTypeClassPresent(sim, SPAM_TYPE_WALL)) PetscCall(PetscStrncpy(ly->compress_why, "wall particles", sizeof(ly->compress_why)));
   else if (sim->model.has_fluid && sim->model.eos->energy_dependent && !ideal) PetscCall(PetscSNPrintf(ly->compress_why, sizeof(ly->compress_why), "-spam_eos %s (only the ideal gas and energy-free pressures are done)", sim->model.eos_type));

@@ -41,7 +41,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
   const PetscInt  *type = sim->stage.ptype;
   const PetscReal *x, *rho;
   const PetscBool  transport = sim->model.transport;
-  PetscReal        loc = 0.0, *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, sim->model.eta, sim->model.eta_v);
+  PetscReal        loc = 0.0, *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, sim->model.transport_params->eta, sim->model.transport_params->eta_v);
 
   PetscFunctionBegin;
   *total = 0.0;
@@ -79,7 +79,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
         if (!transport) continue;
         /* A over the gradient pairs, G over the rate pairs, the neighbour term where j's gradient enters i's
            rates (both; the default rules give every continuum pair both) */
-        rhoij = SpamIactPairDensity(sim->model.rho_mean, rho[i], rho[j]);
+        rhoij = SpamIactPairDensity(sim->model.transport_params->rho_mean, rho[i], rho[j]);
         for (PetscInt side = 0; side < (pass ? 1 : 2); side++) {
           PetscInt  a                = side ? j : i;
           PetscReal Ap[SPAM_MAX_DIM] = {0}, Gp[SPAM_MAX_DIM] = {0};
@@ -99,7 +99,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
     t = 0.5 * dPde / (rho[i] * rho[i]) * D[i];
     if (transport) {
       for (PetscInt d = 0; d < dim; d++) ag += A[i * dim + d] * G[i * dim + d];
-      t += (cv + sim->model.kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
+      t += (cv + sim->model.transport_params->kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
     }
     if (tr) tr[i] = t;
     loc += t;

@@ -164,7 +164,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
         loc[2 * G + G * dim + 2 + d] += m * up[SPAM_V(dim) + d];
       }
       loc[2 * G + G * dim + 1] += m * (0.5 * v2 + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0));
-      if (sim->model.has_gravity) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->model.gravity, &up[SPAM_X(dim)]);
+      if (sim->model.gravity_params->on) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->model.gravity_params->g, &up[SPAM_X(dim)]);
     }
   }
   for (PetscInt k = 0; k < sim->nglobal_slots && sim->ncarrier_local; k++) { /* a thermostat's reservoir, the heat its friction took, counts with the bulk */
@@ -260,7 +260,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   for (PetscInt d = 0; d < dim; d++) {
     PetscReal bal = w->pbulk[(n - 1) * dim + d] - w->pbulk[d];
     for (PetscInt g = 0; g < G; g++) bal += w->impulse[((n - 1) * G + g) * dim + d] - w->impulse[g * dim + d];
-    bal -= (sim->model.mass_typed ? w->mbulk : w->nbulk * sim->model.mass) * sim->model.gravity[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
+    bal -= (sim->model.mass_typed ? w->mbulk : w->nbulk * sim->model.mass) * sim->model.gravity_params->g[d] * (w->t[n - 1] - w->t[0]); /* gravity's impulse on the bulk */
     pbal = PetscMax(pbal, PetscAbsReal(bal));
   }
   PetscCall(SpamSimSetFigure(sim, "bulk_energy_change", dE));

@@ -65,7 +65,7 @@ static inline void SpamPairKindRates(const SpamModel *model, const SpamStage *st
       const PetscReal *ai = &aux[i * SPAM_NAUX], *aj = &aux[j * SPAM_NAUX], *xaux = st->xaux;
       const PetscInt   nx = model->nxaux, ac = model->aux_c;
       PetscReal        fav[SPAM_MAX_DIM], deav;
-      SpamIactArtViscRates(dim, m_other, model->artvisc_alpha, model->artvisc_beta, model->h, dx, st->pairs.dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
+      SpamIactArtViscRates(dim, m_other, model->artvisc_params->alpha, model->artvisc_params->beta, model->h, dx, st->pairs.dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], xaux[i * nx + ac], xaux[j * nx + ac], ai[SPAM_AUX_RHO], aj[SPAM_AUX_RHO], fav, &deav);
       for (PetscInt d = 0; d < dim; d++) f[d] += fav[d];
       *de += deav;
     }

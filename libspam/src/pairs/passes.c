@@ -141,7 +141,7 @@ static inline void GradientPairs(const SpamModel *model, SpamStage *st, PetscInt
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
     if (SpamPairKindOf(model, SPAM_PASS_GRADIENTS, fixed, st->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
-    rhoij = SpamIactPairDensity(model->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
+    rhoij = SpamIactPairDensity(model->transport_params->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
     /* i's sum takes m_j, j's m_i */
     SpamIactGradients(dim, typed ? tm[st->ptype[j]] : m, dx, pt->dwr[k], &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)], aux[i * SPAM_NAUX + SPAM_AUX_T], aux[j * SPAM_NAUX + SPAM_AUX_T], rhoij, g);
     for (PetscInt c = 0; c < ng; c++) grad[i * ng + c] += g[c];
@@ -165,7 +165,7 @@ PetscErrorCode SpamPassGradients(const SpamModel *model, SpamStage *st)
   else GradientPairs(model, st, -1);
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *a = &aux[i * SPAM_NAUX];
-    SpamIactStress(dim, model->eta, model->eta_v, model->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &st->flux[i * nf], &st->flux[i * nf + model->nsig]);
+    SpamIactStress(dim, model->transport_params->eta, model->transport_params->eta_v, model->transport_params->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &st->flux[i * nf], &st->flux[i * nf + model->nsig]);
   }
   PetscCall(PetscLogEventEnd(SPAM_PassGradients, 0, 0, 0, 0));
   PetscFunctionReturn(0);

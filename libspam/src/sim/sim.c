@@ -241,21 +241,16 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
-  PetscCheck(sim->model.eta >= 0.0 && sim->model.eta_v >= 0.0 && sim->model.kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
-  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_alpha) && sim->model.artvisc_alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g",
-             (double)sim->model.artvisc_alpha);
-  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_beta) && sim->model.artvisc_beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)sim->model.artvisc_beta);
-  sim->model.artvisc = (PetscBool)(sim->model.artvisc_alpha > 0.0 || sim->model.artvisc_beta > 0.0);
+  PetscCheck(sim->model.transport_params->eta >= 0.0 && sim->model.transport_params->eta_v >= 0.0 && sim->model.transport_params->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
+  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_params->alpha) && sim->model.artvisc_params->alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g",
+             (double)sim->model.artvisc_params->alpha);
+  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_params->beta) && sim->model.artvisc_params->beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g",
+             (double)sim->model.artvisc_params->beta);
   if (sim->output_xyz_file[0]) PetscCall(SpamOutputXYZCheckName(comm, "-spam_output_xyz", sim->output_xyz_file));
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
-  PetscCheck(sim->model.ngravity == 0 || sim->model.ngravity == sim->model.dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, sim->model.dim,
-             sim->model.dim, sim->model.ngravity);
-  sim->model.has_gravity = PETSC_FALSE;
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
-    if (d >= sim->model.ngravity) sim->model.gravity[d] = 0.0;
-    PetscCheck(!PetscIsInfOrNanReal(sim->model.gravity[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
-    if (sim->model.gravity[d] != 0.0) sim->model.has_gravity = PETSC_TRUE;
-  }
+  PetscCheck(sim->model.gravity_params->ng == 0 || sim->model.gravity_params->ng == sim->model.dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT,
+             sim->model.dim, sim->model.dim, sim->model.gravity_params->ng);
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCheck(!PetscIsInfOrNanReal(sim->model.gravity_params->g[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
   PetscCheck(sim->private_every >= 1 && sim->private_bins >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got %" PetscInt_FMT " and %" PetscInt_FMT, sim->private_every, sim->private_bins);
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
   PetscCall(SpamRuleTableSetDefaults(&sim->model.rules));
@@ -430,11 +425,14 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCall(SpamLyapunovGetStateSlots(sim, &ntangent));
     sim->nstate = sim->nvar + sim->model.nledger + sim->layout.nhistory + ntangent;
   }
-  sim->layout.nstate   = sim->nstate;
-  sim->model.transport = (PetscBool)(sim->model.transport_always || sim->model.eta > 0.0 || sim->model.eta_v > 0.0 || sim->model.kappa > 0.0);
-  sim->model.nsig      = sim->model.dim * (sim->model.dim + 1) / 2;
-  PetscCheck(!sim->model.artvisc || !sim->model.transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
-             (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta, sim->model.transport_always ? " and drop -spam_transport_always" : "");
+  sim->layout.nstate = sim->nstate;
+  {
+    const SpamTransportParams *tp = sim->model.transport_params;
+    sim->model.transport          = (PetscBool)(tp->always || tp->eta > 0.0 || tp->eta_v > 0.0 || tp->kappa > 0.0);
+  }
+  sim->model.nsig = sim->model.dim * (sim->model.dim + 1) / 2;
+  PetscCheck(!sim->model.artvisc_params->on || !sim->model.transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
+             (double)sim->model.artvisc_params->alpha, (double)sim->model.artvisc_params->beta, sim->model.transport_params->always ? " and drop -spam_transport_always" : "");
   sim->model.nflux = sim->model.nsig + sim->model.dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
@@ -522,12 +520,12 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     for (PetscInt b = 0; b < sim->model.rules.ntypes; b++)
       if (sim->model.type_present[a] && sim->model.type_present[b] && sim->model.rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
   if (!continuum) {
-  } else if (sim->model.artvisc)
+  } else if (sim->model.artvisc_params->on)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "the artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) makes them depend on velocities: set both to 0, or use -ts_type rk",
-                            (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta));
+                            (double)sim->model.artvisc_params->alpha, (double)sim->model.artvisc_params->beta));
   else if (sim->model.transport)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "viscosity or heat conduction (-spam_eta %g -spam_eta_v %g -spam_kappa %g%s) makes them depend on velocities and e: set them to 0, or use -ts_type rk",
-                            (double)sim->model.eta, (double)sim->model.eta_v, (double)sim->model.kappa, sim->model.transport_always ? " -spam_transport_always" : ""));
+                            (double)sim->model.transport_params->eta, (double)sim->model.transport_params->eta_v, (double)sim->model.transport_params->kappa, sim->model.transport_params->always ? " -spam_transport_always" : ""));
   else if (sim->model.has_fluid && sim->model.eos->energy_dependent)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->model.eos_type));
   sim->model.rcut = sim->model.has_fluid ? sim->model.h : 0.0;

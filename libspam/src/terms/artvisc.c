@@ -7,10 +7,13 @@
 
 static PetscErrorCode ArtViscSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
+  SpamArtViscParams *ap = (SpamArtViscParams *)term->data;
+
   PetscFunctionBegin;
-  (void)term;
-  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", sim->model.artvisc_alpha, &sim->model.artvisc_alpha, NULL));
-  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", sim->model.artvisc_beta, &sim->model.artvisc_beta, NULL));
+  sim->model.artvisc_params = ap; /* what the pair loops read */
+  PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", ap->alpha, &ap->alpha, NULL));
+  PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", ap->beta, &ap->beta, NULL));
+  ap->on = (PetscBool)(ap->alpha > 0.0 || ap->beta > 0.0);
   PetscFunctionReturn(0);
 }
 
@@ -18,7 +21,7 @@ static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active
 {
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->model.artvisc && sim->model.has_fluid);
+  *active = (PetscBool)(((const SpamArtViscParams *)term->data)->on && sim->model.has_fluid);
   if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &sim->model.aux_c));
   PetscFunctionReturn(0);
 }
@@ -39,15 +42,21 @@ static PetscErrorCode ArtViscDensity(SpamTerm term, const SpamModel *model, Spam
 
 static PetscErrorCode ArtViscView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
+  const SpamArtViscParams *ap = (const SpamArtViscParams *)term->data;
+
   PetscFunctionBegin;
-  (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)sim->model.artvisc_alpha, (double)sim->model.artvisc_beta, 0.01));
+  (void)sim;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "Monaghan artificial viscosity alpha = %g, beta = %g, eps = %g\n", (double)ap->alpha, (double)ap->beta, 0.01));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamTermCreate_ArtVisc(SpamTerm term)
 {
+  SpamArtViscParams *ap;
+
   PetscFunctionBegin;
+  PetscCall(PetscNew(&ap));
+  term->data               = ap;
   term->pair               = SPAM_PAIR_CONTINUUM;
   term->ops.setfromoptions = ArtViscSetFromOptions;
   term->ops.setup          = ArtViscSetUp;

@@ -5,21 +5,27 @@
 
 static PetscErrorCode GravitySetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  PetscBool flg;
+  SpamGravityParams *gp = (SpamGravityParams *)term->data;
+  PetscBool          flg;
 
   PetscFunctionBegin;
-  (void)term;
-  sim->model.ngravity = SPAM_MAX_DIM;
-  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", sim->model.gravity, &sim->model.ngravity, &flg));
-  if (!flg) sim->model.ngravity = 0;
+  sim->model.gravity_params = gp; /* what the walls' balance and the energies read */
+  gp->ng                    = SPAM_MAX_DIM;
+  PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", gp->g, &gp->ng, &flg));
+  if (!flg) gp->ng = 0;
+  gp->on = PETSC_FALSE;
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) {
+    if (d >= gp->ng) gp->g[d] = 0.0;
+    if (gp->g[d] != 0.0) gp->on = PETSC_TRUE;
+  }
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode GravitySetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
   PetscFunctionBegin;
-  (void)term;
-  *active = sim->model.has_gravity;
+  (void)sim;
+  *active = ((const SpamGravityParams *)term->data)->on;
   PetscFunctionReturn(0);
 }
 
@@ -31,7 +37,7 @@ static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
   PetscFunctionBegin;
   (void)term;
   for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->stage.ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, sim->model.gravity, &F[i * bs + SPAM_V(dim)]);
+    if (SpamTypeClass(sim, sim->stage.ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, ((const SpamGravityParams *)term->data)->g, &F[i * bs + SPAM_V(dim)]);
   PetscFunctionReturn(0);
 }
 
@@ -43,22 +49,29 @@ static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal 
   PetscFunctionBegin;
   (void)term;
   for (PetscInt p = 0; p < sim->nown; p++)
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, sim->model.gravity, &u[p * bs + SPAM_X(dim)]);
+    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_WALL)
+      sum += SpamIactBodyPotential(dim, sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, ((const SpamGravityParams *)term->data)->g, &u[p * bs + SPAM_X(dim)]);
   *energy = sum;
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode GravityView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
+  const SpamGravityParams *gp = (const SpamGravityParams *)term->data;
+
   PetscFunctionBegin;
-  (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)sim->model.gravity[0], (double)sim->model.gravity[1], (double)sim->model.gravity[2]));
+  (void)sim;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "gravity (%g, %g, %g) per unit mass\n", (double)gp->g[0], (double)gp->g[1], (double)gp->g[2]));
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamTermCreate_Gravity(SpamTerm term)
 {
+  SpamGravityParams *gp;
+
   PetscFunctionBegin;
+  PetscCall(PetscNew(&gp));
+  term->data               = gp;
   term->pair               = SPAM_PAIR_NONE;
   term->ops.setfromoptions = GravitySetFromOptions;
   term->ops.setup          = GravitySetUp;

@@ -5,15 +5,16 @@
 
 static PetscErrorCode TransportSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  const char *means[] = {"geometric", "arithmetic"};
+  const char          *means[] = {"geometric", "arithmetic"};
+  SpamTransportParams *tp      = (SpamTransportParams *)term->data;
 
   PetscFunctionBegin;
-  (void)term;
-  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", sim->model.eta, &sim->model.eta, NULL));
-  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", sim->model.eta_v, &sim->model.eta_v, NULL));
-  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", sim->model.kappa, &sim->model.kappa, NULL));
-  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamTermCreate_Transport", means, 2, means[sim->model.rho_mean], &sim->model.rho_mean, NULL));
-  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamTermCreate_Transport", sim->model.transport_always, &sim->model.transport_always, NULL));
+  sim->model.transport_params = tp; /* what the pair loops read */
+  PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", tp->eta, &tp->eta, NULL));
+  PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", tp->eta_v, &tp->eta_v, NULL));
+  PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", tp->kappa, &tp->kappa, NULL));
+  PetscCall(PetscOptionsEList("-spam_rho_mean", "Mean density of a pair in the gradients", "SpamTermCreate_Transport", means, 2, means[tp->rho_mean], &tp->rho_mean, NULL));
+  PetscCall(PetscOptionsBool("-spam_transport_always", "Run the gradient pass even when eta = eta_V = kappa = 0", "SpamTermCreate_Transport", tp->always, &tp->always, NULL));
   PetscFunctionReturn(0);
 }
 
@@ -27,30 +28,38 @@ static PetscErrorCode TransportSetUp(SpamTerm term, SpamSim sim, PetscBool *acti
 
 static PetscErrorCode TransportView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
+  const SpamTransportParams *tp = (const SpamTransportParams *)term->data;
+
   PetscFunctionBegin;
-  (void)term;
-  PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)sim->model.eta, (double)sim->model.eta_v, (double)sim->model.kappa, sim->model.rho_mean ? "arithmetic" : "geometric"));
+  (void)sim;
+  PetscCall(PetscViewerASCIIPrintf(viewer, "viscous and conducting: eta = %g, eta_V = %g, kappa = %g, %s pair density\n", (double)tp->eta, (double)tp->eta_v, (double)tp->kappa, tp->rho_mean ? "arithmetic" : "geometric"));
   PetscFunctionReturn(0);
 }
 
 /* sound, and the diffusion limits of viscosity (0.125 rho h^2 / eta) and conduction (0.125 rho h^2 / (m kappa)) */
 static PetscErrorCode TransportTimeStep(SpamTerm term, SpamSim sim, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
 {
+  const SpamTransportParams *tp = (const SpamTransportParams *)term->data;
+
   PetscFunctionBegin;
-  (void)term;
+  (void)sim;
   names[0] = "sound";
   dt[0]    = SpamSoundStep(s);
   names[1] = "viscous";
-  dt[1]    = sim->model.eta > 0.0 ? 0.125 * s->rhomin * s->h * s->h / sim->model.eta : PETSC_MAX_REAL;
+  dt[1]    = tp->eta > 0.0 ? 0.125 * s->rhomin * s->h * s->h / tp->eta : PETSC_MAX_REAL;
   names[2] = "conductive";
-  dt[2]    = sim->model.kappa > 0.0 ? 0.125 * s->rhomin * s->h * s->h / (s->mass * sim->model.kappa) : PETSC_MAX_REAL;
+  dt[2]    = tp->kappa > 0.0 ? 0.125 * s->rhomin * s->h * s->h / (s->mass * tp->kappa) : PETSC_MAX_REAL;
   *n       = 3;
   PetscFunctionReturn(0);
 }
 
 PetscErrorCode SpamTermCreate_Transport(SpamTerm term)
 {
+  SpamTransportParams *tp;
+
   PetscFunctionBegin;
+  PetscCall(PetscNew(&tp));
+  term->data               = tp;
   term->ops.timestep       = TransportTimeStep;
   term->pair               = SPAM_PAIR_CONTINUUM;
   term->ops.setfromoptions = TransportSetFromOptions;

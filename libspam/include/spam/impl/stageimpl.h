@@ -70,44 +70,58 @@ enum {
 };
 #define SPAM_MAX_AUX 16
 
+/* The parameters of the terms whose pair parts the pair loops evaluate: each is its term's own data
+   (terms/transport.c, artvisc.c, gravity.c read their options into it), which the model points to. */
+typedef struct {
+  PetscReal eta, eta_v, kappa; /* shear and bulk viscosity, heat conductivity */
+  PetscInt  rho_mean;          /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
+  PetscBool always;            /* run the gradient pass even with eta = eta_V = kappa = 0 (tests the reduction) */
+} SpamTransportParams;
+
+typedef struct {
+  PetscReal alpha, beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
+  PetscBool on;          /* alpha > 0 or beta > 0 */
+} SpamArtViscParams;
+
+typedef struct {
+  PetscReal g[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
+  PetscInt  ng;              /* components given, checked against dim */
+  PetscBool on;              /* a component is not zero */
+} SpamGravityParams;
+
 struct _n_SpamModel {
-  PetscInt      dim;
-  char          kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
-  PetscReal     h, mass;
-  PetscReal     type_mass[SPAM_MAX_TYPES];       /* each type's mass (model/masses.c), set before the scene is built */
-  PetscReal     type_mass_given[SPAM_MAX_TYPES]; /* -spam_mass_fluid, _atom, _wall, _NAME (0: -spam_mass) */
-  PetscBool     mass_typed, mass_typed_always;   /* the pair loops take each member's mass (unequal masses) */
-  PetscInt      default_type;                    /* SpamParticleType of the scene's particles (-spam_model) */
-  SpamKernel    kernel;
-  SpamEOS       eos;
-  SpamPotential potential;
-  SpamPotential pair_potential[SPAM_MAX_TYPES][SPAM_MAX_TYPES];     /* by type pair: borrowed, potential or one of pot_own */
-  SpamPotential pot_own[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2]; /* the -spam_potential_A:B instances */
-  PetscInt      pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
-  char          types_spec[512];       /* -spam_types as given */
-  PetscBool     has_fluid, has_atoms;  /* over all ranks */
-  PetscReal     rcut;                  /* max interaction range */
-  PetscReal     eta, eta_v, kappa;     /* shear and bulk viscosity, heat conductivity */
-  PetscReal     gravity[SPAM_MAX_DIM]; /* body force per unit mass on smoothed particles and atoms (-spam_gravity) */
-  PetscBool     has_gravity;
-  PetscInt      ngravity;      /* components given, checked against dim */
-  PetscInt      rho_mean;      /* 0: geometric, 1: arithmetic mean density of a pair in the gradients */
-  SpamTerm      terms[16];     /* the terms that act in this run, in registration order (after SetUp) */
-  SpamTerm      all_terms[16]; /* every registered term, created in SetFromOptions */
-  PetscInt      nterms, nall_terms;
-  SpamRuleTable rules;
-  char          rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
-  PetscBool     type_present[SPAM_MAX_TYPES]; /* over all ranks */
-  PetscBool     transport;                    /* run the gradient pass and the tensor rates */
-  PetscBool     transport_always;             /* ... even with eta = eta_V = kappa = 0 (tests the reduction) */
-  PetscInt      nsig, nflux;                  /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
-  PetscBool     has_walls;                    /* the scene has wall particles: the state carries ledgers */
-  PetscInt      nledger;
-  PetscReal     artvisc_alpha, artvisc_beta; /* Monaghan's artificial viscosity (-spam_artvisc_alpha, _beta) */
-  PetscBool     artvisc;                     /* alpha > 0 or beta > 0 */
-  PetscInt      aux_c;                       /* the sound speed's slot in xaux, -1 unless a term registered it */
-  PetscInt      nxaux;                       /* the registered ghost fields per particle */
-  char          xaux_names[SPAM_MAX_AUX][32];
+  PetscInt                   dim;
+  char                       kernel_type[SPAM_NAME_LEN], eos_type[SPAM_NAME_LEN], potential_type[SPAM_NAME_LEN];
+  PetscReal                  h, mass;
+  PetscReal                  type_mass[SPAM_MAX_TYPES];       /* each type's mass (model/masses.c), set before the scene is built */
+  PetscReal                  type_mass_given[SPAM_MAX_TYPES]; /* -spam_mass_fluid, _atom, _wall, _NAME (0: -spam_mass) */
+  PetscBool                  mass_typed, mass_typed_always;   /* the pair loops take each member's mass (unequal masses) */
+  PetscInt                   default_type;                    /* SpamParticleType of the scene's particles (-spam_model) */
+  SpamKernel                 kernel;
+  SpamEOS                    eos;
+  SpamPotential              potential;
+  SpamPotential              pair_potential[SPAM_MAX_TYPES][SPAM_MAX_TYPES];     /* by type pair: borrowed, potential or one of pot_own */
+  SpamPotential              pot_own[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2]; /* the -spam_potential_A:B instances */
+  PetscInt                   pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
+  char                       types_spec[512];      /* -spam_types as given */
+  PetscBool                  has_fluid, has_atoms; /* over all ranks */
+  PetscReal                  rcut;                 /* max interaction range */
+  const SpamTransportParams *transport_params;     /* the terms' own parameters (set when the terms are created) */
+  const SpamArtViscParams   *artvisc_params;
+  const SpamGravityParams   *gravity_params;
+  SpamTerm                   terms[16];     /* the terms that act in this run, in registration order (after SetUp) */
+  SpamTerm                   all_terms[16]; /* every registered term, created in SetFromOptions */
+  PetscInt                   nterms, nall_terms;
+  SpamRuleTable              rules;
+  char                       rule_spec[SPAM_NPASS][1024];  /* -spam_rule_<pass> as given */
+  PetscBool                  type_present[SPAM_MAX_TYPES]; /* over all ranks */
+  PetscBool                  transport;                    /* run the gradient pass and the tensor rates */
+  PetscInt                   nsig, nflux;                  /* symmetric stress components; sigma/rho^2 and Q/rho^2 per particle */
+  PetscBool                  has_walls;                    /* the scene has wall particles: the state carries ledgers */
+  PetscInt                   nledger;
+  PetscInt                   aux_c; /* the sound speed's slot in xaux, -1 unless a term registered it */
+  PetscInt                   nxaux; /* the registered ghost fields per particle */
+  char                       xaux_names[SPAM_MAX_AUX][32];
 };
 
 struct _n_SpamStage {
