@@ -548,6 +548,24 @@ spam_bad_restart(count "was written by a run with a particle count 36, this run 
 spam_bad_restart(eos "was written with -spam_eos ideal, this run has -spam_eos tait" ckpt_p36.h5 -spam_eos tait)
 spam_bad_restart(types "was written with -spam_types fluid, atom, wall, this run has -spam_types fluid, atom, wall, argon" ckpt_p36.h5 -spam_types fluid,atom,wall,argon -spam_type_argon_class atom)
 spam_bad_restart(twin "-spam_checkpoint and -spam_restart do not carry the twin" ckpt_p36.h5 -spam_twin chaos)
+# a checkpoint of a format this build does not read (ckpt_future.h5: format_version 2, its /state gone): refused
+# by name with its version, before anything else of it is read
+spam_bad_restart(future_version "-spam_restart ${CMAKE_CURRENT_BINARY_DIR}/ckpt_future.h5: checkpoint format_version 2, this spam reads version 1" ckpt_future.h5)
+# Checkpoints users already have keep loading (tests/c/regression/legacy/README.md): couette_f8e020c.h5, written
+# by commit f8e020c (before the SpamModel/SpamStage refactoring) on 1 rank, format_version 1, step 300 of couette;
+# restarted for 100 steps, the state (x, v, e by id, total energy) is the one f8e020c's own restart computed
+# (couette_f8e020c_restart100.state, equal to its uninterrupted 400-step run): bit for bit on 1 rank, to rounding
+# on 2 (a restart on another number of ranks, README's checkpoint section). Do not regenerate these files.
+set(LEGACY ${REGDIR}/legacy)
+foreach(n 1 2)
+  if(n EQUAL 1)
+    set(tol 0)
+  else()
+    set(tol 1e-10)
+  endif()
+  spam_add_test(legacy_checkpoint_couette_f8e020c_n${n} ${n} test_regression -options_file ${SPAM_SCENES}/couette.opts
+    -spam_restart ${LEGACY}/couette_f8e020c.h5 -steps 100 -rtol ${tol} -compare ${LEGACY}/couette_f8e020c_restart100.state)
+endforeach()
 spam_bad(checkpoint_every "-spam_checkpoint_every 5 needs the file to write: -spam_checkpoint FILE.h5" -spam_checkpoint_every 5)
 spam_bad(checkpoint_dir "Cannot write the checkpoint -spam_checkpoint /nonexistent/c.h5" -spam_checkpoint /nonexistent/c.h5 -spam_checkpoint_every 5)
 

@@ -5,8 +5,11 @@
   DIR/ckpt_output.h5     spam's particle output, not a checkpoint
   DIR/ckpt_couette.h5    a checkpoint of another scene (channel)
   DIR/ckpt_dim1.h5       a checkpoint of the periodic36 options in one dimension
+  DIR/ckpt_future.h5     ckpt_p36.h5 as a future spam might write it: format_version 2, /state gone (a new
+                         layout); refused by its version before anything else is read
 usage: checkpoint_bad_files.py SPAM SCENES DIR"""
 import os
+import shutil
 import subprocess
 import sys
 
@@ -32,4 +35,8 @@ with open(f"{d}/ckpt_truncated.h5", "wb") as fp:
 with h5py.File(f"{d}/ckpt_foreign.h5", "w") as h:
     h["temperature"] = np.arange(10.0)
     h.attrs["creator"] = "another program"
+shutil.copyfile(f"{d}/ckpt_p36.h5", f"{d}/ckpt_future.h5")
+with h5py.File(f"{d}/ckpt_future.h5", "r+") as h:
+    h.attrs.modify("format_version", np.int32(2))  # the attribute's own type (int32)
+    del h["state"]
 print("ok")
