@@ -277,6 +277,17 @@ spam_bad(stoermer4_ideal "-spam_eos ideal" -ts_type stoermer4)
 spam_bad(leapfrog_viscous "-spam_eta" -ts_type leapfrog -spam_eos isentropic -spam_eta 0.1)
 spam_bad(stoermer4_adapt "-ts_adapt_type basic" -ts_type stoermer4 -spam_model md -ts_adapt_type basic)
 
+# A term of range 2h (one file, one registration line: tests/c/test_term_wide.c): a vector summed at 2h over a list
+# of its own, refreshed on the ghosts, read by a second pair sum at 2h; the energy (c/2) sum |delta|^2 with its force
+# conserves E with RK4 (drift measured 1.7e-11 over 200 steps of dt 0.02; a force 10% off drifts 1.5e-3), momentum to rounding; 2 ranks give the serial
+# state to rounding
+spam_c_test(test_term_wide)
+set(WIDE ${P36} -spam_lattice_n 12,12 -spam_kinetic_energy 4 -spam_lattice_jitter 0.2 -spam_widetest_c 0.05 -ts_dt 0.02 -ts_max_steps 200)
+spam_add_test(term_wide_n1 1 test_term_wide ${WIDE} -write ${CMAKE_CURRENT_BINARY_DIR}/term_wide.state)
+set_tests_properties(term_wide_n1 PROPERTIES FIXTURES_SETUP term_wide)
+spam_add_test(term_wide_n2 2 test_term_wide ${WIDE} -compare ${CMAKE_CURRENT_BINARY_DIR}/term_wide.state -rtol 1e-10)
+set_tests_properties(term_wide_n2 PROPERTIES FIXTURES_REQUIRED term_wide)
+
 # Behaviour kept across refactorings: 100-step states recorded on an earlier commit (tests/c/regression/,
 # record.sh regenerates them), matched to 1e-13 relative on 1 rank and to rounding on 2 and 4.
 spam_c_test(test_regression)

@@ -566,6 +566,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   if (inr == size) sim->skin_bound = simstate[CK_SKIN_BOUND];
   sim->skin  = PetscMin(simstate[CK_SKIN], sim->skin_bound);
   sim->rlist = sim->model.rcut + sim->skin;
+  sim->rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->skin;
   PetscCall(SpamRebuild(sim));
   /* then the positions of the state */
   PetscCall(PetscHMapICreate(&where));

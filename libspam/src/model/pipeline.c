@@ -39,10 +39,11 @@ static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
 /* A stage's views of the particles: counts, state stride, lists, types and groups (owned, then ghosts). */
 static void StageViews(SpamSim sim, SpamStage *st)
 {
-  st->nown   = sim->nown;
-  st->nghost = sim->halo.nghost;
-  st->nstate = sim->nstate;
-  st->nbr    = &sim->nbr;
+  st->nown     = sim->nown;
+  st->nghost   = sim->halo.nghost;
+  st->nstate   = sim->nstate;
+  st->nbr      = &sim->nbr;
+  st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->nbr_wide : NULL;
   if (st != &sim->stage) {
     st->ptype  = sim->stage.ptype;
     st->pgroup = sim->stage.pgroup;
@@ -219,11 +220,13 @@ PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], Pe
 {
   PetscReal loc[2] = {0.0, 0.0}, glob[2];
 
+  PetscBool load = sim->model.has_atoms; /* the observers' records: for the pair potential, and terms' energies may sweep them */
+
   PetscFunctionBegin;
-  if (sim->model.has_atoms) {
-    PetscCall(ObserveLoad(sim, u));
-    PetscCall(SpamPairsSweepPotential(&sim->model, &sim->obs.stage, sim->obs.rec, &loc[0]));
-  }
+  for (PetscInt t = 0; t < sim->model.nterms; t++)
+    if (sim->model.terms[t]->ops.energy) load = PETSC_TRUE;
+  if (load) PetscCall(ObserveLoad(sim, u));
+  if (sim->model.has_atoms) { PetscCall(SpamPairsSweepPotential(&sim->model, &sim->obs.stage, sim->obs.rec, &loc[0])); }
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.energy) {
       PetscReal e;

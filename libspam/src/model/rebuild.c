@@ -23,7 +23,7 @@ static PetscErrorCode SortByCell(SpamSim sim)
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
   if (n < 2) PetscFunctionReturn(0);
   for (PetscInt d = 0; d < dim; d++) {
-    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rlist, 1000001));
+    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rhalo, 1000001));
     ncell *= nc[d];
   }
   PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->ncarrier, &start, n, &perm));
@@ -169,6 +169,7 @@ static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
   PetscFunctionBegin;
   sim->skin          = skin;
   sim->rlist         = sim->model.rcut + skin;
+  sim->rhalo         = PetscMax(sim->model.rcut, sim->model.rwide) + skin;
   sim->skin_max      = PetscMax(sim->skin_max, skin);
   sim->needs_rebuild = PETSC_TRUE;
   sim->skin_quiet    = 0;

@@ -23,16 +23,15 @@ static inline PetscInt CellIndex(PetscReal q, PetscInt n)
   return (PetscInt)q;
 }
 
-PetscErrorCode SpamNeighborsBuild(SpamSim sim)
+/* Lists of the pairs closer than rlist into nb, from cells at least rlist wide. */
+static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist)
 {
-  SpamNeighbors   *nb  = &sim->nbr;
   PetscInt         dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
-  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2   = sim->rlist * sim->rlist;
+  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2   = rlist * rlist;
   PetscInt         nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
   const PetscReal *x = sim->stage.rec;
 
   PetscFunctionBegin;
-  PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
   for (PetscInt d = 0; d < dim; d++) {
     lo[d] = PETSC_MAX_REAL;
     hi[d] = PETSC_MIN_REAL;
@@ -44,7 +43,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
     }
   for (PetscInt d = 0; d < dim; d++) {
     if (ntot == 0) lo[d] = hi[d] = 0.0;
-    nc[d] = CellIndex((hi[d] - lo[d]) / sim->rlist, 8 * (ntot + 8) + 1); /* huge or NaN spreads: bounded before the cast */
+    nc[d] = CellIndex((hi[d] - lo[d]) / rlist, 8 * (ntot + 8) + 1); /* huge or NaN spreads: bounded before the cast */
     if (nc[d] < 1) nc[d] = 1;
     while (nc[d] > 1 && ncell * nc[d] > 8 * (ntot + 8)) nc[d]--; /* sparse or strung-out sets: bound the cell count */
     cw[d] = (hi[d] - lo[d]) / nc[d];
@@ -114,7 +113,19 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
   nb->sym_start[n] = nb->nsym;
   nb->one_start[n] = nb->none;
   PetscCall(PetscFree3(cell, start, perm));
+  PetscFunctionReturn(0);
+}
 
+/* The lists of the bulk range (the passes' pairs) and, where a term reaches further (SpamTerm.range), the lists of
+   that range: a list of its own, so that the bulk pairs are not slowed by the wider ones. */
+PetscErrorCode SpamNeighborsBuild(SpamSim sim)
+{
+  SpamNeighbors *nb = &sim->nbr;
+
+  PetscFunctionBegin;
+  PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
+  PetscCall(BuildLists(sim, nb, sim->rlist));
+  if (sim->model.rwide > sim->model.rcut) PetscCall(BuildLists(sim, &sim->nbr_wide, sim->model.rwide + sim->skin));
   /* room for the per-stage pair table */
   {
     SpamPairTable *pt   = &sim->stage.pairs;

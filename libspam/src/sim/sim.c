@@ -530,8 +530,11 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->model.eos_type));
   sim->model.rcut = sim->model.has_fluid ? sim->model.h : 0.0;
   if (sim->model.has_atoms) sim->model.rcut = PetscMax(sim->model.rcut, sim->model.potential->range);
-  sim->model.rcut = PetscMax(sim->model.rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
-  sim->rlist      = sim->model.rcut + sim->skin;
+  sim->model.rcut  = PetscMax(sim->model.rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
+  sim->rlist       = sim->model.rcut + sim->skin;
+  sim->model.rwide = 0.0; /* the terms' own ranges: a list of their own where wider, and ghosts as far */
+  for (PetscInt t = 0; t < sim->model.nterms; t++) sim->model.rwide = PetscMax(sim->model.rwide, sim->model.terms[t]->range);
+  sim->rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->skin;
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
   if (sim->perturb != 0.0) {
@@ -654,6 +657,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamTypesDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->halo));
   PetscCall(SpamNeighborsDestroy(&sim->nbr));
+  PetscCall(SpamNeighborsDestroy(&sim->nbr_wide));
   PetscCall(SpamPairTableDestroy(&sim->stage.pairs));
   PetscCall(PetscFree(sim->stage.rec));
   PetscCall(PetscFree(sim->stage.aux));

@@ -56,7 +56,7 @@ struct _p_SpamSim {
   SpamModel model;
   SpamStage stage;
   PetscInt  private_every, private_bins; /* section 10's private rho and kT: the monitor's interval, profile bins */
-  PetscReal skin, rlist;
+  PetscReal skin, rlist, rhalo;          /* the bulk lists' range (rcut + skin) and the ghosts' (the widest term's + skin) */
   /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
      a rebuild (up to skin_bound, what the subdomains allow), shrunk back towards skin_start once it is wasteful */
   PetscReal skin_start, skin_bound, skin_max, skin_jump;
@@ -95,7 +95,7 @@ struct _p_SpamSim {
   PetscReal    *density; /* owned densities handed out by SpamSimGetDensity */
   PetscInt      density_cap;
   SpamHalo      halo;
-  SpamNeighbors nbr;
+  SpamNeighbors nbr, nbr_wide; /* the bulk range's lists; the widest term's (SpamTerm.range), when wider */
   struct {
     PetscInt   cap;
     PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */

@@ -105,7 +105,8 @@ struct _n_SpamModel {
   PetscInt                   pot_own_a[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], pot_own_b[SPAM_MAX_TYPES * (SPAM_MAX_TYPES + 1) / 2], npot_own;
   char                       types_spec[512];      /* -spam_types as given */
   PetscBool                  has_fluid, has_atoms; /* over all ranks */
-  PetscReal                  rcut;                 /* max interaction range */
+  PetscReal                  rcut;                 /* max interaction range of the passes */
+  PetscReal                  rwide;                /* the widest range a term declares (SpamTerm.range; 0: none) */
   const SpamTransportParams *transport_params;     /* the terms' own parameters (set when the terms are created) */
   const SpamArtViscParams   *artvisc_params;
   const SpamGravityParams   *gravity_params;
@@ -127,6 +128,7 @@ struct _n_SpamModel {
 struct _n_SpamStage {
   PetscInt             nown, nghost, nstate; /* owned records, ghosts after them; the stride of the states it reads and the rates it writes */
   const SpamNeighbors *nbr;                  /* the Verlet lists its records are paired by */
+  const SpamNeighbors *nbr_wide;             /* ... and those of the widest term's range (NULL: no term reaches further) */
   PetscReal           *rec, *aux, *xaux;     /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
   PetscInt            *ptype, *pgroup;       /* owned then ghosts: type and group */
   PetscReal           *flux, *grad;          /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
@@ -148,21 +150,6 @@ static inline SpamPotential SpamModelPairPotential(const SpamModel *model, Petsc
 {
   return model->pair_potential[a][b];
 }
-
-PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_PairTable;
-
-/* pairs/passes.c: the passes (compute only, never communicate) and the observers' sweeps */
-PETSC_INTERN PetscErrorCode SpamPairTableFill(const SpamModel *, SpamStage *, PetscBool);
-PETSC_INTERN PetscErrorCode SpamPassDensity(const SpamModel *, SpamStage *);
-PETSC_INTERN PetscErrorCode SpamPassGradients(const SpamModel *, SpamStage *);
-PETSC_INTERN PetscErrorCode SpamPassRates(const SpamModel *, SpamStage *, PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepDensity(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepVirial(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPotential(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *);
-PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
-PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage *, SpamPairVisit, void *);
 
 PETSC_EXTERN PetscLogEvent SPAM_PassDensity, SPAM_PassGradients, SPAM_PassRates, SPAM_PairTable;
 

@@ -94,7 +94,9 @@ typedef struct {
 struct _p_SpamTerm {
   char         name[64];
   PetscBool    active;
-  SpamPairKind pair; /* the term's pair kind, SPAM_PAIR_NONE for per-particle terms */
+  SpamPairKind pair;  /* the term's pair kind, SPAM_PAIR_NONE for per-particle terms */
+  PetscReal    range; /* set by its setup where its own pair sums reach beyond the passes' range (e.g. 2 h): they
+                         then run over the stage's nbr_wide, and the ghosts reach as far */
   SpamTermOps  ops;
   void        *data;
 };
