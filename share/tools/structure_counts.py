@@ -99,6 +99,10 @@ COUNTS = ("sim_fields", "files_seeing_sim", "foreign_writes", "pair_kind_switche
 OWNER_OVERRIDES = [
     ("skin", "model"),  # model/rebuild.c adapts the skin
     ("skin_*", "model"),
+    ("lists.nbr", "pairs"),  # pairs/neighbors.c builds the lists
+    ("lists.wide", "pairs"),
+    ("lists.*", "model"),  # the skin and the ranges: model/rebuild.c
+    ("lists", "model"),
     ("walls", "monitor"),  # the wall series (monitor/walls.c)
     ("flux_*", "monitor"),  # the Irving-Kirkwood planes (monitor/fluxes.c)
     ("checkpoint_*", "io"),  # io/checkpoint.c
@@ -864,7 +868,7 @@ def analyse(root, overrides=None):
     # members that are objects of their own (SpamModel model, SpamStage stage: spam/impl/stageimpl.h) count as one
     # field of SpamSim, and their own fields are tracked for the writes as model.dim, stage.rec, ...
     sim_code = code_of(simimpl.read_text())
-    for tag, typ in (("_n_SpamModel", "SpamModel"), ("_n_SpamStage", "SpamStage")):
+    for tag, typ in (("_n_SpamModel", "SpamModel"), ("_n_SpamStage", "SpamStage"), ("_n_SpamLists", "SpamLists")):
         for header in sorted((lib / "include" / "spam" / "impl").glob("*.h")):
             text = header.read_text()
             if re.search(r"struct\s+" + tag + r"\s*\{", code_of(text)):

@@ -41,7 +41,7 @@ enum {
   CK_SKIN_NHIST,
   CK_SKIN_HIST_STEP,
   CK_SKIN_HIST = CK_SKIN_HIST_STEP + 8,
-  CK_RHS       = CK_SKIN_HIST + 8,
+  CK_RHS       = CK_SKIN_HIST + 8, /* = CK_SKIN + SPAM_SKIN_NREC */
   CK_PAIRS,
   CK_REBUILDS,
   CK_REDOS,
@@ -54,6 +54,7 @@ enum {
   CK_TS,
   CK_N = CK_TS + SPAM_TS_CHECKPOINT_MAX
 };
+typedef char CheckpointSkinRecord[CK_RHS - CK_SKIN == SPAM_SKIN_NREC ? 1 : -1]; /* the lists' record fits its slots */
 
 /* The integrator as the checkpoint names it: the TS type, with the RK tableau (-ts_rk_type) */
 static PetscErrorCode IntegratorName(TS ts, char name[], size_t len)
@@ -251,7 +252,7 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
   for (PetscInt p = 0; p < nl; p++) {
     PetscReal *row = &loc[p * rb];
     PetscCall(PetscArraycpy(row, &u[p * bs], bs));
-    for (PetscInt d = 0; d < dim; d++) row[bs + d] = p < sim->nown ? sim->nbr.xref[p * dim + d] : 0.0;
+    for (PetscInt d = 0; d < dim; d++) row[bs + d] = p < sim->nown ? sim->lists.nbr.xref[p * dim + d] : 0.0;
     row[bs + dim]     = (PetscReal)id[p];
     row[bs + dim + 1] = (PetscReal)type[p];
     row[bs + dim + 2] = (PetscReal)group[p];
@@ -266,18 +267,7 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
   PetscCall(PetscFree(loc));
 
   PetscCall(PetscArrayzero(simstate, CK_N));
-  simstate[CK_SKIN]         = sim->skin;
-  simstate[CK_SKIN_START]   = sim->skin_start;
-  simstate[CK_SKIN_BOUND]   = sim->skin_bound;
-  simstate[CK_SKIN_MAX]     = sim->skin_max;
-  simstate[CK_SKIN_JUMP]    = sim->skin_jump;
-  simstate[CK_SKIN_CHANGES] = (PetscReal)sim->skin_changes;
-  simstate[CK_SKIN_QUIET]   = (PetscReal)sim->skin_quiet;
-  simstate[CK_SKIN_NHIST]   = (PetscReal)sim->skin_nhist;
-  for (PetscInt k = 0; k < 8; k++) {
-    simstate[CK_SKIN_HIST_STEP + k] = (PetscReal)sim->skin_hist_step[k];
-    simstate[CK_SKIN_HIST + k]      = sim->skin_hist[k];
-  }
+  SpamSkinSave(&sim->lists, &simstate[CK_SKIN]); /* the skin's record is the lists' (model/rebuild.c) */
   simstate[CK_RHS]           = (PetscReal)sim->rhs_evals;
   simstate[CK_PAIRS]         = (PetscReal)sim->pair_evals;
   simstate[CK_REBUILDS]      = (PetscReal)sim->rebuilds;
@@ -553,20 +543,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   sim->ncarrier_local        = ncar;
   sim->layout.ncarrier_local = ncar;
   /* the skin as it was; on another number of ranks within what these subdomains allow */
-  sim->skin_start            = simstate[CK_SKIN_START];
-  sim->skin_max              = simstate[CK_SKIN_MAX];
-  sim->skin_jump             = simstate[CK_SKIN_JUMP];
-  sim->skin_changes          = (PetscInt)simstate[CK_SKIN_CHANGES];
-  sim->skin_quiet            = (PetscInt)simstate[CK_SKIN_QUIET];
-  sim->skin_nhist            = PetscMin(8, (PetscInt)simstate[CK_SKIN_NHIST]);
-  for (PetscInt k = 0; k < 8; k++) {
-    sim->skin_hist_step[k] = (PetscInt)simstate[CK_SKIN_HIST_STEP + k];
-    sim->skin_hist[k]      = simstate[CK_SKIN_HIST + k];
-  }
-  if (inr == size) sim->skin_bound = simstate[CK_SKIN_BOUND];
-  sim->skin  = PetscMin(simstate[CK_SKIN], sim->skin_bound);
-  sim->rlist = sim->model.rcut + sim->skin;
-  sim->rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->skin;
+  PetscCall(SpamSkinLoad(sim, &simstate[CK_SKIN], (PetscBool)(inr == size)));
   PetscCall(SpamRebuild(sim));
   /* then the positions of the state */
   PetscCall(PetscHMapICreate(&where));

@@ -36,7 +36,7 @@ PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
    Collective. */
 PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[], PetscReal *total)
 {
-  SpamNeighbors   *nb  = &sim->nbr;
+  SpamNeighbors   *nb  = &sim->lists.nbr;
   const PetscInt   dim = sim->model.dim, nvar = sim->nvar, n = sim->nown;
   const PetscInt  *type = sim->stage.ptype;
   const PetscReal *x, *rho;

@@ -26,7 +26,7 @@ static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
     PetscReal       *r = &rec[p * nvar], d2 = 0.0;
     const PetscReal *up = &u[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
-      PetscReal dd = up[d] - sim->nbr.xref[p * dim + d];
+      PetscReal dd = up[d] - sim->lists.nbr.xref[p * dim + d];
       r[d]         = up[d] + sim->offset[p * dim + d];
       d2 += dd * dd;
     }
@@ -42,8 +42,8 @@ static void StageViews(SpamSim sim, SpamStage *st)
   st->nown     = sim->nown;
   st->nghost   = sim->halo.nghost;
   st->nstate   = sim->nstate;
-  st->nbr      = &sim->nbr;
-  st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->nbr_wide : NULL;
+  st->nbr      = &sim->lists.nbr;
+  st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->lists.wide : NULL;
   if (st != &sim->stage) {
     st->ptype  = sim->stage.ptype;
     st->pgroup = sim->stage.pgroup;
@@ -56,7 +56,7 @@ PetscErrorCode SpamPipelineLoadOwned(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   StageViews(sim, &sim->stage);
   /* a stage beyond half the skin makes the lists stale: the step is redone after a rebuild */
-  if (LoadRecords(sim, u, sim->stage.rec) > 0.25 * sim->skin * sim->skin) sim->list_overrun = PETSC_TRUE;
+  if (LoadRecords(sim, u, sim->stage.rec) > 0.25 * sim->lists.skin * sim->lists.skin) sim->list_overrun = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 

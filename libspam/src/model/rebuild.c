@@ -23,7 +23,7 @@ static PetscErrorCode SortByCell(SpamSim sim)
   PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
   if (n < 2) PetscFunctionReturn(0);
   for (PetscInt d = 0; d < dim; d++) {
-    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->rhalo, 1000001));
+    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->lists.rhalo, 1000001));
     ncell *= nc[d];
   }
   PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->ncarrier, &start, n, &perm));
@@ -86,8 +86,8 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   sim->nown          = n;
   sim->layout.nlocal = n;
   PetscCall(SpamWorkGrow(sim, n));
-  PetscCall(PetscFree(sim->nbr.xref));
-  PetscCall(PetscMalloc1(n * dim + 1, &sim->nbr.xref));
+  PetscCall(PetscFree(sim->lists.nbr.xref));
+  PetscCall(PetscMalloc1(n * dim + 1, &sim->lists.nbr.xref));
   PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&group));
@@ -95,8 +95,8 @@ PetscErrorCode SpamRebuild(SpamSim sim)
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal x = u[p * bs + d], off = 0.0;
       if (sim->periodic[d]) off = -sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
-      sim->offset[p * dim + d]   = off;
-      sim->nbr.xref[p * dim + d] = x;
+      sim->offset[p * dim + d]         = off;
+      sim->lists.nbr.xref[p * dim + d] = x;
     }
     sim->stage.ptype[p]  = type[p];
     sim->stage.pgroup[p] = group[p];
@@ -141,7 +141,7 @@ PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
   for (PetscInt p = 0; p < n; p++) {
     PetscReal d2 = 0.0, v2 = 0.0, j2 = 0.0;
     for (PetscInt d = 0; d < dim; d++) {
-      PetscReal dd = x[p * bs + d] - sim->nbr.xref[p * dim + d], vv = x[p * bs + dim + d], jj = x[p * bs + d] - sim->uprev[p * bs + d];
+      PetscReal dd = x[p * bs + d] - sim->lists.nbr.xref[p * dim + d], vv = x[p * bs + dim + d], jj = x[p * bs + d] - sim->uprev[p * bs + d];
       d2 += dd * dd;
       v2 += vv * vv;
       j2 += jj * jj;
@@ -155,10 +155,10 @@ PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
   glob[0] = PetscSqrtReal(glob[0]);
   glob[1] = PetscSqrtReal(glob[1]);
   PetscCall(TSGetTimeStep(sim->ts, &dt));
-  sim->list_overrun = PETSC_FALSE;
-  sim->skin_jump    = PetscMax(sim->skin_jump, PetscSqrtReal(glob[3]));
-  *redo             = (PetscBool)(glob[2] > 0.0);
-  if (*redo || glob[0] + glob[1] * dt > 0.5 * sim->skin) sim->needs_rebuild = PETSC_TRUE;
+  sim->list_overrun    = PETSC_FALSE;
+  sim->lists.skin_jump = PetscMax(sim->lists.skin_jump, PetscSqrtReal(glob[3]));
+  *redo                = (PetscBool)(glob[2] > 0.0);
+  if (*redo || glob[0] + glob[1] * dt > 0.5 * sim->lists.skin) sim->needs_rebuild = PETSC_TRUE;
   PetscFunctionReturn(0);
 }
 
@@ -167,19 +167,19 @@ static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
   PetscInt k;
 
   PetscFunctionBegin;
-  sim->skin          = skin;
-  sim->rlist         = sim->model.rcut + skin;
-  sim->rhalo         = PetscMax(sim->model.rcut, sim->model.rwide) + skin;
-  sim->skin_max      = PetscMax(sim->skin_max, skin);
-  sim->needs_rebuild = PETSC_TRUE;
-  sim->skin_quiet    = 0;
-  sim->skin_jump     = 0.0;
-  sim->skin_changes++;
+  sim->lists.skin       = skin;
+  sim->lists.rlist      = sim->model.rcut + skin;
+  sim->lists.rhalo      = PetscMax(sim->model.rcut, sim->model.rwide) + skin;
+  sim->lists.skin_max   = PetscMax(sim->lists.skin_max, skin);
+  sim->needs_rebuild    = PETSC_TRUE;
+  sim->lists.skin_quiet = 0;
+  sim->lists.skin_jump  = 0.0;
+  sim->lists.skin_changes++;
   /* the history keeps the first changes and the last one */
-  k                      = PetscMin(sim->skin_nhist, (PetscInt)(sizeof(sim->skin_hist) / sizeof(sim->skin_hist[0])) - 1);
-  sim->skin_hist_step[k] = step;
-  sim->skin_hist[k]      = skin;
-  sim->skin_nhist        = k + 1;
+  k                            = PetscMin(sim->lists.skin_nhist, (PetscInt)(sizeof(sim->lists.skin_hist) / sizeof(sim->lists.skin_hist[0])) - 1);
+  sim->lists.skin_hist_step[k] = step;
+  sim->lists.skin_hist[k]      = skin;
+  sim->lists.skin_nhist        = k + 1;
   PetscFunctionReturn(0);
 }
 
@@ -196,15 +196,15 @@ PetscErrorCode SpamSkinSetUp(SpamSim sim)
   }
   PetscCall(MPIU_Allreduce(&w, &gw, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sim)));
   if (gw == PETSC_MAX_REAL) gw = sim->model.rcut + Lmax; /* walls all round on one rank: a list past the box gains nothing */
-  sim->skin_start        = sim->skin;
-  sim->skin_max          = sim->skin;
-  sim->skin_bound        = PetscMax(gw - sim->model.rcut, sim->skin);
-  sim->skin_changes      = 0;
-  sim->skin_quiet        = 0;
-  sim->skin_jump         = 0.0;
-  sim->skin_nhist        = 1;
-  sim->skin_hist[0]      = sim->skin;
-  sim->skin_hist_step[0] = 0;
+  sim->lists.skin_start        = sim->lists.skin;
+  sim->lists.skin_max          = sim->lists.skin;
+  sim->lists.skin_bound        = PetscMax(gw - sim->model.rcut, sim->lists.skin);
+  sim->lists.skin_changes      = 0;
+  sim->lists.skin_quiet        = 0;
+  sim->lists.skin_jump         = 0.0;
+  sim->lists.skin_nhist        = 1;
+  sim->lists.skin_hist[0]      = sim->lists.skin;
+  sim->lists.skin_hist_step[0] = 0;
   PetscFunctionReturn(0);
 }
 
@@ -212,10 +212,10 @@ PetscErrorCode SpamSkinSetUp(SpamSim sim)
    that the step can be redone; grown is false when the skin is already as large as the halo allows. */
 PetscErrorCode SpamSkinGrow(SpamSim sim, PetscInt step, PetscBool *grown)
 {
-  PetscReal skin = PetscMin(2.0 * sim->skin, sim->skin_bound);
+  PetscReal skin = PetscMin(2.0 * sim->lists.skin, sim->lists.skin_bound);
 
   PetscFunctionBegin;
-  *grown = (PetscBool)(skin > sim->skin * (1.0 + 1e-12));
+  *grown = (PetscBool)(skin > sim->lists.skin * (1.0 + 1e-12));
   if (*grown) PetscCall(SkinSet(sim, skin, step));
   PetscFunctionReturn(0);
 }
@@ -225,10 +225,52 @@ PetscErrorCode SpamSkinGrow(SpamSim sim, PetscInt step, PetscBool *grown)
 PetscErrorCode SpamSkinAfterStep(SpamSim sim, PetscInt step)
 {
   PetscFunctionBegin;
-  if (sim->skin <= sim->skin_start) PetscFunctionReturn(0);
-  if (++sim->skin_quiet < 200) PetscFunctionReturn(0);
-  if (sim->skin_jump < 0.125 * sim->skin) PetscCall(SkinSet(sim, PetscMax(0.5 * sim->skin, sim->skin_start), step));
-  sim->skin_quiet = 0;
-  sim->skin_jump  = 0.0;
+  if (sim->lists.skin <= sim->lists.skin_start) PetscFunctionReturn(0);
+  if (++sim->lists.skin_quiet < 200) PetscFunctionReturn(0);
+  if (sim->lists.skin_jump < 0.125 * sim->lists.skin) PetscCall(SkinSet(sim, PetscMax(0.5 * sim->lists.skin, sim->lists.skin_start), step));
+  sim->lists.skin_quiet = 0;
+  sim->lists.skin_jump  = 0.0;
+  PetscFunctionReturn(0);
+}
+
+/* The skin's record in a checkpoint, SPAM_SKIN_NREC reals: the skin, its start, bound, maximum and jump, its changes,
+   quiet steps and history length, then the history's steps and skins. */
+void SpamSkinSave(const SpamLists *l, PetscReal rec[])
+{
+  rec[0] = l->skin;
+  rec[1] = l->skin_start;
+  rec[2] = l->skin_bound;
+  rec[3] = l->skin_max;
+  rec[4] = l->skin_jump;
+  rec[5] = (PetscReal)l->skin_changes;
+  rec[6] = (PetscReal)l->skin_quiet;
+  rec[7] = (PetscReal)l->skin_nhist;
+  for (PetscInt k = 0; k < 8; k++) {
+    rec[8 + k]  = (PetscReal)l->skin_hist_step[k];
+    rec[16 + k] = l->skin_hist[k];
+  }
+}
+
+/* The skin as a checkpoint left it; restarted on another number of ranks (same_ranks false), within what these
+   subdomains allow (the bound of this decomposition). */
+PetscErrorCode SpamSkinLoad(SpamSim sim, const PetscReal rec[], PetscBool same_ranks)
+{
+  SpamLists *l = &sim->lists;
+
+  PetscFunctionBegin;
+  l->skin_start   = rec[1];
+  l->skin_max     = rec[3];
+  l->skin_jump    = rec[4];
+  l->skin_changes = (PetscInt)rec[5];
+  l->skin_quiet   = (PetscInt)rec[6];
+  l->skin_nhist   = PetscMin(8, (PetscInt)rec[7]);
+  for (PetscInt k = 0; k < 8; k++) {
+    l->skin_hist_step[k] = (PetscInt)rec[8 + k];
+    l->skin_hist[k]      = rec[16 + k];
+  }
+  if (same_ranks) l->skin_bound = rec[2];
+  l->skin  = PetscMin(rec[0], l->skin_bound);
+  l->rlist = sim->model.rcut + l->skin;
+  l->rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + l->skin;
   PetscFunctionReturn(0);
 }

@@ -66,7 +66,7 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
     for (PetscInt p = 0; p < sim->nown; p++)
       for (PetscInt k = 0; k < (reason == 2 ? sim->nstate : sim->model.dim); k++) {
         PetscReal x   = u[p * sim->nstate + k];
-        PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->periodic[k] && (x < sim->box_lo[k] - sim->rlist || x > sim->box_hi[k] + sim->rlist));
+        PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->periodic[k] && (x < sim->box_lo[k] - sim->lists.rlist || x > sim->box_hi[k] + sim->lists.rlist));
         if (bad && pid[p] < id) {
           id     = pid[p];
           slot   = k;
@@ -125,7 +125,7 @@ static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObserva
     for (PetscInt d = 0; d < sim->model.dim; d++) {
       PetscReal x = o->u[p * sim->nstate + d];
       if (PetscIsInfOrNanReal(x)) loc = 2;
-      else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->rlist || x > sim->box_hi[d] + sim->rlist)) loc = 3;
+      else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->lists.rlist || x > sim->box_hi[d] + sim->lists.rlist)) loc = 3;
     }
   PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   if (glob) {

@@ -309,15 +309,15 @@ static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscM
   fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
   /* the Verlet skin adapts where a fixed step would have stopped (solve.c): where it went */
   fprintf(fp, ",\n    \"skin_start\": ");
-  JSONNumber(fp, sim->skin_start);
+  JSONNumber(fp, sim->lists.skin_start);
   fprintf(fp, ",\n    \"skin_final\": ");
-  JSONNumber(fp, sim->skin);
+  JSONNumber(fp, sim->lists.skin);
   fprintf(fp, ",\n    \"skin_max\": ");
-  JSONNumber(fp, sim->skin_max);
-  fprintf(fp, ",\n    \"skin_changes\": %lld,\n    \"skin_history\": [", (long long)sim->skin_changes);
-  for (PetscInt k = 0; k < sim->skin_nhist; k++) {
-    fprintf(fp, "%s[%" PetscInt_FMT ", ", k ? ", " : "", sim->skin_hist_step[k]);
-    JSONNumber(fp, sim->skin_hist[k]);
+  JSONNumber(fp, sim->lists.skin_max);
+  fprintf(fp, ",\n    \"skin_changes\": %lld,\n    \"skin_history\": [", (long long)sim->lists.skin_changes);
+  for (PetscInt k = 0; k < sim->lists.skin_nhist; k++) {
+    fprintf(fp, "%s[%" PetscInt_FMT ", ", k ? ", " : "", sim->lists.skin_hist_step[k]);
+    JSONNumber(fp, sim->lists.skin_hist[k]);
     fprintf(fp, "]");
   }
   fprintf(fp, "]\n  },\n  \"options\": ");
@@ -524,7 +524,8 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
   }
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));
-  if (sim->skin_changes)
-    PetscCall(PetscViewerASCIIPrintf(viewer, "Verlet skin: -spam_skin %g, grown to at most %g where a step jumped past half of it, %g at the end (%" PetscInt_FMT " changes)\n", (double)sim->skin_start, (double)sim->skin_max, (double)sim->skin, sim->skin_changes));
+  if (sim->lists.skin_changes)
+    PetscCall(PetscViewerASCIIPrintf(viewer, "Verlet skin: -spam_skin %g, grown to at most %g where a step jumped past half of it, %g at the end (%" PetscInt_FMT " changes)\n", (double)sim->lists.skin_start, (double)sim->lists.skin_max,
+                                     (double)sim->lists.skin, sim->lists.skin_changes));
   PetscFunctionReturn(0);
 }

@@ -120,12 +120,12 @@ static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist
    that range: a list of its own, so that the bulk pairs are not slowed by the wider ones. */
 PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 {
-  SpamNeighbors *nb = &sim->nbr;
+  SpamNeighbors *nb = &sim->lists.nbr;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
-  PetscCall(BuildLists(sim, nb, sim->rlist));
-  if (sim->model.rwide > sim->model.rcut) PetscCall(BuildLists(sim, &sim->nbr_wide, sim->model.rwide + sim->skin));
+  PetscCall(BuildLists(sim, nb, sim->lists.rlist));
+  if (sim->model.rwide > sim->model.rcut) PetscCall(BuildLists(sim, &sim->lists.wide, sim->model.rwide + sim->lists.skin));
   /* room for the per-stage pair table */
   {
     SpamPairTable *pt   = &sim->stage.pairs;
@@ -144,7 +144,7 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
    0/0, a NaN a step later. Checked once at set-up over the listed pairs, so that the mistake is named. */
 PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
 {
-  SpamNeighbors   *nb  = &sim->nbr;
+  SpamNeighbors   *nb  = &sim->lists.nbr;
   PetscInt         dim = sim->model.dim, nvar = sim->nvar, *id;
   const PetscReal *x                 = sim->stage.rec;
   PetscInt64       loc[2]            = {PETSC_MAX_INT, -1}, glob[2];

@@ -26,10 +26,10 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   for (PetscInt d = 0; d < sim->model.dim; d++) {
-    PetscReal q = sim->L[d] / sim->rhalo;
+    PetscReal q = sim->L[d] / sim->lists.rhalo;
     /* cells of the list range, counted in reals first: a tiny h or a huge box must not overflow the count */
-    PetscCheck(PetscIsNormalReal(sim->L[d]) && PetscIsNormalReal(sim->rhalo) && q < 1e6 && (PetscReal)ncells * PetscMax(q, 1.0) < 1e8, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is %g wide in direction %" PetscInt_FMT ", %g times the list range %g (%s plus -spam_skin %g): at most 1e6 cells a direction and 1e8 in all; enlarge -spam_h or make the box (its scene's size options) smaller",
-               (double)sim->L[d], d, (double)q, (double)sim->rhalo, range, (double)sim->skin);
+    PetscCheck(PetscIsNormalReal(sim->L[d]) && PetscIsNormalReal(sim->lists.rhalo) && q < 1e6 && (PetscReal)ncells * PetscMax(q, 1.0) < 1e8, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is %g wide in direction %" PetscInt_FMT ", %g times the list range %g (%s plus -spam_skin %g): at most 1e6 cells a direction and 1e8 in all; enlarge -spam_h or make the box (its scene's size options) smaller",
+               (double)sim->L[d], d, (double)q, (double)sim->lists.rhalo, range, (double)sim->lists.skin);
     M[d] = PetscMax(1, CellIndex(q, PETSC_MAX_INT));
     ncells *= M[d];
     bt[d] = sim->periodic[d] ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_NONE;
@@ -39,7 +39,7 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
     char box[128] = "";
     for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscSNPrintf(box + strlen(box), sizeof(box) - strlen(box), "%s%g", d ? " x " : "", (double)sim->L[d]));
     SETERRQ(comm, PETSC_ERR_ARG_OUTOFRANGE, "The box %s holds only %" PetscInt_FMT " cell(s) of the list range %g (%s plus -spam_skin %g) but %d ranks were started: each rank needs one; use at most %" PetscInt_FMT " rank(s), a smaller -spam_h or a larger box", box, ncells,
-            (double)sim->rhalo, range, (double)sim->skin, size, ncells);
+            (double)sim->lists.rhalo, range, (double)sim->lists.skin, size, ncells);
   }
   switch (sim->model.dim) {
   case 1: PetscCall(DMDACreate1d(comm, bt[0], M[0], 1, 0, NULL, &sim->decomp)); break;

@@ -91,8 +91,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCall(SpamHaloDestroy(&sim->halo));
   for (PetscInt d = 0; d < dim; d++) {
-    PetscCheck(sim->rhalo <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
-               (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->rhalo);
+    PetscCheck(sim->lists.rhalo <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
+               (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->lists.rhalo);
   }
   for (PetscInt d = 0; d < dim; d++) {
     PetscInt ncur = n + c.n;
@@ -115,7 +115,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
         }
         for (PetscInt k = 0; k < ncur; k++) {
           PetscReal xd = k < n ? sim->stage.rec[k * sim->nvar + d] : c.pos[(k - n) * dim + d];
-          if ((dir < 0 && xd < sim->sub_lo[d] + sim->rhalo) || (dir > 0 && xd >= sim->sub_hi[d] - sim->rhalo)) sendidx[nsend++] = k;
+          if ((dir < 0 && xd < sim->sub_lo[d] + sim->lists.rhalo) || (dir > 0 && xd >= sim->sub_hi[d] - sim->lists.rhalo)) sendidx[nsend++] = k;
         }
       }
       PetscCallMPI(MPI_Sendrecv(&nsend, 1, MPIU_INT, dest, tag, &nrecv, 1, MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));

@@ -41,7 +41,7 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
     PetscBool extra;
     PetscCall(SpamRuleTableSetTypes(&sim->model.rules, NULL, &extra)); /* the built-in types until -spam_types */
   }
-  sim->skin                 = -1.0; /* 0.2 h unless set */
+  sim->lists.skin           = -1.0; /* 0.2 h unless set */
   sim->seed                 = 1;
   sim->e0                   = 1.0;
   sim->kinetic0             = 1.0;
@@ -130,8 +130,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   }
   PetscCall(SpamTypesSetFromOptions(sim, PetscOptionsObject));
   PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
-  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->skin > 0 ? sim->skin : 0.2 * sim->model.h, &sim->skin, &flg));
-  if (!flg && sim->skin <= 0.0) sim->skin = 0.2 * sim->model.h;
+  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->lists.skin > 0 ? sim->lists.skin : 0.2 * sim->model.h, &sim->lists.skin, &flg));
+  if (!flg && sim->lists.skin <= 0.0) sim->lists.skin = 0.2 * sim->model.h;
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
   PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
@@ -238,7 +238,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(sim->model.dim >= 1 && sim->model.dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->model.dim);
   PetscCheck(sim->model.h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->model.h);
   PetscCheck(sim->model.mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->model.mass);
-  PetscCheck(sim->skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->skin);
+  PetscCheck(sim->lists.skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->lists.skin);
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   PetscCheck(sim->model.transport_params->eta >= 0.0 && sim->model.transport_params->eta_v >= 0.0 && sim->model.transport_params->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
@@ -531,10 +531,10 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   sim->model.rcut = sim->model.has_fluid ? sim->model.h : 0.0;
   if (sim->model.has_atoms) sim->model.rcut = PetscMax(sim->model.rcut, sim->model.potential->range);
   sim->model.rcut  = PetscMax(sim->model.rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
-  sim->rlist       = sim->model.rcut + sim->skin;
+  sim->lists.rlist = sim->model.rcut + sim->lists.skin;
   sim->model.rwide = 0.0; /* the terms' own ranges: a list of their own where wider, and ghosts as far */
   for (PetscInt t = 0; t < sim->model.nterms; t++) sim->model.rwide = PetscMax(sim->model.rwide, sim->model.terms[t]->range);
-  sim->rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->skin;
+  sim->lists.rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->lists.skin;
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
   if (sim->perturb != 0.0) {
@@ -607,7 +607,7 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   }
   if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->model.rules, sim->model.type_present, viewer));
   if (sim->setupcalled) PetscCall(SpamTypesView(sim, viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->model.rcut, (double)sim->skin, sim->proc_grid[0], sim->model.dim > 1 ? sim->proc_grid[1] : 1,
+  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->model.rcut, (double)sim->lists.skin, sim->proc_grid[0], sim->model.dim > 1 ? sim->proc_grid[1] : 1,
                                    sim->model.dim > 2 ? sim->proc_grid[2] : 1));
   if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
   if (sim->twin) PetscCall(PetscViewerASCIIPrintf(viewer, "twin run: %s\n", sim->twin_type));
@@ -656,8 +656,8 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamPotentialDestroy(&sim->model.potential));
   PetscCall(SpamTypesDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->halo));
-  PetscCall(SpamNeighborsDestroy(&sim->nbr));
-  PetscCall(SpamNeighborsDestroy(&sim->nbr_wide));
+  PetscCall(SpamNeighborsDestroy(&sim->lists.nbr));
+  PetscCall(SpamNeighborsDestroy(&sim->lists.wide));
   PetscCall(SpamPairTableDestroy(&sim->stage.pairs));
   PetscCall(PetscFree(sim->stage.rec));
   PetscCall(PetscFree(sim->stage.aux));

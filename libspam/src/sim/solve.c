@@ -21,14 +21,14 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   if (!fixed && sim->vmax2 > 0.0) {
     /* adaptive steps no longer than the skin allows at the present speeds: a longer proposal of the
        controller would be found stale and redone, at half the size, step after step */
-    dt0 = PetscMin(dt0, 0.4 * sim->skin / PetscSqrtReal(sim->vmax2));
+    dt0 = PetscMin(dt0, 0.4 * sim->lists.skin / PetscSqrtReal(sim->vmax2));
     PetscCall(TSSetTimeStep(sim->ts, dt0));
   }
   for (PetscInt attempt = 0; redo; attempt++) {
     /* a second overrun right after a rebuild means the step itself is longer than the skin allows:
        an adaptive scheme retries with half the step; with a fixed step the skin grows (the step is the
        user's), and only once it is as large as the subdomains allow does the run stop as unstable */
-    PetscCheck(fixed || attempt < 10, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin", (double)sim->skin, (double)dt0);
+    PetscCheck(fixed || attempt < 10, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "A particle moves more than half the Verlet skin -spam_skin %g within one step of %g: increase -spam_skin", (double)sim->lists.skin, (double)dt0);
     if (fixed && attempt >= 2) {
       PetscBool grown;
       PetscCall(SpamSkinGrow(sim, step0 + 1, &grown));
@@ -43,7 +43,7 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
           PetscCall(VecRestoreArrayRead(sim->X, &u));
         }
         PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin %g (-spam_skin %g, grown to the most the subdomains allow) in one step of %g; the run stops here\n", step0 + 1,
-                              (double)sim->skin, (double)sim->skin_start, (double)dt0));
+                              (double)sim->lists.skin, (double)sim->lists.skin_start, (double)dt0));
         break;
       }
     }

@@ -4,6 +4,7 @@
 #define SPAM_MODELIMPL_H
 
 #include <spam.h>
+#include <spam/impl/pairsimpl.h>
 
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
@@ -22,6 +23,9 @@ PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSkinGrow(SpamSim, PetscInt, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
+#define SPAM_SKIN_NREC 24
+PETSC_INTERN void           SpamSkinSave(const SpamLists *, PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamSkinLoad(SpamSim, const PetscReal[], PetscBool);
 PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
 PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);

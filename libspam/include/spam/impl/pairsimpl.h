@@ -14,6 +14,19 @@ typedef struct {
   PetscReal *xref; /* owned state positions at build */
 } SpamNeighbors;
 
+/* The Verlet lists of a run and their skin: the lists of the bulk range (rlist = rcut + skin) and, where a term
+   reaches further, those of its range; the ghosts reach rhalo (the widest range + skin). The skin adapts only where
+   a fixed step would otherwise stop: grown after a jump past half of it right after a rebuild (up to skin_bound,
+   what the subdomains allow), shrunk back towards skin_start once it is wasteful. */
+typedef struct _n_SpamLists {
+  SpamNeighbors nbr, wide;
+  PetscReal     skin, rlist, rhalo;
+  PetscReal     skin_start, skin_bound, skin_max, skin_jump;
+  PetscInt      skin_changes, skin_quiet, skin_nhist;
+  PetscInt      skin_hist_step[8];
+  PetscReal     skin_hist[8];
+} SpamLists;
+
 /* The pairs within interaction range at the current stage, with their geometry. */
 typedef struct {
   PetscInt   npairs, nsym, cap; /* the first nsym pairs are owned-owned */

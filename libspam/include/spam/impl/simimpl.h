@@ -55,14 +55,7 @@ struct _p_SpamSim {
   /* physics, read-only after set-up; one evaluation's working state */
   SpamModel model;
   SpamStage stage;
-  PetscInt  private_every, private_bins; /* section 10's private rho and kT: the monitor's interval, profile bins */
-  PetscReal skin, rlist, rhalo;          /* the bulk lists' range (rcut + skin) and the ghosts' (the widest term's + skin) */
-  /* the skin adapts only where a fixed step would otherwise stop: grown after a jump past half of it right after
-     a rebuild (up to skin_bound, what the subdomains allow), shrunk back towards skin_start once it is wasteful */
-  PetscReal skin_start, skin_bound, skin_max, skin_jump;
-  PetscInt  skin_changes, skin_quiet, skin_nhist;
-  PetscInt  skin_hist_step[8];
-  PetscReal skin_hist[8];
+  PetscInt  private_every, private_bins;             /* section 10's private rho and kT: the monitor's interval, profile bins */
   PetscInt  nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
   char      global_names[SPAM_MAX_GLOBAL][32];
   PetscReal gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
@@ -90,12 +83,12 @@ struct _p_SpamSim {
   PetscInt   ncell_global[SPAM_MAX_DIM];
 
   /* work: owned particles first, then ghosts */
-  PetscInt      nown, nalloc;
-  PetscReal    *offset;
-  PetscReal    *density; /* owned densities handed out by SpamSimGetDensity */
-  PetscInt      density_cap;
-  SpamHalo      halo;
-  SpamNeighbors nbr, nbr_wide; /* the bulk range's lists; the widest term's (SpamTerm.range), when wider */
+  PetscInt   nown, nalloc;
+  PetscReal *offset;
+  PetscReal *density; /* owned densities handed out by SpamSimGetDensity */
+  PetscInt   density_cap;
+  SpamHalo   halo;
+  SpamLists  lists; /* the Verlet lists and their skin (pairs/, the skin adapted by model/rebuild.c) */
   struct {
     PetscInt   cap;
     PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
