@@ -624,6 +624,119 @@ def test_readme_scene_table_is_the_recorded_figures():
     assert run.returncode == 0, run.stderr
 
 
+# (k) the README's Layout block is the tree: every module and top-level directory, every term and monitor file,
+# every private header, each where it belongs; the modules in the layer order of tests/c/check_layering.py
+
+def _tracked_files(root):
+    """The repository's tracked files (git ls-files), relative paths; outside a git work tree, the files on disk
+    but for the build trees and caches .gitignore names."""
+    import fnmatch
+    import os
+    import subprocess
+    try:
+        run = subprocess.run(["git", "-C", str(root), "ls-files", "-z"], capture_output=True, timeout=60)
+        if run.returncode == 0 and run.stdout:
+            return [f for f in run.stdout.decode().split("\0") if f]
+    except OSError:
+        pass
+    ignore = [".git"] + [ln.strip().strip("/") for ln in (root / ".gitignore").read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    files = []
+    for top, dirs, names in os.walk(root):
+        dirs[:] = [d for d in dirs if not any(fnmatch.fnmatch(d, pat) for pat in ignore)]
+        files += [os.path.relpath(os.path.join(top, n), root) for n in names if not any(fnmatch.fnmatch(n, pat) for pat in ignore)]
+    return files
+
+
+def _layout_entries(readme):
+    """The fenced block after '## Layout' as entries (paths, text): the names of the path column (the text before
+    the first run of two blanks), a bare 'eos/' after 'libspam/src/kernel/' taken as libspam/src/eos/, and the
+    entry's whole text, its continuation lines (those that start with a blank) included."""
+    import re
+    lines = readme.splitlines()
+    assert "## Layout" in lines, "README.md has no '## Layout' section"
+    k = lines.index("## Layout") + 1
+    while k < len(lines) and not lines[k].startswith("```"):
+        k += 1
+    assert k < len(lines), "README.md's Layout section has no fenced block"
+    entries = []
+    for line in lines[k + 1:]:
+        if line.startswith("```"):
+            break
+        if not line.strip():
+            continue
+        if line[0].isspace():
+            assert entries, f"README.md's Layout block starts with a continuation line: {line!r}"
+            entries[-1][1].append(line)
+            continue
+        tokens = re.split(r"\s{2,}", line.strip(), maxsplit=1)[0].split()
+        base = tokens[0].rstrip("/").rpartition("/")[0]
+        paths = [tokens[0]] + [t if "/" in t.rstrip("/") or not base else f"{base}/{t}" for t in tokens[1:]]
+        entries.append((paths, [line]))
+    assert entries, "README.md's Layout block is empty"
+    return [(paths, "\n".join(text)) for paths, text in entries]
+
+
+def test_readme_layout_is_the_tree():
+    import ast
+    import re
+    from pathlib import PurePosixPath
+    from conftest import SOURCE_DIR
+
+    entries = _layout_entries((SOURCE_DIR / "README.md").read_text())
+    named = {p.rstrip("/") for paths, _ in entries for p in paths}
+    files = _tracked_files(SOURCE_DIR)
+    dirs = {str(parent) for f in files for parent in PurePosixPath(f).parents if str(parent) != "."}
+    missing = []
+
+    def entry_of(d):
+        return "\n".join(text for paths, text in entries if d in {p.rstrip("/") for p in paths})
+
+    def word(name, text):
+        return re.search(r"(?<![\w])" + re.escape(name) + r"(?![\w])", text)
+
+    # what the block names exists
+    for p in sorted(named):
+        if not (SOURCE_DIR / p).exists():
+            missing.append(f"{p}: named in the Layout block, not in the tree")
+    # every directory of libspam/src and of libspam/include/spam/impl, every tracked top-level directory
+    for d in sorted(dirs):
+        if (d.startswith("libspam/src/") or d == "libspam/include/spam/impl" or d.startswith("libspam/include/spam/impl/")) and d not in named:
+            missing.append(f"{d}/: a directory the Layout block does not name")
+    for top in sorted({f.split("/")[0] for f in files if "/" in f}):
+        if not any(p == top or p.startswith(top + "/") for p in named):
+            missing.append(f"{top}/: a top-level directory the Layout block does not name")
+    # every term and monitor by its stem (not the registry and the list, term.c and monitor.c), in its entry
+    for d, skip in (("libspam/src/terms", "term"), ("libspam/src/monitor", "monitor")):
+        text = entry_of(d)
+        for f in sorted(f for f in files if PurePosixPath(f).parent == PurePosixPath(d) and f.endswith(".c")):
+            stem = PurePosixPath(f).stem
+            if stem != skip and not word(stem, text):
+                missing.append(f"{f}: '{stem}' is not named in the Layout line(s) of {d}/")
+    # every private header: those of libspam/include/spam/impl in its entry, those of libspam/src in their module's
+    impl = entry_of("libspam/include/spam/impl")
+    for f in sorted(f for f in files if f.startswith("libspam/include/spam/impl/") and f.endswith(".h")):
+        if not word(PurePosixPath(f).stem, impl):
+            missing.append(f"{f}: '{PurePosixPath(f).stem}' is not named in the Layout line(s) of libspam/include/spam/impl/")
+    for f in sorted(f for f in files if f.startswith("libspam/src/") and f.endswith(".h")):
+        d = str(PurePosixPath(f).parent)
+        if not word(PurePosixPath(f).name, entry_of(d)):
+            missing.append(f"{f}: '{PurePosixPath(f).name}' is not named in the Layout line(s) of {d}/")
+    # "The modules above are listed from the bottom layer up": check_layering.py's order
+    m = re.search(r"^order = (\[[^\]]*\])", (SOURCE_DIR / "tests" / "c" / "check_layering.py").read_text(), re.M)
+    assert m, "tests/c/check_layering.py has no 'order = [...]' list of the modules"
+    order = ast.literal_eval(m.group(1))
+    listed = []
+    for paths, _ in entries:
+        for p in paths:
+            mod = p.rstrip("/")
+            if mod.startswith("libspam/src/") and mod.count("/") == 2 and mod[len("libspam/src/"):] not in listed:
+                listed.append(mod[len("libspam/src/"):])
+    if [x for x in listed if x in order] != [x for x in order if x in listed]:
+        missing.append(f"the modules of the Layout block are in the order {', '.join(listed)}; "
+                       f"tests/c/check_layering.py's layers, lowest first, are {', '.join(order)}")
+    assert not missing, "README.md's Layout block (## Layout) does not match the tree:\n  " + "\n  ".join(missing)
+
+
 # (l) a callback that stops the run on one rank stops it on every rank (no rank waits forever)
 
 def test_callback_stop_on_one_rank(tmp_path, periodic36):
