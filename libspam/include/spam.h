@@ -65,6 +65,8 @@ PETSC_EXTERN PetscErrorCode SpamSimGetGlobalSize(SpamSim, PetscInt *);
 PETSC_EXTERN PetscErrorCode SpamSimGetTime(SpamSim, PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamSimGetStepNumber(SpamSim, PetscInt *);
 PETSC_EXTERN PetscErrorCode SpamSimGetEnergies(SpamSim, SpamEnergies *);
+PETSC_EXTERN PetscErrorCode SpamSimGetBox(SpamSim, PetscReal[], PetscReal[]);
+PETSC_EXTERN PetscErrorCode SpamSimGetGridFields(SpamSim, const PetscInt[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamSimGetCost(SpamSim, PetscReal *, PetscInt64 *, PetscInt64 *);
 
 /* Borrowed views of the owned particles (valid until the next step or rebuild).

@@ -288,6 +288,23 @@ set_tests_properties(term_wide_n1 PROPERTIES FIXTURES_SETUP term_wide)
 spam_add_test(term_wide_n2 2 test_term_wide ${WIDE} -compare ${CMAKE_CURRENT_BINARY_DIR}/term_wide.state -rtol 1e-10)
 set_tests_properties(term_wide_n2 PROPERTIES FIXTURES_REQUIRED term_wide)
 
+# Smoothed fields on grid nodes (SpamSimGetGridFields: an observer whose destinations are not particles): the density
+# and momentum density of a jittered, moving periodic gas on a 96 x 96 grid integrate to the particles' mass and
+# momentum to 1e-6 (the midpoint rule's error, measured 1.1e-7 and 2.6e-7, falls ~25 times per halving of the grid
+# spacing: 4e-5, 7e-7, 1e-7, 2.5e-9 from 24^2 to 192^2); 2 ranks give the serial grid to rounding; a channel between
+# walls (not periodic in y) on 2 ranks too
+spam_c_test(test_grid)
+set(GRID ${P36} -spam_lattice_n 12,12 -spam_kinetic_energy 20 -spam_lattice_jitter 0.2 -steps 50 -n 96,96)
+spam_add_test(grid_fields_n1 1 test_grid ${GRID} -write ${CMAKE_CURRENT_BINARY_DIR}/grid_fields.txt)
+set_tests_properties(grid_fields_n1 PROPERTIES FIXTURES_SETUP grid_fields)
+spam_add_test(grid_fields_n2 2 test_grid ${GRID} -compare ${CMAKE_CURRENT_BINARY_DIR}/grid_fields.txt)
+set_tests_properties(grid_fields_n2 PROPERTIES FIXTURES_REQUIRED grid_fields)
+set(GRIDCH -options_file ${SPAM_SCENES}/couette.opts -steps 20 -n 24,20 -periodic_box 0)
+spam_add_test(grid_fields_channel_n1 1 test_grid ${GRIDCH} -write ${CMAKE_CURRENT_BINARY_DIR}/grid_channel.txt)
+set_tests_properties(grid_fields_channel_n1 PROPERTIES FIXTURES_SETUP grid_channel)
+spam_add_test(grid_fields_channel_n2 2 test_grid ${GRIDCH} -compare ${CMAKE_CURRENT_BINARY_DIR}/grid_channel.txt)
+set_tests_properties(grid_fields_channel_n2 PROPERTIES FIXTURES_REQUIRED grid_channel)
+
 # Behaviour kept across refactorings: 100-step states recorded on an earlier commit (tests/c/regression/,
 # record.sh regenerates them), matched to 1e-13 relative on 1 rank and to rounding on 2 and 4.
 spam_c_test(test_regression)

@@ -223,6 +223,68 @@ PetscErrorCode SpamSimGetEnergies(SpamSim sim, SpamEnergies *en)
 }
 
 /*@C
+  SpamSimGetBox - Gets the box the particles live in
+
+  Not Collective
+
+  Input Parameter:
+. sim - the simulation (set up)
+
+  Output Parameters:
++ lo - its lower corner, one value per dimension
+- hi - its upper corner
+
+  Level: beginner
+
+.seealso: SpamSimGetDimension(), SpamSimGetGridFields()
+@*/
+PetscErrorCode SpamSimGetBox(SpamSim sim, PetscReal lo[], PetscReal hi[])
+{
+  PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "box"));
+  for (PetscInt d = 0; d < sim->model.dim; d++) {
+    lo[d] = sim->box_lo[d];
+    hi[d] = sim->box_hi[d];
+  }
+  PetscFunctionReturn(0);
+}
+
+/*@C
+  SpamSimGetGridFields - Computes smoothed fields of the present state on the nodes of a grid over the box
+
+  Collective
+
+  Input Parameters:
++ sim - the simulation
+- n - the cells of the grid in each direction (one per dimension); its nodes are the cells' centres
+
+  Output Parameters:
++ rho - the density rho(X) = sum_j m_j w(|X - x_j|) at each node, x fastest (n[0] n[1] ... values), on every rank
+- mom - the momentum density sum_j m_j v_j w(|X - x_j|), dim values a node, or NULL
+
+  Notes:
+  Each rank sweeps the nodes of its subdomain over its particles and their ghosts; the fields do not depend on
+  the number of ranks beyond rounding.
+
+  Level: intermediate
+
+.seealso: SpamSimGetDensity(), SpamSimGetEnergies()
+@*/
+PetscErrorCode SpamSimGetGridFields(SpamSim sim, const PetscInt n[], PetscReal rho[], PetscReal mom[])
+{
+  const PetscReal *u;
+
+  PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "grid fields"));
+  for (PetscInt d = 0; d < sim->model.dim; d++)
+    PetscCheck(n[d] >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "SpamSimGetGridFields: the grid needs at least one cell in each direction, got %" PetscInt_FMT " in direction %" PetscInt_FMT, n[d], d);
+  PetscCall(VecGetArrayRead(sim->X, &u));
+  PetscCall(SpamPipelineObserveGrid(sim, u, n, rho, mom));
+  PetscCall(VecRestoreArrayRead(sim->X, &u));
+  PetscFunctionReturn(0);
+}
+
+/*@C
   SpamSimGetCost - Gets what the run has cost so far
 
   Collective

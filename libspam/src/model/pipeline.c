@@ -257,6 +257,50 @@ PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], Petsc
   PetscFunctionReturn(0);
 }
 
+/* Smoothed fields on the nodes of a grid of n[0] x n[1] (x n[2]) cells over the box (the nodes at the cells'
+   centres, x fastest): the density rho(X) = sum_j m_j w(|X - x_j|) and the momentum density (mom may be NULL;
+   dim values a node), at the state u, on every rank. A stage with non-particle destinations: each rank sweeps the
+   nodes in its subdomain over the observers' records and their ghosts, and the sums are gathered. Collective. */
+PetscErrorCode SpamPipelineObserveGrid(SpamSim sim, const PetscReal u[], const PetscInt n[], PetscReal rho[], PetscReal mom[])
+{
+  const PetscInt dim = sim->model.dim;
+  PetscInt       N = 1, nmine = 0, *mine;
+  PetscReal     *pts, *r, *m;
+  MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt    rank;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  for (PetscInt d = 0; d < dim; d++) N *= n[d];
+  PetscCall(ObserveLoad(sim, u));
+  PetscCall(PetscMalloc4(N * dim + 1, &pts, N + 1, &mine, N + 1, &r, N * dim + 1, &m));
+  for (PetscInt g = 0; g < N; g++) { /* this rank's nodes: those in its subdomain */
+    PetscInt    c = g;
+    PetscReal   X[SPAM_MAX_DIM];
+    PetscMPIInt owner;
+    for (PetscInt d = 0; d < dim; d++) {
+      X[d] = sim->box_lo[d] + (c % n[d] + 0.5) * (sim->box_hi[d] - sim->box_lo[d]) / n[d];
+      c /= n[d];
+    }
+    PetscCall(SpamOwnerRank(sim, X, &owner));
+    if (owner != rank) continue;
+    for (PetscInt d = 0; d < dim; d++) pts[nmine * dim + d] = X[d];
+    mine[nmine++] = g;
+  }
+  PetscCall(SpamPairsSweepPoints(&sim->model, &sim->obs.stage, nmine, pts, r, m));
+  PetscCall(PetscArrayzero(rho, N));
+  if (mom) PetscCall(PetscArrayzero(mom, N * dim));
+  for (PetscInt k = 0; k < nmine; k++) {
+    rho[mine[k]] = r[k];
+    if (mom)
+      for (PetscInt d = 0; d < dim; d++) mom[mine[k] * dim + d] = m[k * dim + d];
+  }
+  PetscCall(MPIU_Allreduce(MPI_IN_PLACE, rho, N, MPIU_REAL, MPIU_SUM, comm));
+  if (mom) PetscCall(MPIU_Allreduce(MPI_IN_PLACE, mom, N * dim, MPIU_REAL, MPIU_SUM, comm));
+  PetscCall(PetscFree4(pts, mine, r, m));
+  PetscFunctionReturn(0);
+}
+
 /* The exchange observer's stage: arrays of its own, so that observing leaves what the RHS built (and its stage
    figures) as it was. */
 typedef struct {

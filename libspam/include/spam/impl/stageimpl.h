@@ -165,5 +165,7 @@ PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(const SpamModel *, const 
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage *, SpamPairVisit, void *);
+/* pairs/points.c: sweeps whose destinations are points (grid nodes) */
+PETSC_INTERN PetscErrorCode SpamPairsSweepPoints(const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[], PetscReal[]);
 
 #endif
