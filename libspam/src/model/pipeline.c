@@ -112,6 +112,32 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   PetscFunctionReturn(0);
 }
 
+/* The exact Jacobian-vector product of the pair passes for the K tangent vectors of lin (their owned records filled
+   by the caller) at the state whose RHS was just evaluated (the RHS's stage is current): the linearised passes in
+   the RHS's order, each refreshed on the ghosts, then the terms' per-particle linearisations, into
+   rate[(p K + k) nvar + c]. Collective (ghost refreshes). */
+PetscErrorCode SpamPipelineJVP(SpamSim sim, SpamLinearStage *lin, PetscReal rate[])
+{
+  const SpamModel *model = &sim->model;
+  const SpamStage *st    = &sim->stage;
+  const PetscInt   K = lin->K, nv = sim->nvar, ntot = sim->nown + sim->halo.nghost;
+
+  PetscFunctionBegin;
+  PetscCall(SpamHaloRefreshBlock(sim, K * nv, lin->tan));
+  if (model->has_fluid) {
+    PetscCall(SpamPassDensityJVP(model, st, lin));
+    PetscCall(SpamHaloRefreshBlock(sim, 3 * K, lin->dd));
+  } else PetscCall(PetscArrayzero(lin->dd, ntot * K * 3));
+  if (model->transport) {
+    PetscCall(SpamPassGradientsJVP(model, st, lin));
+    PetscCall(SpamHaloRefreshBlock(sim, K * model->nflux, lin->dflux));
+  }
+  PetscCall(SpamPassRatesJVP(model, st, lin, rate));
+  for (PetscInt t = 0; t < model->nterms; t++) PetscCall((*model->terms[t]->ops.jvp)(model->terms[t], sim, K, lin->tan, rate));
+  sim->pair_evals += K * st->pairs.npairs; /* its pair work, beside the RHS's */
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
 {
   SpamSim          sim = (SpamSim)ctx;

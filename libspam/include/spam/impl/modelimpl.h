@@ -18,6 +18,7 @@ PETSC_INTERN PetscErrorCode SpamPipelineObserveVirialShares(SpamSim, const Petsc
 PETSC_INTERN PetscErrorCode SpamPipelineObservePotentialShares(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveExchange(SpamSim, const PetscReal[], void **, SpamPairVisit, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveExchangeFree(void **);
+PETSC_INTERN PetscErrorCode SpamPipelineJVP(SpamSim, SpamLinearStage *, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveGrid(SpamSim, const PetscReal[], const PetscInt[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);

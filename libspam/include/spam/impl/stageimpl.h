@@ -139,6 +139,14 @@ struct _n_SpamStage {
   PetscReal            eos_invalid_rho, eos_invalid_e; /* ... and its state */
 };
 
+/* The linearised stage of the exact Jacobian-vector product for K tangent vectors (the Lyapunov module's, which
+   sizes it): owned particles and ghosts' K tangent records (2 dim + 1 each), K (d rho, d(P/rho^2), d kT), K
+   linearised sigma/rho^2 and Q/rho^2 (nflux), and the owned particles' K linearised gradients. */
+typedef struct {
+  PetscInt   K;
+  PetscReal *tan, *dd, *dgrad, *dflux;
+} SpamLinearStage;
+
 /* The behaviour class of a particle type (SPAM_TYPE_FLUID, _ATOM, _WALL; the built-in types are their own). */
 static inline PetscInt SpamModelTypeClass(const SpamModel *model, PetscInt t)
 {
@@ -165,6 +173,10 @@ PETSC_INTERN PetscErrorCode SpamPairsSweepVirialShares(const SpamModel *, const 
 PETSC_INTERN PetscErrorCode SpamPairsSweepPotentialShares(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsSweepPrivate(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal[], PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage *, SpamPairVisit, void *);
+/* pairs/linearised.c: the linearised passes of the exact JVP */
+PETSC_INTERN PetscErrorCode SpamPassDensityJVP(const SpamModel *, const SpamStage *, SpamLinearStage *);
+PETSC_INTERN PetscErrorCode SpamPassGradientsJVP(const SpamModel *, const SpamStage *, SpamLinearStage *);
+PETSC_INTERN PetscErrorCode SpamPassRatesJVP(const SpamModel *, const SpamStage *, const SpamLinearStage *, PetscReal[]);
 /* pairs/points.c: sweeps whose destinations are points (grid nodes) */
 PETSC_INTERN PetscErrorCode SpamPairsSweepPoints(const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[], PetscReal[]);
 
