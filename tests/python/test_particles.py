@@ -149,3 +149,26 @@ def test_continue_from_own_hdf5_frame(tmp_path, scene):
         np.testing.assert_allclose(got, want, rtol=0, atol=1e-10)
         if scene == "couette":
             assert sorted(set(b.types.tolist())) == [0, 2]
+
+
+def test_grid_fields_integrate_to_mass_and_momentum():
+    """Smoothed fields on grid nodes (sim.grid_fields): the density of a jittered, moving periodic gas integrates to
+    the particles' mass and the momentum density to their momentum (the midpoint rule on a 96 x 96 grid: 1e-7), and
+    a uniform square lattice gives a uniform density."""
+    opts = dict(options_file=str(PERIODIC36), spam_lattice_n="12,12", spam_kinetic_energy=20, spam_lattice_jitter=0.2)
+    with spam.Simulation(**opts) as sim:
+        sim.step(20)
+        g = sim.grid_fields((96, 96))
+        lo, hi = sim.box()
+        cell = np.prod((hi - lo) / 96)
+        en = sim.energies()
+        assert g["rho"].shape == (96, 96) and g["momentum"].shape == (96, 96, 2)
+        assert np.allclose(g["x"][[0, -1]], [lo[0] + 0.5 * (hi[0] - lo[0]) / 96, hi[0] - 0.5 * (hi[0] - lo[0]) / 96])
+        assert abs(g["rho"].sum() * cell - sim.nglobal) < 1e-6 * sim.nglobal
+        scale = np.sqrt(2 * en["kinetic"] * sim.nglobal)
+        assert np.all(np.abs(g["momentum"].sum(axis=(0, 1)) * cell - en["momentum"][:2]) < 1e-6 * scale)
+        with pytest.raises(spam.Error, match="grid_fields: n takes 2 cell counts"):
+            sim.grid_fields((4, 4, 4))
+    with spam.Simulation(options_file=str(PERIODIC36), spam_lattice_n="12,12", spam_h=2.5) as sim:
+        rho = sim.grid_fields((12, 12))["rho"]  # nodes at the lattice cells' centres: all alike by symmetry
+        assert np.ptp(rho) < 1e-12 * rho.mean()

@@ -796,6 +796,34 @@ class Simulation:
         return {"kinetic": en.kinetic, "internal": en.internal, "potential": en.potential, "total": en.total,
                 "momentum": np.array([en.momentum[0], en.momentum[1], en.momentum[2]])}
 
+    def box(self):
+        """(lo, hi): the corners of the box, arrays of dim values."""
+        self.setup()
+        d = self.dim
+        lo, hi = ffi.new("PetscReal[]", 3), ffi.new("PetscReal[]", 3)
+        _call(lib.SpamSimGetBox, self._h, lo, hi)
+        return np.array([lo[k] for k in range(d)]), np.array([hi[k] for k in range(d)])
+
+    def grid_fields(self, n):
+        """Smoothed fields of the present state on the nodes of a grid of n = (nx, ny[, nz]) cells over the box, the
+        nodes at the cells' centres (collective; every rank gets the whole grid): a dict with "rho", the density
+        sum_j m_j w(|X - x_j|), shaped (ny, nx) (in 3D (nz, ny, nx): index [iy, ix]), "momentum", the momentum
+        density, shaped (ny, nx, dim), and "x", "y" (and "z"), the nodes' coordinates along each direction."""
+        self.setup()
+        d = self.dim
+        n = [int(k) for k in (n if np.ndim(n) else [n] * d)]
+        if len(n) != d or min(n) < 1:
+            raise Error(f"grid_fields: n takes {d} cell counts >= 1 (one per dimension), got {n}")
+        N = int(np.prod(n))
+        cn = ffi.new("PetscInt[]", n)
+        rho, mom = np.zeros(N), np.zeros(N * d)
+        _call(lib.SpamSimGetGridFields, self._h, cn, ffi.cast("PetscReal *", ffi.from_buffer(rho)), ffi.cast("PetscReal *", ffi.from_buffer(mom)))
+        lo, hi = self.box()
+        out = {"rho": rho.reshape(n[::-1]), "momentum": mom.reshape(n[::-1] + [d])}
+        for k, name in enumerate("xyz"[:d]):
+            out[name] = lo[k] + (np.arange(n[k]) + 0.5) * (hi[k] - lo[k]) / n[k]
+        return out
+
     def cost(self):
         """wall_seconds (stepping), rhs_evaluations, pair_evaluations (over all ranks). Collective."""
         w, r, p = ffi.new("PetscReal *"), ffi.new("PetscInt64 *"), ffi.new("PetscInt64 *")
