@@ -89,12 +89,10 @@ static PetscErrorCode WideDensity(SpamTerm term, const SpamModel *model, SpamSta
 }
 
 /* the second pass at 2h, after the pair rates: the force, reading delta of owned particles and ghosts */
-static PetscErrorCode WideParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+static PetscErrorCode WideParticle(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal F[])
 {
-  const WideTest      *wt    = (const WideTest *)term->data;
-  const SpamModel     *model = &sim->model;
-  const SpamStage     *st    = &sim->stage;
-  const SpamNeighbors *nb    = st->nbr_wide;
+  const WideTest      *wt  = (const WideTest *)term->data;
+  const SpamNeighbors *nb  = st->nbr_wide;
   const PetscInt       dim = model->dim, nvar = 2 * dim + 1, nx = model->nxaux, bs = st->nstate;
   const PetscReal     *x = st->rec, *dl = st->xaux;
 

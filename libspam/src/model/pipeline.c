@@ -36,6 +36,14 @@ static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
   return maxd2;
 }
 
+/* The sum over the ranks a term's per-particle part may ask of the sequencer (SpamStage.sum). */
+static PetscErrorCode StageSum(void *ctx, const PetscReal loc[], PetscReal glob[], PetscInt n)
+{
+  PetscFunctionBegin;
+  PetscCall(MPIU_Allreduce(loc, glob, n, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)ctx)));
+  PetscFunctionReturn(0);
+}
+
 /* A stage's views of the particles: counts, state stride, lists, types and groups (owned, then ghosts). */
 static void StageViews(SpamSim sim, SpamStage *st)
 {
@@ -44,6 +52,9 @@ static void StageViews(SpamSim sim, SpamStage *st)
   st->nstate   = sim->nstate;
   st->nbr      = &sim->lists.nbr;
   st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->lists.wide : NULL;
+  st->gslot    = sim->gslot;
+  st->sum      = StageSum;
+  st->sumctx   = sim;
   if (st != &sim->stage) {
     st->ptype  = sim->stage.ptype;
     st->pgroup = sim->stage.pgroup;
@@ -99,7 +110,7 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   sim->pair_evals += sim->stage.pairs.npairs;
   PetscCall(SpamPassRates(&sim->model, &sim->stage, f));
   for (PetscInt t = 0; t < sim->model.nterms; t++)
-    if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], sim, f));
+    if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], &sim->model, &sim->stage, f));
   /* slots past the ledger (integrator history, module slots) are their owners' */
   for (PetscInt p = 0; p < sim->nown; p++)
     for (PetscInt k = sim->nvar + sim->model.nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
@@ -133,7 +144,7 @@ PetscErrorCode SpamPipelineJVP(SpamSim sim, SpamLinearStage *lin, PetscReal rate
     PetscCall(SpamHaloRefreshBlock(sim, K * model->nflux, lin->dflux));
   }
   PetscCall(SpamPassRatesJVP(model, st, lin, rate));
-  for (PetscInt t = 0; t < model->nterms; t++) PetscCall((*model->terms[t]->ops.jvp)(model->terms[t], sim, K, lin->tan, rate));
+  for (PetscInt t = 0; t < model->nterms; t++) PetscCall((*model->terms[t]->ops.jvp)(model->terms[t], model, st, K, lin->tan, rate));
   sim->pair_evals += K * st->pairs.npairs; /* its pair work, beside the RHS's */
   PetscFunctionReturn(0);
 }

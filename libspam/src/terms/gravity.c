@@ -30,14 +30,14 @@ static PetscErrorCode GravitySetUp(SpamTerm term, SpamSim sim, PetscBool *active
 }
 
 /* after the walls booked the pair forces: walls move as prescribed and feel no gravity */
-static PetscErrorCode GravityParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+static PetscErrorCode GravityParticle(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal F[])
 {
-  const PetscInt dim = sim->model.dim, bs = sim->nstate;
+  const PetscInt dim = model->dim, bs = st->nstate;
 
   PetscFunctionBegin;
   (void)term;
-  for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->stage.ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, ((const SpamGravityParams *)term->data)->g, &F[i * bs + SPAM_V(dim)]);
+  for (PetscInt i = 0; i < st->nown; i++)
+    if (SpamModelTypeClass(model, st->ptype[i]) != SPAM_TYPE_WALL) SpamIactBodyAcceleration(dim, ((const SpamGravityParams *)term->data)->g, &F[i * bs + SPAM_V(dim)]);
   PetscFunctionReturn(0);
 }
 

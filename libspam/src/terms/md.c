@@ -11,27 +11,27 @@ static PetscErrorCode MDSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 }
 
 /* atoms carry no internal energy */
-static PetscErrorCode MDParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+static PetscErrorCode MDParticle(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal F[])
 {
-  const PetscInt dim = sim->model.dim, bs = sim->nstate;
+  const PetscInt dim = model->dim, bs = st->nstate;
 
   PetscFunctionBegin;
   (void)term;
-  for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
+  for (PetscInt i = 0; i < st->nown; i++)
+    if (SpamModelTypeClass(model, st->ptype[i]) == SPAM_TYPE_ATOM) F[i * bs + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }
 
 /* Linearised: the md pairs' part is the linearised rates pass (SpamIactPairForceJVP); an atom's e has no rate. */
-static PetscErrorCode MDJVP(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
+static PetscErrorCode MDJVP(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscInt K, const PetscReal dtan[], PetscReal drate[])
 {
-  const PetscInt dim = sim->model.dim, nv = sim->nvar;
+  const PetscInt dim = model->dim, nv = (2 * model->dim + 1);
 
   PetscFunctionBegin;
   (void)term;
   (void)dtan;
-  for (PetscInt i = 0; i < sim->nown; i++)
-    if (SpamTypeClass(sim, sim->stage.ptype[i]) == SPAM_TYPE_ATOM)
+  for (PetscInt i = 0; i < st->nown; i++)
+    if (SpamModelTypeClass(model, st->ptype[i]) == SPAM_TYPE_ATOM)
       for (PetscInt k = 0; k < K; k++) drate[(i * K + k) * nv + SPAM_E(dim)] = 0.0;
   PetscFunctionReturn(0);
 }

@@ -124,11 +124,12 @@ PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscIn
 
 /* The ops.jvp of a term whose linearisation lies wholly in the linearised pair passes, or that has none (a
    uniform body force): nothing per particle. */
-PetscErrorCode SpamTermJVPInPairs(SpamTerm term, SpamSim sim, PetscInt K, const PetscReal dtan[], PetscReal drate[])
+PetscErrorCode SpamTermJVPInPairs(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscInt K, const PetscReal dtan[], PetscReal drate[])
 {
   PetscFunctionBegin;
   (void)term;
-  (void)sim;
+  (void)model;
+  (void)st;
   (void)K;
   (void)dtan;
   (void)drate;

@@ -108,15 +108,15 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
 }
 
 /* The reservoir of particle i, or -1 if it is not thermostatted, and its weight s in it (1 off the ramps) */
-static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i, PetscReal *s)
+static inline PetscInt Selected(const Thermostat *th, const SpamModel *model, const SpamStage *st, PetscInt i, PetscReal *s)
 {
-  PetscInt t = sim->stage.ptype[i];
+  PetscInt t = st->ptype[i];
 
   *s = 1.0;
-  if (t < 0 || t >= sim->model.rules.ntypes) return -1;
-  if (th->types_given ? !th->type_on[t] : !(SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) return -1;
+  if (t < 0 || t >= model->rules.ntypes) return -1;
+  if (th->types_given ? !th->type_on[t] : !(SpamModelTypeClass(model, t) == SPAM_TYPE_FLUID || SpamModelTypeClass(model, t) == SPAM_TYPE_ATOM)) return -1;
   if (th->has_region) {
-    PetscReal y = sim->stage.rec[i * sim->nvar + 1];
+    PetscReal y = st->rec[i * (2 * model->dim + 1) + 1];
     for (PetscInt r = 0; r < th->nreg; r++)
       if (y >= th->region[2 * r] && y < th->region[2 * r + 1]) {
         PetscReal u = th->ramp > 0.0 ? PetscMin(y - th->region[2 * r], th->region[2 * r + 1] - y) / th->ramp : 1.0;
@@ -128,40 +128,39 @@ static inline PetscInt Selected(const Thermostat *th, SpamSim sim, PetscInt i, P
   return 0;
 }
 
-static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F[])
+static PetscErrorCode ThermostatParticle(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal F[])
 {
   Thermostat *th  = (Thermostat *)term->data;
-  PetscInt    dim = sim->model.dim, bs = sim->nstate, nvar = sim->nvar, nreg = th->nreg, nm = SPAM_THERMOSTAT_MAX_REGIONS;
+  PetscInt    dim = model->dim, bs = st->nstate, nvar = (2 * model->dim + 1), nreg = th->nreg, nm = SPAM_THERMOSTAT_MAX_REGIONS;
   PetscReal   loc[3 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, glob[3 * SPAM_THERMOSTAT_MAX_REGIONS];
-  MPI_Comm    comm                                 = PetscObjectComm((PetscObject)sim);
 
   PetscFunctionBegin;
   for (PetscInt r = 0; r < nreg; r++)
     for (PetscInt d = 0; d < 4; d++) th->vbar[r][d] = 0.0;
   if (th->frame) { /* each region's mean velocity first: the friction acts on the velocities relative to it */
     PetscReal mom[5 * SPAM_THERMOSTAT_MAX_REGIONS] = {0.0}, gmom[5 * SPAM_THERMOSTAT_MAX_REGIONS];
-    for (PetscInt i = 0; i < sim->nown; i++) {
-      const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)];
+    for (PetscInt i = 0; i < st->nown; i++) {
+      const PetscReal *v = &st->rec[i * nvar + SPAM_V(dim)];
       PetscReal        m, s;
-      PetscInt         r = Selected(th, sim, i, &s);
+      PetscInt         r = Selected(th, model, st, i, &s);
       if (r < 0) continue;
-      m = s * sim->model.type_mass[sim->stage.ptype[i]];
+      m = s * model->type_mass[st->ptype[i]];
       for (PetscInt d = 0; d < dim; d++) mom[5 * r + d] += m * v[d];
       mom[5 * r + 3] += m;
       mom[5 * r + 4] += s * m; /* sum s^2 m: the weighted mean's own degrees of freedom */
     }
-    PetscCall(MPIU_Allreduce(mom, gmom, 5 * nreg, MPIU_REAL, MPIU_SUM, comm));
+    PetscCall((*st->sum)(st->sumctx, mom, gmom, 5 * nreg)); /* the sequencer sums over the ranks */
     for (PetscInt r = 0; r < nreg; r++) {
       for (PetscInt d = 0; d < dim && gmom[5 * r + 3] > 0.0; d++) th->vbar[r][d] = gmom[5 * r + d] / gmom[5 * r + 3];
       th->vbar[r][3] = gmom[5 * r + 3] > 0.0 ? gmom[5 * r + 4] / gmom[5 * r + 3] : 0.0;
     }
   }
-  for (PetscInt i = 0; i < sim->nown; i++) {
-    const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
+  for (PetscInt i = 0; i < st->nown; i++) {
+    const PetscReal *v = &st->rec[i * nvar + SPAM_V(dim)], *a = &F[i * bs + SPAM_V(dim)];
     PetscReal        m, s;
-    PetscInt         r = Selected(th, sim, i, &s);
+    PetscInt         r = Selected(th, model, st, i, &s);
     if (r < 0) continue;
-    m = s * sim->model.type_mass[sim->stage.ptype[i]];
+    m = s * model->type_mass[st->ptype[i]];
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal c = v[d] - th->vbar[r][d];
       loc[r] += m * c * c;
@@ -169,20 +168,20 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, SpamSim sim, PetscReal F
     }
     loc[2 * nm + r] += s;
   }
-  PetscCall(MPIU_Allreduce(loc, glob, 3 * nm, MPIU_REAL, MPIU_SUM, comm));
+  PetscCall((*st->sum)(st->sumctx, loc, glob, 3 * nm)); /* the sequencer sums over the ranks */
   for (PetscInt r = 0; r < nreg; r++) {
     PetscReal zeta;
     th->mv2[r]   = glob[r];
     th->count[r] = glob[2 * nm + r] - th->vbar[r][3];
-    if (sim->stage.time >= th->until) zeta = 0.0;
+    if (st->time >= th->until) zeta = 0.0;
     else if (th->kind == 1) zeta = glob[r] > 0.0 ? glob[nm + r] / glob[r] : 0.0;
-    else zeta = sim->gslot[th->slot_zeta[r]];
+    else zeta = st->gslot[th->slot_zeta[r]];
     th->zeta[r] = zeta;
   }
-  for (PetscInt i = 0; i < sim->nown; i++) {
-    const PetscReal *v = &sim->stage.rec[i * nvar + SPAM_V(dim)];
+  for (PetscInt i = 0; i < st->nown; i++) {
+    const PetscReal *v = &st->rec[i * nvar + SPAM_V(dim)];
     PetscReal        s;
-    PetscInt         r = Selected(th, sim, i, &s);
+    PetscInt         r = Selected(th, model, st, i, &s);
     if (r < 0 || th->zeta[r] == 0.0) continue;
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] -= s * th->zeta[r] * (v[d] - th->vbar[r][d]);
   }

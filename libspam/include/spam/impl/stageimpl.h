@@ -128,15 +128,19 @@ struct _n_SpamModel {
 struct _n_SpamStage {
   PetscInt             nown, nghost, nstate; /* owned records, ghosts after them; the stride of the states it reads and the rates it writes */
   const SpamNeighbors *nbr;                  /* the Verlet lists its records are paired by */
-  const SpamNeighbors *nbr_wide;             /* ... and those of the widest term's range (NULL: no term reaches further) */
-  PetscReal           *rec, *aux, *xaux;     /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
-  PetscInt            *ptype, *pgroup;       /* owned then ghosts: type and group */
-  PetscReal           *flux, *grad;          /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
-  SpamPairTable        pairs;
-  PetscReal            time;                           /* of the RHS being evaluated */
-  PetscReal            c2max, rhomin;                  /* this rank's largest sound speed squared and smallest density at pass 1 */
-  PetscInt             eos_invalid, eos_invalid_index; /* states outside the EOS's range at pass 1, and the first one */
-  PetscReal            eos_invalid_rho, eos_invalid_e; /* ... and its state */
+  const SpamNeighbors *nbr_wide;
+  const PetscReal     *gslot;                                              /* the global state slots at the stage (every rank) */
+  PetscErrorCode (*sum)(void *, const PetscReal[], PetscReal[], PetscInt); /* the sequencer's sum over the ranks, for terms
+                                                                             whose per-particle part needs one */
+  void         *sumctx;                                                    /* ... and those of the widest term's range (NULL: no term reaches further) */
+  PetscReal    *rec, *aux, *xaux;                                          /* owned then ghosts: records (stride 2 dim + 1), fields of pass 1, registered fields */
+  PetscInt     *ptype, *pgroup;                                            /* owned then ghosts: type and group */
+  PetscReal    *flux, *grad;                                               /* owned+ghost sigma/rho^2 and Q/rho^2; owned velocity and temperature gradients */
+  SpamPairTable pairs;
+  PetscReal     time;                           /* of the RHS being evaluated */
+  PetscReal     c2max, rhomin;                  /* this rank's largest sound speed squared and smallest density at pass 1 */
+  PetscInt      eos_invalid, eos_invalid_index; /* states outside the EOS's range at pass 1, and the first one */
+  PetscReal     eos_invalid_rho, eos_invalid_e; /* ... and its state */
 };
 
 /* The linearised stage of the exact Jacobian-vector product for K tangent vectors (the Lyapunov module's, which

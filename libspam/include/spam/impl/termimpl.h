@@ -75,11 +75,11 @@ typedef struct {
 
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamTerm, SpamSim, PetscOptionItems *);
-  PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                     /* says whether the term acts in this run */
-  PetscErrorCode (*density)(SpamTerm, const SpamModel *, SpamStage *);         /* per-particle fields after pass 1, before the ghost refresh */
-  PetscErrorCode (*particle)(SpamTerm, SpamSim, PetscReal[]);                  /* per-particle rates, after the pairs */
-  PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                    /* rates of its global slots from sim->gslot, on every rank; collective */
-  PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's share of its energy */
+  PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                                 /* says whether the term acts in this run */
+  PetscErrorCode (*density)(SpamTerm, const SpamModel *, SpamStage *);                     /* per-particle fields after pass 1, before the ghost refresh */
+  PetscErrorCode (*particle)(SpamTerm, const SpamModel *, const SpamStage *, PetscReal[]); /* per-particle rates, after the pairs */
+  PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                                /* rates of its global slots from sim->gslot, on every rank; collective */
+  PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);             /* this rank's share of its energy */
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
   /* up to SPAM_MAX_STEP_ESTIMATES named limits of the step (sound, viscous, ...; PETSC_MAX_REAL: none) */
   PetscErrorCode (*timestep)(SpamTerm, SpamSim, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
@@ -87,7 +87,7 @@ typedef struct {
   /* its linearisation (the exact tangent dynamics): the per-particle part of J delta for K directions, given the
      tangent records dtan[(p K + k) nvar + c] (owned, then ghosts) into drate (same layout, owned), after the
      linearised pair sums of the term's pair kind; a term without one is refused with -spam_lyapunov_jvp exact */
-  PetscErrorCode (*jvp)(SpamTerm, SpamSim, PetscInt, const PetscReal[], PetscReal[]);
+  PetscErrorCode (*jvp)(SpamTerm, const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[]);
   PetscErrorCode (*destroy)(SpamTerm);
 } SpamTermOps;
 
@@ -115,7 +115,7 @@ PETSC_INTERN PetscErrorCode    SpamTermRegisterAll(void);
 PETSC_INTERN PetscErrorCode    SpamTermCreate(const char[], SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
-PETSC_INTERN PetscErrorCode    SpamTermJVPInPairs(SpamTerm, SpamSim, PetscInt, const PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode    SpamTermJVPInPairs(SpamTerm, const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[]);
 
 /* what a term's setup may ask for: a field of pass 1 on ghosts, a global state slot */
 PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
