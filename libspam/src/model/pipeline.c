@@ -103,6 +103,8 @@ static PetscErrorCode PassesBeforeRates(SpamSim sim, SpamStage *st)
 
 PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
 {
+  const SpamStage *rhs = &sim->stage; /* what the terms' per-particle parts read */
+
   PetscFunctionBegin;
   PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
   PetscCall(SpamPipelineLoad(sim, u));
@@ -110,7 +112,7 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   sim->pair_evals += sim->stage.pairs.npairs;
   PetscCall(SpamPassRates(&sim->model, &sim->stage, f));
   for (PetscInt t = 0; t < sim->model.nterms; t++)
-    if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], &sim->model, &sim->stage, f));
+    if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], &sim->model, rhs, f));
   /* slots past the ledger (integrator history, module slots) are their owners' */
   for (PetscInt p = 0; p < sim->nown; p++)
     for (PetscInt k = sim->nvar + sim->model.nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
