@@ -120,13 +120,9 @@ OWNER_OVERRIDES = [
     ("redos", "sim"),  # sim/solve.c redoes a step after a stale-list rebuild
     # SpamModel: built by model/ at set-up (options read elsewhere into it are foreign writes, to be moved), the
     # terms' parameters by their terms; SpamStage: the passes compute into it, the halo fills its type views
-    ("model.eta", "terms"),
-    ("model.eta_v", "terms"),
-    ("model.kappa", "terms"),
-    ("model.gravity", "terms"),
-    ("model.has_gravity", "terms"),
-    ("model.ngravity", "terms"),
-    ("model.artvisc*", "terms"),
+    ("model.transport_params", "terms"),  # each term points the model at its own parameters
+    ("model.artvisc_params", "terms"),
+    ("model.gravity_params", "terms"),
     ("model.*", "model"),
     ("model", "model"),
     ("stage.ptype", "parallel"),
