@@ -1,11 +1,87 @@
 #define _POSIX_C_SOURCE 200809L /* strtok_r */
-/* Particle types as data (termimpl.h states the syntax): -spam_types adds user-named types after the built-in
-   fluid, atom, wall, each with its behaviour class (-spam_type_NAME_class), its mass (model/masses.c) and, for any
-   pair of types, its own MD potential (-spam_potential_A:B TYPE with the options of that instance under the prefix
+/* The model's options and the particle types as data.
+
+   SpamModelSetFromOptions reads the physics a run is built from (SpamSimSetFromOptions calls it at its place in the
+   options, so -help lists them as before): dimension, weight function and range, equation of state, the scene's
+   particle model, pair potential, mass; the EOS, the potential, the types and the masses read their own
+   parameters; SpamModelSetFromOptionsTerms reads the pair rules and creates every registered term, each reading
+   its own options.
+
+   Particle types (termimpl.h states the syntax): -spam_types adds user-named types after the built-in fluid,
+   atom, wall, each with its behaviour class (-spam_type_NAME_class), its mass (model/masses.c) and, for any pair
+   of types, its own MD potential (-spam_potential_A:B TYPE with the options of that instance under the prefix
    spam_potential_A:B_). With the default list and no pair potentials every pair uses -spam_potential, as before. */
 #include <spam/impl/simimpl.h>
 #include <spam/impl/utilimpl.h>
 #include <string.h>
+
+static const char *const SpamModels[] = {"spam", "md", "SpamModel", "SPAM_MODEL_", NULL};
+
+/* md: the -spam_model choice (0 smoothed particles, 1 MD atoms); eos_known, pot_known: -spam_eos and
+   -spam_potential name registered types (SpamSimSetFromOptions reports the unknown ones after its other checks). */
+PetscErrorCode SpamModelSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject, PetscInt *md, PetscBool *eos_known, PetscBool *pot_known)
+{
+  PetscErrorCode (*eos_create)(SpamEOS) = NULL, (*pot_create)(SpamPotential) = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->model.dim, &sim->model.dim, NULL));
+  PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->model.kernel_type, sim->model.kernel_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->model.h, &sim->model.h, NULL));
+  PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->model.eos_type, sim->model.eos_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[*md], md, NULL));
+  PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->model.potential_type, sim->model.potential_type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->model.mass, &sim->model.mass, NULL));
+  /* the EOS and the potential read their own parameters, each under its prefix */
+  PetscCall(SpamEOSDestroy(&sim->model.eos));
+  PetscCall(PetscFunctionListFind(SpamEOSList, sim->model.eos_type, &eos_create));
+  if (eos_create && sim->model.mass > 0.0) {
+    PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos));
+    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
+  }
+  PetscCall(SpamPotentialDestroy(&sim->model.potential));
+  PetscCall(SpamTypesDestroy(sim));
+  PetscCall(PetscFunctionListFind(SpamPotentialList, sim->model.potential_type, &pot_create));
+  if (pot_create) {
+    PetscCall(SpamPotentialCreate(sim->model.potential_type, "spam_potential_", &sim->model.potential));
+    PetscCall(SpamPotentialSetFromOptions(sim->model.potential, PetscOptionsObject));
+  }
+  PetscCall(SpamTypesSetFromOptions(sim, PetscOptionsObject));
+  PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
+  *eos_known = (PetscBool) !!eos_create;
+  *pot_known = (PetscBool) !!pot_create;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamModelSetFromOptionsTerms(SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  MPI_Comm comm = PetscObjectComm((PetscObject)sim);
+
+  PetscFunctionBegin;
+  for (PetscInt p = 0; p < SPAM_NPASS; p++) {
+    char opt[64], help[512];
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_rule_%s", SpamPassNames[p]));
+    PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (the types of -spam_types or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
+    PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->model.rule_spec[p], sim->model.rule_spec[p], sizeof(sim->model.rule_spec[p]), NULL));
+  }
+  /* every registered term, each reading its own options */
+  for (PetscInt t = 0; t < sim->model.nall_terms; t++) PetscCall(SpamTermDestroy(&sim->model.all_terms[t]));
+  sim->model.nall_terms = 0;
+  {
+    const char **names;
+    int          nnames;
+    PetscCall(SpamTermRegisterAll());
+    PetscCall(PetscFunctionListGet(SpamTermList, &names, &nnames));
+    for (int k = 0; k < nnames; k++) {
+      if (!names[k] || !names[k][0]) continue;
+      PetscCheck(sim->model.nall_terms < (PetscInt)(sizeof(sim->model.all_terms) / sizeof(sim->model.all_terms[0])), comm, PETSC_ERR_SUP, "Too many registered terms");
+      PetscCall(SpamTermCreate(names[k], &sim->model.all_terms[sim->model.nall_terms]));
+      if (sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions) PetscCall((*sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions)(sim->model.all_terms[sim->model.nall_terms], sim, PetscOptionsObject));
+      sim->model.nall_terms++;
+    }
+    PetscCall(PetscFree(names));
+  }
+  PetscFunctionReturn(0);
+}
 
 static const char *const ClassOptions = "fluid, atom or wall";
 

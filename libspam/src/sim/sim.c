@@ -2,8 +2,6 @@
 #include <spam/impl/simimpl.h>
 #include <spam/impl/utilimpl.h>
 
-static const char *const SpamModels[] = {"spam", "md", "SpamModel", "SPAM_MODEL_", NULL};
-
 /*@C
   SpamSimCreate - Creates a simulation: a scene of particles, its physics, a TS, its monitors
 
@@ -93,7 +91,8 @@ PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
 PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
   MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
-  PetscErrorCode (*scene_create)(SpamSim) = NULL, (*eos_create)(SpamEOS) = NULL, (*pot_create)(SpamPotential) = NULL;
+  PetscErrorCode (*scene_create)(SpamSim) = NULL;
+  PetscBool   eos_known, pot_known;
   PetscInt    model = sim->model.default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
   PetscBool   flg;
   const char *twins[] = {"none", "chaos", "isomorph"};
@@ -107,29 +106,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscObjectOptionsBegin((PetscObject)sim);
   PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
-  PetscCall(PetscOptionsInt("-spam_dim", "Space dimension (1, 2 or 3)", "SpamSimSetFromOptions", sim->model.dim, &sim->model.dim, NULL));
-  PetscCall(PetscOptionsFList("-spam_kernel", "Weight function", "SpamKernelRegister", SpamKernelList, sim->model.kernel_type, sim->model.kernel_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsReal("-spam_h", "Range h of the weight function", "SpamSimSetFromOptions", sim->model.h, &sim->model.h, NULL));
-  PetscCall(PetscOptionsFList("-spam_eos", "Equation of state", "SpamEOSRegister", SpamEOSList, sim->model.eos_type, sim->model.eos_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsEList("-spam_model", "Particles of the scene: smoothed particles or MD atoms", "SpamSimSetFromOptions", SpamModels, 2, SpamModels[model], &model, NULL));
-  PetscCall(PetscOptionsFList("-spam_potential", "MD pair potential", "SpamPotentialRegister", SpamPotentialList, sim->model.potential_type, sim->model.potential_type, SPAM_NAME_LEN, NULL));
-  PetscCall(PetscOptionsReal("-spam_mass", "Particle mass", "SpamSimSetFromOptions", sim->model.mass, &sim->model.mass, NULL));
-  /* the EOS and the potential read their own parameters, each under its prefix */
-  PetscCall(SpamEOSDestroy(&sim->model.eos));
-  PetscCall(PetscFunctionListFind(SpamEOSList, sim->model.eos_type, &eos_create));
-  if (eos_create && sim->model.mass > 0.0) {
-    PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos));
-    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
-  }
-  PetscCall(SpamPotentialDestroy(&sim->model.potential));
-  PetscCall(SpamTypesDestroy(sim));
-  PetscCall(PetscFunctionListFind(SpamPotentialList, sim->model.potential_type, &pot_create));
-  if (pot_create) {
-    PetscCall(SpamPotentialCreate(sim->model.potential_type, "spam_potential_", &sim->model.potential));
-    PetscCall(SpamPotentialSetFromOptions(sim->model.potential, PetscOptionsObject));
-  }
-  PetscCall(SpamTypesSetFromOptions(sim, PetscOptionsObject));
-  PetscCall(SpamMassesSetFromOptions(sim, PetscOptionsObject));
+  PetscCall(SpamModelSetFromOptions(sim, PetscOptionsObject, &model, &eos_known, &pot_known)); /* the physics: model/model.c */
   PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->lists.skin > 0 ? sim->lists.skin : 0.2 * sim->model.h, &sim->lists.skin, &flg));
   if (!flg && sim->lists.skin <= 0.0) sim->lists.skin = 0.2 * sim->model.h;
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
@@ -182,29 +159,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
   PetscCall(PetscOptionsReal("-spam_twin_offset", "Initial offset of the chaos twin", "SpamSimSetFromOptions", sim->twin_offset, &sim->twin_offset, NULL));
   PetscCall(PetscOptionsReal("-spam_twin_tol", "Separation below which the twins count as together", "SpamSimSetFromOptions", sim->twin_tol, &sim->twin_tol, NULL));
-  for (PetscInt p = 0; p < SPAM_NPASS; p++) {
-    char opt[64], help[512];
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_rule_%s", SpamPassNames[p]));
-    PetscCall(PetscSNPrintf(help, sizeof(help), "Pair rules of the %s pass: TYPE:TYPE=KIND,... (the types of -spam_types or *; kinds %s), applied over the defaults", SpamPassNames[p], p == SPAM_PASS_DENSITY ? "density, none" : (p == SPAM_PASS_GRADIENTS ? "gradient, none" : "continuum, md, none")));
-    PetscCall(PetscOptionsString(opt, help, "SpamRuleTableParse", sim->model.rule_spec[p], sim->model.rule_spec[p], sizeof(sim->model.rule_spec[p]), NULL));
-  }
-  /* every registered term, each reading its own options */
-  for (PetscInt t = 0; t < sim->model.nall_terms; t++) PetscCall(SpamTermDestroy(&sim->model.all_terms[t]));
-  sim->model.nall_terms = 0;
-  {
-    const char **names;
-    int          nnames;
-    PetscCall(SpamTermRegisterAll());
-    PetscCall(PetscFunctionListGet(SpamTermList, &names, &nnames));
-    for (int k = 0; k < nnames; k++) {
-      if (!names[k] || !names[k][0]) continue;
-      PetscCheck(sim->model.nall_terms < (PetscInt)(sizeof(sim->model.all_terms) / sizeof(sim->model.all_terms[0])), comm, PETSC_ERR_SUP, "Too many registered terms");
-      PetscCall(SpamTermCreate(names[k], &sim->model.all_terms[sim->model.nall_terms]));
-      if (sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions) PetscCall((*sim->model.all_terms[sim->model.nall_terms]->ops.setfromoptions)(sim->model.all_terms[sim->model.nall_terms], sim, PetscOptionsObject));
-      sim->model.nall_terms++;
-    }
-    PetscCall(PetscFree(names));
-  }
+  PetscCall(SpamModelSetFromOptionsTerms(sim, PetscOptionsObject)); /* the pair rules and every registered term */
   PetscCall(SpamLyapunovSetFromOptions(sim, PetscOptionsObject));
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
   if (scene_create) {
@@ -229,8 +184,8 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
   PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
-  if (!eos_create) PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos)); /* its error names the types */
-  if (!pot_create) {
+  if (!eos_known) PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos)); /* its error names the types */
+  if (!pot_known) {
     char names[512];
     PetscCall(SpamRegistryNames(SpamPotentialList, "or", names, sizeof(names)));
     SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use %s", sim->model.potential_type, names);

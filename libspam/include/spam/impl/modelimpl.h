@@ -28,6 +28,8 @@ PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
 #define SPAM_SKIN_NREC 24
 PETSC_INTERN void           SpamSkinSave(const SpamLists *, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSkinLoad(SpamSim, const PetscReal[], PetscBool);
+PETSC_INTERN PetscErrorCode SpamModelSetFromOptions(SpamSim, PetscOptionItems *, PetscInt *, PetscBool *, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamModelSetFromOptionsTerms(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);
 PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
