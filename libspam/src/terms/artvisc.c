@@ -3,14 +3,15 @@
    interact/artvisc.h). It needs the sound speeds of both members, which pass 1 stores (SPAM_AUX_C) and the
    ghost refresh after it carries. Note spam's h is the kernel's full range, twice Monaghan's smoothing length:
    alpha = beta = 0.5 here are his alpha = 1, beta = 2. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static PetscErrorCode ArtViscSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  SpamArtViscParams *ap = (SpamArtViscParams *)term->data;
+  SpamModel         *model = SpamTermModel(sim);
+  SpamArtViscParams *ap    = (SpamArtViscParams *)term->data;
 
   PetscFunctionBegin;
-  sim->model.artvisc_params = ap; /* what the pair loops read */
+  model->artvisc_params = ap; /* what the pair loops read */
   PetscCall(PetscOptionsReal("-spam_artvisc_alpha", "Monaghan artificial viscosity: linear coefficient alpha (0: off)", "SpamTermCreate_ArtVisc", ap->alpha, &ap->alpha, NULL));
   PetscCall(PetscOptionsReal("-spam_artvisc_beta", "Monaghan artificial viscosity: quadratic coefficient beta (0: off)", "SpamTermCreate_ArtVisc", ap->beta, &ap->beta, NULL));
   ap->on = (PetscBool)(ap->alpha > 0.0 || ap->beta > 0.0);
@@ -19,10 +20,12 @@ static PetscErrorCode ArtViscSetFromOptions(SpamTerm term, SpamSim sim, PetscOpt
 
 static PetscErrorCode ArtViscSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
+  SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(((const SpamArtViscParams *)term->data)->on && sim->model.has_fluid);
-  if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &sim->model.aux_c));
+  *active = (PetscBool)(((const SpamArtViscParams *)term->data)->on && model->has_fluid);
+  if (*active) PetscCall(SpamSimRegisterGhostField(sim, "c", &model->aux_c));
   PetscFunctionReturn(0);
 }
 

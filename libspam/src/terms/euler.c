@@ -1,12 +1,14 @@
 /* The inviscid continuum: pressure forces and the reversible work, pair by pair (SpamIactEulerRates in
    interact/continuum.h, the continuum branch of the rates loop when no transport coefficient is set). */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static PetscErrorCode EulerSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
+  SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->model.has_fluid && !sim->model.transport);
+  *active = (PetscBool)(model->has_fluid && !model->transport);
   PetscFunctionReturn(0);
 }
 

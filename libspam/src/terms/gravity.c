@@ -1,6 +1,6 @@
 /* Gravity, a uniform body force per unit mass (-spam_gravity gx,gy[,gz]) on smoothed particles and atoms; its
    potential -m g.x of the unwrapped positions enters the energies, so E stays a check on the integrator. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 #include "../interact/body.h"
 
 static PetscErrorCode GravitySetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
@@ -9,8 +9,8 @@ static PetscErrorCode GravitySetFromOptions(SpamTerm term, SpamSim sim, PetscOpt
   PetscBool          flg;
 
   PetscFunctionBegin;
-  sim->model.gravity_params = gp; /* what the walls' balance and the energies read */
-  gp->ng                    = SPAM_MAX_DIM;
+  SpamTermModel(sim)->gravity_params = gp; /* what the walls' balance and the energies read */
+  gp->ng                             = SPAM_MAX_DIM;
   PetscCall(PetscOptionsRealArray("-spam_gravity", "Body force per unit mass, one component per dimension (gx,gy[,gz])", "SpamTermCreate_Gravity", gp->g, &gp->ng, &flg));
   if (!flg) gp->ng = 0;
   gp->on = PETSC_FALSE;
@@ -43,14 +43,15 @@ static PetscErrorCode GravityParticle(SpamTerm term, const SpamModel *model, con
 
 static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
 {
-  const PetscInt dim = sim->model.dim, bs = sim->nstate;
-  PetscReal      sum = 0.0;
+  const SpamModel *model = SpamTermModel(sim);
+  const SpamStage *ost   = SpamTermObserverStage(sim); /* the observed state's views */
+  const PetscInt   dim = model->dim, bs = ost->nstate;
+  PetscReal        sum = 0.0;
 
   PetscFunctionBegin;
   (void)term;
-  for (PetscInt p = 0; p < sim->nown; p++)
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_WALL)
-      sum += SpamIactBodyPotential(dim, sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, ((const SpamGravityParams *)term->data)->g, &u[p * bs + SPAM_X(dim)]);
+  for (PetscInt p = 0; p < ost->nown; p++)
+    if (SpamModelTypeClass(model, ost->ptype[p]) != SPAM_TYPE_WALL) sum += SpamIactBodyPotential(dim, model->mass_typed ? model->type_mass[ost->ptype[p]] : model->mass, ((const SpamGravityParams *)term->data)->g, &u[p * bs + SPAM_X(dim)]);
   *energy = sum;
   PetscFunctionReturn(0);
 }

@@ -1,12 +1,14 @@
 /* Molecular dynamics: the pair potential's Newtonian forces (the md branch of the rates loop), phi/2 of each
    pair's energy to each member, and no internal energy for atoms. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static PetscErrorCode MDSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
+  SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  *active = sim->model.has_atoms;
+  *active = model->has_atoms;
   PetscFunctionReturn(0);
 }
 
@@ -39,18 +41,23 @@ static PetscErrorCode MDJVP(SpamTerm term, const SpamModel *model, const SpamSta
 /* this rank's pair virial sum r.F of the md pairs, on the observers' records (loaded by the caller) */
 static PetscErrorCode MDVirial(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *virial)
 {
+  const SpamModel *model = SpamTermModel(sim);
+  const SpamStage *ost   = SpamTermObserverStage(sim);
+
   PetscFunctionBegin;
   (void)term;
   (void)u;
-  PetscCall(SpamPairsSweepVirial(&sim->model, &sim->obs.stage, sim->obs.rec, virial));
+  PetscCall(SpamPairsSweepVirial(model, ost, ost->rec, virial));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode MDView(SpamTerm term, SpamSim sim, PetscViewer viewer)
 {
+  const SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  if (sim->model.potential) PetscCall(SpamPotentialView(sim->model.potential, viewer));
+  if (model->potential) PetscCall(SpamPotentialView(model->potential, viewer));
   PetscFunctionReturn(0);
 }
 

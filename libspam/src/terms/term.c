@@ -135,3 +135,29 @@ PetscErrorCode SpamTermJVPInPairs(SpamTerm term, const SpamModel *model, const S
   (void)drate;
   PetscFunctionReturn(0);
 }
+
+/* What a term's ops see of the simulation, so that a term file needs no _p_SpamSim: the model being built (its
+   setfromoptions and setup), the RHS's stage (its global op, between the stage's passes), the observers' stage at
+   the observed state (its energy and virial: records loaded by the sequencer), and a global slot's value in a
+   state array (on the rank that holds the slots' records; false elsewhere). */
+SpamModel *SpamTermModel(SpamSim sim)
+{
+  return &sim->model;
+}
+
+const SpamStage *SpamTermRHSStage(SpamSim sim)
+{
+  return &sim->stage;
+}
+
+const SpamStage *SpamTermObserverStage(SpamSim sim)
+{
+  return &sim->obs.stage;
+}
+
+PetscBool SpamTermGlobalSlot(SpamSim sim, const PetscReal u[], PetscInt slot, PetscReal *value)
+{
+  if (!sim->ncarrier_local) return PETSC_FALSE;
+  *value = u[sim->nown * sim->nstate + slot];
+  return PETSC_TRUE;
+}

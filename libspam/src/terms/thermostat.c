@@ -18,7 +18,7 @@
    with the state: E + R is conserved to the integrator's accuracy (the summary's thermostat_conserved_drift_rel; R
    counts among the terms' energies, so energy_drift_rel is that drift too, and the blow-up check watches it). Runs
    last among the terms, after the pair forces, walls and body forces it balances. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static const char *const ThermostatKinds[]  = {"none", "isokinetic", "nosehoover", "SpamThermostatKind", "SPAM_THERMOSTAT_", NULL};
 static const char *const ThermostatFrames[] = {"lab", "region", "SpamThermostatFrame", "SPAM_THERMOSTAT_FRAME_", NULL};
@@ -63,7 +63,7 @@ static PetscErrorCode ThermostatSetFromOptions(SpamTerm term, SpamSim sim, Petsc
     PetscCall(PetscTokenFind(tokens, &tok));
     while (tok) {
       PetscInt t = -1;
-      PetscCall(SpamRuleTableFindType(&sim->model.rules, "-spam_thermostat_types", tok, &t));
+      PetscCall(SpamRuleTableFindType(&SpamTermModel(sim)->rules, "-spam_thermostat_types", tok, &t));
       th->type_on[t] = PETSC_TRUE;
       PetscCall(PetscTokenFind(tokens, &tok));
     }
@@ -96,7 +96,7 @@ static PetscErrorCode ThermostatSetUp(SpamTerm term, SpamSim sim, PetscBool *act
   PetscFunctionBegin;
   *active = (PetscBool)(th->kind != 0);
   if (!*active) PetscFunctionReturn(0);
-  PetscCheck(!th->has_region || sim->model.dim > 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_thermostat_region selects by y: use -spam_dim 2 or 3");
+  PetscCheck(!th->has_region || SpamTermModel(sim)->dim > 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_thermostat_region selects by y: use -spam_dim 2 or 3");
   for (PetscInt r = 0; r < th->nreg; r++) {
     char name[32]    = "thermostat_zeta";
     th->slot_zeta[r] = -1;
@@ -197,8 +197,8 @@ static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdo
   gdot[th->slot_res] = th->zeta[0] * th->mv2[0];
   for (PetscInt r = 1; r < th->nreg; r++) gdot[th->slot_res] += th->zeta[r] * th->mv2[r];
   for (PetscInt r = 0; r < th->nreg && th->kind == 2; r++) {
-    PetscReal K0           = 0.5 * sim->model.dim * th->count[r] * th->kT[r];
-    gdot[th->slot_zeta[r]] = sim->stage.time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
+    PetscReal K0           = 0.5 * SpamTermModel(sim)->dim * th->count[r] * th->kT[r];
+    gdot[th->slot_zeta[r]] = SpamTermRHSStage(sim)->time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -210,7 +210,7 @@ static PetscErrorCode ThermostatEnergy(SpamTerm term, SpamSim sim, const PetscRe
   Thermostat *th = (Thermostat *)term->data;
 
   PetscFunctionBegin;
-  *energy = sim->ncarrier_local ? u[sim->nown * sim->nstate + th->slot_res] : 0.0;
+  if (!SpamTermGlobalSlot(sim, u, th->slot_res, energy)) *energy = 0.0; /* the reservoir, on the rank of the slots */
   PetscFunctionReturn(0);
 }
 
@@ -220,10 +220,10 @@ static PetscErrorCode ThermostatView(SpamTerm term, SpamSim sim, PetscViewer vie
   char        types[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 1)] = "";
 
   PetscFunctionBegin;
-  for (PetscInt t = 0; t < sim->model.rules.ntypes; t++)
-    if (th->types_given ? th->type_on[t] : (SpamTypeClass(sim, t) == SPAM_TYPE_FLUID || SpamTypeClass(sim, t) == SPAM_TYPE_ATOM)) {
+  for (PetscInt t = 0; t < SpamTermModel(sim)->rules.ntypes; t++)
+    if (th->types_given ? th->type_on[t] : (SpamModelTypeClass(SpamTermModel(sim), t) == SPAM_TYPE_FLUID || SpamModelTypeClass(SpamTermModel(sim), t) == SPAM_TYPE_ATOM)) {
       PetscCall(PetscStrlcat(types, types[0] ? "," : "", sizeof(types)));
-      PetscCall(PetscStrlcat(types, sim->model.rules.name[t], sizeof(types)));
+      PetscCall(PetscStrlcat(types, SpamTermModel(sim)->rules.name[t], sizeof(types)));
     }
   PetscCall(PetscViewerASCIIPrintf(viewer, "thermostat %s on %s", ThermostatKinds[th->kind], types));
   if (th->kind == 2) PetscCall(PetscViewerASCIIPrintf(viewer, ", tau %g", (double)th->tau));

@@ -1,15 +1,16 @@
 /* Viscosity and heat conduction (seed section 6.2): the gradient pass (velocity and temperature gradients,
    then stresses and heat fluxes per particle) and the tensor form of the continuum rates. Acts when eta,
    eta_V or kappa is set (or -spam_transport_always, which tests the reduction to the Euler form). */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static PetscErrorCode TransportSetFromOptions(SpamTerm term, SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
+  SpamModel           *model   = SpamTermModel(sim);
   const char          *means[] = {"geometric", "arithmetic"};
   SpamTransportParams *tp      = (SpamTransportParams *)term->data;
 
   PetscFunctionBegin;
-  sim->model.transport_params = tp; /* what the pair loops read */
+  model->transport_params = tp; /* what the pair loops read */
   PetscCall(PetscOptionsReal("-spam_eta", "Shear viscosity", "SpamTermCreate_Transport", tp->eta, &tp->eta, NULL));
   PetscCall(PetscOptionsReal("-spam_eta_v", "Bulk viscosity", "SpamTermCreate_Transport", tp->eta_v, &tp->eta_v, NULL));
   PetscCall(PetscOptionsReal("-spam_kappa", "Heat conductivity", "SpamTermCreate_Transport", tp->kappa, &tp->kappa, NULL));
@@ -20,9 +21,11 @@ static PetscErrorCode TransportSetFromOptions(SpamTerm term, SpamSim sim, PetscO
 
 static PetscErrorCode TransportSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
+  SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->model.has_fluid && sim->model.transport);
+  *active = (PetscBool)(model->has_fluid && model->transport);
   PetscFunctionReturn(0);
 }
 

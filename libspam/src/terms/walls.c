@@ -2,13 +2,15 @@
    ledger slots of the state (heat and impulse they would receive), so that the integrator's own quadrature
    accumulates them and the balances hold to rounding; smoothed particles book sigma_xy there. Runs after the
    pair sums and before any body force, which walls do not feel. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/termimpl.h>
 
 static PetscErrorCode WallsSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
 {
+  SpamModel *model = SpamTermModel(sim);
+
   PetscFunctionBegin;
   (void)term;
-  *active = (PetscBool)(sim->model.has_walls || SpamTypeClassPresent(sim, SPAM_TYPE_WALL));
+  *active = (PetscBool)(model->has_walls || SpamModelTypeClassPresent(model, SPAM_TYPE_WALL));
   PetscFunctionReturn(0);
 }
 

@@ -45,4 +45,12 @@ PETSC_INTERN PetscErrorCode SpamTSCheckPositionForces(TS, const SpamLayout *, co
 PETSC_INTERN PetscErrorCode SpamTSCheckFixedStep(TS);
 PETSC_INTERN PetscErrorCode SpamTSCheckParticleSlots(TS, const SpamLayout *);
 
+/* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
+   own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
+   energy and momentum they would receive (heat, impulse); for smoothed particles: the integral of sigma_xy. */
+#define SPAM_LEDGER_HEAT(dim)    0
+#define SPAM_LEDGER_IMPULSE(dim) 1
+#define SPAM_LEDGER_SXY(dim)     (1 + (dim))
+#define SPAM_NLEDGER(dim)        (2 + (dim))
+
 #endif

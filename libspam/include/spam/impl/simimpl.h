@@ -32,14 +32,6 @@ PETSC_EXTERN PetscLogEvent SPAM_RHSEval, SPAM_Observe, SPAM_Output;
 #define SPAM_TYPE_CARRIER SPAM_MAX_TYPES /* past every particle type (termimpl.h) */
 #define SPAM_MAX_GLOBAL   32
 
-/* The ledger: per-particle integrals carried in the TS state after the record, so that the integrator's
-   own quadrature accumulates them and balance identities hold to rounding. For wall particles: the internal
-   energy and momentum they would receive (heat, impulse); for smoothed particles: the integral of sigma_xy. */
-#define SPAM_LEDGER_HEAT(dim)    0
-#define SPAM_LEDGER_IMPULSE(dim) 1
-#define SPAM_LEDGER_SXY(dim)     (1 + (dim))
-#define SPAM_NLEDGER(dim)        (2 + (dim))
-
 struct _SpamSimOps {
   PetscErrorCode (*dummy)(SpamSim);
 };

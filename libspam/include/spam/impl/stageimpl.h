@@ -157,6 +157,14 @@ static inline PetscInt SpamModelTypeClass(const SpamModel *model, PetscInt t)
   return model->rules.cls[t];
 }
 
+/* Is a type of this class in the run (over all ranks, after set-up)? */
+static inline PetscBool SpamModelTypeClassPresent(const SpamModel *model, PetscInt cls)
+{
+  for (PetscInt t = 0; t < model->rules.ntypes; t++)
+    if (model->type_present[t] && model->rules.cls[t] == cls) return PETSC_TRUE;
+  return PETSC_FALSE;
+}
+
 /* The MD potential of a pair of types. */
 static inline SpamPotential SpamModelPairPotential(const SpamModel *model, PetscInt a, PetscInt b)
 {

@@ -117,6 +117,12 @@ PETSC_INTERN PetscErrorCode    SpamTermDestroy(SpamTerm *);
 PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
 PETSC_INTERN PetscErrorCode    SpamTermJVPInPairs(SpamTerm, const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[]);
 
+/* what a term's ops see of the simulation (terms/term.c) */
+PETSC_INTERN SpamModel       *SpamTermModel(SpamSim);
+PETSC_INTERN const SpamStage *SpamTermRHSStage(SpamSim);
+PETSC_INTERN const SpamStage *SpamTermObserverStage(SpamSim);
+PETSC_INTERN PetscBool        SpamTermGlobalSlot(SpamSim, const PetscReal[], PetscInt, PetscReal *);
+
 /* what a term's setup may ask for: a field of pass 1 on ghosts, a global state slot */
 PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
 PETSC_EXTERN PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim, const char[], PetscInt *);
