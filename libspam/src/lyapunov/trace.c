@@ -9,7 +9,6 @@
    prescribed. -spam_lyapunov_trace_check compares the sweep with a centred difference of the RHS, component by
    component, at the start. */
 #include <spam/impl/simimpl.h>
-#include "../pairs/kinds.h"
 
 /* Why the sweep cannot form tr J for this run (empty: it can): the terms it knows by name. */
 PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
@@ -36,75 +35,15 @@ PetscErrorCode SpamLyapunovTraceAvailable(SpamSim sim, char why[], size_t len)
    Collective. */
 PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[], PetscReal *total)
 {
-  SpamNeighbors   *nb  = &sim->lists.nbr;
-  const PetscInt   dim = sim->model.dim, nvar = sim->nvar, n = sim->nown;
-  const PetscInt  *type = sim->stage.ptype;
-  const PetscReal *x, *rho;
-  const PetscBool  transport = sim->model.transport;
-  PetscReal        loc = 0.0, *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, sim->model.transport_params->eta, sim->model.transport_params->eta_v);
+  PetscReal loc = 0.0;
 
   PetscFunctionBegin;
   *total = 0.0;
   if (tr)
-    for (PetscInt p = 0; p < n; p++) tr[p] = 0.0;
+    for (PetscInt p = 0; p < sim->nown; p++) tr[p] = 0.0;
   if (!sim->model.has_fluid) PetscFunctionReturn(0); /* MD: forces of the positions alone, tr J = 0 */
   PetscCall(SpamPipelineObserveDensityHalo(sim, u));
-  x   = sim->obs.rec;
-  rho = sim->obs.rho;
-  PetscCall(PetscCalloc4(n * dim, &A, n * dim, &G, n, &S, n, &D));
-  for (PetscInt pass = 0; pass < 2; pass++) {
-    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
-    for (PetscInt i = 0; i < n; i++)
-      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
-        PetscInt  j = nbr[q], ti = type[i], tj            = type[j];
-        PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij;
-        PetscBool rates, grad;
-        SpamPairKindTraceParts(&sim->model, type, i, j, &rates, &grad);
-        if (!rates && !grad) continue;
-        for (PetscInt d = 0; d < dim; d++) {
-          dx[d]  = x[i * nvar + d] - x[j * nvar + d];
-          dxm[d] = -dx[d];
-          r2 += dx[d] * dx[d];
-        }
-        SpamKernelEvaluateClamped(sim->model.kernel, PetscSqrtReal(r2), &w, &dw); /* zero out of range */
-        if (dw == 0.0) continue;
-        dwr = dw / PetscSqrtReal(r2);
-        mi  = sim->model.mass_typed ? sim->model.type_mass[ti] : sim->model.mass;
-        mj  = sim->model.mass_typed ? sim->model.type_mass[tj] : sim->model.mass;
-        if (rates) {
-          PetscReal e = SpamIactEulerTraceE(dim, 1.0, dx, dwr, &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)]);
-          D[i] += mj * e;
-          if (!pass) D[j] += mi * e;
-        }
-        if (!transport) continue;
-        /* A over the gradient pairs, G over the rate pairs, the neighbour term where j's gradient enters i's
-           rates (both; the default rules give every continuum pair both) */
-        rhoij = SpamIactPairDensity(sim->model.transport_params->rho_mean, rho[i], rho[j]);
-        for (PetscInt side = 0; side < (pass ? 1 : 2); side++) {
-          PetscInt  a                = side ? j : i;
-          PetscReal Ap[SPAM_MAX_DIM] = {0}, Gp[SPAM_MAX_DIM] = {0};
-          PetscReal nbt = side ? SpamIactTransportTracePair(dim, mj, mi, dxm, dwr, rhoij, rho[i], Ap, Gp) : SpamIactTransportTracePair(dim, mi, mj, dx, dwr, rhoij, rho[j], Ap, Gp);
-          for (PetscInt d = 0; d < dim; d++) {
-            if (grad) A[a * dim + d] += Ap[d];
-            if (rates) G[a * dim + d] += Gp[d];
-          }
-          if (grad && rates) S[a] += nbt;
-        }
-      }
-  }
-  for (PetscInt i = 0; i < n; i++) {
-    PetscReal e = x[i * nvar + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde, t, ag = 0.0;
-    if (SpamTypeClass(sim, type[i]) != SPAM_TYPE_FLUID) continue;
-    sim->model.eos->derivatives(sim->model.eos, rho[i], e, &dPdrho, &dPde, &dTdrho, &dTde);
-    t = 0.5 * dPde / (rho[i] * rho[i]) * D[i];
-    if (transport) {
-      for (PetscInt d = 0; d < dim; d++) ag += A[i * dim + d] * G[i * dim + d];
-      t += (cv + sim->model.transport_params->kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
-    }
-    if (tr) tr[i] = t;
-    loc += t;
-  }
-  PetscCall(PetscFree4(A, G, S, D));
+  PetscCall(SpamPairsSweepTrace(&sim->model, &sim->obs.stage, sim->obs.rho, tr, &loc));
   PetscCall(MPIU_Allreduce(&loc, total, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
 }

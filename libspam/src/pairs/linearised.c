@@ -181,3 +181,74 @@ PetscErrorCode SpamPassRatesJVP(const SpamModel *model, const SpamStage *st, con
   else RatesPairsJVP(model, st, lin, 1, tan, rate);
   PetscFunctionReturn(0);
 }
+
+/* The phase-space compression tr J (lyapunov/trace.c states it), per owned particle of the stage into tr[] (may be
+   NULL), this rank's sum into *loc: one sweep over the stage's lists, with the densities rho of owned particles and
+   ghosts at the stage's records. */
+PetscErrorCode SpamPairsSweepTrace(const SpamModel *model, const SpamStage *st, const PetscReal rho[], PetscReal tr[], PetscReal *loc)
+{
+  const SpamNeighbors *nb  = st->nbr;
+  const PetscInt       dim = model->dim, nvar = 2 * dim + 1, n = st->nown;
+  const PetscInt      *type      = st->ptype;
+  const PetscReal     *x         = st->rec;
+  const PetscBool      transport = model->transport;
+  PetscReal           *A, *G, *S, *D, cv = SpamIactTransportTraceCoefficient(dim, model->transport_params->eta, model->transport_params->eta_v);
+
+  PetscFunctionBegin;
+  *loc = 0.0;
+  PetscCall(PetscCalloc4(n * dim, &A, n * dim, &G, n, &S, n, &D));
+  for (PetscInt pass = 0; pass < 2; pass++) {
+    const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
+    for (PetscInt i = 0; i < n; i++)
+      for (PetscInt q = start[i]; q < start[i + 1]; q++) {
+        PetscInt  j = nbr[q], ti = type[i], tj            = type[j];
+        PetscReal dx[SPAM_MAX_DIM], dxm[SPAM_MAX_DIM], r2 = 0.0, w, dw, dwr, mi, mj, rhoij;
+        PetscBool rates, grad;
+        SpamPairKindTraceParts(model, type, i, j, &rates, &grad);
+        if (!rates && !grad) continue;
+        for (PetscInt d = 0; d < dim; d++) {
+          dx[d]  = x[i * nvar + d] - x[j * nvar + d];
+          dxm[d] = -dx[d];
+          r2 += dx[d] * dx[d];
+        }
+        SpamKernelEvaluateClamped(model->kernel, PetscSqrtReal(r2), &w, &dw); /* zero out of range */
+        if (dw == 0.0) continue;
+        dwr = dw / PetscSqrtReal(r2);
+        mi  = model->mass_typed ? model->type_mass[ti] : model->mass;
+        mj  = model->mass_typed ? model->type_mass[tj] : model->mass;
+        if (rates) {
+          PetscReal e = SpamIactEulerTraceE(dim, 1.0, dx, dwr, &x[i * nvar + SPAM_V(dim)], &x[j * nvar + SPAM_V(dim)]);
+          D[i] += mj * e;
+          if (!pass) D[j] += mi * e;
+        }
+        if (!transport) continue;
+        /* A over the gradient pairs, G over the rate pairs, the neighbour term where j's gradient enters i's
+           rates (both; the default rules give every continuum pair both) */
+        rhoij = SpamIactPairDensity(model->transport_params->rho_mean, rho[i], rho[j]);
+        for (PetscInt side = 0; side < (pass ? 1 : 2); side++) {
+          PetscInt  a                = side ? j : i;
+          PetscReal Ap[SPAM_MAX_DIM] = {0}, Gp[SPAM_MAX_DIM] = {0};
+          PetscReal nbt = side ? SpamIactTransportTracePair(dim, mj, mi, dxm, dwr, rhoij, rho[i], Ap, Gp) : SpamIactTransportTracePair(dim, mi, mj, dx, dwr, rhoij, rho[j], Ap, Gp);
+          for (PetscInt d = 0; d < dim; d++) {
+            if (grad) A[a * dim + d] += Ap[d];
+            if (rates) G[a * dim + d] += Gp[d];
+          }
+          if (grad && rates) S[a] += nbt;
+        }
+      }
+  }
+  for (PetscInt i = 0; i < n; i++) {
+    PetscReal e = x[i * nvar + SPAM_E(dim)], dPdrho, dPde, dTdrho, dTde, t, ag = 0.0;
+    if (SpamModelTypeClass(model, type[i]) != SPAM_TYPE_FLUID) continue;
+    model->eos->derivatives(model->eos, rho[i], e, &dPdrho, &dPde, &dTdrho, &dTde);
+    t = 0.5 * dPde / (rho[i] * rho[i]) * D[i];
+    if (transport) {
+      for (PetscInt d = 0; d < dim; d++) ag += A[i * dim + d] * G[i * dim + d];
+      t += (cv + model->transport_params->kappa * dTde) * (ag / (rho[i] * rho[i]) + S[i]);
+    }
+    if (tr) tr[i] = t;
+    *loc += t;
+  }
+  PetscCall(PetscFree4(A, G, S, D));
+  PetscFunctionReturn(0);
+}

@@ -188,6 +188,7 @@ PETSC_INTERN PetscErrorCode SpamPairsVisitExchange(const SpamModel *, SpamStage 
 /* pairs/linearised.c: the linearised passes of the exact JVP */
 PETSC_INTERN PetscErrorCode SpamPassDensityJVP(const SpamModel *, const SpamStage *, SpamLinearStage *);
 PETSC_INTERN PetscErrorCode SpamPassGradientsJVP(const SpamModel *, const SpamStage *, SpamLinearStage *);
+PETSC_INTERN PetscErrorCode SpamPairsSweepTrace(const SpamModel *, const SpamStage *, const PetscReal[], PetscReal[], PetscReal *);
 PETSC_INTERN PetscErrorCode SpamPassRatesJVP(const SpamModel *, const SpamStage *, const SpamLinearStage *, PetscReal[]);
 /* pairs/points.c: sweeps whose destinations are points (grid nodes) */
 PETSC_INTERN PetscErrorCode SpamPairsSweepPoints(const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[], PetscReal[]);
