@@ -15,61 +15,16 @@ static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, Petsc
   PetscFunctionReturn(0);
 }
 
-/* floor(q) clamped to [0, n - 1], NaN to 0: a real that does not fit a PetscInt must not be cast (undefined) */
-static inline PetscInt CellIndex(PetscReal q, PetscInt n)
-{
-  if (!(q >= 1.0)) return 0;
-  if (q >= (PetscReal)(n - 1)) return n - 1;
-  return (PetscInt)q;
-}
-
 /* Lists of the pairs closer than rlist into nb, from cells at least rlist wide. */
 static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist)
 {
-  PetscInt         dim = sim->model.dim, nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
-  PetscReal        lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM], cw[SPAM_MAX_DIM], rl2   = rlist * rlist;
-  PetscInt         nc[SPAM_MAX_DIM] = {1, 1, 1}, ncell = 1, *cell, *start, *perm;
-  const PetscReal *x = sim->stage.rec;
+  PetscInt         nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
+  PetscReal        rl2 = rlist * rlist;
+  const PetscReal *x   = sim->stage.rec;
+  SpamCells        cells;
 
   PetscFunctionBegin;
-  for (PetscInt d = 0; d < dim; d++) {
-    lo[d] = PETSC_MAX_REAL;
-    hi[d] = PETSC_MIN_REAL;
-  }
-  for (PetscInt p = 0; p < ntot; p++)
-    for (PetscInt d = 0; d < dim; d++) {
-      lo[d] = PetscMin(lo[d], x[p * nvar + d]);
-      hi[d] = PetscMax(hi[d], x[p * nvar + d]);
-    }
-  for (PetscInt d = 0; d < dim; d++) {
-    if (ntot == 0) lo[d] = hi[d] = 0.0;
-    nc[d] = CellIndex((hi[d] - lo[d]) / rlist, 8 * (ntot + 8) + 1); /* huge or NaN spreads: bounded before the cast */
-    if (nc[d] < 1) nc[d] = 1;
-    while (nc[d] > 1 && ncell * nc[d] > 8 * (ntot + 8)) nc[d]--; /* sparse or strung-out sets: bound the cell count */
-    cw[d] = (hi[d] - lo[d]) / nc[d];
-    if (cw[d] <= 0.0) cw[d] = 1.0;
-    ncell *= nc[d];
-  }
-  PetscCall(PetscMalloc3(ntot, &cell, ncell + 1, &start, ntot, &perm));
-  PetscCall(PetscArrayzero(start, ncell + 1));
-  for (PetscInt p = 0; p < ntot; p++) {
-    PetscInt c = 0;
-    for (PetscInt d = dim - 1; d >= 0; d--) {
-      PetscInt k = CellIndex((x[p * nvar + d] - lo[d]) / cw[d], nc[d]);
-      c          = c * nc[d] + k;
-    }
-    cell[p] = c;
-    start[c + 1]++;
-  }
-  for (PetscInt c = 0; c < ncell; c++) start[c + 1] += start[c];
-  {
-    PetscInt *fill;
-    PetscCall(PetscMalloc1(ncell, &fill));
-    PetscCall(PetscArraycpy(fill, start, ncell));
-    for (PetscInt p = 0; p < ntot; p++) perm[fill[cell[p]]++] = p;
-    PetscCall(PetscFree(fill));
-  }
-
+  PetscCall(SpamCellsBuild(sim->model.dim, nvar, x, ntot, rlist, &cells));
   nb->nown = n;
   PetscCall(PetscFree(nb->sym_start));
   PetscCall(PetscFree(nb->one_start));
@@ -77,42 +32,26 @@ static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist
   PetscCall(PetscMalloc1(n + 1, &nb->one_start));
   nb->nsym = nb->none = 0;
   for (PetscInt i = 0; i < n; i++) {
-    PetscInt ci[SPAM_MAX_DIM] = {0, 0, 0}, c = cell[i];
-    for (PetscInt d = 0; d < dim; d++) {
-      ci[d] = c % nc[d];
-      c /= nc[d];
-    }
+    PetscInt stencil[27], ns = SpamCellStencil(&cells, cells.cell[i], stencil);
     nb->sym_start[i] = nb->nsym;
     nb->one_start[i] = nb->none;
-    for (PetscInt oz = (dim > 2 ? -1 : 0); oz <= (dim > 2 ? 1 : 0); oz++) {
-      for (PetscInt oy = (dim > 1 ? -1 : 0); oy <= (dim > 1 ? 1 : 0); oy++) {
-        for (PetscInt ox = -1; ox <= 1; ox++) {
-          PetscInt  cc[3] = {ci[0] + ox, ci[1] + oy, ci[2] + oz}, cn = 0;
-          PetscBool inside = PETSC_TRUE;
-          for (PetscInt d = dim - 1; d >= 0; d--) {
-            if (cc[d] < 0 || cc[d] >= nc[d]) inside = PETSC_FALSE;
-            cn = cn * nc[d] + cc[d];
-          }
-          if (!inside) continue;
-          for (PetscInt k = start[cn]; k < start[cn + 1]; k++) {
-            PetscInt  j  = perm[k];
-            PetscReal r2 = 0.0;
-            if (j < n && j <= i) continue;
-            for (PetscInt d = 0; d < dim; d++) {
-              PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
-              r2 += dd * dd;
-            }
-            if (r2 >= rl2) continue;
-            if (j < n) PetscCall(ListPush(&nb->sym_nbr, &nb->capsym, nb->nsym++, j));
-            else PetscCall(ListPush(&nb->one_nbr, &nb->capone, nb->none++, j));
-          }
+    for (PetscInt s = 0; s < ns; s++)
+      for (PetscInt k = cells.start[stencil[s]]; k < cells.start[stencil[s] + 1]; k++) {
+        PetscInt  j  = cells.perm[k];
+        PetscReal r2 = 0.0;
+        if (j < n && j <= i) continue;
+        for (PetscInt d = 0; d < sim->model.dim; d++) {
+          PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
+          r2 += dd * dd;
         }
+        if (r2 >= rl2) continue;
+        if (j < n) PetscCall(ListPush(&nb->sym_nbr, &nb->capsym, nb->nsym++, j));
+        else PetscCall(ListPush(&nb->one_nbr, &nb->capone, nb->none++, j));
       }
-    }
   }
   nb->sym_start[n] = nb->nsym;
   nb->one_start[n] = nb->none;
-  PetscCall(PetscFree3(cell, start, perm));
+  PetscCall(SpamCellsDestroy(&cells));
   PetscFunctionReturn(0);
 }
 
