@@ -30,6 +30,9 @@ The counts (each one is better when smaller):
         module that calls it; PetscMalloc1(n, &sim->rec) too), unless the function's prototype in libspam
         declares that parameter a pointer to const (PairKind(const SpamRuleTable *, ...) only reads
         &sim->rules), or READ_ARGS lists it (MPIU_Allreduce's send buffer, PetscArraycpy's source, ...);
+        A write of the first kind whose function is defined in the field's owning module (SpamHaloDestroy(&sim->halo)
+        from sim/sim.c, SpamRuleTableSetUp(&sim->model.rules) from anywhere) is the owner's own write, made for the
+        module that holds the field: it is not foreign (the report says how many such calls there are);
       - X->f... as an argument that a known function writes through (WRITER_ARGS: PetscFree*, PetscStrncpy,
         PetscArrayzero, PetscOptionsString's value, PetscOptionsRealArray's array...): array fields decay to
         pointers, so `PetscStrncpy(sim->twin_type, ...)` writes twin_type without an `&`; PetscFree(sim->rec)
@@ -123,12 +126,22 @@ OWNER_OVERRIDES = [
     ("model.transport_params", "terms"),  # each term points the model at its own parameters
     ("model.artvisc_params", "terms"),
     ("model.gravity_params", "terms"),
+    ("model.nxaux", "terms"),  # the terms register their ghost fields (terms/term.c)
+    ("model.xaux_names", "terms"),
     ("model.*", "model"),
     ("model", "model"),
     ("stage.ptype", "parallel"),
     ("stage.pgroup", "parallel"),
+    # the stage's per-particle storage grows with the halo (parallel/work.c); the passes fill it
+    ("stage.rec", "parallel"),
+    ("stage.aux", "parallel"),
+    ("stage.xaux", "parallel"),
+    ("stage.flux", "parallel"),
+    ("stage.grad", "parallel"),
+    ("stage.time", "model"),  # the sequencer stamps the state's time on the stage it loads (model/pipeline.c)
+    ("offset", "parallel"),  # the wrap offsets of the work arrays (parallel/work.c)
     ("stage.*", "pairs"),
-    ("stage", "pairs"),
+    ("stage", "model"),  # the sequencer loads the RHS's stage and hands it to the passes (model/pipeline.c)
 ]
 
 # Functions that write through some of their arguments without an `&` (argument indices from 0; None: every
@@ -897,11 +910,24 @@ def analyse(root, overrides=None):
             seen.add(key)
             sites.append((module, w))
     found.writes = sites
+    # the module that defines each function of libspam/src: an address handed to the owner's own function
+    # (SpamHaloDestroy(&sim->halo) from sim/) is written by the owner's code, the caller only holds the field
+    defined = {}
+    for r, text in texts.items():
+        if r.endswith(".c") and r.count("/") >= 3:
+            for f in top_level_blocks(code_of(text))[0]:
+                defined.setdefault(f.name, r.split("/")[2])
     owners = owners_of(found, names + [f"{o}.{m}" for o in nested for m in nested[o] if f"{o}.{m}" not in names], overrides)
     foreign = defaultdict(list)
+    delegated = 0
     for module, w in found.writes:
-        if owners[w.field][0] != module:
-            foreign[w.field].append((module, w))
+        if owners[w.field][0] == module:
+            continue
+        m = re.fullmatch(r"&([A-Za-z_]\w*)\(\)", w.how)
+        if m and defined.get(m.group(1)) == owners[w.field][0]:
+            delegated += 1
+            continue
+        foreign[w.field].append((module, w))
 
     seeing_c = [rel(f) for f in c_files if f in seeing]
     seeing_h = [rel(h) for h in headers if h in seeing]
@@ -918,6 +944,7 @@ def analyse(root, overrides=None):
             "c_files_seeing_sim": len(seeing_c),
             "headers_seeing_sim": len(seeing_h),
             "writes": len(found.writes),
+            "delegated": delegated,
         },
         "fields": names,
         "seeing_c": seeing_c,
@@ -942,7 +969,7 @@ def report(r, owners_table=False):
     out += [f"    {f}" for f in r["seeing_h"]]
     out.append("  .c files that do not:")
     out += [f"    {f}" for f in r["not_seeing_c"]]
-    out.append(f"foreign_writes: {c['foreign_writes']}  (of {info['writes']} writes of SpamSim fields)")
+    out.append(f"foreign_writes: {c['foreign_writes']}  (of {info['writes']} writes of SpamSim fields; {info['delegated']} more are addresses handed to the owner's own functions)")
     for field, ws in sorted(r["foreign"].items(), key=lambda kv: (-len(kv[1]), kv[0])):
         owner, why = r["owners"][field]
         out.append(f"  {field} ({len(ws)}; owner {owner}, {why}):")

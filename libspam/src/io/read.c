@@ -4,7 +4,8 @@
    frame's comment line; the columns named by its Properties). Rank 0 reads; the others get the box. */
 #define _POSIX_C_SOURCE 200809L           /* getline */
 #include <petsc/private/viewerhdf5impl.h> /* PetscCallHDF5; before any other HDF5 header */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/stageimpl.h>
 #include <ctype.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -391,3 +391,23 @@ PetscErrorCode SpamPipelineObserveExchangeFree(void **work)
   PetscCall(PetscFree(*work));
   PetscFunctionReturn(0);
 }
+
+/* The RHS's stage before its first density pass: no density seen yet. */
+PetscErrorCode SpamStageInitialize(SpamStage *st)
+{
+  PetscFunctionBegin;
+  st->rhomin = PETSC_MAX_REAL;
+  PetscFunctionReturn(0);
+}
+
+/* The observers' records and fields, and the densities handed out by SpamSimGetDensity(). */
+PetscErrorCode SpamPipelineDestroy(SpamSim sim)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
+  PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
+  sim->obs.cap = sim->obs.pcap = 0;
+  PetscCall(PetscFree(sim->density));
+  sim->density_cap = 0;
+  PetscFunctionReturn(0);
+}

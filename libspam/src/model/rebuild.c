@@ -86,21 +86,11 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   sim->nown          = n;
   sim->layout.nlocal = n;
   PetscCall(SpamWorkGrow(sim, n));
-  PetscCall(PetscFree(sim->lists.nbr.xref));
-  PetscCall(PetscMalloc1(n * dim + 1, &sim->lists.nbr.xref));
   PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&group));
-  for (PetscInt p = 0; p < n; p++) {
-    for (PetscInt d = 0; d < dim; d++) {
-      PetscReal x = u[p * bs + d], off = 0.0;
-      if (sim->periodic[d]) off = -sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
-      sim->offset[p * dim + d]         = off;
-      sim->lists.nbr.xref[p * dim + d] = x;
-    }
-    sim->stage.ptype[p]  = type[p];
-    sim->stage.pgroup[p] = group[p];
-  }
+  PetscCall(SpamWorkLoadOwned(sim, n, bs, u, type, group));
+  PetscCall(SpamNeighborsSetReference(&sim->lists.nbr, n, dim, bs, u));
   PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
   PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(SpamPipelineLoadOwned(sim, u));
@@ -180,6 +170,25 @@ static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
   sim->lists.skin_hist_step[k] = step;
   sim->lists.skin_hist[k]      = skin;
   sim->lists.skin_nhist        = k + 1;
+  PetscFunctionReturn(0);
+}
+
+/* The state vector borrowed from the swarm. */
+PetscErrorCode SpamRebuildDestroy(SpamSim sim)
+{
+  PetscFunctionBegin;
+  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  PetscFunctionReturn(0);
+}
+
+/* -spam_skin, inside the simulation's options block: 0.2 h unless given. */
+PetscErrorCode SpamSkinSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  PetscBool flg;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->lists.skin > 0 ? sim->lists.skin : 0.2 * sim->model.h, &sim->lists.skin, &flg));
+  if (!flg && sim->lists.skin <= 0.0) sim->lists.skin = 0.2 * sim->model.h;
   PetscFunctionReturn(0);
 }
 

@@ -127,6 +127,17 @@ PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
   }
 }
 
+/* The owned particles' state positions at a build (u of stride bs): the displacement check's reference. */
+PetscErrorCode SpamNeighborsSetReference(SpamNeighbors *nb, PetscInt n, PetscInt dim, PetscInt bs, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  PetscCall(PetscFree(nb->xref));
+  PetscCall(PetscMalloc1(n * dim + 1, &nb->xref));
+  for (PetscInt p = 0; p < n; p++)
+    for (PetscInt d = 0; d < dim; d++) nb->xref[p * dim + d] = u[p * bs + d];
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *nb)
 {
   PetscFunctionBegin;

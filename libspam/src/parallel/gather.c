@@ -1,6 +1,6 @@
 /* Gathers of whole per-particle records to rank 0, for writers that need the particles in one place (the
    extended-XYZ output): the only gather of particle data, here with the other MPI. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/parallelimpl.h>
 
 /* Rank 0 receives every rank's n records of bs reals, in rank order, in a new array *all of *N records (NULL and
    0 elsewhere); free it with PetscFree(). Collective. */

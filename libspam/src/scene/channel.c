@@ -165,8 +165,8 @@ PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
   ch->n[1]     = 10;
   ch->nwall    = 72;
   ch->Twall[0] = ch->Twall[1]   = 1.0;
+  PetscCall(SpamModelSetWalls(sim, PETSC_TRUE));
   sim->scene_data               = ch;
-  sim->model.has_walls          = PETSC_TRUE;
   sim->walls.ngroups            = 2;
   sim->walls.profile_bins       = 30;
   sim->walls.profile_dir        = 1;

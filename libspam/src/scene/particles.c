@@ -28,7 +28,7 @@ static PetscErrorCode ParticlesWalls(SpamSim sim)
       loc[1] = PetscMax(loc[1], g->group[p]);
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
-  sim->model.has_walls = (PetscBool)(glob[0] > 0);
+  PetscCall(SpamModelSetWalls(sim, (PetscBool)(glob[0] > 0)));
   sim->walls.ngroups   = glob[1];
   PetscFunctionReturn(0);
 }

@@ -62,15 +62,7 @@ static PetscErrorCode TubeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOpt
   /* the scene fixes the mass (checked in TubeBuild); the EOS, made with the mass of -spam_mass, is made again with it */
   if (tb->n < 1 || !(tb->length > 0.0) || !(tb->left[0] > 0.0)) PetscFunctionReturn(0);
   mass = tb->left[0] * tb->length / (2.0 * tb->n);
-  if (sim->model.eos && mass != sim->model.mass) {
-    char type[sizeof(sim->model.eos->type)];
-    PetscCall(PetscStrncpy(type, sim->model.eos->type, sizeof(type)));
-    sim->model.mass = mass;
-    PetscCall(SpamEOSDestroy(&sim->model.eos));
-    PetscCall(SpamEOSCreate(type, "spam_eos_", sim->model.mass, &sim->model.eos));
-    PetscCall(SpamEOSSetFromOptions(sim->model.eos, PetscOptionsObject));
-  }
-  sim->model.mass = mass;
+  PetscCall(SpamModelSetMass(sim, mass, PetscOptionsObject));
   PetscFunctionReturn(0);
 }
 

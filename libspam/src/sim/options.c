@@ -1,7 +1,8 @@
 /* spam's options reader, in front of PETSc's: options files whose includes resolve relative to the including
    file, include cycles and values given twice in one file as errors, (name, value) pairs handed to
    PetscOptionsSetValue(); the check for options nothing read; an error message that names the option. */
-#include <spam/impl/simimpl.h>
+#include <spam.h>
+#include <petsc/private/petscimpl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>

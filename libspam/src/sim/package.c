@@ -1,5 +1,12 @@
 /* Package registration: the SpamSim class, log events and the registries. */
-#include <spam/impl/simimpl.h>
+#include <spam/impl/kernelimpl.h>
+#include <spam/impl/eosimpl.h>
+#include <spam/impl/potentialimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/layoutimpl.h>
+#include <spam/impl/sceneimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/parallelimpl.h>
 
 PetscClassId  SPAM_SIM_CLASSID;
 PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;

@@ -25,21 +25,11 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscValidPointer(simout, 2);
   PetscCall(SpamInitializePackage());
   PetscCall(PetscHeaderCreate(sim, SPAM_SIM_CLASSID, "SpamSim", "Smoothed-particle applied mechanics", "SpamSim", comm, SpamSimDestroy, SpamSimView));
-  sim->model.dim = 2;
+  PetscCall(SpamModelInitialize(&sim->model));
+  PetscCall(SpamStageInitialize(&sim->stage));
   PetscCall(PetscStrncpy(sim->scene_type, "lattice", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->model.kernel_type, "lucy", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->model.eos_type, "ideal", SPAM_NAME_LEN));
-  PetscCall(PetscStrncpy(sim->model.potential_type, "kernel", SPAM_NAME_LEN));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->model.h            = 1.5;
-  sim->model.mass         = 1.0;
-  sim->model.default_type = SPAM_TYPE_FLUID;
-  sim->private_every      = 10;
-  {
-    PetscBool extra;
-    PetscCall(SpamRuleTableSetTypes(&sim->model.rules, NULL, &extra)); /* the built-in types until -spam_types */
-  }
-  sim->lists.skin           = -1.0; /* 0.2 h unless set */
+  sim->private_every        = 10;
   sim->seed                 = 1;
   sim->e0                   = 1.0;
   sim->kinetic0             = 1.0;
@@ -49,7 +39,6 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   sim->flux_interval        = 1.0;
   sim->flux_every           = 10;
   sim->blowup_energy        = 0.5;
-  sim->stage.rhomin         = PETSC_MAX_REAL;
   sim->checkpoint_last_step = -1;
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
   *simout = sim;
@@ -107,8 +96,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
   PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
   PetscCall(SpamModelSetFromOptions(sim, PetscOptionsObject, &model, &eos_known, &pot_known)); /* the physics: model/model.c */
-  PetscCall(PetscOptionsReal("-spam_skin", "Verlet-list skin (default 0.2 h)", "SpamSimSetFromOptions", sim->lists.skin > 0 ? sim->lists.skin : 0.2 * sim->model.h, &sim->lists.skin, &flg));
-  if (!flg && sim->lists.skin <= 0.0) sim->lists.skin = 0.2 * sim->model.h;
+  PetscCall(SpamSkinSetFromOptions(sim, PetscOptionsObject));
   PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
   PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
   PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
@@ -164,14 +152,13 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
   if (scene_create) {
     if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-    sim->model.has_walls = PETSC_FALSE;
+    PetscCall(SpamModelSetWalls(sim, PETSC_FALSE));
     PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
     PetscCall((*scene_create)(sim));
     PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
     if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
   }
   PetscOptionsEnd();
-  sim->model.default_type = model ? SPAM_TYPE_ATOM : SPAM_TYPE_FLUID;
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
   if (!scene_create) {
@@ -184,33 +171,13 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(!sim->restart_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_restart %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") does not restart from a checkpoint", sim->restart_file, sim->ensemble);
   PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
-  if (!eos_known) PetscCall(SpamEOSCreate(sim->model.eos_type, "spam_eos_", sim->model.mass, &sim->model.eos)); /* its error names the types */
-  if (!pot_known) {
-    char names[512];
-    PetscCall(SpamRegistryNames(SpamPotentialList, "or", names, sizeof(names)));
-    SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown pair potential -spam_potential %s: use %s", sim->model.potential_type, names);
-  }
-  PetscCheck(sim->model.dim >= 1 && sim->model.dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_dim %" PetscInt_FMT " is not 1, 2 or 3", sim->model.dim);
-  PetscCheck(sim->model.h > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The range of the weight function -spam_h must be positive, got %g", (double)sim->model.h);
-  PetscCheck(sim->model.mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)sim->model.mass);
-  PetscCheck(sim->lists.skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->lists.skin);
+  PetscCall(SpamModelSetFromOptionsEnd(sim, model, eos_known, pot_known));
   PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
   PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
-  PetscCheck(sim->model.transport_params->eta >= 0.0 && sim->model.transport_params->eta_v >= 0.0 && sim->model.transport_params->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
-  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_params->alpha) && sim->model.artvisc_params->alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g",
-             (double)sim->model.artvisc_params->alpha);
-  PetscCheck(!PetscIsInfOrNanReal(sim->model.artvisc_params->beta) && sim->model.artvisc_params->beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g",
-             (double)sim->model.artvisc_params->beta);
   if (sim->output_xyz_file[0]) PetscCall(SpamOutputXYZCheckName(comm, "-spam_output_xyz", sim->output_xyz_file));
   PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
-  PetscCheck(sim->model.gravity_params->ng == 0 || sim->model.gravity_params->ng == sim->model.dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT,
-             sim->model.dim, sim->model.dim, sim->model.gravity_params->ng);
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCheck(!PetscIsInfOrNanReal(sim->model.gravity_params->g[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
   PetscCheck(sim->private_every >= 1 && sim->private_bins >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got %" PetscInt_FMT " and %" PetscInt_FMT, sim->private_every, sim->private_bins);
   PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
-  PetscCall(SpamRuleTableSetDefaults(&sim->model.rules));
-  for (PetscInt p = 0; p < SPAM_NPASS; p++)
-    if (sim->model.rule_spec[p][0]) PetscCall(SpamRuleTableParse(&sim->model.rules, (SpamPass)p, sim->model.rule_spec[p]));
   PetscCheck(sim->flux_planes >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_planes: the number of planes must be >= 0 (0: no fluxes), got %" PetscInt_FMT, sim->flux_planes);
   PetscCheck(sim->flux_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_every: a step count >= 1, got %" PetscInt_FMT, sim->flux_every);
   PetscCheck(!sim->flux_range_given || sim->flux_range[1] > sim->flux_range[0], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)sim->flux_range[0], (double)sim->flux_range[1]);
@@ -320,9 +287,8 @@ PetscErrorCode SpamSimSetCheckUnused(SpamSim sim, PetscInt n, const char *const 
 PetscErrorCode SpamSimSetUp(SpamSim sim)
 {
   MPI_Comm  comm = PetscObjectComm((PetscObject)sim);
-  PetscInt  nloc, flags[SPAM_MAX_TYPES], gflags[SPAM_MAX_TYPES];
+  PetscInt  nloc;
   PetscBool continuum;
-  PetscInt *type;
   PetscBool notwin;
 
   PetscFunctionBegin;
@@ -333,9 +299,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     sim->setupcalled = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
-  PetscCall(SpamKernelCreate(sim->model.kernel_type, sim->model.dim, sim->model.h, &sim->model.kernel));
-  PetscCall(SpamPotentialSetUp(sim->model.potential, sim->model.kernel));
-  PetscCall(SpamTypesSetUp(sim));
+  PetscCall(SpamModelSetUpPhysics(sim));
   /* the integrator first: a multistep type keeps its history in per-particle slots of the state, so that
      migration carries it and re-neighbouring does not restart the scheme */
   PetscCall(TSCreate(comm, &sim->ts));
@@ -363,7 +327,6 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   sim->nvar            = 2 * sim->model.dim + 1;
-  sim->model.nledger   = sim->model.has_walls ? SPAM_NLEDGER(sim->model.dim) : 0;
   sim->layout.dim      = sim->model.dim;
   sim->layout.x        = SPAM_X(sim->dim);
   sim->layout.v        = SPAM_V(sim->model.dim);
@@ -381,14 +344,6 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     sim->nstate = sim->nvar + sim->model.nledger + sim->layout.nhistory + ntangent;
   }
   sim->layout.nstate = sim->nstate;
-  {
-    const SpamTransportParams *tp = sim->model.transport_params;
-    sim->model.transport          = (PetscBool)(tp->always || tp->eta > 0.0 || tp->eta_v > 0.0 || tp->kappa > 0.0);
-  }
-  sim->model.nsig = sim->model.dim * (sim->model.dim + 1) / 2;
-  PetscCheck(!sim->model.artvisc_params->on || !sim->model.transport, comm, PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
-             (double)sim->model.artvisc_params->alpha, (double)sim->model.artvisc_params->beta, sim->model.transport_params->always ? " and drop -spam_transport_always" : "");
-  sim->model.nflux = sim->model.nsig + sim->model.dim;
 
   PetscCall(DMCreate(comm, &sim->swarm));
   PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
@@ -414,38 +369,9 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
                (double)(2.0 * sim->model.h));
   }
 
-  /* what the pair loops must model */
-  for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) flags[k] = 0;
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  for (PetscInt p = 0; p < nloc; p++) {
-    if (type[p] < 0 || type[p] >= sim->model.rules.ntypes) {
-      char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-      PetscCall(SpamRuleTableTypeList(&sim->model.rules, list, sizeof(list)));
-      SETERRQ(PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle type %" PetscInt_FMT " is not one of the %" PetscInt_FMT " types of -spam_types, numbered from 0: %s", type[p], sim->model.rules.ntypes, list);
-    }
-    flags[type[p]] = 1;
-  }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(MPIU_Allreduce(flags, gflags, SPAM_MAX_TYPES, MPIU_INT, MPI_MAX, comm));
-  sim->model.has_fluid = sim->model.has_atoms = PETSC_FALSE;
-  for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) {
-    sim->model.type_present[k] = (PetscBool)(k < sim->model.rules.ntypes && gflags[k]);
-    if (!sim->model.type_present[k]) continue;
-    if (SpamTypeClass(sim, k) == SPAM_TYPE_ATOM) sim->model.has_atoms = PETSC_TRUE;
-    else sim->model.has_fluid = PETSC_TRUE;
-  }
-  PetscCall(SpamRuleTableSetUp(&sim->model.rules, sim->model.type_present));
-  /* the terms that act in this run, in registration order; they register the ghost fields they need */
-  sim->model.nterms  = 0;
-  sim->model.nxaux   = 0;
-  sim->model.aux_c   = -1;
+  /* what the pair loops must model: the types present, the terms that act, the ranges */
   sim->nglobal_slots = 0;
-  for (PetscInt t = 0; t < sim->model.nall_terms; t++) {
-    PetscBool active = PETSC_TRUE;
-    if (sim->model.all_terms[t]->ops.setup) PetscCall((*sim->model.all_terms[t]->ops.setup)(sim->model.all_terms[t], sim, &active));
-    sim->model.all_terms[t]->active = active;
-    if (active) sim->model.terms[sim->model.nterms++] = sim->model.all_terms[t];
-  }
+  PetscCall(SpamModelSetUpPresent(sim));
   /* the records of the global slots the terms registered, on rank 0 after the particles */
   sim->ncarrier       = sim->nglobal_slots ? (sim->nglobal_slots + sim->nstate - 1) / sim->nstate : 0;
   sim->ncarrier_local = 0;
@@ -483,13 +409,6 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
                             (double)sim->model.transport_params->eta, (double)sim->model.transport_params->eta_v, (double)sim->model.transport_params->kappa, sim->model.transport_params->always ? " -spam_transport_always" : ""));
   else if (sim->model.has_fluid && sim->model.eos->energy_dependent)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->model.eos_type));
-  sim->model.rcut = sim->model.has_fluid ? sim->model.h : 0.0;
-  if (sim->model.has_atoms) sim->model.rcut = PetscMax(sim->model.rcut, sim->model.potential->range);
-  sim->model.rcut  = PetscMax(sim->model.rcut, SpamTypesMDRange(sim)); /* pairs with potentials of their own */
-  sim->lists.rlist = sim->model.rcut + sim->lists.skin;
-  sim->model.rwide = 0.0; /* the terms' own ranges: a list of their own where wider, and ghosts as far */
-  for (PetscInt t = 0; t < sim->model.nterms; t++) sim->model.rwide = PetscMax(sim->model.rwide, sim->model.terms[t]->range);
-  sim->lists.rhalo = PetscMax(sim->model.rcut, sim->model.rwide) + sim->lists.skin;
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
   if (sim->perturb != 0.0) {
@@ -601,32 +520,19 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   sim->check_unused = PETSC_FALSE;
   if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
   PetscCall(SpamParticleDataDestroy(&sim->given));
-  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  PetscCall(SpamRebuildDestroy(sim));
   PetscCall(TSDestroy(&sim->ts));
   PetscCall(DMDestroy(&sim->swarm));
   PetscCall(DMDestroy(&sim->decomp));
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->cell_ranges[d]));
-  PetscCall(SpamKernelDestroy(&sim->model.kernel));
-  PetscCall(SpamEOSDestroy(&sim->model.eos));
-  PetscCall(SpamPotentialDestroy(&sim->model.potential));
-  PetscCall(SpamTypesDestroy(sim));
+  PetscCall(SpamModelDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->halo));
   PetscCall(SpamNeighborsDestroy(&sim->lists.nbr));
   PetscCall(SpamNeighborsDestroy(&sim->lists.wide));
   PetscCall(SpamPairTableDestroy(&sim->stage.pairs));
-  PetscCall(PetscFree(sim->stage.rec));
-  PetscCall(PetscFree(sim->stage.aux));
-  PetscCall(PetscFree(sim->stage.xaux));
-  PetscCall(PetscFree(sim->offset));
-  for (PetscInt t = 0; t < sim->model.nall_terms; t++) PetscCall(SpamTermDestroy(&sim->model.all_terms[t]));
-  PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
-  PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
-  PetscCall(PetscFree(sim->density));
+  PetscCall(SpamWorkDestroy(sim));
+  PetscCall(SpamPipelineDestroy(sim));
   PetscCall(PetscFree(sim->uprev));
-  PetscCall(PetscFree(sim->stage.ptype));
-  PetscCall(PetscFree(sim->stage.pgroup));
-  PetscCall(PetscFree(sim->stage.flux));
-  PetscCall(PetscFree(sim->stage.grad));
   PetscCall(SpamSimMonitorsDestroy(sim));
   PetscCall(SpamWallsDestroy(&sim->walls));
   PetscCall(SpamSimFiguresDestroy(sim));

@@ -5,6 +5,9 @@
 
 #include <spam.h>
 #include <spam/impl/pairsimpl.h>
+#include <spam/impl/stageimpl.h>
+
+PETSC_EXTERN PetscLogEvent SPAM_RHSEval, SPAM_Observe, SPAM_Output;
 
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
@@ -20,15 +23,26 @@ PETSC_INTERN PetscErrorCode SpamPipelineObserveExchange(SpamSim, const PetscReal
 PETSC_INTERN PetscErrorCode SpamPipelineObserveExchangeFree(void **);
 PETSC_INTERN PetscErrorCode SpamPipelineJVP(SpamSim, SpamLinearStage *, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineObserveGrid(SpamSim, const PetscReal[], const PetscInt[], PetscReal[], PetscReal[]);
+PETSC_INTERN PetscErrorCode SpamStageInitialize(SpamStage *);
+PETSC_INTERN PetscErrorCode SpamPipelineDestroy(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
+PETSC_INTERN PetscErrorCode SpamRebuildDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamSkinSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamSkinSetUp(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSkinGrow(SpamSim, PetscInt, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSkinAfterStep(SpamSim, PetscInt);
 #define SPAM_SKIN_NREC 24
 PETSC_INTERN void           SpamSkinSave(const SpamLists *, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamSkinLoad(SpamSim, const PetscReal[], PetscBool);
+PETSC_INTERN PetscErrorCode SpamModelInitialize(SpamModel *);
 PETSC_INTERN PetscErrorCode SpamModelSetFromOptions(SpamSim, PetscOptionItems *, PetscInt *, PetscBool *, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamModelSetFromOptionsEnd(SpamSim, PetscInt, PetscBool, PetscBool);
+PETSC_INTERN PetscErrorCode SpamModelSetMass(SpamSim, PetscReal, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamModelSetWalls(SpamSim, PetscBool);
+PETSC_INTERN PetscErrorCode SpamModelSetUpPhysics(SpamSim);
+PETSC_INTERN PetscErrorCode SpamModelSetUpPresent(SpamSim);
+PETSC_INTERN PetscErrorCode SpamModelDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamModelSetFromOptionsTerms(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamMassesSetUp(SpamSim);

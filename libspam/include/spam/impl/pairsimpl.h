@@ -92,6 +92,7 @@ typedef PetscErrorCode (*SpamPairVisit)(void *, PetscInt, PetscInt, PetscReal, c
 
 PETSC_INTERN PetscErrorCode SpamNeighborsBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamNeighborsCheckCoincident(SpamSim);
+PETSC_INTERN PetscErrorCode SpamNeighborsSetReference(SpamNeighbors *, PetscInt, PetscInt, PetscInt, const PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamNeighborsDestroy(SpamNeighbors *);
 PETSC_INTERN PetscErrorCode SpamPairTableDestroy(SpamPairTable *);
 

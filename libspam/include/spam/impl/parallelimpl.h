@@ -18,6 +18,8 @@ typedef struct {
   PetscSF    sf_block[4];
 } SpamHalo;
 
+PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
+
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
 PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
@@ -29,6 +31,8 @@ PETSC_INTERN PetscErrorCode SpamHaloRefreshAux(SpamSim, SpamStage *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshFlux(SpamSim, SpamStage *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshBlock(SpamSim, PetscInt, PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamWorkGrow(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamWorkLoadOwned(SpamSim, PetscInt, PetscInt, const PetscReal[], const PetscInt[], const PetscInt[]);
+PETSC_INTERN PetscErrorCode SpamWorkDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamGlobalSlotsShare(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamGatherToZero(SpamSim, PetscInt, PetscInt, const PetscReal[], PetscInt *, PetscReal **);
 

@@ -24,8 +24,6 @@
 #include <spam/impl/sceneimpl.h>
 #include "../../../src/interact/tensor.h"
 
-PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
-PETSC_EXTERN PetscLogEvent SPAM_RHSEval, SPAM_Observe, SPAM_Output;
 
 /* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
    rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
