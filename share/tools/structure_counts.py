@@ -106,8 +106,10 @@ OWNER_OVERRIDES = [
     ("lists.wide", "pairs"),
     ("lists.*", "model"),  # the skin and the ranges: model/rebuild.c
     ("lists", "model"),
-    ("walls", "monitor"),  # the wall series (monitor/walls.c)
-    ("flux_*", "monitor"),  # the Irving-Kirkwood planes (monitor/fluxes.c)
+    ("mon.*", "monitor"),  # the monitors' settings, series (the walls') and verdicts
+    ("mon", "monitor"),
+    ("scene.*", "scene"),
+    ("scene", "scene"),
     ("checkpoint_*", "io"),  # io/checkpoint.c
     ("restart_file", "io"),
     ("ckpt_*", "io"),
@@ -117,9 +119,6 @@ OWNER_OVERRIDES = [
     ("rhs_evals", "model"),  # the cost counters: model/pipeline.c, model/rebuild.c
     ("pair_evals", "model"),
     ("rebuilds", "model"),
-    ("observed_steps", "monitor"),  # monitor/monitor.c, monitor/timestep.c
-    ("last_observed_step", "monitor"),
-    ("vmax2", "monitor"),
     ("redos", "sim"),  # sim/solve.c redoes a step after a stale-list rebuild
     # SpamModel: built by model/ at set-up (options read elsewhere into it are foreign writes, to be moved), the
     # terms' parameters by their terms; SpamStage: the passes compute into it, the halo fills its type views
@@ -158,6 +157,10 @@ WRITER_ARGS = {
     "PetscOptionsEnumArray": (4,),  # (opt, text, man, list, value, n, set)
     "PetscOptionsGetEnumArray": (4,),
 }
+
+# The views that hand a file the simulation's objects without its definition (parallel/views.c), and the field
+# each one is: writes through a pointer they return count as writes of that field's members.
+VIEWS = {"SpamSimParticles": "particles", "SpamSimModel": "model", "SpamSimStage": "stage", "SpamSimLists": "lists", "SpamSimObservers": "obs", "SpamSimMonitoring": "mon", "SpamSimScene": "scene", "SpamSimLyapunov": "lyap"}
 
 TABLE = "libspam/src/pairs/kinds.h"  # the one table of pair kinds: its functions count as one place
 PAIR_KINDS = ("SPAM_PAIR_NONE", "SPAM_PAIR_DENSITY", "SPAM_PAIR_GRADIENT", "SPAM_PAIR_CONTINUUM", "SPAM_PAIR_MD")
@@ -773,6 +776,29 @@ def scan_file(rel, text, model, out):
                     how = f"{wargs[a][0]}()"
                 if how:
                     out.writes.append((module, Access(rel, line(a), field, f.name, how, via=alias)))
+        # local pointers from the views of files that do not see the simulation: `SpamParticles *P =
+        # SpamSimParticles(sim); P->nown = n;` is a write of particles.nown (VIEWS)
+        for m in re.finditer(r"\*\s*([A-Za-z_]\w*)\s*=\s*(" + "|".join(VIEWS) + r")\s*\(", code[f.body:f.end]):
+            alias, field = m.group(1), VIEWS[m.group(2)]
+            decl_end = expression_end(code, f.body + m.end())
+            for u in re.finditer(r"\b" + alias + r"\s*->\s*([A-Za-z_]\w*)", code[decl_end:f.end]):
+                a = decl_end + u.start()
+                prev = skip_ws_back(code, a - 1)
+                if code[prev] == "." or code[prev - 1:prev + 1] == "->":
+                    continue
+                member = u.group(1)
+                name = f"{field}.{member}" if member in model.nested.get(field, ()) else field
+                _, end = postfix_end(code, decl_end + u.end(), "", model)
+                how = write_kind(code, a, end, lo, model, plain_ok=True)
+                if not how and a in wargs and wargs[a][1] == end:
+                    how = f"{wargs[a][0]}()"
+                if not how:
+                    for fn, s0, e0 in writer_call_args(code, a - 1, end + 1):
+                        if s0 == a and e0 == end:
+                            how = f"{fn}()"
+                if how:
+                    out.mentions[name].append((rel, module))
+                    out.writes.append((module, Access(rel, line(a), name, f.name, how, via=alias)))
         scan_pair_kinds(code, f, rel, line, out)
         scan_pair_loops(code, f, rel, line, out)
 
@@ -877,7 +903,8 @@ def analyse(root, overrides=None):
     # members that are objects of their own (SpamModel model, SpamStage stage: spam/impl/stageimpl.h) count as one
     # field of SpamSim, and their own fields are tracked for the writes as model.dim, stage.rec, ...
     sim_code = code_of(simimpl.read_text())
-    for tag, typ in (("_n_SpamModel", "SpamModel"), ("_n_SpamStage", "SpamStage"), ("_n_SpamLists", "SpamLists")):
+    for tag, typ in (("_n_SpamModel", "SpamModel"), ("_n_SpamStage", "SpamStage"), ("_n_SpamLists", "SpamLists"), ("_n_SpamParticles", "SpamParticles"),
+                     ("_n_SpamObservers", "SpamObservers"), ("_n_SpamMonitoring", "SpamMonitoring"), ("_n_SpamScene", "SpamScene")):
         for header in sorted((lib / "include" / "spam" / "impl").glob("*.h")):
             text = header.read_text()
             if re.search(r"struct\s+" + tag + r"\s*\{", code_of(text)):

@@ -22,13 +22,13 @@ int main(int argc, char **argv)
   PetscCall(SpamSimSetFromOptions(sim));
   PetscCall(SpamSimSetUp(sim));
   PetscCall(SpamSimGetDensity(sim, &rho));
-  if (sim->nown) rho0 = rho[0];
+  if (sim->particles.nown) rho0 = rho[0];
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &rho0, 1, MPIU_REAL, MPI_MAX, PETSC_COMM_WORLD));
 
   /* move every particle by the lattice vector (7, 9): the lattice maps onto itself */
   PetscCall(VecGetArray(sim->X, &u));
-  for (PetscInt p = 0; p < sim->nown; p++)
-    for (PetscInt d = 0; d < 2; d++) u[p * sim->nstate + d] += shift[d];
+  for (PetscInt p = 0; p < sim->particles.nown; p++)
+    for (PetscInt d = 0; d < 2; d++) u[p * sim->particles.nstate + d] += shift[d];
   PetscCall(VecRestoreArray(sim->X, &u));
   PetscCall(SpamRebuild(sim));
 
@@ -37,19 +37,19 @@ int main(int argc, char **argv)
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
   PetscCheck(n == N && N == 144, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "%" PetscInt_FMT " particles after the move, expected 144", n);
   PetscCall(VecGetArray(sim->X, &u));
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
     PetscMPIInt owner;
-    PetscCall(SpamOwnerRank(sim, &u[p * sim->nstate], &owner));
+    PetscCall(SpamOwnerRank(sim, &u[p * sim->particles.nstate], &owner));
     if (owner != rank) misplaced++;
   }
   PetscCall(VecRestoreArray(sim->X, &u));
   PetscCallMPI(MPI_Allreduce(&misplaced, &gmis, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD));
   PetscCheck(gmis == 0, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "%" PetscInt_FMT " particles live on a rank that does not own their position", gmis);
   PetscCall(SpamSimGetDensity(sim, &rho));
-  for (PetscInt p = 0; p < sim->nown; p++) err = PetscMax(err, PetscAbsReal(rho[p] - rho0) / rho0);
+  for (PetscInt p = 0; p < sim->particles.nown; p++) err = PetscMax(err, PetscAbsReal(rho[p] - rho0) / rho0);
   PetscCallMPI(MPI_Allreduce(&err, &gerr, 1, MPIU_REAL, MPI_MAX, PETSC_COMM_WORLD));
   PetscCheck(gerr <= 1e-13, PETSC_COMM_WORLD, PETSC_ERR_PLIB, "Densities changed by %.3e relative after the move", (double)gerr);
-  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "migration: 144 particles moved by (7, 9) on a %" PetscInt_FMT " x %" PetscInt_FMT " rank grid: none lost or misplaced, densities within %.1e of the lattice sum\n", sim->proc_grid[0], sim->proc_grid[1], (double)gerr));
+  PetscCall(PetscPrintf(PETSC_COMM_WORLD, "migration: 144 particles moved by (7, 9) on a %" PetscInt_FMT " x %" PetscInt_FMT " rank grid: none lost or misplaced, densities within %.1e of the lattice sum\n", sim->particles.proc_grid[0], sim->particles.proc_grid[1], (double)gerr));
   PetscCall(SpamSimDestroy(&sim));
   PetscCall(PetscFinalize());
   return 0;

@@ -12,6 +12,7 @@ typedef struct _p_SpamPotential *SpamPotential;
 typedef struct _p_SpamTerm      *SpamTerm;
 typedef struct _n_SpamModel      SpamModel; /* private: the physics of a run (spam/impl/stageimpl.h) */
 typedef struct _n_SpamStage      SpamStage; /* private: one evaluation's working state */
+typedef struct _n_SpamLists      SpamLists; /* private: the Verlet lists and their skin (spam/impl/pairsimpl.h) */
 
 /* A weight function's shape f(q) and df/dq on 0 <= q < 1 for unit range, zero beyond. */
 typedef void (*SpamKernelShapeFn)(PetscReal q, PetscReal *f, PetscReal *dfdq);

@@ -132,9 +132,9 @@ typedef struct {
 static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
 {
   hid_t       f;
-  PetscInt    dim = sim->model.dim, bs = sim->nstate, R = c->R;
+  PetscInt    dim = sim->model.dim, bs = sim->particles.nstate, R = c->R;
   int         version = CK_VERSION, idim = (int)dim, inst = (int)bs, inr = (int)c->nranks, *itype, *igroup;
-  PetscInt64  np = sim->nglobal, nc = sim->ncarrier, seed = sim->seed, *id, *cnt;
+  PetscInt64  np = sim->particles.nglobal, nc = sim->particles.ncarrier, seed = sim->scene.seed, *id, *cnt;
   PetscReal  *state, *xref;
   char        str[64], tstype[128];
   const char *model = sim->model.default_type == SPAM_TYPE_ATOM ? "md" : "spam", *adtype;
@@ -159,7 +159,7 @@ static PetscErrorCode WriteFile(SpamSim sim, const char part[], const CkData *c)
   PetscCall(AttrNumber(f, "format_version", H5T_STD_I32LE, H5T_NATIVE_INT, &version));
   PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
   PetscCall(AttrString(f, "spam_version", str));
-  PetscCall(AttrString(f, "scene", sim->scene_type));
+  PetscCall(AttrString(f, "scene", sim->scene.type));
   PetscCall(AttrString(f, "kernel", sim->model.kernel_type));
   PetscCall(AttrString(f, "eos", sim->model.eos_type));
   PetscCall(AttrString(f, "potential", sim->model.potential_type));
@@ -231,7 +231,7 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt      rank, size;
-  PetscInt         nl, bs = sim->nstate, dim = sim->model.dim, rb = bs + dim + 3, nr;
+  PetscInt         nl, bs = sim->particles.nstate, dim = sim->model.dim, rb = bs + dim + 3, nr;
   PetscReal       *loc, *all = NULL, *counts = NULL, cnt, simstate[CK_N];
   const PetscReal *u;
   PetscInt        *id, *type, *group, step;
@@ -243,23 +243,23 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
   PetscCall(PetscSNPrintf(part, sizeof(part), "%s.part", file));
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &nl));
+  PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &nl));
   PetscCall(PetscMalloc1(nl * rb + 1, &loc));
   PetscCall(VecGetArrayRead(sim->X, &u));
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&id));
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&group));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "group", NULL, NULL, (void **)&group));
   for (PetscInt p = 0; p < nl; p++) {
     PetscReal *row = &loc[p * rb];
     PetscCall(PetscArraycpy(row, &u[p * bs], bs));
-    for (PetscInt d = 0; d < dim; d++) row[bs + d] = p < sim->nown ? sim->lists.nbr.xref[p * dim + d] : 0.0;
+    for (PetscInt d = 0; d < dim; d++) row[bs + d] = p < sim->particles.nown ? sim->lists.nbr.xref[p * dim + d] : 0.0;
     row[bs + dim]     = (PetscReal)id[p];
     row[bs + dim + 1] = (PetscReal)type[p];
     row[bs + dim + 2] = (PetscReal)group[p];
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "group", NULL, NULL, (void **)&group));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&id));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
   PetscCall(SpamGatherToZero(sim, rb, nl, loc, &c.R, &all));
   cnt = (PetscReal)nl;
@@ -273,10 +273,10 @@ PetscErrorCode SpamCheckpointWrite(SpamSim sim, const char file[])
   simstate[CK_REBUILDS]      = (PetscReal)sim->rebuilds;
   simstate[CK_REDOS]         = (PetscReal)sim->redos;
   simstate[CK_NEEDS_REBUILD] = sim->needs_rebuild ? 1.0 : 0.0;
-  simstate[CK_VMAX2]         = sim->vmax2;
+  simstate[CK_VMAX2]         = sim->mon.vmax2;
   simstate[CK_WALL]          = sim->wall_seconds;
-  simstate[CK_OBSERVED]      = (PetscReal)sim->observed_steps;
-  simstate[CK_LAST_OBSERVED] = (PetscReal)sim->last_observed_step;
+  simstate[CK_OBSERVED]      = (PetscReal)sim->mon.observed_steps;
+  simstate[CK_LAST_OBSERVED] = (PetscReal)sim->mon.last_observed_step;
   {
     PetscErrorCode (*get)(TS, PetscInt *, PetscReal[]) = NULL;
     PetscInt nts                                       = 0;
@@ -420,7 +420,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
-  PetscInt    dim = sim->model.dim, bs = sim->nstate, n, off = 0, R, *pid, *ptype, *pgroup, ncar = 0;
+  PetscInt    dim = sim->model.dim, bs = sim->particles.nstate, n, off = 0, R, *pid, *ptype, *pgroup, ncar = 0;
   int         version, idim, inst, inr, *itype, *igroup;
   PetscInt64  np, nc, step, seed, *cnt, *id;
   PetscReal   time, dt, simstate[CK_N], *state, *xref, *u;
@@ -446,7 +446,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(ReadNumber(f, file, "format_version", H5T_NATIVE_INT, &version));
   PetscCheck(version == CK_VERSION, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: checkpoint format_version %d, this spam reads version %d", file, version, CK_VERSION);
   /* what the restarted run must share with the one that wrote the checkpoint */
-  PetscCall(CheckSame(f, file, "scene", "-spam_scene", sim->scene_type));
+  PetscCall(CheckSame(f, file, "scene", "-spam_scene", sim->scene.type));
   PetscCall(ReadNumber(f, file, "dim", H5T_NATIVE_INT, &idim));
   PetscCall(CheckInt(file, "-spam_dim", idim, dim));
   PetscCall(CheckSame(f, file, "kernel", "-spam_kernel", sim->model.kernel_type));
@@ -479,13 +479,13 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
     PetscCheck(mass == sim->model.mass, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s was written with -spam_mass %g, this run has -spam_mass %g: restart with the options of the run that wrote it", file, (double)mass, (double)sim->model.mass);
   }
   PetscCall(ReadNumber(f, file, "nparticles", H5T_NATIVE_INT64, &np));
-  PetscCall(CheckInt(file, "a particle count", np, sim->nglobal));
+  PetscCall(CheckInt(file, "a particle count", np, sim->particles.nglobal));
   PetscCall(ReadNumber(f, file, "nstate", H5T_NATIVE_INT, &inst));
   PetscCheck(inst == bs, PETSC_COMM_SELF, PETSC_ERR_ARG_INCOMP, "-spam_restart %s holds %d state slots per particle, this run has %" PetscInt_FMT " (another integrator, -spam_lyapunov count, walls or thermostat?): restart with the options of the run that wrote it", file, inst, bs);
   PetscCall(ReadNumber(f, file, "ncarrier", H5T_NATIVE_INT64, &nc));
-  PetscCall(CheckInt(file, "global-slot records", nc, sim->ncarrier));
+  PetscCall(CheckInt(file, "global-slot records", nc, sim->particles.ncarrier));
   PetscCall(ReadNumber(f, file, "seed", H5T_NATIVE_INT64, &seed));
-  PetscCall(CheckInt(file, "-spam_seed", seed, sim->seed));
+  PetscCall(CheckInt(file, "-spam_seed", seed, sim->scene.seed));
   PetscCall(ReadNumber(f, file, "step", H5T_NATIVE_INT64, &step));
   PetscCall(ReadNumber(f, file, "time", H5T_NATIVE_DOUBLE, &time));
   PetscCall(ReadNumber(f, file, "dt", H5T_NATIVE_DOUBLE, &dt));
@@ -516,15 +516,15 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
 
   /* the swarm becomes the checkpoint's records, positioned where the lists were last built, and is rebuilt
      from there: on as many ranks, the lists, the ghosts and the order are those of the run that wrote it */
-  PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
-  PetscCall(DMSwarmSetLocalSizes(sim->swarm, n, 16));
+  PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
+  PetscCall(DMSwarmSetLocalSizes(sim->particles.swarm, n, 16));
   {
     PetscInt   bsu;
     PetscReal *su;
-    PetscCall(DMSwarmGetField(sim->swarm, "u", &bsu, NULL, (void **)&su));
-    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
-    PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
-    PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&pgroup));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "u", &bsu, NULL, (void **)&su));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&ptype));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "group", NULL, NULL, (void **)&pgroup));
     for (PetscInt p = 0; p < n; p++) {
       PetscCall(PetscArraycpy(&su[p * bs], &state[p * bs], bs));
       pid[p]    = (PetscInt)id[p];
@@ -534,14 +534,14 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
       else
         for (PetscInt d = 0; d < dim; d++) su[p * bs + d] = xref[p * dim + d];
     }
-    PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&pgroup));
-    PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
-    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
-    PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bsu, NULL, (void **)&su));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "group", NULL, NULL, (void **)&pgroup));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&ptype));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "u", &bsu, NULL, (void **)&su));
   }
-  PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
-  sim->ncarrier_local        = ncar;
-  sim->layout.ncarrier_local = ncar;
+  PetscCall(DMSwarmCreateGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
+  sim->particles.ncarrier_local = ncar;
+  sim->layout.ncarrier_local    = ncar;
   /* the skin as it was; on another number of ranks within what these subdomains allow */
   PetscCall(SpamSkinLoad(sim, &simstate[CK_SKIN], (PetscBool)(inr == size)));
   PetscCall(SpamRebuild(sim));
@@ -550,9 +550,9 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   for (PetscInt p = 0; p < n; p++) PetscCall(PetscHMapISet(where, (PetscInt)id[p], p));
   {
     PetscInt *lid, missing = 0;
-    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid));
     PetscCall(VecGetArray(sim->X, &u));
-    for (PetscInt p = 0; p < sim->nown; p++) {
+    for (PetscInt p = 0; p < sim->particles.nown; p++) {
       PetscInt k;
       PetscCall(PetscHMapIGet(where, lid[p], &k));
       if (k < 0) { /* moved here from another rank: only on another number of ranks, where rank 0 read every row */
@@ -562,7 +562,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
       for (PetscInt d = 0; d < dim; d++) u[p * bs + d] = state[k * bs + d];
     }
     PetscCall(VecRestoreArray(sim->X, &u));
-    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid));
     if (inr != size) {
       /* rank 0 read every row: the others take their particles' positions from the file by id */
       PetscInt64 *aid;
@@ -575,16 +575,16 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
       PetscCall(ReadRows(f, file, "state", H5T_NATIVE_DOUBLE, (hsize_t)R, (hsize_t)bs, 0, rank ? (hsize_t)R : 0, ax));
       if (rank) {
         for (PetscInt p = 0; p < R; p++) PetscCall(PetscHMapISet(where, (PetscInt)aid[p], p));
-        PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&lid2));
+        PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid2));
         PetscCall(VecGetArray(sim->X, &u));
-        for (PetscInt p = 0; p < sim->nown; p++) {
+        for (PetscInt p = 0; p < sim->particles.nown; p++) {
           PetscInt k;
           PetscCall(PetscHMapIGet(where, lid2[p], &k));
           PetscCheck(k >= 0, PETSC_COMM_SELF, PETSC_ERR_FILE_UNEXPECTED, "-spam_restart %s: particle %" PetscInt_FMT " is not in the checkpoint", file, lid2[p]);
           for (PetscInt d = 0; d < dim; d++) u[p * bs + d] = ax[k * bs + d];
         }
         PetscCall(VecRestoreArray(sim->X, &u));
-        PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&lid2));
+        PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid2));
         missing = 0;
       }
       PetscCall(PetscFree2(aid, ax));
@@ -630,15 +630,15 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(TSSetTime(sim->ts, time));
   PetscCall(TSSetStepNumber(sim->ts, (PetscInt)step));
   PetscCall(TSSetTimeStep(sim->ts, dt));
-  sim->rhs_evals          = (PetscInt64)simstate[CK_RHS];
-  sim->pair_evals         = (PetscInt64)simstate[CK_PAIRS];
-  sim->rebuilds           = (PetscInt64)simstate[CK_REBUILDS];
-  sim->redos              = (PetscInt64)simstate[CK_REDOS];
-  sim->needs_rebuild      = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
-  sim->vmax2              = simstate[CK_VMAX2];
-  sim->wall_seconds       = simstate[CK_WALL];
-  sim->observed_steps     = (PetscInt)simstate[CK_OBSERVED];
-  sim->last_observed_step = (PetscInt)simstate[CK_LAST_OBSERVED];
+  sim->rhs_evals              = (PetscInt64)simstate[CK_RHS];
+  sim->pair_evals             = (PetscInt64)simstate[CK_PAIRS];
+  sim->rebuilds               = (PetscInt64)simstate[CK_REBUILDS];
+  sim->redos                  = (PetscInt64)simstate[CK_REDOS];
+  sim->needs_rebuild          = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
+  sim->mon.vmax2              = simstate[CK_VMAX2];
+  sim->wall_seconds           = simstate[CK_WALL];
+  sim->mon.observed_steps     = (PetscInt)simstate[CK_OBSERVED];
+  sim->mon.last_observed_step = (PetscInt)simstate[CK_LAST_OBSERVED];
   {
     PetscErrorCode (*set)(TS, PetscInt, const PetscReal[]) = NULL;
     PetscCall(PetscObjectQueryFunction((PetscObject)sim->ts, "SpamTSCheckpointSet_C", &set));

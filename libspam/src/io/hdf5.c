@@ -115,10 +115,13 @@ static PetscErrorCode WriteRealAttribute(hid_t loc, const char name[], PetscReal
 /* The run's description, on the root group. */
 static PetscErrorCode WriteMetadata(SpamSim sim, hid_t file)
 {
-  PetscInt    dim = sim->model.dim, version = 2;
-  int         periodic[SPAM_MAX_DIM];
-  char        str[64], *all;
-  const char *model = sim->model.default_type == SPAM_TYPE_ATOM ? "md" : "spam";
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamScene     *scene     = SpamSimScene(sim);
+  PetscInt       dim = model->dim, version = 2;
+  int            periodic[SPAM_MAX_DIM];
+  char           str[64], *all;
+  const char    *particle_model = model->default_type == SPAM_TYPE_ATOM ? "md" : "spam";
 
   PetscFunctionBegin;
   PetscCall(PetscSNPrintf(str, sizeof(str), "%d.%d", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR));
@@ -126,24 +129,24 @@ static PetscErrorCode WriteMetadata(SpamSim sim, hid_t file)
   PetscCall(WriteStringAttribute(file, "format", "spam-particles"));
   PetscCall(WriteIntAttribute(file, "format_version", version));
   PetscCall(WriteIntAttribute(file, "dim", dim));
-  for (PetscInt d = 0; d < dim; d++) periodic[d] = sim->periodic[d] ? 1 : 0;
-  PetscCall(WriteArrayAttribute(file, "box_lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_lo));
-  PetscCall(WriteArrayAttribute(file, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->box_hi));
-  PetscCall(WriteArrayAttribute(file, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, sim->L));
+  for (PetscInt d = 0; d < dim; d++) periodic[d] = particles->periodic[d] ? 1 : 0;
+  PetscCall(WriteArrayAttribute(file, "box_lo", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, particles->box_lo));
+  PetscCall(WriteArrayAttribute(file, "box_hi", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, particles->box_hi));
+  PetscCall(WriteArrayAttribute(file, "box_length", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, dim, particles->L));
   PetscCall(WriteArrayAttribute(file, "periodic", H5T_STD_I32LE, H5T_NATIVE_INT, dim, periodic));
-  PetscCall(WriteRealAttribute(file, "h", sim->model.h));
-  PetscCall(WriteRealAttribute(file, "mass", sim->model.mass));
-  PetscCall(WriteStringAttribute(file, "kernel", sim->model.kernel_type));
-  PetscCall(WriteStringAttribute(file, "eos", sim->model.eos_type));
-  PetscCall(WriteStringAttribute(file, "model", model));
-  PetscCall(WriteStringAttribute(file, "potential", sim->model.potential_type));
-  PetscCall(WriteStringAttribute(file, "scene", sim->scene_type));
-  if (sim->model.rules.ntypes > SPAM_NTYPES) { /* the names of the type numbers, with user-named types (-spam_types) */
+  PetscCall(WriteRealAttribute(file, "h", model->h));
+  PetscCall(WriteRealAttribute(file, "mass", model->mass));
+  PetscCall(WriteStringAttribute(file, "kernel", model->kernel_type));
+  PetscCall(WriteStringAttribute(file, "eos", model->eos_type));
+  PetscCall(WriteStringAttribute(file, "model", particle_model));
+  PetscCall(WriteStringAttribute(file, "potential", model->potential_type));
+  PetscCall(WriteStringAttribute(file, "scene", scene->type));
+  if (model->rules.ntypes > SPAM_NTYPES) { /* the names of the type numbers, with user-named types (-spam_types) */
     char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
-    PetscCall(SpamRuleTableTypeList(&sim->model.rules, list, sizeof(list)));
+    PetscCall(SpamRuleTableTypeList(&model->rules, list, sizeof(list)));
     PetscCall(WriteStringAttribute(file, "types", list));
   }
-  PetscCall(WriteStringAttribute(file, "name", sim->run_name));
+  PetscCall(WriteStringAttribute(file, "name", SpamSimRunName(sim)));
   PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &all));
   PetscCall(WriteStringAttribute(file, "options", all));
   PetscCall(PetscFree(all));

@@ -2,6 +2,7 @@
    (extended XYZ, xyz.c), written at the same frames; SpamSimWrite() writes one frame of either. Each frame's
    particle data is computed once here (wrapped positions, images, energies) for both writers. Every file is
    written under FILE.part and renamed when complete, so no half-written output remains under a final name. */
+#include <spam/impl/simimpl.h>
 #include "output.h"
 #include <errno.h>
 #include <sys/stat.h>
@@ -43,7 +44,7 @@ PetscErrorCode SpamOutputProbe(MPI_Comm comm, const char origin[], const char fi
 
 static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
 {
-  PetscInt         n = sim->nown, dim = sim->model.dim, bs = sim->nstate;
+  PetscInt         n = sim->particles.nown, dim = sim->model.dim, bs = sim->particles.nstate;
   const PetscReal *u;
   const PetscInt  *id;
 
@@ -67,14 +68,14 @@ static PetscErrorCode FrameCreate(SpamSim sim, SpamOutputFrame *f)
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal xu = up[SPAM_X(dim) + d], x = xu, k = 0.0;
       /* from the state itself, not the rebuild's offset: particles may have crossed the boundary since */
-      if (sim->periodic[d]) {
-        k = PetscFloorReal((xu - sim->box_lo[d]) / sim->L[d]);
-        x = xu - k * sim->L[d];
+      if (sim->particles.periodic[d]) {
+        k = PetscFloorReal((xu - sim->particles.box_lo[d]) / sim->particles.L[d]);
+        x = xu - k * sim->particles.L[d];
         /* x just below lo may round up to hi: the same point as lo, one image further */
-        if (x >= sim->box_hi[d]) {
-          x = sim->box_lo[d];
+        if (x >= sim->particles.box_hi[d]) {
+          x = sim->particles.box_lo[d];
           k += 1.0;
-        } else if (x < sim->box_lo[d]) x = sim->box_lo[d];
+        } else if (x < sim->particles.box_lo[d]) x = sim->particles.box_lo[d];
       }
       f->x[3 * p + d]       = x;
       f->xu[dim * p + d]    = xu;
@@ -196,4 +197,10 @@ PetscErrorCode SpamOutputWriteFile(SpamSim sim, const char file[])
   PetscCall(ierr);
   PetscCall(OutputClose(sim, &out, PETSC_TRUE));
   PetscFunctionReturn(0);
+}
+
+/* -spam_output or -spam_output_xyz is open: the output monitor writes frames. */
+PetscBool SpamOutputIsOpen(SpamSim sim)
+{
+  return sim->output ? PETSC_TRUE : PETSC_FALSE;
 }

@@ -3,7 +3,14 @@
 #ifndef SPAM_IO_OUTPUT_H
 #define SPAM_IO_OUTPUT_H
 
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 /* This rank's owned particles at the present state, in the swarm's order. Positions: x wrapped into
    [lo, hi) along each periodic dimension and padded with zeros to 3 components; xu the state's unwrapped

@@ -75,21 +75,23 @@ PetscErrorCode SpamOutputXYZOpen(SpamSim sim, const char file[], const char orig
 
 static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt N, const PetscReal *rec, const PetscInt *perm)
 {
-  PetscInt dim = sim->model.dim;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  PetscInt       dim       = model->dim;
 
   fprintf(fp, "%" PetscInt_FMT "\nLattice=\"", N);
   for (PetscInt d = 0; d < 3; d++)
-    for (PetscInt c = 0; c < 3; c++) fprintf(fp, "%s%.17g", d || c ? " " : "", c != d ? 0.0 : (double)(d < dim ? sim->L[d] : 1.0));
+    for (PetscInt c = 0; c < 3; c++) fprintf(fp, "%s%.17g", d || c ? " " : "", c != d ? 0.0 : (double)(d < dim ? particles->L[d] : 1.0));
   fprintf(fp, "\" Origin=\"");
-  for (PetscInt d = 0; d < 3; d++) fprintf(fp, "%s%.17g", d ? " " : "", (double)(d < dim ? sim->box_lo[d] : 0.0));
-  fprintf(fp, "\" pbc=\"%s %s %s\"", sim->periodic[0] ? "T" : "F", dim > 1 && sim->periodic[1] ? "T" : "F", dim > 2 && sim->periodic[2] ? "T" : "F");
+  for (PetscInt d = 0; d < 3; d++) fprintf(fp, "%s%.17g", d ? " " : "", (double)(d < dim ? particles->box_lo[d] : 0.0));
+  fprintf(fp, "\" pbc=\"%s %s %s\"", particles->periodic[0] ? "T" : "F", dim > 1 && particles->periodic[1] ? "T" : "F", dim > 2 && particles->periodic[2] ? "T" : "F");
   fprintf(fp, " Properties=species:S:1:pos:R:3:velo:R:3:id:I:1:type:I:1:wall_group:I:1:internal_energy:R:1:density:R:1");
   fprintf(fp, " Time=%.17g step=%" PetscInt_FMT " energy_kinetic=%.17g energy_internal=%.17g energy_potential=%.17g energy_total=%.17g\n", (double)f->time, f->step, (double)f->en.kinetic, (double)f->en.internal, (double)f->en.potential, (double)f->en.total);
   for (PetscInt q = 0; q < N; q++) {
     const PetscReal *r    = &rec[perm[q] * R_N];
     int              type = (int)r[R_TYPE];
 
-    fprintf(fp, "%s", type >= 0 && type < sim->model.rules.ntypes ? sim->model.rules.name[type] : "other"); /* the names of -spam_types */
+    fprintf(fp, "%s", type >= 0 && type < model->rules.ntypes ? model->rules.name[type] : "other"); /* the names of -spam_types */
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_X + c]);
     for (PetscInt c = 0; c < 3; c++) fprintf(fp, " %.17g", (double)r[R_V + c]);
     fprintf(fp, " %.0f %d %.0f %.17g %.17g\n", (double)r[R_ID], type, (double)r[R_GROUP], (double)r[R_E], (double)r[R_RHO]);

@@ -78,17 +78,17 @@ PetscErrorCode SpamLyapunovSetUp(SpamSim sim)
 
   PetscFunctionBegin;
   if (!ly || !ly->K) PetscFunctionReturn(0);
-  PetscCheck(!sim->nglobal_slots, comm, PETSC_ERR_SUP, "-spam_lyapunov: the run has %" PetscInt_FMT " global state slots (a term's quantity of no particle, e.g. a thermostat's friction), which the tangent vectors do not cover yet: switch that term off",
-             sim->nglobal_slots);
+  PetscCheck(!sim->particles.nglobal_slots, comm, PETSC_ERR_SUP, "-spam_lyapunov: the run has %" PetscInt_FMT " global state slots (a term's quantity of no particle, e.g. a thermostat's friction), which the tangent vectors do not cover yet: switch that term off",
+             sim->particles.nglobal_slots);
   {
     PetscInt n, *type;
-    PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
-    PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
+    PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &n));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
     for (PetscInt p = 0; p < n; p++) {
       if (SpamTypeClass(sim, type[p]) == SPAM_TYPE_FLUID) loc[0]++;
       if (SpamTypeClass(sim, type[p]) == SPAM_TYPE_ATOM) loc[1]++;
     }
-    PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
   }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_SUM, comm));
   ly->nphase = glob[0] * (2 * sim->model.dim + 1) + glob[1] * 2 * sim->model.dim;
@@ -141,14 +141,14 @@ static PetscReal Hash01(PetscInt64 seed, PetscInt64 id, PetscInt64 k, PetscInt64
 PetscErrorCode SpamLyapunovOrthonormalize(SpamSim sim, PetscReal u[], PetscReal logdiag[])
 {
   SpamLyapunov ly = sim->lyap;
-  PetscInt     K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off;
+  PetscInt     K = ly->K, nv = sim->particles.nvar, bs = sim->particles.nstate, off = ly->off;
   MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
 
   PetscFunctionBegin;
   for (PetscInt pass = 0; pass < 2; pass++) {
     PetscReal *G = ly->G, *R = pass ? ly->R2 : ly->R1;
     PetscCall(PetscArrayzero(R, K * K));
-    for (PetscInt p = 0; p < sim->nown; p++)
+    for (PetscInt p = 0; p < sim->particles.nown; p++)
       for (PetscInt c = 0; c < nv; c++) {
         const PetscReal *d = &u[p * bs + off + c];
         for (PetscInt a = 0; a < K; a++) {
@@ -174,7 +174,7 @@ PetscErrorCode SpamLyapunovOrthonormalize(SpamSim sim, PetscReal u[], PetscReal 
       }
     }
     /* each row of D (one component of one particle) solves x R = d */
-    for (PetscInt p = 0; p < sim->nown; p++)
+    for (PetscInt p = 0; p < sim->particles.nown; p++)
       for (PetscInt c = 0; c < nv; c++) {
         PetscReal *d = &u[p * bs + off + c];
         for (PetscInt b = 0; b < K; b++) {
@@ -197,7 +197,7 @@ static PetscErrorCode SumLogDensity(SpamSim sim, const PetscReal u[], PetscReal 
   *S = 0.0;
   if (sim->lyap->compress_why[0] || sim->lyap->compress_factor == 0.0) PetscFunctionReturn(0);
   PetscCall(SpamPipelineObserveDensity(sim, u));
-  for (PetscInt p = 0; p < sim->nown; p++)
+  for (PetscInt p = 0; p < sim->particles.nown; p++)
     if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID) loc += PetscLogReal(sim->obs.rho[p]);
   PetscCall(MPIU_Allreduce(&loc, S, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscFunctionReturn(0);
@@ -372,7 +372,7 @@ static PetscErrorCode LyapunovLoad(SpamMonitor mon, SpamSim sim, PetscInt n, con
 PetscErrorCode SpamLyapunovStart(SpamSim sim)
 {
   SpamLyapunov    ly = sim->lyap;
-  PetscInt        K, nv = sim->nvar, bs = sim->nstate;
+  PetscInt        K, nv = sim->particles.nvar, bs = sim->particles.nstate;
   PetscReal      *u, t, *logdiag;
   const PetscInt *id;
   SpamMonitorOps  ops = {NULL, LyapunovFinish, LyapunovJSON, LyapunovMonitorDestroy, LyapunovSave, LyapunovLoad};
@@ -386,11 +386,11 @@ PetscErrorCode SpamLyapunovStart(SpamSim sim)
   }
   PetscCall(SpamSimGetParticleIds(sim, &id));
   PetscCall(VecGetArray(sim->X, &u));
-  for (PetscInt p = 0; p < sim->nown && !sim->keep_tangent; p++) /* a restart keeps the checkpoint's vectors */
+  for (PetscInt p = 0; p < sim->particles.nown && !sim->keep_tangent; p++) /* a restart keeps the checkpoint's vectors */
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) {
         PetscBool out                    = (PetscBool)(SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->model.dim)));
-        u[p * bs + ly->off + k * nv + c] = out ? 0.0 : Hash01(sim->seed, id[p], k, c);
+        u[p * bs + ly->off + k * nv + c] = out ? 0.0 : Hash01(sim->scene.seed, id[p], k, c);
       }
   PetscCall(PetscMalloc1(K, &logdiag));
   PetscCall(PetscArrayzero(logdiag, K));
@@ -416,7 +416,7 @@ PetscErrorCode SpamLyapunovPreStep(SpamSim sim)
   SpamLyapunov ly = sim->lyap;
   PetscReal    atol, rtol, *va, *vr;
   Vec          vatol, vrtol;
-  PetscInt     n, bs = sim->nstate;
+  PetscInt     n, bs = sim->particles.nstate;
 
   PetscFunctionBegin;
   if (!ly || !ly->K || !ly->adaptive || ly->generation == sim->layout.generation) PetscFunctionReturn(0);

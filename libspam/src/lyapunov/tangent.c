@@ -6,20 +6,30 @@
    that the records, densities, pair table and stage scales the RHS leaves behind are the base state's. The
    perturbed evaluations read only the lists built for the base state. Components outside phase space (walls,
    an atom's e) get no rate and stay zero. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 /* The fd rates of the K vectors into ly->rate, and the base state's RHS into f, last. Collective. */
 static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], PetscReal f[], PetscInt nloc)
 {
-  SpamLyapunov   ly = sim->lyap;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamStage     *stage     = SpamSimStage(sim);
+  SpamLyapunov   ly        = SpamSimLyapunov(sim);
   PetscReal     *norms, *gnorms;
-  PetscInt       K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown;
+  PetscInt       K = ly->K, nv = particles->nvar, bs = particles->nstate, off = ly->off, n = particles->nown;
   PetscLogDouble t0, t1;
 
   PetscFunctionBegin;
   PetscCall(PetscCalloc2(K + 1, &norms, K + 1, &gnorms));
   for (PetscInt p = 0; p < n; p++) {
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
+    if (SpamModelTypeClass(model, stage->ptype[p]) == SPAM_TYPE_WALL) continue;
     for (PetscInt c = 0; c < nv; c++) norms[0] += u[p * bs + c] * u[p * bs + c];
     for (PetscInt k = 0; k < K; k++)
       for (PetscInt c = 0; c < nv; c++) norms[1 + k] += u[p * bs + off + k * nv + c] * u[p * bs + off + k * nv + c];
@@ -43,7 +53,7 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
     }
     for (PetscInt p = 0; p < n; p++)
       for (PetscInt c = 0; c < nv; c++) {
-        PetscBool out                  = (PetscBool)(SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL || (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(sim->model.dim)));
+        PetscBool out                  = (PetscBool)(SpamModelTypeClass(model, stage->ptype[p]) == SPAM_TYPE_WALL || (SpamModelTypeClass(model, stage->ptype[p]) == SPAM_TYPE_ATOM && c == SPAM_E(model->dim)));
         ly->rate[(p * K + k) * nv + c] = out ? 0.0 : (ly->fp[p * bs + c] - ly->fm[p * bs + c]) / (2.0 * eps);
       }
     ly->jvp_evals += 2;
@@ -60,9 +70,10 @@ static PetscErrorCode DirectionalDifference(SpamSim sim, const PetscReal u[], Pe
    kept. Collective. */
 static PetscErrorCode CheckExact(SpamSim sim, const PetscReal u[], PetscReal f[], PetscInt nloc)
 {
-  SpamLyapunov ly = sim->lyap;
-  PetscInt     K = ly->K, nv = sim->nvar, n = sim->nown;
-  PetscReal   *fd, *loc, *glob;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamLyapunov   ly        = SpamSimLyapunov(sim);
+  PetscInt       K = ly->K, nv = particles->nvar, n = particles->nown;
+  PetscReal     *fd, *loc, *glob;
 
   PetscFunctionBegin;
   PetscCall(PetscMalloc1(n * K * nv, &fd));
@@ -87,17 +98,18 @@ static PetscErrorCode CheckExact(SpamSim sim, const PetscReal u[], PetscReal f[]
 
 PetscErrorCode SpamLyapunovRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
 {
-  SpamSim          sim = (SpamSim)ctx;
-  SpamLyapunov     ly  = sim->lyap;
+  SpamSim          sim       = (SpamSim)ctx;
+  SpamParticles   *particles = SpamSimParticles(sim);
+  SpamLyapunov     ly        = SpamSimLyapunov(sim);
   const PetscReal *u;
   PetscReal       *f;
-  PetscInt         K = ly->K, nv = sim->nvar, bs = sim->nstate, off = ly->off, n = sim->nown, nloc;
+  PetscInt         K = ly->K, nv = particles->nvar, bs = particles->nstate, off = ly->off, n = particles->nown, nloc;
 
   PetscFunctionBegin;
   (void)ts;
   (void)t;
   PetscCall(PetscLogEventBegin(SPAM_RHSEval, 0, 0, 0, 0));
-  sim->rhs_evals++;
+  SpamPipelineCountRHS(sim);
   PetscCall(VecGetLocalSize(X, &nloc));
   if (ly->cap < nloc) {
     PetscCall(PetscFree4(ly->up, ly->fp, ly->fm, ly->rate));

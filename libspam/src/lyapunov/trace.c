@@ -40,7 +40,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
   PetscFunctionBegin;
   *total = 0.0;
   if (tr)
-    for (PetscInt p = 0; p < sim->nown; p++) tr[p] = 0.0;
+    for (PetscInt p = 0; p < sim->particles.nown; p++) tr[p] = 0.0;
   if (!sim->model.has_fluid) PetscFunctionReturn(0); /* MD: forces of the positions alone, tr J = 0 */
   PetscCall(SpamPipelineObserveDensityHalo(sim, u));
   PetscCall(SpamPairsSweepTrace(&sim->model, &sim->obs.stage, sim->obs.rho, tr, &loc));
@@ -53,7 +53,7 @@ PetscErrorCode SpamLyapunovTrace(SpamSim sim, const PetscReal u[], PetscReal tr[
    difference and the largest |tr_i| become figures. The base state's RHS is evaluated last. */
 PetscErrorCode SpamLyapunovTraceCheck(SpamSim sim, PetscReal u[])
 {
-  const PetscInt n = sim->nown, nv = sim->nvar, bs = sim->nstate;
+  const PetscInt n = sim->particles.nown, nv = sim->particles.nvar, bs = sim->particles.nstate;
   PetscReal     *tr, *fp, *fm, total, err = 0.0, scale = 0.0, fdsum = 0.0;
   PetscInt       nloc;
 

@@ -51,7 +51,7 @@ PetscErrorCode SpamSimGetTS(SpamSim sim, TS *ts)
 PetscErrorCode SpamSimGetSwarm(SpamSim sim, DM *sw)
 {
   PetscFunctionBegin;
-  *sw = sim->swarm;
+  *sw = sim->particles.swarm;
   PetscFunctionReturn(0);
 }
 
@@ -117,7 +117,7 @@ PetscErrorCode SpamSimGetDimension(SpamSim sim, PetscInt *dim)
 PetscErrorCode SpamSimGetLocalSize(SpamSim sim, PetscInt *n)
 {
   PetscFunctionBegin;
-  *n = sim->nown;
+  *n = sim->particles.nown;
   PetscFunctionReturn(0);
 }
 
@@ -139,7 +139,7 @@ PetscErrorCode SpamSimGetLocalSize(SpamSim sim, PetscInt *n)
 PetscErrorCode SpamSimGetGlobalSize(SpamSim sim, PetscInt *n)
 {
   PetscFunctionBegin;
-  *n = sim->nglobal;
+  *n = sim->particles.nglobal;
   PetscFunctionReturn(0);
 }
 
@@ -243,8 +243,8 @@ PetscErrorCode SpamSimGetBox(SpamSim sim, PetscReal lo[], PetscReal hi[])
   PetscFunctionBegin;
   PetscCall(CheckParticles(sim, "box"));
   for (PetscInt d = 0; d < sim->model.dim; d++) {
-    lo[d] = sim->box_lo[d];
-    hi[d] = sim->box_hi[d];
+    lo[d] = sim->particles.box_lo[d];
+    hi[d] = sim->particles.box_hi[d];
   }
   PetscFunctionReturn(0);
 }
@@ -334,7 +334,7 @@ PetscErrorCode SpamSimGetStateArray(SpamSim sim, const PetscReal **u, PetscInt *
   PetscFunctionBegin;
   PetscCall(CheckParticles(sim, "particle state"));
   PetscCall(VecGetArrayRead(sim->X, u));
-  if (stride) *stride = sim->nstate;
+  if (stride) *stride = sim->particles.nstate;
   PetscFunctionReturn(0);
 }
 
@@ -384,13 +384,13 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamPipelineObserveDensity(sim, u));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
-  if (sim->density_cap < sim->nown) {
+  if (sim->density_cap < sim->particles.nown) {
     PetscCall(PetscFree(sim->density));
-    sim->density_cap = sim->nown;
+    sim->density_cap = sim->particles.nown;
     PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
   }
-  for (PetscInt p = 0; p < sim->nown; p++) sim->density[p] = sim->obs.rho[p];
-  *rho = sim->nown ? sim->density : &dummy;
+  for (PetscInt p = 0; p < sim->particles.nown; p++) sim->density[p] = sim->obs.rho[p];
+  *rho = sim->particles.nown ? sim->density : &dummy;
   PetscFunctionReturn(0);
 }
 
@@ -416,9 +416,9 @@ PetscErrorCode SpamSimGetParticleIds(SpamSim sim, const PetscInt **id)
   PetscFunctionBegin;
   PetscCall(CheckParticles(sim, "particles"));
   /* the swarm's field memory stays put between migrations; no field is held active */
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&f));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&f));
   *id = f;
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&f));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&f));
   PetscFunctionReturn(0);
 }
 

@@ -42,10 +42,12 @@ PetscErrorCode SpamModelSetFromOptionsEnd(SpamSim sim, PetscInt md, PetscBool eo
   PetscCheck(model->mass > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particle mass -spam_mass must be positive, got %g", (double)model->mass);
   PetscCheck(sim->lists.skin > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The Verlet-list skin -spam_skin must be positive, got %g", (double)sim->lists.skin);
   PetscCheck(model->transport_params->eta >= 0.0 && model->transport_params->eta_v >= 0.0 && model->transport_params->kappa >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The transport coefficients -spam_eta, -spam_eta_v and -spam_kappa must not be negative");
-  PetscCheck(!PetscIsInfOrNanReal(model->artvisc_params->alpha) && model->artvisc_params->alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g", (double)model->artvisc_params->alpha);
-  PetscCheck(!PetscIsInfOrNanReal(model->artvisc_params->beta) && model->artvisc_params->beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g", (double)model->artvisc_params->beta);
-  PetscCheck(model->gravity_params->ng == 0 || model->gravity_params->ng == model->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, model->dim, model->dim,
-             model->gravity_params->ng);
+  PetscCheck(!PetscIsInfOrNanReal(model->artvisc_params->alpha) && model->artvisc_params->alpha >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_alpha must be finite and >= 0 (0: off; Monaghan uses 1), got %g",
+             (double)model->artvisc_params->alpha);
+  PetscCheck(!PetscIsInfOrNanReal(model->artvisc_params->beta) && model->artvisc_params->beta >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The artificial viscosity -spam_artvisc_beta must be finite and >= 0 (0: off; Monaghan uses 2), got %g",
+             (double)model->artvisc_params->beta);
+  PetscCheck(model->gravity_params->ng == 0 || model->gravity_params->ng == model->dim, comm, PETSC_ERR_ARG_SIZ, "-spam_gravity takes %" PetscInt_FMT " components (one per dimension, -spam_dim %" PetscInt_FMT "), got %" PetscInt_FMT, model->dim,
+             model->dim, model->gravity_params->ng);
   for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCheck(!PetscIsInfOrNanReal(model->gravity_params->g[d]), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_gravity must be finite");
   PetscCall(SpamRuleTableSetDefaults(&model->rules));
   for (PetscInt p = 0; p < SPAM_NPASS; p++)
@@ -94,9 +96,8 @@ PetscErrorCode SpamModelSetUpPhysics(SpamSim sim)
   model->nledger   = model->has_walls ? SPAM_NLEDGER(model->dim) : 0;
   model->transport = (PetscBool)(tp->always || tp->eta > 0.0 || tp->eta_v > 0.0 || tp->kappa > 0.0);
   model->nsig      = model->dim * (model->dim + 1) / 2;
-  PetscCheck(!model->artvisc_params->on || !model->transport, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP,
-             "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0", (double)model->artvisc_params->alpha,
-             (double)model->artvisc_params->beta, tp->always ? " and drop -spam_transport_always" : "");
+  PetscCheck(!model->artvisc_params->on || !model->transport, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) acts in the inviscid equations only: set -spam_eta, -spam_eta_v and -spam_kappa to 0%s, or -spam_artvisc_alpha 0 -spam_artvisc_beta 0",
+             (double)model->artvisc_params->alpha, (double)model->artvisc_params->beta, tp->always ? " and drop -spam_transport_always" : "");
   model->nflux = model->nsig + model->dim;
   PetscFunctionReturn(0);
 }
@@ -112,8 +113,8 @@ PetscErrorCode SpamModelSetUpPresent(SpamSim sim)
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) flags[k] = 0;
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &nloc));
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &nloc));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
   for (PetscInt p = 0; p < nloc; p++) {
     if (type[p] < 0 || type[p] >= model->rules.ntypes) {
       char list[SPAM_MAX_TYPES * (SPAM_TYPE_NAMES + 2)];
@@ -122,7 +123,7 @@ PetscErrorCode SpamModelSetUpPresent(SpamSim sim)
     }
     flags[type[p]] = 1;
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(MPIU_Allreduce(flags, gflags, SPAM_MAX_TYPES, MPIU_INT, MPI_MAX, comm));
   model->has_fluid = model->has_atoms = PETSC_FALSE;
   for (PetscInt k = 0; k < SPAM_MAX_TYPES; k++) {

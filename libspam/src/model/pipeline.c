@@ -19,15 +19,15 @@
    offsets; returns the largest squared displacement since the lists were built. */
 static PetscReal LoadRecords(SpamSim sim, const PetscReal u[], PetscReal rec[])
 {
-  PetscInt  dim = sim->model.dim, nvar = sim->nvar, bs = sim->nstate;
+  PetscInt  dim = sim->model.dim, nvar = sim->particles.nvar, bs = sim->particles.nstate;
   PetscReal maxd2 = 0.0;
 
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
     PetscReal       *r = &rec[p * nvar], d2 = 0.0;
     const PetscReal *up = &u[p * bs];
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal dd = up[d] - sim->lists.nbr.xref[p * dim + d];
-      r[d]         = up[d] + sim->offset[p * dim + d];
+      r[d]         = up[d] + sim->particles.offset[p * dim + d];
       d2 += dd * dd;
     }
     for (PetscInt k = dim; k < nvar; k++) r[k] = up[k];
@@ -47,12 +47,12 @@ static PetscErrorCode StageSum(void *ctx, const PetscReal loc[], PetscReal glob[
 /* A stage's views of the particles: counts, state stride, lists, types and groups (owned, then ghosts). */
 static void StageViews(SpamSim sim, SpamStage *st)
 {
-  st->nown     = sim->nown;
-  st->nghost   = sim->halo.nghost;
-  st->nstate   = sim->nstate;
+  st->nown     = sim->particles.nown;
+  st->nghost   = sim->particles.halo.nghost;
+  st->nstate   = sim->particles.nstate;
   st->nbr      = &sim->lists.nbr;
   st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->lists.wide : NULL;
-  st->gslot    = sim->gslot;
+  st->gslot    = sim->particles.gslot;
   st->sum      = StageSum;
   st->sumctx   = sim;
   if (st != &sim->stage) {
@@ -106,7 +106,7 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   const SpamStage *rhs = &sim->stage; /* what the terms' per-particle parts read */
 
   PetscFunctionBegin;
-  PetscCall(SpamGlobalSlotsShare(sim, u, sim->gslot));
+  PetscCall(SpamGlobalSlotsShare(sim, u, sim->particles.gslot));
   PetscCall(SpamPipelineLoad(sim, u));
   PetscCall(PassesBeforeRates(sim, &sim->stage));
   sim->pair_evals += sim->stage.pairs.npairs;
@@ -114,13 +114,13 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.particle) PetscCall((*sim->model.terms[t]->ops.particle)(sim->model.terms[t], &sim->model, rhs, f));
   /* slots past the ledger (integrator history, module slots) are their owners' */
-  for (PetscInt p = 0; p < sim->nown; p++)
-    for (PetscInt k = sim->nvar + sim->model.nledger; k < sim->nstate; k++) f[p * sim->nstate + k] = 0.0;
-  if (sim->nglobal_slots) { /* the terms' global slots, in the records after rank 0's particles */
-    for (PetscInt k = 0; k < sim->nglobal_slots; k++) sim->gdot[k] = 0.0;
+  for (PetscInt p = 0; p < sim->particles.nown; p++)
+    for (PetscInt k = sim->particles.nvar + sim->model.nledger; k < sim->particles.nstate; k++) f[p * sim->particles.nstate + k] = 0.0;
+  if (sim->particles.nglobal_slots) { /* the terms' global slots, in the records after rank 0's particles */
+    for (PetscInt k = 0; k < sim->particles.nglobal_slots; k++) sim->particles.gdot[k] = 0.0;
     for (PetscInt t = 0; t < sim->model.nterms; t++)
-      if (sim->model.terms[t]->ops.global) PetscCall((*sim->model.terms[t]->ops.global)(sim->model.terms[t], sim, sim->gdot));
-    for (PetscInt k = 0; k < sim->ncarrier_local * sim->nstate; k++) f[sim->nown * sim->nstate + k] = k < sim->nglobal_slots ? sim->gdot[k] : 0.0;
+      if (sim->model.terms[t]->ops.global) PetscCall((*sim->model.terms[t]->ops.global)(sim->model.terms[t], sim, sim->particles.gdot));
+    for (PetscInt k = 0; k < sim->particles.ncarrier_local * sim->particles.nstate; k++) f[sim->particles.nown * sim->particles.nstate + k] = k < sim->particles.nglobal_slots ? sim->particles.gdot[k] : 0.0;
   }
   PetscFunctionReturn(0);
 }
@@ -133,7 +133,7 @@ PetscErrorCode SpamPipelineJVP(SpamSim sim, SpamLinearStage *lin, PetscReal rate
 {
   const SpamModel *model = &sim->model;
   const SpamStage *st    = &sim->stage;
-  const PetscInt   K = lin->K, nv = sim->nvar, ntot = sim->nown + sim->halo.nghost;
+  const PetscInt   K = lin->K, nv = sim->particles.nvar, ntot = sim->particles.nown + sim->particles.halo.nghost;
 
   PetscFunctionBegin;
   PetscCall(SpamHaloRefreshBlock(sim, K * nv, lin->tan));
@@ -174,13 +174,13 @@ PetscErrorCode SpamSimRHSFunction(TS ts, PetscReal t, Vec X, Vec F, void *ctx)
 /* The observers' own records, owned and ghosts, at the state u. */
 static PetscErrorCode ObserveLoad(SpamSim sim, const PetscReal u[])
 {
-  PetscInt ntot = sim->nown + sim->halo.nghost;
+  PetscInt ntot = sim->particles.nown + sim->particles.halo.nghost;
 
   PetscFunctionBegin;
   if (sim->obs.cap < ntot) {
     PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
     sim->obs.cap = ntot + ntot / 4 + 1;
-    PetscCall(PetscMalloc3(sim->obs.cap * sim->nvar, &sim->obs.rec, sim->obs.cap, &sim->obs.rho, sim->obs.cap, &sim->obs.T));
+    PetscCall(PetscMalloc3(sim->obs.cap * sim->particles.nvar, &sim->obs.rec, sim->obs.cap, &sim->obs.rho, sim->obs.cap, &sim->obs.T));
   }
   (void)LoadRecords(sim, u, sim->obs.rec);
   PetscCall(SpamHaloRefreshRecords(sim, sim->obs.rec));
@@ -195,16 +195,16 @@ PetscErrorCode SpamPipelineObserveDensity(SpamSim sim, const PetscReal u[])
   PetscFunctionBegin;
   PetscCall(ObserveLoad(sim, u));
   PetscCall(SpamPairsSweepDensity(&sim->model, &sim->obs.stage, sim->obs.rec, sim->obs.rho));
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
     PetscReal Prho2, P;
-    (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], sim->obs.rec[p * sim->nvar + SPAM_E(sim->model.dim)], &Prho2, &P, &sim->obs.T[p]);
+    (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], sim->obs.rec[p * sim->particles.nvar + SPAM_E(sim->model.dim)], &Prho2, &P, &sim->obs.T[p]);
   }
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode PrivateAlloc(SpamSim sim)
 {
-  PetscInt ntot = sim->nown + sim->halo.nghost;
+  PetscInt ntot = sim->particles.nown + sim->particles.halo.nghost;
 
   PetscFunctionBegin;
   if (sim->obs.pcap < ntot) {
@@ -318,7 +318,7 @@ PetscErrorCode SpamPipelineObserveGrid(SpamSim sim, const PetscReal u[], const P
     PetscReal   X[SPAM_MAX_DIM];
     PetscMPIInt owner;
     for (PetscInt d = 0; d < dim; d++) {
-      X[d] = sim->box_lo[d] + (c % n[d] + 0.5) * (sim->box_hi[d] - sim->box_lo[d]) / n[d];
+      X[d] = sim->particles.box_lo[d] + (c % n[d] + 0.5) * (sim->particles.box_hi[d] - sim->particles.box_lo[d]) / n[d];
       c /= n[d];
     }
     PetscCall(SpamOwnerRank(sim, X, &owner));
@@ -353,7 +353,7 @@ PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], voi
 {
   ObserveWork *w;
   SpamStage   *st;
-  PetscInt     cap = sim->nalloc, ng = sim->model.dim * sim->model.dim + sim->model.dim;
+  PetscInt     cap = sim->particles.nalloc, ng = sim->model.dim * sim->model.dim + sim->model.dim;
 
   PetscFunctionBegin;
   if (!*work) PetscCall(PetscNew((ObserveWork **)work));
@@ -361,7 +361,7 @@ PetscErrorCode SpamPipelineObserveExchange(SpamSim sim, const PetscReal u[], voi
   st = &w->stage;
   if (w->cap < cap || w->ng != ng) {
     PetscCall(PetscFree5(st->rec, st->aux, st->xaux, st->flux, st->grad));
-    PetscCall(PetscMalloc5(cap * sim->nvar, &st->rec, cap * SPAM_NAUX, &st->aux, cap * sim->model.nxaux + 1, &st->xaux, cap * (sim->model.nflux + 1), &st->flux, cap * ng, &st->grad));
+    PetscCall(PetscMalloc5(cap * sim->particles.nvar, &st->rec, cap * SPAM_NAUX, &st->aux, cap * sim->model.nxaux + 1, &st->xaux, cap * (sim->model.nflux + 1), &st->flux, cap * ng, &st->grad));
     w->cap = cap;
     w->ng  = ng;
   }
@@ -410,4 +410,10 @@ PetscErrorCode SpamPipelineDestroy(SpamSim sim)
   PetscCall(PetscFree(sim->density));
   sim->density_cap = 0;
   PetscFunctionReturn(0);
+}
+
+/* An RHS evaluation made outside the sequencer (the tangent vectors' finite differences) counts in the cost. */
+void SpamPipelineCountRHS(SpamSim sim)
+{
+  sim->rhs_evals++;
 }

@@ -20,17 +20,17 @@ static PetscErrorCode SortByCell(SpamSim sim)
   const char *ifields[3] = {"id", "type", "group"};
 
   PetscFunctionBegin;
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
+  PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &n));
   if (n < 2) PetscFunctionReturn(0);
   for (PetscInt d = 0; d < dim; d++) {
-    nc[d] = PetscMax(1, CellIndex((sim->sub_hi[d] - sim->sub_lo[d]) / sim->lists.rhalo, 1000001));
+    nc[d] = PetscMax(1, CellIndex((sim->particles.sub_hi[d] - sim->particles.sub_lo[d]) / sim->lists.rhalo, 1000001));
     ncell *= nc[d];
   }
-  PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->ncarrier, &start, n, &perm));
-  PetscCall(PetscArrayzero(start, ncell + 1 + sim->ncarrier));
-  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  PetscCall(PetscMalloc3(n, &cell, ncell + 1 + sim->particles.ncarrier, &start, n, &perm));
+  PetscCall(PetscArrayzero(start, ncell + 1 + sim->particles.ncarrier));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&ptype));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
   for (PetscInt p = 0; p < n; p++) {
     PetscInt c = 0;
     if (ptype[p] == SPAM_TYPE_CARRIER) { /* the records of the global slots stay after the particles, in id order (-1, -2, ...): migration may have reordered them */
@@ -39,32 +39,32 @@ static PetscErrorCode SortByCell(SpamSim sim)
       continue;
     }
     for (PetscInt d = dim - 1; d >= 0; d--) {
-      PetscReal x = u[p * bs + d], w = sim->sub_hi[d] - sim->sub_lo[d];
+      PetscReal x = u[p * bs + d], w = sim->particles.sub_hi[d] - sim->particles.sub_lo[d];
       PetscInt  k;
-      if (sim->periodic[d]) x -= sim->L[d] * PetscFloorReal((x - sim->box_lo[d]) / sim->L[d]);
-      k = CellIndex((x - sim->sub_lo[d]) / w * nc[d], nc[d]);
+      if (sim->particles.periodic[d]) x -= sim->particles.L[d] * PetscFloorReal((x - sim->particles.box_lo[d]) / sim->particles.L[d]);
+      k = CellIndex((x - sim->particles.sub_lo[d]) / w * nc[d], nc[d]);
       c = c * nc[d] + k;
     }
     cell[p] = c;
     start[c + 1]++;
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&ptype));
-  for (PetscInt c = 0; c < ncell + sim->ncarrier; c++) start[c + 1] += start[c];
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&ptype));
+  for (PetscInt c = 0; c < ncell + sim->particles.ncarrier; c++) start[c + 1] += start[c];
   for (PetscInt p = 0; p < n; p++) perm[start[cell[p]]++] = p; /* perm[new] = old */
   PetscCall(PetscMalloc1(n * bs, &ubuf));
   for (PetscInt q = 0; q < n; q++) PetscCall(PetscArraycpy(&ubuf[q * bs], &u[perm[q] * bs], bs));
   PetscCall(PetscArraycpy(u, ubuf, n * bs));
   PetscCall(PetscFree(ubuf));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
   for (PetscInt f = 0; f < 3; f++) {
     PetscInt *a, *abuf;
-    PetscCall(DMSwarmGetField(sim->swarm, ifields[f], NULL, NULL, (void **)&a));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, ifields[f], NULL, NULL, (void **)&a));
     PetscCall(PetscMalloc1(n, &abuf));
     for (PetscInt q = 0; q < n; q++) abuf[q] = a[perm[q]];
     PetscCall(PetscArraycpy(a, abuf, n));
     PetscCall(PetscFree(abuf));
-    PetscCall(DMSwarmRestoreField(sim->swarm, ifields[f], NULL, NULL, (void **)&a));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, ifields[f], NULL, NULL, (void **)&a));
   }
   PetscCall(PetscFree3(cell, start, perm));
   PetscFunctionReturn(0);
@@ -78,28 +78,28 @@ PetscErrorCode SpamRebuild(SpamSim sim)
   PetscBool  first = sim->X ? PETSC_FALSE : PETSC_TRUE;
 
   PetscFunctionBegin;
-  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
   PetscCall(SpamMigrate(sim));
   PetscCall(SortByCell(sim));
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &n));
-  n -= sim->ncarrier_local; /* the records of the global slots: last on rank 0, after the particles */
-  sim->nown          = n;
-  sim->layout.nlocal = n;
+  PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &n));
+  n -= sim->particles.ncarrier_local; /* the records of the global slots: last on rank 0, after the particles */
+  sim->particles.nown = n;
+  sim->layout.nlocal  = n;
   PetscCall(SpamWorkGrow(sim, n));
-  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&type));
-  PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&group));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "group", NULL, NULL, (void **)&group));
   PetscCall(SpamWorkLoadOwned(sim, n, bs, u, type, group));
   PetscCall(SpamNeighborsSetReference(&sim->lists.nbr, n, dim, bs, u));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&group));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&type));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "group", NULL, NULL, (void **)&group));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "type", NULL, NULL, (void **)&type));
   PetscCall(SpamPipelineLoadOwned(sim, u));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
   PetscCall(SpamHaloBuild(sim));
   PetscCall(SpamHaloRefreshRecords(sim, sim->stage.rec));
   PetscCall(SpamNeighborsBuild(sim));
 
-  PetscCall(DMSwarmCreateGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  PetscCall(DMSwarmCreateGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
   /* The TS is reset at every rebuild, resized or not: adaptive schemes then choose the same steps whatever
      the number of ranks (a reset forgets the adaptor's history). The decision must be global anyway, since
      PETSc objects take their message tags in creation order. */
@@ -122,7 +122,7 @@ PetscErrorCode SpamRebuild(SpamSim sim)
    shrinking; collective. */
 PetscErrorCode SpamCheckDisplacement(SpamSim sim, PetscBool *redo)
 {
-  PetscInt         n = sim->nown, dim = sim->model.dim, bs = sim->nstate;
+  PetscInt         n = sim->particles.nown, dim = sim->model.dim, bs = sim->particles.nstate;
   const PetscReal *x;
   PetscReal        loc[4] = {0.0, 0.0, sim->list_overrun ? 1.0 : 0.0, 0.0}, glob[4], dt;
 
@@ -177,7 +177,7 @@ static PetscErrorCode SkinSet(SpamSim sim, PetscReal skin, PetscInt step)
 PetscErrorCode SpamRebuildDestroy(SpamSim sim)
 {
   PetscFunctionBegin;
-  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->swarm, "u", &sim->X));
+  if (sim->X) PetscCall(DMSwarmDestroyGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
   PetscFunctionReturn(0);
 }
 
@@ -200,8 +200,8 @@ PetscErrorCode SpamSkinSetUp(SpamSim sim)
 
   PetscFunctionBegin;
   for (PetscInt d = 0; d < sim->model.dim; d++) {
-    if (sim->periodic[d] || sim->proc_grid[d] > 1) w = PetscMin(w, sim->sub_hi[d] - sim->sub_lo[d]);
-    Lmax = PetscMax(Lmax, sim->L[d]);
+    if (sim->particles.periodic[d] || sim->particles.proc_grid[d] > 1) w = PetscMin(w, sim->particles.sub_hi[d] - sim->particles.sub_lo[d]);
+    Lmax = PetscMax(Lmax, sim->particles.L[d]);
   }
   PetscCall(MPIU_Allreduce(&w, &gw, 1, MPIU_REAL, MPIU_MIN, PetscObjectComm((PetscObject)sim)));
   if (gw == PETSC_MAX_REAL) gw = sim->model.rcut + Lmax; /* walls all round on one rank: a list past the box gains nothing */

@@ -7,7 +7,14 @@
    |E - E0| and the largest momentum component (the statistics module keeps its own online blocks). A run shorter
    than the bound keeps every point, and its figures are those of the unbounded series, bit for bit; a longer
    one's means and fitted slopes come from the evenly thinned series. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 typedef struct {
   PetscInt   n, cap;
@@ -128,7 +135,9 @@ static PetscErrorCode EnergyDestroy(SpamMonitor mon)
 
 static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  Series *s = (Series *)mon->ctx;
+  SpamModel      *model      = SpamSimModel(sim);
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+  Series         *s          = (Series *)mon->ctx;
 
   PetscFunctionBegin;
   PetscCall(SpamComputeEnergies(sim, o->u, &o->en));
@@ -136,13 +145,15 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
     o->energy_initial = s->e_first;
     o->has_initial    = PETSC_TRUE;
   }
-  if (!s->max) s->max = PetscMax(sim->energy_series_max, 16);
+  if (!s->max) s->max = PetscMax(monitoring->energy_series_max, 16);
   PetscCall(SeriesPush(s, o));
-  if (sim->model.has_fluid) {
+  if (model->has_fluid) {
     if (!s->ustats && s->n == 1) { /* the first observation: at set-up, or after a new state */
       TSAdapt   adapt;
       PetscBool fixed;
-      PetscCall(TSGetAdapt(sim->ts, &adapt));
+      TS        ts;
+      PetscCall(SpamSimGetTS(sim, &ts));
+      PetscCall(TSGetAdapt(ts, &adapt));
       PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
       if (fixed) { /* equal intervals: what the statistics module assumes */
         SpamStatsOptions opt;
@@ -159,8 +170,11 @@ static PetscErrorCode EnergyObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
 /* Figures of the whole run from the series. */
 static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
 {
-  Series         *s = (Series *)mon->ctx;
-  PetscReal       e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0, start = sim->average_after;
+  SpamParticles  *particles  = SpamSimParticles(sim);
+  SpamModel      *model      = SpamSimModel(sim);
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+  Series         *s          = (Series *)mon->ctx;
+  PetscReal       e0, drift = 0.0, pmax = 0.0, umean = 0.0, uvar = 0.0, tmean = 0.0, stt = 0.0, stu = 0.0, start = monitoring->average_after;
   PetscInt        n = s->n, k0 = 0, nav;
   SpamStatsResult r;
   PetscBool       have_stats = PETSC_FALSE, too_short_for_mser = PETSC_FALSE;
@@ -168,15 +182,15 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
   PetscFunctionBegin;
   if (!n) PetscFunctionReturn(0);
   e0 = s->e_first;
-  if (s->ustats && s->last_t > sim->average_after) { /* the start the data choose, and the mean's error */
+  if (s->ustats && s->last_t > monitoring->average_after) { /* the start the data choose, and the mean's error */
     PetscInt64 count;
     PetscCall(SpamStatsGetCount(s->ustats, &count));
     if (count > 2) {
       PetscCall(SpamStatsCompute(s->ustats, &r));
       /* too few independent samples for MSER to tell a transient from a slow fluctuation: it would cut the
          fluctuation; then the -spam_average_after window, its error a lower bound */
-      if (r.too_short && r.average_from_time > sim->average_after) {
-        PetscCall(SpamStatsSetStart(s->ustats, SPAM_STATS_START_FIXED, sim->average_after));
+      if (r.too_short && r.average_from_time > monitoring->average_after) {
+        PetscCall(SpamStatsSetStart(s->ustats, SPAM_STATS_START_FIXED, monitoring->average_after));
         PetscCall(SpamStatsCompute(s->ustats, &r));
         too_short_for_mser = PETSC_TRUE;
       }
@@ -204,15 +218,17 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
   PetscCall(SpamSimSetFigure(sim, "energy_drift_rel", e0 != 0.0 ? drift / PetscAbsReal(e0) : drift));
   PetscCall(SpamSimSetFigure(sim, "energy_final_rel", e0 != 0.0 ? (s->last_total - e0) / PetscAbsReal(e0) : s->last_total));
   PetscCall(SpamSimSetFigure(sim, "momentum_max", pmax));
-  if (sim->nglobal_slots) { /* the global slots' final values */
+  if (particles->nglobal_slots) { /* the global slots' final values */
     PetscReal        g[SPAM_MAX_GLOBAL];
     const PetscReal *u;
     char             name[SPAM_NAME_LEN];
-    PetscCall(VecGetArrayRead(sim->X, &u));
+    Vec              X;
+    PetscCall(SpamSimGetSolution(sim, &X));
+    PetscCall(VecGetArrayRead(X, &u));
     PetscCall(SpamGlobalSlotsShare(sim, u, g));
-    PetscCall(VecRestoreArrayRead(sim->X, &u));
-    for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
-      PetscCall(PetscSNPrintf(name, sizeof(name), "global_%s", sim->global_names[k]));
+    PetscCall(VecRestoreArrayRead(X, &u));
+    for (PetscInt k = 0; k < particles->nglobal_slots; k++) {
+      PetscCall(PetscSNPrintf(name, sizeof(name), "global_%s", particles->global_names[k]));
       PetscCall(SpamSimSetFigure(sim, name, g[k]));
     }
   }
@@ -226,7 +242,7 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
       stu   = (s->sum[4] - P[4]) - st * su / m;
     }
   }
-  if (sim->model.has_fluid && umean != 0.0) {
+  if (model->has_fluid && umean != 0.0) {
     PetscReal slope = stt > 0.0 ? stu / stt : 0.0, tend = s->stride > 1 ? s->last_t : s->t[n - 1];
     PetscCall(SpamSimSetFigure(sim, "internal_energy_mean", umean));
     PetscCall(SpamSimSetFigure(sim, "internal_energy_rms_rel", PetscSqrtReal(uvar) / PetscAbsReal(umean)));
@@ -235,7 +251,7 @@ static PetscErrorCode EnergyFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "internal_energy_drift_rel", slope * (tend - s->t[k0]) / PetscAbsReal(umean)));
     PetscCall(SpamSimSetFigure(sim, "average_from_time", s->t[k0]));
     PetscCall(SpamSimSetFigure(sim, "internal_energy_average_from_time", s->t[k0]));
-    PetscCall(SpamSimSetFigureString(sim, "internal_energy_average_rule", have_stats ? (start > sim->average_after ? "mser" : (too_short_for_mser ? "fixed (-spam_average_after: too short a run for MSER)" : "fixed (-spam_average_after)")) : (s->ustats ? "last sample (the run ended before -spam_average_after)" : "fixed (-spam_average_after; adaptive steps: no error bar)")));
+    PetscCall(SpamSimSetFigureString(sim, "internal_energy_average_rule", have_stats ? (start > monitoring->average_after ? "mser" : (too_short_for_mser ? "fixed (-spam_average_after: too short a run for MSER)" : "fixed (-spam_average_after)")) : (s->ustats ? "last sample (the run ended before -spam_average_after)" : "fixed (-spam_average_after; adaptive steps: no error bar)")));
     if (have_stats) { /* the mean's error from its measured autocorrelation time */
       PetscCall(SpamSimSetFigure(sim, "internal_energy_mean_err", r.err));
       PetscCall(SpamSimSetFigure(sim, "internal_energy_tau", r.tau));
@@ -264,7 +280,7 @@ static PetscErrorCode EnergyJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   fprintf(fp, ",\n  \"series\": {\n    \"step\": [");
   for (PetscInt k = 0; k < s->n; k += every) fprintf(fp, "%s%" PetscInt_FMT, k ? ", " : "", s->step[k]);
   fprintf(fp, "]");
-  for (PetscInt c = 0; c < (sim->twin ? 6 : 5); c++) {
+  for (PetscInt c = 0; c < (SpamSimTwin(sim) ? 6 : 5); c++) {
     fprintf(fp, ",\n    \"%s\": [", names[c]);
     for (PetscInt k = 0; k < s->n; k += every) {
       fprintf(fp, "%s", k ? ", " : "");

@@ -50,7 +50,7 @@ static PetscErrorCode FluxVisit(void *ctx, PetscInt i, PetscInt j, PetscReal wt,
 {
   Fluxes        *fx  = (Fluxes *)ctx;
   SpamSim        sim = fx->sim;
-  const PetscInt dim = sim->model.dim, dir = fx->dir, nown = sim->nown;
+  const PetscInt dim = sim->model.dim, dir = fx->dir, nown = sim->particles.nown;
   PetscReal      yi = xi[dir], yj = xj[dir], lo = PetscMin(yi, yj), hi = PetscMax(yi, yj);
 
   PetscFunctionBegin;
@@ -59,7 +59,7 @@ static PetscErrorCode FluxVisit(void *ctx, PetscInt i, PetscInt j, PetscReal wt,
     if (j < nown) fx->phi[j] += 0.5 * phi;
   }
   for (PetscInt k = 0; k < fx->nplanes; k++) {
-    PetscReal s, uF = 0.0, *a = &fx->acc[k * (dim + 1)], L = sim->periodic[dir] ? sim->box_hi[dir] - sim->box_lo[dir] : 0.0;
+    PetscReal s, uF = 0.0, *a = &fx->acc[k * (dim + 1)], L = sim->particles.periodic[dir] ? sim->particles.box_hi[dir] - sim->particles.box_lo[dir] : 0.0;
     /* a ghost may be a periodic image: the pair straddles the plane or one of its images */
     if (!(lo < fx->y[k] && fx->y[k] <= hi) && !(L > 0.0 && ((lo < fx->y[k] - L && fx->y[k] - L <= hi) || (lo < fx->y[k] + L && fx->y[k] + L <= hi)))) continue;
     s = yi > yj ? wt : -wt; /* i above: F is the force across the plane on the upper side */
@@ -80,15 +80,15 @@ static PetscInt SlabOf(const Fluxes *fx, PetscReal y)
 
 static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], PetscReal t)
 {
-  PetscInt         dim = sim->model.dim, bs = sim->nstate, dir = fx->dir;
+  PetscInt         dim = sim->model.dim, bs = sim->particles.nstate, dir = fx->dir;
   SpamStatsOptions opt;
   PetscReal        dt, loc[4] = {0.0, 0.0, 0.0, 0.0}, glob[4];
 
   PetscFunctionBegin;
   if (!fx->range_given) { /* between the wall rows (groups 1 and 2), else the box */
-    fx->range[0] = sim->box_lo[dir];
-    fx->range[1] = sim->box_hi[dir];
-    for (PetscInt p = 0; p < sim->nown; p++)
+    fx->range[0] = sim->particles.box_lo[dir];
+    fx->range[1] = sim->particles.box_hi[dir];
+    for (PetscInt p = 0; p < sim->particles.nown; p++)
       if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL && (sim->stage.pgroup[p] == 1 || sim->stage.pgroup[p] == 2)) {
         loc[2 * (sim->stage.pgroup[p] - 1)] += u[p * bs + dir];
         loc[2 * (sim->stage.pgroup[p] - 1) + 1] += 1.0;
@@ -103,7 +103,7 @@ static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], 
   fx->dy   = (fx->range[1] - fx->range[0]) / fx->nplanes;
   fx->area = 1.0;
   for (PetscInt d = 0; d < dim; d++)
-    if (d != dir) fx->area *= sim->box_hi[d] - sim->box_lo[d];
+    if (d != dir) fx->area *= sim->particles.box_hi[d] - sim->particles.box_lo[d];
   for (PetscInt k = 0; k < fx->nplanes; k++) fx->y[k] = fx->range[0] + (k + 0.5) * fx->dy;
   for (PetscInt q = 0; q < fx->niface; q++) { /* the plane nearest each interface */
     PetscInt best = 0;
@@ -123,7 +123,7 @@ static PetscErrorCode FluxesStart(Fluxes *fx, SpamSim sim, const PetscReal u[], 
 static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
   Fluxes          *fx  = (Fluxes *)mon->ctx;
-  PetscInt         dim = sim->model.dim, bs = sim->nstate, dir = fx->dir, N = fx->nplanes, nacc = N * (dim + 1);
+  PetscInt         dim = sim->model.dim, bs = sim->particles.nstate, dir = fx->dir, N = fx->nplanes, nacc = N * (dim + 1);
   const PetscReal *u = o->u;
   PetscReal       *slab, *kin, *glob, val[FX_N], vmean[FX_N] = {0.0, 0.0, 0.0};
   MPI_Comm         comm = PetscObjectComm((PetscObject)sim);
@@ -132,15 +132,15 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   if (o->step % fx->every) PetscFunctionReturn(0);
   if (!fx->started) PetscCall(FluxesStart(fx, sim, u, o->t));
   fx->t_last = o->t;
-  if (fx->phicap < sim->nown) {
+  if (fx->phicap < sim->particles.nown) {
     PetscCall(PetscFree(fx->phi));
-    fx->phicap = sim->nown + sim->nown / 4 + 1;
+    fx->phicap = sim->particles.nown + sim->particles.nown / 4 + 1;
     PetscCall(PetscMalloc1(fx->phicap, &fx->phi));
   }
   PetscCall(PetscCalloc3(N * (dim + 1), &slab, nacc, &kin, N * (dim + 1) + nacc, &glob));
   /* the slabs' mean velocities: mass and momentum of the particles (walls excluded) in each */
-  for (PetscInt p = 0; p < sim->nown; p++) {
-    PetscInt  k = SlabOf(fx, u[p * bs + dir] + sim->offset[p * dim + dir]);
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
+    PetscInt  k = SlabOf(fx, u[p * bs + dir] + sim->particles.offset[p * dim + dir]);
     PetscReal m = sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass;
     if (k < 0 || SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
     slab[k * (dim + 1) + dim] += m;
@@ -149,19 +149,19 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscCall(MPIU_Allreduce(slab, glob, N * (dim + 1), MPIU_REAL, MPIU_SUM, comm));
   for (PetscInt k = 0; k < N; k++)
     for (PetscInt d = 0; d < dim; d++) fx->u[k * dim + d] = glob[k * (dim + 1) + dim] > 0.0 ? glob[k * (dim + 1) + d] / glob[k * (dim + 1) + dim] : 0.0;
-  if (o->t >= sim->average_after) {
+  if (o->t >= sim->mon.average_after) {
     PetscCall(SpamPipelineObserveDensity(sim, u)); /* the fluid's kT for the profiles */
     fx->nprof++;
   }
   /* the pairs across each plane */
   PetscCall(PetscArrayzero(fx->acc, nacc));
-  PetscCall(PetscArrayzero(fx->phi, sim->nown));
+  PetscCall(PetscArrayzero(fx->phi, sim->particles.nown));
   PetscCall(SpamPipelineObserveExchange(sim, u, &fx->work, FluxVisit, fx));
   if (fx->check) { /* the convective phi_i of the visit against the potential energy's own sweep */
     PetscReal *share, loc[2] = {0.0, 0.0}, glob[2];
-    PetscCall(PetscMalloc1(sim->nown + sim->halo.nghost, &share));
+    PetscCall(PetscMalloc1(sim->particles.nown + sim->particles.halo.nghost, &share));
     PetscCall(SpamPipelineObservePotentialShares(sim, u, share));
-    for (PetscInt p = 0; p < sim->nown; p++) {
+    for (PetscInt p = 0; p < sim->particles.nown; p++) {
       loc[0] = PetscMax(loc[0], PetscAbsReal(fx->phi[p] - share[p]));
       loc[1] = PetscMax(loc[1], PetscAbsReal(share[p]));
     }
@@ -171,9 +171,9 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
     fx->check_scale = PetscMax(fx->check_scale, glob[1]);
   }
   /* the kinetic part in each slab, relative to its mean velocity */
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
     const PetscReal *up = &u[p * bs];
-    PetscInt         k  = SlabOf(fx, up[dir] + sim->offset[p * dim + dir]);
+    PetscInt         k  = SlabOf(fx, up[dir] + sim->particles.offset[p * dim + dir]);
     PetscReal        m = sim->model.mass_typed ? sim->model.type_mass[sim->stage.ptype[p]] : sim->model.mass, c[SPAM_MAX_DIM] = {0.0}, c2 = 0.0, en;
     if (k < 0 || SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
     for (PetscInt d = 0; d < dim; d++) {
@@ -181,7 +181,7 @@ static PetscErrorCode FluxesObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
       c2 += c[d] * c[d];
     }
     en = 0.5 * c2 + fx->phi[p] / m + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_FLUID ? up[SPAM_E(dim)] : 0.0);
-    if (o->t >= sim->average_after) { /* the profiles by type: a fluid particle's kT from its EOS, an atom's m c^2 / d */
+    if (o->t >= sim->mon.average_after) { /* the profiles by type: a fluid particle's kT from its EOS, an atom's m c^2 / d */
       PetscReal *pr = &fx->prof[(k * 2 + (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_ATOM)) * 3];
       pr[0] += 1.0;
       pr[1] += up[SPAM_V(dim)];
@@ -227,7 +227,7 @@ static PetscErrorCode FluxesFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "ik_phi_check_err", fx->check_err));
     PetscCall(SpamSimSetFigure(sim, "ik_phi_check_scale", fx->check_scale));
   }
-  if (!fx->started || fx->t_last <= sim->average_after) PetscFunctionReturn(0); /* the averages start there */
+  if (!fx->started || fx->t_last <= sim->mon.average_after) PetscFunctionReturn(0); /* the averages start there */
   PetscCall(SpamStatsGetCount(fx->mean[0], &count));
   if (count < 3) PetscFunctionReturn(0);
   PetscCall(PetscMalloc2(N, &prof, N, &err));
@@ -434,7 +434,7 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
 {
   SpamMonitorOps ops = {FluxesObserve, FluxesFinish, NULL, FluxesDestroy, FluxesSave, FluxesLoad};
   Fluxes        *fx;
-  PetscInt       N = sim->flux_planes;
+  PetscInt       N = sim->mon.flux_planes;
 
   PetscFunctionBegin;
   if (!N) PetscFunctionReturn(0);
@@ -443,15 +443,15 @@ PetscErrorCode SpamMonitorAddFluxes(SpamSim sim)
   fx->sim      = sim;
   fx->nplanes  = N;
   fx->dir      = 1;
-  fx->every    = sim->flux_every;
-  fx->check    = sim->flux_check;
+  fx->every    = sim->mon.flux_every;
+  fx->check    = sim->mon.flux_check;
   fx->iface[0] = fx->iface[1] = -1;
-  fx->range_given             = sim->flux_range_given;
-  fx->range[0]                = sim->flux_range[0];
-  fx->range[1]                = sim->flux_range[1];
-  fx->niface                  = sim->flux_interfaces_given ? 2 : 0;
-  fx->yiface[0]               = sim->flux_interfaces[0];
-  fx->yiface[1]               = sim->flux_interfaces[1];
+  fx->range_given             = sim->mon.flux_range_given;
+  fx->range[0]                = sim->mon.flux_range[0];
+  fx->range[1]                = sim->mon.flux_range[1];
+  fx->niface                  = sim->mon.flux_interfaces_given ? 2 : 0;
+  fx->yiface[0]               = sim->mon.flux_interfaces[0];
+  fx->yiface[1]               = sim->mon.flux_interfaces[1];
   PetscCall(PetscCalloc4(N, &fx->y, N * sim->model.dim, &fx->u, N * (sim->model.dim + 1), &fx->acc, N * FX_N, &fx->st));
   PetscCall(PetscCalloc1(6 * N, &fx->prof));
   PetscCall(SpamSimMonitorAdd(sim, "fluxes", &ops, fx));

@@ -1,13 +1,22 @@
 /* The output monitor: a frame at step 0 and every -spam_output_every steps (io/ writes it: HDF5 and/or extended XYZ). */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 static PetscErrorCode OutputObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+
   PetscFunctionBegin;
   (void)mon;
-  if (!sim->output || !(o->step == 0 || (sim->output_every > 0 && o->step % sim->output_every == 0))) PetscFunctionReturn(0);
+  if (!SpamOutputIsOpen(sim) || !(o->step == 0 || (monitoring->output_every > 0 && o->step % monitoring->output_every == 0))) PetscFunctionReturn(0);
   PetscCall(SpamOutputWrite(sim));
-  sim->output_last_step = o->step;
+  monitoring->output_last_step = o->step;
   PetscFunctionReturn(0);
 }
 
@@ -16,7 +25,7 @@ PetscErrorCode SpamMonitorAddOutput(SpamSim sim)
   SpamMonitorOps ops = {OutputObserve, NULL, NULL, NULL, NULL, NULL};
 
   PetscFunctionBegin;
-  if (!sim->output) PetscFunctionReturn(0);
+  if (!SpamOutputIsOpen(sim)) PetscFunctionReturn(0);
   PetscCall(SpamSimMonitorAdd(sim, "output", &ops, NULL));
   PetscFunctionReturn(0);
 }

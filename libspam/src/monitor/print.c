@@ -2,7 +2,14 @@
    energies and |P|), then the speed and, for runs bounded by -ts_max_steps, the time left. To -spam_log FILE
    (rank 0 writes it) instead of stdout when given. */
 #define _POSIX_C_SOURCE 200809L /* strtok_r */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 typedef enum {
   COL_STEP,
@@ -39,17 +46,21 @@ typedef struct {
 /* The means of kT, P and rho over the smoothed particles at the state o->u. Collective. */
 static PetscErrorCode FluidMeans(SpamSim sim, SpamObservation *o, PetscReal means[3])
 {
-  PetscReal loc[4] = {0, 0, 0, 0}, glob[4];
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamStage     *stage     = SpamSimStage(sim);
+  SpamObservers *observers = SpamSimObservers(sim);
+  PetscReal      loc[4]    = {0, 0, 0, 0}, glob[4];
 
   PetscFunctionBegin;
   PetscCall(SpamPipelineObserveDensity(sim, o->u));
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < particles->nown; p++) {
     PetscReal Prho2, P, kT;
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_FLUID) continue;
-    (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], o->u[p * sim->nstate + SPAM_E(sim->model.dim)], &Prho2, &P, &kT);
+    if (SpamModelTypeClass(model, stage->ptype[p]) != SPAM_TYPE_FLUID) continue;
+    (void)model->eos->state(model->eos, observers->rho[p], o->u[p * particles->nstate + SPAM_E(model->dim)], &Prho2, &P, &kT);
     loc[0] += kT;
     loc[1] += P;
-    loc[2] += sim->obs.rho[p];
+    loc[2] += observers->rho[p];
     loc[3] += 1.0;
   }
   PetscCall(MPIU_Allreduce(loc, glob, 4, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -67,20 +78,23 @@ static PetscErrorCode PrintText(Print *pr, SpamSim sim, const char text[])
 
 static PetscErrorCode PrintObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  Print              *pr   = (Print *)mon->ctx;
-  const SpamEnergies *en   = &o->en;
+  SpamModel          *model      = SpamSimModel(sim);
+  SpamMonitoring     *monitoring = SpamSimMonitoring(sim);
+  Print              *pr         = (Print *)mon->ctx;
+  const SpamEnergies *en         = &o->en;
   PetscReal           pmax = PetscMax(PetscAbsReal(en->momentum[0]), PetscMax(PetscAbsReal(en->momentum[1]), PetscAbsReal(en->momentum[2]))), means[3] = {0, 0, 0};
   PetscBool           fluid = PETSC_FALSE;
   char                line[1024];
   size_t              len = 0;
   PetscInt            maxsteps;
+  TS                  ts;
   PetscLogDouble      now;
 
   PetscFunctionBegin;
-  if (o->step % sim->monitor_every) PetscFunctionReturn(0);
+  if (o->step % monitoring->monitor_every) PetscFunctionReturn(0);
   for (PetscInt c = 0; c < pr->ncol; c++)
     if (pr->col[c] == COL_TEMPERATURE || pr->col[c] == COL_PRESSURE || pr->col[c] == COL_DENSITY) fluid = PETSC_TRUE;
-  if (fluid && sim->model.has_fluid) PetscCall(FluidMeans(sim, o, means)); /* collective: every rank, whatever it prints */
+  if (fluid && model->has_fluid) PetscCall(FluidMeans(sim, o, means)); /* collective: every rank, whatever it prints */
   if (pr->custom && !pr->started) {
     for (PetscInt c = 0; c < pr->ncol; c++) {
       PetscCall(PetscSNPrintf(line + len, sizeof(line) - len, c ? " %21s" : "%8s", ColumnNames[pr->col[c]]));
@@ -111,8 +125,9 @@ static PetscErrorCode PrintObserve(SpamMonitor mon, SpamSim sim, SpamObservation
     case COL_WALL_WORK:
       /* the ledgers hold the heat the walls took and the work done on them; the column is the walls' work on the
          bulk, as the summary's wall_work, so that the bulk's energy changes by wall_work - wall_heat */
-      if (sim->walls.n > 0)
-        for (PetscInt g = 0; g < sim->walls.ngroups; g++) v += pr->col[c] == COL_WALL_HEAT ? sim->walls.heat[(sim->walls.n - 1) * sim->walls.ngroups + g] : -sim->walls.work[(sim->walls.n - 1) * sim->walls.ngroups + g];
+      if (monitoring->walls.n > 0)
+        for (PetscInt g = 0; g < monitoring->walls.ngroups; g++)
+          v += pr->col[c] == COL_WALL_HEAT ? monitoring->walls.heat[(monitoring->walls.n - 1) * monitoring->walls.ngroups + g] : -monitoring->walls.work[(monitoring->walls.n - 1) * monitoring->walls.ngroups + g];
       break;
     case COL_TWIN: v = o->twin_separation; break;
     default: break;
@@ -126,7 +141,8 @@ static PetscErrorCode PrintObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   }
   /* the speed since the last line, and the time left to -ts_max_steps */
   PetscCall(PetscTime(&now));
-  PetscCall(TSGetMaxSteps(sim->ts, &maxsteps));
+  PetscCall(SpamSimGetTS(sim, &ts));
+  PetscCall(TSGetMaxSteps(ts, &maxsteps));
   if (pr->started && o->step > pr->step_last && now > pr->wall_last) {
     PetscReal rate = (PetscReal)(o->step - pr->step_last) / (PetscReal)(now - pr->wall_last);
     PetscCall(PetscSNPrintf(line + len, sizeof(line) - len, "  %.4g steps/s", (double)rate));
@@ -157,17 +173,18 @@ static PetscErrorCode PrintDestroy(SpamMonitor mon)
 
 PetscErrorCode SpamMonitorAddPrint(SpamSim sim)
 {
-  SpamMonitorOps ops  = {PrintObserve, NULL, NULL, PrintDestroy, NULL, NULL};
-  MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
-  Print         *pr;
+  SpamMonitoring *mon  = SpamSimMonitoring(sim);
+  SpamMonitorOps  ops  = {PrintObserve, NULL, NULL, PrintDestroy, NULL, NULL};
+  MPI_Comm        comm = PetscObjectComm((PetscObject)sim);
+  Print          *pr;
 
   PetscFunctionBegin;
-  if (sim->monitor_every <= 0) PetscFunctionReturn(0);
+  if (mon->monitor_every <= 0) PetscFunctionReturn(0);
   PetscCall(PetscNew(&pr));
-  if (sim->monitor_columns[0]) { /* -spam_monitor_columns a,b,c */
-    char list[sizeof(sim->monitor_columns)], *save = NULL;
+  if (mon->monitor_columns[0]) { /* -spam_monitor_columns a,b,c */
+    char list[sizeof(mon->monitor_columns)], *save = NULL;
     pr->custom = PETSC_TRUE;
-    PetscCall(PetscStrncpy(list, sim->monitor_columns, sizeof(list)));
+    PetscCall(PetscStrncpy(list, mon->monitor_columns, sizeof(list)));
     for (char *name = strtok_r(list, ",", &save); name; name = strtok_r(NULL, ",", &save)) {
       PetscInt  c;
       PetscBool same = PETSC_FALSE;
@@ -182,9 +199,9 @@ PetscErrorCode SpamMonitorAddPrint(SpamSim sim)
   } else { /* the classic line */
     Column def[] = {COL_STEP, COL_T, COL_KINETIC, COL_INTERNAL, COL_POTENTIAL, COL_TOTAL, COL_MOMENTUM};
     for (PetscInt k = 0; k < (PetscInt)(sizeof(def) / sizeof(def[0])); k++) pr->col[pr->ncol++] = def[k];
-    if (sim->twin) pr->col[pr->ncol++] = COL_TWIN;
+    if (SpamSimTwin(sim)) pr->col[pr->ncol++] = COL_TWIN;
   }
-  if (sim->log_file[0]) PetscCall(PetscViewerASCIIOpen(comm, sim->log_file, &pr->log));
+  if (mon->log_file[0]) PetscCall(PetscViewerASCIIOpen(comm, mon->log_file, &pr->log));
   PetscCall(SpamSimMonitorAdd(sim, "print", &ops, pr));
   PetscFunctionReturn(0);
 }

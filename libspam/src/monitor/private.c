@@ -11,7 +11,14 @@
      pressure_fluid  the continuum's pressure, sum P_i V_i / sum V_i over the fluid particles, V_i = m_i / rho_i
    as time averages with statistical errors (the statistics module); with -spam_private_bins B, profiles of the
    private kT and density (all particles) and of the atoms' share across y, in the summary's private_profiles. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 enum {
   PV_ATOM_KT = 0,
@@ -31,66 +38,72 @@ typedef struct {
 
 static PetscErrorCode PrivateStats(SpamSim sim, SpamObservation *o, SpamStats *s)
 {
+  SpamMonitoring  *mon = SpamSimMonitoring(sim);
   SpamStatsOptions opt;
   PetscReal        dt;
 
   PetscFunctionBegin;
   if (*s) PetscFunctionReturn(0);
   PetscCall(SpamMonitorStatsOptions(sim, o->t, SPAM_STATS_START_FIXED, &opt, &dt));
-  PetscCall(SpamStatsCreate(dt * sim->private_every, &opt, s));
+  PetscCall(SpamStatsCreate(dt * mon->private_every, &opt, s));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode PrivateObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  Private  *pv  = (Private *)mon->ctx;
-  PetscInt  dim = sim->model.dim, bs = sim->nstate, dir = dim > 1 ? 1 : 0;
-  PetscReal loc[10] = {0}, glob[10];
-  PetscBool hybrid  = (PetscBool)(sim->model.has_atoms && sim->model.has_fluid);
+  SpamParticles  *particles  = SpamSimParticles(sim);
+  SpamModel      *model      = SpamSimModel(sim);
+  SpamStage      *stage      = SpamSimStage(sim);
+  SpamObservers  *observers  = SpamSimObservers(sim);
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+  Private        *pv         = (Private *)mon->ctx;
+  PetscInt        dim = model->dim, bs = particles->nstate, dir = dim > 1 ? 1 : 0;
+  PetscReal       loc[10] = {0}, glob[10];
+  PetscBool       hybrid  = (PetscBool)(model->has_atoms && model->has_fluid);
 
   PetscFunctionBegin;
-  if (o->t < sim->average_after || o->step % sim->private_every) PetscFunctionReturn(0);
+  if (o->t < monitoring->average_after || o->step % monitoring->private_every) PetscFunctionReturn(0);
   PetscCall(SpamPipelineObservePrivate(sim, o->u));
   if (hybrid) {
     PetscCall(SpamPipelineObserveVirialShares(sim, o->u));
     PetscCall(SpamPipelineObserveDensity(sim, o->u));
   }
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < particles->nown; p++) {
     const PetscReal *up  = &o->u[p * bs];
-    PetscInt         cls = SpamTypeClass(sim, sim->stage.ptype[p]);
-    PetscReal        m = sim->model.type_mass[sim->stage.ptype[p]], mv2 = 0.0;
+    PetscInt         cls = SpamModelTypeClass(model, stage->ptype[p]);
+    PetscReal        m = model->type_mass[stage->ptype[p]], mv2 = 0.0;
     for (PetscInt d = 0; d < dim; d++) mv2 += m * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     if (cls == SPAM_TYPE_ATOM) {
-      if (!PetscIsInfOrNanReal(sim->obs.pkT[p])) { /* particles alone within h have no private kT */
-        loc[0] += sim->obs.pkT[p];
+      if (!PetscIsInfOrNanReal(observers->pkT[p])) { /* particles alone within h have no private kT */
+        loc[0] += observers->pkT[p];
         loc[9] += 1.0;
       }
       loc[1] += 1.0;
       loc[2] += mv2;
       if (hybrid) {
-        loc[5] += mv2 + sim->obs.pvir[p];
-        loc[6] += m / sim->obs.prho[p];
+        loc[5] += mv2 + observers->pvir[p];
+        loc[6] += m / observers->prho[p];
       }
     } else if (cls == SPAM_TYPE_FLUID) {
-      if (!PetscIsInfOrNanReal(sim->obs.pkT[p])) {
-        loc[3] += sim->obs.pkT[p];
+      if (!PetscIsInfOrNanReal(observers->pkT[p])) {
+        loc[3] += observers->pkT[p];
         loc[4] += 1.0;
       }
       if (hybrid) {
-        PetscReal Prho2, P, T, V = m / sim->obs.rho[p];
-        (void)sim->model.eos->state(sim->model.eos, sim->obs.rho[p], up[SPAM_E(dim)], &Prho2, &P, &T);
+        PetscReal Prho2, P, T, V = m / observers->rho[p];
+        (void)model->eos->state(model->eos, observers->rho[p], up[SPAM_E(dim)], &Prho2, &P, &T);
         loc[7] += P * V;
         loc[8] += V;
       }
     }
     if (pv->B > 0) {
-      PetscReal y = up[SPAM_X(dim) + dir], L = sim->L[dir];
+      PetscReal y = up[SPAM_X(dim) + dir], L = particles->L[dir];
       PetscInt  b;
-      if (sim->periodic[dir]) y -= PetscFloorReal((y - sim->box_lo[dir]) / L) * L;
-      b = (PetscInt)PetscFloorReal((y - sim->box_lo[dir]) / L * pv->B);
-      if (b < 0 || b >= pv->B || PetscIsInfOrNanReal(sim->obs.pkT[p])) continue;
-      pv->pkT[b] += sim->obs.pkT[p];
-      pv->prho[b] += sim->obs.prho[p];
+      if (particles->periodic[dir]) y -= PetscFloorReal((y - particles->box_lo[dir]) / L) * L;
+      b = (PetscInt)PetscFloorReal((y - particles->box_lo[dir]) / L * pv->B);
+      if (b < 0 || b >= pv->B || PetscIsInfOrNanReal(observers->pkT[p])) continue;
+      pv->pkT[b] += observers->pkT[p];
+      pv->prho[b] += observers->prho[p];
       pv->patom[b] += cls == SPAM_TYPE_ATOM ? 1.0 : 0.0;
       pv->pcount[b] += 1.0;
     }
@@ -147,10 +160,12 @@ static PetscErrorCode PrivateFinish(SpamMonitor mon, SpamSim sim)
 /* The profiles (collective: every rank calls it, rank 0 writes). */
 static PetscErrorCode PrivateJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
 {
-  Private    *pv = (Private *)mon->ctx;
-  PetscInt    B = pv->B, dir = sim->model.dim > 1 ? 1 : 0;
-  PetscReal  *g;
-  const char *names[3] = {"kT", "rho", "atom_fraction"};
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  Private       *pv        = (Private *)mon->ctx;
+  PetscInt       B = pv->B, dir = model->dim > 1 ? 1 : 0;
+  PetscReal     *g;
+  const char    *names[3] = {"kT", "rho", "atom_fraction"};
 
   PetscFunctionBegin;
   if (!B || !pv->samples) PetscFunctionReturn(0);
@@ -158,7 +173,7 @@ static PetscErrorCode PrivateJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
   PetscCall(MPIU_Allreduce(pv->pkT, g, 4 * B, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim))); /* the four arrays are one block */
   if (fp) {
     fprintf(fp, ",\n  \"private_profiles\": {\n    \"samples\": %d,\n    \"direction\": %d,\n    \"y\": [", (int)pv->samples, (int)dir);
-    for (PetscInt b = 0; b < B; b++) fprintf(fp, "%s%.10g", b ? ", " : "", (double)(sim->box_lo[dir] + (b + 0.5) * sim->L[dir] / B));
+    for (PetscInt b = 0; b < B; b++) fprintf(fp, "%s%.10g", b ? ", " : "", (double)(particles->box_lo[dir] + (b + 0.5) * particles->L[dir] / B));
     fprintf(fp, "]");
     for (PetscInt q = 0; q < 3; q++) {
       fprintf(fp, ",\n    \"%s\": [", names[q]);
@@ -241,13 +256,15 @@ static PetscErrorCode PrivateLoad(SpamMonitor mon, SpamSim sim, PetscInt n, cons
 /* In runs with atoms, or with -spam_private_bins. */
 PetscErrorCode SpamMonitorAddPrivate(SpamSim sim)
 {
-  Private       *pv;
-  SpamMonitorOps ops = {PrivateObserve, PrivateFinish, PrivateJSON, PrivateDestroy, PrivateSave, PrivateLoad};
+  SpamModel      *model = SpamSimModel(sim);
+  SpamMonitoring *mon   = SpamSimMonitoring(sim);
+  Private        *pv;
+  SpamMonitorOps  ops = {PrivateObserve, PrivateFinish, PrivateJSON, PrivateDestroy, PrivateSave, PrivateLoad};
 
   PetscFunctionBegin;
-  if (!sim->model.has_atoms && sim->private_bins <= 0) PetscFunctionReturn(0);
+  if (!model->has_atoms && mon->private_bins <= 0) PetscFunctionReturn(0);
   PetscCall(PetscNew(&pv));
-  pv->B = PetscMax(sim->private_bins, 0);
+  pv->B = PetscMax(mon->private_bins, 0);
   if (pv->B) {
     PetscCall(PetscCalloc1(4 * pv->B, &pv->pkT)); /* one block: kT, rho, atoms, count */
     pv->prho   = pv->pkT + pv->B;

@@ -15,9 +15,9 @@ static PetscErrorCode EOSInvalidDetail(SpamSim sim)
 
   PetscFunctionBegin;
   if (sim->stage.eos_invalid) {
-    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
     id = pid[sim->stage.eos_invalid_index];
-    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
   }
   PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
   PetscCall(MPIU_Allreduce(&count, &gcount, 1, MPIU_INT, MPI_SUM, comm));
@@ -26,9 +26,9 @@ static PetscErrorCode EOSInvalidDetail(SpamSim sim)
     st[1] = sim->stage.eos_invalid_e;
   }
   PetscCall(MPIU_Allreduce(st, gst, 2, MPIU_REAL, MPIU_MAX, comm));
-  sim->unstable_particle = gid;
-  sim->unstable_e        = gst[1];
-  PetscCall(PetscSNPrintf(sim->unstable_detail, sizeof(sim->unstable_detail), " %s: particle %" PetscInt_FMT " has internal energy e = %g at density rho = %g (%" PetscInt_FMT " particle%s so)", sim->model.eos_type, gid, (double)gst[1], (double)gst[0], gcount, gcount == 1 ? "" : "s"));
+  sim->mon.unstable_particle = gid;
+  sim->mon.unstable_e        = gst[1];
+  PetscCall(PetscSNPrintf(sim->mon.unstable_detail, sizeof(sim->mon.unstable_detail), " %s: particle %" PetscInt_FMT " has internal energy e = %g at density rho = %g (%" PetscInt_FMT " particle%s so)", sim->model.eos_type, gid, (double)gst[1], (double)gst[0], gcount, gcount == 1 ? "" : "s"));
   PetscFunctionReturn(0);
 }
 
@@ -54,19 +54,19 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
 
   PetscFunctionBegin;
   if (reason == 5) { /* EOSInvalidDetail() named the particle */
-    PetscCall(PetscStrncpy(sim->unstable_quantity, "e", sizeof(sim->unstable_quantity)));
-    sim->unstable_value = sim->unstable_e;
+    PetscCall(PetscStrncpy(sim->mon.unstable_quantity, "e", sizeof(sim->mon.unstable_quantity)));
+    sim->mon.unstable_value = sim->mon.unstable_e;
     PetscFunctionReturn(0);
   }
-  sim->unstable_particle = -1;
-  sim->unstable_value    = total;
-  PetscCall(PetscStrncpy(sim->unstable_quantity, reason == 1 ? "E" : "", sizeof(sim->unstable_quantity)));
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  sim->mon.unstable_particle = -1;
+  sim->mon.unstable_value    = total;
+  PetscCall(PetscStrncpy(sim->mon.unstable_quantity, reason == 1 ? "E" : "", sizeof(sim->mon.unstable_quantity)));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
   if (reason == 2 || reason == 3) {
-    for (PetscInt p = 0; p < sim->nown; p++)
-      for (PetscInt k = 0; k < (reason == 2 ? sim->nstate : sim->model.dim); k++) {
-        PetscReal x   = u[p * sim->nstate + k];
-        PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->periodic[k] && (x < sim->box_lo[k] - sim->lists.rlist || x > sim->box_hi[k] + sim->lists.rlist));
+    for (PetscInt p = 0; p < sim->particles.nown; p++)
+      for (PetscInt k = 0; k < (reason == 2 ? sim->particles.nstate : sim->model.dim); k++) {
+        PetscReal x   = u[p * sim->particles.nstate + k];
+        PetscBool bad = reason == 2 ? PetscIsInfOrNanReal(x) : (PetscBool)(!sim->particles.periodic[k] && (x < sim->particles.box_lo[k] - sim->lists.rlist || x > sim->particles.box_hi[k] + sim->lists.rlist));
         if (bad && pid[p] < id) {
           id     = pid[p];
           slot   = k;
@@ -79,16 +79,16 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
     val[1] = id == gid ? (PetscReal)slot : 0.0;
     PetscCall(MPIU_Allreduce(val, gval, 2, MPIU_REAL, MPIU_SUM, comm));
     if (gid != PETSC_MAX_INT) {
-      sim->unstable_particle = gid;
-      sim->unstable_value    = gval[0];
-      SlotName(sim, (PetscInt)gval[1], sim->unstable_quantity, sizeof(sim->unstable_quantity));
-    } else PetscCall(PetscStrncpy(sim->unstable_quantity, "E", sizeof(sim->unstable_quantity))); /* the total alone */
-  } else {                                                                                       /* the fastest particle; ties: the lowest id */
+      sim->mon.unstable_particle = gid;
+      sim->mon.unstable_value    = gval[0];
+      SlotName(sim, (PetscInt)gval[1], sim->mon.unstable_quantity, sizeof(sim->mon.unstable_quantity));
+    } else PetscCall(PetscStrncpy(sim->mon.unstable_quantity, "E", sizeof(sim->mon.unstable_quantity))); /* the total alone */
+  } else {                                                                                               /* the fastest particle; ties: the lowest id */
     PetscReal v2   = -1.0, gv2;
     PetscInt  best = -1;
-    for (PetscInt p = 0; p < sim->nown; p++) {
+    for (PetscInt p = 0; p < sim->particles.nown; p++) {
       PetscReal s = 0.0;
-      for (PetscInt d = 0; d < sim->model.dim; d++) s += PetscSqr(u[p * sim->nstate + sim->model.dim + d]);
+      for (PetscInt d = 0; d < sim->model.dim; d++) s += PetscSqr(u[p * sim->particles.nstate + sim->model.dim + d]);
       if (s > v2 || (s == v2 && pid[p] < pid[best])) {
         v2   = s;
         best = p;
@@ -97,13 +97,13 @@ PetscErrorCode SpamStabilityLocate(SpamSim sim, const PetscReal u[], PetscInt re
     PetscCall(MPIU_Allreduce(&v2, &gv2, 1, MPIU_REAL, MPIU_MAX, comm));
     if (best >= 0 && v2 == gv2) id = pid[best];
     PetscCall(MPIU_Allreduce(&id, &gid, 1, MPIU_INT, MPI_MIN, comm));
-    if (gid != PETSC_MAX_INT) sim->unstable_particle = gid;
+    if (gid != PETSC_MAX_INT) sim->mon.unstable_particle = gid;
     if (reason == 4) {
-      PetscCall(PetscStrncpy(sim->unstable_quantity, "speed", sizeof(sim->unstable_quantity)));
-      sim->unstable_value = PetscSqrtReal(gv2);
+      PetscCall(PetscStrncpy(sim->mon.unstable_quantity, "speed", sizeof(sim->mon.unstable_quantity)));
+      sim->mon.unstable_value = PetscSqrtReal(gv2);
     }
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&pid));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&pid));
   PetscFunctionReturn(0);
 }
 
@@ -114,33 +114,33 @@ static PetscErrorCode StabilityObserve(SpamMonitor mon, SpamSim sim, SpamObserva
 
   PetscFunctionBegin;
   (void)mon;
-  if (sim->unstable) PetscFunctionReturn(0);
+  if (sim->mon.unstable) PetscFunctionReturn(0);
   if (PetscIsInfOrNanReal(en->total)) loc = 2;
   else if (o->has_balance) { /* walls do work and take heat: judge the energy balance instead */
     if (PetscIsInfOrNanReal(o->balance_residual)) loc = 2;
-    else if (PetscAbsReal(o->balance_residual) > sim->blowup_energy * o->balance_scale) loc = 1;
-  } else if (o->has_initial && PetscAbsReal(en->total - o->energy_initial) > sim->blowup_energy * PetscAbsReal(o->energy_initial)) loc = 1;
+    else if (PetscAbsReal(o->balance_residual) > sim->mon.blowup_energy * o->balance_scale) loc = 1;
+  } else if (o->has_initial && PetscAbsReal(en->total - o->energy_initial) > sim->mon.blowup_energy * PetscAbsReal(o->energy_initial)) loc = 1;
   if (!loc && sim->stage.eos_invalid) loc = 5; /* the last pass 1 met a state its EOS cannot hold */
-  for (PetscInt p = 0; p < sim->nown && !loc; p++)
+  for (PetscInt p = 0; p < sim->particles.nown && !loc; p++)
     for (PetscInt d = 0; d < sim->model.dim; d++) {
-      PetscReal x = o->u[p * sim->nstate + d];
+      PetscReal x = o->u[p * sim->particles.nstate + d];
       if (PetscIsInfOrNanReal(x)) loc = 2;
-      else if (!sim->periodic[d] && (x < sim->box_lo[d] - sim->lists.rlist || x > sim->box_hi[d] + sim->lists.rlist)) loc = 3;
+      else if (!sim->particles.periodic[d] && (x < sim->particles.box_lo[d] - sim->lists.rlist || x > sim->particles.box_hi[d] + sim->lists.rlist)) loc = 3;
     }
   PetscCall(MPIU_Allreduce(&loc, &glob, 1, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   if (glob) {
-    sim->unstable           = PETSC_TRUE;
-    sim->unstable_step      = o->step;
-    sim->unstable_reason    = glob;
-    sim->unstable_detail[0] = 0;
+    sim->mon.unstable           = PETSC_TRUE;
+    sim->mon.unstable_step      = o->step;
+    sim->mon.unstable_reason    = glob;
+    sim->mon.unstable_detail[0] = 0;
     if (glob == 5) PetscCall(EOSInvalidDetail(sim));
     PetscCall(SpamStabilityLocate(sim, o->u, glob, en->total));
-    if ((glob == 1 || (glob == 2 && sim->unstable_particle < 0 && !PetscIsInfOrNanReal(en->total))) && o->has_balance) {
+    if ((glob == 1 || (glob == 2 && sim->mon.unstable_particle < 0 && !PetscIsInfOrNanReal(en->total))) && o->has_balance) {
       /* with walls the verdict is the energy balance's */
-      PetscCall(PetscStrncpy(sim->unstable_quantity, "energy_balance_residual", sizeof(sim->unstable_quantity)));
-      sim->unstable_value = o->balance_residual;
+      PetscCall(PetscStrncpy(sim->mon.unstable_quantity, "energy_balance_residual", sizeof(sim->mon.unstable_quantity)));
+      sim->mon.unstable_value = o->balance_residual;
     }
-    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s%s; the run stops here\n", o->step, SpamUnstableWhy[glob], sim->unstable_detail));
+    PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": %s%s; the run stops here\n", o->step, SpamUnstableWhy[glob], sim->mon.unstable_detail));
   }
   PetscFunctionReturn(0);
 }
@@ -149,16 +149,16 @@ static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
 {
   PetscFunctionBegin;
   (void)mon;
-  PetscCall(SpamSimSetFigure(sim, "unstable", sim->unstable ? 1.0 : 0.0));
-  if (sim->unstable) {
-    PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->unstable_step));
-    PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->unstable_reason));
-    PetscCall(SpamSimSetFigureString(sim, "unstable_why", SpamUnstableWhy[sim->unstable_reason]));
+  PetscCall(SpamSimSetFigure(sim, "unstable", sim->mon.unstable ? 1.0 : 0.0));
+  if (sim->mon.unstable) {
+    PetscCall(SpamSimSetFigure(sim, "unstable_step", (PetscReal)sim->mon.unstable_step));
+    PetscCall(SpamSimSetFigure(sim, "unstable_reason", (PetscReal)sim->mon.unstable_reason));
+    PetscCall(SpamSimSetFigureString(sim, "unstable_why", SpamUnstableWhy[sim->mon.unstable_reason]));
     /* the post-mortem: which particle (id; -1 when none is to blame), which quantity, its value */
-    PetscCall(SpamSimSetFigure(sim, "unstable_particle", (PetscReal)sim->unstable_particle));
-    PetscCall(SpamSimSetFigureString(sim, "unstable_quantity", sim->unstable_quantity));
-    PetscCall(SpamSimSetFigure(sim, "unstable_value", sim->unstable_value));
-    if (sim->unstable_reason == 5) PetscCall(SpamSimSetFigure(sim, "unstable_e", sim->unstable_e));
+    PetscCall(SpamSimSetFigure(sim, "unstable_particle", (PetscReal)sim->mon.unstable_particle));
+    PetscCall(SpamSimSetFigureString(sim, "unstable_quantity", sim->mon.unstable_quantity));
+    PetscCall(SpamSimSetFigure(sim, "unstable_value", sim->mon.unstable_value));
+    if (sim->mon.unstable_reason == 5) PetscCall(SpamSimSetFigure(sim, "unstable_e", sim->mon.unstable_e));
   }
   PetscFunctionReturn(0);
 }

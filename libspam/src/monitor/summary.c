@@ -285,10 +285,10 @@ static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscM
 {
   PetscFunctionBegin;
   fprintf(fp, "{\n  \"spam_version\": \"%d.%d\",\n  \"scene\": ", SPAM_VERSION_MAJOR, SPAM_VERSION_MINOR);
-  JSONString(fp, sim->scene_type);
+  JSONString(fp, sim->scene.type);
   fprintf(fp, ",\n  \"name\": ");
-  JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene_type);
-  fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"headline\": [", sim->nglobal, size);
+  JSONString(fp, sim->run_name[0] ? sim->run_name : sim->scene.type);
+  fprintf(fp, ",\n  \"particles\": %" PetscInt_FMT ",\n  \"ranks\": %d,\n  \"headline\": [", sim->particles.nglobal, size);
   for (PetscInt k = 0; k < sim->nheadline; k++) {
     if (k) fprintf(fp, ", ");
     JSONString(fp, sim->headline[k]);

@@ -7,7 +7,14 @@
    with a thermostat, the extended energy E + R (R the reservoir, the heat the friction took) and its drift
    (thermostat_conserved_drift_rel); in a hybrid run, the atoms' kinetic energy against the continuum's internal
    energy and its decay rate (atom_kinetic_decay_rate, from a least-squares fit of ln K_atoms against t). */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 typedef struct {
   SpamStats  pv, en, kT;
@@ -26,15 +33,18 @@ static void JSONItem(FILE *fp, PetscInt k, PetscReal v, int digits)
 
 static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  Thermo   *th  = (Thermo *)mon->ctx;
-  PetscInt  dim = sim->model.dim, bs = sim->nstate;
-  PetscReal loc[2] = {0.0, 0.0}, glob[2], K, eps = sim->model.potential && sim->model.potential->eps > 0.0 ? sim->model.potential->eps : 1.0, res = 0.0;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamStage     *stage     = SpamSimStage(sim);
+  Thermo        *th        = (Thermo *)mon->ctx;
+  PetscInt       dim = model->dim, bs = particles->nstate;
+  PetscReal      loc[2] = {0.0, 0.0}, glob[2], K, eps = model->potential && model->potential->eps > 0.0 ? model->potential->eps : 1.0, res = 0.0;
 
   PetscFunctionBegin;
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < particles->nown; p++) {
     const PetscReal *up = &o->u[p * bs];
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_ATOM) continue;
-    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * sim->model.type_mass[sim->stage.ptype[p]] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
+    if (SpamModelTypeClass(model, stage->ptype[p]) != SPAM_TYPE_ATOM) continue;
+    for (PetscInt d = 0; d < dim; d++) loc[0] += 0.5 * model->type_mass[stage->ptype[p]] * up[SPAM_V(dim) + d] * up[SPAM_V(dim) + d];
     loc[1] += 1.0;
   }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -57,7 +67,7 @@ static PetscErrorCode ThermoObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   th->internal[th->n]  = o->en.internal;
   th->conserved[th->n] = o->en.total; /* the thermostat's reservoir R is among the terms' energies */
   th->n++;
-  if (th->natoms > 0 && !sim->model.has_fluid) {
+  if (th->natoms > 0 && !model->has_fluid) {
     PetscReal vir, N = th->natoms;
     if (!th->pv) {
       SpamStatsOptions opt;
@@ -98,12 +108,14 @@ static PetscErrorCode StatsFigures(SpamSim sim, SpamStats s, const char name[])
 
 static PetscErrorCode ThermoFinish(SpamMonitor mon, SpamSim sim)
 {
-  Thermo  *th = (Thermo *)mon->ctx;
-  PetscInt n  = th->n;
+  SpamModel      *model      = SpamSimModel(sim);
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+  Thermo         *th         = (Thermo *)mon->ctx;
+  PetscInt        n          = th->n;
 
   PetscFunctionBegin;
   if (!n) PetscFunctionReturn(0);
-  if (th->t[n - 1] > sim->average_after) { /* the averages start there: a run that ends before has none */
+  if (th->t[n - 1] > monitoring->average_after) { /* the averages start there: a run that ends before has none */
     PetscCall(StatsFigures(sim, th->pv, "pv_over_n_eps"));
     PetscCall(StatsFigures(sim, th->en, "e_over_n_eps"));
     PetscCall(StatsFigures(sim, th->kT, "atom_kT"));
@@ -114,7 +126,7 @@ static PetscErrorCode ThermoFinish(SpamMonitor mon, SpamSim sim)
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_initial", th->katom[0]));
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_final", th->katom[n - 1]));
     PetscCall(SpamSimSetFigure(sim, "atom_kinetic_drift_rel", th->katom[0] > 0.0 ? drift / th->katom[0] : drift));
-    if (sim->model.has_fluid && n > 2) { /* ln K_atoms = a - rate t */
+    if (model->has_fluid && n > 2) { /* ln K_atoms = a - rate t */
       for (PetscInt k = 0; k < n; k++)
         if (th->katom[k] > 0.0) {
           PetscReal y = PetscLogReal(th->katom[k]);
@@ -238,17 +250,19 @@ static PetscErrorCode ThermoLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const
 /* After the energy monitor (it reads the observation's energies); only in runs with atoms or a thermostat. */
 PetscErrorCode SpamMonitorAddThermo(SpamSim sim)
 {
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
   Thermo        *th;
   SpamMonitorOps ops = {ThermoObserve, ThermoFinish, ThermoJSON, ThermoDestroy, ThermoSave, ThermoLoad};
   PetscInt       res = -1;
 
   PetscFunctionBegin;
-  for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
+  for (PetscInt k = 0; k < particles->nglobal_slots; k++) {
     PetscBool same;
-    PetscCall(PetscStrcmp(sim->global_names[k], "thermostat_reservoir", &same));
+    PetscCall(PetscStrcmp(particles->global_names[k], "thermostat_reservoir", &same));
     if (same) res = k;
   }
-  if (!sim->model.has_atoms && res < 0) PetscFunctionReturn(0);
+  if (!model->has_atoms && res < 0) PetscFunctionReturn(0);
   PetscCall(PetscNew(&th));
   th->slot_res = res;
   PetscCall(SpamSimMonitorAdd(sim, "thermo", &ops, th));

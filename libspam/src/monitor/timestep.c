@@ -2,7 +2,14 @@
    sound for the continuum, the diffusion limits of viscosity and conduction, ...) from the run's largest sound
    speed and speed and smallest density; the smallest of each met in the run, and a warning when -ts_dt exceeds
    one. It also records the largest speed, with which the step control caps adaptive steps. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 #define MAX_NAMES 8
 
@@ -43,34 +50,40 @@ static PetscReal Smallest(const Estimates *est)
 
 static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  Estimates     *est    = (Estimates *)mon->ctx;
-  PetscReal      loc[3] = {sim->stage.c2max, 0.0, -sim->stage.rhomin}, glob[3], dt;
-  SpamStepScales s;
+  SpamParticles  *particles  = SpamSimParticles(sim);
+  SpamModel      *model      = SpamSimModel(sim);
+  SpamStage      *stage      = SpamSimStage(sim);
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+  Estimates      *est        = (Estimates *)mon->ctx;
+  PetscReal       loc[3]     = {stage->c2max, 0.0, -stage->rhomin}, glob[3], dt;
+  SpamStepScales  s;
+  TS              ts;
 
   PetscFunctionBegin;
-  for (PetscInt p = 0; p < sim->nown; p++) {
+  for (PetscInt p = 0; p < particles->nown; p++) {
     PetscReal v2 = 0.0;
-    if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) continue;
-    for (PetscInt d = 0; d < sim->model.dim; d++) v2 += PetscSqr(o->u[p * sim->nstate + SPAM_V(sim->model.dim) + d]);
+    if (SpamModelTypeClass(model, stage->ptype[p]) == SPAM_TYPE_WALL) continue;
+    for (PetscInt d = 0; d < model->dim; d++) v2 += PetscSqr(o->u[p * particles->nstate + SPAM_V(model->dim) + d]);
     loc[1] = PetscMax(loc[1], v2);
   }
   PetscCall(MPIU_Allreduce(loc, glob, 3, MPIU_REAL, MPIU_MAX, PetscObjectComm((PetscObject)sim)));
-  sim->vmax2 = glob[1];                                                            /* for the step control's cap on adaptive steps */
-  if (!sim->model.has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
+  monitoring->vmax2 = glob[1];                                                 /* for the step control's cap on adaptive steps */
+  if (!model->has_fluid || -glob[2] >= PETSC_MAX_REAL) PetscFunctionReturn(0); /* no pass 1 yet */
   s.c2max  = glob[0];
   s.v2max  = glob[1];
   s.rhomin = -glob[2];
-  s.h      = sim->model.h;
-  s.mass   = sim->model.type_mass[SPAM_TYPE_FLUID];
-  for (PetscInt t = 0; t < sim->model.nterms; t++) {
+  s.h      = model->h;
+  s.mass   = model->type_mass[SPAM_TYPE_FLUID];
+  for (PetscInt t = 0; t < model->nterms; t++) {
     const char *names[SPAM_MAX_STEP_ESTIMATES];
     PetscReal   dts[SPAM_MAX_STEP_ESTIMATES];
     PetscInt    n = 0;
-    if (!sim->model.terms[t]->ops.timestep) continue;
-    PetscCall((*sim->model.terms[t]->ops.timestep)(sim->model.terms[t], sim, &s, &n, names, dts));
+    if (!model->terms[t]->ops.timestep) continue;
+    PetscCall((*model->terms[t]->ops.timestep)(model->terms[t], sim, &s, &n, names, dts));
     for (PetscInt k = 0; k < n; k++) PetscCall(Fold(est, names[k], dts[k]));
   }
-  PetscCall(TSGetTimeStep(sim->ts, &dt));
+  PetscCall(SpamSimGetTS(sim, &ts));
+  PetscCall(TSGetTimeStep(ts, &dt));
   if (!est->warned && dt > Smallest(est)) {
     MPI_Comm comm = PetscObjectComm((PetscObject)sim);
     est->warned   = PETSC_TRUE;
@@ -85,9 +98,11 @@ static PetscErrorCode TimeStepFinish(SpamMonitor mon, SpamSim sim)
 {
   Estimates *est = (Estimates *)mon->ctx;
   PetscReal  dt, smallest = Smallest(est);
+  TS         ts;
 
   PetscFunctionBegin;
-  PetscCall(TSGetTimeStep(sim->ts, &dt));
+  PetscCall(SpamSimGetTS(sim, &ts));
+  PetscCall(TSGetTimeStep(ts, &dt));
   PetscCall(SpamSimSetFigure(sim, "dt", dt));
   if (smallest < PETSC_MAX_REAL) {
     PetscCall(SpamSimSetFigure(sim, "dt_estimate", smallest));

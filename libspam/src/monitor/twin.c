@@ -30,21 +30,21 @@ typedef struct {
 PetscErrorCode SpamSimCompare(SpamSim a, SpamSim b, PetscReal *dist, PetscReal *maxdiff)
 {
   MPI_Comm         comm = PetscObjectComm((PetscObject)a);
-  PetscInt         dim = a->model.dim, N = a->nglobal;
+  PetscInt         dim = a->model.dim, N = a->particles.nglobal;
   PetscReal       *xa, *xb, *ga, *gb, d2 = 0.0, mx = 0.0;
   const PetscReal *u;
   const PetscInt  *id;
   SpamSim          sims[2] = {a, b};
 
   PetscFunctionBegin;
-  PetscCheck(a->nglobal == b->nglobal && a->model.dim == b->model.dim, comm, PETSC_ERR_ARG_INCOMP, "Twin runs must have the same particles");
+  PetscCheck(a->particles.nglobal == b->particles.nglobal && a->model.dim == b->model.dim, comm, PETSC_ERR_ARG_INCOMP, "Twin runs must have the same particles");
   PetscCall(PetscCalloc4(N * dim, &xa, N * dim, &xb, N * dim, &ga, N * dim, &gb));
   for (PetscInt s = 0; s < 2; s++) {
     PetscReal *x = s ? xb : xa;
     PetscCall(SpamSimGetParticleIds(sims[s], &id));
     PetscCall(VecGetArrayRead(sims[s]->X, &u));
-    for (PetscInt p = 0; p < sims[s]->nown; p++)
-      for (PetscInt d = 0; d < dim; d++) x[id[p] * dim + d] = u[p * sims[s]->nstate + d];
+    for (PetscInt p = 0; p < sims[s]->particles.nown; p++)
+      for (PetscInt d = 0; d < dim; d++) x[id[p] * dim + d] = u[p * sims[s]->particles.nstate + d];
     PetscCall(VecRestoreArrayRead(sims[s]->X, &u));
   }
   PetscCall(MPIU_Allreduce(xa, ga, N * dim, MPIU_REAL, MPIU_SUM, comm));

@@ -61,15 +61,15 @@ PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
 /* Temperature, x velocity and density of the bulk binned across the channel. */
 static PetscErrorCode WallsProfile(SpamSim sim, const PetscReal u[])
 {
-  SpamWallSeries *w = &sim->walls;
-  PetscInt        B = w->profile_bins, dim = sim->model.dim, bs = sim->nstate, dir = w->profile_dir;
-  PetscReal       lo = sim->box_lo[dir], hi = sim->box_hi[dir];
+  SpamWallSeries *w = &sim->mon.walls;
+  PetscInt        B = w->profile_bins, dim = sim->model.dim, bs = sim->particles.nstate, dir = w->profile_dir;
+  PetscReal       lo = sim->particles.box_lo[dir], hi = sim->particles.box_hi[dir];
 
   PetscFunctionBegin;
   if (!w->prof_count) { PetscCall(PetscCalloc4(B, &w->prof_count, B, &w->prof_T, B, &w->prof_vx, B, &w->prof_rho)); }
   PetscCall(SpamPipelineObserveDensity(sim, u));
-  for (PetscInt p = 0; p < sim->nown; p++) {
-    PetscReal y = u[p * bs + dir] + sim->offset[p * dim + dir];
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
+    PetscReal y = u[p * bs + dir] + sim->particles.offset[p * dim + dir];
     PetscInt  b = (PetscInt)PetscFloorReal((y - lo) / (hi - lo) * B);
     if (SpamTypeClass(sim, sim->stage.ptype[p]) != SPAM_TYPE_FLUID || b < 0 || b >= B) continue;
     w->prof_count[b] += 1.0;
@@ -107,7 +107,7 @@ static void WallIntegrals(const SpamWallSeries *w, PetscInt dim, PetscInt k, Pet
 /* One sample of every rate per -spam_flux_interval (every observation if it is 0). */
 static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
 {
-  SpamWallSeries *w = &sim->walls;
+  SpamWallSeries *w = &sim->mon.walls;
   PetscReal       c[SPAM_WALL_NRATES];
 
   PetscFunctionBegin;
@@ -117,14 +117,14 @@ static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
     PetscReal        dt;
     PetscCall(SpamMonitorStatsOptions(sim, t, SPAM_STATS_START_MSER, &opt, &dt));
     for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
-      PetscCall(SpamStatsCreate(sim->flux_interval > 0.0 ? sim->flux_interval : dt, &opt, &w->rate[r]));
+      PetscCall(SpamStatsCreate(sim->mon.flux_interval > 0.0 ? sim->mon.flux_interval : dt, &opt, &w->rate[r]));
       w->rate_last[r] = c[r];
     }
     w->rate_last_t  = t;
     w->rate_started = PETSC_TRUE;
     PetscFunctionReturn(0);
   }
-  if (t - w->rate_last_t < sim->flux_interval * (1.0 - 1e-9) || t <= w->rate_last_t) PetscFunctionReturn(0);
+  if (t - w->rate_last_t < sim->mon.flux_interval * (1.0 - 1e-9) || t <= w->rate_last_t) PetscFunctionReturn(0);
   for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
     PetscCall(SpamStatsPush(w->rate[r], (c[r] - w->rate_last[r]) / (t - w->rate_last_t)));
     w->rate_last[r] = c[r];
@@ -135,8 +135,8 @@ static PetscErrorCode WallsPushRates(SpamSim sim, PetscReal t)
 
 static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation *o)
 {
-  SpamWallSeries  *w   = &sim->walls;
-  PetscInt         dim = sim->model.dim, bs = sim->nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
+  SpamWallSeries  *w   = &sim->mon.walls;
+  PetscInt         dim = sim->model.dim, bs = sim->particles.nstate, G = w->ngroups, nv = 2 * G + G * dim + 2 + dim, step = o->step;
   PetscReal        loc[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], glob[2 * SPAM_MAX_WALL_GROUPS + SPAM_MAX_WALL_GROUPS * SPAM_MAX_DIM + 2 + SPAM_MAX_DIM], mbulk = 0.0, t = o->t;
   const PetscReal *u     = o->u;
   PetscInt         nbulk = 0;
@@ -144,8 +144,8 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   PetscFunctionBegin;
   (void)mon;
   PetscCall(PetscArrayzero(loc, nv));
-  for (PetscInt p = 0; p < sim->nown; p++) {
-    const PetscReal *up = &u[p * bs], *lp = &u[p * bs + sim->nvar];
+  for (PetscInt p = 0; p < sim->particles.nown; p++) {
+    const PetscReal *up = &u[p * bs], *lp = &u[p * bs + sim->particles.nvar];
     if (SpamTypeClass(sim, sim->stage.ptype[p]) == SPAM_TYPE_WALL) {
       PetscInt g = sim->stage.pgroup[p] - 1;
       if (g < 0 || g >= G) continue;
@@ -167,10 +167,10 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
       if (sim->model.gravity_params->on) loc[2 * G + G * dim + 1] += SpamIactBodyPotential(dim, m, sim->model.gravity_params->g, &up[SPAM_X(dim)]);
     }
   }
-  for (PetscInt k = 0; k < sim->nglobal_slots && sim->ncarrier_local; k++) { /* a thermostat's reservoir, the heat its friction took, counts with the bulk */
+  for (PetscInt k = 0; k < sim->particles.nglobal_slots && sim->particles.ncarrier_local; k++) { /* a thermostat's reservoir, the heat its friction took, counts with the bulk */
     PetscBool same;
-    PetscCall(PetscStrcmp(sim->global_names[k], "thermostat_reservoir", &same));
-    if (same) loc[2 * G + G * dim + 1] += u[sim->nown * bs + k];
+    PetscCall(PetscStrcmp(sim->particles.global_names[k], "thermostat_reservoir", &same));
+    if (same) loc[2 * G + G * dim + 1] += u[sim->particles.nown * bs + k];
   }
   PetscCall(MPIU_Allreduce(loc, glob, nv, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   if (sim->model.has_atoms) { /* the bulk's energy holds the pair potential, of atom-wall pairs too (walls book no share) */
@@ -181,7 +181,7 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
   PetscCall(MPIU_Allreduce(&nbulk, &w->nbulk, 1, MPIU_INT, MPI_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(MPIU_Allreduce(&mbulk, &w->mbulk, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
   PetscCall(WallsPush(w, dim, t, glob));
-  if (w->profile_bins > 0 && t >= sim->average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim, u));
+  if (w->profile_bins > 0 && t >= sim->mon.average_after && step % w->profile_every == 0) PetscCall(WallsProfile(sim, u));
   if (G == 2) PetscCall(WallsPushRates(sim, t));
   /* for the stability monitor: the balance's residual, whose growth tells an integration blowing up */
   o->has_balance = PETSC_TRUE;
@@ -195,9 +195,9 @@ static PetscErrorCode WallsObserve(SpamMonitor mon, SpamSim sim, SpamObservation
    ratio of heat to work with the error of a ratio of correlated means. */
 static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
 {
-  SpamWallSeries *w   = &sim->walls;
+  SpamWallSeries *w   = &sim->mon.walls;
   PetscInt        dim = sim->model.dim, G = w->ngroups, n = w->n;
-  PetscReal       dE, dW = 0.0, dH = 0.0, pbal = 0.0, start = sim->average_after;
+  PetscReal       dE, dW = 0.0, dH = 0.0, pbal = 0.0, start = sim->mon.average_after;
   SpamStatsResult res[SPAM_WALL_NRATES];
   PetscBool       short_run = PETSC_FALSE;
   PetscInt64      count;
@@ -208,7 +208,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
   if (n < 2 || G != 2 || !w->rate_started) PetscFunctionReturn(0);
   PetscCall(SpamStatsGetCount(w->rate[0], &count));
   if (count < 2) PetscFunctionReturn(0);
-  if (w->rate_last_t - sim->flux_interval <= sim->average_after) {
+  if (w->rate_last_t - sim->mon.flux_interval <= sim->mon.average_after) {
     /* the run ended before -spam_average_after: every interval is averaged, and the errors are only lower bounds */
     start     = PETSC_MIN_REAL;
     short_run = PETSC_TRUE;
@@ -219,7 +219,7 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
     }
   }
   /* one start for every rate, so that ratios and balances compare the same interval */
-  rule = start == PETSC_MIN_REAL ? "all (the run ended before -spam_average_after)" : (start > sim->average_after ? "mser (the later of the heat flux's and the momentum transfer's MSER-5 starts)" : "fixed (-spam_average_after)");
+  rule = start == PETSC_MIN_REAL ? "all (the run ended before -spam_average_after)" : (start > sim->mon.average_after ? "mser (the later of the heat flux's and the momentum transfer's MSER-5 starts)" : "fixed (-spam_average_after)");
   for (PetscInt r = 0; r < SPAM_WALL_NRATES; r++) {
     char name[SPAM_NAME_LEN];
     PetscCall(SpamStatsSetStart(w->rate[r], SPAM_STATS_START_FIXED, start));
@@ -275,9 +275,9 @@ static PetscErrorCode WallsFinish(SpamMonitor mon, SpamSim sim)
 /* The ledgers' series and the time-averaged profiles, as JSON members. */
 static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
 {
-  SpamWallSeries *w = &sim->walls;
+  SpamWallSeries *w = &sim->mon.walls;
   PetscInt        B = w->profile_bins;
-  PetscReal      *c, *T, *vx, *rho, lo = sim->box_lo[w->profile_dir], hi = sim->box_hi[w->profile_dir];
+  PetscReal      *c, *T, *vx, *rho, lo = sim->particles.box_lo[w->profile_dir], hi = sim->particles.box_hi[w->profile_dir];
   const char     *names[4] = {"T", "vx", "rho", "count"};
 
   PetscFunctionBegin;
@@ -334,7 +334,7 @@ static PetscErrorCode WallsJSON(SpamMonitor mon, SpamSim sim, FILE *fp)
    growth, not the bulk energy's (which driven flows change), tells an integration blowing up. */
 static PetscErrorCode WallsEnergyResidual(SpamSim sim, PetscReal *res, PetscReal *scale)
 {
-  SpamWallSeries *w = &sim->walls;
+  SpamWallSeries *w = &sim->mon.walls;
   PetscInt        G = w->ngroups, n = w->n;
   PetscReal       dW = 0.0, dH = 0.0;
 
@@ -367,7 +367,7 @@ enum {
 
 static PetscErrorCode WallsSave(SpamMonitor mon, SpamSim sim, PetscInt *n, PetscReal **buf)
 {
-  SpamWallSeries *w   = &sim->walls;
+  SpamWallSeries *w   = &sim->mon.walls;
   PetscInt        dim = sim->model.dim, G = w->ngroups, N = w->n, B = w->prof_count ? w->profile_bins : 0, m, k, ns[SPAM_WALL_NRATES] = {0};
   PetscReal      *b, *st[SPAM_WALL_NRATES] = {NULL};
 
@@ -424,7 +424,7 @@ static PetscErrorCode WallsSave(SpamMonitor mon, SpamSim sim, PetscInt *n, Petsc
 /* ... and back: rank 0 holds the profiles' sums, the others start theirs from zero */
 static PetscErrorCode WallsLoad(SpamMonitor mon, SpamSim sim, PetscInt n, const PetscReal b[])
 {
-  SpamWallSeries *w   = &sim->walls;
+  SpamWallSeries *w   = &sim->mon.walls;
   PetscInt        dim = sim->model.dim, G, N, B, k = WH_NHEAD;
   PetscMPIInt     rank;
 

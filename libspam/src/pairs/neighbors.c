@@ -1,7 +1,10 @@
 /* Verlet lists with a skin from a linked-cell sort of owned and ghost particles. Owned-owned pairs are
    kept once (j > i) and update both members; owned-ghost pairs update only the owned member (the
    ghost's owner computes the mirror pair), so nothing has to be summed back across ranks. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/parallelimpl.h>
 #include <string.h>
 
 static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, PetscInt value)
@@ -18,13 +21,16 @@ static PetscErrorCode ListPush(PetscInt **list, PetscInt *cap, PetscInt k, Petsc
 /* Lists of the pairs closer than rlist into nb, from cells at least rlist wide. */
 static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist)
 {
-  PetscInt         nvar = sim->nvar, n = sim->nown, ntot = n + sim->halo.nghost;
+  SpamParticles   *particles = SpamSimParticles(sim);
+  SpamModel       *model     = SpamSimModel(sim);
+  SpamStage       *stage     = SpamSimStage(sim);
+  PetscInt         nvar = particles->nvar, n = particles->nown, ntot = n + particles->halo.nghost;
   PetscReal        rl2 = rlist * rlist;
-  const PetscReal *x   = sim->stage.rec;
+  const PetscReal *x   = stage->rec;
   SpamCells        cells;
 
   PetscFunctionBegin;
-  PetscCall(SpamCellsBuild(sim->model.dim, nvar, x, ntot, rlist, &cells));
+  PetscCall(SpamCellsBuild(model->dim, nvar, x, ntot, rlist, &cells));
   nb->nown = n;
   PetscCall(PetscFree(nb->sym_start));
   PetscCall(PetscFree(nb->one_start));
@@ -40,7 +46,7 @@ static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist
         PetscInt  j  = cells.perm[k];
         PetscReal r2 = 0.0;
         if (j < n && j <= i) continue;
-        for (PetscInt d = 0; d < sim->model.dim; d++) {
+        for (PetscInt d = 0; d < model->dim; d++) {
           PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
           r2 += dd * dd;
         }
@@ -59,15 +65,18 @@ static PetscErrorCode BuildLists(SpamSim sim, SpamNeighbors *nb, PetscReal rlist
    that range: a list of its own, so that the bulk pairs are not slowed by the wider ones. */
 PetscErrorCode SpamNeighborsBuild(SpamSim sim)
 {
-  SpamNeighbors *nb = &sim->lists.nbr;
+  SpamModel     *model = SpamSimModel(sim);
+  SpamStage     *stage = SpamSimStage(sim);
+  SpamLists     *lists = SpamSimLists(sim);
+  SpamNeighbors *nb    = &lists->nbr;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_NeighborBuild, 0, 0, 0, 0));
-  PetscCall(BuildLists(sim, nb, sim->lists.rlist));
-  if (sim->model.rwide > sim->model.rcut) PetscCall(BuildLists(sim, &sim->lists.wide, sim->model.rwide + sim->lists.skin));
+  PetscCall(BuildLists(sim, nb, lists->rlist));
+  if (model->rwide > model->rcut) PetscCall(BuildLists(sim, &lists->wide, model->rwide + lists->skin));
   /* room for the per-stage pair table */
   {
-    SpamPairTable *pt   = &sim->stage.pairs;
+    SpamPairTable *pt   = &stage->pairs;
     PetscInt       need = nb->nsym + nb->none;
     if (need > pt->cap) {
       PetscCall(SpamPairTableDestroy(pt));
@@ -83,15 +92,19 @@ PetscErrorCode SpamNeighborsBuild(SpamSim sim)
    0/0, a NaN a step later. Checked once at set-up over the listed pairs, so that the mistake is named. */
 PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
 {
-  SpamNeighbors   *nb  = &sim->lists.nbr;
-  PetscInt         dim = sim->model.dim, nvar = sim->nvar, *id;
-  const PetscReal *x                 = sim->stage.rec;
+  SpamParticles   *particles = SpamSimParticles(sim);
+  SpamModel       *model     = SpamSimModel(sim);
+  SpamStage       *stage     = SpamSimStage(sim);
+  SpamLists       *lists     = SpamSimLists(sim);
+  SpamNeighbors   *nb        = &lists->nbr;
+  PetscInt         dim = model->dim, nvar = particles->nvar, *id;
+  const PetscReal *x                 = stage->rec;
   PetscInt64       loc[2]            = {PETSC_MAX_INT, -1}, glob[2];
   PetscReal        pos[SPAM_MAX_DIM] = {0, 0, 0}, gpos[SPAM_MAX_DIM];
   MPI_Comm         comm              = PetscObjectComm((PetscObject)sim);
 
   PetscFunctionBegin;
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmGetField(particles->swarm, "id", NULL, NULL, (void **)&id));
   for (PetscInt i = 0; i < nb->nown && loc[1] < 0; i++) {
     for (PetscInt pass = 0; pass < 2; pass++) {
       const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
@@ -108,7 +121,7 @@ PetscErrorCode SpamNeighborsCheckCoincident(SpamSim sim)
       if (loc[1] >= 0) break;
     }
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
+  PetscCall(DMSwarmRestoreField(particles->swarm, "id", NULL, NULL, (void **)&id));
   glob[0] = loc[0];
   PetscCallMPI(MPI_Allreduce(MPI_IN_PLACE, glob, 1, MPIU_INT64, MPI_MIN, comm));
   if (glob[0] == PETSC_MAX_INT) PetscFunctionReturn(0);

@@ -2,7 +2,10 @@
    and the ghosts already received, so edge and corner images need no messages of their own. A copy
    crossing the periodic boundary carries the box length as its shift. The SF built here refreshes
    ghost fields between passes. Needs the list range to fit in one subdomain. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/parallelimpl.h>
 
 /* The ghosts received so far, in order. Candidate k < nown is owned particle k itself (read from sim->rec, not
    copied: a copy of every owned particle, grown past its first size by the first ghosts, cost 3 s of 18 at 1.6e7
@@ -28,17 +31,19 @@ static PetscErrorCode CandidatesGrow(Candidates *c, PetscInt need)
 
 static PetscMPIInt NeighbourRank(SpamSim sim, PetscInt d, PetscInt dir)
 {
-  PetscInt c[SPAM_MAX_DIM], r = 0, stride = 1;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  PetscInt       c[SPAM_MAX_DIM], r = 0, stride = 1;
 
-  for (PetscInt k = 0; k < SPAM_MAX_DIM; k++) c[k] = sim->proc_coord[k];
+  for (PetscInt k = 0; k < SPAM_MAX_DIM; k++) c[k] = particles->proc_coord[k];
   c[d] += dir;
-  if (c[d] < 0 || c[d] >= sim->proc_grid[d]) {
-    if (!sim->periodic[d]) return MPI_PROC_NULL;
-    c[d] = (c[d] + sim->proc_grid[d]) % sim->proc_grid[d];
+  if (c[d] < 0 || c[d] >= particles->proc_grid[d]) {
+    if (!particles->periodic[d]) return MPI_PROC_NULL;
+    c[d] = (c[d] + particles->proc_grid[d]) % particles->proc_grid[d];
   }
-  for (PetscInt k = 0; k < sim->model.dim; k++) {
+  for (PetscInt k = 0; k < model->dim; k++) {
     r += c[k] * stride;
-    stride *= sim->proc_grid[k];
+    stride *= particles->proc_grid[k];
   }
   return (PetscMPIInt)r;
 }
@@ -79,24 +84,28 @@ PetscErrorCode SpamHaloDestroy(SpamHalo *halo)
 
 PetscErrorCode SpamHaloBuild(SpamSim sim)
 {
-  MPI_Comm     comm = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt  rank;
-  PetscInt     dim = sim->model.dim, n = sim->nown;
-  Candidates   c       = {0, 0, dim, NULL, NULL, NULL, NULL};
-  PetscInt    *sendidx = NULL, capsend = 0;
-  PetscSFNode *remote;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamStage     *stage     = SpamSimStage(sim);
+  SpamLists     *lists     = SpamSimLists(sim);
+  MPI_Comm       comm      = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt    rank;
+  PetscInt       dim = model->dim, n = particles->nown;
+  Candidates     c       = {0, 0, dim, NULL, NULL, NULL, NULL};
+  PetscInt      *sendidx = NULL, capsend = 0;
+  PetscSFNode   *remote;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_HaloBuild, 0, 0, 0, 0));
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  PetscCall(SpamHaloDestroy(&sim->halo));
+  PetscCall(SpamHaloDestroy(&particles->halo));
   for (PetscInt d = 0; d < dim; d++) {
-    PetscCheck(sim->lists.rhalo <= sim->sub_hi[d] - sim->sub_lo[d] || (!sim->periodic[d] && sim->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
-               (double)(sim->sub_hi[d] - sim->sub_lo[d]), d, (double)sim->lists.rhalo);
+    PetscCheck(lists->rhalo <= particles->sub_hi[d] - particles->sub_lo[d] || (!particles->periodic[d] && particles->proc_grid[d] == 1), comm, PETSC_ERR_ARG_OUTOFRANGE, "A subdomain is %g wide in direction %" PetscInt_FMT ", narrower than the list range %g (-spam_h plus -spam_skin): use fewer ranks or a larger box",
+               (double)(particles->sub_hi[d] - particles->sub_lo[d]), d, (double)lists->rhalo);
   }
   for (PetscInt d = 0; d < dim; d++) {
     PetscInt ncur = n + c.n;
-    if (!sim->periodic[d] && sim->proc_grid[d] == 1) continue;
+    if (!particles->periodic[d] && particles->proc_grid[d] == 1) continue;
     for (PetscInt dir = -1; dir <= 1; dir += 2) {
       PetscMPIInt dest = NeighbourRank(sim, d, dir), src = NeighbourRank(sim, d, -dir);
       PetscMPIInt tag   = (PetscMPIInt)(100 + 2 * d + (dir > 0));
@@ -105,8 +114,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
       PetscInt   *ibuf, *ibufr;
       PetscReal  *rbuf, *rbufr;
 
-      if (dir < 0 && sim->proc_coord[d] == 0) shift = sim->L[d];
-      if (dir > 0 && sim->proc_coord[d] == sim->proc_grid[d] - 1) shift = -sim->L[d];
+      if (dir < 0 && particles->proc_coord[d] == 0) shift = particles->L[d];
+      if (dir > 0 && particles->proc_coord[d] == particles->proc_grid[d] - 1) shift = -particles->L[d];
       if (dest != MPI_PROC_NULL) {
         if (capsend < ncur) {
           PetscCall(PetscFree(sendidx));
@@ -114,8 +123,8 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
           PetscCall(PetscMalloc1(capsend, &sendidx));
         }
         for (PetscInt k = 0; k < ncur; k++) {
-          PetscReal xd = k < n ? sim->stage.rec[k * sim->nvar + d] : c.pos[(k - n) * dim + d];
-          if ((dir < 0 && xd < sim->sub_lo[d] + sim->lists.rhalo) || (dir > 0 && xd >= sim->sub_hi[d] - sim->lists.rhalo)) sendidx[nsend++] = k;
+          PetscReal xd = k < n ? stage->rec[k * particles->nvar + d] : c.pos[(k - n) * dim + d];
+          if ((dir < 0 && xd < particles->sub_lo[d] + lists->rhalo) || (dir > 0 && xd >= particles->sub_hi[d] - lists->rhalo)) sendidx[nsend++] = k;
         }
       }
       PetscCallMPI(MPI_Sendrecv(&nsend, 1, MPIU_INT, dest, tag, &nrecv, 1, MPIU_INT, src, tag, comm, MPI_STATUS_IGNORE));
@@ -126,7 +135,7 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
         ibuf[2 * s + 1] = k < n ? k : c.oindex[g];
         for (PetscInt e = 0; e < dim; e++) {
           PetscReal sh                = (e == d) ? shift : 0.0;
-          rbuf[2 * dim * s + e]       = (k < n ? sim->stage.rec[k * sim->nvar + e] : c.pos[g * dim + e]) + sh;
+          rbuf[2 * dim * s + e]       = (k < n ? stage->rec[k * particles->nvar + e] : c.pos[g * dim + e]) + sh;
           rbuf[2 * dim * s + dim + e] = (k < n ? 0.0 : c.shift[g * dim + e]) + sh;
         }
       }
@@ -149,33 +158,33 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
   PetscCall(PetscFree(sendidx));
 
   /* keep the ghosts; owned particles are roots of the SF */
-  sim->halo.nghost = c.n;
-  PetscCall(PetscMalloc2(sim->halo.nghost, &sim->halo.origin_rank, sim->halo.nghost, &sim->halo.origin_index));
-  PetscCall(PetscMalloc1(sim->halo.nghost * dim, &sim->halo.shift));
-  PetscCall(PetscMalloc1(sim->halo.nghost, &remote));
-  for (PetscInt g = 0; g < sim->halo.nghost; g++) {
-    sim->halo.origin_rank[g]  = c.orank[g];
-    sim->halo.origin_index[g] = c.oindex[g];
-    remote[g].rank            = c.orank[g];
-    remote[g].index           = c.oindex[g];
-    for (PetscInt e = 0; e < dim; e++) sim->halo.shift[g * dim + e] = c.shift[g * dim + e];
+  particles->halo.nghost = c.n;
+  PetscCall(PetscMalloc2(particles->halo.nghost, &particles->halo.origin_rank, particles->halo.nghost, &particles->halo.origin_index));
+  PetscCall(PetscMalloc1(particles->halo.nghost * dim, &particles->halo.shift));
+  PetscCall(PetscMalloc1(particles->halo.nghost, &remote));
+  for (PetscInt g = 0; g < particles->halo.nghost; g++) {
+    particles->halo.origin_rank[g]  = c.orank[g];
+    particles->halo.origin_index[g] = c.oindex[g];
+    remote[g].rank                  = c.orank[g];
+    remote[g].index                 = c.oindex[g];
+    for (PetscInt e = 0; e < dim; e++) particles->halo.shift[g * dim + e] = c.shift[g * dim + e];
   }
-  PetscCall(PetscSFCreate(comm, &sim->halo.sf));
-  PetscCall(PetscSFSetGraph(sim->halo.sf, n, sim->halo.nghost, NULL, PETSC_COPY_VALUES, remote, PETSC_COPY_VALUES));
-  PetscCall(PetscSFSetUp(sim->halo.sf));
-  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->nvar, &sim->halo.sf_rec));
-  PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, SPAM_NAUX, &sim->halo.sf_aux));
-  if (sim->model.nxaux) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->model.nxaux, &sim->halo.sf_xaux));
-  if (sim->model.transport) PetscCall(BlockSF(comm, n, sim->halo.nghost, remote, sim->model.nflux, &sim->halo.sf_flux));
+  PetscCall(PetscSFCreate(comm, &particles->halo.sf));
+  PetscCall(PetscSFSetGraph(particles->halo.sf, n, particles->halo.nghost, NULL, PETSC_COPY_VALUES, remote, PETSC_COPY_VALUES));
+  PetscCall(PetscSFSetUp(particles->halo.sf));
+  PetscCall(BlockSF(comm, n, particles->halo.nghost, remote, particles->nvar, &particles->halo.sf_rec));
+  PetscCall(BlockSF(comm, n, particles->halo.nghost, remote, SPAM_NAUX, &particles->halo.sf_aux));
+  if (model->nxaux) PetscCall(BlockSF(comm, n, particles->halo.nghost, remote, model->nxaux, &particles->halo.sf_xaux));
+  if (model->transport) PetscCall(BlockSF(comm, n, particles->halo.nghost, remote, model->nflux, &particles->halo.sf_flux));
   PetscCall(PetscFree(remote));
   PetscCall(PetscFree(c.orank));
   PetscCall(PetscFree(c.oindex));
   PetscCall(PetscFree(c.pos));
   PetscCall(PetscFree(c.shift));
 
-  PetscCall(SpamWorkGrow(sim, n + sim->halo.nghost));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_INT, sim->stage.ptype, sim->stage.ptype + n, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_INT, sim->stage.ptype, sim->stage.ptype + n, MPI_REPLACE));
+  PetscCall(SpamWorkGrow(sim, n + particles->halo.nghost));
+  PetscCall(PetscSFBcastBegin(particles->halo.sf, MPIU_INT, stage->ptype, stage->ptype + n, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(particles->halo.sf, MPIU_INT, stage->ptype, stage->ptype + n, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_HaloBuild, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -184,15 +193,17 @@ PetscErrorCode SpamHaloBuild(SpamSim sim)
    records then room for the ghosts' (stride nvar): the RHS's own, or an observer's. */
 PetscErrorCode SpamHaloRefreshRecords(SpamSim sim, PetscReal rec[])
 {
-  PetscInt   n = sim->nown, dim = sim->model.dim, nvar = sim->nvar;
-  PetscReal *ghost = rec + n * nvar;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  PetscInt       n = particles->nown, dim = model->dim, nvar = particles->nvar;
+  PetscReal     *ghost = rec + n * nvar;
 
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
-  for (PetscInt g = 0; g < sim->halo.nghost; g++)
-    for (PetscInt e = 0; e < dim; e++) ghost[g * nvar + e] += sim->halo.shift[g * dim + e];
+  PetscCall(PetscSFBcastBegin(particles->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(particles->halo.sf_rec, MPIU_REAL, rec, ghost, MPI_REPLACE));
+  for (PetscInt g = 0; g < particles->halo.nghost; g++)
+    for (PetscInt e = 0; e < dim; e++) ghost[g * nvar + e] += particles->halo.shift[g * dim + e];
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -200,10 +211,12 @@ PetscErrorCode SpamHaloRefreshRecords(SpamSim sim, PetscReal rec[])
 /* Ghost values of one real per particle (an observer's array: owned, then room for the ghosts). */
 PetscErrorCode SpamHaloRefreshReal(SpamSim sim, PetscReal a[])
 {
+  SpamParticles *particles = SpamSimParticles(sim);
+
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf, MPIU_REAL, a, a + sim->nown, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf, MPIU_REAL, a, a + sim->nown, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(particles->halo.sf, MPIU_REAL, a, a + particles->nown, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(particles->halo.sf, MPIU_REAL, a, a + particles->nown, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -211,13 +224,16 @@ PetscErrorCode SpamHaloRefreshReal(SpamSim sim, PetscReal a[])
 /* Ghost densities, pressures and temperatures, after pass 1. */
 PetscErrorCode SpamHaloRefreshAux(SpamSim sim, SpamStage *st)
 {
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_aux, MPIU_REAL, st->aux, st->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_aux, MPIU_REAL, st->aux, st->aux + sim->nown * SPAM_NAUX, MPI_REPLACE));
-  if (sim->model.nxaux) { /* the fields the terms registered */
-    PetscCall(PetscSFBcastBegin(sim->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
-    PetscCall(PetscSFBcastEnd(sim->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + sim->nown * sim->model.nxaux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(particles->halo.sf_aux, MPIU_REAL, st->aux, st->aux + particles->nown * SPAM_NAUX, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(particles->halo.sf_aux, MPIU_REAL, st->aux, st->aux + particles->nown * SPAM_NAUX, MPI_REPLACE));
+  if (model->nxaux) { /* the fields the terms registered */
+    PetscCall(PetscSFBcastBegin(particles->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + particles->nown * model->nxaux, MPI_REPLACE));
+    PetscCall(PetscSFBcastEnd(particles->halo.sf_xaux, MPIU_REAL, st->xaux, st->xaux + particles->nown * model->nxaux, MPI_REPLACE));
   }
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
@@ -226,10 +242,13 @@ PetscErrorCode SpamHaloRefreshAux(SpamSim sim, SpamStage *st)
 /* Ghost stresses and heat fluxes (over rho^2), after pass 2. */
 PetscErrorCode SpamHaloRefreshFlux(SpamSim sim, SpamStage *st)
 {
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_GhostRefresh, 0, 0, 0, 0));
-  PetscCall(PetscSFBcastBegin(sim->halo.sf_flux, MPIU_REAL, st->flux, st->flux + sim->nown * sim->model.nflux, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(sim->halo.sf_flux, MPIU_REAL, st->flux, st->flux + sim->nown * sim->model.nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(particles->halo.sf_flux, MPIU_REAL, st->flux, st->flux + particles->nown * model->nflux, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(particles->halo.sf_flux, MPIU_REAL, st->flux, st->flux + particles->nown * model->nflux, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -240,8 +259,9 @@ PetscErrorCode SpamHaloRefreshFlux(SpamSim sim, SpamStage *st)
    halo build (a few widths at most) and kept until the next. */
 PetscErrorCode SpamHaloRefreshBlock(SpamSim sim, PetscInt bs, PetscReal data[])
 {
-  SpamHalo *halo = &sim->halo;
-  PetscInt  b;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamHalo      *halo      = &particles->halo;
+  PetscInt       b;
 
   PetscFunctionBegin;
   if (bs <= 0) PetscFunctionReturn(0);
@@ -255,13 +275,13 @@ PetscErrorCode SpamHaloRefreshBlock(SpamSim sim, PetscInt bs, PetscReal data[])
       remote[g].rank  = halo->origin_rank[g];
       remote[g].index = halo->origin_index[g];
     }
-    PetscCall(BlockSF(PetscObjectComm((PetscObject)sim), sim->nown, halo->nghost, remote, bs, &halo->sf_block[b]));
+    PetscCall(BlockSF(PetscObjectComm((PetscObject)sim), particles->nown, halo->nghost, remote, bs, &halo->sf_block[b]));
     PetscCall(PetscFree(remote));
     halo->bs_block[b] = bs;
     halo->nblock++;
   }
-  PetscCall(PetscSFBcastBegin(halo->sf_block[b], MPIU_REAL, data, data + sim->nown * bs, MPI_REPLACE));
-  PetscCall(PetscSFBcastEnd(halo->sf_block[b], MPIU_REAL, data, data + sim->nown * bs, MPI_REPLACE));
+  PetscCall(PetscSFBcastBegin(halo->sf_block[b], MPIU_REAL, data, data + particles->nown * bs, MPI_REPLACE));
+  PetscCall(PetscSFBcastEnd(halo->sf_block[b], MPIU_REAL, data, data + particles->nown * bs, MPI_REPLACE));
   PetscCall(PetscLogEventEnd(SPAM_GhostRefresh, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }

@@ -2,7 +2,14 @@
    the bottom (y = 0) and one at the top (y = gap), each at three times the bulk linear density, with
    prescribed velocities along x and prescribed temperatures (their energies from the EOS); bulk smoothed
    particles on a staggered lattice between. Fourier heat flow and plane Couette flow are channel scenes. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 typedef struct {
   PetscReal width, gap;
@@ -19,9 +26,11 @@ static const char *const ChannelStarts[] = {"rest", "linear", "ChannelStart", "C
 
 static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Channel  *ch  = (Channel *)sim->scene_data;
-  PetscInt  two = 2;
-  PetscBool flg;
+  SpamMonitoring *mon   = SpamSimMonitoring(sim);
+  SpamScene      *scene = SpamSimScene(sim);
+  Channel        *ch    = (Channel *)scene->data;
+  PetscInt        two   = 2;
+  PetscBool       flg;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Channel scene options");
@@ -41,15 +50,16 @@ static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   two = 2;
   PetscCall(PetscOptionsRealArray("-spam_channel_atom_strip", "Bulk sites with y0 <= y < y1 (before the jitter) are MD atoms with thermal velocities: y0,y1", "SpamSceneCreate_Channel", ch->strip, &two, &ch->has_strip));
   PetscCheck(!ch->has_strip || (two == 2 && ch->strip[0] < ch->strip[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_channel_atom_strip takes y0,y1 with y0 < y1");
-  PetscCall(PetscOptionsInt("-spam_profile_bins", "Bins of the profiles across the channel", "SpamSceneCreate_Channel", sim->walls.profile_bins, &sim->walls.profile_bins, NULL));
-  PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", sim->walls.profile_every, &sim->walls.profile_every, NULL));
+  PetscCall(PetscOptionsInt("-spam_profile_bins", "Bins of the profiles across the channel", "SpamSceneCreate_Channel", mon->walls.profile_bins, &mon->walls.profile_bins, NULL));
+  PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", mon->walls.profile_every, &mon->walls.profile_every, NULL));
   PetscOptionsHeadEnd();
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode ChannelView(SpamSim sim, PetscViewer viewer)
 {
-  Channel *ch = (Channel *)sim->scene_data;
+  SpamScene *scene = SpamSimScene(sim);
+  Channel   *ch    = (Channel *)scene->data;
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "channel %g wide, walls %g apart with %" PetscInt_FMT " particles each; bulk %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)ch->width, (double)ch->gap, ch->nwall, ch->n[0], ch->n[1]));
@@ -60,46 +70,52 @@ static PetscErrorCode ChannelView(SpamSim sim, PetscViewer viewer)
 
 static PetscErrorCode ChannelDestroy(SpamSim sim)
 {
+  SpamScene *scene = SpamSimScene(sim);
+
   PetscFunctionBegin;
-  PetscCall(PetscFree(sim->scene_data));
+  PetscCall(PetscFree(scene->data));
   PetscFunctionReturn(0);
 }
 
 /* Rank 0 makes every particle; migration places them. Ids: bottom wall, top wall, then the bulk. */
 static PetscErrorCode ChannelBuild(SpamSim sim)
 {
-  Channel    *ch   = (Channel *)sim->scene_data;
-  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt rank;
-  PetscInt    nb = ch->n[0] * ch->n[1], nw = ch->nwall, ntot = nb + 2 * nw, nvar = 5, k = 0, *id, *type, *group;
-  PetscReal  *u, rho_bulk, ax, ay, patom[2]                                             = {0.0, 0.0};
-  PetscInt    natom = 0;
+  SpamParticles  *particles = SpamSimParticles(sim);
+  SpamModel      *model     = SpamSimModel(sim);
+  SpamMonitoring *mon       = SpamSimMonitoring(sim);
+  SpamScene      *scene     = SpamSimScene(sim);
+  Channel        *ch        = (Channel *)scene->data;
+  MPI_Comm        comm      = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt     rank;
+  PetscInt        nb = ch->n[0] * ch->n[1], nw = ch->nwall, ntot = nb + 2 * nw, nvar = 5, k = 0, *id, *type, *group;
+  PetscReal      *u, rho_bulk, ax, ay, patom[2]                                             = {0.0, 0.0};
+  PetscInt        natom = 0;
 
   PetscFunctionBegin;
-  PetscCheck(sim->model.dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
+  PetscCheck(model->dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
   PetscCheck(ch->width > 0.0 && ch->gap > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_width and -spam_channel_gap must be positive");
   /* narrower, the two walls see each other through the bulk and its profiles have no middle */
-  PetscCheck(ch->gap >= 2.0 * sim->model.h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap,
-             (double)(2.0 * sim->model.h), (double)sim->model.h);
+  PetscCheck(ch->gap >= 2.0 * model->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap, (double)(2.0 * model->h),
+             (double)model->h);
   PetscCheck(ch->n[0] >= 1 && ch->n[1] >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_n needs two positive counts, got %" PetscInt_FMT ",%" PetscInt_FMT, ch->n[0], ch->n[1]);
-  PetscCheck(sim->walls.profile_bins >= 0 && sim->walls.profile_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
+  PetscCheck(mon->walls.profile_bins >= 0 && mon->walls.profile_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
   PetscCheck(nw >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_n must be positive, got %" PetscInt_FMT, nw);
   PetscCheck(ch->Twall[0] > 0.0 && ch->Twall[1] > 0.0 && ch->Tbulk > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_temperature and -spam_bulk_temperature must be positive");
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  ax               = ch->width / ch->n[0];
-  ay               = ch->gap / ch->n[1];
-  rho_bulk         = sim->model.mass * nb / (ch->width * ch->gap);
-  sim->box_lo[0]   = 0.0;
-  sim->box_hi[0]   = ch->width;
-  sim->periodic[0] = PETSC_TRUE;
-  sim->box_lo[1]   = -sim->model.h;
-  sim->box_hi[1]   = ch->gap + sim->model.h;
-  sim->periodic[1] = PETSC_FALSE;
+  ax                     = ch->width / ch->n[0];
+  ay                     = ch->gap / ch->n[1];
+  rho_bulk               = model->mass * nb / (ch->width * ch->gap);
+  particles->box_lo[0]   = 0.0;
+  particles->box_hi[0]   = ch->width;
+  particles->periodic[0] = PETSC_TRUE;
+  particles->box_lo[1]   = -model->h;
+  particles->box_hi[1]   = ch->gap + model->h;
+  particles->periodic[1] = PETSC_FALSE;
   if (rank) PetscFunctionReturn(0);
   PetscCall(PetscMalloc4(ntot * nvar, &u, ntot, &id, ntot, &type, ntot, &group));
   for (PetscInt w = 0; w < 2; w++) {
     PetscReal e;
-    PetscCall(sim->model.eos->energy(sim->model.eos, 3.0 * rho_bulk, ch->Twall[w], &e));
+    PetscCall(model->eos->energy(model->eos, 3.0 * rho_bulk, ch->Twall[w], &e));
     for (PetscInt i = 0; i < nw; i++, k++) {
       PetscReal *up = &u[k * nvar];
       up[0]         = (i + 0.5) * ch->width / nw;
@@ -118,17 +134,17 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
       up[0] = (i + 0.5 + 0.5 * (j % 2)) * ax;
       up[1] = y;
       if (ch->jitter > 0.0) { /* a disordered start: a perfect lattice freezes into rows that conduct poorly */
-        up[0] += ch->jitter * ax * (SpamRandomUniform(sim->seed, k, 2) - 0.5);
-        up[1] += 0.5 * ch->jitter * ay * (SpamRandomUniform(sim->seed, k, 3) - 0.5); /* at most a quarter row: none starts at a wall */
+        up[0] += ch->jitter * ax * (SpamRandomUniform(scene->seed, k, 2) - 0.5);
+        up[1] += 0.5 * ch->jitter * ay * (SpamRandomUniform(scene->seed, k, 3) - 0.5); /* at most a quarter row: none starts at a wall */
       }
       up[2] = ch->start ? ch->vwall[0] + s * (ch->vwall[1] - ch->vwall[0]) : 0.0;
       up[3] = 0.0;
       if (ch->noise > 0.0) {
-        up[2] += ch->noise * (2.0 * SpamRandomUniform(sim->seed, k, 0) - 1.0);
-        up[3] += ch->noise * (2.0 * SpamRandomUniform(sim->seed, k, 1) - 1.0);
+        up[2] += ch->noise * (2.0 * SpamRandomUniform(scene->seed, k, 0) - 1.0);
+        up[3] += ch->noise * (2.0 * SpamRandomUniform(scene->seed, k, 1) - 1.0);
       }
       if (ch->start) T = ch->Twall[0] + s * (ch->Twall[1] - ch->Twall[0]);
-      PetscCall(sim->model.eos->energy(sim->model.eos, rho_bulk, T, &up[4]));
+      PetscCall(model->eos->energy(model->eos, rho_bulk, T, &up[4]));
       id[k]    = k;
       type[k]  = SPAM_TYPE_FLUID;
       group[k] = 0;
@@ -138,7 +154,7 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
         type[k]      = SPAM_TYPE_ATOM;
         up[4]        = 0.0;
         for (PetscInt d = 0; d < 2; d++) {
-          PetscReal u1 = SpamRandomUniform(sim->seed, k, 4 + 2 * d), u2 = SpamRandomUniform(sim->seed, k, 5 + 2 * d), g = PetscSqrtReal(-2.0 * PetscLogReal(1.0 - u1)) * PetscCosReal(2.0 * PETSC_PI * u2);
+          PetscReal u1 = SpamRandomUniform(scene->seed, k, 4 + 2 * d), u2 = SpamRandomUniform(scene->seed, k, 5 + 2 * d), g = PetscSqrtReal(-2.0 * PetscLogReal(1.0 - u1)) * PetscCosReal(2.0 * PETSC_PI * u2);
           up[2 + d] += sd * g;
           patom[d] += sd * g;
         }
@@ -155,7 +171,9 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
 
 PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
 {
-  Channel *ch;
+  SpamMonitoring *mon   = SpamSimMonitoring(sim);
+  SpamScene      *scene = SpamSimScene(sim);
+  Channel        *ch;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&ch));
@@ -164,16 +182,16 @@ PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
   ch->n[0]     = 24;
   ch->n[1]     = 10;
   ch->nwall    = 72;
-  ch->Twall[0] = ch->Twall[1]   = 1.0;
+  ch->Twall[0] = ch->Twall[1] = 1.0;
   PetscCall(SpamModelSetWalls(sim, PETSC_TRUE));
-  sim->scene_data               = ch;
-  sim->walls.ngroups            = 2;
-  sim->walls.profile_bins       = 30;
-  sim->walls.profile_dir        = 1;
-  sim->walls.profile_every      = 10;
-  sim->scene_ops.setfromoptions = ChannelSetFromOptions;
-  sim->scene_ops.build          = ChannelBuild;
-  sim->scene_ops.view           = ChannelView;
-  sim->scene_ops.destroy        = ChannelDestroy;
+  scene->data               = ch;
+  mon->walls.ngroups        = 2;
+  mon->walls.profile_bins   = 30;
+  mon->walls.profile_dir    = 1;
+  mon->walls.profile_every  = 10;
+  scene->ops.setfromoptions = ChannelSetFromOptions;
+  scene->ops.build          = ChannelBuild;
+  scene->ops.view           = ChannelView;
+  scene->ops.destroy        = ChannelDestroy;
   PetscFunctionReturn(0);
 }

@@ -3,7 +3,14 @@
    XYZ), in a box from the file or from -spam_box_lo, -spam_box_hi and -spam_periodic (which win). Each rank adds the particles it was given; migration then
    places them. Positions, velocities, specific internal energies, ids, types and wall groups are taken as given:
    nothing is rescaled, so a scene rebuilt from its own arrays runs bit for bit as the original. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 typedef struct {
   PetscReal       lo[SPAM_MAX_DIM], hi[SPAM_MAX_DIM];
@@ -18,24 +25,29 @@ typedef struct {
 /* What the walls monitor needs from the types and groups: whether there are walls, and how many groups. */
 static PetscErrorCode ParticlesWalls(SpamSim sim)
 {
-  SpamParticleData *g      = sim->given;
+  SpamModel        *model  = SpamSimModel(sim);
+  SpamMonitoring   *mon    = SpamSimMonitoring(sim);
+  SpamScene        *scene  = SpamSimScene(sim);
+  SpamParticleData *g      = scene->given;
   PetscInt          loc[2] = {0, 0}, glob[2];
 
   PetscFunctionBegin;
   for (PetscInt p = 0; g && g->type_given && p < g->n; p++)
-    if (g->type[p] >= 0 && g->type[p] < sim->model.rules.ntypes && SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL) {
+    if (g->type[p] >= 0 && g->type[p] < model->rules.ntypes && SpamModelTypeClass(model, g->type[p]) == SPAM_TYPE_WALL) {
       loc[0] = 1;
       loc[1] = PetscMax(loc[1], g->group[p]);
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   PetscCall(SpamModelSetWalls(sim, (PetscBool)(glob[0] > 0)));
-  sim->walls.ngroups   = glob[1];
+  mon->walls.ngroups = glob[1];
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Particles *pa       = (Particles *)sim->scene_data;
+  SpamModel *model    = SpamSimModel(sim);
+  SpamScene *scene    = SpamSimScene(sim);
+  Particles *pa       = (Particles *)scene->data;
   PetscBool  has_file = PETSC_FALSE;
 
   PetscFunctionBegin;
@@ -48,8 +60,8 @@ static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *Pet
   PetscCall(PetscOptionsInt("-spam_particles_frame", "The frame of -spam_particles_file (0, 1, ...; -1 the last, -2 the one before, ...)", "SpamSceneCreate_Particles", pa->frame, &pa->frame, NULL));
   PetscOptionsHeadEnd();
   if (has_file && pa->file[0]) { /* read now: the walls decide the state's layout at set-up */
-    PetscCheck(!sim->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
-    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, sim->model.dim, &sim->model.rules, &sim->given, &pa->filebox));
+    PetscCheck(!scene->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
+    PetscCall(SpamParticleFileRead(PetscObjectComm((PetscObject)sim), pa->file, pa->frame, model->dim, &model->rules, &scene->given, &pa->filebox));
   }
   PetscCall(ParticlesWalls(sim));
   PetscFunctionReturn(0);
@@ -57,28 +69,35 @@ static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *Pet
 
 static PetscErrorCode ParticlesView(SpamSim sim, PetscViewer viewer)
 {
-  Particles *pa = (Particles *)sim->scene_data;
+  SpamModel *model = SpamSimModel(sim);
+  SpamScene *scene = SpamSimScene(sim);
+  Particles *pa    = (Particles *)scene->data;
 
   PetscFunctionBegin;
   PetscCall(PetscViewerASCIIPrintf(viewer, "given particles in the box"));
-  for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, " [%g, %g)%s", (double)pa->lo[d], (double)pa->hi[d], pa->periodic[d] ? " periodic" : ""));
+  for (PetscInt d = 0; d < model->dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, " [%g, %g)%s", (double)pa->lo[d], (double)pa->hi[d], pa->periodic[d] ? " periodic" : ""));
   PetscCall(PetscViewerASCIIPrintf(viewer, "\n"));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode ParticlesDestroy(SpamSim sim)
 {
+  SpamScene *scene = SpamSimScene(sim);
+
   PetscFunctionBegin;
-  PetscCall(PetscFree(sim->scene_data));
+  PetscCall(PetscFree(scene->data));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode ParticlesBuild(SpamSim sim)
 {
-  Particles        *pa   = (Particles *)sim->scene_data;
-  SpamParticleData *g    = sim->given;
-  MPI_Comm          comm = PetscObjectComm((PetscObject)sim);
-  PetscInt          dim = sim->model.dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
+  SpamParticles    *particles = SpamSimParticles(sim);
+  SpamModel        *model     = SpamSimModel(sim);
+  SpamScene        *scene     = SpamSimScene(sim);
+  Particles        *pa        = (Particles *)scene->data;
+  SpamParticleData *g         = scene->given;
+  MPI_Comm          comm      = PetscObjectComm((PetscObject)sim);
+  PetscInt          dim = model->dim, nvar = 2 * dim + 1, n = g ? g->n : 0, ntot;
   PetscReal        *u;
 
   PetscFunctionBegin;
@@ -100,22 +119,22 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
   PetscCheck(!pa->has_per || pa->nper == dim, comm, PETSC_ERR_ARG_SIZ, "-spam_periodic takes %" PetscInt_FMT " values (-spam_dim), got %" PetscInt_FMT, dim, pa->nper);
   for (PetscInt d = 0; d < dim; d++) {
     PetscCheck(pa->hi[d] > pa->lo[d], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_box_hi must exceed -spam_box_lo in every direction; direction %" PetscInt_FMT ": [%g, %g]", d, (double)pa->lo[d], (double)pa->hi[d]);
-    sim->box_lo[d]   = pa->lo[d];
-    sim->box_hi[d]   = pa->hi[d];
-    sim->periodic[d] = pa->has_per ? pa->periodic[d] : PETSC_TRUE;
+    particles->box_lo[d]   = pa->lo[d];
+    particles->box_hi[d]   = pa->hi[d];
+    particles->periodic[d] = pa->has_per ? pa->periodic[d] : PETSC_TRUE;
   }
   PetscCall(PetscMalloc1(nvar * n + 1, &u));
   for (PetscInt p = 0; p < n; p++) {
     for (PetscInt d = 0; d < dim; d++) {
       PetscReal x = g->x[p * dim + d];
       PetscCheck(!PetscIsInfOrNanReal(x) && !PetscIsInfOrNanReal(g->v[p * dim + d]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " (id %" PetscInt_FMT ") has a position or velocity that is not finite", p, g->id[p]);
-      PetscCheck(sim->periodic[d] || (x >= pa->lo[d] && x <= pa->hi[d]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle id %" PetscInt_FMT " lies at %g in direction %" PetscInt_FMT ", outside the box [%g, %g] (-spam_box_lo, -spam_box_hi) that is not periodic there", g->id[p], (double)x, d,
+      PetscCheck(particles->periodic[d] || (x >= pa->lo[d] && x <= pa->hi[d]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle id %" PetscInt_FMT " lies at %g in direction %" PetscInt_FMT ", outside the box [%g, %g] (-spam_box_lo, -spam_box_hi) that is not periodic there", g->id[p], (double)x, d,
                  (double)pa->lo[d], (double)pa->hi[d]);
       u[p * nvar + d]       = x;
       u[p * nvar + dim + d] = g->v[p * dim + d];
     }
-    u[p * nvar + 2 * dim] = g->e_given ? g->e[p] : sim->e0;
-    if (!g->type_given) g->type[p] = sim->model.default_type;
+    u[p * nvar + 2 * dim] = g->e_given ? g->e[p] : scene->e0;
+    if (!g->type_given) g->type[p] = model->default_type;
   }
   PetscCall(SpamSimAddParticles(sim, n, u, g ? g->id : NULL, g ? g->type : NULL, g ? g->group : NULL));
   PetscCall(PetscFree(u));
@@ -124,18 +143,20 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
 
 PetscErrorCode SpamSceneCreate_Particles(SpamSim sim)
 {
-  Particles *pa;
+  SpamMonitoring *mon   = SpamSimMonitoring(sim);
+  SpamScene      *scene = SpamSimScene(sim);
+  Particles      *pa;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&pa));
-  pa->frame                     = -1;
-  sim->scene_data               = pa;
-  sim->walls.profile_bins       = 0;
-  sim->walls.profile_every      = 10;
-  sim->scene_ops.setfromoptions = ParticlesSetFromOptions;
-  sim->scene_ops.build          = ParticlesBuild;
-  sim->scene_ops.view           = ParticlesView;
-  sim->scene_ops.destroy        = ParticlesDestroy;
+  pa->frame                 = -1;
+  scene->data               = pa;
+  mon->walls.profile_bins   = 0;
+  mon->walls.profile_every  = 10;
+  scene->ops.setfromoptions = ParticlesSetFromOptions;
+  scene->ops.build          = ParticlesBuild;
+  scene->ops.view           = ParticlesView;
+  scene->ops.destroy        = ParticlesDestroy;
   PetscFunctionReturn(0);
 }
 
@@ -164,14 +185,16 @@ PetscErrorCode SpamSceneCreate_Particles(SpamSim sim)
 @*/
 PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const PetscReal x[], const PetscReal v[], const PetscReal e[], const PetscInt id[], const PetscInt type[], const PetscInt group[])
 {
-  MPI_Comm          comm = PetscObjectComm((PetscObject)sim);
+  SpamScene        *scene = SpamSimScene(sim);
+  const SpamModel  *model = SpamSimModel(sim);
+  MPI_Comm          comm  = PetscObjectComm((PetscObject)sim);
   SpamParticleData *g;
   PetscMPIInt       rank, size;
   PetscInt         *counts, offset = 0;
 
   PetscFunctionBegin;
   PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
-  PetscCheck(!sim->setupcalled, comm, PETSC_ERR_ORDER, "SpamSimSetParticles() comes before SpamSimSetUp()");
+  PetscCheck(!SpamSimIsSetUp(sim), comm, PETSC_ERR_ORDER, "SpamSimSetParticles() comes before SpamSimSetUp()");
   PetscCheck(dim >= 1 && dim <= 3, comm, PETSC_ERR_ARG_OUTOFRANGE, "The particles' dimension must be 1, 2 or 3, got %" PetscInt_FMT, dim);
   PetscCheck(n >= 0, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "The particle count must not be negative, got %" PetscInt_FMT, n);
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -181,7 +204,7 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, counts, size, MPIU_INT, MPI_SUM, comm));
   for (PetscMPIInt r = 0; r < rank; r++) offset += counts[r];
   PetscCall(PetscFree(counts));
-  PetscCall(SpamParticleDataDestroy(&sim->given));
+  PetscCall(SpamParticleDataDestroy(&scene->given));
   PetscCall(SpamParticleDataCreate(dim, n, &g));
   g->e_given    = (PetscBool)(e != NULL);
   g->type_given = (PetscBool)(type != NULL);
@@ -196,10 +219,10 @@ PetscErrorCode SpamSimSetParticles(SpamSim sim, PetscInt dim, PetscInt n, const 
     g->group[p] = group ? group[p] : 0;
     /* the user-named types may be read after the particles are given: SpamSimSetUp checks them against -spam_types */
     PetscCheck(g->type[p] >= 0 && g->type[p] < SPAM_MAX_TYPES, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has type %" PetscInt_FMT ": the types are 0 (fluid), 1 (atom), 2 (wall) and up to %d more of -spam_types", p, g->type[p], SPAM_MAX_TYPES - SPAM_NTYPES);
-    PetscCheck(g->group[p] >= 0 && (g->type[p] >= SPAM_NTYPES || SpamTypeClass(sim, g->type[p]) == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
+    PetscCheck(g->group[p] >= 0 && (g->type[p] >= SPAM_NTYPES || SpamModelTypeClass(model, g->type[p]) == SPAM_TYPE_WALL || g->group[p] == 0), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has wall group %" PetscInt_FMT ": groups are 1, 2, ... for wall particles and 0 for the others", p, g->group[p]);
     PetscCheck(!PetscIsInfOrNanReal(g->e[p]), PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "Particle %" PetscInt_FMT " has an internal energy that is not finite", p);
   }
-  sim->given = g;
-  if (sim->scene_ops.build == ParticlesBuild) PetscCall(ParticlesWalls(sim)); /* the options were read already */
+  scene->given = g;
+  if (scene->ops.build == ParticlesBuild) PetscCall(ParticlesWalls(sim)); /* the options were read already */
   PetscFunctionReturn(0);
 }

@@ -1,5 +1,9 @@
 /* The scene registry, and what every scene builder shares: adding particles, reproducible random numbers. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/sceneimpl.h>
 
 PetscFunctionList SpamSceneList              = NULL;
 static PetscBool  SpamSceneRegisterAllCalled = PETSC_FALSE;
@@ -36,6 +40,65 @@ PetscErrorCode SpamSceneRegisterAll(void)
   PetscFunctionReturn(0);
 }
 
+/* The defaults, at SpamSimCreate. */
+PetscErrorCode SpamSceneInitialize(SpamScene *scene)
+{
+  PetscFunctionBegin;
+  PetscCall(PetscStrncpy(scene->type, "lattice", SPAM_NAME_LEN));
+  scene->seed     = 1;
+  scene->e0       = 1.0;
+  scene->kinetic0 = 1.0;
+  scene->perturb  = 0.0;
+  PetscFunctionReturn(0);
+}
+
+/* Inside the simulation's options block: which scene, and what every scene reads. */
+PetscErrorCode SpamSceneSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
+{
+  SpamScene *scene = SpamSimScene(sim);
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, scene->type, scene->type, SPAM_NAME_LEN, NULL));
+  PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", scene->seed, &scene->seed, NULL));
+  PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", scene->e0, &scene->e0, NULL));
+  PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", scene->kinetic0, &scene->kinetic0, NULL));
+  PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", scene->perturb, &scene->perturb, NULL));
+  PetscCheck(scene->e0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)scene->e0);
+  PetscCheck(scene->kinetic0 >= 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)scene->kinetic0);
+  PetscFunctionReturn(0);
+}
+
+/* Last in the simulation's options block (the scene may read what the terms set): the builder of the scene named,
+   which reads its own options; known is false for a name no scene is registered under. */
+PetscErrorCode SpamSceneSetFromOptionsBuilder(SpamSim sim, PetscOptionItems *PetscOptionsObject, PetscBool *known)
+{
+  SpamScene *scene                        = SpamSimScene(sim);
+  PetscErrorCode (*scene_create)(SpamSim) = NULL;
+
+  PetscFunctionBegin;
+  PetscCall(PetscFunctionListFind(SpamSceneList, scene->type, &scene_create));
+  *known = scene_create ? PETSC_TRUE : PETSC_FALSE;
+  if (!scene_create) PetscFunctionReturn(0);
+  if (scene->ops.destroy) PetscCall((*scene->ops.destroy)(sim));
+  PetscCall(SpamModelSetWalls(sim, PETSC_FALSE));
+  PetscCall(PetscMemzero(&scene->ops, sizeof(scene->ops)));
+  PetscCall((*scene_create)(sim));
+  PetscCall(PetscObjectChangeTypeName((PetscObject)sim, scene->type));
+  if (scene->ops.setfromoptions) PetscCall((*scene->ops.setfromoptions)(sim, PetscOptionsObject));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamSceneDestroy(SpamSim sim)
+{
+  SpamScene *scene = SpamSimScene(sim);
+
+  PetscFunctionBegin;
+  if (scene->ops.destroy) PetscCall((*scene->ops.destroy)(sim));
+  PetscCall(PetscMemzero(&scene->ops, sizeof(scene->ops)));
+  PetscCall(SpamParticleDataDestroy(&scene->given));
+  PetscFunctionReturn(0);
+}
+
 /* A counter-based generator (splitmix64 of seed, particle id and component): the same numbers for a
    particle whatever the number of ranks. Uniform on [0, 1). */
 PetscReal SpamRandomUniform(PetscInt64 seed, PetscInt64 id, PetscInt comp)
@@ -55,26 +118,27 @@ PetscReal SpamRandomUniform(PetscInt64 seed, PetscInt64 id, PetscInt comp)
 /* group[] (may be NULL: all 0) tells which wall a wall particle belongs to. */
 PetscErrorCode SpamSimAddParticles(SpamSim sim, PetscInt n, const PetscReal u[], const PetscInt id[], const PetscInt type[], const PetscInt group[])
 {
-  PetscInt   nold, bs, *fid, *ftype, *fgroup;
-  PetscReal *fu;
+  SpamParticles *particles = SpamSimParticles(sim);
+  PetscInt       nold, bs, *fid, *ftype, *fgroup;
+  PetscReal     *fu;
 
   PetscFunctionBegin;
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &nold));
-  PetscCall(DMSwarmAddNPoints(sim->swarm, n));
-  PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&fu));
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&fid));
-  PetscCall(DMSwarmGetField(sim->swarm, "type", NULL, NULL, (void **)&ftype));
-  PetscCall(DMSwarmGetField(sim->swarm, "group", NULL, NULL, (void **)&fgroup));
+  PetscCall(DMSwarmGetLocalSize(particles->swarm, &nold));
+  PetscCall(DMSwarmAddNPoints(particles->swarm, n));
+  PetscCall(DMSwarmGetField(particles->swarm, "u", &bs, NULL, (void **)&fu));
+  PetscCall(DMSwarmGetField(particles->swarm, "id", NULL, NULL, (void **)&fid));
+  PetscCall(DMSwarmGetField(particles->swarm, "type", NULL, NULL, (void **)&ftype));
+  PetscCall(DMSwarmGetField(particles->swarm, "group", NULL, NULL, (void **)&fgroup));
   for (PetscInt p = 0; p < n; p++) {
-    for (PetscInt k = 0; k < bs; k++) fu[(nold + p) * bs + k] = k < sim->nvar ? u[p * sim->nvar + k] : 0.0;
+    for (PetscInt k = 0; k < bs; k++) fu[(nold + p) * bs + k] = k < particles->nvar ? u[p * particles->nvar + k] : 0.0;
     fid[nold + p]    = id[p];
     ftype[nold + p]  = type[p];
     fgroup[nold + p] = group ? group[p] : 0;
   }
-  PetscCall(DMSwarmRestoreField(sim->swarm, "group", NULL, NULL, (void **)&fgroup));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "type", NULL, NULL, (void **)&ftype));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&fid));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&fu));
+  PetscCall(DMSwarmRestoreField(particles->swarm, "group", NULL, NULL, (void **)&fgroup));
+  PetscCall(DMSwarmRestoreField(particles->swarm, "type", NULL, NULL, (void **)&ftype));
+  PetscCall(DMSwarmRestoreField(particles->swarm, "id", NULL, NULL, (void **)&fid));
+  PetscCall(DMSwarmRestoreField(particles->swarm, "u", &bs, NULL, (void **)&fu));
   PetscFunctionReturn(0);
 }
 

@@ -5,7 +5,14 @@
    P(rho, e) = P of the EOS (for -spam_eos gamma: e = P / ((gamma - 1) rho)). By symmetry the planes x = L/2
    and x = 0 act as reflecting walls: [L/2, L] is Sod's tube with its diaphragm at 3L/4 until a wave reaches
    x = L/2 or x = L (for L = 2: Sod's [0, 1] with the diaphragm at 0.5, valid beyond t = 0.2). */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 #include <spam/impl/utilimpl.h>
 
 typedef struct {
@@ -19,9 +26,10 @@ typedef struct {
 /* e with P(rho, e) = P, by Newton's method on the EOS (one step for a gas whose P is linear in e). */
 static PetscErrorCode TubeEnergy(SpamSim sim, PetscReal rho, PetscReal P, const char side[], PetscReal *e)
 {
-  SpamEOS   eos = sim->model.eos;
-  PetscReal x   = 1.0, Prho2, p, T, dPdrho, dPde, dTdrho, dTde;
-  PetscInt  it;
+  SpamModel *model = SpamSimModel(sim);
+  SpamEOS    eos   = model->eos;
+  PetscReal  x     = 1.0, Prho2, p, T, dPdrho, dPde, dTdrho, dTde;
+  PetscInt   it;
 
   PetscFunctionBegin;
   if (!eos->energy_dependent) {
@@ -43,10 +51,11 @@ static PetscErrorCode TubeEnergy(SpamSim sim, PetscReal rho, PetscReal P, const 
 
 static PetscErrorCode TubeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  Tube     *tb = (Tube *)sim->scene_data;
-  PetscInt  two;
-  PetscBool flg;
-  PetscReal mass;
+  SpamScene *scene = SpamSimScene(sim);
+  Tube      *tb    = (Tube *)scene->data;
+  PetscInt   two;
+  PetscBool  flg;
+  PetscReal  mass;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Shock-tube scene options");
@@ -68,40 +77,47 @@ static PetscErrorCode TubeSetFromOptions(SpamSim sim, PetscOptionItems *PetscOpt
 
 static PetscErrorCode TubeView(SpamSim sim, PetscViewer viewer)
 {
-  Tube     *tb = (Tube *)sim->scene_data;
-  PetscReal dl = 0.5 * tb->length / tb->n, dr = tb->nright ? 0.5 * tb->length / tb->nright : 0.0;
+  SpamModel *model = SpamSimModel(sim);
+  SpamScene *scene = SpamSimScene(sim);
+  Tube      *tb    = (Tube *)scene->data;
+  PetscReal  dl = 0.5 * tb->length / tb->n, dr = tb->nright ? 0.5 * tb->length / tb->nright : 0.0;
 
   PetscFunctionBegin;
   if (!tb->nright) PetscFunctionReturn(0); /* before the build */
   PetscCall(PetscViewerASCIIPrintf(viewer, "shock tube: periodic length %g, left state rho %g, P %g, e %g in [%g, %g] (%" PetscInt_FMT " particles, spacing %g = h / %g); right state rho %g, P %g, e %g outside (%" PetscInt_FMT " particles, spacing %g = h / %g)\n",
-                                   (double)tb->length, (double)tb->left[0], (double)tb->left[1], (double)tb->eleft, (double)(0.25 * tb->length), (double)(0.75 * tb->length), tb->n, (double)dl, (double)(sim->model.h / dl), (double)tb->right[0],
-                                   (double)tb->right[1], (double)tb->eright, tb->nright, (double)dr, (double)(sim->model.h / dr)));
+                                   (double)tb->length, (double)tb->left[0], (double)tb->left[1], (double)tb->eleft, (double)(0.25 * tb->length), (double)(0.75 * tb->length), tb->n, (double)dl, (double)(model->h / dl), (double)tb->right[0], (double)tb->right[1],
+                                   (double)tb->eright, tb->nright, (double)dr, (double)(model->h / dr)));
   PetscFunctionReturn(0);
 }
 
 static PetscErrorCode TubeDestroy(SpamSim sim)
 {
+  SpamScene *scene = SpamSimScene(sim);
+
   PetscFunctionBegin;
-  PetscCall(PetscFree(sim->scene_data));
+  PetscCall(PetscFree(scene->data));
   PetscFunctionReturn(0);
 }
 
 /* Each rank makes the particles whose index is congruent to its rank; migration then places them. */
 static PetscErrorCode TubeBuild(SpamSim sim)
 {
-  Tube       *tb   = (Tube *)sim->scene_data;
-  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt rank, size;
-  PetscInt    nvar = 3, ntot, nloc = 0, *id, *type;
-  PetscReal  *u, L = tb->length, dl, dr, ratio;
-  PetscBool   flg;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamScene     *scene     = SpamSimScene(sim);
+  Tube          *tb        = (Tube *)scene->data;
+  MPI_Comm       comm      = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt    rank, size;
+  PetscInt       nvar = 3, ntot, nloc = 0, *id, *type;
+  PetscReal     *u, L = tb->length, dl, dr, ratio;
+  PetscBool      flg;
 
   PetscFunctionBegin;
   PetscCheck(tb->nvals[0] == 2 && tb->nvals[1] == 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_SIZ, "-spam_tube_left and -spam_tube_right take rho,P: two values each, got %" PetscInt_FMT " and %" PetscInt_FMT, tb->nvals[0], tb->nvals[1]);
   PetscCheck(tb->n >= 2, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_n must be at least 2, got %" PetscInt_FMT, tb->n);
   PetscCheck(tb->length > 0.0 && !PetscIsInfOrNanReal(tb->length), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_length must be positive, got %g", (double)tb->length);
   PetscCheck(tb->left[0] > 0.0 && tb->right[0] > 0.0 && tb->left[1] > 0.0 && tb->right[1] > 0.0, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_tube_left and -spam_tube_right take a positive density and pressure rho,P each");
-  PetscCheck(sim->model.dim == 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube is one-dimensional: use -spam_dim 1, got %" PetscInt_FMT, sim->model.dim);
+  PetscCheck(model->dim == 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "-spam_scene tube is one-dimensional: use -spam_dim 1, got %" PetscInt_FMT, model->dim);
   /* equal masses: the outer halves hold n rho_R / rho_L particles, which must be (nearly) a whole number */
   ratio      = tb->n * tb->right[0] / tb->left[0];
   tb->nright = (PetscInt)PetscFloorReal(ratio + 0.5);
@@ -116,9 +132,9 @@ static PetscErrorCode TubeBuild(SpamSim sim)
   ntot = tb->n + tb->nright;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
   PetscCallMPI(MPI_Comm_size(comm, &size));
-  sim->box_lo[0]   = 0.0;
-  sim->box_hi[0]   = L;
-  sim->periodic[0] = PETSC_TRUE;
+  particles->box_lo[0]   = 0.0;
+  particles->box_hi[0]   = L;
+  particles->periodic[0] = PETSC_TRUE;
   PetscCall(PetscMalloc3(nvar * (ntot / size + 1), &u, ntot / size + 1, &id, ntot / size + 1, &type));
   for (PetscInt g = rank; g < ntot; g += size) {
     PetscReal *up = &u[nloc * nvar];
@@ -132,7 +148,7 @@ static PetscErrorCode TubeBuild(SpamSim sim)
     }
     up[1]      = 0.0;
     id[nloc]   = g;
-    type[nloc] = sim->model.default_type;
+    type[nloc] = model->default_type;
     nloc++;
   }
   PetscCall(SpamSimAddParticles(sim, nloc, u, id, type, NULL));
@@ -142,20 +158,21 @@ static PetscErrorCode TubeBuild(SpamSim sim)
 
 PetscErrorCode SpamSceneCreate_Tube(SpamSim sim)
 {
-  Tube *tb;
+  SpamScene *scene = SpamSimScene(sim);
+  Tube      *tb;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&tb));
-  tb->n                         = 400;
-  tb->length                    = 2.0;
-  tb->left[0]                   = 1.0;
-  tb->left[1]                   = 1.0;
-  tb->right[0]                  = 0.125;
-  tb->right[1]                  = 0.1;
-  sim->scene_data               = tb;
-  sim->scene_ops.setfromoptions = TubeSetFromOptions;
-  sim->scene_ops.build          = TubeBuild;
-  sim->scene_ops.view           = TubeView;
-  sim->scene_ops.destroy        = TubeDestroy;
+  tb->n                     = 400;
+  tb->length                = 2.0;
+  tb->left[0]               = 1.0;
+  tb->left[1]               = 1.0;
+  tb->right[0]              = 0.125;
+  tb->right[1]              = 0.1;
+  scene->data               = tb;
+  scene->ops.setfromoptions = TubeSetFromOptions;
+  scene->ops.build          = TubeBuild;
+  scene->ops.view           = TubeView;
+  scene->ops.destroy        = TubeDestroy;
   PetscFunctionReturn(0);
 }

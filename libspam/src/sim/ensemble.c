@@ -109,7 +109,7 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
   PetscCall(PetscSubcommSetNumber(groups, G));
   PetscCall(PetscSubcommSetType(groups, PETSC_SUBCOMM_CONTIGUOUS));
   PetscCallMPI(MPI_Comm_rank(PetscSubcommChild(groups), &subrank));
-  for (PetscInt m = 0; m < K; m++) seeds[m] = sim->seed + m;
+  for (PetscInt m = 0; m < K; m++) seeds[m] = sim->scene.seed + m;
   for (PetscInt m = groups->color; m < K; m += G) {
     SpamSim    mem;
     char       value[PETSC_MAX_PATH_LEN];
@@ -140,13 +140,13 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
         if (!found) val[m * nbase + b] = 0.0;
         if (!found_err) err[m * nbase + b] = 0.0;
       }
-      member[7 * m + 0] = (PetscReal)mem->nglobal;
+      member[7 * m + 0] = (PetscReal)mem->particles.nglobal;
       PetscCall(SpamSimGetFigure(mem, "steps", &member[7 * m + 1], &found));
       PetscCall(SpamSimGetFigure(mem, "time", &member[7 * m + 2], &found));
       member[7 * m + 3] = wall;
       member[7 * m + 4] = (PetscReal)rhs;
       member[7 * m + 5] = (PetscReal)pairs;
-      member[7 * m + 6] = mem->unstable ? 1.0 : 0.0;
+      member[7 * m + 6] = mem->mon.unstable ? 1.0 : 0.0;
     }
     PetscCall(SpamSimDestroy(&mem));
   }
@@ -233,9 +233,9 @@ PetscErrorCode SpamSimSolveEnsemble(SpamSim sim)
     sim->nheadline = nhead;
     /* the cost is the members' together; the wall time is the ensemble's (its groups ran at once) */
     PetscCall(PetscTime(&wall1));
-    sim->nglobal      = (PetscInt)member[0];
-    sim->wall_seconds = wall1 - wall0;
-    sim->rhs_evals    = (PetscInt64)rhs_sum;
+    sim->particles.nglobal = (PetscInt)member[0];
+    sim->wall_seconds      = wall1 - wall0;
+    sim->rhs_evals         = (PetscInt64)rhs_sum;
     PetscCallMPI(MPI_Comm_rank(comm, &subrank));
     sim->pair_evals = subrank == 0 ? (PetscInt64)pairs_sum : 0; /* SpamSimGetCost() sums them over the ranks */
   }

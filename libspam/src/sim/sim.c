@@ -27,20 +27,13 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscHeaderCreate(sim, SPAM_SIM_CLASSID, "SpamSim", "Smoothed-particle applied mechanics", "SpamSim", comm, SpamSimDestroy, SpamSimView));
   PetscCall(SpamModelInitialize(&sim->model));
   PetscCall(SpamStageInitialize(&sim->stage));
-  PetscCall(PetscStrncpy(sim->scene_type, "lattice", SPAM_NAME_LEN));
+  PetscCall(SpamSceneInitialize(&sim->scene));
+  PetscCall(SpamMonitoringInitialize(&sim->mon));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
-  sim->private_every        = 10;
-  sim->seed                 = 1;
-  sim->e0                   = 1.0;
-  sim->kinetic0             = 1.0;
-  sim->perturb              = 0.0;
   sim->twin_offset          = 1e-12;
   sim->twin_tol             = 1e-6;
-  sim->flux_interval        = 1.0;
-  sim->flux_every           = 10;
-  sim->blowup_energy        = 0.5;
   sim->checkpoint_last_step = -1;
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->periodic[d] = PETSC_TRUE;
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->particles.periodic[d] = PETSC_TRUE;
   *simout = sim;
   PetscFunctionReturn(0);
 }
@@ -79,9 +72,8 @@ PetscErrorCode SpamSimSetOptionsPrefix(SpamSim sim, const char prefix[])
 @*/
 PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
 {
-  MPI_Comm comm                           = PetscObjectComm((PetscObject)sim);
-  PetscErrorCode (*scene_create)(SpamSim) = NULL;
-  PetscBool   eos_known, pot_known;
+  MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
+  PetscBool   eos_known, pot_known, scene_known;
   PetscInt    model = sim->model.default_type == SPAM_TYPE_ATOM ? 1 : 0, which = 0;
   PetscBool   flg;
   const char *twins[] = {"none", "chaos", "isomorph"};
@@ -93,39 +85,11 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
     if (same) which = k;
   }
   PetscObjectOptionsBegin((PetscObject)sim);
-  PetscCall(PetscOptionsFList("-spam_scene", "Scene builder", "SpamSceneRegister", SpamSceneList, sim->scene_type, sim->scene_type, SPAM_NAME_LEN, NULL));
+  PetscCall(SpamSceneSetFromOptions(sim, PetscOptionsObject)); /* the scene's type, seed and initial energies */
   PetscCall(PetscOptionsString("-spam_name", "Name of the experiment, for the summary", "SpamSimSetFromOptions", sim->run_name, sim->run_name, sizeof(sim->run_name), NULL));
   PetscCall(SpamModelSetFromOptions(sim, PetscOptionsObject, &model, &eos_known, &pot_known)); /* the physics: model/model.c */
   PetscCall(SpamSkinSetFromOptions(sim, PetscOptionsObject));
-  PetscCall(PetscOptionsInt("-spam_seed", "Seed of the random start: initial velocities and a scene's jitter", "SpamSimSetFromOptions", sim->seed, &sim->seed, NULL));
-  PetscCall(PetscOptionsReal("-spam_e0", "Initial specific internal energy e of each smoothed particle", "SpamSimSetFromOptions", sim->e0, &sim->e0, NULL));
-  PetscCall(PetscOptionsReal("-spam_kinetic_energy", "Initial total kinetic energy", "SpamSimSetFromOptions", sim->kinetic0, &sim->kinetic0, NULL));
-  PetscCall(PetscOptionsReal("-spam_perturb", "Offset added to the x coordinate of particle 0", "SpamSimSetFromOptions", sim->perturb, &sim->perturb, NULL));
-  PetscCall(PetscOptionsReal("-spam_average_after", "Time after which averages and fluctuations are taken", "SpamSimSetFromOptions", sim->average_after, &sim->average_after, NULL));
-  PetscCall(PetscOptionsInt("-spam_private_every", "Steps between samples of the private densities, temperatures and subsystem pressures (section 10)", "SpamSimSetFromOptions", sim->private_every, &sim->private_every, NULL));
-  PetscCall(PetscOptionsInt("-spam_private_bins", "Bins of the profiles of private kT and density across y (0: none)", "SpamSimSetFromOptions", sim->private_bins, &sim->private_bins, NULL));
-  {
-    PetscInt n2 = 2, m2 = 2;
-    PetscCall(PetscOptionsInt("-spam_flux_planes", "Planes y = const of the Irving-Kirkwood fluxes (0: none)", "SpamSimSetFromOptions", sim->flux_planes, &sim->flux_planes, NULL));
-    PetscCall(PetscOptionsInt("-spam_flux_every", "Sample the Irving-Kirkwood fluxes every N steps", "SpamSimSetFromOptions", sim->flux_every, &sim->flux_every, NULL));
-    PetscCall(PetscOptionsBool("-spam_flux_check", "Test: each particle's phi of the fluxes' pair visit against the potential energy's own sweep at every sample (figures ik_phi_check_err, _scale)", "SpamSimSetFromOptions", sim->flux_check, &sim->flux_check, NULL));
-    PetscCall(PetscOptionsRealArray("-spam_flux_range", "lo,hi: the planes' span (default: between the wall rows)", "SpamSimSetFromOptions", sim->flux_range, &n2, &sim->flux_range_given));
-    PetscCheck(!sim->flux_range_given || n2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_range: give lo,hi (two numbers), got %" PetscInt_FMT, n2);
-    PetscCall(PetscOptionsRealArray("-spam_flux_interfaces", "y0,y1: interfaces at which the flux jumps are measured", "SpamSimSetFromOptions", sim->flux_interfaces, &m2, &sim->flux_interfaces_given));
-    PetscCheck(!sim->flux_interfaces_given || m2 == 2, comm, PETSC_ERR_ARG_WRONG, "-spam_flux_interfaces: give y0,y1 (two numbers), got %" PetscInt_FMT, m2);
-  }
-  {
-    PetscInt emax = sim->energy_series_max ? sim->energy_series_max : 65536; /* 7 MB: every shipped scene is shorter */
-    PetscCall(PetscOptionsInt("-spam_energy_series_max", "Most points the energy series keeps; beyond, every second one goes and the stride doubles (drift and maxima stay exact)", "SpamSimSetFromOptions", emax, &emax, NULL));
-    PetscCheck(emax >= 16, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_energy_series_max must be at least 16, got %" PetscInt_FMT, emax);
-    sim->energy_series_max = emax - emax % 2; /* even: a halved series stays evenly spaced */
-  }
-  PetscCall(PetscOptionsReal("-spam_flux_interval", "Interval over which wall rates are averaged for their fluctuations", "SpamSimSetFromOptions", sim->flux_interval, &sim->flux_interval, NULL));
-  PetscCall(PetscOptionsReal("-spam_blowup_energy", "Relative energy change that stops the run as unstable", "SpamSimSetFromOptions", sim->blowup_energy, &sim->blowup_energy, NULL));
-  PetscCall(PetscOptionsInt("-spam_monitor", "Print energies every N steps (0: never)", "SpamSimSetFromOptions", sim->monitor_every, &sim->monitor_every, NULL));
-  PetscCall(PetscOptionsString("-spam_monitor_columns", "The -spam_monitor line's columns, comma-separated: step, t, kinetic, internal, potential, total, energy_error, momentum, temperature, pressure, density, wall_heat, wall_work, twin", "SpamSimSetFromOptions",
-                               sim->monitor_columns, sim->monitor_columns, sizeof(sim->monitor_columns), NULL));
-  PetscCall(PetscOptionsString("-spam_log", "Write the -spam_monitor lines to this file instead of stdout", "SpamSimSetFromOptions", sim->log_file, sim->log_file, sizeof(sim->log_file), NULL));
+  PetscCall(SpamMonitoringSetFromOptions(sim, PetscOptionsObject)); /* the monitors' settings */
   PetscCall(PetscOptionsString("-spam_summary", "JSON summary file", "SpamSimWriteSummary", sim->summary_file, sim->summary_file, sizeof(sim->summary_file), NULL));
   if (!sim->ensemble_member) {
     PetscCall(PetscOptionsInt("-spam_ensemble", "Run K independent starts (seeds -spam_seed, +1, ...) and report the between-start statistics of the headline figures (0: one run)", "SpamSimSolve", sim->ensemble, &sim->ensemble, NULL));
@@ -142,29 +106,20 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCall(PetscOptionsString("-spam_checkpoint", "HDF5 checkpoint file: the whole state, for -spam_restart (written as FILE.part, then renamed)", "SpamSimCheckpoint", sim->checkpoint_file, sim->checkpoint_file, sizeof(sim->checkpoint_file), NULL));
   PetscCall(PetscOptionsInt("-spam_checkpoint_every", "Write the -spam_checkpoint file every N steps (0: never)", "SpamSimCheckpoint", sim->checkpoint_every, &sim->checkpoint_every, NULL));
   PetscCall(PetscOptionsString("-spam_restart", "Continue from this checkpoint of a run with the same options (see SpamSimCheckpoint())", "SpamSimCheckpoint", sim->restart_file, sim->restart_file, sizeof(sim->restart_file), NULL));
-  PetscCall(PetscOptionsInt("-spam_output_every", "Write particles every N steps (0: the first and last states only)", "SpamSimSetFromOptions", sim->output_every, &sim->output_every, NULL));
   PetscCall(PetscOptionsEList("-spam_twin", "A second run in lockstep: none, chaos (offset copy) or isomorph (MD with phi = w)", "SpamSimSetFromOptions", twins, 3, twins[which], &which, NULL));
   PetscCall(PetscStrncpy(sim->twin_type, twins[which], SPAM_NAME_LEN));
   PetscCall(PetscOptionsReal("-spam_twin_offset", "Initial offset of the chaos twin", "SpamSimSetFromOptions", sim->twin_offset, &sim->twin_offset, NULL));
   PetscCall(PetscOptionsReal("-spam_twin_tol", "Separation below which the twins count as together", "SpamSimSetFromOptions", sim->twin_tol, &sim->twin_tol, NULL));
   PetscCall(SpamModelSetFromOptionsTerms(sim, PetscOptionsObject)); /* the pair rules and every registered term */
   PetscCall(SpamLyapunovSetFromOptions(sim, PetscOptionsObject));
-  PetscCall(PetscFunctionListFind(SpamSceneList, sim->scene_type, &scene_create));
-  if (scene_create) {
-    if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-    PetscCall(SpamModelSetWalls(sim, PETSC_FALSE));
-    PetscCall(PetscMemzero(&sim->scene_ops, sizeof(sim->scene_ops)));
-    PetscCall((*scene_create)(sim));
-    PetscCall(PetscObjectChangeTypeName((PetscObject)sim, sim->scene_type));
-    if (sim->scene_ops.setfromoptions) PetscCall((*sim->scene_ops.setfromoptions)(sim, PetscOptionsObject));
-  }
+  PetscCall(SpamSceneSetFromOptionsBuilder(sim, PetscOptionsObject, &scene_known)); /* the scene's own options */
   PetscOptionsEnd();
 
   /* checked after the options block, so that a bad value leaves nothing half-read behind */
-  if (!scene_create) {
+  if (!scene_known) {
     char names[512];
     PetscCall(SpamRegistryNames(SpamSceneList, "or", names, sizeof(names)));
-    SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s: use %s", sim->scene_type, names);
+    SETERRQ(comm, PETSC_ERR_ARG_UNKNOWN_TYPE, "Unknown scene -spam_scene %s: use %s", sim->scene.type, names);
   }
   PetscCheck(sim->checkpoint_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_checkpoint_every must not be negative (0: never), got %" PetscInt_FMT, sim->checkpoint_every);
   PetscCheck(!sim->checkpoint_every || sim->checkpoint_file[0], comm, PETSC_ERR_ARG_WRONG, "-spam_checkpoint_every %" PetscInt_FMT " needs the file to write: -spam_checkpoint FILE.h5", sim->checkpoint_every);
@@ -172,16 +127,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   PetscCheck(!sim->checkpoint_file[0] || !sim->ensemble, comm, PETSC_ERR_SUP, "-spam_checkpoint %s: an ensemble (-spam_ensemble %" PetscInt_FMT ") is not checkpointed (its members would share the file)", sim->checkpoint_file, sim->ensemble);
   PetscCheck(!(sim->restart_file[0] || sim->checkpoint_file[0]) || !which, comm, PETSC_ERR_SUP, "-spam_checkpoint and -spam_restart do not carry the twin (-spam_twin %s): not supported", twins[which]);
   PetscCall(SpamModelSetFromOptionsEnd(sim, model, eos_known, pot_known));
-  PetscCheck(sim->e0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The internal energy -spam_e0 must not be negative, got %g", (double)sim->e0);
-  PetscCheck(sim->kinetic0 >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The kinetic energy -spam_kinetic_energy must not be negative, got %g", (double)sim->kinetic0);
   if (sim->output_xyz_file[0]) PetscCall(SpamOutputXYZCheckName(comm, "-spam_output_xyz", sim->output_xyz_file));
-  PetscCheck(sim->monitor_every >= 0 && sim->output_every >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_monitor and -spam_output_every take a step count >= 0");
-  PetscCheck(sim->private_every >= 1 && sim->private_bins >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_private_every takes a step count >= 1 and -spam_private_bins a bin count >= 0, got %" PetscInt_FMT " and %" PetscInt_FMT, sim->private_every, sim->private_bins);
-  PetscCheck(sim->blowup_energy > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_blowup_energy must be positive, got %g", (double)sim->blowup_energy);
-  PetscCheck(sim->flux_planes >= 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_planes: the number of planes must be >= 0 (0: no fluxes), got %" PetscInt_FMT, sim->flux_planes);
-  PetscCheck(sim->flux_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_every: a step count >= 1, got %" PetscInt_FMT, sim->flux_every);
-  PetscCheck(!sim->flux_range_given || sim->flux_range[1] > sim->flux_range[0], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)sim->flux_range[0], (double)sim->flux_range[1]);
-  PetscCheck(sim->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
   /* the bound keeps the per-member tables small; 10^5 starts are far more than a standard error needs */
   PetscCheck(sim->ensemble == 0 || (sim->ensemble >= 2 && sim->ensemble <= 100000), comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_ensemble takes 0 (one run) or a member count >= 2 (the between-start error needs two starts) and at most 100000, got %" PetscInt_FMT,
              sim->ensemble);
@@ -228,7 +174,7 @@ static PetscErrorCode SpamSimCreateTwin(SpamSim sim)
     PetscCall(PetscOptionsSetValue(opts, "-spam_potential_eps", "1"));
   } else {
     char off[64];
-    PetscCall(PetscSNPrintf(off, sizeof(off), "%.17g", (double)(sim->perturb + sim->twin_offset)));
+    PetscCall(PetscSNPrintf(off, sizeof(off), "%.17g", (double)(sim->scene.perturb + sim->twin_offset)));
     PetscCall(PetscOptionsSetValue(opts, "-spam_perturb", off));
   }
   PetscCall(SpamSimCreate(PetscObjectComm((PetscObject)sim), &sim->twin));
@@ -293,7 +239,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
 
   PetscFunctionBegin;
   if (sim->setupcalled) PetscFunctionReturn(0);
-  PetscCheck(sim->scene_ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
+  PetscCheck(sim->scene.ops.build, comm, PETSC_ERR_ORDER, "Call SpamSimSetFromOptions() before SpamSimSetUp()");
   if (sim->ensemble) { /* the members set themselves up, one by one, in SpamSimSolve() */
     PetscCall(SpamSummaryPrepare(sim, sim->summary_file, PETSC_TRUE));
     sim->setupcalled = PETSC_TRUE;
@@ -326,73 +272,73 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCheck(tmax > 0.0 && !PetscIsNanReal(tmax), comm, PETSC_ERR_ARG_OUTOFRANGE, "-ts_max_time must be positive, got %g", (double)tmax);
   }
 
-  sim->nvar            = 2 * sim->model.dim + 1;
+  sim->particles.nvar  = 2 * sim->model.dim + 1;
   sim->layout.dim      = sim->model.dim;
   sim->layout.x        = SPAM_X(sim->dim);
   sim->layout.v        = SPAM_V(sim->model.dim);
   sim->layout.e        = SPAM_E(sim->model.dim);
-  sim->layout.nrec     = sim->nvar;
-  sim->layout.ledger   = sim->nvar;
+  sim->layout.nrec     = sim->particles.nvar;
+  sim->layout.ledger   = sim->particles.nvar;
   sim->layout.nledger  = sim->model.nledger;
-  sim->layout.history  = sim->nvar + sim->model.nledger;
+  sim->layout.history  = sim->particles.nvar + sim->model.nledger;
   sim->layout.nhistory = 0;
   PetscCall(SpamTSSetLayout(sim->ts, &sim->layout));
   PetscTryMethod(sim->ts, "SpamTSGetStateSlots_C", (TS, const SpamLayout *, PetscInt *), (sim->ts, &sim->layout, &sim->layout.nhistory));
   {
     PetscInt ntangent;
     PetscCall(SpamLyapunovGetStateSlots(sim, &ntangent));
-    sim->nstate = sim->nvar + sim->model.nledger + sim->layout.nhistory + ntangent;
+    sim->particles.nstate = sim->particles.nvar + sim->model.nledger + sim->layout.nhistory + ntangent;
   }
-  sim->layout.nstate = sim->nstate;
+  sim->layout.nstate = sim->particles.nstate;
 
-  PetscCall(DMCreate(comm, &sim->swarm));
-  PetscCall(PetscObjectSetOptions((PetscObject)sim->swarm, ((PetscObject)sim)->options));
-  PetscCall(DMSetType(sim->swarm, DMSWARM));
-  PetscCall(DMSetDimension(sim->swarm, sim->model.dim));
-  PetscCall(DMSwarmSetType(sim->swarm, DMSWARM_BASIC));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "u", sim->nstate, PETSC_REAL));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "id", 1, PETSC_INT));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "type", 1, PETSC_INT));
-  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->swarm, "group", 1, PETSC_INT));
-  PetscCall(DMSwarmFinalizeFieldRegister(sim->swarm));
-  PetscCall(DMSwarmSetLocalSizes(sim->swarm, 0, 16));
+  PetscCall(DMCreate(comm, &sim->particles.swarm));
+  PetscCall(PetscObjectSetOptions((PetscObject)sim->particles.swarm, ((PetscObject)sim)->options));
+  PetscCall(DMSetType(sim->particles.swarm, DMSWARM));
+  PetscCall(DMSetDimension(sim->particles.swarm, sim->model.dim));
+  PetscCall(DMSwarmSetType(sim->particles.swarm, DMSWARM_BASIC));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->particles.swarm, "u", sim->particles.nstate, PETSC_REAL));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->particles.swarm, "id", 1, PETSC_INT));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->particles.swarm, "type", 1, PETSC_INT));
+  PetscCall(DMSwarmRegisterPetscDatatypeField(sim->particles.swarm, "group", 1, PETSC_INT));
+  PetscCall(DMSwarmFinalizeFieldRegister(sim->particles.swarm));
+  PetscCall(DMSwarmSetLocalSizes(sim->particles.swarm, 0, 16));
 
   PetscCall(SpamMassesSetUp(sim));
-  PetscCall((*sim->scene_ops.build)(sim));
-  PetscCall(DMSwarmGetLocalSize(sim->swarm, &nloc));
-  PetscCall(MPIU_Allreduce(&nloc, &sim->nglobal, 1, MPIU_INT, MPI_SUM, comm));
-  PetscCheck(sim->nglobal > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The scene -spam_scene %s made no particles: check its size options", sim->scene_type);
+  PetscCall((*sim->scene.ops.build)(sim));
+  PetscCall(DMSwarmGetLocalSize(sim->particles.swarm, &nloc));
+  PetscCall(MPIU_Allreduce(&nloc, &sim->particles.nglobal, 1, MPIU_INT, MPI_SUM, comm));
+  PetscCheck(sim->particles.nglobal > 0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The scene -spam_scene %s made no particles: check its size options", sim->scene.type);
   for (PetscInt d = 0; d < sim->model.dim; d++) {
-    sim->L[d] = sim->box_hi[d] - sim->box_lo[d];
-    PetscCheck(sim->L[d] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is empty in direction %" PetscInt_FMT " (-spam_box)", d);
-    PetscCheck(!sim->periodic[d] || sim->L[d] >= 2.0 * sim->model.h, comm, PETSC_ERR_ARG_OUTOFRANGE, "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box", (double)sim->L[d], d,
-               (double)(2.0 * sim->model.h));
+    sim->particles.L[d] = sim->particles.box_hi[d] - sim->particles.box_lo[d];
+    PetscCheck(sim->particles.L[d] > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "The box is empty in direction %" PetscInt_FMT " (-spam_box)", d);
+    PetscCheck(!sim->particles.periodic[d] || sim->particles.L[d] >= 2.0 * sim->model.h, comm, PETSC_ERR_ARG_OUTOFRANGE, "The periodic box is %g wide in direction %" PetscInt_FMT ", narrower than 2h = %g: reduce -spam_h or enlarge the box",
+               (double)sim->particles.L[d], d, (double)(2.0 * sim->model.h));
   }
 
   /* what the pair loops must model: the types present, the terms that act, the ranges */
-  sim->nglobal_slots = 0;
+  sim->particles.nglobal_slots = 0;
   PetscCall(SpamModelSetUpPresent(sim));
   /* the records of the global slots the terms registered, on rank 0 after the particles */
-  sim->ncarrier       = sim->nglobal_slots ? (sim->nglobal_slots + sim->nstate - 1) / sim->nstate : 0;
-  sim->ncarrier_local = 0;
-  if (sim->ncarrier) {
+  sim->particles.ncarrier       = sim->particles.nglobal_slots ? (sim->particles.nglobal_slots + sim->particles.nstate - 1) / sim->particles.nstate : 0;
+  sim->particles.ncarrier_local = 0;
+  if (sim->particles.ncarrier) {
     PetscMPIInt rank;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
     if (!rank) {
       PetscReal *uc;
       PetscInt  *idc, *tc;
-      PetscCall(PetscCalloc3(sim->ncarrier * sim->nvar, &uc, sim->ncarrier, &idc, sim->ncarrier, &tc));
-      for (PetscInt k = 0; k < sim->ncarrier; k++) {
+      PetscCall(PetscCalloc3(sim->particles.ncarrier * sim->particles.nvar, &uc, sim->particles.ncarrier, &idc, sim->particles.ncarrier, &tc));
+      for (PetscInt k = 0; k < sim->particles.ncarrier; k++) {
         idc[k] = -1 - k;
         tc[k]  = SPAM_TYPE_CARRIER;
       }
-      PetscCall(SpamSimAddParticles(sim, sim->ncarrier, uc, idc, tc, NULL));
+      PetscCall(SpamSimAddParticles(sim, sim->particles.ncarrier, uc, idc, tc, NULL));
       PetscCall(PetscFree3(uc, idc, tc));
-      sim->ncarrier_local = sim->ncarrier;
+      sim->particles.ncarrier_local = sim->particles.ncarrier;
     }
   }
-  sim->layout.nglobal_slots          = sim->nglobal_slots;
-  sim->layout.ncarrier_local         = sim->ncarrier_local;
+  sim->layout.nglobal_slots          = sim->particles.nglobal_slots;
+  sim->layout.ncarrier_local         = sim->particles.ncarrier_local;
   /* what the integrators need to know of the forces */
   sim->layout.velocity_rates         = (PetscBool)(sim->model.has_fluid || sim->model.nledger > 0);
   sim->layout.position_forces_why[0] = 0;
@@ -411,15 +357,15 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "-spam_eos %s makes the pressure depend on e: use -spam_eos isentropic, -spam_model md, or -ts_type rk", sim->model.eos_type));
 
   /* the chaos experiment's offset, applied whichever rank holds particle 0 */
-  if (sim->perturb != 0.0) {
+  if (sim->scene.perturb != 0.0) {
     PetscInt  *id, bs;
     PetscReal *u;
-    PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&id));
-    PetscCall(DMSwarmGetField(sim->swarm, "u", &bs, NULL, (void **)&u));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&id));
+    PetscCall(DMSwarmGetField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
     for (PetscInt p = 0; p < nloc; p++)
-      if (id[p] == 0) u[p * bs] += sim->perturb;
-    PetscCall(DMSwarmRestoreField(sim->swarm, "u", &bs, NULL, (void **)&u));
-    PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&id));
+      if (id[p] == 0) u[p * bs] += sim->scene.perturb;
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "u", &bs, NULL, (void **)&u));
+    PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&id));
   }
 
   PetscCall(SpamLyapunovSetUp(sim));
@@ -467,8 +413,8 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   if (!isascii) PetscFunctionReturn(0);
   PetscCall(PetscObjectPrintClassNamePrefixType((PetscObject)sim, viewer));
   PetscCall(PetscViewerASCIIPushTab(viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, mass %g\n", sim->scene_type, sim->model.dim, sim->nglobal, (double)sim->model.mass));
-  for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->box_lo[d], (double)sim->box_hi[d], sim->periodic[d] ? ", periodic" : ""));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "scene %s, %" PetscInt_FMT "D, %" PetscInt_FMT " particles, mass %g\n", sim->scene.type, sim->model.dim, sim->particles.nglobal, (double)sim->model.mass));
+  for (PetscInt d = 0; d < sim->model.dim; d++) PetscCall(PetscViewerASCIIPrintf(viewer, "box %c in [%g, %g]%s\n", (char)('x' + d), (double)sim->particles.box_lo[d], (double)sim->particles.box_hi[d], sim->particles.periodic[d] ? ", periodic" : ""));
   if (sim->model.kernel) PetscCall(SpamKernelView(sim->model.kernel, viewer));
   if (sim->model.has_fluid && sim->model.eos) PetscCall(SpamEOSView(sim->model.eos, viewer));
   for (PetscInt t = 0; t < sim->model.nterms; t++) {
@@ -481,9 +427,9 @@ PetscErrorCode SpamSimView(SpamSim sim, PetscViewer viewer)
   }
   if (sim->setupcalled) PetscCall(SpamRuleTableView(&sim->model.rules, sim->model.type_present, viewer));
   if (sim->setupcalled) PetscCall(SpamTypesView(sim, viewer));
-  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->model.rcut, (double)sim->lists.skin, sim->proc_grid[0], sim->model.dim > 1 ? sim->proc_grid[1] : 1,
-                                   sim->model.dim > 2 ? sim->proc_grid[2] : 1));
-  if (sim->scene_ops.view) PetscCall((*sim->scene_ops.view)(sim, viewer));
+  PetscCall(PetscViewerASCIIPrintf(viewer, "interaction range %g, Verlet skin %g, ranks %" PetscInt_FMT " x %" PetscInt_FMT " x %" PetscInt_FMT "\n", (double)sim->model.rcut, (double)sim->lists.skin, sim->particles.proc_grid[0],
+                                   sim->model.dim > 1 ? sim->particles.proc_grid[1] : 1, sim->model.dim > 2 ? sim->particles.proc_grid[2] : 1));
+  if (sim->scene.ops.view) PetscCall((*sim->scene.ops.view)(sim, viewer));
   if (sim->twin) PetscCall(PetscViewerASCIIPrintf(viewer, "twin run: %s\n", sim->twin_type));
   if (sim->ts) PetscCall(TSView(sim->ts, viewer));
   PetscCall(PetscViewerASCIIPopTab(viewer));
@@ -518,15 +464,14 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamSimDestroy(&sim->twin));
   PetscCall(SpamSimSetCheckUnused(sim, 0, NULL, PETSC_FALSE));
   sim->check_unused = PETSC_FALSE;
-  if (sim->scene_ops.destroy) PetscCall((*sim->scene_ops.destroy)(sim));
-  PetscCall(SpamParticleDataDestroy(&sim->given));
+  PetscCall(SpamSceneDestroy(sim));
   PetscCall(SpamRebuildDestroy(sim));
   PetscCall(TSDestroy(&sim->ts));
-  PetscCall(DMDestroy(&sim->swarm));
-  PetscCall(DMDestroy(&sim->decomp));
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->cell_ranges[d]));
+  PetscCall(DMDestroy(&sim->particles.swarm));
+  PetscCall(DMDestroy(&sim->particles.decomp));
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->particles.cell_ranges[d]));
   PetscCall(SpamModelDestroy(sim));
-  PetscCall(SpamHaloDestroy(&sim->halo));
+  PetscCall(SpamHaloDestroy(&sim->particles.halo));
   PetscCall(SpamNeighborsDestroy(&sim->lists.nbr));
   PetscCall(SpamNeighborsDestroy(&sim->lists.wide));
   PetscCall(SpamPairTableDestroy(&sim->stage.pairs));
@@ -534,7 +479,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamPipelineDestroy(sim));
   PetscCall(PetscFree(sim->uprev));
   PetscCall(SpamSimMonitorsDestroy(sim));
-  PetscCall(SpamWallsDestroy(&sim->walls));
+  PetscCall(SpamWallsDestroy(&sim->mon.walls));
   PetscCall(SpamSimFiguresDestroy(sim));
   PetscCall(SpamLyapunovDestroy(&sim->lyap));
   for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));

@@ -18,10 +18,10 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
   PetscCall(TSGetTimeStep(sim->ts, &dt0));
   PetscCall(TSGetAdapt(sim->ts, &adapt));
   PetscCall(PetscObjectTypeCompare((PetscObject)adapt, TSADAPTNONE, &fixed));
-  if (!fixed && sim->vmax2 > 0.0) {
+  if (!fixed && sim->mon.vmax2 > 0.0) {
     /* adaptive steps no longer than the skin allows at the present speeds: a longer proposal of the
        controller would be found stale and redone, at half the size, step after step */
-    dt0 = PetscMin(dt0, 0.4 * sim->lists.skin / PetscSqrtReal(sim->vmax2));
+    dt0 = PetscMin(dt0, 0.4 * sim->lists.skin / PetscSqrtReal(sim->mon.vmax2));
     PetscCall(TSSetTimeStep(sim->ts, dt0));
   }
   for (PetscInt attempt = 0; redo; attempt++) {
@@ -33,9 +33,9 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
       PetscBool grown;
       PetscCall(SpamSkinGrow(sim, step0 + 1, &grown));
       if (!grown) {
-        sim->unstable        = PETSC_TRUE;
-        sim->unstable_step   = step0 + 1;
-        sim->unstable_reason = 4;
+        sim->mon.unstable        = PETSC_TRUE;
+        sim->mon.unstable_step   = step0 + 1;
+        sim->mon.unstable_reason = 4;
         {
           const PetscReal *u;
           PetscCall(VecGetArrayRead(sim->X, &u));
@@ -80,7 +80,7 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
     PetscCheck(reason >= 0, PetscObjectComm((PetscObject)sim), PETSC_ERR_NOT_CONVERGED, "The time step failed (%s): reduce -ts_dt or loosen -ts_rtol", TSConvergedReasons[reason]);
     PetscCall(SpamCheckDisplacement(sim, &redo));
   }
-  if (fixed && !sim->unstable) PetscCall(SpamSkinAfterStep(sim, step0 + 1));
+  if (fixed && !sim->mon.unstable) PetscCall(SpamSkinAfterStep(sim, step0 + 1));
   PetscCall(TSPostStep(sim->ts));
   PetscCall(TSGetStepNumber(sim->ts, &step));
   PetscCall(TSGetTime(sim->ts, &t));
@@ -96,13 +96,13 @@ static PetscErrorCode SpamSimCheckpointUnstable(SpamSim sim)
   size_t len;
 
   PetscFunctionBegin;
-  if (!sim->checkpoint_file[0] || sim->unstable_ckpt_written) PetscFunctionReturn(0);
+  if (!sim->checkpoint_file[0] || sim->mon.unstable_ckpt_written) PetscFunctionReturn(0);
   PetscCall(PetscStrncpy(name, sim->checkpoint_file, sizeof(name)));
   PetscCall(PetscStrlen(name, &len));
   if (len > 3 && !strcmp(name + len - 3, ".h5")) name[len - 3] = 0;
   PetscCall(PetscStrlcat(name, ".unstable.h5", sizeof(name)));
   PetscCall(SpamSimCheckpointWrite(sim, name));
-  sim->unstable_ckpt_written = PETSC_TRUE;
+  sim->mon.unstable_ckpt_written = PETSC_TRUE;
   PetscCall(SpamSimSetFigureString(sim, "unstable_checkpoint", name));
   PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "the state at the unstable step is in the checkpoint %s\n", name));
   PetscFunctionReturn(0);
@@ -124,18 +124,18 @@ static PetscErrorCode SpamSimAdvance_Private(SpamSim sim, PetscInt nsteps, Petsc
     PetscInt  step;
 
     PetscCall(TSGetTime(sim->ts, &t));
-    if (t >= tmax * (1.0 - 1e-14) || sim->unstable) break;
+    if (t >= tmax * (1.0 - 1e-14) || sim->mon.unstable) break;
     PetscCall(SpamSignalsCheck(sim, &stop));
     if (stop) break;
     PetscCall(SpamSimOneStep(sim));
     if (sim->twin) PetscCall(SpamSimOneStep(sim->twin));
-    if (!sim->unstable) PetscCall(SpamLyapunovPostStep(sim)); /* re-orthonormalise the tangent vectors, sum their growth */
+    if (!sim->mon.unstable) PetscCall(SpamLyapunovPostStep(sim)); /* re-orthonormalise the tangent vectors, sum their growth */
     PetscCall(TSGetStepNumber(sim->ts, &step));
     PetscCall(TSGetTime(sim->ts, &t));
     PetscCall(SpamSimMonitorsObserve(sim, step, t));
-    if (sim->checkpoint_every > 0 && step % sim->checkpoint_every == 0 && step != sim->checkpoint_last_step && !sim->unstable) PetscCall(SpamSimCheckpointWrite(sim, sim->checkpoint_file));
+    if (sim->checkpoint_every > 0 && step % sim->checkpoint_every == 0 && step != sim->checkpoint_last_step && !sim->mon.unstable) PetscCall(SpamSimCheckpointWrite(sim, sim->checkpoint_file));
   }
-  if (sim->unstable) PetscCall(SpamSimCheckpointUnstable(sim)); /* also when the start itself was unstable */
+  if (sim->mon.unstable) PetscCall(SpamSimCheckpointUnstable(sim)); /* also when the start itself was unstable */
   if (stop && sim->checkpoint_file[0]) {
     PetscInt step;
     PetscCall(TSGetStepNumber(sim->ts, &step));
@@ -176,7 +176,7 @@ static PetscErrorCode SpamSimFinish_Private(SpamSim sim)
   } else if (sim->stop_reported) PetscCall(SpamSimSetFigureString(sim, "stopped", "no: continued to the end"));
   if (sim->output) {
     PetscCall(TSGetStepNumber(sim->ts, &step));
-    if (step != sim->output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */
+    if (step != sim->mon.output_last_step) PetscCall(SpamOutputWrite(sim)); /* the final state is always a frame */
     PetscCall(SpamOutputClose(sim, PETSC_TRUE));
   }
   if (sim->summary_file[0]) PetscCall(SpamSimWriteSummary(sim, sim->summary_file));

@@ -9,8 +9,8 @@
 static PetscErrorCode MonitorsLoad(SpamSim sim)
 {
   PetscFunctionBegin;
-  for (PetscInt m = 0; m < sim->nmonitors; m++) {
-    SpamMonitor mon = sim->monitors[m];
+  for (PetscInt m = 0; m < sim->mon.nmonitors; m++) {
+    SpamMonitor mon = sim->mon.monitors[m];
     PetscInt    k;
     if (!mon->ops.load) continue;
     for (k = 0; k < sim->ckpt_nblob; k++)
@@ -29,8 +29,8 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
 
   PetscFunctionBegin;
   PetscCall(SpamSimMonitorsDestroy(sim));
-  PetscCall(SpamWallsDestroy(&sim->walls));
-  sim->walls.profile_samples = 0;
+  PetscCall(SpamWallsDestroy(&sim->mon.walls));
+  sim->mon.walls.profile_samples = 0;
   PetscCall(SpamMonitorAddTwin(sim));
   PetscCall(SpamMonitorAddEnergy(sim));
   PetscCall(SpamMonitorAddThermo(sim));
@@ -54,11 +54,11 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
     PetscCall(ierr);
     if (sim->output) { /* the restarted run's output begins with the restart's state */
       PetscCall(SpamOutputWrite(sim));
-      sim->output_last_step = step;
+      sim->mon.output_last_step = step;
     }
     PetscFunctionReturn(0);
   }
-  sim->observed_steps = 0; /* a new first observation, even at a step observed before */
+  sim->mon.observed_steps = 0; /* a new first observation, even at a step observed before */
   PetscCall(SpamSimMonitorsObserve(sim, step, t));
   PetscFunctionReturn(0);
 }
@@ -101,10 +101,10 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
     flags[0] = x != NULL;
     flags[1] = v != NULL;
     flags[2] = e != NULL;
-    PetscCheck(n == sim->nglobal, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "SpamSimSetState() takes every particle of the run, %" PetscInt_FMT ", got %" PetscInt_FMT, sim->nglobal, n);
+    PetscCheck(n == sim->particles.nglobal, PETSC_COMM_SELF, PETSC_ERR_ARG_SIZ, "SpamSimSetState() takes every particle of the run, %" PetscInt_FMT ", got %" PetscInt_FMT, sim->particles.nglobal, n);
   }
   PetscCallMPI(MPI_Bcast(flags, 3, MPIU_INT, 0, comm));
-  n = sim->nglobal;
+  n = sim->particles.nglobal;
   /* rank 0's arrays, everywhere: ids, then x, v, e */
   PetscCall(PetscMalloc2(n, &pid, n * (2 * dim + 1), &buf));
   if (!rank)
@@ -121,10 +121,10 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
   PetscCall(PetscHMapICreate(&where));
   for (PetscInt p = 0; p < n; p++) PetscCall(PetscHMapISet(where, pid[p], p));
   /* this rank's own particles (not the ghosts, not the carrier records) */
-  PetscCall(DMSwarmGetField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+  PetscCall(DMSwarmGetField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid));
   PetscCall(VecGetArray(sim->X, &u));
-  bs   = sim->nstate;
-  nloc = sim->nown;
+  bs   = sim->particles.nstate;
+  nloc = sim->particles.nown;
   for (PetscInt p = 0; p < nloc; p++) {
     PetscInt k;
     PetscCall(PetscHMapIGet(where, lid[p], &k)); /* -1: not given */
@@ -139,7 +139,7 @@ PetscErrorCode SpamSimSetState(SpamSim sim, PetscInt n, const PetscInt id[], con
     if (flags[2]) u[p * bs + SPAM_E(dim)] = buf[k * (2 * dim + 1) + 2 * dim];
   }
   PetscCall(VecRestoreArray(sim->X, &u));
-  PetscCall(DMSwarmRestoreField(sim->swarm, "id", NULL, NULL, (void **)&lid));
+  PetscCall(DMSwarmRestoreField(sim->particles.swarm, "id", NULL, NULL, (void **)&lid));
   PetscCall(PetscHMapIDestroy(&where));
   PetscCall(PetscFree2(pid, buf));
   PetscCall(MPIU_Allreduce(MPI_IN_PLACE, &missing, 1, MPIU_INT, MPI_SUM, comm));
@@ -215,8 +215,8 @@ PetscErrorCode SpamSimCheckpointWrite(SpamSim sim, const char file[])
 
   PetscFunctionBegin;
   sim->ckpt_nblob = 0;
-  for (PetscInt m = 0; m < sim->nmonitors && !ierr; m++) {
-    SpamMonitor mon = sim->monitors[m];
+  for (PetscInt m = 0; m < sim->mon.nmonitors && !ierr; m++) {
+    SpamMonitor mon = sim->mon.monitors[m];
     if (!mon->ops.save) continue;
     PetscCheck(sim->ckpt_nblob < 16, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than 16 monitors with checkpoint records");
     PetscCall(PetscStrncpy(sim->ckpt_blob_name[sim->ckpt_nblob], mon->name, sizeof(sim->ckpt_blob_name[0])));

@@ -1,7 +1,14 @@
 /* The term registry: each physics term is one file whose create function fills its ops (termimpl.h). The
    simulation instantiates every registered term, in registration order, and keeps those whose setup says
    they act in the run; that order is the order of their per-particle parts. */
-#include <spam/impl/simimpl.h>
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/parallelimpl.h>
+#include <spam/impl/termimpl.h>
+#include <spam/impl/modelimpl.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <spam/impl/lyapunovimpl.h>
+#include <spam/impl/sceneimpl.h>
 #include <spam/impl/utilimpl.h>
 
 PetscFunctionList SpamTermList              = NULL;
@@ -84,41 +91,44 @@ PetscErrorCode SpamTermFinalizePackage(void)
    returns the same slot. */
 PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscInt *offset)
 {
-  PetscBool same;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  PetscBool      same;
 
   PetscFunctionBegin;
-  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
-  for (PetscInt k = 0; k < sim->model.nxaux; k++) {
-    PetscCall(PetscStrcmp(sim->model.xaux_names[k], name, &same));
+  PetscCheck(!particles->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Ghost field %s registered after the work arrays were laid out: register it in the term's setup", name);
+  for (PetscInt k = 0; k < model->nxaux; k++) {
+    PetscCall(PetscStrcmp(model->xaux_names[k], name, &same));
     if (same) {
       *offset = k;
       PetscFunctionReturn(0);
     }
   }
-  PetscCheck(sim->model.nxaux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
-  PetscCall(PetscStrncpy(sim->model.xaux_names[sim->model.nxaux], name, sizeof(sim->model.xaux_names[0])));
-  *offset = sim->model.nxaux++;
+  PetscCheck(model->nxaux < SPAM_MAX_AUX, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d ghost fields", SPAM_MAX_AUX);
+  PetscCall(PetscStrncpy(model->xaux_names[model->nxaux], name, sizeof(model->xaux_names[0])));
+  *offset = model->nxaux++;
   PetscFunctionReturn(0);
 }
 
 /* A state slot of no particle (a thermostat's friction), integrated by the TS with the rest: called from a
-   term's setup; its value at a stage is sim->gslot[index] on every rank, its rate the term's global op. */
+   term's setup; its value at a stage is the stage's gslot[index] on every rank, its rate the term's global op. */
 PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscInt *index)
 {
-  PetscBool same;
+  SpamParticles *particles = SpamSimParticles(sim);
+  PetscBool      same;
 
   PetscFunctionBegin;
-  PetscCheck(!sim->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Global slot %s registered after the state was laid out: register it in the term's setup", name);
-  for (PetscInt k = 0; k < sim->nglobal_slots; k++) {
-    PetscCall(PetscStrcmp(sim->global_names[k], name, &same));
+  PetscCheck(!particles->nalloc, PetscObjectComm((PetscObject)sim), PETSC_ERR_ORDER, "Global slot %s registered after the state was laid out: register it in the term's setup", name);
+  for (PetscInt k = 0; k < particles->nglobal_slots; k++) {
+    PetscCall(PetscStrcmp(particles->global_names[k], name, &same));
     if (same) {
       *index = k;
       PetscFunctionReturn(0);
     }
   }
-  PetscCheck(sim->nglobal_slots < SPAM_MAX_GLOBAL, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d global slots", SPAM_MAX_GLOBAL);
-  PetscCall(PetscStrncpy(sim->global_names[sim->nglobal_slots], name, sizeof(sim->global_names[0])));
-  *index = sim->nglobal_slots++;
+  PetscCheck(particles->nglobal_slots < SPAM_MAX_GLOBAL, PetscObjectComm((PetscObject)sim), PETSC_ERR_SUP, "More than %d global slots", SPAM_MAX_GLOBAL);
+  PetscCall(PetscStrncpy(particles->global_names[particles->nglobal_slots], name, sizeof(particles->global_names[0])));
+  *index = particles->nglobal_slots++;
   PetscFunctionReturn(0);
 }
 
@@ -142,22 +152,26 @@ PetscErrorCode SpamTermJVPInPairs(SpamTerm term, const SpamModel *model, const S
    state array (on the rank that holds the slots' records; false elsewhere). */
 SpamModel *SpamTermModel(SpamSim sim)
 {
-  return &sim->model;
+  SpamModel *model = SpamSimModel(sim);
+  return model;
 }
 
 const SpamStage *SpamTermRHSStage(SpamSim sim)
 {
-  return &sim->stage;
+  SpamStage *stage = SpamSimStage(sim);
+  return stage;
 }
 
 const SpamStage *SpamTermObserverStage(SpamSim sim)
 {
-  return &sim->obs.stage;
+  SpamObservers *observers = SpamSimObservers(sim);
+  return &observers->stage;
 }
 
 PetscBool SpamTermGlobalSlot(SpamSim sim, const PetscReal u[], PetscInt slot, PetscReal *value)
 {
-  if (!sim->ncarrier_local) return PETSC_FALSE;
-  *value = u[sim->nown * sim->nstate + slot];
+  SpamParticles *particles = SpamSimParticles(sim);
+  if (!particles->ncarrier_local) return PETSC_FALSE;
+  *value = u[particles->nown * particles->nstate + slot];
   return PETSC_TRUE;
 }

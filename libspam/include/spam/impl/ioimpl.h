@@ -23,6 +23,8 @@ PETSC_INTERN PetscErrorCode SpamParticleDataCreate(PetscInt, PetscInt, SpamParti
 PETSC_INTERN PetscErrorCode SpamParticleDataDestroy(SpamParticleData **);
 PETSC_INTERN PetscErrorCode SpamParticleFileRead(MPI_Comm, const char[], PetscInt, PetscInt, const SpamRuleTable *, SpamParticleData **, SpamParticleBox *);
 
+PETSC_INTERN const char    *SpamSimRunName(SpamSim);
+PETSC_INTERN PetscBool      SpamOutputIsOpen(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputOpen(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputWrite(SpamSim);
 PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);

@@ -82,6 +82,7 @@ PETSC_INTERN PetscErrorCode SpamLyapunovRHSFunction(TS, PetscReal, Vec, Vec, voi
 PETSC_INTERN PetscErrorCode SpamLyapunovJVPCheck(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovJVPExact(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamLyapunovOrthonormalize(SpamSim, PetscReal[], PetscReal[]);
+PETSC_INTERN SpamLyapunov   SpamSimLyapunov(SpamSim);
 PETSC_INTERN PetscErrorCode SpamLyapunovDestroy(SpamLyapunov *);
 PETSC_INTERN PetscErrorCode SpamLyapunovTraceAvailable(SpamSim, char[], size_t);
 PETSC_INTERN PetscErrorCode SpamLyapunovTrace(SpamSim, const PetscReal[], PetscReal[], PetscReal *);

@@ -9,6 +9,17 @@
 
 PETSC_EXTERN PetscLogEvent SPAM_RHSEval, SPAM_Observe, SPAM_Output;
 
+/* The observers' stage and what they compute at an observed state, apart from the RHS's (model/pipeline.c). */
+typedef struct _n_SpamObservers {
+  PetscInt   cap;
+  PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
+  PetscInt   pcap;
+  PetscReal *prho, *pu, *pkT, *pvir, *pw2; /* section 10's private densities, smoothed velocities, kT; virial shares */
+  SpamStage  stage;                        /* the sweeps' view of rec */
+} SpamObservers;
+
+PETSC_INTERN SpamObservers *SpamSimObservers(SpamSim);
+
 PETSC_INTERN PetscErrorCode SpamSimRHSFunction(TS, PetscReal, Vec, Vec, void *);
 PETSC_INTERN PetscErrorCode SpamPipelineRHS(SpamSim, const PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamPipelineLoadOwned(SpamSim, const PetscReal[]);
@@ -25,6 +36,7 @@ PETSC_INTERN PetscErrorCode SpamPipelineJVP(SpamSim, SpamLinearStage *, PetscRea
 PETSC_INTERN PetscErrorCode SpamPipelineObserveGrid(SpamSim, const PetscReal[], const PetscInt[], PetscReal[], PetscReal[]);
 PETSC_INTERN PetscErrorCode SpamStageInitialize(SpamStage *);
 PETSC_INTERN PetscErrorCode SpamPipelineDestroy(SpamSim);
+PETSC_INTERN void           SpamPipelineCountRHS(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamRebuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamRebuildDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamCheckDisplacement(SpamSim, PetscBool *);

@@ -79,6 +79,38 @@ struct _p_SpamMonitor {
   void          *ctx;
 };
 
+/* What watches a run: the monitors in observation order, their settings, and the verdicts they share with the
+   run (instability, the largest speed). */
+typedef struct _n_SpamMonitoring {
+  SpamMonitor    monitors[16]; /* in observation order */
+  PetscInt       nmonitors, observed_steps, last_observed_step;
+  PetscInt       monitor_every, output_every, output_last_step;
+  char           monitor_columns[256], log_file[PETSC_MAX_PATH_LEN]; /* -spam_monitor_columns, -spam_log */
+  PetscReal      average_after;                                      /* time averages and fluctuations start here, past the initial transient */
+  PetscInt       energy_series_max;                                  /* -spam_energy_series_max: the energy series' bound (monitor/energy.c) */
+  PetscInt       private_every, private_bins;                        /* section 10's private rho and kT: the monitor's interval, profile bins */
+  SpamWallSeries walls;
+  PetscReal      flux_interval;                     /* averaging interval of the wall rates, for their fluctuations */
+  PetscInt       flux_planes, flux_every;           /* the Irving-Kirkwood planes (monitor/fluxes.c) and their sampling */
+  PetscReal      flux_range[2], flux_interfaces[2]; /* -spam_flux_range, -spam_flux_interfaces */
+  PetscBool      flux_range_given, flux_interfaces_given, flux_check;
+  PetscReal      vmax2;         /* largest speed squared at the last observation (0 before any) */
+  PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
+  PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
+  PetscInt       unstable_step, unstable_reason;
+  char           unstable_detail[256]; /* which particle, which quantity */
+  PetscInt       unstable_particle;
+  PetscReal      unstable_e;
+  char           unstable_quantity[32]; /* the post-mortem: which quantity of particle unstable_particle, its value */
+  PetscReal      unstable_value;
+  PetscBool      unstable_ckpt_written; /* the post-mortem checkpoint (FILE.unstable.h5) is written */
+} SpamMonitoring;
+
+PETSC_INTERN SpamMonitoring *SpamSimMonitoring(SpamSim);
+PETSC_INTERN SpamSim         SpamSimTwin(SpamSim);
+PETSC_INTERN PetscErrorCode  SpamMonitoringInitialize(SpamMonitoring *);
+PETSC_INTERN PetscErrorCode  SpamMonitoringSetFromOptions(SpamSim, PetscOptionItems *);
+
 PETSC_INTERN PetscErrorCode SpamSimMonitorAdd(SpamSim, const char[], const SpamMonitorOps *, void *);
 PETSC_INTERN PetscErrorCode SpamMonitorStatsOptions(SpamSim, PetscReal, SpamStatsStartRule, SpamStatsOptions *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);

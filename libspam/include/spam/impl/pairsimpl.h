@@ -70,14 +70,14 @@ PETSC_INTERN PetscErrorCode SpamCellsDestroy(SpamCells *);
    reaches further, those of its range; the ghosts reach rhalo (the widest range + skin). The skin adapts only where
    a fixed step would otherwise stop: grown after a jump past half of it right after a rebuild (up to skin_bound,
    what the subdomains allow), shrunk back towards skin_start once it is wasteful. */
-typedef struct _n_SpamLists {
+struct _n_SpamLists {
   SpamNeighbors nbr, wide;
   PetscReal     skin, rlist, rhalo;
   PetscReal     skin_start, skin_bound, skin_max, skin_jump;
   PetscInt      skin_changes, skin_quiet, skin_nhist;
   PetscInt      skin_hist_step[8];
   PetscReal     skin_hist[8];
-} SpamLists;
+};
 
 /* The pairs within interaction range at the current stage, with their geometry. */
 typedef struct {

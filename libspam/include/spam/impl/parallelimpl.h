@@ -3,8 +3,12 @@
 #ifndef SPAM_PARALLELIMPL_H
 #define SPAM_PARALLELIMPL_H
 
+#include <petscdm.h>
 #include <petscsf.h>
 #include <spam/types.h>
+#include "../../../src/interact/tensor.h"
+
+#define SPAM_MAX_GLOBAL 32 /* global state slots */
 
 /* Ghost particles: copies of particles within the list range of this rank's subdomain, from
    neighbour ranks and as periodic images, with the shift each copy carries. */
@@ -17,6 +21,35 @@ typedef struct {
   PetscInt   nblock, bs_block[4];              /* SpamHaloRefreshBlock's SFs, made on first use for each width */
   PetscSF    sf_block[4];
 } SpamHalo;
+
+/* The particles of a run: the swarm and its box, the decomposition of the box over the ranks (a process grid
+   of subdomains, each a block of cells of the list range), the state's counts, the owned particles' wrap
+   offsets, the ghosts, and the global state slots' records (quantities of no particle, last in rank 0's
+   state). Built by the simulation's set-up and the scene; the parallel/ functions keep it. */
+typedef struct _n_SpamParticles {
+  PetscReal  box_lo[SPAM_MAX_DIM], box_hi[SPAM_MAX_DIM], L[SPAM_MAX_DIM];
+  PetscBool  periodic[SPAM_MAX_DIM];
+  DM         swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
+  PetscInt   nvar, nstate;  /* record length 2 dim + 1; state per particle */
+  PetscInt   nglobal;
+  PetscInt   proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
+  PetscReal  sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
+  PetscInt  *cell_ranges[SPAM_MAX_DIM]; /* first cell of each process along each dimension, and the end */
+  PetscReal  cell_width[SPAM_MAX_DIM];
+  PetscInt   ncell_global[SPAM_MAX_DIM];
+  PetscInt   nown, nalloc; /* work arrays: owned particles first, then ghosts */
+  PetscReal *offset;
+  SpamHalo   halo;
+  PetscInt   nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
+  char       global_names[SPAM_MAX_GLOBAL][32];
+  PetscReal  gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
+} SpamParticles;
+
+/* The simulation's objects, for the files below the run that do not see _p_SpamSim (parallel/views.c). */
+PETSC_INTERN SpamParticles *SpamSimParticles(SpamSim);
+PETSC_INTERN SpamModel     *SpamSimModel(SpamSim);
+PETSC_INTERN SpamStage     *SpamSimStage(SpamSim);
+PETSC_INTERN SpamLists     *SpamSimLists(SpamSim);
 
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 

@@ -5,6 +5,8 @@
 
 #include <petscviewer.h>
 #include <spam/types.h>
+#include <spam/impl/ioimpl.h>
+#include <spam/impl/stageimpl.h>
 
 typedef struct _SpamSceneOps *SpamSceneOps;
 struct _SpamSceneOps {
@@ -13,6 +15,23 @@ struct _SpamSceneOps {
   PetscErrorCode (*view)(SpamSim, PetscViewer);
   PetscErrorCode (*destroy)(SpamSim);
 };
+
+/* The builder of a run's initial state: its type and ops, its own data, and what every scene reads. */
+typedef struct _n_SpamScene {
+  char                 type[SPAM_NAME_LEN];
+  struct _SpamSceneOps ops;
+  void                *data;
+  SpamParticleData    *given; /* SpamSimSetParticles(): for the particles scene */
+  PetscInt             seed;
+  PetscReal            e0, kinetic0, perturb;
+} SpamScene;
+
+PETSC_INTERN SpamScene     *SpamSimScene(SpamSim);
+PETSC_INTERN PetscBool      SpamSimIsSetUp(SpamSim);
+PETSC_INTERN PetscErrorCode SpamSceneInitialize(SpamScene *);
+PETSC_INTERN PetscErrorCode SpamSceneSetFromOptions(SpamSim, PetscOptionItems *);
+PETSC_INTERN PetscErrorCode SpamSceneSetFromOptionsBuilder(SpamSim, PetscOptionItems *, PetscBool *);
+PETSC_INTERN PetscErrorCode SpamSceneDestroy(SpamSim);
 
 PETSC_INTERN PetscErrorCode    SpamSceneCreate_Particles(SpamSim);
 PETSC_INTERN PetscErrorCode    SpamSceneRegisterAll(void);

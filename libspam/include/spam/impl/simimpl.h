@@ -24,12 +24,6 @@
 #include <spam/impl/sceneimpl.h>
 #include "../../../src/interact/tensor.h"
 
-
-/* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
-   rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
-#define SPAM_TYPE_CARRIER SPAM_MAX_TYPES /* past every particle type (termimpl.h) */
-#define SPAM_MAX_GLOBAL   32
-
 struct _SpamSimOps {
   PetscErrorCode (*dummy)(SpamSim);
 };
@@ -38,83 +32,31 @@ struct _p_SpamSim {
   PETSCHEADER(struct _SpamSimOps);
   PetscBool setupcalled, is_twin;
 
-  /* geometry */
-  PetscReal box_lo[SPAM_MAX_DIM], box_hi[SPAM_MAX_DIM], L[SPAM_MAX_DIM];
-  PetscBool periodic[SPAM_MAX_DIM];
+  SpamParticles particles; /* the swarm, its box and decomposition, the halo (parallel/) */
 
   /* physics, read-only after set-up; one evaluation's working state */
   SpamModel model;
   SpamStage stage;
-  PetscInt  private_every, private_bins;             /* section 10's private rho and kT: the monitor's interval, profile bins */
-  PetscInt  nglobal_slots, ncarrier, ncarrier_local; /* global state slots; their records (all ranks, this rank) */
-  char      global_names[SPAM_MAX_GLOBAL][32];
-  PetscReal gslot[SPAM_MAX_GLOBAL], gdot[SPAM_MAX_GLOBAL]; /* their values at the stage (every rank) and rates */
-
-  /* scene */
-  char                 scene_type[SPAM_NAME_LEN];
-  PetscFunctionList    scene_list;
-  struct _SpamSceneOps scene_ops;
-  void                *scene_data;
-  SpamParticleData    *given; /* SpamSimSetParticles(): for the particles scene */
-  PetscInt             seed;
-  PetscReal            e0, kinetic0, perturb;
+  SpamScene scene; /* the builder of the initial state (scene/) */
 
   /* particles */
-  DM         swarm, decomp; /* DMSwarm (BASIC) and a DMDA used only for its ownership ranges */
-  PetscInt   nvar, nstate;  /* record length 2 dim + 1; state per particle */
-  SpamLayout layout;        /* the same, for the TS types */
-  PetscInt   nglobal;
-  Vec        X; /* borrowed from the swarm field "u" between rebuilds */
+  SpamLayout layout; /* the state's layout, for the TS types */
+  Vec        X;      /* borrowed from the swarm field "u" between rebuilds */
   TS         ts;
-  PetscInt   proc_grid[SPAM_MAX_DIM], proc_coord[SPAM_MAX_DIM];
-  PetscReal  sub_lo[SPAM_MAX_DIM], sub_hi[SPAM_MAX_DIM];
-  PetscInt  *cell_ranges[SPAM_MAX_DIM]; /* first cell of each process along each dimension, and the end */
-  PetscReal  cell_width[SPAM_MAX_DIM];
-  PetscInt   ncell_global[SPAM_MAX_DIM];
 
-  /* work: owned particles first, then ghosts */
-  PetscInt   nown, nalloc;
-  PetscReal *offset;
-  PetscReal *density; /* owned densities handed out by SpamSimGetDensity */
-  PetscInt   density_cap;
-  SpamHalo   halo;
-  SpamLists  lists; /* the Verlet lists and their skin (pairs/, the skin adapted by model/rebuild.c) */
-  struct {
-    PetscInt   cap;
-    PetscReal *rec, *rho, *T; /* observers' records (owned and ghosts), owned densities and kT */
-    PetscInt   pcap;
-    PetscReal *prho, *pu, *pkT, *pvir, *pw2; /* section 10's private densities, smoothed velocities, kT; virial shares */
-    SpamStage  stage;                        /* the sweeps' view of rec */
-  } obs;
-  PetscBool  needs_rebuild, list_overrun;
-  PetscReal *uprev; /* state before the current step, to redo it after a stale-list rebuild */
-  PetscInt   uprev_cap;
-  PetscInt64 redos;
+  PetscReal    *density; /* owned densities handed out by SpamSimGetDensity */
+  PetscInt      density_cap;
+  SpamLists     lists; /* the Verlet lists and their skin (pairs/, the skin adapted by model/rebuild.c) */
+  SpamObservers obs;   /* the observers' stage and fields (model/pipeline.c) */
+  PetscBool     needs_rebuild, list_overrun;
+  PetscReal    *uprev; /* state before the current step, to redo it after a stale-list rebuild */
+  PetscInt      uprev_cap;
+  PetscInt64    redos;
 
   /* observation */
-  PetscInt       monitor_every, output_every;
-  char           monitor_columns[256], log_file[PETSC_MAX_PATH_LEN]; /* -spam_monitor_columns, -spam_log */
-  PetscReal      average_after;                                      /* time averages and fluctuations start here, past the initial transient */
-  PetscInt       energy_series_max;                                  /* -spam_energy_series_max: the energy series' bound (monitor/energy.c) */
+  SpamMonitoring mon; /* the monitors, their settings and verdicts (monitor/) */
   char           run_name[SPAM_NAME_LEN];
   char           summary_file[PETSC_MAX_PATH_LEN], output_file[PETSC_MAX_PATH_LEN], output_xyz_file[PETSC_MAX_PATH_LEN];
-  SpamWallSeries walls;
-  SpamMonitor    monitors[16]; /* in observation order */
-  PetscInt       nmonitors, observed_steps, last_observed_step;
-  PetscReal      flux_interval;                     /* averaging interval of the wall rates, for their fluctuations */
-  PetscInt       flux_planes, flux_every;           /* the Irving-Kirkwood planes (monitor/fluxes.c) and their sampling */
-  PetscReal      flux_range[2], flux_interfaces[2]; /* -spam_flux_range, -spam_flux_interfaces */
-  PetscBool      flux_range_given, flux_interfaces_given, flux_check;
-  char           unstable_detail[256]; /* which particle, which quantity */
-  PetscInt       unstable_particle;
-  PetscReal      unstable_e;
-  PetscReal      vmax2;         /* largest speed squared at the last observation (0 before any) */
-  PetscReal      blowup_energy; /* a relative energy change beyond this stops the run as unstable */
-  PetscBool      unstable;      /* the run stopped: energy growth, NaN, or a particle out of the box */
-  PetscInt       unstable_step, unstable_reason;
-  char           unstable_quantity[32]; /* the post-mortem: which quantity of particle unstable_particle, its value */
-  PetscReal      unstable_value;
-  PetscBool      unstable_ckpt_written;  /* the post-mortem checkpoint (FILE.unstable.h5) is written */
   PetscInt       stop_signal, stop_step; /* a signal stopped the last advance after step stop_step (sim/signals.c) */
   PetscBool      stop_reported;          /* a summary said "stopped" */
   SpamFigure    *figures;
@@ -122,7 +64,6 @@ struct _p_SpamSim {
   char          *headline[16]; /* -spam_headline: the figures a scene leads with */
   PetscInt       nheadline;
   void          *output; /* the writers of -spam_output and -spam_output_xyz (io/output.h) */
-  PetscInt       output_last_step;
   PetscBool      failed; /* a step failed: output is discarded */
 
   /* a second run in lockstep (chaos offset or the MD isomorph) */

@@ -27,6 +27,9 @@
 #define SPAM_NTYPES     3 /* the built-in SpamParticleType: fluid, atom, wall */
 #define SPAM_MAX_TYPES  8 /* with the user-named ones (-spam_types) */
 #define SPAM_TYPE_NAMES 32
+/* The records that carry the global state slots (quantities of no particle: a thermostat's friction): last in
+   rank 0's state, migrated to rank 0, in no pair, ghost or observation; nstate slots each. */
+#define SPAM_TYPE_CARRIER SPAM_MAX_TYPES /* past every particle type */
 
 typedef enum {
   SPAM_PASS_DENSITY = 0,
