@@ -125,6 +125,8 @@ OWNER_OVERRIDES = [
     ("model.transport_params", "terms"),  # each term points the model at its own parameters
     ("model.artvisc_params", "terms"),
     ("model.gravity_params", "terms"),
+    ("particles.nglobal_slots", "terms"),  # the terms register the global state slots (terms/term.c)
+    ("particles.global_names", "terms"),
     ("model.nxaux", "terms"),  # the terms register their ghost fields (terms/term.c)
     ("model.xaux_names", "terms"),
     ("model.*", "model"),

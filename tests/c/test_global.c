@@ -29,12 +29,13 @@ static PetscErrorCode ClockSetUp(SpamTerm term, SpamSim sim, PetscBool *active)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode ClockGlobal(SpamTerm term, SpamSim sim, PetscReal gdot[])
+static PetscErrorCode ClockGlobal(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal gdot[])
 {
   Clock *c = (Clock *)term->data;
 
   PetscFunctionBeginUser;
-  (void)sim;
+  (void)model;
+  (void)st;
   for (PetscInt k = 0; k < NSLOT; k++) gdot[c->index[k]] = (PetscReal)(k + 1);
   PetscFunctionReturn(0);
 }

@@ -123,16 +123,16 @@ static PetscErrorCode WideParticle(SpamTerm term, const SpamModel *model, const 
 }
 
 /* this rank's share of U at the observed state (the observers' records, loaded by the sequencer) */
-static PetscErrorCode WideEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
+static PetscErrorCode WideEnergy(SpamTerm term, const SpamModel *model, const SpamStage *ost, const PetscReal u[], PetscReal *energy)
 {
   const WideTest *wt  = (const WideTest *)term->data;
-  const PetscInt  dim = sim->model.dim, n = sim->obs.stage.nown;
-  PetscReal      *dl, U                   = 0.0;
+  const PetscInt  dim = model->dim, n = ost->nown;
+  PetscReal      *dl, U               = 0.0;
 
   PetscFunctionBegin;
   (void)u;
-  PetscCall(PetscMalloc1(dim * (n + sim->obs.stage.nghost) + 1, &dl));
-  Delta(&sim->model, &sim->obs.stage, sim->obs.rec, dl, dim, 0);
+  PetscCall(PetscMalloc1(dim * (n + ost->nghost) + 1, &dl));
+  Delta(model, ost, ost->rec, dl, dim, 0);
   for (PetscInt i = 0; i < n; i++)
     for (PetscInt d = 0; d < dim; d++) U += 0.5 * wt->c * dl[i * dim + d] * dl[i * dim + d];
   PetscCall(PetscFree(dl));

@@ -7,6 +7,7 @@
 #include <spam/impl/parallelimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/modelimpl.h>
+#include "../pairs/kinds.h"
 #include <spam/impl/ioimpl.h>
 #include <spam/impl/monitorimpl.h>
 #include <spam/impl/lyapunovimpl.h>
@@ -39,7 +40,7 @@ PetscErrorCode SpamLyapunovJVPCheck(SpamSim sim)
     for (PetscInt a = 0; a < model->rules.ntypes; a++)
       for (PetscInt b = a; b < model->rules.ntypes; b++) {
         SpamPotential pot = SpamModelPairPotential(model, a, b);
-        if (!model->type_present[a] || !model->type_present[b] || model->rules.kind[SPAM_PASS_RATES][a][b] != SPAM_PAIR_MD) continue;
+        if (!model->type_present[a] || !model->type_present[b] || !SpamPairKindHasPotential(model->rules.kind[SPAM_PASS_RATES][a][b])) continue;
         if (!pot || !pot->second) {
           PetscCall(SpamRegistryNamesFiltered(SpamPotentialList, SpamPotentialTypeHasSecond, "and", names, sizeof(names)));
           SETERRQ(comm, PETSC_ERR_SUP, "-spam_lyapunov_jvp exact: the potential %s of the pair %s:%s provides no second derivative (the pair potentials with one: %s): %s", pot ? pot->type : "(none)", model->rules.name[a], model->rules.name[b], names, fd);

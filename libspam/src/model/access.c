@@ -384,13 +384,13 @@ PetscErrorCode SpamSimGetDensity(SpamSim sim, const PetscReal **rho)
   PetscCall(VecGetArrayRead(sim->X, &u));
   PetscCall(SpamPipelineObserveDensity(sim, u));
   PetscCall(VecRestoreArrayRead(sim->X, &u));
-  if (sim->density_cap < sim->particles.nown) {
-    PetscCall(PetscFree(sim->density));
-    sim->density_cap = sim->particles.nown;
-    PetscCall(PetscMalloc1(sim->density_cap, &sim->density));
+  if (sim->obs.density_cap < sim->particles.nown) {
+    PetscCall(PetscFree(sim->obs.density));
+    sim->obs.density_cap = sim->particles.nown;
+    PetscCall(PetscMalloc1(sim->obs.density_cap, &sim->obs.density));
   }
-  for (PetscInt p = 0; p < sim->particles.nown; p++) sim->density[p] = sim->obs.rho[p];
-  *rho = sim->particles.nown ? sim->density : &dummy;
+  for (PetscInt p = 0; p < sim->particles.nown; p++) sim->obs.density[p] = sim->obs.rho[p];
+  *rho = sim->particles.nown ? sim->obs.density : &dummy;
   PetscFunctionReturn(0);
 }
 

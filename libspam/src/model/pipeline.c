@@ -52,6 +52,7 @@ static void StageViews(SpamSim sim, SpamStage *st)
   st->nstate   = sim->particles.nstate;
   st->nbr      = &sim->lists.nbr;
   st->nbr_wide = sim->model.rwide > sim->model.rcut ? &sim->lists.wide : NULL;
+  st->ncarrier = sim->particles.ncarrier_local;
   st->gslot    = sim->particles.gslot;
   st->sum      = StageSum;
   st->sumctx   = sim;
@@ -119,7 +120,7 @@ PetscErrorCode SpamPipelineRHS(SpamSim sim, const PetscReal u[], PetscReal f[])
   if (sim->particles.nglobal_slots) { /* the terms' global slots, in the records after rank 0's particles */
     for (PetscInt k = 0; k < sim->particles.nglobal_slots; k++) sim->particles.gdot[k] = 0.0;
     for (PetscInt t = 0; t < sim->model.nterms; t++)
-      if (sim->model.terms[t]->ops.global) PetscCall((*sim->model.terms[t]->ops.global)(sim->model.terms[t], sim, sim->particles.gdot));
+      if (sim->model.terms[t]->ops.global) PetscCall((*sim->model.terms[t]->ops.global)(sim->model.terms[t], &sim->model, &sim->stage, sim->particles.gdot));
     for (PetscInt k = 0; k < sim->particles.ncarrier_local * sim->particles.nstate; k++) f[sim->particles.nown * sim->particles.nstate + k] = k < sim->particles.nglobal_slots ? sim->particles.gdot[k] : 0.0;
   }
   PetscFunctionReturn(0);
@@ -269,7 +270,7 @@ PetscErrorCode SpamPipelineObservePotential(SpamSim sim, const PetscReal u[], Pe
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.energy) {
       PetscReal e;
-      PetscCall((*sim->model.terms[t]->ops.energy)(sim->model.terms[t], sim, u, &e));
+      PetscCall((*sim->model.terms[t]->ops.energy)(sim->model.terms[t], &sim->model, &sim->obs.stage, u, &e));
       loc[1] += e;
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -289,7 +290,7 @@ PetscErrorCode SpamPipelineObserveVirial(SpamSim sim, const PetscReal u[], Petsc
   for (PetscInt t = 0; t < sim->model.nterms; t++)
     if (sim->model.terms[t]->ops.virial) {
       PetscReal w;
-      PetscCall((*sim->model.terms[t]->ops.virial)(sim->model.terms[t], sim, u, &w));
+      PetscCall((*sim->model.terms[t]->ops.virial)(sim->model.terms[t], &sim->model, &sim->obs.stage, u, &w));
       loc += w;
     }
   PetscCall(MPIU_Allreduce(&loc, virial, 1, MPIU_REAL, MPIU_SUM, PetscObjectComm((PetscObject)sim)));
@@ -407,8 +408,8 @@ PetscErrorCode SpamPipelineDestroy(SpamSim sim)
   PetscCall(PetscFree3(sim->obs.rec, sim->obs.rho, sim->obs.T));
   PetscCall(PetscFree5(sim->obs.prho, sim->obs.pu, sim->obs.pkT, sim->obs.pvir, sim->obs.pw2));
   sim->obs.cap = sim->obs.pcap = 0;
-  PetscCall(PetscFree(sim->density));
-  sim->density_cap = 0;
+  PetscCall(PetscFree(sim->obs.density));
+  sim->obs.density_cap = 0;
   PetscFunctionReturn(0);
 }
 

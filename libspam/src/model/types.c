@@ -13,6 +13,7 @@
    spam_potential_A:B_). With the default list and no pair potentials every pair uses -spam_potential, as before. */
 #include <petsc/private/petscimpl.h>
 #include <spam/impl/modelimpl.h>
+#include "../pairs/kinds.h"
 #include <spam/impl/termimpl.h>
 #include <spam/impl/parallelimpl.h>
 #include <spam/impl/utilimpl.h>
@@ -199,8 +200,19 @@ PetscReal SpamTypesMDRange(SpamSim sim)
 
   for (PetscInt a = 0; a < model->rules.ntypes; a++)
     for (PetscInt b = 0; b < model->rules.ntypes; b++)
-      if (model->type_present[a] && model->type_present[b] && model->rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_MD) range = PetscMax(range, model->pair_potential[a][b]->range);
+      if (model->type_present[a] && model->type_present[b] && SpamPairKindHasPotential(model->rules.kind[SPAM_PASS_RATES][a][b])) range = PetscMax(range, model->pair_potential[a][b]->range);
   return range;
+}
+
+/* Does some pair of the types present interact by the continuum equations? */
+PetscBool SpamTypesContinuumPresent(SpamSim sim)
+{
+  SpamModel *model = SpamSimModel(sim);
+
+  for (PetscInt a = 0; a < model->rules.ntypes; a++)
+    for (PetscInt b = 0; b < model->rules.ntypes; b++)
+      if (model->type_present[a] && model->type_present[b] && SpamPairKindIsContinuum(model->rules.kind[SPAM_PASS_RATES][a][b])) return PETSC_TRUE;
+  return PETSC_FALSE;
 }
 
 PetscErrorCode SpamTypesView(SpamSim sim, PetscViewer viewer)

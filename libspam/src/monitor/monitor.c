@@ -79,6 +79,17 @@ PetscErrorCode SpamSimMonitorsDestroy(SpamSim sim)
     PetscCall(PetscFree(sim->mon.monitors[k]));
   }
   sim->mon.nmonitors = 0;
+  PetscCall(SpamWallsDestroy(&sim->mon.walls)); /* the wall series; its settings (groups, profile bins) stay */
+  sim->mon.walls.profile_samples = 0;
+  PetscFunctionReturn(0);
+}
+
+/* The first observation of a run's monitors, even at a step observed before (a new state). Collective. */
+PetscErrorCode SpamSimMonitorsObserveFirst(SpamSim sim, PetscInt step, PetscReal t)
+{
+  PetscFunctionBegin;
+  sim->mon.observed_steps = 0;
+  PetscCall(SpamSimMonitorsObserve(sim, step, t));
   PetscFunctionReturn(0);
 }
 

@@ -20,6 +20,16 @@ static PetscErrorCode OutputObserve(SpamMonitor mon, SpamSim sim, SpamObservatio
   PetscFunctionReturn(0);
 }
 
+/* A frame written outside the monitor (a restart's first state) at step. */
+PetscErrorCode SpamMonitorOutputWritten(SpamSim sim, PetscInt step)
+{
+  SpamMonitoring *monitoring = SpamSimMonitoring(sim);
+
+  PetscFunctionBegin;
+  monitoring->output_last_step = step;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamMonitorAddOutput(SpamSim sim)
 {
   SpamMonitorOps ops = {OutputObserve, NULL, NULL, NULL, NULL, NULL};

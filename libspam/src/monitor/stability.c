@@ -42,6 +42,18 @@ static void SlotName(SpamSim sim, PetscInt k, char name[], size_t len)
   else (void)PetscSNPrintf(name, len, "state[%" PetscInt_FMT "]", k);
 }
 
+/* The run stops as unstable at step for a reason found outside the monitors' observation (4: a particle jumps past
+   the largest skin the subdomains allow), at the state u; the particle and quantity are located. Collective. */
+PetscErrorCode SpamStabilityStop(SpamSim sim, PetscInt step, PetscInt reason, const PetscReal u[])
+{
+  PetscFunctionBegin;
+  sim->mon.unstable        = PETSC_TRUE;
+  sim->mon.unstable_step   = step;
+  sim->mon.unstable_reason = reason;
+  PetscCall(SpamStabilityLocate(sim, u, reason, 0.0));
+  PetscFunctionReturn(0);
+}
+
 /* The post-mortem of a verdict: the particle (its id) and the quantity that gave it away, with its value.
    A NaN or a particle out of the box: the lowest id with a non-finite slot or a coordinate beyond a wall; energy
    growth and a jump past the skin: the fastest particle (where the energy went), with its speed; the EOS: the

@@ -79,7 +79,7 @@ static PetscErrorCode TimeStepObserve(SpamMonitor mon, SpamSim sim, SpamObservat
     PetscReal   dts[SPAM_MAX_STEP_ESTIMATES];
     PetscInt    n = 0;
     if (!model->terms[t]->ops.timestep) continue;
-    PetscCall((*model->terms[t]->ops.timestep)(model->terms[t], sim, &s, &n, names, dts));
+    PetscCall((*model->terms[t]->ops.timestep)(model->terms[t], model, &s, &n, names, dts));
     for (PetscInt k = 0; k < n; k++) PetscCall(Fold(est, names[k], dts[k]));
   }
   PetscCall(SpamSimGetTS(sim, &ts));

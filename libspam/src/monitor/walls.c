@@ -41,6 +41,25 @@ static PetscErrorCode WallsPush(SpamWallSeries *w, PetscInt dim, PetscReal t, co
   PetscFunctionReturn(0);
 }
 
+/* A scene's walls, for the walls monitor: the wall groups, and the profiles across the channel (bins, 0: none;
+   the direction across; every how many steps). */
+PetscErrorCode SpamWallsSetGroups(SpamSim sim, PetscInt ngroups)
+{
+  PetscFunctionBegin;
+  sim->mon.walls.ngroups = ngroups;
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamWallsSetProfiles(SpamSim sim, PetscInt bins, PetscInt dir, PetscInt every)
+{
+  PetscFunctionBegin;
+  PetscCheck(bins >= 0 && every >= 1, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
+  sim->mon.walls.profile_bins  = bins;
+  sim->mon.walls.profile_dir   = dir;
+  sim->mon.walls.profile_every = every;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
 {
   PetscFunctionBegin;

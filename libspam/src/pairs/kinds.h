@@ -14,18 +14,62 @@
 #include "../interact/artvisc.h"
 
 typedef struct {
-  const char *name; /* as the rule options spell it (-spam_rule_rates fluid:atom=md) */
-  PetscInt    pass; /* the pass whose pairs it sums (-1: none, allowed in every pass) */
+  const char *name;      /* as the rule options spell it (-spam_rule_rates fluid:atom=md) */
+  PetscInt    pass;      /* the pass whose pairs it sums (-1: none, allowed in every pass) */
+  PetscBool   potential; /* its pairs interact through a pair potential phi: their energy phi, their virial r phi' */
+  PetscBool   continuum; /* its rates are the continuum equations' (velocity- and e-dependent with transport) */
 } SpamPairKindInfo;
 
 static const SpamPairKindInfo SpamPairKindTable[SPAM_NPAIRKIND] = {
-  [SPAM_PAIR_NONE] = {"none", -1}, [SPAM_PAIR_DENSITY] = {"density", SPAM_PASS_DENSITY}, [SPAM_PAIR_GRADIENT] = {"gradient", SPAM_PASS_GRADIENTS}, [SPAM_PAIR_CONTINUUM] = {"continuum", SPAM_PASS_RATES}, [SPAM_PAIR_MD] = {"md", SPAM_PASS_RATES},
+  [SPAM_PAIR_NONE]      = {"none", -1, PETSC_FALSE, PETSC_FALSE},
+  [SPAM_PAIR_DENSITY]   = {"density", SPAM_PASS_DENSITY, PETSC_FALSE, PETSC_FALSE},
+  [SPAM_PAIR_GRADIENT]  = {"gradient", SPAM_PASS_GRADIENTS, PETSC_FALSE, PETSC_FALSE},
+  [SPAM_PAIR_CONTINUUM] = {"continuum", SPAM_PASS_RATES, PETSC_FALSE, PETSC_TRUE},
+  [SPAM_PAIR_MD]        = {"md", SPAM_PASS_RATES, PETSC_TRUE, PETSC_FALSE},
 };
+
+/* The loop of a pass, selected by the pass's uniform kind (SpamRuleTable.uniform; -1 where the pairs' kinds
+   differ): LOOP(kind) is the loop compiled for that one kind, so a uniform pass looks no pair up; LOOP(-1) looks
+   every pair's kind up. The density and gradient passes have one kind beside none (their loops run for none too:
+   the density pass builds the pair table); the rates pass has no loop where every pair is none. */
+#define SPAM_PAIR_LOOP_DENSITY(uniform, LOOP) \
+  do { \
+    if ((uniform) == SPAM_PAIR_DENSITY) LOOP(SPAM_PAIR_DENSITY); \
+    else LOOP(-1); \
+  } while (0)
+#define SPAM_PAIR_LOOP_GRADIENTS(uniform, LOOP) \
+  do { \
+    if ((uniform) == SPAM_PAIR_GRADIENT) LOOP(SPAM_PAIR_GRADIENT); \
+    else LOOP(-1); \
+  } while (0)
+#define SPAM_PAIR_LOOP_RATES(uniform, LOOP) \
+  do { \
+    if ((uniform) == SPAM_PAIR_CONTINUUM) LOOP(SPAM_PAIR_CONTINUUM); \
+    else if ((uniform) == SPAM_PAIR_MD) LOOP(SPAM_PAIR_MD); \
+    else if ((uniform) != SPAM_PAIR_NONE) LOOP(-1); \
+  } while (0)
+
+/* Do the pairs of a kind interact through a pair potential? Of the continuum equations? */
+static inline PetscBool SpamPairKindHasPotential(PetscInt kind)
+{
+  return SpamPairKindTable[kind].potential;
+}
+
+static inline PetscBool SpamPairKindIsContinuum(PetscInt kind)
+{
+  return SpamPairKindTable[kind].continuum;
+}
 
 /* The kind of the pair (i, j) in a pass: fixed >= 0 where the pass is uniform (no lookup), else the table's. */
 static inline PetscInt SpamPairKindOf(const SpamModel *model, SpamPass pass, PetscInt fixed, const PetscInt type[], PetscInt i, PetscInt j)
 {
   return fixed >= 0 ? fixed : (PetscInt)model->rules.kind[pass][type[i]][type[j]];
+}
+
+/* Does a pair of this kind take part in its pass (a kind other than none)? */
+static inline PetscBool SpamPairKindActs(PetscInt kind)
+{
+  return (PetscBool)(kind != SPAM_PAIR_NONE);
 }
 
 /* Does the pair take part in the pass (a kind other than none)? */

@@ -144,7 +144,7 @@ static inline void RatesPairsJVP(const SpamModel *model, const SpamStage *st, co
   for (PetscInt q = 0; q < pt->npairs; q++) {
     PetscInt  i = pt->i[q], j = pt->j[q], kind = SpamPairKindOf(model, SPAM_PASS_RATES, -1, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], r2 = 0.0, r, mi, mj;
-    if (kind == SPAM_PAIR_NONE) continue;
+    if (!SpamPairKindActs(kind)) continue;
     for (PetscInt d = 0; d < dim; d++) {
       dx[d] = x[i * nv + d] - x[j * nv + d];
       r2 += dx[d] * dx[d];

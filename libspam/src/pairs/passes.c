@@ -42,7 +42,7 @@ static inline PetscInt FillList(const SpamModel *model, SpamStage *st, const Pet
       pt->i[k]   = i;
       pt->j[k]   = j;
       pt->dwr[k] = dw / r;
-      if (density && SpamPairKindOf(model, SPAM_PASS_DENSITY, fixed, st->ptype, i, j) == SPAM_PAIR_DENSITY) {
+      if (density && SpamPairKindActive(model, SPAM_PASS_DENSITY, fixed, st->ptype, i, j)) {
         if (typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
           rhoi += SpamIactDensity(tm[st->ptype[j]], w);
           if (sym) aux[j * SPAM_NAUX + SPAM_AUX_RHO] += SpamIactDensity(tm[st->ptype[i]], w);
@@ -78,15 +78,14 @@ PetscErrorCode SpamPairTableFill(const SpamModel *model, SpamStage *st, PetscBoo
     const PetscInt *start = pass ? nb->one_start : nb->sym_start, *nbr = pass ? nb->one_nbr : nb->sym_nbr;
     PetscBool       sym = pass ? PETSC_FALSE : PETSC_TRUE;
     /* the default rule sums every pair: that loop is instantiated without the lookup */
-    if (model->rules.uniform[SPAM_PASS_DENSITY] == SPAM_PAIR_DENSITY) {
-      if (dim == 2) k = FillList(model, st, 2, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
-      else if (dim == 3) k = FillList(model, st, 3, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
-      else k = FillList(model, st, 1, start, nbr, sym, density, SPAM_PAIR_DENSITY, k);
-    } else {
-      if (dim == 2) k = FillList(model, st, 2, start, nbr, sym, density, -1, k);
-      else if (dim == 3) k = FillList(model, st, 3, start, nbr, sym, density, -1, k);
-      else k = FillList(model, st, 1, start, nbr, sym, density, -1, k);
-    }
+#define FILL(kind) \
+  do { \
+    if (dim == 2) k = FillList(model, st, 2, start, nbr, sym, density, kind, k); \
+    else if (dim == 3) k = FillList(model, st, 3, start, nbr, sym, density, kind, k); \
+    else k = FillList(model, st, 1, start, nbr, sym, density, kind, k); \
+  } while (0)
+    SPAM_PAIR_LOOP_DENSITY(model->rules.uniform[SPAM_PASS_DENSITY], FILL);
+#undef FILL
     if (!pass) pt->nsym = k;
   }
   pt->npairs = k;
@@ -139,7 +138,7 @@ static inline void GradientPairs(const SpamModel *model, SpamStage *st, PetscInt
   for (PetscInt k = 0; k < pt->npairs; k++) {
     PetscInt  i = pt->i[k], j = pt->j[k];
     PetscReal g[SPAM_MAX_DIM * SPAM_MAX_DIM + SPAM_MAX_DIM], rhoij, dx[SPAM_MAX_DIM];
-    if (SpamPairKindOf(model, SPAM_PASS_GRADIENTS, fixed, st->ptype, i, j) != SPAM_PAIR_GRADIENT) continue;
+    if (!SpamPairKindActive(model, SPAM_PASS_GRADIENTS, fixed, st->ptype, i, j)) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
     rhoij = SpamIactPairDensity(model->transport_params->rho_mean, aux[i * SPAM_NAUX + SPAM_AUX_RHO], aux[j * SPAM_NAUX + SPAM_AUX_RHO]);
     /* i's sum takes m_j, j's m_i */
@@ -161,8 +160,9 @@ PetscErrorCode SpamPassGradients(const SpamModel *model, SpamStage *st)
   PetscFunctionBegin;
   PetscCall(PetscLogEventBegin(SPAM_PassGradients, 0, 0, 0, 0));
   PetscCall(PetscArrayzero(grad, n * ng));
-  if (model->rules.uniform[SPAM_PASS_GRADIENTS] == SPAM_PAIR_GRADIENT) GradientPairs(model, st, SPAM_PAIR_GRADIENT);
-  else GradientPairs(model, st, -1);
+#define GRADIENTS(kind) GradientPairs(model, st, kind)
+  SPAM_PAIR_LOOP_GRADIENTS(model->rules.uniform[SPAM_PASS_GRADIENTS], GRADIENTS);
+#undef GRADIENTS
   for (PetscInt i = 0; i < n; i++) {
     const PetscReal *a = &aux[i * SPAM_NAUX];
     SpamIactStress(dim, model->transport_params->eta, model->transport_params->eta_v, model->transport_params->kappa, a[SPAM_AUX_RHO], a[SPAM_AUX_P], &grad[i * ng], &st->flux[i * nf], &st->flux[i * nf + model->nsig]);
@@ -187,7 +187,7 @@ static inline void RatesPairs(const SpamModel *model, SpamStage *st, const Petsc
     PetscInt  i = pt->i[k], j = pt->j[k], kind      = SpamPairKindOf(model, SPAM_PASS_RATES, fixed, type, i, j);
     PetscReal dx[SPAM_MAX_DIM], f[SPAM_MAX_DIM], de = 0.0, heat = 0.0;
 
-    if (kind == SPAM_PAIR_NONE) continue;
+    if (!SpamPairKindActs(kind)) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
     SpamPairKindRates(model, st, dim, kind, k, i, j, dx, typed ? tm[type[j]] : m, typed ? invtm[type[i]] : invm, f, &de, &heat);
     for (PetscInt d = 0; d < dim; d++) F[i * bs + SPAM_V(dim) + d] += f[d];
@@ -221,19 +221,14 @@ PetscErrorCode SpamPassRates(const SpamModel *model, SpamStage *st, PetscReal F[
     }
     fi[SPAM_E(dim)] = 0.0;
   }
-  if (uni == SPAM_PAIR_CONTINUUM) {
-    if (dim == 2) RatesPairs(model, st, 2, SPAM_PAIR_CONTINUUM, F);
-    else if (dim == 3) RatesPairs(model, st, 3, SPAM_PAIR_CONTINUUM, F);
-    else RatesPairs(model, st, 1, SPAM_PAIR_CONTINUUM, F);
-  } else if (uni == SPAM_PAIR_MD) {
-    if (dim == 2) RatesPairs(model, st, 2, SPAM_PAIR_MD, F);
-    else if (dim == 3) RatesPairs(model, st, 3, SPAM_PAIR_MD, F);
-    else RatesPairs(model, st, 1, SPAM_PAIR_MD, F);
-  } else if (uni != SPAM_PAIR_NONE) {
-    if (dim == 2) RatesPairs(model, st, 2, -1, F);
-    else if (dim == 3) RatesPairs(model, st, 3, -1, F);
-    else RatesPairs(model, st, 1, -1, F);
-  }
+#define RATES(kind) \
+  do { \
+    if (dim == 2) RatesPairs(model, st, 2, kind, F); \
+    else if (dim == 3) RatesPairs(model, st, 3, kind, F); \
+    else RatesPairs(model, st, 1, kind, F); \
+  } while (0)
+  SPAM_PAIR_LOOP_RATES(uni, RATES);
+#undef RATES
   PetscCall(PetscLogEventEnd(SPAM_PassRates, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
@@ -262,7 +257,7 @@ PetscErrorCode SpamPairsSweepDensity(const SpamModel *model, const SpamStage *st
           PetscReal dd = x[i * nvar + d] - x[j * nvar + d];
           r2 += dd * dd;
         }
-        if (SpamPairKindOf(model, SPAM_PASS_DENSITY, fixed, st->ptype, i, j) != SPAM_PAIR_DENSITY) continue;
+        if (!SpamPairKindActive(model, SPAM_PASS_DENSITY, fixed, st->ptype, i, j)) continue;
         SpamKernelEvaluateClamped(model->kernel, PetscSqrtReal(r2), &w, &dw);
         if (model->mass_typed) { /* rho_i += m_j w_ij, rho_j += m_i w_ij */
           rhoi += SpamIactDensity(model->type_mass[st->ptype[j]], w);
@@ -301,7 +296,7 @@ static PetscErrorCode SweepMD(const SpamModel *model, const SpamStage *st, const
           dx[d] = x[i * nvar + d] - x[j * nvar + d];
           r2 += dx[d] * dx[d];
         }
-        if (!(r2 < rc2) || SpamPairKindOf(model, SPAM_PASS_RATES, fixed, st->ptype, i, j) != SPAM_PAIR_MD) continue;
+        if (!(r2 < rc2) || !SpamPairKindHasPotential(SpamPairKindOf(model, SPAM_PASS_RATES, fixed, st->ptype, i, j))) continue;
         r   = SpamPairDistance(dim, dx);
         pot = SpamModelPairPotential(model, st->ptype[i], st->ptype[j]);
         pot->eval(pot, r, &phi, &dphi);
@@ -456,7 +451,7 @@ PetscErrorCode SpamPairsVisitExchange(const SpamModel *model, SpamStage *st, Spa
     PetscReal dx[SPAM_MAX_DIM], F[SPAM_MAX_DIM], P, phi;
     PetscReal mi = model->mass_typed ? model->type_mass[type[i]] : model->mass, mj = model->mass_typed ? model->type_mass[type[j]] : model->mass;
 
-    if (kind == SPAM_PAIR_NONE) continue;
+    if (!SpamPairKindActs(kind)) continue;
     PairSeparation(dim, nvar, x, i, j, dx);
     SpamPairKindExchange(model, st, dim, kind, k, i, j, dx, mi, mj, F, &P, &phi);
     PetscCall((*visit)(ctx, i, j, k < pt->nsym ? 1.0 : 0.5, &x[i * nvar], &x[j * nvar], F, P, phi));

@@ -80,6 +80,16 @@ PetscErrorCode SpamDecompositionSetUp(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SpamDecompositionDestroy(SpamSim sim)
+{
+  SpamParticles *particles = SpamSimParticles(sim);
+
+  PetscFunctionBegin;
+  PetscCall(DMDestroy(&particles->decomp));
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(particles->cell_ranges[d]));
+  PetscFunctionReturn(0);
+}
+
 /* The rank owning a position: periodic directions wrapped, others assigned to the edge process. */
 PetscErrorCode SpamOwnerRank(SpamSim sim, const PetscReal x[], PetscMPIInt *owner)
 {

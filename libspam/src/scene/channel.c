@@ -20,17 +20,17 @@ typedef struct {
   PetscReal noise, jitter;
   PetscReal strip[2]; /* bulk sites with strip[0] <= y < strip[1] (before the jitter) are atoms */
   PetscBool has_strip;
+  PetscInt  profile_bins, profile_every; /* -spam_profile_bins, -spam_profile_every: the walls monitor's profiles */
 } Channel;
 
 static const char *const ChannelStarts[] = {"rest", "linear", "ChannelStart", "CHANNEL_START_", NULL};
 
 static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *PetscOptionsObject)
 {
-  SpamMonitoring *mon   = SpamSimMonitoring(sim);
-  SpamScene      *scene = SpamSimScene(sim);
-  Channel        *ch    = (Channel *)scene->data;
-  PetscInt        two   = 2;
-  PetscBool       flg;
+  SpamScene *scene = SpamSimScene(sim);
+  Channel   *ch    = (Channel *)scene->data;
+  PetscInt   two   = 2;
+  PetscBool  flg;
 
   PetscFunctionBegin;
   PetscOptionsHeadBegin(PetscOptionsObject, "Channel scene options");
@@ -50,9 +50,10 @@ static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   two = 2;
   PetscCall(PetscOptionsRealArray("-spam_channel_atom_strip", "Bulk sites with y0 <= y < y1 (before the jitter) are MD atoms with thermal velocities: y0,y1", "SpamSceneCreate_Channel", ch->strip, &two, &ch->has_strip));
   PetscCheck(!ch->has_strip || (two == 2 && ch->strip[0] < ch->strip[1]), PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "-spam_channel_atom_strip takes y0,y1 with y0 < y1");
-  PetscCall(PetscOptionsInt("-spam_profile_bins", "Bins of the profiles across the channel", "SpamSceneCreate_Channel", mon->walls.profile_bins, &mon->walls.profile_bins, NULL));
-  PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", mon->walls.profile_every, &mon->walls.profile_every, NULL));
+  PetscCall(PetscOptionsInt("-spam_profile_bins", "Bins of the profiles across the channel", "SpamSceneCreate_Channel", ch->profile_bins, &ch->profile_bins, NULL));
+  PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", ch->profile_every, &ch->profile_every, NULL));
   PetscOptionsHeadEnd();
+  PetscCall(SpamWallsSetProfiles(sim, ch->profile_bins, 1, ch->profile_every)); /* across y */
   PetscFunctionReturn(0);
 }
 
@@ -80,16 +81,15 @@ static PetscErrorCode ChannelDestroy(SpamSim sim)
 /* Rank 0 makes every particle; migration places them. Ids: bottom wall, top wall, then the bulk. */
 static PetscErrorCode ChannelBuild(SpamSim sim)
 {
-  SpamParticles  *particles = SpamSimParticles(sim);
-  SpamModel      *model     = SpamSimModel(sim);
-  SpamMonitoring *mon       = SpamSimMonitoring(sim);
-  SpamScene      *scene     = SpamSimScene(sim);
-  Channel        *ch        = (Channel *)scene->data;
-  MPI_Comm        comm      = PetscObjectComm((PetscObject)sim);
-  PetscMPIInt     rank;
-  PetscInt        nb = ch->n[0] * ch->n[1], nw = ch->nwall, ntot = nb + 2 * nw, nvar = 5, k = 0, *id, *type, *group;
-  PetscReal      *u, rho_bulk, ax, ay, patom[2]                                             = {0.0, 0.0};
-  PetscInt        natom = 0;
+  SpamParticles *particles = SpamSimParticles(sim);
+  SpamModel     *model     = SpamSimModel(sim);
+  SpamScene     *scene     = SpamSimScene(sim);
+  Channel       *ch        = (Channel *)scene->data;
+  MPI_Comm       comm      = PetscObjectComm((PetscObject)sim);
+  PetscMPIInt    rank;
+  PetscInt       nb = ch->n[0] * ch->n[1], nw = ch->nwall, ntot = nb + 2 * nw, nvar = 5, k = 0, *id, *type, *group;
+  PetscReal     *u, rho_bulk, ax, ay, patom[2]                                             = {0.0, 0.0};
+  PetscInt       natom = 0;
 
   PetscFunctionBegin;
   PetscCheck(model->dim == 2, comm, PETSC_ERR_ARG_INCOMP, "The channel scene is two-dimensional: use -spam_dim 2");
@@ -98,7 +98,6 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   PetscCheck(ch->gap >= 2.0 * model->h, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_gap %g is narrower than 2h = %g (-spam_h %g): the walls would interact across the channel; widen the gap or shorten -spam_h", (double)ch->gap, (double)(2.0 * model->h),
              (double)model->h);
   PetscCheck(ch->n[0] >= 1 && ch->n[1] >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_channel_n needs two positive counts, got %" PetscInt_FMT ",%" PetscInt_FMT, ch->n[0], ch->n[1]);
-  PetscCheck(mon->walls.profile_bins >= 0 && mon->walls.profile_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_profile_bins must be >= 0 and -spam_profile_every >= 1");
   PetscCheck(nw >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_n must be positive, got %" PetscInt_FMT, nw);
   PetscCheck(ch->Twall[0] > 0.0 && ch->Twall[1] > 0.0 && ch->Tbulk > 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_wall_temperature and -spam_bulk_temperature must be positive");
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -171,9 +170,8 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
 
 PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
 {
-  SpamMonitoring *mon   = SpamSimMonitoring(sim);
-  SpamScene      *scene = SpamSimScene(sim);
-  Channel        *ch;
+  SpamScene *scene = SpamSimScene(sim);
+  Channel   *ch;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&ch));
@@ -184,11 +182,11 @@ PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
   ch->nwall    = 72;
   ch->Twall[0] = ch->Twall[1] = 1.0;
   PetscCall(SpamModelSetWalls(sim, PETSC_TRUE));
-  scene->data               = ch;
-  mon->walls.ngroups        = 2;
-  mon->walls.profile_bins   = 30;
-  mon->walls.profile_dir    = 1;
-  mon->walls.profile_every  = 10;
+  scene->data       = ch;
+  ch->profile_bins  = 30;
+  ch->profile_every = 10;
+  PetscCall(SpamWallsSetGroups(sim, 2));
+  PetscCall(SpamWallsSetProfiles(sim, ch->profile_bins, 1, ch->profile_every));
   scene->ops.setfromoptions = ChannelSetFromOptions;
   scene->ops.build          = ChannelBuild;
   scene->ops.view           = ChannelView;

@@ -26,7 +26,6 @@ typedef struct {
 static PetscErrorCode ParticlesWalls(SpamSim sim)
 {
   SpamModel        *model  = SpamSimModel(sim);
-  SpamMonitoring   *mon    = SpamSimMonitoring(sim);
   SpamScene        *scene  = SpamSimScene(sim);
   SpamParticleData *g      = scene->given;
   PetscInt          loc[2] = {0, 0}, glob[2];
@@ -39,7 +38,7 @@ static PetscErrorCode ParticlesWalls(SpamSim sim)
     }
   PetscCall(MPIU_Allreduce(loc, glob, 2, MPIU_INT, MPI_MAX, PetscObjectComm((PetscObject)sim)));
   PetscCall(SpamModelSetWalls(sim, (PetscBool)(glob[0] > 0)));
-  mon->walls.ngroups = glob[1];
+  PetscCall(SpamWallsSetGroups(sim, glob[1]));
   PetscFunctionReturn(0);
 }
 
@@ -143,16 +142,14 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
 
 PetscErrorCode SpamSceneCreate_Particles(SpamSim sim)
 {
-  SpamMonitoring *mon   = SpamSimMonitoring(sim);
-  SpamScene      *scene = SpamSimScene(sim);
-  Particles      *pa;
+  SpamScene *scene = SpamSimScene(sim);
+  Particles *pa;
 
   PetscFunctionBegin;
   PetscCall(PetscNew(&pa));
-  pa->frame                 = -1;
-  scene->data               = pa;
-  mon->walls.profile_bins   = 0;
-  mon->walls.profile_every  = 10;
+  pa->frame   = -1;
+  scene->data = pa;
+  PetscCall(SpamWallsSetProfiles(sim, 0, 1, 10)); /* no profiles */
   scene->ops.setfromoptions = ParticlesSetFromOptions;
   scene->ops.build          = ParticlesBuild;
   scene->ops.view           = ParticlesView;

@@ -41,9 +41,13 @@ PetscErrorCode SpamSceneRegisterAll(void)
 }
 
 /* The defaults, at SpamSimCreate. */
-PetscErrorCode SpamSceneInitialize(SpamScene *scene)
+PetscErrorCode SpamSceneInitialize(SpamSim sim)
 {
+  SpamScene     *scene     = SpamSimScene(sim);
+  SpamParticles *particles = SpamSimParticles(sim);
+
   PetscFunctionBegin;
+  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) particles->periodic[d] = PETSC_TRUE; /* the box, until a scene sets it */
   PetscCall(PetscStrncpy(scene->type, "lattice", SPAM_NAME_LEN));
   scene->seed     = 1;
   scene->e0       = 1.0;

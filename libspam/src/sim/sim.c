@@ -27,14 +27,13 @@ PetscErrorCode SpamSimCreate(MPI_Comm comm, SpamSim *simout)
   PetscCall(PetscHeaderCreate(sim, SPAM_SIM_CLASSID, "SpamSim", "Smoothed-particle applied mechanics", "SpamSim", comm, SpamSimDestroy, SpamSimView));
   PetscCall(SpamModelInitialize(&sim->model));
   PetscCall(SpamStageInitialize(&sim->stage));
-  PetscCall(SpamSceneInitialize(&sim->scene));
+  PetscCall(SpamSceneInitialize(sim));
   PetscCall(SpamMonitoringInitialize(&sim->mon));
   PetscCall(PetscStrncpy(sim->twin_type, "none", SPAM_NAME_LEN));
   sim->twin_offset          = 1e-12;
   sim->twin_tol             = 1e-6;
   sim->checkpoint_last_step = -1;
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) sim->particles.periodic[d] = PETSC_TRUE;
-  *simout = sim;
+  *simout                   = sim;
   PetscFunctionReturn(0);
 }
 
@@ -316,7 +315,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   }
 
   /* what the pair loops must model: the types present, the terms that act, the ranges */
-  sim->particles.nglobal_slots = 0;
+  PetscCall(SpamTermsClearGlobalSlots(sim));
   PetscCall(SpamModelSetUpPresent(sim));
   /* the records of the global slots the terms registered, on rank 0 after the particles */
   sim->particles.ncarrier       = sim->particles.nglobal_slots ? (sim->particles.nglobal_slots + sim->particles.nstate - 1) / sim->particles.nstate : 0;
@@ -342,10 +341,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   /* what the integrators need to know of the forces */
   sim->layout.velocity_rates         = (PetscBool)(sim->model.has_fluid || sim->model.nledger > 0);
   sim->layout.position_forces_why[0] = 0;
-  continuum                          = PETSC_FALSE; /* does some pair present interact by the continuum equations? */
-  for (PetscInt a = 0; a < sim->model.rules.ntypes; a++)
-    for (PetscInt b = 0; b < sim->model.rules.ntypes; b++)
-      if (sim->model.type_present[a] && sim->model.type_present[b] && sim->model.rules.kind[SPAM_PASS_RATES][a][b] == SPAM_PAIR_CONTINUUM) continuum = PETSC_TRUE;
+  continuum                          = SpamTypesContinuumPresent(sim);
   if (!continuum) {
   } else if (sim->model.artvisc_params->on)
     PetscCall(PetscSNPrintf(sim->layout.position_forces_why, sizeof(sim->layout.position_forces_why), "the artificial viscosity (-spam_artvisc_alpha %g -spam_artvisc_beta %g) makes them depend on velocities: set both to 0, or use -ts_type rk",
@@ -468,8 +464,7 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamRebuildDestroy(sim));
   PetscCall(TSDestroy(&sim->ts));
   PetscCall(DMDestroy(&sim->particles.swarm));
-  PetscCall(DMDestroy(&sim->particles.decomp));
-  for (PetscInt d = 0; d < SPAM_MAX_DIM; d++) PetscCall(PetscFree(sim->particles.cell_ranges[d]));
+  PetscCall(SpamDecompositionDestroy(sim));
   PetscCall(SpamModelDestroy(sim));
   PetscCall(SpamHaloDestroy(&sim->particles.halo));
   PetscCall(SpamNeighborsDestroy(&sim->lists.nbr));
@@ -479,7 +474,6 @@ PetscErrorCode SpamSimDestroy(SpamSim *simp)
   PetscCall(SpamPipelineDestroy(sim));
   PetscCall(PetscFree(sim->uprev));
   PetscCall(SpamSimMonitorsDestroy(sim));
-  PetscCall(SpamWallsDestroy(&sim->mon.walls));
   PetscCall(SpamSimFiguresDestroy(sim));
   PetscCall(SpamLyapunovDestroy(&sim->lyap));
   for (PetscInt k = 0; k < sim->nheadline; k++) PetscCall(PetscFree(sim->headline[k]));

@@ -33,13 +33,10 @@ static PetscErrorCode SpamSimOneStep(SpamSim sim)
       PetscBool grown;
       PetscCall(SpamSkinGrow(sim, step0 + 1, &grown));
       if (!grown) {
-        sim->mon.unstable        = PETSC_TRUE;
-        sim->mon.unstable_step   = step0 + 1;
-        sim->mon.unstable_reason = 4;
         {
           const PetscReal *u;
           PetscCall(VecGetArrayRead(sim->X, &u));
-          PetscCall(SpamStabilityLocate(sim, u, 4, 0.0));
+          PetscCall(SpamStabilityStop(sim, step0 + 1, 4, u)); /* reason 4: the jump past the skin */
           PetscCall(VecRestoreArrayRead(sim->X, &u));
         }
         PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "UNSTABLE at step %" PetscInt_FMT ": a particle jumps more than half the Verlet skin %g (-spam_skin %g, grown to the most the subdomains allow) in one step of %g; the run stops here\n", step0 + 1,
@@ -96,13 +93,13 @@ static PetscErrorCode SpamSimCheckpointUnstable(SpamSim sim)
   size_t len;
 
   PetscFunctionBegin;
-  if (!sim->checkpoint_file[0] || sim->mon.unstable_ckpt_written) PetscFunctionReturn(0);
+  if (!sim->checkpoint_file[0] || sim->unstable_ckpt_written) PetscFunctionReturn(0);
   PetscCall(PetscStrncpy(name, sim->checkpoint_file, sizeof(name)));
   PetscCall(PetscStrlen(name, &len));
   if (len > 3 && !strcmp(name + len - 3, ".h5")) name[len - 3] = 0;
   PetscCall(PetscStrlcat(name, ".unstable.h5", sizeof(name)));
   PetscCall(SpamSimCheckpointWrite(sim, name));
-  sim->mon.unstable_ckpt_written = PETSC_TRUE;
+  sim->unstable_ckpt_written = PETSC_TRUE;
   PetscCall(SpamSimSetFigureString(sim, "unstable_checkpoint", name));
   PetscCall(PetscPrintf(PetscObjectComm((PetscObject)sim), "the state at the unstable step is in the checkpoint %s\n", name));
   PetscFunctionReturn(0);

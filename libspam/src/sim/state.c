@@ -28,9 +28,7 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
   PetscReal t;
 
   PetscFunctionBegin;
-  PetscCall(SpamSimMonitorsDestroy(sim));
-  PetscCall(SpamWallsDestroy(&sim->mon.walls));
-  sim->mon.walls.profile_samples = 0;
+  PetscCall(SpamSimMonitorsDestroy(sim)); /* the list, and the wall series (its settings stay) */
   PetscCall(SpamMonitorAddTwin(sim));
   PetscCall(SpamMonitorAddEnergy(sim));
   PetscCall(SpamMonitorAddThermo(sim));
@@ -54,12 +52,11 @@ PetscErrorCode SpamSimMonitorsStart(SpamSim sim)
     PetscCall(ierr);
     if (sim->output) { /* the restarted run's output begins with the restart's state */
       PetscCall(SpamOutputWrite(sim));
-      sim->mon.output_last_step = step;
+      PetscCall(SpamMonitorOutputWritten(sim, step));
     }
     PetscFunctionReturn(0);
   }
-  sim->mon.observed_steps = 0; /* a new first observation, even at a step observed before */
-  PetscCall(SpamSimMonitorsObserve(sim, step, t));
+  PetscCall(SpamSimMonitorsObserveFirst(sim, step, t)); /* a new first observation, even at a step observed before */
   PetscFunctionReturn(0);
 }
 

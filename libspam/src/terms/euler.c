@@ -21,11 +21,11 @@ static PetscErrorCode EulerView(SpamTerm term, SpamSim sim, PetscViewer viewer)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode EulerTimeStep(SpamTerm term, SpamSim sim, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
+static PetscErrorCode EulerTimeStep(SpamTerm term, const SpamModel *model, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
 {
   PetscFunctionBegin;
   (void)term;
-  (void)sim;
+  (void)model;
   names[0] = "sound";
   dt[0]    = SpamSoundStep(s);
   *n       = 1;

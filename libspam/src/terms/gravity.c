@@ -41,12 +41,10 @@ static PetscErrorCode GravityParticle(SpamTerm term, const SpamModel *model, con
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode GravityEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
+static PetscErrorCode GravityEnergy(SpamTerm term, const SpamModel *model, const SpamStage *ost, const PetscReal u[], PetscReal *energy)
 {
-  const SpamModel *model = SpamTermModel(sim);
-  const SpamStage *ost   = SpamTermObserverStage(sim); /* the observed state's views */
-  const PetscInt   dim = model->dim, bs = ost->nstate;
-  PetscReal        sum = 0.0;
+  const PetscInt dim = model->dim, bs = ost->nstate;
+  PetscReal      sum = 0.0;
 
   PetscFunctionBegin;
   (void)term;

@@ -39,11 +39,8 @@ static PetscErrorCode MDJVP(SpamTerm term, const SpamModel *model, const SpamSta
 }
 
 /* this rank's pair virial sum r.F of the md pairs, on the observers' records (loaded by the caller) */
-static PetscErrorCode MDVirial(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *virial)
+static PetscErrorCode MDVirial(SpamTerm term, const SpamModel *model, const SpamStage *ost, const PetscReal u[], PetscReal *virial)
 {
-  const SpamModel *model = SpamTermModel(sim);
-  const SpamStage *ost   = SpamTermObserverStage(sim);
-
   PetscFunctionBegin;
   (void)term;
   (void)u;

@@ -110,6 +110,16 @@ PetscErrorCode SpamSimRegisterGhostField(SpamSim sim, const char name[], PetscIn
   PetscFunctionReturn(0);
 }
 
+/* Before the terms' setups, which register the global slots again. */
+PetscErrorCode SpamTermsClearGlobalSlots(SpamSim sim)
+{
+  SpamParticles *particles = SpamSimParticles(sim);
+
+  PetscFunctionBegin;
+  particles->nglobal_slots = 0;
+  PetscFunctionReturn(0);
+}
+
 /* A state slot of no particle (a thermostat's friction), integrated by the TS with the rest: called from a
    term's setup; its value at a stage is the stage's gslot[index] on every rank, its rate the term's global op. */
 PetscErrorCode SpamSimRegisterGlobalSlot(SpamSim sim, const char name[], PetscInt *index)
@@ -146,32 +156,10 @@ PetscErrorCode SpamTermJVPInPairs(SpamTerm term, const SpamModel *model, const S
   PetscFunctionReturn(0);
 }
 
-/* What a term's ops see of the simulation, so that a term file needs no _p_SpamSim: the model being built (its
-   setfromoptions and setup), the RHS's stage (its global op, between the stage's passes), the observers' stage at
-   the observed state (its energy and virial: records loaded by the sequencer), and a global slot's value in a
-   state array (on the rank that holds the slots' records; false elsewhere). */
+/* The model being built, for a term's setfromoptions, setup and view (which take the simulation): a term file needs
+   no _p_SpamSim. */
 SpamModel *SpamTermModel(SpamSim sim)
 {
   SpamModel *model = SpamSimModel(sim);
   return model;
-}
-
-const SpamStage *SpamTermRHSStage(SpamSim sim)
-{
-  SpamStage *stage = SpamSimStage(sim);
-  return stage;
-}
-
-const SpamStage *SpamTermObserverStage(SpamSim sim)
-{
-  SpamObservers *observers = SpamSimObservers(sim);
-  return &observers->stage;
-}
-
-PetscBool SpamTermGlobalSlot(SpamSim sim, const PetscReal u[], PetscInt slot, PetscReal *value)
-{
-  SpamParticles *particles = SpamSimParticles(sim);
-  if (!particles->ncarrier_local) return PETSC_FALSE;
-  *value = u[particles->nown * particles->nstate + slot];
-  return PETSC_TRUE;
 }

@@ -189,7 +189,7 @@ static PetscErrorCode ThermostatParticle(SpamTerm term, const SpamModel *model, 
 }
 
 /* dR/dt = sum zeta sum m (v - <v>)^2; Nose-Hoover's d zeta/dt = (K/K0 - 1)/tau^2 in each region */
-static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdot[])
+static PetscErrorCode ThermostatGlobal(SpamTerm term, const SpamModel *model, const SpamStage *st, PetscReal gdot[])
 {
   Thermostat *th = (Thermostat *)term->data;
 
@@ -197,20 +197,21 @@ static PetscErrorCode ThermostatGlobal(SpamTerm term, SpamSim sim, PetscReal gdo
   gdot[th->slot_res] = th->zeta[0] * th->mv2[0];
   for (PetscInt r = 1; r < th->nreg; r++) gdot[th->slot_res] += th->zeta[r] * th->mv2[r];
   for (PetscInt r = 0; r < th->nreg && th->kind == 2; r++) {
-    PetscReal K0           = 0.5 * SpamTermModel(sim)->dim * th->count[r] * th->kT[r];
-    gdot[th->slot_zeta[r]] = SpamTermRHSStage(sim)->time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
+    PetscReal K0           = 0.5 * model->dim * th->count[r] * th->kT[r];
+    gdot[th->slot_zeta[r]] = st->time < th->until && K0 > 0.0 ? (0.5 * th->mv2[r] / K0 - 1.0) / (th->tau * th->tau) : 0.0;
   }
   PetscFunctionReturn(0);
 }
 
 /* The reservoir R joins the energies (this rank's share: the carrier records are rank 0's), so that the run's
    total E + R is the conserved quantity its drift and the blow-up check watch. */
-static PetscErrorCode ThermostatEnergy(SpamTerm term, SpamSim sim, const PetscReal u[], PetscReal *energy)
+static PetscErrorCode ThermostatEnergy(SpamTerm term, const SpamModel *model, const SpamStage *ost, const PetscReal u[], PetscReal *energy)
 {
   Thermostat *th = (Thermostat *)term->data;
 
   PetscFunctionBegin;
-  if (!SpamTermGlobalSlot(sim, u, th->slot_res, energy)) *energy = 0.0; /* the reservoir, on the rank of the slots */
+  (void)model;
+  if (!SpamStageGlobalSlot(ost, u, th->slot_res, energy)) *energy = 0.0; /* the reservoir, on the rank of the slots */
   PetscFunctionReturn(0);
 }
 

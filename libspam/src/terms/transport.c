@@ -40,12 +40,12 @@ static PetscErrorCode TransportView(SpamTerm term, SpamSim sim, PetscViewer view
 }
 
 /* sound, and the diffusion limits of viscosity (0.125 rho h^2 / eta) and conduction (0.125 rho h^2 / (m kappa)) */
-static PetscErrorCode TransportTimeStep(SpamTerm term, SpamSim sim, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
+static PetscErrorCode TransportTimeStep(SpamTerm term, const SpamModel *model, const SpamStepScales *s, PetscInt *n, const char *names[], PetscReal dt[])
 {
   const SpamTransportParams *tp = (const SpamTransportParams *)term->data;
 
   PetscFunctionBegin;
-  (void)sim;
+  (void)model;
   names[0] = "sound";
   dt[0]    = SpamSoundStep(s);
   names[1] = "viscous";

@@ -16,6 +16,8 @@ typedef struct _n_SpamObservers {
   PetscInt   pcap;
   PetscReal *prho, *pu, *pkT, *pvir, *pw2; /* section 10's private densities, smoothed velocities, kT; virial shares */
   SpamStage  stage;                        /* the sweeps' view of rec */
+  PetscReal *density;                      /* owned densities handed out by SpamSimGetDensity */
+  PetscInt   density_cap;
 } SpamObservers;
 
 PETSC_INTERN SpamObservers *SpamSimObservers(SpamSim);
@@ -62,6 +64,7 @@ PETSC_INTERN PetscReal      SpamMassOfType(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamTypesSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamTypesSetUp(SpamSim);
 PETSC_INTERN PetscReal      SpamTypesMDRange(SpamSim);
+PETSC_INTERN PetscBool      SpamTypesContinuumPresent(SpamSim);
 PETSC_INTERN PetscErrorCode SpamTypesView(SpamSim, PetscViewer);
 PETSC_INTERN PetscErrorCode SpamTypesDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamComputeEnergies(SpamSim, const PetscReal[], SpamEnergies *);

@@ -103,7 +103,6 @@ typedef struct _n_SpamMonitoring {
   PetscReal      unstable_e;
   char           unstable_quantity[32]; /* the post-mortem: which quantity of particle unstable_particle, its value */
   PetscReal      unstable_value;
-  PetscBool      unstable_ckpt_written; /* the post-mortem checkpoint (FILE.unstable.h5) is written */
 } SpamMonitoring;
 
 PETSC_INTERN SpamMonitoring *SpamSimMonitoring(SpamSim);
@@ -115,6 +114,8 @@ PETSC_INTERN PetscErrorCode SpamSimMonitorAdd(SpamSim, const char[], const SpamM
 PETSC_INTERN PetscErrorCode SpamMonitorStatsOptions(SpamSim, PetscReal, SpamStatsStartRule, SpamStatsOptions *, PetscReal *);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsObserve(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsObserveFirst(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamMonitorOutputWritten(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsFinish(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsJSON(SpamSim, FILE *);
 PETSC_INTERN PetscErrorCode SpamSummaryPrepare(SpamSim, const char[], PetscBool);
@@ -132,6 +133,8 @@ PETSC_INTERN PetscErrorCode SpamMonitorAddPrint(SpamSim);
 PETSC_INTERN PetscErrorCode SpamMonitorAddOutput(SpamSim);
 
 PETSC_INTERN PetscErrorCode SpamSimFiguresDestroy(SpamSim);
+PETSC_INTERN PetscErrorCode SpamWallsSetGroups(SpamSim, PetscInt);
+PETSC_INTERN PetscErrorCode SpamWallsSetProfiles(SpamSim, PetscInt, PetscInt, PetscInt);
 PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
 
 #endif

@@ -54,6 +54,7 @@ PETSC_INTERN SpamLists     *SpamSimLists(SpamSim);
 PETSC_EXTERN PetscLogEvent SPAM_Migrate, SPAM_HaloBuild, SPAM_NeighborBuild, SPAM_GhostRefresh;
 
 PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
+PETSC_INTERN PetscErrorCode SpamDecompositionDestroy(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
 PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);

@@ -28,7 +28,7 @@ typedef struct _n_SpamScene {
 
 PETSC_INTERN SpamScene     *SpamSimScene(SpamSim);
 PETSC_INTERN PetscBool      SpamSimIsSetUp(SpamSim);
-PETSC_INTERN PetscErrorCode SpamSceneInitialize(SpamScene *);
+PETSC_INTERN PetscErrorCode SpamSceneInitialize(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSceneSetFromOptions(SpamSim, PetscOptionItems *);
 PETSC_INTERN PetscErrorCode SpamSceneSetFromOptionsBuilder(SpamSim, PetscOptionItems *, PetscBool *);
 PETSC_INTERN PetscErrorCode SpamSceneDestroy(SpamSim);

@@ -44,8 +44,6 @@ struct _p_SpamSim {
   Vec        X;      /* borrowed from the swarm field "u" between rebuilds */
   TS         ts;
 
-  PetscReal    *density; /* owned densities handed out by SpamSimGetDensity */
-  PetscInt      density_cap;
   SpamLists     lists; /* the Verlet lists and their skin (pairs/, the skin adapted by model/rebuild.c) */
   SpamObservers obs;   /* the observers' stage and fields (model/pipeline.c) */
   PetscBool     needs_rebuild, list_overrun;
@@ -63,8 +61,9 @@ struct _p_SpamSim {
   PetscInt       nfigures, capfigures;
   char          *headline[16]; /* -spam_headline: the figures a scene leads with */
   PetscInt       nheadline;
-  void          *output; /* the writers of -spam_output and -spam_output_xyz (io/output.h) */
-  PetscBool      failed; /* a step failed: output is discarded */
+  void          *output;                /* the writers of -spam_output and -spam_output_xyz (io/output.h) */
+  PetscBool      failed;                /* a step failed: output is discarded */
+  PetscBool      unstable_ckpt_written; /* the post-mortem checkpoint (FILE.unstable.h5) is written (sim/solve.c) */
 
   /* a second run in lockstep (chaos offset or the MD isomorph) */
   char         twin_type[SPAM_NAME_LEN];
@@ -134,5 +133,6 @@ PETSC_INTERN PetscErrorCode SpamSignalsCheck(SpamSim, PetscBool *);
 PETSC_INTERN const char    *SpamSignalName(PetscInt);
 /* monitor/stability.c: the particle and quantity of an unstable verdict (collective) */
 PETSC_INTERN PetscErrorCode SpamStabilityLocate(SpamSim, const PetscReal[], PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamStabilityStop(SpamSim, PetscInt, PetscInt, const PetscReal[]);
 
 #endif

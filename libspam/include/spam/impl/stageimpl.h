@@ -132,6 +132,7 @@ struct _n_SpamStage {
   PetscInt             nown, nghost, nstate; /* owned records, ghosts after them; the stride of the states it reads and the rates it writes */
   const SpamNeighbors *nbr;                  /* the Verlet lists its records are paired by */
   const SpamNeighbors *nbr_wide;
+  PetscInt             ncarrier;                                           /* this rank's records of the global slots, after the owned ones */
   const PetscReal     *gslot;                                              /* the global state slots at the stage (every rank) */
   PetscErrorCode (*sum)(void *, const PetscReal[], PetscReal[], PetscInt); /* the sequencer's sum over the ranks, for terms
                                                                              whose per-particle part needs one */
@@ -169,6 +170,15 @@ static inline PetscBool SpamModelTypeClassPresent(const SpamModel *model, PetscI
 }
 
 /* The MD potential of a pair of types. */
+/* A global slot's value in a state array of the stage's layout, on the rank that holds the slots' records (false
+   elsewhere). */
+static inline PetscBool SpamStageGlobalSlot(const SpamStage *st, const PetscReal u[], PetscInt slot, PetscReal *value)
+{
+  if (!st->ncarrier) return PETSC_FALSE;
+  *value = u[st->nown * st->nstate + slot];
+  return PETSC_TRUE;
+}
+
 static inline SpamPotential SpamModelPairPotential(const SpamModel *model, PetscInt a, PetscInt b)
 {
   return model->pair_potential[a][b];

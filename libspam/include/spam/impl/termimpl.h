@@ -75,15 +75,15 @@ typedef struct {
 
 typedef struct {
   PetscErrorCode (*setfromoptions)(SpamTerm, SpamSim, PetscOptionItems *);
-  PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                                 /* says whether the term acts in this run */
-  PetscErrorCode (*density)(SpamTerm, const SpamModel *, SpamStage *);                     /* per-particle fields after pass 1, before the ghost refresh */
-  PetscErrorCode (*particle)(SpamTerm, const SpamModel *, const SpamStage *, PetscReal[]); /* per-particle rates, after the pairs */
-  PetscErrorCode (*global)(SpamTerm, SpamSim, PetscReal[]);                                /* rates of its global slots from sim->gslot, on every rank; collective */
-  PetscErrorCode (*energy)(SpamTerm, SpamSim, const PetscReal[], PetscReal *);             /* this rank's share of its energy */
+  PetscErrorCode (*setup)(SpamTerm, SpamSim, PetscBool *);                                                  /* says whether the term acts in this run */
+  PetscErrorCode (*density)(SpamTerm, const SpamModel *, SpamStage *);                                      /* per-particle fields after pass 1, before the ghost refresh */
+  PetscErrorCode (*particle)(SpamTerm, const SpamModel *, const SpamStage *, PetscReal[]);                  /* per-particle rates, after the pairs */
+  PetscErrorCode (*global)(SpamTerm, const SpamModel *, const SpamStage *, PetscReal[]);                    /* rates of its global slots from the stage's gslot, on every rank; collective */
+  PetscErrorCode (*energy)(SpamTerm, const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *); /* this rank's share of its energy at the state, on the observers' stage */
   PetscErrorCode (*view)(SpamTerm, SpamSim, PetscViewer);
   /* up to SPAM_MAX_STEP_ESTIMATES named limits of the step (sound, viscous, ...; PETSC_MAX_REAL: none) */
-  PetscErrorCode (*timestep)(SpamTerm, SpamSim, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
-  PetscErrorCode (*virial)(SpamTerm, SpamSim, const PetscReal[], PetscReal *); /* this rank's pair virial sum r.F (MD pressure), on sim->obs.rec as the sequencer loaded them */
+  PetscErrorCode (*timestep)(SpamTerm, const SpamModel *, const SpamStepScales *, PetscInt *, const char *[], PetscReal[]);
+  PetscErrorCode (*virial)(SpamTerm, const SpamModel *, const SpamStage *, const PetscReal[], PetscReal *); /* this rank's pair virial sum r.F (MD pressure), on the observers' stage as the sequencer loaded it */
   /* its linearisation (the exact tangent dynamics): the per-particle part of J delta for K directions, given the
      tangent records dtan[(p K + k) nvar + c] (owned, then ghosts) into drate (same layout, owned), after the
      linearised pair sums of the term's pair kind; a term without one is refused with -spam_lyapunov_jvp exact */
@@ -118,10 +118,8 @@ PETSC_INTERN PetscErrorCode    SpamTermFinalizePackage(void);
 PETSC_INTERN PetscErrorCode    SpamTermJVPInPairs(SpamTerm, const SpamModel *, const SpamStage *, PetscInt, const PetscReal[], PetscReal[]);
 
 /* what a term's ops see of the simulation (terms/term.c) */
-PETSC_INTERN SpamModel       *SpamTermModel(SpamSim);
-PETSC_INTERN const SpamStage *SpamTermRHSStage(SpamSim);
-PETSC_INTERN const SpamStage *SpamTermObserverStage(SpamSim);
-PETSC_INTERN PetscBool        SpamTermGlobalSlot(SpamSim, const PetscReal[], PetscInt, PetscReal *);
+PETSC_INTERN SpamModel     *SpamTermModel(SpamSim);
+PETSC_INTERN PetscErrorCode SpamTermsClearGlobalSlots(SpamSim);
 
 /* what a term's setup may ask for: a field of pass 1 on ghosts, a global state slot */
 PETSC_EXTERN PetscErrorCode SpamSimRegisterGhostField(SpamSim, const char[], PetscInt *);
