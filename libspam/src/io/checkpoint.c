@@ -540,8 +540,8 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
     PetscCall(DMSwarmRestoreField(sim->particles.swarm, "u", &bsu, NULL, (void **)&su));
   }
   PetscCall(DMSwarmCreateGlobalVectorFromField(sim->particles.swarm, "u", &sim->X));
-  sim->particles.ncarrier_local = ncar;
-  sim->layout.ncarrier_local    = ncar;
+  PetscCall(SpamParticlesSetCarriers(sim, ncar));
+  sim->layout.ncarrier_local = ncar;
   /* the skin as it was; on another number of ranks within what these subdomains allow */
   PetscCall(SpamSkinLoad(sim, &simstate[CK_SKIN], (PetscBool)(inr == size)));
   PetscCall(SpamRebuild(sim));
@@ -630,15 +630,13 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(TSSetTime(sim->ts, time));
   PetscCall(TSSetStepNumber(sim->ts, (PetscInt)step));
   PetscCall(TSSetTimeStep(sim->ts, dt));
-  sim->rhs_evals              = (PetscInt64)simstate[CK_RHS];
-  sim->pair_evals             = (PetscInt64)simstate[CK_PAIRS];
-  sim->rebuilds               = (PetscInt64)simstate[CK_REBUILDS];
-  sim->redos                  = (PetscInt64)simstate[CK_REDOS];
-  sim->needs_rebuild          = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
-  sim->mon.vmax2              = simstate[CK_VMAX2];
-  sim->wall_seconds           = simstate[CK_WALL];
-  sim->mon.observed_steps     = (PetscInt)simstate[CK_OBSERVED];
-  sim->mon.last_observed_step = (PetscInt)simstate[CK_LAST_OBSERVED];
+  sim->rhs_evals     = (PetscInt64)simstate[CK_RHS];
+  sim->pair_evals    = (PetscInt64)simstate[CK_PAIRS];
+  sim->rebuilds      = (PetscInt64)simstate[CK_REBUILDS];
+  sim->redos         = (PetscInt64)simstate[CK_REDOS];
+  sim->needs_rebuild = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
+  sim->wall_seconds  = simstate[CK_WALL];
+  PetscCall(SpamSimMonitorsRestore(sim, (PetscInt)simstate[CK_OBSERVED], (PetscInt)simstate[CK_LAST_OBSERVED], simstate[CK_VMAX2]));
   {
     PetscErrorCode (*set)(TS, PetscInt, const PetscReal[]) = NULL;
     PetscCall(PetscObjectQueryFunction((PetscObject)sim->ts, "SpamTSCheckpointSet_C", &set));

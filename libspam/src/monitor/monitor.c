@@ -84,6 +84,16 @@ PetscErrorCode SpamSimMonitorsDestroy(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/* A restart: the observations made before it and the largest speed at the last one. */
+PetscErrorCode SpamSimMonitorsRestore(SpamSim sim, PetscInt observed_steps, PetscInt last_observed_step, PetscReal vmax2)
+{
+  PetscFunctionBegin;
+  sim->mon.observed_steps     = observed_steps;
+  sim->mon.last_observed_step = last_observed_step;
+  sim->mon.vmax2              = vmax2;
+  PetscFunctionReturn(0);
+}
+
 /* The first observation of a run's monitors, even at a step observed before (a new state). Collective. */
 PetscErrorCode SpamSimMonitorsObserveFirst(SpamSim sim, PetscInt step, PetscReal t)
 {

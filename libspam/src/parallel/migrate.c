@@ -33,3 +33,13 @@ PetscErrorCode SpamMigrate(SpamSim sim)
   PetscCall(PetscLogEventEnd(SPAM_Migrate, 0, 0, 0, 0));
   PetscFunctionReturn(0);
 }
+
+/* The records of the global slots this rank holds (after its particles: rank 0's), as a restart found them. */
+PetscErrorCode SpamParticlesSetCarriers(SpamSim sim, PetscInt ncarrier_local)
+{
+  SpamParticles *particles = SpamSimParticles(sim);
+
+  PetscFunctionBegin;
+  particles->ncarrier_local = ncarrier_local;
+  PetscFunctionReturn(0);
+}

@@ -319,7 +319,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamModelSetUpPresent(sim));
   /* the records of the global slots the terms registered, on rank 0 after the particles */
   sim->particles.ncarrier       = sim->particles.nglobal_slots ? (sim->particles.nglobal_slots + sim->particles.nstate - 1) / sim->particles.nstate : 0;
-  sim->particles.ncarrier_local = 0;
+  PetscCall(SpamParticlesSetCarriers(sim, 0));
   if (sim->particles.ncarrier) {
     PetscMPIInt rank;
     PetscCallMPI(MPI_Comm_rank(comm, &rank));
@@ -333,7 +333,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
       }
       PetscCall(SpamSimAddParticles(sim, sim->particles.ncarrier, uc, idc, tc, NULL));
       PetscCall(PetscFree3(uc, idc, tc));
-      sim->particles.ncarrier_local = sim->particles.ncarrier;
+      PetscCall(SpamParticlesSetCarriers(sim, sim->particles.ncarrier));
     }
   }
   sim->layout.nglobal_slots          = sim->particles.nglobal_slots;

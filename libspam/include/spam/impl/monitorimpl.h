@@ -115,6 +115,7 @@ PETSC_INTERN PetscErrorCode SpamMonitorStatsOptions(SpamSim, PetscReal, SpamStat
 PETSC_INTERN PetscErrorCode SpamSimMonitorsDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsObserve(SpamSim, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsObserveFirst(SpamSim, PetscInt, PetscReal);
+PETSC_INTERN PetscErrorCode SpamSimMonitorsRestore(SpamSim, PetscInt, PetscInt, PetscReal);
 PETSC_INTERN PetscErrorCode SpamMonitorOutputWritten(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsFinish(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsJSON(SpamSim, FILE *);

@@ -57,6 +57,7 @@ PETSC_INTERN PetscErrorCode SpamDecompositionSetUp(SpamSim);
 PETSC_INTERN PetscErrorCode SpamDecompositionDestroy(SpamSim);
 PETSC_EXTERN PetscErrorCode SpamOwnerRank(SpamSim, const PetscReal[], PetscMPIInt *);
 PETSC_INTERN PetscErrorCode SpamMigrate(SpamSim);
+PETSC_INTERN PetscErrorCode SpamParticlesSetCarriers(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamHaloBuild(SpamSim);
 PETSC_INTERN PetscErrorCode SpamHaloDestroy(SpamHalo *);
 PETSC_INTERN PetscErrorCode SpamHaloRefreshRecords(SpamSim, PetscReal[]);
