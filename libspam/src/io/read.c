@@ -115,6 +115,16 @@ static PetscErrorCode ReadH5(const char file[], PetscInt frame, PetscInt dim, Sp
   PetscCheck(frame >= 0 && frame <= last, PETSC_COMM_SELF, PETSC_ERR_ARG_OUTOFRANGE, "-spam_particles_frame: the file %s has frames 0 to %d (-1: the last), not %" PetscInt_FMT, file, last, frame);
   PetscCall(PetscSNPrintf(name, sizeof(name), "frame_%06d", (int)frame));
   PetscCallHDF5Return(g, H5Gopen2, (f, name, H5P_DEFAULT));
+  {
+    double    t;
+    int       step;
+    PetscBool has_t, has_step;
+    PetscCall(H5ReadAttribute(g, "time", H5T_NATIVE_DOUBLE, &t, &has_t));
+    PetscCall(H5ReadAttribute(g, "step", H5T_NATIVE_INT, &step, &has_step));
+    box->has_time = (PetscBool)(has_t && has_step);
+    box->time     = has_t ? (PetscReal)t : 0.0;
+    box->step     = has_step ? (PetscInt)step : 0;
+  }
   PetscCallHDF5Return(d, H5Dopen2, (g, "id", H5P_DEFAULT));
   PetscCallHDF5Return(space, H5Dget_space, (d));
   PetscCallHDF5(H5Sget_simple_extent_dims, (space, dims, NULL));
@@ -313,6 +323,48 @@ static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, c
 }
 
 /* One frame of file into *out on rank 0 (the other ranks: no particles), the box known to every rank. */
+/* The options database its run recorded in an HDF5 file of spam's (a frame file's or a checkpoint's root attribute
+   "options"), on every rank; NULL when the file has none. opt names the option that gave the file, for messages.
+   Collective. */
+PetscErrorCode SpamFileOptions(MPI_Comm comm, const char file[], const char opt[], char **text)
+{
+  PetscMPIInt rank;
+  long long   len = -1; /* -1: no such file or attribute */
+
+  PetscFunctionBegin;
+  *text = NULL;
+  PetscCallMPI(MPI_Comm_rank(comm, &rank));
+  if (!rank) {
+    hid_t  f, a, type;
+    htri_t has = 0;
+    H5E_BEGIN_TRY
+    {
+      f = H5Fopen(file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    }
+    H5E_END_TRY;
+    if (f >= 0) {
+      PetscCallHDF5Return(has, H5Aexists, (f, "options"));
+      if (has > 0) {
+        PetscCallHDF5Return(a, H5Aopen, (f, "options", H5P_DEFAULT));
+        PetscCallHDF5Return(type, H5Aget_type, (a));
+        len = (long long)H5Tget_size(type);
+        PetscCall(PetscMalloc1(len + 1, text));
+        PetscCallHDF5(H5Aread, (a, type, *text));
+        (*text)[len] = 0;
+        PetscCallHDF5(H5Tclose, (type));
+        PetscCallHDF5(H5Aclose, (a));
+      }
+      PetscCallHDF5(H5Fclose, (f));
+    }
+  }
+  PetscCallMPI(MPI_Bcast(&len, 1, MPI_LONG_LONG, 0, comm));
+  if (len < 0) PetscFunctionReturn(0); /* the readers say what is wrong with the file */
+  if (rank) PetscCall(PetscMalloc1(len + 1, text));
+  PetscCallMPI(MPI_Bcast(*text, (PetscMPIInt)(len + 1), MPI_CHAR, 0, comm));
+  (void)opt;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamParticleFileRead(MPI_Comm comm, const char file[], PetscInt frame, PetscInt dim, const SpamRuleTable *rt, SpamParticleData **out, SpamParticleBox *box)
 {
   PetscMPIInt    rank, size;
@@ -344,5 +396,8 @@ PetscErrorCode SpamParticleFileRead(MPI_Comm comm, const char file[], PetscInt f
   PetscCallMPI(MPI_Bcast(box->lo, 3, MPIU_REAL, 0, comm));
   PetscCallMPI(MPI_Bcast(box->hi, 3, MPIU_REAL, 0, comm));
   PetscCallMPI(MPI_Bcast(box->periodic, 3, MPIU_BOOL, 0, comm));
+  PetscCallMPI(MPI_Bcast(&box->has_time, 1, MPIU_BOOL, 0, comm));
+  PetscCallMPI(MPI_Bcast(&box->time, 1, MPIU_REAL, 0, comm));
+  PetscCallMPI(MPI_Bcast(&box->step, 1, MPIU_INT, 0, comm));
   PetscFunctionReturn(0);
 }

@@ -19,6 +19,7 @@ typedef struct {
   PetscBool       has_lo, has_hi, has_per;
   char            file[PETSC_MAX_PATH_LEN]; /* -spam_particles_file */
   PetscInt        frame;                    /* -spam_particles_frame */
+  PetscBool       reset_time;               /* -spam_particles_time reset: start at t = 0, step 0, not at the frame's */
   SpamParticleBox filebox;                  /* the file's box, if it has one */
 } Particles;
 
@@ -57,6 +58,12 @@ static PetscErrorCode ParticlesSetFromOptions(SpamSim sim, PetscOptionItems *Pet
   PetscCall(PetscOptionsBoolArray("-spam_periodic", "Periodic in each dimension (default: the file's, else all)", "SpamSceneCreate_Particles", pa->periodic, &pa->nper, &pa->has_per));
   PetscCall(PetscOptionsString("-spam_particles_file", "The particles: a frame of spam's HDF5 output (.h5) or an extended-XYZ file (.xyz, .extxyz)", "SpamSceneCreate_Particles", pa->file, pa->file, sizeof(pa->file), &has_file));
   PetscCall(PetscOptionsInt("-spam_particles_frame", "The frame of -spam_particles_file (0, 1, ...; -1 the last, -2 the one before, ...)", "SpamSceneCreate_Particles", pa->frame, &pa->frame, NULL));
+  {
+    const char *starts[] = {"continue", "reset"};
+    PetscInt    start    = pa->reset_time ? 1 : 0;
+    PetscCall(PetscOptionsEList("-spam_particles_time", "Time and step of a run from an HDF5 frame: continue from the frame's, or reset to 0", "SpamSceneCreate_Particles", starts, 2, starts[start], &start, NULL));
+    pa->reset_time = (PetscBool)(start == 1);
+  }
   PetscOptionsHeadEnd();
   if (has_file && pa->file[0]) { /* read now: the walls decide the state's layout at set-up */
     PetscCheck(!scene->given, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_INCOMP, "The particles were given twice: by SpamSimSetParticles() and by -spam_particles_file %s", pa->file);
@@ -137,6 +144,12 @@ static PetscErrorCode ParticlesBuild(SpamSim sim)
   }
   PetscCall(SpamSimAddParticles(sim, n, u, g ? g->id : NULL, g ? g->type : NULL, g ? g->group : NULL));
   PetscCall(PetscFree(u));
+  if (pa->filebox.has_time && !pa->reset_time) { /* a frame continues at its time and step */
+    TS ts;
+    PetscCall(SpamSimGetTS(sim, &ts));
+    PetscCall(TSSetTime(ts, pa->filebox.time));
+    PetscCall(TSSetStepNumber(ts, pa->filebox.step));
+  }
   PetscFunctionReturn(0);
 }
 

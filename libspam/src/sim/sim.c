@@ -78,6 +78,7 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   const char *twins[] = {"none", "chaos", "isomorph"};
 
   PetscFunctionBegin;
+  PetscCall(SpamSimCarryOptions(sim)); /* a restart's or a frame's options not given here: sim/carry.c */
   for (PetscInt k = 0; k < 3; k++) {
     PetscBool same;
     PetscCall(PetscStrcmp(sim->twin_type, twins[k], &same));
@@ -318,7 +319,7 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
   PetscCall(SpamTermsClearGlobalSlots(sim));
   PetscCall(SpamModelSetUpPresent(sim));
   /* the records of the global slots the terms registered, on rank 0 after the particles */
-  sim->particles.ncarrier       = sim->particles.nglobal_slots ? (sim->particles.nglobal_slots + sim->particles.nstate - 1) / sim->particles.nstate : 0;
+  sim->particles.ncarrier = sim->particles.nglobal_slots ? (sim->particles.nglobal_slots + sim->particles.nstate - 1) / sim->particles.nstate : 0;
   PetscCall(SpamParticlesSetCarriers(sim, 0));
   if (sim->particles.ncarrier) {
     PetscMPIInt rank;

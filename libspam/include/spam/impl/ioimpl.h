@@ -17,10 +17,14 @@ typedef struct {
   PetscBool has; /* the file gave a box */
   PetscReal lo[3], hi[3];
   PetscBool periodic[3];
+  PetscBool has_time; /* the frame's time and step (spam's HDF5 frames) */
+  PetscReal time;
+  PetscInt  step;
 } SpamParticleBox;
 
 PETSC_INTERN PetscErrorCode SpamParticleDataCreate(PetscInt, PetscInt, SpamParticleData **);
 PETSC_INTERN PetscErrorCode SpamParticleDataDestroy(SpamParticleData **);
+PETSC_INTERN PetscErrorCode SpamFileOptions(MPI_Comm, const char[], const char[], char **);
 PETSC_INTERN PetscErrorCode SpamParticleFileRead(MPI_Comm, const char[], PetscInt, PetscInt, const SpamRuleTable *, SpamParticleData **, SpamParticleBox *);
 
 PETSC_INTERN const char    *SpamSimRunName(SpamSim);
