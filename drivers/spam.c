@@ -240,6 +240,16 @@ int main(int argc, char **argv)
 
   ierr = PetscInitialize(&argc, &argv, NULL, help);
   if (ierr) return 1;
+  {
+    PetscBool classes = PETSC_FALSE;
+    (void)PetscOptionsGetBool(NULL, NULL, "-spam_option_classes", &classes, NULL);
+    if (classes) { /* the table of README.md's "Continuing a run" */
+      ierr = SpamOptionClassesView(NULL);
+      free(files);
+      free(help_text);
+      return ierr ? 1 : (PetscFinalize() ? 1 : 0);
+    }
+  }
   ierr = DriverRun(argc, argv, nfiles, files, helping, &unstable, &stopped);
   free(files);
   free(help_text);

@@ -38,6 +38,7 @@ PETSC_EXTERN PetscErrorCode SpamOptionsCopy(PetscOptions, PetscOptions);
 PETSC_EXTERN PetscErrorCode SpamOptionsCheckFinite(MPI_Comm, PetscOptions);
 PETSC_EXTERN PetscErrorCode SpamOptionsCheckUnused(MPI_Comm, PetscOptions, PetscInt, const char *const[], PetscBool);
 PETSC_EXTERN PetscErrorCode SpamOptionsErrorMessage(PetscOptions, const char[], char[], size_t);
+PETSC_EXTERN PetscErrorCode SpamOptionClassesView(PetscViewer);
 
 PETSC_EXTERN PetscErrorCode SpamSimCreate(MPI_Comm, SpamSim *);
 PETSC_EXTERN PetscErrorCode SpamSimSetOptionsPrefix(SpamSim, const char[]);

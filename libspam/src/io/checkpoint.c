@@ -416,7 +416,7 @@ static PetscErrorCode CheckInt(const char file[], const char what[], PetscInt64 
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
+static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[], SpamRestartCounts *counts)
 {
   MPI_Comm    comm = PetscObjectComm((PetscObject)sim);
   PetscMPIInt rank, size;
@@ -630,13 +630,15 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
   PetscCall(TSSetTime(sim->ts, time));
   PetscCall(TSSetStepNumber(sim->ts, (PetscInt)step));
   PetscCall(TSSetTimeStep(sim->ts, dt));
-  sim->rhs_evals     = (PetscInt64)simstate[CK_RHS];
-  sim->pair_evals    = (PetscInt64)simstate[CK_PAIRS];
-  sim->rebuilds      = (PetscInt64)simstate[CK_REBUILDS];
-  sim->redos         = (PetscInt64)simstate[CK_REDOS];
-  sim->needs_rebuild = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
-  sim->wall_seconds  = simstate[CK_WALL];
-  PetscCall(SpamSimMonitorsRestore(sim, (PetscInt)simstate[CK_OBSERVED], (PetscInt)simstate[CK_LAST_OBSERVED], simstate[CK_VMAX2]));
+  sim->rhs_evals             = (PetscInt64)simstate[CK_RHS];
+  sim->pair_evals            = (PetscInt64)simstate[CK_PAIRS];
+  sim->rebuilds              = (PetscInt64)simstate[CK_REBUILDS];
+  sim->redos                 = (PetscInt64)simstate[CK_REDOS];
+  sim->needs_rebuild         = (PetscBool)(simstate[CK_NEEDS_REBUILD] != 0.0);
+  sim->wall_seconds          = simstate[CK_WALL];
+  counts->observed_steps     = (PetscInt)simstate[CK_OBSERVED]; /* the monitors' (the caller hands them over) */
+  counts->last_observed_step = (PetscInt)simstate[CK_LAST_OBSERVED];
+  counts->vmax2              = simstate[CK_VMAX2];
   {
     PetscErrorCode (*set)(TS, PetscInt, const PetscReal[]) = NULL;
     PetscCall(PetscObjectQueryFunction((PetscObject)sim->ts, "SpamTSCheckpointSet_C", &set));
@@ -649,7 +651,7 @@ static PetscErrorCode RestartFromFile(SpamSim sim, hid_t f, const char file[])
 
 /* Replaces the set-up state by the checkpoint's: every slot of every record by id, the TS's time, step and step
    size, the skin and the counters. Collective; every rank reads the file. */
-PetscErrorCode SpamCheckpointRestart(SpamSim sim, const char file[])
+PetscErrorCode SpamCheckpointRestart(SpamSim sim, const char file[], SpamRestartCounts *counts)
 {
   MPI_Comm       comm = PetscObjectComm((PetscObject)sim);
   hid_t          f;
@@ -673,7 +675,7 @@ PetscErrorCode SpamCheckpointRestart(SpamSim sim, const char file[])
   if (!bad && gbad) PetscCallHDF5(H5Fclose, (f));
   PetscCheck(!gbad, comm, PETSC_ERR_FILE_OPEN, "-spam_restart %s is not a whole HDF5 file (truncated, say by a killed run, or not HDF5)", file);
   PetscCallHDF5(H5Eset_auto2, (H5E_DEFAULT, NULL, NULL));
-  ierr = RestartFromFile(sim, f, file);
+  ierr = RestartFromFile(sim, f, file, counts);
   PetscCallHDF5(H5Eset_auto2, (H5E_DEFAULT, func, data));
   (void)H5Fclose(f);
   PetscCall(ierr);

@@ -17,7 +17,8 @@
    and its TS's options (-spam_*, -ts_*) are considered: a program's own are not the run's. The run says which
    options it took. */
 #define _POSIX_C_SOURCE 200809L /* strtok_r */
-#include <spam/impl/simimpl.h>
+#include <spam.h>
+#include <spam/impl/ioimpl.h>
 #include <ctype.h>
 #include <strings.h>
 #include <stdlib.h>
@@ -104,10 +105,29 @@ static SpamOptionClass OptionClass(const char name[])
   return SPAM_OPTION_PHYSICS;
 }
 
-/* The classes as a Markdown table (the README's, checked by a test): pattern | class. */
+/*@C
+  SpamOptionClassesView - Prints which options a run takes from the file it continues, as a Markdown table of option
+  patterns and their classes (physics, scene, report, run; README.md's table)
+
+  Not collective
+
+  Input Parameter:
+. viewer - an ASCII viewer, or NULL for stdout
+
+  Notes:
+  A run from a checkpoint (-spam_restart) takes the physics, scene and report options it is not given from the
+  checkpoint, and refuses a given physics or scene option that differs from the checkpoint's; a run from an HDF5
+  frame (-spam_scene particles -spam_particles_file) takes the physics options it is not given. Run options are
+  never taken. An option no pattern names is physics.
+
+  Level: intermediate
+
+.seealso: SpamSimSetFromOptions()
+@*/
 PetscErrorCode SpamOptionClassesView(PetscViewer viewer)
 {
   PetscFunctionBegin;
+  if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PETSC_COMM_WORLD, &viewer));
   PetscCall(PetscViewerASCIIPrintf(viewer, "| option | class |\n|---|---|\n"));
   for (size_t k = 0; k < sizeof(SpamOptionClassTable) / sizeof(SpamOptionClassTable[0]); k++) PetscCall(PetscViewerASCIIPrintf(viewer, "| `%s` | %s |\n", SpamOptionClassTable[k].pattern, SpamOptionClassNames[SpamOptionClassTable[k].cls]));
   PetscCall(PetscViewerASCIIPrintf(viewer, "| any other | physics |\n"));
@@ -190,19 +210,15 @@ static PetscBool ValuesAgree(const char a[], const char b[])
   return (PetscBool)(!*p && !*q);
 }
 
-/* Before the simulation reads its options: take those of the file it continues. */
-PetscErrorCode SpamSimCarryOptions(SpamSim sim)
+/* Before a simulation reads its options (comm, its database): take those of the file it continues. */
+PetscErrorCode SpamOptionsCarry(MPI_Comm comm, PetscOptions options)
 {
-  MPI_Comm     comm    = PetscObjectComm((PetscObject)sim);
-  PetscOptions options = ((PetscObject)sim)->options;
-  char         file[PETSC_MAX_PATH_LEN], scene[SPAM_NAME_LEN] = "", *given_text, *file_text = NULL, taken[4096] = "";
-  PetscBool    restart, frame = PETSC_FALSE, has_scene;
-  OptionList   given, recorded;
-  const char  *which;
+  char        file[PETSC_MAX_PATH_LEN], scene[64] = "", *given_text, *file_text = NULL, taken[4096] = "";
+  PetscBool   restart, frame = PETSC_FALSE, has_scene;
+  OptionList  given, recorded;
+  const char *which;
 
   PetscFunctionBegin;
-  if (sim->is_twin || sim->ensemble_member) PetscFunctionReturn(0); /* their databases are copies of one that took them */
-  if (((PetscObject)sim)->prefix) PetscFunctionReturn(0);           /* the file's names carry its run's prefix, if any: not mapped */
   PetscCall(PetscOptionsGetString(options, NULL, "-spam_restart", file, sizeof(file), &restart));
   restart = (PetscBool)(restart && file[0]);
   if (!restart) {

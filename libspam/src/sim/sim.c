@@ -78,7 +78,9 @@ PetscErrorCode SpamSimSetFromOptions(SpamSim sim)
   const char *twins[] = {"none", "chaos", "isomorph"};
 
   PetscFunctionBegin;
-  PetscCall(SpamSimCarryOptions(sim)); /* a restart's or a frame's options not given here: sim/carry.c */
+  /* a restart's or a frame's options not given here (sim/carry.c); a twin's and an ensemble member's databases are
+     copies of one that took them, and the file's names carry no prefix */
+  if (!sim->is_twin && !sim->ensemble_member && !((PetscObject)sim)->prefix) PetscCall(SpamOptionsCarry(PetscObjectComm((PetscObject)sim), ((PetscObject)sim)->options));
   for (PetscInt k = 0; k < 3; k++) {
     PetscBool same;
     PetscCall(PetscStrcmp(sim->twin_type, twins[k], &same));
@@ -371,7 +373,11 @@ PetscErrorCode SpamSimSetUp(SpamSim sim)
 
   PetscCall(SpamRebuild(sim));
   PetscCall(SpamNeighborsCheckCoincident(sim));
-  if (sim->restart_file[0]) PetscCall(SpamCheckpointRestart(sim, sim->restart_file));
+  if (sim->restart_file[0]) {
+    SpamRestartCounts counts;
+    PetscCall(SpamCheckpointRestart(sim, sim->restart_file, &counts));
+    PetscCall(SpamSimMonitorsRestore(sim, counts.observed_steps, counts.last_observed_step, counts.vmax2));
+  }
   if (sim->checkpoint_file[0]) PetscCall(SpamCheckpointProbe(sim, sim->checkpoint_file));
   PetscCall(PetscStrcmp(sim->twin_type, "none", &notwin));
   if (!notwin && !sim->is_twin) PetscCall(SpamSimCreateTwin(sim));

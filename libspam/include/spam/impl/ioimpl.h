@@ -35,7 +35,13 @@ PETSC_INTERN PetscErrorCode SpamOutputClose(SpamSim, PetscBool);
 PETSC_INTERN PetscErrorCode SpamOutputWriteFile(SpamSim, const char[]);
 PETSC_INTERN PetscErrorCode SpamCheckpointProbe(SpamSim, const char[]);
 PETSC_INTERN PetscErrorCode SpamCheckpointWrite(SpamSim, const char[]);
-PETSC_INTERN PetscErrorCode SpamCheckpointRestart(SpamSim, const char[]);
+/* What a restart found of the monitors' counts, for them (monitor/ sits above io/). */
+typedef struct {
+  PetscInt  observed_steps, last_observed_step;
+  PetscReal vmax2;
+} SpamRestartCounts;
+
+PETSC_INTERN PetscErrorCode SpamCheckpointRestart(SpamSim, const char[], SpamRestartCounts *);
 PETSC_INTERN PetscErrorCode SpamOutputXYZCheckName(MPI_Comm, const char[], const char[]);
 
 #endif

@@ -126,8 +126,7 @@ static inline SpamPotential SpamPairPotential(SpamSim sim, PetscInt a, PetscInt 
 
 /* sim/ */
 PETSC_INTERN PetscErrorCode SpamSimAdvance(SpamSim, PetscInt, PetscReal);
-PETSC_INTERN PetscErrorCode SpamSimCarryOptions(SpamSim);
-PETSC_INTERN PetscErrorCode SpamOptionClassesView(PetscViewer);
+PETSC_INTERN PetscErrorCode SpamOptionsCarry(MPI_Comm, PetscOptions);
 PETSC_INTERN PetscErrorCode SpamSimSolveEnsemble(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimMonitorsStart(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSimCheckpointWrite(SpamSim, const char[]);
