@@ -31,7 +31,7 @@ def frames(tmp_path_factory):
     """Run A: 200 steps with frames at steps 0, 100 and 200; its final state and time."""
     d = tmp_path_factory.mktemp("frames")
     path = d / "A.h5"
-    with spam.Simulation(ts_max_steps=200, spam_output=str(path), spam_output_every=100, **PHYSICS) as sim:
+    with spam.Simulation(ts_max_steps=200, spam_output=str(path), spam_output_xyz=str(d / "A.xyz"), spam_output_every=100, **PHYSICS) as sim:
         sim.solve()
         return path, by_id(sim), sim.time
 
@@ -51,6 +51,21 @@ def test_frame_continues_the_run(frames):
     with spam.Simulation(particles=path, spam_particles_frame=1, ts_max_steps=200, spam_eos="ideal") as sim:
         sim.solve()
         assert relative_difference(want, by_id(sim)) > 1e-4
+
+
+def test_xyz_frame_continues_the_run(frames):
+    """Extended XYZ holds the wrapped positions to 17 digits and the options in the comment line (spam_options)."""
+    path, want, t_want = frames
+    with spam.Simulation(particles=path.with_suffix(".xyz"), spam_particles_frame=1, ts_max_steps=200) as sim:
+        assert sim.option("spam_eos") == "rho2m1" and float(sim.option("spam_eta")) == 0.2
+        sim.solve()
+        assert sim.time == pytest.approx(t_want, abs=1e-12)
+        got = by_id(sim)
+    # positions modulo the box: the frame holds them wrapped
+    L = 10.0
+    dx = np.abs(want[:, :2] - got[:, :2])
+    dx = np.minimum(dx, np.abs(dx - L))
+    assert dx.max() / L < 1e-10 and relative_difference(want[:, 2:], got[:, 2:]) < 1e-10
 
 
 def test_frame_time_reset(frames):

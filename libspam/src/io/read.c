@@ -240,6 +240,16 @@ static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, c
   PetscCall(PetscFree(offsets));
   PetscCheck(getline(&line, &cap, fp) > 0 && sscanf(line, "%ld", &n) == 1, PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "-spam_particles_file %s: no count line", file);
   PetscCheck(getline(&line, &cap, fp) > 0, PETSC_COMM_SELF, PETSC_ERR_FILE_READ, "-spam_particles_file %s: no comment line", file);
+  /* the frame's time and step, which a run continued from it takes */
+  box->has_time = PETSC_FALSE;
+  if (XYZKey(line, "Time", val, sizeof(val))) {
+    char *end;
+    box->time = (PetscReal)strtod(val, &end);
+    if (end != val && XYZKey(line, "step", val, sizeof(val))) {
+      box->step     = (PetscInt)strtol(val, &end, 10);
+      box->has_time = (PetscBool)(end != val);
+    }
+  }
   /* the box: Lattice (a diagonal one), Origin, pbc */
   box->has = PETSC_FALSE;
   if (XYZKey(line, "Lattice", val, sizeof(val))) {
@@ -323,9 +333,15 @@ static PetscErrorCode ReadXYZ(const char file[], PetscInt frame, PetscInt dim, c
 }
 
 /* One frame of file into *out on rank 0 (the other ranks: no particles), the box known to every rank. */
-/* The options database its run recorded in an HDF5 file of spam's (a frame file's or a checkpoint's root attribute
-   "options"), on every rank; NULL when the file has none. opt names the option that gave the file, for messages.
-   Collective. */
+static PetscBool IsXYZName(const char file[])
+{
+  size_t len = strlen(file);
+  return (PetscBool)((len > 4 && !strcmp(file + len - 4, ".xyz")) || (len > 7 && !strcmp(file + len - 7, ".extxyz")));
+}
+
+/* The options database its run recorded in a file of spam's: an HDF5 frame file's or a checkpoint's root
+   attribute "options", an extended-XYZ file's first frame's spam_options; on every rank, NULL when the file has
+   none. opt names the option that gave the file, for messages. Collective. */
 PetscErrorCode SpamFileOptions(MPI_Comm comm, const char file[], const char opt[], char **text)
 {
   PetscMPIInt rank;
@@ -334,7 +350,21 @@ PetscErrorCode SpamFileOptions(MPI_Comm comm, const char file[], const char opt[
   PetscFunctionBegin;
   *text = NULL;
   PetscCallMPI(MPI_Comm_rank(comm, &rank));
-  if (!rank) {
+  if (!rank && IsXYZName(file)) { /* the first frame's spam_options="..." */
+    FILE  *fp   = fopen(file, "r");
+    char  *line = NULL, *val;
+    size_t cap  = 0;
+    if (fp && getline(&line, &cap, fp) > 0 && getline(&line, &cap, fp) > 0) {
+      size_t n = strlen(line) + 1;
+      PetscCall(PetscMalloc1(n, &val));
+      if (XYZKey(line, "spam_options", val, n)) {
+        len   = (long long)strlen(val);
+        *text = val;
+      } else PetscCall(PetscFree(val));
+    }
+    free(line);
+    if (fp) fclose(fp);
+  } else if (!rank) {
     hid_t  f, a, type;
     htri_t has = 0;
     H5E_BEGIN_TRY

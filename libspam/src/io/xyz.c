@@ -73,7 +73,7 @@ PetscErrorCode SpamOutputXYZOpen(SpamSim sim, const char file[], const char orig
   PetscFunctionReturn(0);
 }
 
-static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt N, const PetscReal *rec, const PetscInt *perm)
+static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt N, const PetscReal *rec, const PetscInt *perm, const char options[])
 {
   SpamParticles *particles = SpamSimParticles(sim);
   SpamModel     *model     = SpamSimModel(sim);
@@ -86,7 +86,8 @@ static void WriteFrame(FILE *fp, SpamSim sim, const SpamOutputFrame *f, PetscInt
   for (PetscInt d = 0; d < 3; d++) fprintf(fp, "%s%.17g", d ? " " : "", (double)(d < dim ? particles->box_lo[d] : 0.0));
   fprintf(fp, "\" pbc=\"%s %s %s\"", particles->periodic[0] ? "T" : "F", dim > 1 && particles->periodic[1] ? "T" : "F", dim > 2 && particles->periodic[2] ? "T" : "F");
   fprintf(fp, " Properties=species:S:1:pos:R:3:velo:R:3:id:I:1:type:I:1:wall_group:I:1:internal_energy:R:1:density:R:1");
-  fprintf(fp, " Time=%.17g step=%" PetscInt_FMT " energy_kinetic=%.17g energy_internal=%.17g energy_potential=%.17g energy_total=%.17g\n", (double)f->time, f->step, (double)f->en.kinetic, (double)f->en.internal, (double)f->en.potential, (double)f->en.total);
+  fprintf(fp, " Time=%.17g step=%" PetscInt_FMT " energy_kinetic=%.17g energy_internal=%.17g energy_potential=%.17g energy_total=%.17g", (double)f->time, f->step, (double)f->en.kinetic, (double)f->en.internal, (double)f->en.potential, (double)f->en.total);
+  fprintf(fp, " spam_options=\"%s\"\n", options); /* the run's options, for a run continued from this frame */
   for (PetscInt q = 0; q < N; q++) {
     const PetscReal *r    = &rec[perm[q] * R_N];
     int              type = (int)r[R_TYPE];
@@ -131,7 +132,14 @@ PetscErrorCode SpamOutputXYZWriteFrame(SpamSim sim, SpamOutputXYZ out, const Spa
       perm[q] = q;
     }
     PetscCall(PetscSortIntWithPermutation(N, ids, perm));
-    WriteFrame(out->fp, sim, f, N, all, perm);
+    {
+      char *options;
+      PetscCall(PetscOptionsGetAll(((PetscObject)sim)->options, &options));
+      for (char *c = options; *c; c++)
+        if (*c == '"' || *c == '\n') *c = '\''; /* one quoted value on one line */
+      WriteFrame(out->fp, sim, f, N, all, perm, options);
+      PetscCall(PetscFree(options));
+    }
     if (fflush(out->fp) || ferror(out->fp)) err = errno ? errno : EIO;
     PetscCall(PetscFree2(ids, perm));
     PetscCall(PetscFree(all));

@@ -226,8 +226,8 @@ PetscErrorCode SpamOptionsCarry(MPI_Comm comm, PetscOptions options)
     PetscCall(PetscOptionsGetString(options, NULL, "-spam_scene", scene, sizeof(scene), &has_scene));
     PetscCall(PetscOptionsGetString(options, NULL, "-spam_particles_file", file, sizeof(file), &frame));
     PetscCall(PetscStrlen(file, &len));
-    /* an HDF5 frame of spam's output records its run's options; an extended-XYZ file does not */
-    frame = (PetscBool)(frame && has_scene && !strcmp(scene, "particles") && len > 3 && !strcmp(file + len - 3, ".h5"));
+    /* spam's HDF5 and extended-XYZ frames record their run's options */
+    frame = (PetscBool)(frame && has_scene && !strcmp(scene, "particles") && ((len > 3 && !strcmp(file + len - 3, ".h5")) || (len > 4 && !strcmp(file + len - 4, ".xyz")) || (len > 7 && !strcmp(file + len - 7, ".extxyz"))));
   }
   if (!restart && !frame) PetscFunctionReturn(0);
   which = restart ? "-spam_restart" : "-spam_particles_file";
