@@ -13,7 +13,7 @@ its options, the simulations it creates and solves, and its report.
 A driver runs from anywhere: it changes to the project root (the scene files name each other relative
 to it) after resolving --out against the directory it was started in. It imports the spam package from
 --build-dir/python if given, else from PYTHONPATH, else from build/python (or build*/python). Under mpiexec every rank runs the driver;
-rank 0 prints and writes, and gather() collects particle arrays on rank 0 (through petsc4py).
+rank 0 prints and writes, and gather() collects particle arrays on rank 0 (spam.gather).
 
 Exit status: 0 when every checked figure lies inside its band, 1 when one does not (the table marks it),
 2 for bad arguments.
@@ -22,7 +22,6 @@ import argparse
 import json
 import math
 import os
-import shlex
 import shutil
 import sys
 import time
@@ -59,20 +58,6 @@ def import_spam(build_dir=None):
                 sys.path.remove(str(cand))
     raise SystemExit("cannot import spam: build the project (mkdir build && cd build && cmake .. && make) and "
                      "pass --build-dir BUILD or set PYTHONPATH=BUILD/python; use /usr/bin/python3")
-
-
-def parse_petsc(text):
-    """'-spam_h 1.8 -ts_dt 0.02 -flag' -> {'spam_h': '1.8', 'ts_dt': '0.02', 'flag': None}."""
-    words, out, key = shlex.split(text or ""), {}, None
-    for w in words:
-        if len(w) > 1 and w[0] == "-" and (w[1].isalpha() or w[1] == "_"):
-            key = w[1:]
-            out[key] = None
-        elif key is not None and out[key] is None:
-            out[key] = w
-        else:
-            raise SystemExit(f"--petsc: {w!r} is not an option name or the value of one")
-    return out
 
 
 def _fmt(v):
@@ -139,8 +124,11 @@ class Driver:
         self.args = p.parse_args()
         self.quick = self.args.quick
         self.out = Path(self.args.out).resolve()
-        self.extra = parse_petsc(self.args.petsc)
         self.spam = import_spam(self.args.build_dir)
+        try:  # the package's parser: values that start with a dash (-spam_box_lo -30,-30) are values
+            self.extra = self.spam.parse_options(self.args.petsc)
+        except ValueError as err:
+            raise SystemExit(f"--petsc: {err}") from None
         os.chdir(ROOT)
         self.rank, self.size = self.spam.comm_world()
         if self.rank == 0:
@@ -206,11 +194,13 @@ class Driver:
         step = sim.step_number
         timed = sim.option("ts_max_time") is not None
         while step < total and not timed:
-            sim.step(min(chunk, total - step))
+            try:
+                sim.step(min(chunk, total - step))
+            except self.spam.UnstableError:  # the library stopped the run: solve() records it (its summary says so)
+                bar.update((sim.step_number - step) * weight)
+                break
             new = sim.step_number
             bar.update((new - step) * weight)
-            if new == step:  # the library stopped an unstable run
-                break
             step = new
             if sample:
                 sample(sim)
@@ -223,7 +213,10 @@ class Driver:
         run() does. Returns the summary dict."""
         label = label or getattr(sim, "_driver_label", "run")
         t0 = time.perf_counter() if t0 is None else t0
-        sim.solve()
+        try:
+            sim.solve()
+        except self.spam.UnstableError as err:  # recorded like any other run: the summary has the figures
+            self.log(f"  {label}: {err.message}")
         summary = sim.summary()
         # references of figures this run does not compute are expected; the rest are likely misspelt
         # (the binding may cut names short, hence the prefix test)
@@ -252,21 +245,9 @@ class Driver:
         return summary
 
     def gather(self, array):
-        """The rows of a per-particle array from every rank, on rank 0 (a copy; None on other ranks)."""
-        a = np.asarray(array, dtype=float)
-        if self.size == 1:
-            return a.copy()
-        from petsc4py import PETSc
-        shape = a.shape[1:]
-        flat = np.ascontiguousarray(a).ravel()
-        v = PETSc.Vec().createMPI((flat.size, PETSc.DECIDE), comm=PETSc.COMM_WORLD)
-        v.getArray()[:] = flat
-        sc, z = PETSc.Scatter.toZero(v)
-        sc.scatter(v, z, PETSc.InsertMode.INSERT, PETSc.ScatterMode.FORWARD)
-        out = z.getArray().copy() if self.rank == 0 else None
-        for o in (sc, z, v):
-            o.destroy()
-        return out.reshape((-1,) + shape) if out is not None else None
+        """The rows of a per-particle array from every rank, on rank 0 (spam.gather; None on other ranks)."""
+        out = self.spam.gather(np.asarray(array, dtype=float))
+        return out if self.rank == 0 else None
 
     def particles(self, sim, *names):
         """Per-particle arrays of sim (positions, velocities, internal_energy, types, ids) from

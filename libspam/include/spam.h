@@ -66,6 +66,7 @@ PETSC_EXTERN PetscErrorCode SpamSimGetTime(SpamSim, PetscReal *);
 PETSC_EXTERN PetscErrorCode SpamSimGetStepNumber(SpamSim, PetscInt *);
 PETSC_EXTERN PetscErrorCode SpamSimGetEnergies(SpamSim, SpamEnergies *);
 PETSC_EXTERN PetscErrorCode SpamSimGetBox(SpamSim, PetscReal[], PetscReal[]);
+PETSC_EXTERN PetscErrorCode SpamSimGetPeriodic(SpamSim, PetscBool[]);
 PETSC_EXTERN PetscErrorCode SpamSimGetGridFields(SpamSim, const PetscInt[], PetscReal[], PetscReal[]);
 PETSC_EXTERN PetscErrorCode SpamSimGetCost(SpamSim, PetscReal *, PetscInt64 *, PetscInt64 *);
 
@@ -88,6 +89,7 @@ PETSC_EXTERN PetscErrorCode SpamSimGetSummary(SpamSim, char **);
 PETSC_EXTERN PetscErrorCode SpamSimWrite(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimCheckpoint(SpamSim, const char[]);
 PETSC_EXTERN PetscErrorCode SpamSimViewFigures(SpamSim, PetscViewer);
+PETSC_EXTERN PetscErrorCode SpamSimGetUnstable(SpamSim, PetscBool *, PetscInt *, PetscInt *, const char **, PetscReal *, const char **);
 
 /* Registries: a new weight function, equation of state, pair potential or scene is a create function and one
    registration call, before the first SpamSimSetFromOptions() that names it. The create function of a kernel,

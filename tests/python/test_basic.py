@@ -595,7 +595,8 @@ def test_adaptive_steps_within_the_skin(periodic36):
 # (k) figures may be strings: an unstable run says why, in words, beside its numeric reason
 def test_unstable_why_is_a_string(periodic36):
     with spam.Simulation(periodic36, eos="dense", e0=0.0, ts_max_steps=100) as sim:
-        sim.solve()
+        with pytest.raises(spam.UnstableError):
+            sim.solve()
         figures = sim.summary()["figures"]
         assert figures["unstable"] == 1 and figures["unstable_reason"] == 5
         assert figures["unstable_why"] == "a density and energy outside the range of the equation of state -spam_eos"

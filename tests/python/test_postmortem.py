@@ -4,6 +4,7 @@ import math
 
 import h5py
 import numpy as np
+import pytest
 
 import spam
 
@@ -16,8 +17,10 @@ def test_nan_names_the_particle_and_writes_the_postmortem(tmp_path, periodic36):
         e = st[np.argsort(ids), 2 * d].copy()
         e[7] = np.nan
         sim.set_state(e=e)
-        sim.solve()
+        with pytest.raises(spam.UnstableError) as info:
+            sim.solve()
         f = sim.figures()
+    assert info.value.particle == 7 and info.value.quantity == "e" and math.isnan(info.value.value)
     assert f["unstable"] == 1 and f["unstable_reason"] == 2
     assert f["unstable_particle"] == 7 and f["unstable_quantity"] == "e"
     assert f["unstable_value"] is None or math.isnan(f["unstable_value"])  # JSON null

@@ -39,7 +39,8 @@ def spam_py_write(text, n):
     return 0
 
 __version__ = "0.1"
-__all__ = ["Error", "Simulation", "initialize", "finalize", "comm_world", "option", "memory_usage", "scenes", "scene_file"]
+__all__ = ["Error", "UnstableError", "Simulation", "Snapshot", "initialize", "finalize", "comm_world", "option",
+           "memory_usage", "scenes", "scene_file", "parse_options", "read_options", "read_summary", "load", "gather"]
 
 
 class Error(RuntimeError):
@@ -52,6 +53,21 @@ class Error(RuntimeError):
         self.message = lines[0]
         self.frames = [ln.strip() for ln in lines[1:] if ln.strip()]
         self.code = code
+
+
+class UnstableError(Error):
+    """The library stopped the run as unstable (energy growth past -spam_blowup_energy or, with walls, of the energy
+    balance's residual; a NaN; a particle through a wall; a jump past the Verlet skin; a state the EOS cannot hold).
+    Raised by step(), run() and solve() once the run has stopped; the simulation stays open and whole: after solve()
+    its figures and -spam_summary are written (summary()["status"] == "unstable"), and snapshot(), write() and
+    checkpoint() show the state at the step that broke. Attributes: step (the step at which it broke), particle
+    (the id to blame, -1 when none is), quantity (x, vy, e, E, energy_balance_residual, speed, ...), value (its
+    value; NaN for a NaN) and why (the reason in words), as the figures unstable_step, unstable_particle,
+    unstable_quantity, unstable_value and unstable_why give them."""
+
+    def __init__(self, text, step=None, particle=None, quantity=None, value=None, why=None):
+        super().__init__(text)
+        self.step, self.particle, self.quantity, self.value, self.why = step, particle, quantity, value, why
 
 
 _MSG_LEN = 4096
@@ -285,19 +301,390 @@ def _particle_arrays(particles, types=None):
     return out
 
 
-def _box_options(box):
-    """box=(lo, hi) or dict(lo=..., hi=..., periodic=...) -> spam_box_lo, spam_box_hi, spam_periodic."""
+_BOX_FORMS = ("box takes (lo, hi) with lo and hi the corners, dim values each (box=([0, 0], [12, 12])); "
+              "dict(lo=..., hi=..., periodic=...) (periodic: dim bools; default the file's, else all periodic); "
+              "or dict(L=..., periodic=...), a box of lengths L centred on the origin, [-L/2, L/2) along each "
+              "direction, as HOOMD's boxes")
+
+
+def _box_options(box, dim=None):
+    """box=(lo, hi), dict(lo=..., hi=..., periodic=...) or dict(L=..., periodic=...) (centred on the origin) ->
+    spam_box_lo, spam_box_hi, spam_periodic. dim: the particles' dimension when known. Errors name box=."""
+    periodic = None
     if isinstance(box, dict):
-        unknown = set(box) - {"lo", "hi", "periodic"}
-        if unknown or "lo" not in box or "hi" not in box:
-            raise ValueError("box must be (lo, hi) or dict(lo=..., hi=..., periodic=...)")
-        lo, hi, periodic = box["lo"], box["hi"], box.get("periodic")
+        unknown = set(box) - {"lo", "hi", "L", "periodic"}
+        if unknown:
+            raise ValueError(f"box: unknown keys {sorted(unknown)}: {_BOX_FORMS}")
+        if "L" in box:
+            if "lo" in box or "hi" in box:
+                raise ValueError(f"box: give L or lo and hi, not both: {_BOX_FORMS}")
+            L = np.atleast_1d(np.asarray(box["L"], dtype=np.float64))
+            lo, hi = -0.5 * L, 0.5 * L
+        elif "lo" in box and "hi" in box:
+            lo, hi = box["lo"], box["hi"]
+        else:
+            raise ValueError(f"box: dict(lo=..., hi=...) needs both corners: {_BOX_FORMS}")
+        periodic = box.get("periodic")
     else:
-        lo, hi = box
-        periodic = None
-    out = {"spam_box_lo": [float(v) for v in np.atleast_1d(lo)], "spam_box_hi": [float(v) for v in np.atleast_1d(hi)]}
+        try:
+            lo, hi = box
+        except (TypeError, ValueError):
+            raise ValueError(f"box={box!r}: {_BOX_FORMS}") from None
+    try:
+        lo = np.atleast_1d(np.asarray(lo, dtype=np.float64))
+        hi = np.atleast_1d(np.asarray(hi, dtype=np.float64))
+    except (TypeError, ValueError):
+        raise ValueError(f"box={box!r}: the corners must be numbers; {_BOX_FORMS}") from None
+    if lo.ndim != 1 or lo.shape != hi.shape:
+        raise ValueError(f"box={box!r}: lo and hi must have the same number of values; {_BOX_FORMS}")
+    if dim is not None and len(lo) != dim:
+        what = " (two numbers are read as lo and hi, not as lengths: for lengths say dict(L=...))" if len(lo) == 1 else ""
+        raise ValueError(f"box={box!r} gives corners of {len(lo)} value(s) for {dim}-dimensional particles{what}; {_BOX_FORMS}")
+    if not np.all(hi > lo):
+        what = " (two numbers are read as lo and hi, not as lengths: for lengths say dict(L=...))" if len(lo) == 1 else ""
+        raise ValueError(f"box={box!r}: hi must exceed lo in every direction, got lo = {lo.tolist()}, hi = {hi.tolist()}"
+                         f"{what}; {_BOX_FORMS}")
+    out = {"spam_box_lo": [float(v) for v in lo], "spam_box_hi": [float(v) for v in hi]}
     if periodic is not None:
-        out["spam_periodic"] = [bool(p) for p in np.atleast_1d(periodic)]
+        periodic = np.atleast_1d(periodic)
+        if len(periodic) != len(lo):
+            raise ValueError(f"box: periodic takes {len(lo)} bools (one per direction), got {periodic.tolist()}; {_BOX_FORMS}")
+        out["spam_periodic"] = [bool(p) for p in periodic]
+    return out
+
+
+# What the C side's messages call the options that Simulation's keywords set: the messages are rewritten to name
+# the keyword the user wrote (first match wins; (keyword, C text, Python text)).
+_KEYWORD_TEXT = [
+    ("box", "-spam_box_lo and -spam_box_hi with", "box=(lo, hi) (-spam_box_lo, -spam_box_hi) with"),
+    ("box", "(-spam_box_lo, -spam_box_hi)", "(box=)"),
+    ("box", "-spam_box_hi must exceed -spam_box_lo", "box=: hi must exceed lo"),
+    ("box", "-spam_periodic", "box=dict(periodic=...) (-spam_periodic)"),
+    ("box", "-spam_box_lo", "box= (its lo, -spam_box_lo)"),
+    ("box", "-spam_box_hi", "box= (its hi, -spam_box_hi)"),
+    ("particles", "SpamSimSetParticles() (Python: Simulation(particles=...))", "particles="),
+    ("particles", "by SpamSimSetParticles() and by -spam_particles_file", "by particles= and by -spam_particles_file"),
+    ("particles", "SpamSimSetParticles()", "particles="),
+    ("particles_file", "-spam_particles_file", "particles="),
+    ("restart", "-spam_restart", "restart="),
+]
+
+
+def _keyword_error(err, keywords):
+    """err (spam.Error) with the C option names of the keywords used (box, particles, particles_file, restart)
+    replaced by the keywords; err itself if nothing changes."""
+    text = str(err)
+    first, sep, rest = text.partition("\n")
+    new, done = first, set()
+    for key, c_text, py_text in _KEYWORD_TEXT:
+        if key in keywords and key not in done and c_text in new:
+            new = new.replace(c_text, py_text)
+            done.add(key)
+    if new == first:
+        return err
+    out = type(err)(new + sep + rest, err.code)
+    out.__dict__.update({k: v for k, v in err.__dict__.items() if k not in ("message", "frames", "code")})
+    return out
+
+
+# ------------------------------------------------------------------ options text, files, frames
+
+
+def _is_option_name(word):
+    """PETSc's rule (PetscOptionsValidKey): a word is an option's name when it starts with one or two dashes and a
+    letter (or _) and is not a number: -spam_h and --spam_h are names; -30,-30, -1e-3, -.5, -inf and -nan are values."""
+    if len(word) < 2 or word[0] != "-":
+        return False
+    rest = word[2:] if word.startswith("--") else word[1:]
+    if not rest or not (rest[0].isalpha() or rest[0] == "_"):
+        return False
+    try:
+        float(word.split(",")[0])
+        return False  # -inf, -nan, -infinity (and -inf,-inf)
+    except ValueError:
+        return True
+
+
+def parse_options(text, quotes=True):
+    """PETSc options text -> {name: value}: '-spam_h 1.8 -spam_box_lo -30,-30 -flag' gives {'spam_h': '1.8',
+    'spam_box_lo': '-30,-30', 'flag': None} (names without the dash; values as text; None for a flag, as
+    Simulation(options=...) takes one). A word is a name when it starts with a dash and a letter and is not a number
+    (PETSc's rule), so negative numbers, -inf and -nan are values.
+
+    quotes=True (text a user typed, e.g. a driver's --petsc): words are split as a shell does, so a value with
+    blanks is quoted ("-spam_name 'my run'"), and a second value after a name is a ValueError. quotes=False (text a
+    run recorded, PETSc's PetscOptionsGetAll(), which never quotes): words are split at blanks and the words after a
+    name up to the next name are its value, joined by single blanks ("-spam_name my run" -> 'my run')."""
+    words = shlex.split(text or "") if quotes else (text or "").split()
+    out, key = {}, None
+    for w in words:
+        if _is_option_name(w):
+            key = w.lstrip("-")
+            out[key] = None
+        elif key is not None and out[key] is None:
+            out[key] = w
+        elif key is not None and not quotes:
+            out[key] += " " + w
+        else:
+            raise ValueError(f"{w!r} is not an option name or the value of one (quote a value with blanks)")
+    return out
+
+
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def _h5py():
+    try:
+        import h5py
+    except ImportError as exc:  # Debian: python3-h5py-mpi (the HDF5 libspam uses)
+        raise ImportError("reading spam's HDF5 files from Python needs h5py (apt-get install python3-h5py-mpi)") from exc
+    return h5py
+
+
+def _attr_text(value):
+    """An HDF5 string attribute (fixed-length bytes, numpy.bytes_, or str) as str."""
+    if isinstance(value, np.ndarray):
+        value = value.item() if value.shape == () else value.tolist()[0]
+    if isinstance(value, (bytes, np.bytes_)):
+        return bytes(value).rstrip(b"\0").decode("utf-8", "replace")
+    return str(value)
+
+
+def read_options(file):
+    """The options a run recorded in one of its files, as {name: value} of str (names without the dash; '' for a
+    flag, as sim.option() gives): an HDF5 frame file (-spam_output, sim.write()), an HDF5 checkpoint
+    (-spam_checkpoint, sim.checkpoint()) or a JSON summary (-spam_summary). The HDF5 files hold the whole options
+    database as PETSc's text in the root attribute "options"; the summary holds it as its "options" object (where
+    a flag is true, and a value with blanks keeps its first word only: the HDF5 files keep it whole). Values that
+    start with a dash (-spam_box_lo -30,-30) are values (parse_options). Not collective; ValueError for a file of
+    another kind."""
+    path = os.fspath(file)
+    with open(path, "rb") as fh:
+        head = fh.read(8)
+    if head == _HDF5_SIGNATURE:
+        with _h5py().File(path, "r") as f:
+            if "options" not in f.attrs:
+                raise ValueError(f"{path}: an HDF5 file without spam's \"options\" attribute (not a spam frame file or checkpoint)")
+            text = _attr_text(f.attrs["options"])
+        return {k: ("" if v is None else v) for k, v in parse_options(text, quotes=False).items()}
+    import json
+    try:
+        with open(path) as fh:
+            data = json.load(fh)
+    except (UnicodeDecodeError, ValueError):
+        raise ValueError(f"{path} is neither a spam HDF5 file (-spam_output, -spam_checkpoint) nor a JSON summary "
+                         f"(-spam_summary)") from None
+    if not isinstance(data, dict) or not isinstance(data.get("options"), dict):
+        raise ValueError(f"{path}: a JSON file without a summary's \"options\" object (not a -spam_summary file)")
+    return {str(k): ("" if v is True else str(v)) for k, v in data["options"].items()}
+
+
+def _with_status(summary):
+    """Add the top-level "status" and "stopped" (see Simulation.summary) to a summary dict; returns it."""
+    figures = summary.get("figures") or {}
+    stopped = figures.get("stopped")
+    if stopped is not None and str(stopped).startswith("no"):  # "no: continued to the end"
+        stopped = None
+    if figures.get("unstable") == 1:
+        status = "unstable"
+    elif stopped is not None:
+        status = "stopped"
+    elif "unstable" in figures:  # the stability monitor's figure: the run's figures are computed
+        status = "finished"
+    else:
+        status = "running"
+    summary["status"], summary["stopped"] = status, stopped
+    return summary
+
+
+def read_summary(file):
+    """A -spam_summary JSON file as a dict, with the top-level "status" and "stopped" that Simulation.summary()
+    adds (the file itself has the stop under figures["stopped"] only)."""
+    import json
+    with open(os.fspath(file)) as fh:
+        return _with_status(json.load(fh))
+
+
+def gather(array):
+    """The rows of a per-particle array (n_local x ...) from every rank, concatenated in rank order, on every rank
+    (collective on PETSC_COMM_WORLD; a new array of the input's dtype). Carried as float64, so integers are exact
+    below 2^53. With one rank, a copy."""
+    _ensure_initialized()
+    a = np.ascontiguousarray(array)
+    shape, dtype = a.shape[1:], a.dtype
+    flat = np.ascontiguousarray(a, dtype=np.float64).ravel()
+    _, size = comm_world()
+    if size == 1:
+        return a.copy()
+    counts = ffi.new("int[]", size)
+    _call(lib.SpamPyAllgatherCounts, int(flat.size), counts)
+    total = sum(counts[r] for r in range(size))
+    out = np.empty(total, dtype=np.float64)
+    _call(lib.SpamPyAllgatherReals, ffi.cast("PetscReal *", ffi.from_buffer(flat)) if flat.size else ffi.NULL,
+          int(flat.size), ffi.cast("PetscReal *", ffi.from_buffer(out)) if total else ffi.NULL, counts)
+    return out.reshape((-1,) + shape).astype(dtype)
+
+
+class Snapshot:
+    """One frame of a run as numpy arrays: every particle (not this rank's only), sorted by id, as HOOMD's snapshots.
+    Made by Simulation.snapshot() (collective; the whole frame on every rank) and spam.load(file, frame).
+
+      n, dim          the particle count and the dimension
+      time, step      the frame's time and step number
+      positions       (n, dim) unwrapped positions (the state's, continuous in time; snapshot.wrapped() folds them)
+      velocities      (n, dim)
+      internal_energy (n,) the specific internal energy e (also as snapshot.e)
+      density         (n,) the density sum at the frame
+      ids, types      (n,) int64 ids (ascending) and int32 types (0 smoothed particle, 1 atom, 2 wall, 3... yours)
+      groups          (n,) int32 wall groups (1, 2, ... for a wall's particles, else 0); None from a Simulation
+      box_lo, box_hi  (dim,) the box's corners; box is (box_lo, box_hi)
+      periodic        (dim,) bool
+      energies        dict: kinetic, internal, potential, total (and momentum from a Simulation)
+
+    Simulation(particles=snapshot) starts a run from it (its box too, unless box= is given)."""
+
+    def __init__(self, **fields):
+        self.__dict__.update(fields)
+
+    @property
+    def e(self):
+        """The specific internal energy (internal_energy)."""
+        return self.internal_energy
+
+    @property
+    def box(self):
+        """(box_lo, box_hi)."""
+        return self.box_lo, self.box_hi
+
+    def wrapped(self):
+        """The positions folded into [lo, hi) along the periodic directions (a new array)."""
+        x = self.positions.copy()
+        L = self.box_hi - self.box_lo
+        for k in range(self.dim):
+            if self.periodic[k]:
+                x[:, k] = self.box_lo[k] + np.mod(x[:, k] - self.box_lo[k], L[k])
+        return x
+
+    def particles(self):
+        """The arrays as Simulation(particles=...) takes them: dict(x, v, e, id, type[, group])."""
+        out = dict(x=self.positions, v=self.velocities, e=self.internal_energy, id=self.ids, type=self.types)
+        if self.groups is not None:
+            out["group"] = self.groups
+        return out
+
+    def box_dict(self):
+        """The box as Simulation(box=...) takes it: dict(lo=, hi=, periodic=)."""
+        return dict(lo=self.box_lo, hi=self.box_hi, periodic=self.periodic)
+
+    def __repr__(self):
+        return f"<spam.Snapshot {self.n} particles, {self.dim}D, step {self.step}, t {self.time:g}>"
+
+
+def load(file, frame=-1):
+    """Frame `frame` of an HDF5 particle file (-spam_output, sim.write()) as a Snapshot, sorted by id: 0 the first,
+    -1 (the default) the last, -2 the one before, ... (the file's frame_NNNNNN groups in order). Positions are the
+    file's position_unwrapped (the state's, bit for bit). Not collective (each rank reads the file); IndexError for
+    a frame the file does not have, ValueError for a file that is not spam's particle output."""
+    path = os.fspath(file)
+    with _h5py().File(path, "r") as f:
+        fmt = _attr_text(f.attrs["format"]) if "format" in f.attrs else ""
+        if fmt != "spam-particles":
+            raise ValueError(f"{path} is not spam's particle output (format {fmt or 'none'}, not spam-particles): "
+                             f"write one with -spam_output or sim.write(); a checkpoint restarts with restart=")
+        frames = sorted(k for k in f if k.startswith("frame_"))
+        if not frames:
+            raise ValueError(f"{path} has no frame_NNNNNN groups")
+        k = int(frame)
+        if not -len(frames) <= k < len(frames):
+            raise IndexError(f"{path} has {len(frames)} frame(s) (0 .. {len(frames) - 1}, or -1 .. -{len(frames)}): no frame {frame}")
+        g = f[frames[k]]
+        dim = int(f.attrs["dim"])
+        ids = np.asarray(g["id"][()], dtype=np.int64)
+        o = np.argsort(ids, kind="stable")
+        x = g["position_unwrapped"][()] if "position_unwrapped" in g else g["position"][()]
+        snap = Snapshot(
+            n=len(ids), dim=dim, time=float(g.attrs["time"]), step=int(g.attrs["step"]),
+            positions=np.asarray(x, dtype=np.float64).reshape(len(ids), -1)[o, :dim],
+            velocities=np.asarray(g["velocity"][()], dtype=np.float64).reshape(len(ids), -1)[o, :dim],
+            internal_energy=np.asarray(g["internal_energy"][()], dtype=np.float64)[o],
+            density=np.asarray(g["density"][()], dtype=np.float64)[o] if "density" in g else None,
+            ids=ids[o], types=np.asarray(g["type"][()], dtype=np.int32)[o],
+            groups=np.asarray(g["wall_group"][()], dtype=np.int32)[o] if "wall_group" in g else None,
+            box_lo=np.asarray(f.attrs["box_lo"], dtype=np.float64)[:dim], box_hi=np.asarray(f.attrs["box_hi"], dtype=np.float64)[:dim],
+            periodic=np.asarray(f.attrs["periodic"]).astype(bool)[:dim],
+            energies={k: float(g.attrs["energy_" + k]) for k in ("kinetic", "internal", "potential", "total") if "energy_" + k in g.attrs},
+            file=path, frame=frames[k])
+    return snap
+
+
+# ------------------------------------------------------------------ "did you mean" for misspelled options
+
+# PETSc's TS options the scenes and the README use (spam's own options are found in its sources)
+_TS_OPTIONS = ["ts_type", "ts_dt", "ts_max_steps", "ts_max_time", "ts_rk_type", "ts_adapt_type", "ts_rtol", "ts_atol",
+               "ts_exact_final_time", "ts_max_reject", "ts_max_snes_failures", "ts_adapt_dt_min", "ts_adapt_dt_max",
+               "ts_monitor", "ts_view", "ts_time_step", "ts_init_time", "log_view", "options_left"]
+_known = None
+
+
+def _known_options():
+    """Option names (without the dash) that spam reads: the -spam_* and -ts_* literals of libspam's sources (the
+    source tree of this build or checkout, $SPAM_SOURCE_DIR; none for an installed package without it) and PETSc's
+    usual TS options. Read once."""
+    global _known
+    if _known is None:
+        names = set(_TS_OPTIONS)
+        roots = []
+        if os.environ.get("SPAM_SOURCE_DIR"):
+            roots.append(os.environ["SPAM_SOURCE_DIR"])
+        try:
+            from . import _paths
+            roots.append(_paths.SOURCE_DIR)
+        except ImportError:
+            pass
+        roots.append(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", ".."))
+        lit = re.compile(r'"-((?:spam|ts)_[A-Za-z0-9_]*[A-Za-z0-9])[" ]')
+        for root in roots:
+            src = os.path.join(root, "libspam", "src")
+            if not os.path.isdir(src):
+                continue
+            for top, _, files in os.walk(src):
+                for f in files:
+                    if f.endswith(".c"):
+                        with open(os.path.join(top, f), errors="replace") as fh:
+                            names.update(lit.findall(fh.read()))
+            break
+        _known = sorted(names)
+    return _known
+
+
+def _did_you_mean(err, keyword_names, options=None):
+    """err with, for each option its message says nothing read (SpamOptionsCheckUnused's "-a is given but nothing
+    read it"), the keyword the user wrote and the known options closest to it (difflib); err itself otherwise."""
+    import difflib
+    first, sep, rest = str(err).partition("\n")
+    m = re.match(r"^(.*?)\s+(?:is|are) given but nothing read", first)
+    if not m:
+        return err
+    hints = []
+    for word in m.group(1).split():
+        name = word.strip(",").lstrip("-")
+        if not name:
+            continue
+        keyword = keyword_names.get(name)
+        close = [c for c in difflib.get_close_matches(name, _known_options(), n=3, cutoff=0.75) if c != name]
+        if not close:
+            continue
+        def spell(opt):
+            if keyword is not None and keyword == name:  # the keyword kept its name (spam_*, ts_*)
+                return f"{opt}="
+            if keyword is not None:
+                return f"{opt[5:] if opt.startswith('spam_') else opt}= (-{opt})"
+            return f"-{opt}"
+        given = f"keyword {keyword}= (-{name})" if keyword is not None else f"-{name}"
+        hints.append(f"{given}: did you mean {' or '.join(spell(c) for c in close)}?")
+    if not hints:
+        return err
+    out = type(err)(first + " " + "; ".join(hints) + sep + rest, err.code)
     return out
 
 
@@ -379,18 +766,22 @@ class _StateView:
 
     @property
     def state(self):
+        """(nlocal, 2 dim + 1) read-only view: positions, velocities, e."""
         return self._arr()[:, :2 * self._d + 1]
 
     @property
     def positions(self):
+        """(nlocal, dim) read-only view of the positions."""
         return self._arr()[:, :self._d]
 
     @property
     def velocities(self):
+        """(nlocal, dim) read-only view of the velocities."""
         return self._arr()[:, self._d:2 * self._d]
 
     @property
     def internal_energy(self):
+        """(nlocal,) read-only view of e."""
         return self._arr()[:, 2 * self._d]
 
 
@@ -406,6 +797,17 @@ class Simulation:
       **kw          h=1.5 means -spam_h 1.5; ts_dt=0.05 means -ts_dt 0.05 (ts_, log_, options_ and
                     spam_ names are passed unchanged); True/False -> true/false, lists -> comma-separated
                     arrays; None is an error (in options, None is a bare flag: {"log_view": None}).
+      particles     your own particles (the particles scene, -spam_scene particles): a dict of arrays
+                    dict(x=..., v=..., e=..., id=..., type=..., group=...) (x n x dim is required; v n x dim;
+                    e, id, type and group n each; type 0/1/2/... or the names "fluid", "atom", "wall" and those
+                    of spam_types; group a wall particle's wall 1, 2, ...; rank 0's arrays are read), a Snapshot
+                    (sim.snapshot(), spam.load(): its box too unless box= is given), or a file name: a frame of
+                    spam's HDF5 output or an extended-XYZ file (-spam_particles_file; spam_particles_frame=k picks
+                    the frame, the last by default)
+      box           the particles' box: (lo, hi), the corners with dim values each; dict(lo=..., hi=...,
+                    periodic=...) (periodic: dim bools, default the file's, else periodic everywhere); or
+                    dict(L=..., periodic=...), lengths L centred on the origin ([-L/2, L/2), HOOMD's convention).
+                    box=[12, 12] is read as lo = 12, hi = 12 and refused: say dict(L=[12, 12]) for lengths
       restart       a checkpoint (Simulation.checkpoint(), -spam_checkpoint): -spam_restart; give the options
                     of the run that wrote it, and the run continues from its state (SpamSimCheckpoint)
     Later sources win: the global database, then scene, then options_file, then options, then keywords.
@@ -419,8 +821,11 @@ class Simulation:
     rank's particles, in the swarm's order (sort by ids to compare runs). Zero-copy read-only views of
     the state exist inside `with sim.view() as v:` only, while stepping is refused.
 
-    Collective calls (step, run, solve, energies, density, write, set_state, summary, ...) must be made
-    on every rank, in the same order: a call made on one rank only waits for the others forever.
+    Collective calls (step, run, solve, energies, density, write, set_state, summary, snapshot, ...) must be
+    made on every rank, in the same order: a call made on one rank only waits for the others forever.
+
+    A run the library stops as unstable raises spam.UnstableError from step(), run() and solve(); errors about
+    particles= and box= name those keywords, and a misspelled keyword is named with the options it is close to.
     """
 
     def __init__(self, options_file=None, options=None, scene=None, particles=None, box=None, restart=None, **kw):
@@ -428,6 +833,17 @@ class Simulation:
         self._op = None
         self._setup = False
         given = None
+        self._keywords = set()  # the keywords whose C options error messages are to name as keywords
+        if isinstance(particles, Snapshot):
+            if box is None:
+                box = particles.box_dict()
+            particles = particles.particles()
+        if restart is not None:
+            self._keywords.add("restart")
+        if particles is not None:
+            self._keywords.add("particles_file" if isinstance(particles, (str, os.PathLike)) else "particles")
+        if box is not None:
+            self._keywords.add("box")
         if restart is not None:
             kw = dict(kw)
             kw["spam_restart"] = os.path.abspath(os.fspath(restart))
@@ -443,7 +859,8 @@ class Simulation:
             kw.setdefault("spam_dim", given["dim"])
         if box is not None:
             kw = dict(kw)
-            kw.update(_box_options(box))
+            kw.update(_box_options(box, given["dim"] if given is not None else None))
+        self._keyword_names = {(k if k.startswith(_UNPREFIXED) else "spam_" + k): k for k in kw}  # option -> keyword
         text, self._given = _format_options(options, kw)  # reject bad names before creating anything
         scene_path = scene_file(scene) if scene is not None else None
         _ensure_initialized()
@@ -466,6 +883,9 @@ class Simulation:
             names = [ffi.new("char[]", k.encode()) for k in self._given]
             _call(lib.SpamSimSetCheckUnused, h, len(names), ffi.new("char *[]", names) if names else ffi.NULL,
                   lib.PETSC_FALSE)
+        except Error as err:
+            self.close()
+            raise _keyword_error(err, self._keywords) from None
         except BaseException:
             self.close()
             raise
@@ -513,6 +933,7 @@ class Simulation:
     # lifecycle
     @property
     def closed(self):
+        """Whether close() has run (or a failed set-up closed the simulation)."""
         return self._sp is None or self._sp[0] == ffi.NULL
 
     @property
@@ -528,9 +949,10 @@ class Simulation:
             h = self._h
             try:
                 _call(lib.SpamSimSetUp, h, options=self._op[0])
-            except Error:
+            except Error as err:
+                err = _did_you_mean(_keyword_error(err, self._keywords), self._keyword_names, self._op[0])
                 self.close()
-                raise
+                raise err from None
             self._setup = True
         return self
 
@@ -589,7 +1011,9 @@ class Simulation:
 
     def step(self, n=1):
         """Advance n time steps (collective). SIGINT (Ctrl-C) or SIGTERM stops after the present step and raises
-        KeyboardInterrupt; the simulation is whole then (step_number says how far it went)."""
+        KeyboardInterrupt; the simulation is whole then (step_number says how far it went). A run the library stops
+        as unstable raises UnstableError after the step that broke (step_number is that step); the figures are
+        computed by a solve() (which raises UnstableError again)."""
         self._no_view("step()")
         n = int(n)
         if n < 0:
@@ -599,6 +1023,28 @@ class Simulation:
         with self._stoppable():
             _call(lib.SpamSimStep, self._h, n)
         lib.SpamPyFlushStdout()
+        self._raise_if_unstable()
+
+    def unstable(self):
+        """None while the run is stable; once the library has stopped it as unstable, a dict: step, particle (the
+        id to blame, -1 when none is), quantity, value, why (SpamSimGetUnstable; not collective). step(), run()
+        and solve() raise UnstableError with the same then."""
+        u, step, part = ffi.new("PetscBool *"), ffi.new("PetscInt *"), ffi.new("PetscInt *")
+        q, w, v = ffi.new("const char **"), ffi.new("const char **"), ffi.new("PetscReal *")
+        _call(lib.SpamSimGetUnstable, self._h, u, step, part, q, v, w)
+        if not u[0]:
+            return None
+        return {"step": int(step[0]), "particle": int(part[0]), "quantity": ffi.string(q[0]).decode(),
+                "value": float(v[0]), "why": ffi.string(w[0]).decode()}
+
+    def _raise_if_unstable(self):
+        u = self.unstable()
+        if u is not None:
+            where = f"; particle {u['particle']}" if u["particle"] >= 0 else ""
+            what = f", {u['quantity']} = {u['value']:.6g}" if u["quantity"] else ""
+            raise UnstableError(f"the run stopped as unstable at step {u['step']}: {u['why']}{where}{what} "
+                                f"(UnstableError: .step, .particle, .quantity, .value; the figures and summary hold the same)",
+                                u["step"], u["particle"], u["quantity"], u["value"], u["why"])
 
     def run(self, t_end, callback=None, every=1):
         """Step until the time reaches t_end (collective): whole steps of the TS's step size, the last of
@@ -606,7 +1052,7 @@ class Simulation:
         less than a step otherwise; adaptive steps alike. callback(sim) is
         called after every `every` steps and at the end, on every rank; a callback returning False on any
         rank stops the run on all of them (the ranks agree, so none waits for the others forever).
-        Stops early, without error, if the library stops an unstable run; SIGINT (Ctrl-C) or SIGTERM stops it
+        A run the library stops as unstable raises UnstableError; SIGINT (Ctrl-C) or SIGTERM stops it
         after the present step with KeyboardInterrupt, the simulation whole. Returns self."""
         t_end, every = float(t_end), int(every)
         if every < 1:
@@ -620,10 +1066,7 @@ class Simulation:
                 left = t_end - self.time
                 if left <= 1e-9 * dt:
                     break
-                before = self.step_number
-                self.step(1)
-                if self.step_number == before:  # the run stopped itself (unstable)
-                    break
+                self.step(1)  # UnstableError when the library stops the run
                 taken += 1
                 if callback is not None and taken % every == 0 and _any_rank(callback(self) is False):
                     return self
@@ -660,13 +1103,15 @@ class Simulation:
         """Run to -ts_max_steps / -ts_max_time, compute the run's figures and write -spam_summary
         if given (collective). SIGINT (Ctrl-C) or SIGTERM stops the run after the present step on every rank: the
         final checkpoint (-spam_checkpoint), output and summary ("stopped": "SIGINT at step N") are written whole,
-        then KeyboardInterrupt; a further solve() or step() continues from there."""
+        then KeyboardInterrupt; a further solve() or step() continues from there. A run the library stops as
+        unstable computes its figures and writes its summary, then raises UnstableError (see there)."""
         self._no_view("solve()")
         self.setup()
         sys.stdout.flush()
         with self._stoppable():
             _call(lib.SpamSimSolve, self._h)
         lib.SpamPyFlushStdout()
+        self._raise_if_unstable()
 
     # sizes and clock
     def _sizes(self):
@@ -677,6 +1122,7 @@ class Simulation:
 
     @property
     def dim(self):
+        """The dimension, 1, 2 or 3 (-spam_dim)."""
         return self._sizes()[0]
 
     @property
@@ -686,6 +1132,7 @@ class Simulation:
 
     @property
     def nglobal(self):
+        """Particles over all ranks."""
         return self._sizes()[2]
 
     def _clock(self):
@@ -695,10 +1142,12 @@ class Simulation:
 
     @property
     def time(self):
+        """The TS's time."""
         return self._clock()[0]
 
     @property
     def step_number(self):
+        """The steps taken (counted from the first run's start, through restarts)."""
         return self._clock()[1]
 
     # arrays
@@ -804,6 +1253,35 @@ class Simulation:
         _call(lib.SpamSimGetBox, self._h, lo, hi)
         return np.array([lo[k] for k in range(d)]), np.array([hi[k] for k in range(d)])
 
+    def periodic(self):
+        """Whether the box is periodic along each direction: a bool array of dim values."""
+        self.setup()
+        d = self.dim
+        p = ffi.new("PetscBool[]", 3)
+        _call(lib.SpamSimGetPeriodic, self._h, p)
+        return np.array([bool(p[k]) for k in range(d)])
+
+    def snapshot(self):
+        """The present frame as a Snapshot: every particle's positions (unwrapped), velocities, internal energy,
+        density, id and type, gathered from every rank and sorted by id, with the box, periodicity, time, step and
+        energies (collective: call it on every rank; every rank gets the whole frame, n x (2 dim + 4) numbers).
+        Simulation(particles=sim.snapshot()) starts a run from it."""
+        self._no_view("snapshot()")
+        self.setup()
+        d = self.dim
+        rho = self.density  # collective, first: the arrays below are then taken from memory that stays put
+        rows = np.column_stack([self.ids.astype(np.float64), self.types.astype(np.float64), self.state, rho])
+        rows = gather(rows.reshape(-1, 2 * d + 4))
+        o = np.argsort(rows[:, 0], kind="stable")
+        rows = rows[o]
+        lo, hi = self.box()
+        en = self.energies()
+        return Snapshot(n=len(rows), dim=d, time=self.time, step=self.step_number,
+                        positions=rows[:, 2:2 + d].copy(), velocities=rows[:, 2 + d:2 + 2 * d].copy(),
+                        internal_energy=rows[:, 2 + 2 * d].copy(), density=rows[:, 3 + 2 * d].copy(),
+                        ids=rows[:, 0].astype(np.int64), types=rows[:, 1].astype(np.int32), groups=None,
+                        box_lo=lo, box_hi=hi, periodic=self.periodic(), energies=en, file=None, frame=None)
+
     def grid_fields(self, n):
         """Smoothed fields of the present state on the nodes of a grid of n = (nx, ny[, nz]) cells over the box, the
         nodes at the cells' centres (collective; every rank gets the whole grid): a dict with "rho", the density
@@ -844,11 +1322,14 @@ class Simulation:
 
     def summary(self):
         """The JSON summary as a dict: figures, reference, cost, options, ... (collective; every rank
-        gets it). NaN figures come back as None."""
+        gets it). NaN figures come back as None. Beside the C summary's members, the top level has
+        "status": "running" (the run's figures are not computed yet), "finished", "stopped" (by SIGINT or SIGTERM)
+        or "unstable", and "stopped": why a signal stopped it ("SIGINT at step N") or None. The same text stays
+        under figures["stopped"] too, where the -spam_summary file has it (spam.read_summary() adds both keys)."""
         import json
         pp = ffi.new("char **")
         _call(lib.SpamSimGetSummary, self._h, pp)
-        return json.loads(_take_string(pp))
+        return _with_status(json.loads(_take_string(pp)))
 
     def figures(self):
         """All figures known now, as a dict (collective)."""
@@ -922,7 +1403,11 @@ class Simulation:
         return self._petsc_object(self._handles()[0])
 
     def petsc_swarm(self):
-        """The DMSwarm as a petsc4py object (same rule as petsc_ts)."""
+        """The DMSwarm as a petsc4py object (same rule as petsc_ts). Its field "u", the state, is held by the
+        solution Vec (DMSwarmCreateGlobalVectorFromField keeps it active while it is the TS's solution), so
+        swarm.getField("u") fails with PETSc's 'Field "u" is already active': read the state through
+        sim.petsc_solution() (its array is the owned particles' records, nlocal x stride, positions, velocities
+        and e first), sim.view() or sim.state. The other fields ("id", "type", ...) take getField/restoreField."""
         return self._petsc_object(self._handles()[1])
 
     def petsc_solution(self):

@@ -266,6 +266,28 @@ PetscErrorCode SpamPyCommAny(int flag, int *any)
   PetscFunctionReturn(0);
 }
 
+PetscErrorCode SpamPyAllgatherCounts(int n, int *counts)
+{
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Allgather(&n, 1, MPI_INT, counts, 1, MPI_INT, PETSC_COMM_WORLD));
+  PetscFunctionReturn(0);
+}
+
+PetscErrorCode SpamPyAllgatherReals(const PetscReal *send, int n, PetscReal *recv, const int *counts)
+{
+  PetscMPIInt size, *displs;
+  PetscReal   dummy = 0;
+
+  PetscFunctionBegin;
+  PetscCallMPI(MPI_Comm_size(PETSC_COMM_WORLD, &size));
+  PetscCall(PetscMalloc1(size, &displs));
+  displs[0] = 0;
+  for (PetscMPIInt r = 1; r < size; r++) displs[r] = displs[r - 1] + counts[r - 1];
+  PetscCallMPI(MPI_Allgatherv(n ? send : &dummy, n, MPIU_REAL, recv ? recv : &dummy, counts, displs, MPIU_REAL, PETSC_COMM_WORLD));
+  PetscCall(PetscFree(displs));
+  PetscFunctionReturn(0);
+}
+
 /* ---------------------------------------------------------------- options */
 
 PetscErrorCode SpamPyOptionGet(PetscOptions options, const char *name, char *value, size_t len, PetscBool *found)

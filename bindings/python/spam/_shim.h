@@ -56,6 +56,10 @@ int spam_petsc_state(int *initialized, int *finalized, int *started_by_spam);
 /* PETSc-style (call between spam_py_begin and spam_py_end). The communicator is PETSC_COMM_WORLD. */
 PetscErrorCode SpamPyCommWorld(int *rank, int *size);
 PetscErrorCode SpamPyCommAny(int flag, int *any); /* collective: any = 1 everywhere if flag on some rank */
+/* Collective gathers on PETSC_COMM_WORLD for sim.snapshot() and spam.gather(): counts[r] = rank r's n, on every
+   rank; then every rank's n reals concatenated in rank order (counts[] as the first call gave), on every rank. */
+PetscErrorCode SpamPyAllgatherCounts(int n, int *counts);
+PetscErrorCode SpamPyAllgatherReals(const PetscReal *send, int n, PetscReal *recv, const int *counts);
 /* A simulation on PETSC_COMM_WORLD with a private options database, a copy of the global one (collective);
    destroy frees both, the database after the simulation. */
 PetscErrorCode SpamPySimCreate(SpamSim *sim, PetscOptions *options);

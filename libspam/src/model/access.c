@@ -250,6 +250,29 @@ PetscErrorCode SpamSimGetBox(SpamSim sim, PetscReal lo[], PetscReal hi[])
 }
 
 /*@C
+  SpamSimGetPeriodic - Gets whether the box is periodic in each direction
+
+  Not Collective
+
+  Input Parameter:
+. sim - the simulation (set up)
+
+  Output Parameter:
+. periodic - one value per dimension
+
+  Level: beginner
+
+.seealso: SpamSimGetBox()
+@*/
+PetscErrorCode SpamSimGetPeriodic(SpamSim sim, PetscBool periodic[])
+{
+  PetscFunctionBegin;
+  PetscCall(CheckParticles(sim, "box"));
+  for (PetscInt d = 0; d < sim->model.dim; d++) periodic[d] = sim->particles.periodic[d];
+  PetscFunctionReturn(0);
+}
+
+/*@C
   SpamSimGetGridFields - Computes smoothed fields of the present state on the nodes of a grid over the box
 
   Collective

@@ -175,6 +175,47 @@ static PetscErrorCode StabilityFinish(SpamMonitor mon, SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/*@C
+  SpamSimGetUnstable - Whether the run has stopped as unstable, and where: the verdict of the stability monitor as
+  soon as it is given (after the step that broke), before the run's figures are computed
+
+  Not collective
+
+  Input Parameter:
+. sim - the simulation
+
+  Output Parameters:
++ unstable - whether the run stopped as unstable
+. step     - the step at which it did (-1 if it did not)
+. particle - the id of the particle to blame (-1 when none is)
+. quantity - the quantity that gave it away (x, vy, e, E, energy_balance_residual, speed, ...; "" if not unstable); borrowed
+. value    - its value
+- why      - the reason in words ("" if not unstable); borrowed
+
+  Notes:
+  Any output argument may be NULL. The figures unstable, unstable_step, unstable_particle, unstable_quantity,
+  unstable_value and unstable_why give the same once SpamSimSolve() has computed the figures.
+
+  Level: intermediate
+
+.seealso: SpamSimStep(), SpamSimSolve(), SpamSimGetFigure()
+@*/
+PetscErrorCode SpamSimGetUnstable(SpamSim sim, PetscBool *unstable, PetscInt *step, PetscInt *particle, const char **quantity, PetscReal *value, const char **why)
+{
+  PetscBool u;
+
+  PetscFunctionBegin;
+  PetscValidHeaderSpecific(sim, SPAM_SIM_CLASSID, 1);
+  u = sim->mon.unstable;
+  if (unstable) *unstable = u;
+  if (step) *step = u ? sim->mon.unstable_step : -1;
+  if (particle) *particle = u ? sim->mon.unstable_particle : -1;
+  if (quantity) *quantity = u ? sim->mon.unstable_quantity : "";
+  if (value) *value = u ? sim->mon.unstable_value : 0.0;
+  if (why) *why = u ? SpamUnstableWhy[sim->mon.unstable_reason] : "";
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamMonitorAddStability(SpamSim sim)
 {
   SpamMonitorOps ops = {StabilityObserve, StabilityFinish, NULL, NULL, NULL, NULL};
