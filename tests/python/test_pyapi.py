@@ -172,3 +172,102 @@ def test_a_stable_run_does_not_raise():
         sim.solve()
         assert sim.unstable() is None and sim.figures()["unstable"] == 0
         assert sim.summary()["status"] == "finished" and sim.summary()["stopped"] is None
+
+
+# ---------------------------------------------------------------- 4. errors name the keywords the user wrote
+
+def test_box_forms_and_errors_name_box():
+    x = np.array([[1.0, 1.0], [3.0, 3.0], [5.0, 5.0]])
+    # two numbers are lo and hi: refused for 2D particles, with the forms there are
+    with pytest.raises(ValueError, match=r"box=\[12, 12\].*dict\(L=.*dict\(lo=\.\.\., hi=\.\.\., periodic=\.\.\.\)"):
+        spam.Simulation(str(PERIODIC36), particles=dict(x=x), box=[12, 12])
+    with pytest.raises(ValueError, match=r"hi must exceed lo.*dict\(L="):
+        spam.Simulation(str(PERIODIC36), particles=dict(x=x), box=([0, 6], [6, 0]))
+    # HOOMD's lengths, centred on the origin
+    with spam.Simulation(str(PERIODIC36), particles=dict(x=x - 3), box=dict(L=[6, 6])) as sim:
+        sim.setup()
+        assert [a.tolist() for a in sim.box()] == [[-3, -3], [3, 3]] and sim.periodic().tolist() == [True, True]
+    with spam.Simulation(str(PERIODIC36), particles=dict(x=x - 3), box=dict(L=[6, 6], periodic=[True, False])) as sim:
+        sim.setup()
+        assert sim.periodic().tolist() == [True, False]
+    # the C side's message about -spam_box_lo/-spam_box_hi names box=
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), particles=dict(x=np.array([[1.0, 1.0], [5.0, 30.0]])),
+                        box=dict(lo=[0, 0], hi=[6, 6], periodic=[True, False])).setup()
+    assert "outside the box" in info.value.message and "(box=)" in info.value.message
+    assert "-spam_box_lo" not in info.value.message
+
+
+def test_particles_errors_name_particles(tmp_path):
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), particles=dict(x=np.zeros((0, 2))), box=([0, 0], [6, 6])).setup()
+    assert "particles=" in info.value.message and "SpamSimSetParticles" not in info.value.message
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), particles=dict(x=np.array([[1.0, 1.0], [1.0, 1.0]])), box=([0, 0], [6, 6])).setup()
+    assert "coincident" in info.value.message and "particles=" in info.value.message
+    assert "SpamSimSetParticles" not in info.value.message
+    with pytest.raises(FileNotFoundError, match="particles="):
+        spam.Simulation(str(PERIODIC36), particles=tmp_path / "none.h5")
+    out = tmp_path / "f.h5"
+    with spam.Simulation(str(PERIODIC36), ts_max_steps=1) as sim:
+        sim.write(out)
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), particles=out, spam_dim=3).setup()
+    assert info.value.message.startswith(f"particles= {out}") and "-spam_particles_file" not in info.value.message
+
+
+def test_misspelled_keywords_say_what_was_meant():
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), kernal="cusp").setup()
+    assert "keyword kernal= (-spam_kernal): did you mean kernel= (-spam_kernel)?" in info.value.message
+    with pytest.raises(spam.Error, match=r"did you mean ts_max_steps="):
+        spam.Simulation(str(PERIODIC36), ts_max_step=10).setup()
+    with pytest.raises(spam.Error, match=r"did you mean (.* or )?spam_blowup_energy="):
+        spam.Simulation(str(PERIODIC36), spam_blowup_enrgy=10).setup()
+    with pytest.raises(spam.Error) as info:  # nothing close: no guess
+        spam.Simulation(str(PERIODIC36), zzzqqq=1).setup()
+    assert "did you mean" not in str(info.value)
+
+
+# ---------------------------------------------------------------- 5. documentation
+
+def _doc(obj):
+    return inspect.getdoc(obj) or ""
+
+
+def test_every_keyword_and_public_name_is_documented():
+    assert sorted(set(spam.__all__)) == sorted(spam.__all__)
+    public = {n for n, o in vars(spam).items() if not n.startswith("_") and getattr(o, "__module__", None) == "spam"}
+    public.discard("spam_py_write")  # cffi's extern "Python" callback: its name is the C declaration's
+    assert public <= set(spam.__all__), public - set(spam.__all__)
+    for name in spam.__all__:
+        assert len(_doc(getattr(spam, name))) > 40, f"spam.{name} has no docstring"
+    doc = _doc(spam.Simulation)
+    for name, p in inspect.signature(spam.Simulation.__init__).parameters.items():
+        if name in ("self", "kw"):
+            continue
+        assert re.search(rf"^\s+{name}\s{{2,}}\S", doc, re.M), f"Simulation's docstring does not describe {name}="
+    for cls in (spam.Simulation, spam.Snapshot):
+        for name, member in vars(cls).items():
+            if name.startswith("_"):
+                continue
+            target = member.fget if isinstance(member, property) else member
+            assert callable(target) and len(_doc(target)) > 10, f"{cls.__name__}.{name} has no docstring"
+
+
+def test_petsc_swarm_state_field_is_explained_and_the_solution_holds_it():
+    petsc4py = pytest.importorskip("petsc4py")
+    assert 'already active' in _doc(spam.Simulation.petsc_swarm) and "petsc_solution" in _doc(spam.Simulation.petsc_swarm)
+    from petsc4py import PETSc
+    with spam.Simulation(str(PERIODIC36), ts_max_steps=10) as sim:
+        sim.step(2)
+        with pytest.raises(PETSc.Error):
+            sim.petsc_swarm().getField("u")
+        u = sim.petsc_solution().getArray().reshape(sim.nlocal, -1)
+        np.testing.assert_array_equal(u[:, :2 * sim.dim + 1], sim.state)
+
+
+def test_readme_says_ctrl_c_stops_solve():
+    text = (SOURCE_DIR / "bindings" / "python" / "README.md").read_text()
+    assert "takes effect only when the call returns" not in text
+    assert "SIGINT" in text and "KeyboardInterrupt" in text and "UnstableError" in text

@@ -36,6 +36,9 @@ def test_solve_stops_on_sigint_and_continues(tmp_path, periodic36):
         assert abs(sim.energies()["total"] - e0) < 1e-6 * abs(e0)
         fig = json.loads(summary.read_text())["figures"]
         assert fig["stopped"] == f"SIGINT at step {k}" and int(fig["steps"]) == k
+        # where a reader looks: the top-level status (the figure stays, for compatibility)
+        for s in (spam.read_summary(summary), sim.summary()):
+            assert s["status"] == "stopped" and s["stopped"] == f"SIGINT at step {k}"
         sim.step(3)
         assert sim.step_number == k + 3
         sigint_later(0.2)  # a further solve continues from there, and stops again

@@ -848,6 +848,9 @@ class Simulation:
             kw = dict(kw)
             kw["spam_restart"] = os.path.abspath(os.fspath(restart))
         if isinstance(particles, (str, os.PathLike)):  # a file: spam's HDF5 frames or extended XYZ
+            if not os.path.isfile(particles):
+                raise FileNotFoundError(f"particles={os.fspath(particles)!r}: no such file (a frame file of -spam_output "
+                                        f"or sim.write(), or extended XYZ)")
             kw = dict(kw)
             kw.setdefault("spam_scene", "particles")
             kw["spam_particles_file"] = os.path.abspath(os.fspath(particles))
