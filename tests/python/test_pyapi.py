@@ -271,3 +271,10 @@ def test_readme_says_ctrl_c_stops_solve():
     text = (SOURCE_DIR / "bindings" / "python" / "README.md").read_text()
     assert "takes effect only when the call returns" not in text
     assert "SIGINT" in text and "KeyboardInterrupt" in text and "UnstableError" in text
+
+
+def test_an_ensembles_status_is_finished():
+    with spam.Simulation(str(PERIODIC36), ts_max_steps=30, spam_ensemble=2) as sim:
+        assert sim.summary()["status"] == "running"
+        sim.solve()
+        assert sim.summary()["status"] == "finished" and sim.summary()["stopped"] is None

@@ -489,7 +489,7 @@ def _with_status(summary):
         status = "unstable"
     elif stopped is not None:
         status = "stopped"
-    elif "unstable" in figures:  # the stability monitor's figure: the run's figures are computed
+    elif "unstable" in figures or "ensemble_unstable_members" in figures:  # set when the figures are computed
         status = "finished"
     else:
         status = "running"
@@ -848,7 +848,8 @@ class Simulation:
             kw = dict(kw)
             kw["spam_restart"] = os.path.abspath(os.fspath(restart))
         if isinstance(particles, (str, os.PathLike)):  # a file: spam's HDF5 frames or extended XYZ
-            if not os.path.isfile(particles):
+            if os.fspath(particles).lower().endswith((".h5", ".hdf5", ".xyz", ".extxyz")) and not os.path.isfile(particles):
+                # (another name: the library's message names the formats)
                 raise FileNotFoundError(f"particles={os.fspath(particles)!r}: no such file (a frame file of -spam_output "
                                         f"or sim.write(), or extended XYZ)")
             kw = dict(kw)
