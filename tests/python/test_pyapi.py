@@ -214,6 +214,9 @@ def test_particles_errors_name_particles(tmp_path):
     with pytest.raises(spam.Error) as info:
         spam.Simulation(str(PERIODIC36), particles=out, spam_dim=3).setup()
     assert info.value.message.startswith(f"particles= {out}") and "-spam_particles_file" not in info.value.message
+    with pytest.raises(spam.Error) as info:
+        spam.Simulation(str(PERIODIC36), restart=tmp_path / "none.h5").setup()
+    assert info.value.message.startswith("restart= ") and "-spam_restart" not in info.value.message
 
 
 def test_misspelled_keywords_say_what_was_meant():
