@@ -1,4 +1,4 @@
-/* Figures and the JSON summary: the run's figures, the references given as -spam_ref_<figure>, its cost,
+/* Figures and the JSON summary: the run's figures, their references (monitor/references.c), its cost,
    and every option in the database. Written to FILE.part and renamed, so no half-written summary remains. */
 #define _POSIX_C_SOURCE 200809L /* open_memstream */
 #include <spam/impl/simimpl.h>
@@ -227,54 +227,34 @@ static void JSONOptions(FILE *fp, const char *all)
   fprintf(fp, "}");
 }
 
-/* -OPT REAL, or -OPT none: no value (over one an included scene file gave) */
-static PetscErrorCode FigureReferenceOption(SpamSim sim, const char opt[], PetscReal *ref, PetscBool *flg)
-{
-  char      value[64];
-  PetscBool none = PETSC_FALSE;
-
-  PetscFunctionBegin;
-  PetscCall(PetscOptionsGetString(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, value, sizeof(value), flg));
-  if (*flg) PetscCall(PetscStrcasecmp(value, "none", &none));
-  if (none) *flg = PETSC_FALSE;
-  else if (*flg) PetscCall(PetscOptionsGetReal(((PetscObject)sim)->options, ((PetscObject)sim)->prefix, opt, ref, flg));
-  PetscFunctionReturn(0);
-}
-
-/* -spam_<kind>_<figure>: the seed's (kind ref) or the continuum's (kind theory) value of a figure; an ensemble's
-   mean, <figure>_ensemble_mean, has its figure's. */
-static PetscErrorCode FigureReference(SpamSim sim, const char kind[], const char name[], PetscReal *ref, PetscBool *flg)
-{
-  char   opt[SPAM_NAME_LEN + 32];
-  size_t n, m = sizeof("_ensemble_mean") - 1;
-
-  PetscFunctionBegin;
-  PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, name));
-  PetscCall(FigureReferenceOption(sim, opt, ref, flg));
-  PetscCall(PetscStrlen(name, &n));
-  if (!*flg && n > m && !strcmp(name + n - m, "_ensemble_mean")) {
-    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%.*s", kind, (int)(n - m), name));
-    PetscCall(FigureReferenceOption(sim, opt, ref, flg));
-  }
-  PetscFunctionReturn(0);
-}
-
-/* The figures that have a -spam_<kind>_<figure> option (kind: ref for the seed's values, theory for the
-   continuum's), as JSON members. */
-static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, const char kind[])
+/* The figures that have a seed's value (kind 0), whose seed's value is at other parameters than the run's (as
+   true or false: 1), with the parameters it belongs to (2), the continuum's value (3) and where it comes from (4), as
+   JSON members. */
+static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, PetscInt kind)
 {
   PetscInt n = 0;
 
   PetscFunctionBegin;
   for (PetscInt k = 0; k < sim->nfigures; k++) {
-    PetscReal ref;
-    PetscBool flg;
-    PetscCall(FigureReference(sim, kind, sim->figures[k].name, &ref, &flg));
-    if (!flg) continue;
+    SpamFigureRefs r;
+    PetscCall(SpamFigureReferences(sim, sim->figures[k].name, &r));
+    if (kind <= 2 ? !r.has_seed || (kind == 2 && !r.seed_at[0]) : !r.has_theory) continue;
     fprintf(fp, "%s\n    ", n++ ? "," : "");
     JSONString(fp, sim->figures[k].name);
     fprintf(fp, ": ");
-    JSONNumber(fp, ref);
+    switch (kind) {
+    case 0: JSONNumber(fp, r.seed); break;
+    case 1: fprintf(fp, "%s", r.seed_other ? "true" : "false"); break;
+    case 2:
+      fprintf(fp, "{\"seed\": ");
+      JSONString(fp, r.seed_at);
+      fprintf(fp, ", \"differs\": ");
+      JSONString(fp, r.seed_differs);
+      fprintf(fp, "}");
+      break;
+    case 3: JSONNumber(fp, r.theory); break;
+    default: JSONString(fp, r.theory_formula);
+    }
   }
   PetscFunctionReturn(0);
 }
@@ -300,10 +280,17 @@ static PetscErrorCode SummaryHead(SpamSim sim, FILE *fp, const char *all, PetscM
     fprintf(fp, ": ");
     JSONFigure(fp, &sim->figures[k]);
   }
+  /* the seed's values (reference), flagged where the run's parameters are not the seed's, and the continuum's */
   fprintf(fp, "\n  },\n  \"reference\": {");
-  PetscCall(JSONReferences(fp, sim, "ref"));
+  PetscCall(JSONReferences(fp, sim, 0));
+  fprintf(fp, "\n  },\n  \"reference_at_other_parameters\": {");
+  PetscCall(JSONReferences(fp, sim, 1));
+  fprintf(fp, "\n  },\n  \"reference_parameters\": {");
+  PetscCall(JSONReferences(fp, sim, 2));
   fprintf(fp, "\n  },\n  \"theory\": {");
-  PetscCall(JSONReferences(fp, sim, "theory"));
+  PetscCall(JSONReferences(fp, sim, 3));
+  fprintf(fp, "\n  },\n  \"theory_source\": {");
+  PetscCall(JSONReferences(fp, sim, 4));
   fprintf(fp, "\n  },\n  \"cost\": {\n    \"wall_seconds\": ");
   JSONNumber(fp, wall);
   fprintf(fp, ",\n    \"rhs_evaluations\": %lld,\n    \"pair_evaluations\": %lld,\n    \"rebuilds\": %lld,\n    \"step_redos\": %lld", (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos);
@@ -464,17 +451,23 @@ PetscErrorCode SpamSimGetSummary(SpamSim sim, char **json)
   PetscFunctionReturn(0);
 }
 
-static PetscErrorCode ViewFigure(SpamSim sim, PetscViewer viewer, const SpamFigure *fig)
+/* One line of the table: the seed's value in parentheses where it is at other parameters than the run's, the
+   theory's marked given where an option gave it; counts those for the notes below the table. */
+static PetscErrorCode ViewFigure(SpamSim sim, PetscViewer viewer, const SpamFigure *fig, PetscInt *nother, PetscInt *ngiven)
 {
-  char      col[2][32];
-  PetscReal ref;
-  PetscBool flg;
+  char           col[2][48];
+  SpamFigureRefs r;
 
   PetscFunctionBegin;
-  for (PetscInt c = 0; c < 2; c++) {
-    PetscCall(FigureReference(sim, c ? "theory" : "ref", fig->name, &ref, &flg));
-    if (flg) PetscCall(PetscSNPrintf(col[c], sizeof(col[c]), "%.6g", (double)ref));
-    else PetscCall(PetscStrncpy(col[c], "-", sizeof(col[c])));
+  PetscCall(SpamFigureReferences(sim, fig->name, &r));
+  if (!r.has_seed) PetscCall(PetscStrncpy(col[0], "-", sizeof(col[0])));
+  else if (r.seed_other) PetscCall(PetscSNPrintf(col[0], sizeof(col[0]), "(%.6g)", (double)r.seed));
+  else PetscCall(PetscSNPrintf(col[0], sizeof(col[0]), "%.6g", (double)r.seed));
+  if (!r.has_theory) PetscCall(PetscStrncpy(col[1], "-", sizeof(col[1])));
+  else PetscCall(PetscSNPrintf(col[1], sizeof(col[1]), r.theory_given ? "%.6g given" : "%.6g", (double)r.theory));
+  if (fig->kind != SPAM_FIGURE_STRING) {
+    *nother += r.has_seed && r.seed_other;
+    *ngiven += r.has_theory && r.theory_given;
   }
   if (fig->kind == SPAM_FIGURE_NUMBER) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s %20.10g %14s %14s\n", fig->name, (double)fig->value, col[0], col[1]));
   else if (fig->kind == SPAM_FIGURE_STRING) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s %s\n", fig->name, fig->string));
@@ -488,8 +481,25 @@ static PetscErrorCode ViewFigure(SpamSim sim, PetscViewer viewer, const SpamFigu
   PetscFunctionReturn(0);
 }
 
+/* Below the table: which seed's values are at other parameters, and which, and that given theory values are options. */
+static PetscErrorCode ViewReferenceNotes(SpamSim sim, PetscViewer viewer, PetscInt nother, PetscInt ngiven)
+{
+  PetscFunctionBegin;
+  if (nother) {
+    PetscCall(PetscViewerASCIIPrintf(viewer, "seed values in parentheses are the seed's at other parameters than this run's:\n"));
+    for (PetscInt k = 0; k < sim->nfigures; k++) {
+      SpamFigureRefs r;
+      if (sim->figures[k].kind == SPAM_FIGURE_STRING) continue;
+      PetscCall(SpamFigureReferences(sim, sim->figures[k].name, &r));
+      if (r.has_seed && r.seed_other) PetscCall(PetscViewerASCIIPrintf(viewer, "  %s: %s\n", sim->figures[k].name, r.seed_differs));
+    }
+  }
+  if (ngiven) PetscCall(PetscViewerASCIIPrintf(viewer, "theory values marked given are the options' -spam_theory_<figure>, not computed from this run's parameters\n"));
+  PetscFunctionReturn(0);
+}
+
 /*@C
-  SpamSimViewFigures - Prints the run's figures beside the seed's (-spam_ref_<figure>) and the continuum's (-spam_theory_<figure>), and the cost
+  SpamSimViewFigures - Prints the run's figures beside the seed's (-spam_ref_<figure>, in parentheses where its -spam_ref_<figure>_at parameters are not the run's) and the continuum's (computed from the run's parameters, monitor/theory.c, or -spam_theory_<figure>, marked given), and the cost
 
   Collective
 
@@ -505,6 +515,7 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
 {
   PetscReal  wall;
   PetscInt64 rhs, pairs;
+  PetscInt   nother = 0, ngiven = 0;
 
   PetscFunctionBegin;
   if (!viewer) PetscCall(PetscViewerASCIIGetStdout(PetscObjectComm((PetscObject)sim), &viewer));
@@ -514,14 +525,15 @@ PetscErrorCode SpamSimViewFigures(SpamSim sim, PetscViewer viewer)
     for (PetscInt k = 0; k < sim->nfigures; k++) {
       PetscBool same;
       PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &same));
-      if (same) PetscCall(ViewFigure(sim, viewer, &sim->figures[k]));
+      if (same) PetscCall(ViewFigure(sim, viewer, &sim->figures[k], &nother, &ngiven));
     }
   if (sim->nheadline) PetscCall(PetscViewerASCIIPrintf(viewer, "%-42s\n", "--"));
   for (PetscInt k = 0; k < sim->nfigures; k++) {
     PetscBool head = PETSC_FALSE;
     for (PetscInt q = 0; q < sim->nheadline && !head; q++) PetscCall(PetscStrcmp(sim->headline[q], sim->figures[k].name, &head));
-    if (!head) PetscCall(ViewFigure(sim, viewer, &sim->figures[k]));
+    if (!head) PetscCall(ViewFigure(sim, viewer, &sim->figures[k], &nother, &ngiven));
   }
+  PetscCall(ViewReferenceNotes(sim, viewer, nother, ngiven));
   PetscCall(SpamSimGetCost(sim, &wall, &rhs, &pairs));
   PetscCall(PetscViewerASCIIPrintf(viewer, "cost: %.3f s wall, %lld RHS evaluations, %lld pair evaluations, %lld rebuilds, %lld steps redone\n", (double)wall, (long long)rhs, (long long)pairs, (long long)sim->rebuilds, (long long)sim->redos));
   if (sim->lists.skin_changes)

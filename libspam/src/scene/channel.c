@@ -168,6 +168,25 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
   PetscFunctionReturn(0);
 }
 
+/* The channel's geometry and walls (found false for another scene). */
+PetscErrorCode SpamSceneChannelGetWalls(SpamSim sim, SpamChannelWalls *walls, PetscBool *found)
+{
+  SpamScene     *scene = SpamSimScene(sim);
+  const Channel *ch    = (const Channel *)scene->data;
+
+  PetscFunctionBegin;
+  *found = (PetscBool)(scene->ops.build == ChannelBuild);
+  if (!*found) PetscFunctionReturn(0);
+  walls->width = ch->width;
+  walls->gap   = ch->gap;
+  for (PetscInt w = 0; w < 2; w++) {
+    walls->vwall[w] = ch->vwall[w];
+    walls->Twall[w] = ch->Twall[w];
+  }
+  walls->atoms = ch->has_strip;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamSceneCreate_Channel(SpamSim sim)
 {
   SpamScene *scene = SpamSimScene(sim);

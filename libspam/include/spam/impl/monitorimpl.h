@@ -138,4 +138,24 @@ PETSC_INTERN PetscErrorCode SpamWallsSetGroups(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamWallsSetProfiles(SpamSim, PetscInt, PetscInt, PetscInt);
 PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
 
+/* monitor/theory.c: the continuum's value of a figure from the run's parameters, a registry keyed by figure name;
+   fn(sim, &value, formula, len, &holds) */
+typedef PetscErrorCode (*SpamTheoryFn)(SpamSim, PetscReal *, char[], size_t, PetscBool *);
+PETSC_EXTERN PetscErrorCode SpamTheoryRegister(const char[], SpamTheoryFn);
+PETSC_INTERN PetscErrorCode SpamTheoryRegisterAll(void);
+PETSC_INTERN PetscErrorCode SpamTheoryCompute(SpamSim, const char[], PetscReal *, char[], size_t, PetscBool *);
+
+/* monitor/references.c: what a figure is shown beside */
+typedef struct {
+  PetscBool has_seed; /* -spam_ref_<figure> */
+  PetscReal seed;
+  char      seed_at[1024];            /* -spam_ref_<figure>_at: the parameters the seed's value belongs to ("": not recorded) */
+  char      seed_differs[1024];       /* those the run does not share, with both values */
+  PetscBool seed_other;               /* the seed's value is at other parameters than the run's */
+  PetscBool has_theory, theory_given; /* given: -spam_theory_<figure>, not computed */
+  PetscReal theory;
+  char      theory_formula[256];
+} SpamFigureRefs;
+PETSC_INTERN PetscErrorCode SpamFigureReferences(SpamSim, const char[], SpamFigureRefs *);
+
 #endif

@@ -1,0 +1,133 @@
+/* What a figure is shown beside: the seed's value (-spam_ref_<figure>), with the parameters it belongs to
+   (-spam_ref_<figure>_at "name=value ...") compared with the run's, and the continuum's value, computed from the
+   run's parameters (monitor/theory.c) unless -spam_theory_<figure> gives one. An ensemble's mean,
+   <figure>_ensemble_mean, has its figure's. */
+#define _POSIX_C_SOURCE 200809L /* strtok_r, strncasecmp */
+#include <petsc/private/petscimpl.h>
+#include <spam/impl/monitorimpl.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+/* -OPT REAL, or -OPT none: no value (over one an included scene file gave). set: the option is in the database. */
+static PetscErrorCode ReferenceOption(SpamSim sim, const char opt[], PetscReal *ref, PetscBool *flg, PetscBool *set)
+{
+  PetscObject obj = (PetscObject)sim;
+  char        value[64];
+  PetscBool   none = PETSC_FALSE;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetString(obj->options, obj->prefix, opt, value, sizeof(value), set));
+  *flg = *set;
+  if (*set) PetscCall(PetscStrcasecmp(value, "none", &none));
+  if (none) *flg = PETSC_FALSE;
+  else if (*set) PetscCall(PetscOptionsGetReal(obj->options, obj->prefix, opt, ref, flg));
+  PetscFunctionReturn(0);
+}
+
+/* the figure's name without _ensemble_mean, into base */
+static PetscErrorCode FigureBase(const char name[], char base[], size_t len)
+{
+  size_t n, m = sizeof("_ensemble_mean") - 1;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrlen(name, &n));
+  if (n > m && !strcmp(name + n - m, "_ensemble_mean")) n -= m;
+  PetscCall(PetscSNPrintf(base, len, "%.*s", (int)n, name));
+  PetscFunctionReturn(0);
+}
+
+/* -spam_<kind>_<figure>, else -spam_<kind>_<base> */
+static PetscErrorCode FigureOption(SpamSim sim, const char kind[], const char name[], const char base[], PetscReal *ref, PetscBool *flg, PetscBool *set)
+{
+  char opt[SPAM_NAME_LEN + 32];
+
+  PetscFunctionBegin;
+  PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, name));
+  PetscCall(ReferenceOption(sim, opt, ref, flg, set));
+  if (!*set && strcmp(name, base)) {
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_%s_%s", kind, base));
+    PetscCall(ReferenceOption(sim, opt, ref, flg, set));
+  }
+  PetscFunctionReturn(0);
+}
+
+/* Two option values the same: as lists of numbers (a,b,...) to rounding, else as words, case aside. */
+static PetscBool SameValue(const char a[], const char b[])
+{
+  while (1) {
+    char       *ea, *eb;
+    double      x = strtod(a, &ea), y = strtod(b, &eb);
+    const char *na = strchr(a, ','), *nb = strchr(b, ',');
+    size_t      la = na ? (size_t)(na - a) : strlen(a), lb = nb ? (size_t)(nb - b) : strlen(b);
+    if (ea == a + la && eb == b + lb && la && lb) {
+      if (PetscAbsReal((PetscReal)(x - y)) > 1e-12 * PetscMax(1.0, PetscMax(PetscAbsReal((PetscReal)x), PetscAbsReal((PetscReal)y)))) return PETSC_FALSE;
+    } else if (la != lb || strncasecmp(a, b, la)) return PETSC_FALSE;
+    if (!na || !nb) return (PetscBool)(!na && !nb);
+    a = na + 1;
+    b = nb + 1;
+  }
+}
+
+/* The seed's parameters, "name=value name=value ..." (options without their dash: an options file takes one
+   option a line; a value none: the run must not set that option), against the run's options: differs lists
+   those that are not the seed's ("" when all are). */
+static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const char at[], char differs[], size_t len)
+{
+  PetscObject obj = (PetscObject)sim;
+  char       *words, *save = NULL, *word;
+
+  PetscFunctionBegin;
+  differs[0] = 0;
+  PetscCall(PetscStrallocpy(at, &words));
+  for (word = strtok_r(words, " \t", &save); word; word = strtok_r(NULL, " \t", &save)) {
+    char     *value = strchr(word, '='), key[256], run[256];
+    PetscBool iskey = PETSC_FALSE, set, same, none = PETSC_FALSE;
+    if (value) *value++ = 0;
+    PetscCall(PetscSNPrintf(key, sizeof(key), "-%s", word));
+    if (value && value[0]) PetscCall(PetscOptionsValidKey(key, &iskey));
+    if (!iskey) PetscCall(PetscFree(words));
+    PetscCheck(iskey, PetscObjectComm(obj), PETSC_ERR_ARG_WRONG, "%s: give the seed's parameters as words name=value, the option's name without its dash (e.g. spam_eta=1; value none: the seed's run does not set the option)", opt);
+    PetscCall(PetscOptionsGetString(obj->options, obj->prefix, key, run, sizeof(run), &set));
+    PetscCall(PetscStrcasecmp(value, "none", &none));
+    if (none) same = (PetscBool)(!set || SameValue(run, "none"));
+    else same = (PetscBool)(set && SameValue(run, value));
+    if (!same) {
+      char item[512];
+      PetscCall(PetscSNPrintf(item, sizeof(item), "%s%s %s (the seed's %s)", differs[0] ? ", " : "", key, set ? run : "unset", none ? "unset" : value));
+      PetscCall(PetscStrlcat(differs, item, len));
+    }
+  }
+  PetscCall(PetscFree(words));
+  PetscFunctionReturn(0);
+}
+
+/* The seed's and the continuum's values of the figure name, with where each comes from. */
+PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRefs *refs)
+{
+  PetscObject obj = (PetscObject)sim;
+  char        base[SPAM_NAME_LEN], opt[SPAM_NAME_LEN + 32];
+  PetscBool   set, flg;
+
+  PetscFunctionBegin;
+  PetscCall(PetscMemzero(refs, sizeof(*refs)));
+  PetscCall(FigureBase(name, base, sizeof(base)));
+  PetscCall(FigureOption(sim, "ref", name, base, &refs->seed, &refs->has_seed, &set));
+  if (refs->has_seed) {
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s_at", base));
+    PetscCall(PetscOptionsGetString(obj->options, obj->prefix, opt, refs->seed_at, sizeof(refs->seed_at), &flg));
+    if (flg) {
+      PetscCall(CompareParameters(sim, opt, refs->seed_at, refs->seed_differs, sizeof(refs->seed_differs)));
+      refs->seed_other = (PetscBool)(refs->seed_differs[0] != 0);
+    }
+  }
+  /* the theory: given (-spam_theory_<figure> REAL, labelled so), none, or computed */
+  PetscCall(FigureOption(sim, "theory", name, base, &refs->theory, &refs->has_theory, &set));
+  if (refs->has_theory) {
+    refs->theory_given = PETSC_TRUE;
+    PetscCall(PetscStrncpy(refs->theory_formula, "given (-spam_theory_", sizeof(refs->theory_formula)));
+    PetscCall(PetscStrlcat(refs->theory_formula, base, sizeof(refs->theory_formula)));
+    PetscCall(PetscStrlcat(refs->theory_formula, ")", sizeof(refs->theory_formula)));
+  } else if (!set) PetscCall(SpamTheoryCompute(sim, base, &refs->theory, refs->theory_formula, sizeof(refs->theory_formula), &refs->has_theory));
+  PetscFunctionReturn(0);
+}
