@@ -640,3 +640,10 @@ set_tests_properties(energy_series_bound energy_series_bound_walls PROPERTIES PA
 spam_ckpt(series_bound 1 --steps 400 --figures -- ${P36} -spam_energy_series_max 16)
 spam_ckpt(series_bound_kill 1 --kill --every 500 --steps 6000 --figures -- ${P36} -spam_energy_series_max 32)
 spam_bad(energy_series_max "-spam_energy_series_max must be at least 16, got 3" -spam_energy_series_max 3)
+
+# The reference columns follow the run's parameters: the continuum's value computed from them (monitor/theory.c) or
+# dropped, the seed's flagged where its -spam_ref_<figure>_at differs from the run (monitor/references.c)
+foreach(case couette_shipped couette_eta couette_walls heatflow_shipped heatflow_kappa heatflow_walls hybrid_drops theory_given periodic36_h25 bad_at)
+  add_test(NAME refs_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference_columns.py $<TARGET_FILE:spam_driver> ${case} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(refs_${case} PROPERTIES PASS_REGULAR_EXPRESSION "^OK")
+endforeach()

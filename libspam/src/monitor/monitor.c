@@ -52,6 +52,7 @@ PetscErrorCode SpamMonitoringSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCheck(mon->flux_every >= 1, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_every: a step count >= 1, got %" PetscInt_FMT, mon->flux_every);
   PetscCheck(!mon->flux_range_given || mon->flux_range[1] > mon->flux_range[0], comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_range: needs lo < hi, got %g,%g", (double)mon->flux_range[0], (double)mon->flux_range[1]);
   PetscCheck(mon->flux_interval >= 0.0, comm, PETSC_ERR_ARG_OUTOFRANGE, "-spam_flux_interval must not be negative");
+  PetscCall(SpamFigureReferencesCheck(sim)); /* a malformed -spam_ref_<figure>_at stops the run before it costs anything */
   PetscFunctionReturn(0);
 }
 

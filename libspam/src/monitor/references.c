@@ -131,3 +131,23 @@ PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRe
   } else if (!set) PetscCall(SpamTheoryCompute(sim, base, &refs->theory, refs->theory_formula, sizeof(refs->theory_formula), &refs->has_theory));
   PetscFunctionReturn(0);
 }
+
+/* Every -spam_ref_<figure>_at of the database parsed, before the run: a malformed one is an error naming it. */
+PetscErrorCode SpamFigureReferencesCheck(SpamSim sim)
+{
+  PetscObject obj = (PetscObject)sim;
+  char       *all, *save = NULL, *word;
+
+  PetscFunctionBegin;
+  PetscCall(PetscOptionsGetAll(obj->options, &all));
+  for (word = strtok_r(all, " ", &save); word; word = strtok_r(NULL, " ", &save)) {
+    size_t    n = strlen(word);
+    char      at[1024], differs[1024];
+    PetscBool set;
+    if (strncmp(word, "-spam_ref_", 10) || n < 14 || strcmp(word + n - 3, "_at")) continue;
+    PetscCall(PetscOptionsGetString(obj->options, NULL, word, at, sizeof(at), &set));
+    if (set) PetscCall(CompareParameters(sim, word, at, differs, sizeof(differs)));
+  }
+  PetscCall(PetscFree(all));
+  PetscFunctionReturn(0);
+}

@@ -157,5 +157,6 @@ typedef struct {
   char      theory_formula[256];
 } SpamFigureRefs;
 PETSC_INTERN PetscErrorCode SpamFigureReferences(SpamSim, const char[], SpamFigureRefs *);
+PETSC_INTERN PetscErrorCode SpamFigureReferencesCheck(SpamSim);
 
 #endif
