@@ -69,16 +69,52 @@ static PetscBool SameValue(const char a[], const char b[])
   }
 }
 
+/* The run's value of option key from the database's text all (PetscOptionsGetAll), which, unlike a query, does not
+   mark the option used: a run's unused options stay reported. The value is the words up to the next option. */
+static PetscErrorCode RunOption(const char all[], const char key[], char value[], size_t len, PetscBool *set)
+{
+  const char *p = all;
+  size_t      n = strlen(key);
+
+  PetscFunctionBegin;
+  *set     = PETSC_FALSE;
+  value[0] = 0;
+  while ((p = strchr(p, '-'))) {
+    if ((p == all || p[-1] == ' ') && !strncasecmp(p, key, n) && (p[n] == ' ' || !p[n])) {
+      const char *q = p + n;
+      *set          = PETSC_TRUE;
+      while (*q == ' ') q++;
+      while (*q) {
+        const char *e = strchr(q, ' ');
+        size_t      m = e ? (size_t)(e - q) : strlen(q);
+        char        word[256];
+        PetscBool   iskey;
+        PetscCall(PetscSNPrintf(word, sizeof(word), "%.*s", (int)m, q));
+        PetscCall(PetscOptionsValidKey(word, &iskey));
+        if (iskey) break;
+        if (value[0]) PetscCall(PetscStrlcat(value, " ", len));
+        PetscCall(PetscStrlcat(value, word, len));
+        q += m;
+        while (*q == ' ') q++;
+      }
+      PetscFunctionReturn(0);
+    }
+    p++;
+  }
+  PetscFunctionReturn(0);
+}
+
 /* The seed's parameters, "name=value name=value ..." (options without their dash: an options file takes one
    option a line; a value none: the run must not set that option), against the run's options: differs lists
    those that are not the seed's ("" when all are). */
 static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const char at[], char differs[], size_t len)
 {
   PetscObject obj = (PetscObject)sim;
-  char       *words, *save = NULL, *word;
+  char       *words, *save = NULL, *word, *all;
 
   PetscFunctionBegin;
   differs[0] = 0;
+  PetscCall(PetscOptionsGetAll(obj->options, &all));
   PetscCall(PetscStrallocpy(at, &words));
   for (word = strtok_r(words, " \t", &save); word; word = strtok_r(NULL, " \t", &save)) {
     char     *value = strchr(word, '='), key[256], run[256];
@@ -87,8 +123,9 @@ static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const cha
     PetscCall(PetscSNPrintf(key, sizeof(key), "-%s", word));
     if (value && value[0]) PetscCall(PetscOptionsValidKey(key, &iskey));
     if (!iskey) PetscCall(PetscFree(words));
+    if (!iskey) PetscCall(PetscFree(all));
     PetscCheck(iskey, PetscObjectComm(obj), PETSC_ERR_ARG_WRONG, "%s: give the seed's parameters as words name=value, the option's name without its dash (e.g. spam_eta=1; value none: the seed's run does not set the option)", opt);
-    PetscCall(PetscOptionsGetString(obj->options, obj->prefix, key, run, sizeof(run), &set));
+    PetscCall(RunOption(all, key, run, sizeof(run), &set));
     PetscCall(PetscStrcasecmp(value, "none", &none));
     if (none) same = (PetscBool)(!set || SameValue(run, "none"));
     else same = (PetscBool)(set && SameValue(run, value));
@@ -99,6 +136,7 @@ static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const cha
     }
   }
   PetscCall(PetscFree(words));
+  PetscCall(PetscFree(all));
   PetscFunctionReturn(0);
 }
 
