@@ -14,7 +14,7 @@ done
 # series (a Lyapunov run's running exponents alone are megabytes)
 /usr/bin/python3 - "$out" <<'PY'
 import glob, json, sys
-keep = ("spam_version", "scene", "name", "particles", "ranks", "headline", "figures", "reference", "theory", "cost", "options")
+keep = ("spam_version", "scene", "name", "particles", "ranks", "headline", "figures", "reference", "reference_at_other_parameters", "reference_parameters", "theory", "theory_source", "cost", "options")
 for p in glob.glob(sys.argv[1] + "/*.json"):
     d = json.load(open(p))
     json.dump({k: d[k] for k in keep if k in d}, open(p, "w"), indent=1)
