@@ -53,6 +53,7 @@ def rows(E, F):
     chaos = F["chaos36"]["figures"]
     lyap = F["lyapunov16"]["figures"]
     dmd = F["dense_md"]["figures"]
+    nvt = F["dense_md_nvt"]["figures"]
     hyb = F["hybrid_periodic"]["figures"]
     pairing = max(abs(lyap["exponents"][i] + lyap["exponents"][-1 - i]) for i in range(len(lyap["exponents"]) // 2))
     return [
@@ -104,6 +105,12 @@ def rows(E, F):
          "5.04 and 1.44 at kT = 1",
          "NVE keeps the kT the thermostat left, 1/N^(1/2) off; at kT = 1 the figures sit 0.6 % below the seed's and do not move "
          "from N = 256 to 4096 (drivers/python/dense_md.py)"),
+        ("dense_md_nvt", "the same with a Nose-Hoover bath at kT = 1 throughout (8)",
+         f"PV/(N eps) {g(nvt['pv_over_n_eps'], 4)} ± {g(nvt['pv_over_n_eps_err'], 2)}, E/(N eps) {g(nvt['e_over_n_eps'], 4)} ± "
+         f"{g(nvt['e_over_n_eps_err'], 2)}, at kT {g(nvt['atom_kT'], 4)} ± {g(nvt['atom_kT_err'], 2)}",
+         "5.04 and 1.44 at kT = 1",
+         f"the seed's figures at the seed's state (-spam_ref_<figure>_state atom_kT=1 checks it; dense_md's are flagged): PV/N "
+         f"{g(100 * (nvt['pv_over_n_eps'] / 5.04 - 1), 2)} %, E/N {g(100 * (nvt['e_over_n_eps'] / 1.44 - 1), 2)} % from the seed's"),
         ("hybrid_periodic", "a strip of atoms (phi = w) inside a viscous, conducting smoothed-particle gas, periodic, equal masses (10)",
          f"{run(F, 'hybrid_periodic', 'energy_drift_rel', 'energy drift')}; {run(F, 'hybrid_periodic', 'momentum_max', 'momentum')}; "
          f"the atoms' kinetic energy decays at {g(hyb['atom_kinetic_decay_rate'], 2)} per unit time",

@@ -643,7 +643,7 @@ spam_bad(energy_series_max "-spam_energy_series_max must be at least 16, got 3" 
 
 # The reference columns follow the run's parameters: the continuum's value computed from them (monitor/theory.c) or
 # dropped, the seed's flagged where its -spam_ref_<figure>_at differs from the run (monitor/references.c)
-foreach(case couette_shipped couette_eta couette_walls heatflow_shipped heatflow_kappa heatflow_walls hybrid_drops theory_given periodic36_h25 bad_at)
+foreach(case couette_shipped couette_eta couette_walls heatflow_shipped heatflow_kappa heatflow_walls hybrid_drops theory_given periodic36_h25 dense_md_state bad_at)
   add_test(NAME refs_${case} COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reference_columns.py $<TARGET_FILE:spam_driver> ${case} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(refs_${case} PROPERTIES PASS_REGULAR_EXPRESSION "^OK")
 endforeach()

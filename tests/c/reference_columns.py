@@ -1,7 +1,8 @@
 """The figures' reference columns (monitor/theory.c, monitor/references.c), run by ctest as refs_<case>: the
 continuum's value computed from the run's own parameters (Navier-Stokes and Fourier in the channel, dropped where
 they do not apply), -spam_theory_<figure> an override marked given, and the seed's value flagged as at other
-parameters exactly where the run's options differ from its -spam_ref_<figure>_at. Short runs: the theory needs
+parameters exactly where the run's options differ from its -spam_ref_<figure>_at, or at another state where the
+run's figures differ from its -spam_ref_<figure>_state. Short runs: the theory needs
 none, the walls' figures two -spam_flux_interval intervals.
 
 usage: reference_columns.py DRIVER CASE"""
@@ -126,7 +127,20 @@ def main():
         check(row(out, "internal_energy_rms_rel")[1] == "(0.03)", f"printed {row(out, 'internal_energy_rms_rel')}")
         s, out = run(driver, "periodic36", "-ts_max_steps", "40", "-spam_average_after", "0")
         check(not any(s["reference_at_other_parameters"].values()), f"periodic36 flagged: {s['reference_parameters']}")
+    elif case == "dense_md_state":
+        # dense_md's NVE keeps the kT its thermostat leaves (1.05 here): the seed's 5.04 is at kT = 1, flagged by
+        # -spam_ref_pv_over_n_eps_state; dense_md_nvt's Nose-Hoover holds kT = 1 and its figure is the seed's state's
+        s, out = run(driver, "dense_md", "-ts_max_steps", "6000")
+        check(s["reference_at_other_parameters"]["pv_over_n_eps"] is True, f"dense_md at kT {s['figures']['atom_kT']}: the seed's kT = 1 value not flagged")
+        check("atom_kT 1.05" in s["reference_parameters"]["pv_over_n_eps"]["differs"], s["reference_parameters"]["pv_over_n_eps"]["differs"])
+        check(row(out, "pv_over_n_eps")[1] == "(5.04)", f"printed {row(out, 'pv_over_n_eps')}")
+        s, out = run(driver, "dense_md_nvt", "-ts_max_steps", "6000")
+        check(abs(s["figures"]["atom_kT"] - 1) < 0.01, f"dense_md_nvt at kT {s['figures']['atom_kT']}")
+        check(s["reference_at_other_parameters"]["pv_over_n_eps"] is False, f"dense_md_nvt flagged: {s['reference_parameters']['pv_over_n_eps']}")
+        check(row(out, "pv_over_n_eps")[1] == "5.04", f"printed {row(out, 'pv_over_n_eps')}")
     elif case == "bad_at":
+        _, out = run(driver, "dense_md", "-ts_max_steps", "10", "-spam_ref_pv_over_n_eps_state", "atom_kT", status=1)
+        check("-spam_ref_pv_over_n_eps_state" in out and "figure=number" in out, f"the error does not name the option and its form:\n{out}")
         _, out = couette(driver, "-spam_ref_wall_momentum_transfer_at", "spam_eta", status=1)
         check("-spam_ref_wall_momentum_transfer_at" in out and "name=value" in out, f"the error does not name the option and its form:\n{out}")
         check("figure" not in out, f"the error came after the run:\n{out}")

@@ -1,5 +1,6 @@
 /* What a figure is shown beside: the seed's value (-spam_ref_<figure>), with the parameters it belongs to
-   (-spam_ref_<figure>_at "name=value ...") compared with the run's, and the continuum's value, computed from the
+   (-spam_ref_<figure>_at "name=value ...") compared with the run's options and the state it belongs to
+   (-spam_ref_<figure>_state "figure=value ...") with the run's figures, and the continuum's value, computed from the
    run's parameters (monitor/theory.c) unless -spam_theory_<figure> gives one. An ensemble's mean,
    <figure>_ensemble_mean, has its figure's. */
 #define _POSIX_C_SOURCE 200809L /* strtok_r, strncasecmp */
@@ -140,6 +141,38 @@ static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const cha
   PetscFunctionReturn(0);
 }
 
+/* The seed's state, "figure=value ..." (-spam_ref_<figure>_state, e.g. atom_kT=1): the run's figure must be that
+   value within three of its errors (<figure>_err; to rounding without one), else it is listed in differs. A run
+   without the figure is not at the seed's state either. */
+static PetscErrorCode CompareState(SpamSim sim, const char opt[], const char state[], char differs[], size_t len)
+{
+  char *words, *save = NULL, *word;
+
+  PetscFunctionBegin;
+  PetscCall(PetscStrallocpy(state, &words));
+  for (word = strtok_r(words, " \t", &save); word; word = strtok_r(NULL, " \t", &save)) {
+    char     *value = strchr(word, '='), *end = NULL, name[SPAM_NAME_LEN + 8], item[512];
+    PetscReal seed = 0.0, run = 0.0, err = 0.0;
+    PetscBool found = PETSC_FALSE, has_err = PETSC_FALSE;
+    if (value) {
+      *value++ = 0;
+      seed     = (PetscReal)strtod(value, &end);
+    }
+    if (!value || !value[0] || *end) PetscCall(PetscFree(words));
+    PetscCheck(value && value[0] && !*end, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "%s: give the seed's state as words figure=number (e.g. atom_kT=1)", opt);
+    PetscCall(SpamSimGetFigure(sim, word, &run, &found));
+    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_err", word));
+    PetscCall(SpamSimGetFigure(sim, name, &err, &has_err));
+    if (!has_err) err = 0.0;
+    if (found && PetscAbsReal(run - seed) <= 3.0 * PetscAbsReal(err) + 1e-9 * PetscMax(1.0, PetscAbsReal(seed))) continue;
+    if (found) PetscCall(PetscSNPrintf(item, sizeof(item), "%s%s %.4g +- %.2g (the seed's %s)", differs[0] ? ", " : "", word, (double)run, (double)err, value));
+    else PetscCall(PetscSNPrintf(item, sizeof(item), "%s%s not measured (the seed's %s)", differs[0] ? ", " : "", word, value));
+    PetscCall(PetscStrlcat(differs, item, len));
+  }
+  PetscCall(PetscFree(words));
+  PetscFunctionReturn(0);
+}
+
 /* The seed's and the continuum's values of the figure name, with where each comes from. */
 PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRefs *refs)
 {
@@ -154,10 +187,11 @@ PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRe
   if (refs->has_seed) {
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s_at", base));
     PetscCall(PetscOptionsGetString(obj->options, obj->prefix, opt, refs->seed_at, sizeof(refs->seed_at), &flg));
-    if (flg) {
-      PetscCall(CompareParameters(sim, opt, refs->seed_at, refs->seed_differs, sizeof(refs->seed_differs)));
-      refs->seed_other = (PetscBool)(refs->seed_differs[0] != 0);
-    }
+    if (flg) PetscCall(CompareParameters(sim, opt, refs->seed_at, refs->seed_differs, sizeof(refs->seed_differs)));
+    PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s_state", base));
+    PetscCall(PetscOptionsGetString(obj->options, obj->prefix, opt, refs->seed_state, sizeof(refs->seed_state), &flg));
+    if (flg) PetscCall(CompareState(sim, opt, refs->seed_state, refs->seed_differs, sizeof(refs->seed_differs)));
+    refs->seed_other = (PetscBool)(refs->seed_differs[0] != 0);
   }
   /* the theory: given (-spam_theory_<figure> REAL, labelled so), none, or computed */
   PetscCall(FigureOption(sim, "theory", name, base, &refs->theory, &refs->has_theory, &set));
@@ -170,7 +204,7 @@ PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRe
   PetscFunctionReturn(0);
 }
 
-/* Every -spam_ref_<figure>_at of the database parsed, before the run: a malformed one is an error naming it. */
+/* Every -spam_ref_<figure>_at and _state of the database parsed, before the run: a malformed one is an error naming it. */
 PetscErrorCode SpamFigureReferencesCheck(SpamSim sim)
 {
   PetscObject obj = (PetscObject)sim;
@@ -182,9 +216,15 @@ PetscErrorCode SpamFigureReferencesCheck(SpamSim sim)
     size_t    n = strlen(word);
     char      at[1024], differs[1024];
     PetscBool set;
-    if (strncmp(word, "-spam_ref_", 10) || n < 14 || strcmp(word + n - 3, "_at")) continue;
-    PetscCall(PetscOptionsGetString(obj->options, NULL, word, at, sizeof(at), &set));
-    if (set) PetscCall(CompareParameters(sim, word, at, differs, sizeof(differs)));
+    if (strncmp(word, "-spam_ref_", 10)) continue;
+    if (n > 13 && !strcmp(word + n - 3, "_at")) {
+      PetscCall(PetscOptionsGetString(obj->options, NULL, word, at, sizeof(at), &set));
+      if (set) PetscCall(CompareParameters(sim, word, at, differs, sizeof(differs)));
+    } else if (n > 16 && !strcmp(word + n - 6, "_state")) {
+      differs[0] = 0;
+      PetscCall(PetscOptionsGetString(obj->options, NULL, word, at, sizeof(at), &set));
+      if (set) PetscCall(CompareState(sim, word, at, differs, sizeof(differs)));
+    }
   }
   PetscCall(PetscFree(all));
   PetscFunctionReturn(0);

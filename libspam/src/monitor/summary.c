@@ -238,7 +238,7 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, PetscInt kind)
   for (PetscInt k = 0; k < sim->nfigures; k++) {
     SpamFigureRefs r;
     PetscCall(SpamFigureReferences(sim, sim->figures[k].name, &r));
-    if (kind <= 2 ? !r.has_seed || (kind == 2 && !r.seed_at[0]) : !r.has_theory) continue;
+    if (kind <= 2 ? !r.has_seed || (kind == 2 && !r.seed_at[0] && !r.seed_state[0]) : !r.has_theory) continue;
     fprintf(fp, "%s\n    ", n++ ? "," : "");
     JSONString(fp, sim->figures[k].name);
     fprintf(fp, ": ");
@@ -248,6 +248,8 @@ static PetscErrorCode JSONReferences(FILE *fp, SpamSim sim, PetscInt kind)
     case 2:
       fprintf(fp, "{\"seed\": ");
       JSONString(fp, r.seed_at);
+      fprintf(fp, ", \"state\": ");
+      JSONString(fp, r.seed_state);
       fprintf(fp, ", \"differs\": ");
       JSONString(fp, r.seed_differs);
       fprintf(fp, "}");
@@ -486,7 +488,7 @@ static PetscErrorCode ViewReferenceNotes(SpamSim sim, PetscViewer viewer, PetscI
 {
   PetscFunctionBegin;
   if (nother) {
-    PetscCall(PetscViewerASCIIPrintf(viewer, "seed values in parentheses are the seed's at other parameters than this run's:\n"));
+    PetscCall(PetscViewerASCIIPrintf(viewer, "seed values in parentheses are the seed's at other parameters or another state than this run's:\n"));
     for (PetscInt k = 0; k < sim->nfigures; k++) {
       SpamFigureRefs r;
       if (sim->figures[k].kind == SPAM_FIGURE_STRING) continue;

@@ -151,6 +151,7 @@ typedef struct {
   PetscReal seed;
   char      seed_at[1024];            /* -spam_ref_<figure>_at: the parameters the seed's value belongs to ("": not recorded) */
   char      seed_differs[1024];       /* those the run does not share, with both values */
+  char      seed_state[256];          /* -spam_ref_<figure>_state: the state (figures) it belongs to ("": not recorded) */
   PetscBool seed_other;               /* the seed's value is at other parameters than the run's */
   PetscBool has_theory, theory_given; /* given: -spam_theory_<figure>, not computed */
   PetscReal theory;
