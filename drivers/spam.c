@@ -67,6 +67,7 @@ static PetscErrorCode DriverPrintHelp(void)
                              "  -spam_debug: PETSc's full error traceback instead of one line\n"
                              "  -spam_ref_<figure> <real or none>: the seed's value of a figure, shown beside it (none: no value, over an included scene's)\n"
                              "  -spam_ref_<figure>_at <\"name=value ...\">: the options the seed's value belongs to (value none: unset); where the run's differ it is shown in parentheses and flagged in the summary\n"
+                             "  -spam_ref_<figure>_state <\"figure=number ...\">: the state the seed's value belongs to (e.g. atom_kT=1): the run's figures must be within 3 of their errors of it, else the same\n"
                              "  -spam_theory_<figure> <real or none>: overrides the continuum's value of a figure that spam computes from the run's parameters, marked given (none: no value)\n";
   char             *text, *block, *next;
 

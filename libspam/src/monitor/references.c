@@ -143,15 +143,16 @@ static PetscErrorCode CompareParameters(SpamSim sim, const char opt[], const cha
 
 /* The seed's state, "figure=value ..." (-spam_ref_<figure>_state, e.g. atom_kT=1): the run's figure must be that
    value within three of its errors (<figure>_err; to rounding without one), else it is listed in differs. A run
-   without the figure is not at the seed's state either. */
-static PetscErrorCode CompareState(SpamSim sim, const char opt[], const char state[], char differs[], size_t len)
+   without the figure is not at the seed's state either. An ensemble's mean is at its members' mean state
+   (<figure>_ensemble_mean, _ensemble_err). */
+static PetscErrorCode CompareState(SpamSim sim, const char opt[], const char state[], PetscBool ensemble, char differs[], size_t len)
 {
   char *words, *save = NULL, *word;
 
   PetscFunctionBegin;
   PetscCall(PetscStrallocpy(state, &words));
   for (word = strtok_r(words, " \t", &save); word; word = strtok_r(NULL, " \t", &save)) {
-    char     *value = strchr(word, '='), *end = NULL, name[SPAM_NAME_LEN + 8], item[512];
+    char     *value = strchr(word, '='), *end = NULL, name[SPAM_NAME_LEN + 16], item[512];
     PetscReal seed = 0.0, run = 0.0, err = 0.0;
     PetscBool found = PETSC_FALSE, has_err = PETSC_FALSE;
     if (value) {
@@ -160,8 +161,9 @@ static PetscErrorCode CompareState(SpamSim sim, const char opt[], const char sta
     }
     if (!value || !value[0] || *end) PetscCall(PetscFree(words));
     PetscCheck(value && value[0] && !*end, PetscObjectComm((PetscObject)sim), PETSC_ERR_ARG_WRONG, "%s: give the seed's state as words figure=number (e.g. atom_kT=1)", opt);
-    PetscCall(SpamSimGetFigure(sim, word, &run, &found));
-    PetscCall(PetscSNPrintf(name, sizeof(name), "%s_err", word));
+    PetscCall(PetscSNPrintf(name, sizeof(name), ensemble ? "%s_ensemble_mean" : "%s", word));
+    PetscCall(SpamSimGetFigure(sim, name, &run, &found));
+    PetscCall(PetscSNPrintf(name, sizeof(name), ensemble ? "%s_ensemble_err" : "%s_err", word));
     PetscCall(SpamSimGetFigure(sim, name, &err, &has_err));
     if (!has_err) err = 0.0;
     if (found && PetscAbsReal(run - seed) <= 3.0 * PetscAbsReal(err) + 1e-9 * PetscMax(1.0, PetscAbsReal(seed))) continue;
@@ -190,7 +192,7 @@ PetscErrorCode SpamFigureReferences(SpamSim sim, const char name[], SpamFigureRe
     if (flg) PetscCall(CompareParameters(sim, opt, refs->seed_at, refs->seed_differs, sizeof(refs->seed_differs)));
     PetscCall(PetscSNPrintf(opt, sizeof(opt), "-spam_ref_%s_state", base));
     PetscCall(PetscOptionsGetString(obj->options, obj->prefix, opt, refs->seed_state, sizeof(refs->seed_state), &flg));
-    if (flg) PetscCall(CompareState(sim, opt, refs->seed_state, refs->seed_differs, sizeof(refs->seed_differs)));
+    if (flg) PetscCall(CompareState(sim, opt, refs->seed_state, (PetscBool)(strcmp(name, base) != 0), refs->seed_differs, sizeof(refs->seed_differs)));
     refs->seed_other = (PetscBool)(refs->seed_differs[0] != 0);
   }
   /* the theory: given (-spam_theory_<figure> REAL, labelled so), none, or computed */
@@ -223,7 +225,7 @@ PetscErrorCode SpamFigureReferencesCheck(SpamSim sim)
     } else if (n > 16 && !strcmp(word + n - 6, "_state")) {
       differs[0] = 0;
       PetscCall(PetscOptionsGetString(obj->options, NULL, word, at, sizeof(at), &set));
-      if (set) PetscCall(CompareState(sim, word, at, differs, sizeof(differs)));
+      if (set) PetscCall(CompareState(sim, word, at, PETSC_FALSE, differs, sizeof(differs)));
     }
   }
   PetscCall(PetscFree(all));

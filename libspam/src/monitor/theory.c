@@ -5,7 +5,6 @@
    one function and one SpamTheoryRegister() line in SpamTheoryRegisterAll(). */
 #include <petsc/private/petscimpl.h>
 #include <spam/impl/parallelimpl.h>
-#include <spam/impl/sceneimpl.h>
 #include <spam/impl/termimpl.h>
 #include <spam/impl/monitorimpl.h>
 #include "../pairs/kinds.h"
@@ -47,7 +46,7 @@ static PetscErrorCode ChannelContinuum(SpamSim sim, SpamChannelWalls *walls, con
 
   PetscFunctionBegin;
   *holds = PETSC_FALSE;
-  PetscCall(SpamSceneChannelGetWalls(sim, walls, &found));
+  PetscCall(SpamWallsGetChannel(sim, walls, &found));
   if (!found || walls->atoms || model->has_atoms || !model->transport_params) PetscFunctionReturn(0);
   if (model->artvisc_params && model->artvisc_params->on) PetscFunctionReturn(0);
   if (model->gravity_params && model->gravity_params->on) PetscFunctionReturn(0);

@@ -60,6 +60,24 @@ PetscErrorCode SpamWallsSetProfiles(SpamSim sim, PetscInt bins, PetscInt dir, Pe
   PetscFunctionReturn(0);
 }
 
+/* A channel scene's geometry and walls, for the continuum's values of its figures (monitor/theory.c). */
+PetscErrorCode SpamWallsSetChannel(SpamSim sim, const SpamChannelWalls *channel)
+{
+  PetscFunctionBegin;
+  sim->mon.walls.channel     = *channel;
+  sim->mon.walls.has_channel = PETSC_TRUE;
+  PetscFunctionReturn(0);
+}
+
+/* found: the scene is a channel, which set its walls */
+PetscErrorCode SpamWallsGetChannel(SpamSim sim, SpamChannelWalls *channel, PetscBool *found)
+{
+  PetscFunctionBegin;
+  *found = sim->mon.walls.has_channel;
+  if (*found) *channel = sim->mon.walls.channel;
+  PetscFunctionReturn(0);
+}
+
 PetscErrorCode SpamWallsDestroy(SpamWallSeries *w)
 {
   PetscFunctionBegin;

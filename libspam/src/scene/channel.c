@@ -54,6 +54,10 @@ static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", ch->profile_every, &ch->profile_every, NULL));
   PetscOptionsHeadEnd();
   PetscCall(SpamWallsSetProfiles(sim, ch->profile_bins, 1, ch->profile_every)); /* across y */
+  {
+    SpamChannelWalls walls = {ch->width, ch->gap, {ch->vwall[0], ch->vwall[1]}, {ch->Twall[0], ch->Twall[1]}, ch->has_strip};
+    PetscCall(SpamWallsSetChannel(sim, &walls)); /* for the continuum's values of the walls' figures */
+  }
   PetscFunctionReturn(0);
 }
 
@@ -165,25 +169,6 @@ static PetscErrorCode ChannelBuild(SpamSim sim)
       for (PetscInt d = 0; d < 2; d++) u[q * nvar + 2 + d] -= patom[d] / natom;
   PetscCall(SpamSimAddParticles(sim, ntot, u, id, type, group));
   PetscCall(PetscFree4(u, id, type, group));
-  PetscFunctionReturn(0);
-}
-
-/* The channel's geometry and walls (found false for another scene). */
-PetscErrorCode SpamSceneChannelGetWalls(SpamSim sim, SpamChannelWalls *walls, PetscBool *found)
-{
-  SpamScene     *scene = SpamSimScene(sim);
-  const Channel *ch    = (const Channel *)scene->data;
-
-  PetscFunctionBegin;
-  *found = (PetscBool)(scene->ops.build == ChannelBuild);
-  if (!*found) PetscFunctionReturn(0);
-  walls->width = ch->width;
-  walls->gap   = ch->gap;
-  for (PetscInt w = 0; w < 2; w++) {
-    walls->vwall[w] = ch->vwall[w];
-    walls->Twall[w] = ch->Twall[w];
-  }
-  walls->atoms = ch->has_strip;
   PetscFunctionReturn(0);
 }
 

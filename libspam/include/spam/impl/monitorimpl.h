@@ -23,6 +23,14 @@ typedef enum {
   SPAM_FIGURE_STRING
 } SpamFigureKind;
 
+/* A channel scene's geometry and walls as it was given (scene/channel.c hands them to the walls monitor), for what
+   the continuum predicts of its figures (monitor/theory.c). */
+typedef struct {
+  PetscReal width, gap;         /* periodic width; distance between the wall rows */
+  PetscReal vwall[2], Twall[2]; /* bottom and top walls' x velocities and temperatures */
+  PetscBool atoms;              /* -spam_channel_atom_strip: atoms share the bulk */
+} SpamChannelWalls;
+
 typedef struct {
   char           name[SPAM_NAME_LEN];
   SpamFigureKind kind;
@@ -34,17 +42,19 @@ typedef struct {
 
 /* Wall ledgers summed per wall group, and the bulk's energy and momentum, at each observation. */
 typedef struct {
-  PetscInt   ngroups, n, cap;
-  PetscReal *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
-  PetscInt   nbulk;
-  PetscReal  mbulk; /* the bulk's mass */
+  PetscInt         ngroups, n, cap;
+  PetscReal       *t, *heat, *impulse, *work, *sxy, *ebulk, *pbulk; /* heat, impulse, work: n x ngroups (impulse x dim) */
+  PetscInt         nbulk;
+  PetscReal        mbulk; /* the bulk's mass */
   /* time-averaged profiles across the channel */
-  PetscInt   profile_bins, profile_dir, profile_every, profile_samples;
-  PetscReal *prof_count, *prof_T, *prof_vx, *prof_rho;
+  PetscInt         profile_bins, profile_dir, profile_every, profile_samples;
+  PetscReal       *prof_count, *prof_T, *prof_vx, *prof_rho;
   /* the wall rates over successive intervals of -spam_flux_interval, through the statistics module */
-  SpamStats  rate[SPAM_WALL_NRATES];
-  PetscReal  rate_last[SPAM_WALL_NRATES], rate_last_t;
-  PetscBool  rate_started;
+  SpamStats        rate[SPAM_WALL_NRATES];
+  PetscReal        rate_last[SPAM_WALL_NRATES], rate_last_t;
+  PetscBool        rate_started;
+  SpamChannelWalls channel; /* the channel's walls, when has_channel (SpamWallsSetChannel) */
+  PetscBool        has_channel;
 } SpamWallSeries;
 
 /* One observation: filled as the monitors run. */
@@ -137,6 +147,8 @@ PETSC_INTERN PetscErrorCode SpamSimFiguresDestroy(SpamSim);
 PETSC_INTERN PetscErrorCode SpamWallsSetGroups(SpamSim, PetscInt);
 PETSC_INTERN PetscErrorCode SpamWallsSetProfiles(SpamSim, PetscInt, PetscInt, PetscInt);
 PETSC_INTERN PetscErrorCode SpamWallsDestroy(SpamWallSeries *);
+PETSC_INTERN PetscErrorCode SpamWallsSetChannel(SpamSim, const SpamChannelWalls *);
+PETSC_INTERN PetscErrorCode SpamWallsGetChannel(SpamSim, SpamChannelWalls *, PetscBool *);
 
 /* monitor/theory.c: the continuum's value of a figure from the run's parameters, a registry keyed by figure name;
    fn(sim, &value, formula, len, &holds) */

@@ -26,16 +26,7 @@ typedef struct _n_SpamScene {
   PetscReal            e0, kinetic0, perturb;
 } SpamScene;
 
-/* A channel scene's geometry and walls as it was given (scene/channel.c), for what the continuum predicts of its
-   figures (monitor/theory.c). */
-typedef struct {
-  PetscReal width, gap;         /* periodic width; distance between the wall rows */
-  PetscReal vwall[2], Twall[2]; /* bottom and top walls' x velocities and temperatures */
-  PetscBool atoms;              /* -spam_channel_atom_strip: atoms share the bulk */
-} SpamChannelWalls;
-
 PETSC_INTERN SpamScene     *SpamSimScene(SpamSim);
-PETSC_INTERN PetscErrorCode SpamSceneChannelGetWalls(SpamSim, SpamChannelWalls *, PetscBool *);
 PETSC_INTERN PetscBool      SpamSimIsSetUp(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSceneInitialize(SpamSim);
 PETSC_INTERN PetscErrorCode SpamSceneSetFromOptions(SpamSim, PetscOptionItems *);
