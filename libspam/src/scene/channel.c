@@ -54,6 +54,10 @@ static PetscErrorCode ChannelSetFromOptions(SpamSim sim, PetscOptionItems *Petsc
   PetscCall(PetscOptionsInt("-spam_profile_every", "Sample the profiles every N steps", "SpamSceneCreate_Channel", ch->profile_every, &ch->profile_every, NULL));
   PetscOptionsHeadEnd();
   PetscCall(SpamWallsSetProfiles(sim, ch->profile_bins, 1, ch->profile_every)); /* across y */
+  {
+    SpamChannelWalls walls = {ch->width, ch->gap, {ch->vwall[0], ch->vwall[1]}, {ch->Twall[0], ch->Twall[1]}, ch->has_strip};
+    PetscCall(SpamWallsSetChannel(sim, &walls)); /* for the continuum's values of the walls' figures */
+  }
   PetscFunctionReturn(0);
 }
 
