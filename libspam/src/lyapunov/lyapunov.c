@@ -543,6 +543,44 @@ static PetscErrorCode StatsErr(SpamStats s, PetscReal *err)
 
 /* The figures: exponents (largest first), lambda_max with its error, their sum, the Kaplan-Yorke dimension, the
    Kolmogorov-Sinai entropy (Pesin: the sum of the positive exponents), the compression rate <tr J>. */
+/* How far the exponents still move: the spectrum at the end (lam, sorted) less the spectrum half way through the
+   averaging window (the series point at or just past its middle, sorted alike). The time averages converge like
+   1/t, so the difference is about their remaining error. Exponents that moved more than 1% of the largest in the
+   second half are counted and the figures that rest on them named (lyapunov_not_converged), so that a run too short
+   for its headline says so. */
+static PetscErrorCode Convergence(SpamSim sim, SpamLyapunov ly, const PetscReal lam[])
+{
+  const PetscInt K    = ly->K;
+  PetscReal      tmid = ly->t_start + 0.5 * (ly->t_last - ly->t_start), *half, *drift, tol = 0.01 * PetscAbsReal(lam[0]);
+  PetscInt       m = -1, nbad = 0, nbad_small = 0, nbad_positive = 0;
+  char           why[512] = "";
+
+  PetscFunctionBegin;
+  for (PetscInt i = 0; i < ly->nseries && m < 0; i++)
+    if (ly->series_t[i] >= tmid - 1e-9 * (1.0 + PetscAbsReal(tmid))) m = i;
+  if (m < 0 || ly->series_t[m] >= ly->t_last) PetscFunctionReturn(0); /* no point inside the window's second half */
+  PetscCall(PetscMalloc2(K, &half, K, &drift));
+  PetscCall(PetscArraycpy(half, &ly->series[m * K], K));
+  qsort(half, (size_t)K, sizeof(PetscReal), CompareDescending);
+  for (PetscInt k = 0; k < K; k++) {
+    drift[k] = lam[k] - half[k];
+    if (PetscAbsReal(drift[k]) <= tol) continue;
+    nbad++;
+    if (PetscAbsReal(lam[k]) < ly->zero_tol * PetscAbsReal(lam[0])) nbad_small++;
+    if (lam[k] > 0.0) nbad_positive++;
+  }
+  PetscCall(SpamSimSetFigure(sim, "lyapunov_half_time", ly->series_t[m]));
+  PetscCall(SpamSimSetFigureList(sim, "exponents_drift", K, drift));
+  PetscCall(SpamSimSetFigure(sim, "lyapunov_unconverged", (PetscReal)nbad));
+  if (nbad) {
+    PetscCall(PetscSNPrintf(why, sizeof(why), "%" PetscInt_FMT " of %" PetscInt_FMT " exponents moved more than 1%% of lyapunov_max between t = %g and t = %g (exponents_drift): lyapunov_sum%s%s%s not converged; run longer", nbad, K, (double)ly->series_t[m],
+                            (double)ly->t_last, nbad_small ? ", lyapunov_near_zero, kaplan_yorke_dimension" : "", nbad_positive ? ", ks_entropy" : "", drift[0] > tol || drift[0] < -tol ? ", lyapunov_max" : ""));
+    PetscCall(SpamSimSetFigureString(sim, "lyapunov_not_converged", why));
+  }
+  PetscCall(PetscFree2(half, drift));
+  PetscFunctionReturn(0);
+}
+
 static PetscErrorCode LyapunovFinish(SpamMonitor mon, SpamSim sim)
 {
   SpamLyapunov ly = (SpamLyapunov)mon->ctx;
@@ -581,6 +619,7 @@ static PetscErrorCode LyapunovFinish(SpamMonitor mon, SpamSim sim)
   for (PetscInt k = 0; k < K; k++)
     if (PetscAbsReal(lam[k]) < ly->zero_tol * PetscAbsReal(lam[0])) nzero++;
   PetscCall(SpamSimSetFigure(sim, "lyapunov_near_zero", (PetscReal)nzero));
+  PetscCall(Convergence(sim, ly, lam));
   /* Kaplan-Yorke: j the largest count whose partial sum is >= 0; D = j + sum_{i<=j} lambda_i / |lambda_{j+1}| (K
      when every partial sum is >= 0: then a lower bound) */
   acc = 0.0;
